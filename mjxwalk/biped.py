@@ -1,0 +1,142 @@
+"""The planar 5-link biped: model loading, named indices, sensors, start state and fall test.
+
+Conventions, defined here once and used everywhere:
+  * +x is forward, +z is up; SI units; angles in radians.
+  * Joint order `JOINTS` = L-HIP, L-KNEE, R-HIP, R-KNEE (the paper's i = 1..4).
+  * Hip flexion (thigh forward) and knee flexion (shank back) are positive; torso pitch > 0
+    leans forward.
+  * Legs: `LEFT` = 0, `RIGHT` = 1. Gait phase 0 = left heel strike, pi = right heel strike.
+"""
+
+import dataclasses
+import importlib.resources
+
+import jax.numpy as jnp
+import mujoco
+import numpy as np
+
+JOINTS = ("lhip", "lknee", "rhip", "rknee")
+SOLES = ("lsole", "rsole")
+TOUCH_SENSORS = ("lfoot", "rfoot")
+LEFT, RIGHT = 0, 1
+LEG_PHASE = (0.0, np.pi)  # phase of the mechanical oscillator at each leg's heel strike
+
+# Fall limits (DESIGN.md): hip below this height, or torso pitch beyond this angle.
+FALL_HIP_HEIGHT = 0.25  # m
+FALL_PITCH = 1.0  # rad
+# Fall causes, as stored in rollout summaries.
+FALL_NONE, FALL_HIP_LOW, FALL_PITCH_OVER, FALL_NO_STRIKE, FALL_DOUBLE_STRIKE, FALL_DIVERGED = range(6)
+FALL_CAUSES = ("none", "hip_low", "pitch", "no_strike", "double_strike", "diverged")
+
+
+def model_path(name: str = "biped.xml") -> str:
+  """Path of a shipped MJCF file."""
+  return str(importlib.resources.files("mjxwalk") / "assets" / name)
+
+
+def load_model(name: str = "biped.xml") -> mujoco.MjModel:
+  """Loads a shipped MJCF model with MuJoCo C."""
+  return mujoco.MjModel.from_xml_path(model_path(name))
+
+
+@dataclasses.dataclass(frozen=True)
+class Index:
+  """Addresses into qpos/qvel/sensordata/ctrl for the named parts of the biped (static ints)."""
+
+  root_x: int
+  root_z: int
+  pitch: int
+  hip_z0: float  # hip height when root_z = 0, m
+  q: tuple  # (4,) qpos addresses of JOINTS
+  dq: tuple  # (4,) qvel addresses of JOINTS
+  touch: tuple  # (2,) sensordata addresses of the sole touch sensors
+  sole_geoms: tuple  # (2,) geom ids of the soles
+  sole_radius: float
+  torso_body: int
+  gear: tuple  # (4,) actuator gear per joint, actuators in JOINTS order
+  tau_max: tuple  # (4,) joint torque limit = ctrlrange * gear
+
+  @classmethod
+  def of(cls, m: mujoco.MjModel) -> "Index":
+    """Reads the named addresses from a model; fails loudly if a name is missing."""
+    jnt = lambda n: m.joint(n).id
+    act = [m.actuator(n) for n in JOINTS]
+    for a, n in zip(act, JOINTS):
+      if m.actuator_trnid[a.id, 0] != jnt(n):
+        raise ValueError(f"actuator {n!r} must drive joint {n!r}")
+    return cls(
+        root_x=int(m.jnt_qposadr[jnt("rootx")]),
+        root_z=int(m.jnt_qposadr[jnt("rootz")]),
+        pitch=int(m.jnt_qposadr[jnt("rooty")]),
+        hip_z0=float(m.body("torso").pos[2]),
+        q=tuple(int(m.jnt_qposadr[jnt(n)]) for n in JOINTS),
+        dq=tuple(int(m.jnt_dofadr[jnt(n)]) for n in JOINTS),
+        touch=tuple(int(m.sensor(n).adr[0]) for n in TOUCH_SENSORS),
+        sole_geoms=tuple(int(m.geom(n).id) for n in SOLES),
+        sole_radius=float(m.geom(SOLES[0]).size[0]),
+        torso_body=int(m.body("torso").id),
+        gear=tuple(float(m.actuator_gear[a.id, 0]) for a in act),
+        tau_max=tuple(float(m.actuator_ctrlrange[a.id, 1] * m.actuator_gear[a.id, 0]) for a in act),
+    )
+
+
+def hip_height(ix: Index, qpos):
+  """Height of the hip axis above the floor, m."""
+  return ix.hip_z0 + qpos[ix.root_z]
+
+
+def torso_pitch(ix: Index, qpos):
+  """Torso pitch, rad (> 0 leans forward)."""
+  return qpos[ix.pitch]
+
+
+def joint_angles(ix: Index, qpos):
+  """(4,) joint angles in JOINTS order, rad."""
+  return qpos[np.array(ix.q)]
+
+
+def joint_rates(ix: Index, qvel):
+  """(4,) joint rates in JOINTS order, rad/s."""
+  return qvel[np.array(ix.dq)]
+
+
+def foot_contact(ix: Index, sensordata):
+  """(2,) bool: is each sole's foot switch pressed (touch sensor > 0)."""
+  return sensordata[np.array(ix.touch)] > 0.0
+
+
+def ctrl_from_torque(ix: Index, tau):
+  """Actuator commands (motor side) for (4,) joint torques."""
+  return tau / jnp.asarray(ix.gear, dtype=tau.dtype)
+
+
+def fall_cause(ix: Index, qpos):
+  """Fall cause code from the body pose alone: FALL_NONE, FALL_HIP_LOW or FALL_PITCH_OVER."""
+  low = hip_height(ix, qpos) < FALL_HIP_HEIGHT
+  over = jnp.abs(torso_pitch(ix, qpos)) > FALL_PITCH
+  return jnp.where(low, FALL_HIP_LOW, jnp.where(over, FALL_PITCH_OVER, FALL_NONE))
+
+
+def start_state(m: mujoco.MjModel, q_joints, vx: float = 0.4, clearance: float = 0.001):
+  """(qpos, qvel) numpy arrays for a start on the left sole.
+
+  The joints take `q_joints` (4,), the torso is upright, the left sole is `clearance` above the
+  floor, the torso moves forward at `vx` m/s, and the left (stance) hip rate is set so that the
+  sole's lowest point is at rest along x.
+  """
+  ix = Index.of(m)
+  d = mujoco.MjData(m)
+  d.qpos[list(ix.q)] = q_joints
+  mujoco.mj_kinematics(m, d)
+  sole = ix.sole_geoms[LEFT]
+  bottom = d.geom_xpos[sole][2] - ix.sole_radius
+  d.qpos[ix.root_z] -= bottom - clearance
+  mujoco.mj_kinematics(m, d)
+  mujoco.mj_comPos(m, d)
+  jacp = np.zeros((3, m.nv))
+  point = d.geom_xpos[sole] - np.array([0.0, 0.0, ix.sole_radius])
+  mujoco.mj_jac(m, d, jacp, None, point, m.geom_bodyid[sole])
+  d.qvel[m.jnt_dofadr[m.joint("rootx").id]] = vx
+  lhip = ix.dq[0]
+  d.qvel[lhip] = -jacp[0, m.jnt_dofadr[m.joint("rootx").id]] * vx / jacp[0, lhip]
+  return d.qpos.copy(), d.qvel.copy()

@@ -1,0 +1,154 @@
+"""The `mjxwalk` command line (a shell over the pure core)."""
+
+import argparse
+import json
+import math
+import os
+import sys
+
+
+def positive_float(name):
+  """argparse type: a finite number > 0, the error naming the option."""
+  def parse(text):
+    try:
+      v = float(text)
+    except ValueError:
+      raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
+    if not (math.isfinite(v) and v > 0):
+      raise argparse.ArgumentTypeError(f"{name} must be a finite number > 0, got {text!r}")
+    return v
+  return parse
+
+
+def finite_float(name):
+  """argparse type: a finite number, the error naming the option."""
+  def parse(text):
+    try:
+      v = float(text)
+    except ValueError:
+      raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
+    if not math.isfinite(v):
+      raise argparse.ArgumentTypeError(f"{name} must be finite, got {text!r}")
+    return v
+  return parse
+
+
+def write_json(path, doc):
+  """Writes JSON atomically (a temporary file renamed into place)."""
+  os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+  tmp = path + ".tmp"
+  with open(tmp, "w") as f:
+    json.dump(doc, f, indent=1, default=float)
+  os.replace(tmp, path)
+
+
+def cmd_walk(a):
+  from mjxwalk import biped, plots, walk
+  changes = dict(reset=0.0 if a.no_reset else 1.0)
+  if a.reset_off_at is not None:
+    changes["reset_until"] = a.reset_off_at
+  res = walk.walk(a.seconds, generator=a.generator, weights=a.weights, vx=a.vx, trace_every=10, **changes)
+  cond = "no reset" if a.no_reset else ("reset off at %.1f s" % a.reset_off_at if a.reset_off_at else "with reset")
+  print(f"mjxwalk walk: {a.seconds:g} s, generator {a.generator}, {cond}")
+  print(f"  {'':24s}{'mjxwalk':>10s}{'paper':>10s}")
+  print(f"  {'steps':24s}{res.steps:>10d}{'':>10s}")
+  print(f"  {'fell':24s}{str(res.fell) + (f' @ {res.fall_time:.2f}s ({res.fall_cause})' if res.fell else ''):>10s}")
+  print(f"  {'steady step period [s]':24s}{res.period_s:>10.3f}{walk.PAPER['period_s']:>10.2f}")
+  print(f"  {'speed [m/s]':24s}{res.speed_mps:>10.3f}{walk.PAPER['speed_mps']:>10.2f}")
+  print(f"  {'adapted omega_hat [rad/s]':24s}{res.omega_hat:>10.3f}{'':>10s}")
+  if a.json:
+    write_json(a.json, dict(res.metrics(), seconds=a.seconds, generator=a.generator, condition=cond))
+  if a.out:
+    m = biped.load_model()
+    plots.gait_figure(res, os.path.join(a.out, "gait.png"), f"walk, {cond}")
+    plots.strip_figure(m, res, os.path.join(a.out, "strip.png"), f"walk, {cond}")
+    print(f"  figures: {a.out}/gait.png, {a.out}/strip.png")
+  if a.gif:
+    m = biped.load_model()
+    how = plots.gif(m, res, a.gif, seconds=min(a.seconds, 6.0))
+    print(f"  animation: {a.gif} ({how})")
+  return 0
+
+
+def cmd_demo(a):
+  from mjxwalk import demo
+  t, q, info = demo.record(seconds=a.seconds)
+  os.makedirs(a.out_dir, exist_ok=True)
+  csv = os.path.join(a.out_dir, demo.DEMO_CSV)
+  demo.write_csv(csv, t, q, comment=(
+      "mjxwalk demonstration gait: one stride of the pattern controller's commanded joint angles,\n"
+      f"averaged over {info['cycles']} steady strides, row k at phi_ref = {info['phase0']} + omega k dt.\n"
+      "Made by `mjxwalk demo`. Columns: time, then joint angles in rad (biped.JOINTS order)."))
+  p = demo.learn(t, q, phase0=info["phase0"])
+  demo.save_weights(os.path.join(a.out_dir, demo.WEIGHTS_JSON), p, dict(info, source_csv=demo.DEMO_CSV))
+  print(f"demo: {info['cycles']} strides of {info['stride_s']:.3f} s, step {info['step_s']:.3f} s, "
+        f"{info['speed_mps']:.3f} m/s -> {csv}")
+  return 0
+
+
+def cmd_learn(a):
+  import numpy as np
+  from mjxwalk import demo, dmp
+  t, q = demo.read_csv(a.csv)
+  p = demo.learn(t, q, period=a.period, phase0=a.phase0, n_kernels=a.kernels, method=a.method)
+  rms = demo_rms(p, t, q, a.period, a.phase0)
+  demo.save_weights(a.out, p, dict(source_csv=os.path.abspath(a.csv), method=a.method, rms_rad=rms.tolist()))
+  print(f"learned {a.kernels} kernels x 4 joints from {a.csv}: RMS error per joint "
+        + ", ".join(f"{v:.4f}" for v in rms) + f" rad -> {a.out}")
+  return 0
+
+
+def demo_rms(p, t, q, period, phase0):
+  """RMS error (4,) of the learned primitives run open loop over one period of the demo."""
+  import numpy as np
+  from mjxwalk import demo
+  return np.asarray(demo.reproduction_error(p, t, q, period, phase0))
+
+
+def build_parser():
+  ap = argparse.ArgumentParser(prog="mjxwalk", description=__doc__.splitlines()[0] if __doc__ else None)
+  sub = ap.add_subparsers(dest="cmd", required=True)
+
+  w = sub.add_parser("walk", help="walk the biped from the default start and report the gait")
+  w.add_argument("--seconds", type=positive_float("--seconds"), default=20.0)
+  w.add_argument("--no-reset", action="store_true", help="disable the phase reset of Eq. (11)")
+  w.add_argument("--reset-off-at", type=positive_float("--reset-off-at"), default=None, metavar="T",
+                 help="switch the phase reset off at T seconds")
+  w.add_argument("--generator", choices=("dmp", "pattern"), default="dmp")
+  w.add_argument("--weights", default=None, help="DMP weights JSON (default: the shipped ones)")
+  w.add_argument("--vx", type=finite_float("--vx"), default=0.4, help="start speed, m/s")
+  w.add_argument("--json", default=None, metavar="FILE")
+  w.add_argument("--out", default=None, metavar="DIR", help="write gait.png and strip.png here")
+  w.add_argument("--gif", default=None, metavar="FILE")
+  w.set_defaults(fn=cmd_walk)
+
+  d = sub.add_parser("demo", help="remake the demonstration gait and the DMP weights learned from it")
+  d.add_argument("--seconds", type=positive_float("--seconds"), default=20.0)
+  d.add_argument("--out-dir", default=os.path.join(os.path.dirname(__file__), "data"))
+  d.set_defaults(fn=cmd_demo)
+
+  lr = sub.add_parser("learn", help="learn DMP weights from a demo CSV (time + 4 joint angles)")
+  lr.add_argument("csv")
+  lr.add_argument("--out", required=True, metavar="FILE")
+  lr.add_argument("--period", type=positive_float("--period"), default=None,
+                  help="stride period, s (default: the CSV holds exactly one)")
+  lr.add_argument("--phase0", type=finite_float("--phase0"), default=0.8,
+                  help="phi_ref of the first row, rad (a left heel strike: alpha)")
+  lr.add_argument("--kernels", type=int, default=25)
+  lr.add_argument("--method", choices=("batch", "incremental"), default="batch")
+  lr.set_defaults(fn=cmd_learn)
+  return ap
+
+
+def main(argv=None):
+  args = build_parser().parse_args(argv)
+  from mjxwalk.demo import DemoError
+  try:
+    return args.fn(args)
+  except DemoError as e:
+    print(f"mjxwalk {args.cmd}: error: {e}", file=sys.stderr)
+    return 2
+
+
+if __name__ == "__main__":
+  sys.exit(main())

@@ -1,0 +1,145 @@
+"""The controller: CPG -> trajectory generator -> PD with torque limits (paper Fig. 1).
+
+`controller_step(params, state, sensors) -> (state, torque)` is the one implementation used by the
+MJX rollouts, the sweeps and the hardware loop. The trajectory generator is static: "dmp" (the
+learned rhythmic DMPs, the paper's controller) or "pattern" (the analytic phase pattern of
+DESIGN.md that walks the robot to make the demonstration the DMPs learn from).
+"""
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from mjxwalk import cpg, dmp
+from mjxwalk._pytree import pytree_dataclass, static_field
+
+TWO_PI = 2.0 * np.pi
+
+
+@pytree_dataclass
+class Sensors:
+  """What the robot reports each tick: time, s; q, dq: (4,) joint angles, rad, and rates, rad/s
+  (order of biped.JOINTS); contact: (2,) bool foot switches (left, right)."""
+
+  time: jax.Array
+  q: jax.Array
+  dq: jax.Array
+  contact: jax.Array
+
+
+@pytree_dataclass
+class PatternParams:
+  """Hip h0 + A cos(phi - c); knee k0 + Ak sin^2(s / w) for s = mod(phi - ck - pi, 2pi) < pi w."""
+
+  A: jax.Array
+  h0: jax.Array
+  c: jax.Array
+  Ak: jax.Array
+  k0: jax.Array
+  ck: jax.Array
+  w: jax.Array
+
+
+def default_pattern() -> PatternParams:
+  """The hip/knee pattern of DESIGN.md, found to walk with alpha = 0.8."""
+  f = jnp.float32
+  return PatternParams(A=f(0.31), h0=f(0.16), c=f(-0.5), Ak=f(0.36), k0=f(0.12), ck=f(1.22), w=f(0.45))
+
+
+def pattern(p: PatternParams, phi):
+  """(angles, d angles / d phi) for limb phases phi (4,): hip pattern at 0, 2; knee at 1, 3."""
+  hip = p.h0 + p.A * jnp.cos(phi - p.c)
+  dhip = -p.A * jnp.sin(phi - p.c)
+  s = jnp.mod(phi - p.ck - jnp.pi, TWO_PI)
+  swing = s < jnp.pi * p.w
+  knee = p.k0 + jnp.where(swing, p.Ak * jnp.sin(s / p.w) ** 2, 0.0)
+  dknee = jnp.where(swing, p.Ak * jnp.sin(2.0 * s / p.w) / p.w, 0.0)
+  is_hip = jnp.array([True, False, True, False])
+  return jnp.where(is_hip, hip, knee), jnp.where(is_hip, dhip, dknee)
+
+
+@pytree_dataclass
+class ControllerParams:
+  """cpg, dmp, pattern: the generators' parameters; kp: (4,) N m/rad; kd: (4,) N m s/rad;
+  tau_max: (4,) joint torque limits, N m; dt: control period, s; generator: "dmp" or "pattern"."""
+
+  cpg: cpg.CPGParams
+  dmp: dmp.DMPParams
+  pattern: PatternParams
+  kp: jax.Array
+  kd: jax.Array
+  tau_max: jax.Array
+  dt: jax.Array
+  generator: str = static_field("dmp")
+
+
+@pytree_dataclass
+class ControllerState:
+  """cpg and dmp states, and the last desired angles q_des and rates dq_des, (4,)."""
+
+  cpg: cpg.CPGState
+  dmp: dmp.DMPState
+  q_des: jax.Array
+  dq_des: jax.Array
+
+
+def default_gains():
+  """(kp, kd, tau_max) of DESIGN.md, joint order, joint side (the knee motor's gear included)."""
+  kp = jnp.array([17.0, 19.0, 17.0, 19.0], jnp.float32)
+  kd = jnp.array([0.29, 0.81, 0.29, 0.81], jnp.float32)
+  tau_max = jnp.array([4.0, 4.0, 4.0, 4.0], jnp.float32)
+  return kp, kd, tau_max
+
+
+def pd_torque(p: ControllerParams, q_des, dq_des, q, dq):
+  """Joint torques tracking desired angle and rate, clamped to +-tau_max."""
+  tau = p.kp * (q_des - q) + p.kd * (dq_des - dq)
+  return jnp.clip(tau, -p.tau_max, p.tau_max)
+
+
+def init_state(p: ControllerParams, phi_ref, contact=(True, False)) -> ControllerState:
+  """Controller state at reference phase phi_ref, the DMPs on their limit cycles."""
+  c = cpg.init_state(p.cpg, phi_ref, contact)
+  if p.generator == "dmp":
+    d = dmp.init_state(p.dmp, c.phi, c.r, p.cpg.omega0, p.dt)
+    q_des = d.y
+    dq_des = dmp.velocity(p.dmp, d, c.phi, c.r, c.omega)
+  else:
+    d = dmp.DMPState(y=jnp.zeros(4), z=jnp.zeros(4))
+    q_des, dphase = pattern(p.pattern, c.phi)
+    dq_des = dphase * c.omega
+  return ControllerState(cpg=c, dmp=d, q_des=q_des, dq_des=dq_des)
+
+
+def controller_step(p: ControllerParams, s: ControllerState, sensors: Sensors):
+  """One control tick: CPG update from the foot switches, desired trajectory, PD torque.
+
+  Returns (state, torque) with torque (4,) joint-side N m in biped.JOINTS order.
+  """
+  c = cpg.cpg_step(p.cpg, s.cpg, sensors.contact, sensors.time, p.dt)
+  if p.generator == "dmp":
+    d, dq_des = dmp.dmp_step(p.dmp, s.dmp, s.cpg.phi, s.cpg.r, s.cpg.omega, p.dt)
+    q_des = s.dmp.y
+  elif p.generator == "pattern":
+    d = s.dmp
+    q_des, dphase = pattern(p.pattern, s.cpg.phi)
+    dq_des = dphase * s.cpg.omega
+  else:
+    raise ValueError(f"generator must be 'dmp' or 'pattern', got {p.generator!r}")
+  tau = pd_torque(p, q_des, dq_des, sensors.q, sensors.dq)
+  return ControllerState(cpg=c, dmp=d, q_des=q_des, dq_des=dq_des), tau
+
+
+def make_params(dmp_params=None, generator: str = "dmp", dt: float = 0.001, **cpg_changes) -> ControllerParams:
+  """Controller parameters with the default gains and CPG; dmp_params defaults to the shipped ones."""
+  if dmp_params is None:
+    if generator == "dmp":
+      from mjxwalk import demo  # the shipped weights; imported late to keep this module I/O free
+      dmp_params = demo.load_weights()
+    else:
+      c, h = dmp.kernel_grid(25)
+      dmp_params = dmp.DMPParams(w=jnp.zeros((4, 25, 2)), c=c, h=h, y_m=jnp.zeros(4),
+                                 alpha_z=jnp.float32(25.0), beta_z=jnp.float32(6.25))
+  kp, kd, tau_max = default_gains()
+  return ControllerParams(cpg=cpg.default_params(**cpg_changes), dmp=dmp_params, pattern=default_pattern(),
+                          kp=kp, kd=kd, tau_max=tau_max, dt=jnp.float32(dt), generator=generator)

@@ -1,0 +1,197 @@
+"""The demonstration gait and learning the DMPs from it (a shell: files in, files out).
+
+The demonstration is the biped walking under the analytic phase pattern (`generator="pattern"`),
+recorded in MJX; one stride (left heel strike to left heel strike), averaged over the steady
+strides, is the demonstrated trajectory. Its joint angles (time + 4 columns, CSV) and the DMP
+weights learned from it ship in `mjxwalk/data/`; `mjxwalk demo` remakes both, `mjxwalk learn CSV`
+learns from a user's own demonstration.
+"""
+
+import importlib.resources
+import json
+import math
+
+import jax.numpy as jnp
+import numpy as np
+
+from mjxwalk import biped, cpg, dmp
+
+DEMO_CSV = "demo_gait.csv"
+WEIGHTS_JSON = "dmp_weights.json"
+CSV_HEADER = "time_s," + ",".join(f"{j}_rad" for j in biped.JOINTS)
+
+
+def data_path(name: str) -> str:
+  """Path of a shipped data file."""
+  return str(importlib.resources.files("mjxwalk") / "data" / name)
+
+
+class DemoError(ValueError):
+  """A demonstration file or array that cannot be learned from."""
+
+
+def validate_demo(t, q, source: str = "demo"):
+  """Checks a demonstration: t (T,) strictly increasing, evenly spaced; q (T, 4) finite."""
+  t = np.asarray(t, float)
+  q = np.asarray(q, float)
+  if q.ndim != 2 or q.shape[1] != len(biped.JOINTS):
+    got = q.shape[1] if q.ndim == 2 else q.ndim
+    raise DemoError(f"{source}: expected {len(biped.JOINTS)} joint columns {biped.JOINTS} after time, got {got}")
+  if t.shape[0] != q.shape[0] or t.shape[0] < 20:
+    raise DemoError(f"{source}: need at least 20 rows of time + 4 joint angles, got {t.shape[0]}")
+  bad = np.argwhere(~np.isfinite(np.column_stack([t, q])))
+  if bad.size:
+    r, c = bad[0]
+    raise DemoError(f"{source}: row {r + 1}, column {c + 1} is not a finite number")
+  dt = np.diff(t)
+  if np.any(dt <= 0):
+    raise DemoError(f"{source}: time must increase strictly; row {int(np.argmax(dt <= 0)) + 2} does not")
+  if np.max(np.abs(dt - np.median(dt))) > 0.01 * np.median(dt) + 1e-9:
+    raise DemoError(f"{source}: samples must be evenly spaced in time (spacing varies "
+                    f"from {dt.min():.6g} to {dt.max():.6g} s)")
+  return t, q
+
+
+def read_csv(path: str):
+  """(t, q) from a CSV of time + 4 joint angles (a header line, '#' comments allowed)."""
+  rows = []
+  with open(path) as f:
+    for k, line in enumerate(f, 1):
+      line = line.strip()
+      if not line or line.startswith("#"):
+        continue
+      cells = line.split(",")
+      try:
+        rows.append([float(x) for x in cells])
+      except ValueError:
+        if not rows:  # header
+          continue
+        raise DemoError(f"{path}: line {k} is not numeric: {line[:60]!r}") from None
+      if len(cells) != 1 + len(biped.JOINTS):
+        raise DemoError(f"{path}: line {k} has {len(cells)} columns; expected {1 + len(biped.JOINTS)} "
+                        f"(time, {', '.join(biped.JOINTS)})")
+  if not rows:
+    raise DemoError(f"{path}: no data rows")
+  a = np.array(rows)
+  return validate_demo(a[:, 0], a[:, 1:], path)
+
+
+def write_csv(path: str, t, q, comment: str = ""):
+  """Writes a demonstration CSV (atomically)."""
+  import os
+  tmp = path + ".tmp"
+  with open(tmp, "w") as f:
+    for line in comment.splitlines():
+      f.write(f"# {line}\n")
+    f.write(CSV_HEADER + "\n")
+    for ti, qi in zip(t, q):
+      f.write(f"{ti:.6f}," + ",".join(f"{v:.6f}" for v in qi) + "\n")
+  os.replace(tmp, path)
+
+
+def learn(t, q, dt: float = 0.001, period=None, phase0: float = 0.8, n_kernels: int = 25,
+          method: str = "batch") -> dmp.DMPParams:
+  """Learns DMPs from a demonstration: rows from a left heel strike over whole periods.
+
+  period: s (default: the span of t plus one sample, i.e. t holds exactly one period); phase0:
+  the CPG phase the first row stands for (a left heel strike happens at phi_ref = alpha, so the
+  default is the controller's alpha = 0.8). Resamples one period at dt, averaging over periods.
+  """
+  t, q = validate_demo(t, q)
+  step = float(np.median(np.diff(t)))
+  span = t[-1] - t[0] + step
+  if period is None:
+    period = span
+  if not (period > 0 and math.isfinite(period)) or period > span + 1e-9:
+    raise DemoError(f"period must be > 0 and at most the demo's span {span:.4g} s, got {period}")
+  n = int(round(period / dt))
+  periods = max(1, int(span / period + 1e-6))
+  grid = (np.arange(n) + 0.5) * (period / n)
+  rel = t - t[0]
+  y = np.mean([np.stack([np.interp(grid + k * period, rel, q[:, j], period=None) for j in range(q.shape[1])], 1)
+               for k in range(periods)], axis=0)
+  omega = 2 * np.pi / (n * dt)
+  joint_phase0 = phase0 + 0.5 * omega * dt + cpg.LIMB_OFFSET  # each joint's own oscillator
+  return dmp.fit(y, omega, dt, n_kernels=n_kernels, phase0=joint_phase0, method=method)
+
+
+def save_weights(path: str, p: dmp.DMPParams, meta: dict):
+  """Writes DMP parameters as JSON (atomically)."""
+  import os
+  doc = dict(meta=meta, joints=list(biped.JOINTS), w=np.asarray(p.w).tolist(), c=np.asarray(p.c).tolist(),
+             h=np.asarray(p.h).tolist(), y_m=np.asarray(p.y_m).tolist(), alpha_z=float(p.alpha_z),
+             beta_z=float(p.beta_z))
+  tmp = path + ".tmp"
+  with open(tmp, "w") as f:
+    json.dump(doc, f, indent=1)
+  os.replace(tmp, path)
+
+
+def load_weights(path=None) -> dmp.DMPParams:
+  """DMP parameters from JSON (default: the shipped weights learned from the shipped demo)."""
+  with open(path or data_path(WEIGHTS_JSON)) as f:
+    doc = json.load(f)
+  a = lambda k: jnp.asarray(doc[k], jnp.float32)
+  w = a("w")
+  if w.ndim != 3 or w.shape[0] != len(biped.JOINTS) or w.shape[2] != 2:
+    raise DemoError(f"{path}: 'w' must have shape (4, N, 2), got {tuple(w.shape)}")
+  return dmp.DMPParams(w=w, c=a("c"), h=a("h"), y_m=a("y_m"), alpha_z=a("alpha_z"), beta_z=a("beta_z"))
+
+
+def record(seconds: float = 20.0, settle: float = 8.0, dt: float = 0.001, source: str = "q_des", phase0: float = 0.8):
+  """Walks the pattern controller in MJX and returns one steady stride against the CPG's phase.
+
+  From `settle` s on, the recorded joint angles (source "q": measured; "q_des": commanded) are
+  binned against each joint's own limb phase less its offset (limb phases never jump; the right
+  leg's run pi ahead) and averaged, giving one
+  period on a uniform phase grid that starts at phase0. It is laid out in time at the mean
+  stride frequency, so row k is phase phase0 + omega k dt: a CSV `learn` reads with phase0.
+  Returns (t, q, info).
+  """
+  from mjxwalk import walk  # a shell of its own; imported here to keep the learning code light
+
+  r = walk.walk(seconds, generator="pattern", trace_every=1)
+  if r.fell:
+    raise RuntimeError(f"the demonstration controller fell at {r.fall_time:.2f} s ({r.fall_cause})")
+  tr = r.trace
+  keep = tr["t"] >= settle
+  qq = tr[source][keep]
+  phis = np.unwrap(tr["phi"][keep], axis=0) - cpg.LIMB_OFFSET  # each joint by its own oscillator
+  phis += 2 * np.pi * np.round((phis[:1, :1] - phis[:1]) / (2 * np.pi))  # same branch as joint 0
+  phi = phis[:, 0]
+  lefts = r.strike_t[(r.strike_leg == biped.LEFT) & (r.strike_t >= settle)]
+  stride = float(np.mean(np.diff(lefts)))
+  n = int(round(stride / dt))
+  grid = phase0 + np.arange(n) * (2 * np.pi / n)
+  k0 = np.ceil((phi[0] - phase0) / (2 * np.pi))
+  k1 = np.floor((phi[-1] - phase0) / (2 * np.pi)) - 1
+  cycles = [np.stack([np.interp(grid + 2 * np.pi * k, phis[:, j], qq[:, j]) for j in range(qq.shape[1])], 1)
+            for k in np.arange(k0, k1 + 1)]
+  q = np.mean(cycles, axis=0)
+  info = dict(cycles=len(cycles), stride_s=stride, step_s=float(r.period_s), speed_mps=float(r.speed_mps),
+              source=source, phase0=phase0)
+  return np.arange(n) * dt, q, info
+
+
+def reproduction_error(p: dmp.DMPParams, t, q, period=None, phase0: float = 0.8, dt: float = 0.001):
+  """RMS error (4,) rad of the primitives run open loop (on their limit cycle) against the demo.
+
+  The demo is taken as `learn` takes it (rows from phi_ref = phase0, one period averaged).
+  """
+  import jax
+  t, q = validate_demo(t, q)
+  step = float(np.median(np.diff(t)))
+  period = period or (t[-1] - t[0] + step)
+  n = int(round(period / dt))
+  omega = 2 * np.pi / (n * dt)
+  phi0 = jnp.float32(phase0) + jnp.asarray(cpg.LIMB_OFFSET)
+  r = jnp.ones(4)
+  s = dmp.init_state(p, phi0, r, omega, dt)
+
+  def body(s, k):
+    s2, _ = dmp.dmp_step(p, s, phi0 + k * omega * dt, r, omega, dt)
+    return s2, s.y
+
+  _, ys = jax.lax.scan(body, s, jnp.arange(n))
+  ref = np.stack([np.interp(np.arange(n) * dt, t - t[0], q[:, j]) for j in range(4)], 1)
+  return np.sqrt(np.mean((np.asarray(ys) - ref) ** 2, axis=0))

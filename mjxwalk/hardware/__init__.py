@@ -1,0 +1,1 @@
+"""Hardware adapter: the same jitted controller tick by tick against a robot."""

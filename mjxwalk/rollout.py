@@ -1,0 +1,156 @@
+"""MJX rollouts: the controller and the physics stepped together in one `lax.scan`.
+
+A rollout starts from an (mjx.Data, ControllerState) pair, optionally pushes the torso, and returns
+a compact `Summary` (heel strikes, fall time and cause, distance, adapted frequency) and, on
+request, a decimated trace. Everything here is a pure function of its arguments; the sweep vmaps
+it over cases.
+"""
+
+import functools
+
+import jax
+import jax.numpy as jnp
+import mujoco
+from mujoco import mjx
+import numpy as np
+
+from mjxwalk import biped
+from mjxwalk.controller import ControllerParams, ControllerState, Sensors, controller_step
+from mjxwalk._pytree import pytree_dataclass
+
+NO_STRIKE_LIMIT = 2.0  # s without a heel strike counts as a fall (DESIGN.md)
+DIVERGED_SPEED = 1e3  # |qvel| beyond this is blown-up physics
+
+
+@pytree_dataclass
+class Push:
+  """A horizontal force on the torso: force, N (+x forward); t_start, s; duration, s."""
+
+  force: jax.Array
+  t_start: jax.Array
+  duration: jax.Array
+
+
+def no_push() -> Push:
+  """A push of zero force."""
+  f = jnp.float32
+  return Push(force=f(0.0), t_start=f(0.0), duration=f(0.0))
+
+
+@pytree_dataclass
+class Summary:
+  """steps: heel strikes before any fall; fell: bool; fall_time: s (inf if none); fall_cause:
+  biped.FALL_* code; strike_t, strike_x: (S,) time, s, and hip x, m, of each strike (NaN
+  past the last); strike_leg: (S,) leg of each strike (-1 past the last); x: final hip x, m;
+  t: final time, s; omega_hat: final adapted frequency, rad/s."""
+
+  steps: jax.Array
+  fell: jax.Array
+  fall_time: jax.Array
+  fall_cause: jax.Array
+  strike_t: jax.Array
+  strike_x: jax.Array
+  strike_leg: jax.Array
+  x: jax.Array
+  t: jax.Array
+  omega_hat: jax.Array
+
+
+def read_sensors(ix: biped.Index, d) -> Sensors:
+  """The robot's sensors from MJX (or MuJoCo C) data."""
+  return Sensors(time=d.time, q=biped.joint_angles(ix, d.qpos), dq=biped.joint_rates(ix, d.qvel),
+                 contact=biped.foot_contact(ix, d.sensordata))
+
+
+def push_wrench(ix: biped.Index, push: Push, t, nbody: int):
+  """xfrc_applied (nbody, 6) with the push's force on the torso while it lasts."""
+  on = (t >= push.t_start) & (t < push.t_start + push.duration)
+  return jnp.zeros((nbody, 6)).at[ix.torso_body, 0].set(jnp.where(on, push.force, 0.0))
+
+
+def _init_summary(max_strikes: int, d, t0) -> Summary:
+  f = jnp.float32
+  return Summary(steps=jnp.int32(0), fell=jnp.bool_(False), fall_time=f(jnp.inf), fall_cause=jnp.int32(0),
+                 strike_t=jnp.full(max_strikes, jnp.nan, f), strike_x=jnp.full(max_strikes, jnp.nan, f),
+                 strike_leg=jnp.full(max_strikes, -1, jnp.int32), x=f(0.0), t=f(t0), omega_hat=f(0.0))
+
+
+def _bookkeep(ix, sm: Summary, cs_old: ControllerState, cs: ControllerState, d, t_alive_from) -> Summary:
+  """Counts heel strikes and detects the first fall (pose, missed strikes, double strike, NaN)."""
+  c = cs.cpg
+  strike = c.strike[0] | c.strike[1]
+  leg = c.last_leg
+  double = strike & (leg == cs_old.cpg.last_leg)
+  x = d.qpos[ix.root_x]
+  t = d.time
+  finite = jnp.all(jnp.isfinite(d.qpos)) & jnp.all(jnp.abs(d.qvel) < DIVERGED_SPEED)
+  last = jnp.maximum(c.t_strike, t_alive_from)
+  cause = jnp.where(~finite, biped.FALL_DIVERGED,
+          jnp.where(double, biped.FALL_DOUBLE_STRIKE,
+          jnp.where(t - last > NO_STRIKE_LIMIT, biped.FALL_NO_STRIKE, biped.fall_cause(ix, d.qpos))))
+  alive = ~sm.fell
+  falls = alive & (cause != biped.FALL_NONE)
+  counts = alive & strike & ~double
+  k = sm.steps
+  return Summary(
+      steps=k + counts.astype(jnp.int32), fell=sm.fell | falls,
+      fall_time=jnp.where(falls, t, sm.fall_time), fall_cause=jnp.where(falls, cause, sm.fall_cause),
+      strike_t=jnp.where(counts, sm.strike_t.at[k].set(t, mode="drop"), sm.strike_t),
+      strike_x=jnp.where(counts, sm.strike_x.at[k].set(x, mode="drop"), sm.strike_x),
+      strike_leg=jnp.where(counts, sm.strike_leg.at[k].set(leg, mode="drop"), sm.strike_leg),
+      x=jnp.where(alive, x, sm.x), t=t, omega_hat=c.omega_hat)
+
+
+def _trace_row(ix, d, cs: ControllerState, tau, force):
+  c = cs.cpg
+  return dict(t=d.time, q=biped.joint_angles(ix, d.qpos), q_des=cs.q_des, tau=tau, phi_ref=c.phi_ref,
+              phi=c.phi, omega_hat=c.omega_hat, hip_z=biped.hip_height(ix, d.qpos),
+              pitch=biped.torso_pitch(ix, d.qpos), x=d.qpos[ix.root_x], contact=c.contact,
+              strike=c.strike, force=force, qpos=d.qpos)
+
+
+def physics_tick(m, ix, p: ControllerParams, cs: ControllerState, d, push: Push):
+  """One control tick and one physics step. Returns (ControllerState, Data, torque, force)."""
+  cs, tau = controller_step(p, cs, read_sensors(ix, d))
+  xfrc = push_wrench(ix, push, d.time, d.xfrc_applied.shape[0])
+  d = d.replace(ctrl=biped.ctrl_from_torque(ix, tau), xfrc_applied=xfrc)
+  return cs, mjx.step(m, d), tau, xfrc[ix.torso_body, 0]
+
+
+@functools.partial(jax.jit, static_argnames=("ix", "n_steps", "max_strikes", "trace_every"))
+def rollout(m: mjx.Model, ix: biped.Index, p: ControllerParams, cs: ControllerState, d: mjx.Data,
+            push: Push, n_steps: int, max_strikes: int = 128, trace_every: int = 0):
+  """Runs n_steps physics steps from (cs, d). Returns (Summary, ControllerState, Data, trace).
+
+  trace_every > 0 records a row every trace_every steps (n_steps must be a multiple), else trace
+  is None. The first fall freezes the summary's counts; the physics runs on.
+  """
+  every = trace_every if trace_every > 0 else 1
+  if n_steps % every:
+    raise ValueError(f"n_steps={n_steps} must be a multiple of trace_every={trace_every}")
+  t0 = d.time
+
+  def tick(carry, _):
+    cs, d, sm = carry
+    cs_new, d, tau, force = physics_tick(m, ix, p, cs, d, push)
+    sm = _bookkeep(ix, sm, cs, cs_new, d, t0)
+    return (cs_new, d, sm), (tau, force)
+
+  def outer(carry, _):
+    carry, (tau, force) = jax.lax.scan(tick, carry, None, length=every)
+    cs, d, _ = carry
+    row = _trace_row(ix, d, cs, tau[-1], force[-1]) if trace_every > 0 else None
+    return carry, row
+
+  carry0 = (cs, d, _init_summary(max_strikes, d, t0))
+  (cs, d, sm), trace = jax.lax.scan(outer, carry0, None, length=n_steps // every)
+  return sm, cs, d, trace
+
+
+def put(m: mujoco.MjModel, qpos, qvel):
+  """(mjx.Model, mjx.Data) on the default device for a MuJoCo model and start state."""
+  dc = mujoco.MjData(m)
+  dc.qpos[:] = qpos
+  dc.qvel[:] = qvel
+  mujoco.mj_forward(m, dc)
+  return mjx.put_model(m, impl="jax"), mjx.put_data(m, dc, impl="jax")

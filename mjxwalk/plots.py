@@ -102,7 +102,7 @@ def strip_figure(m, res, path_png: str, title: str, t_from: float = None, frames
   save(fig, path_png)
 
 
-def gif(m, res, path: str, fps: int = 30, seconds: float = None):
+def gif(m, res, path: str, fps: int = 20, seconds: float = None):
   """An animation of the walk: MuJoCo's renderer where OpenGL works, else matplotlib sticks."""
   tr = res.trace
   t = tr["t"]
@@ -119,7 +119,7 @@ def gif(m, res, path: str, fps: int = 30, seconds: float = None):
     pass
   from matplotlib.animation import FuncAnimation, PillowWriter
   pts = stick_points(m, tr["qpos"][ks])
-  fig, ax = plt.subplots(figsize=(6, 3))
+  fig, ax = plt.subplots(figsize=(5, 2.6), dpi=80)
 
   def frame(i):
     ax.clear()

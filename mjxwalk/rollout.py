@@ -106,7 +106,7 @@ def _trace_row(ix, d, cs: ControllerState, tau, force):
   return dict(t=d.time, q=biped.joint_angles(ix, d.qpos), q_des=cs.q_des, tau=tau, phi_ref=c.phi_ref,
               phi=c.phi, omega_hat=c.omega_hat, hip_z=biped.hip_height(ix, d.qpos),
               pitch=biped.torso_pitch(ix, d.qpos), x=d.qpos[ix.root_x], contact=c.contact,
-              strike=c.strike, force=force, qpos=d.qpos)
+              strike=c.strike, force=force, qpos=d.qpos, qvel=d.qvel)
 
 
 def physics_tick(m, ix, p: ControllerParams, cs: ControllerState, d, push: Push):

@@ -1,0 +1,44 @@
+"""Shared fixtures: the model, the default controller and one MJX walk, built once per session."""
+
+import jax
+import numpy as np
+import pytest
+
+from mjxwalk import biped, rollout, walk
+
+
+@pytest.fixture(scope="session")
+def model():
+  return biped.load_model()
+
+
+@pytest.fixture(scope="session")
+def ix(model):
+  return biped.Index.of(model)
+
+
+@pytest.fixture(scope="session")
+def params():
+  return walk.default_params()
+
+
+@pytest.fixture(scope="session")
+def start(model, params):
+  """(ControllerState, qpos, qvel, mjx.Model, mjx.Data) of the default start."""
+  cs, qpos, qvel = walk.start(model, params)
+  mx, dx = rollout.put(model, qpos, qvel)
+  return cs, qpos, qvel, mx, dx
+
+
+@pytest.fixture(scope="session")
+def walk_with_reset():
+  """A 16 s MJX walk of the learned DMPs with phase reset (the issue's acceptance walk)."""
+  return walk.walk(16.0)
+
+
+@pytest.fixture(scope="session")
+def short_trace(model, ix, params, start):
+  """0.6 s of walking in MJX with a trace of every step (qpos, torques)."""
+  cs, qpos, qvel, mx, dx = start
+  sm, _, _, tr = rollout.rollout(mx, ix, params, cs, dx, rollout.no_push(), n_steps=600, trace_every=1)
+  return jax.device_get(sm), {k: np.asarray(v) for k, v in jax.device_get(tr).items()}

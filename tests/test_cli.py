@@ -1,0 +1,99 @@
+"""The command line: bad input gets a clear message and a non-zero exit; learn and walk work."""
+
+import json
+import os
+
+import numpy as np
+import pytest
+
+from mjxwalk import cli, demo
+
+
+def run_cli(args, capsys):
+  try:
+    code = cli.main(args)
+  except SystemExit as e:  # argparse usage errors
+    code = e.code
+  out = capsys.readouterr()
+  return code, out.out + out.err
+
+
+def write(path, text):
+  path.write_text(text)
+  return str(path)
+
+
+def test_unknown_option_fails(capsys):
+  code, text = run_cli(["walk", "--no-such-option"], capsys)
+  assert code == 2 and "unrecognized arguments: --no-such-option" in text
+
+
+@pytest.mark.parametrize("value", ["-1", "0", "nan", "inf", "abc"])
+def test_bad_duration_fails(capsys, value):
+  code, text = run_cli(["walk", f"--seconds={value}"], capsys)
+  assert code == 2 and "--seconds must be" in text and value in text
+
+
+def test_malformed_csv(tmp_path, capsys):
+  csv = write(tmp_path / "d.csv", "time,a,b,c,d\n0,1,2,3,4\n0.001,1,x,3,4\n")
+  code, text = run_cli(["learn", csv, "--out", str(tmp_path / "w.json")], capsys)
+  assert code == 2 and "line 3 is not numeric" in text
+  assert not (tmp_path / "w.json").exists()
+
+
+def test_wrong_joint_count(tmp_path, capsys):
+  rows = "\n".join(f"{k * 0.001},0.1,0.2,0.3" for k in range(50))
+  csv = write(tmp_path / "d.csv", "time,a,b,c\n" + rows + "\n")
+  code, text = run_cli(["learn", csv, "--out", str(tmp_path / "w.json")], capsys)
+  assert code == 2 and "has 4 columns; expected 5" in text
+
+
+def test_nan_in_csv(tmp_path, capsys):
+  rows = [f"{k * 0.001},0.1,0.2,0.3,0.4" for k in range(50)]
+  rows[7] = "0.007,0.1,nan,0.3,0.4"
+  csv = write(tmp_path / "d.csv", "\n".join(rows) + "\n")
+  code, text = run_cli(["learn", csv, "--out", str(tmp_path / "w.json")], capsys)
+  assert code == 2 and "row 8, column 3 is not a finite number" in text
+
+
+def test_non_increasing_time(tmp_path, capsys):
+  rows = [f"{k * 0.001},0.1,0.2,0.3,0.4" for k in range(50)]
+  rows[10] = "0.0,0.1,0.2,0.3,0.4"
+  csv = write(tmp_path / "d.csv", "\n".join(rows) + "\n")
+  code, text = run_cli(["learn", csv, "--out", str(tmp_path / "w.json")], capsys)
+  assert code == 2 and "time must increase" in text
+
+
+def test_period_longer_than_demo(tmp_path, capsys):
+  rows = [f"{k * 0.001},0.1,0.2,0.3,0.4" for k in range(50)]
+  csv = write(tmp_path / "d.csv", "\n".join(rows) + "\n")
+  code, text = run_cli(["learn", csv, "--out", str(tmp_path / "w.json"), "--period", "2"], capsys)
+  assert code == 2 and "period must be" in text
+
+
+def test_learn_user_demo(tmp_path, capsys):
+  """A user's CSV (two periods of a smooth gait-like pattern) is learned to < 5 mrad RMS."""
+  t = np.arange(1600) * 0.001
+  ph = 2 * np.pi * t / 0.8
+  q = np.stack([0.2 + 0.3 * np.cos(ph), 0.2 + 0.1 * np.sin(ph) ** 2,
+                0.2 - 0.3 * np.cos(ph), 0.2 + 0.1 * np.cos(ph) ** 2], 1)
+  demo.write_csv(str(tmp_path / "d.csv"), t, q)
+  code, text = run_cli(["learn", str(tmp_path / "d.csv"), "--out", str(tmp_path / "w.json"), "--period", "0.8"],
+                       capsys)
+  assert code == 0, text
+  doc = json.loads((tmp_path / "w.json").read_text())
+  assert max(doc["meta"]["rms_rad"]) < 0.005
+  assert np.asarray(doc["w"]).shape == (4, 25, 2)
+
+
+def test_walk_json_and_figures(tmp_path, capsys):
+  """`mjxwalk walk` writes its JSON keys and figures; the numbers are the walk's."""
+  out = tmp_path / "walk"
+  code, text = run_cli(["walk", "--seconds", "4", "--json", str(tmp_path / "w.json"), "--out", str(out)], capsys)
+  assert code == 0, text
+  doc = json.loads((tmp_path / "w.json").read_text())
+  for key in ("steps", "fell", "period_s", "speed_mps", "omega_hat"):
+    assert key in doc
+  assert doc["fell"] is False and doc["steps"] >= 8
+  assert 0.3 < doc["period_s"] < 0.5
+  assert os.path.getsize(out / "gait.png") > 10_000 and os.path.getsize(out / "strip.png") > 10_000

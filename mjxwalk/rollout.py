@@ -42,7 +42,8 @@ class Summary:
   """steps: heel strikes before any fall; fell: bool; fall_time: s (inf if none); fall_cause:
   biped.FALL_* code; strike_t, strike_x: (S,) time, s, and hip x, m, of each strike (NaN
   past the last); strike_leg: (S,) leg of each strike (-1 past the last); x: final hip x, m;
-  t: final time, s; omega_hat: final adapted frequency, rad/s."""
+  t: final time, s; omega_hat: final adapted frequency, rad/s; t0: start time, s; stop_after:
+  heel strikes after which the summary is final (the case is done)."""
 
   steps: jax.Array
   fell: jax.Array
@@ -54,6 +55,12 @@ class Summary:
   x: jax.Array
   t: jax.Array
   omega_hat: jax.Array
+  t0: jax.Array
+  stop_after: jax.Array
+
+  def done(self):
+    """Whether nothing more can change: fallen, or stop_after strikes counted."""
+    return self.fell | (self.steps >= self.stop_after)
 
 
 def read_sensors(ix: biped.Index, d) -> Sensors:
@@ -68,14 +75,16 @@ def push_wrench(ix: biped.Index, push: Push, t, nbody: int):
   return jnp.zeros((nbody, 6)).at[ix.torso_body, 0].set(jnp.where(on, push.force, 0.0))
 
 
-def _init_summary(max_strikes: int, d, t0) -> Summary:
+def init_summary(max_strikes: int, t0, stop_after=2**30) -> Summary:
+  """An empty summary for a rollout starting at time t0."""
   f = jnp.float32
   return Summary(steps=jnp.int32(0), fell=jnp.bool_(False), fall_time=f(jnp.inf), fall_cause=jnp.int32(0),
                  strike_t=jnp.full(max_strikes, jnp.nan, f), strike_x=jnp.full(max_strikes, jnp.nan, f),
-                 strike_leg=jnp.full(max_strikes, -1, jnp.int32), x=f(0.0), t=f(t0), omega_hat=f(0.0))
+                 strike_leg=jnp.full(max_strikes, -1, jnp.int32), x=f(0.0), t=jnp.asarray(t0, f),
+                 omega_hat=f(0.0), t0=jnp.asarray(t0, f), stop_after=jnp.asarray(stop_after, jnp.int32))
 
 
-def _bookkeep(ix, sm: Summary, cs_old: ControllerState, cs: ControllerState, d, t_alive_from) -> Summary:
+def _bookkeep(ix, sm: Summary, cs_old: ControllerState, cs: ControllerState, d) -> Summary:
   """Counts heel strikes and detects the first fall (pose, missed strikes, double strike, NaN)."""
   c = cs.cpg
   strike = c.strike[0] | c.strike[1]
@@ -84,11 +93,11 @@ def _bookkeep(ix, sm: Summary, cs_old: ControllerState, cs: ControllerState, d, 
   x = d.qpos[ix.root_x]
   t = d.time
   finite = jnp.all(jnp.isfinite(d.qpos)) & jnp.all(jnp.abs(d.qvel) < DIVERGED_SPEED)
-  last = jnp.maximum(c.t_strike, t_alive_from)
+  last = jnp.maximum(c.t_strike, sm.t0)
   cause = jnp.where(~finite, biped.FALL_DIVERGED,
           jnp.where(double, biped.FALL_DOUBLE_STRIKE,
           jnp.where(t - last > NO_STRIKE_LIMIT, biped.FALL_NO_STRIKE, biped.fall_cause(ix, d.qpos))))
-  alive = ~sm.fell
+  alive = ~sm.done()
   falls = alive & (cause != biped.FALL_NONE)
   counts = alive & strike & ~double
   k = sm.steps
@@ -98,7 +107,8 @@ def _bookkeep(ix, sm: Summary, cs_old: ControllerState, cs: ControllerState, d, 
       strike_t=jnp.where(counts, sm.strike_t.at[k].set(t, mode="drop"), sm.strike_t),
       strike_x=jnp.where(counts, sm.strike_x.at[k].set(x, mode="drop"), sm.strike_x),
       strike_leg=jnp.where(counts, sm.strike_leg.at[k].set(leg, mode="drop"), sm.strike_leg),
-      x=jnp.where(alive, x, sm.x), t=t, omega_hat=c.omega_hat)
+      x=jnp.where(alive, x, sm.x), t=jnp.where(alive, t, sm.t), omega_hat=jnp.where(alive, c.omega_hat, sm.omega_hat),
+      t0=sm.t0, stop_after=sm.stop_after)
 
 
 def _trace_row(ix, d, cs: ControllerState, tau, force):
@@ -119,21 +129,21 @@ def physics_tick(m, ix, p: ControllerParams, cs: ControllerState, d, push: Push)
 
 @functools.partial(jax.jit, static_argnames=("ix", "n_steps", "max_strikes", "trace_every"))
 def rollout(m: mjx.Model, ix: biped.Index, p: ControllerParams, cs: ControllerState, d: mjx.Data,
-            push: Push, n_steps: int, max_strikes: int = 128, trace_every: int = 0):
+            push: Push, n_steps: int, max_strikes: int = 128, trace_every: int = 0, sm: Summary = None):
   """Runs n_steps physics steps from (cs, d). Returns (Summary, ControllerState, Data, trace).
 
   trace_every > 0 records a row every trace_every steps (n_steps must be a multiple), else trace
-  is None. The first fall freezes the summary's counts; the physics runs on.
+  is None. The first fall (or sm.stop_after strikes) makes the summary final; the physics runs
+  on. Pass the summary of a previous call as `sm` to continue it (max_strikes is then its own).
   """
   every = trace_every if trace_every > 0 else 1
   if n_steps % every:
     raise ValueError(f"n_steps={n_steps} must be a multiple of trace_every={trace_every}")
-  t0 = d.time
 
   def tick(carry, _):
     cs, d, sm = carry
     cs_new, d, tau, force = physics_tick(m, ix, p, cs, d, push)
-    sm = _bookkeep(ix, sm, cs, cs_new, d, t0)
+    sm = _bookkeep(ix, sm, cs, cs_new, d)
     return (cs_new, d, sm), (tau, force)
 
   def outer(carry, _):
@@ -142,7 +152,7 @@ def rollout(m: mjx.Model, ix: biped.Index, p: ControllerParams, cs: ControllerSt
     row = _trace_row(ix, d, cs, tau[-1], force[-1]) if trace_every > 0 else None
     return carry, row
 
-  carry0 = (cs, d, _init_summary(max_strikes, d, t0))
+  carry0 = (cs, d, init_summary(max_strikes, d.time) if sm is None else sm)
   (cs, d, sm), trace = jax.lax.scan(outer, carry0, None, length=n_steps // every)
   return sm, cs, d, trace
 

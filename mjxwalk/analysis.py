@@ -1,0 +1,134 @@
+"""Tolerance extraction and the sweep summary (paper Sec. IV, Fig. 3)."""
+
+import json
+import os
+
+import numpy as np
+
+PAPER = {  # paper Sec. IV: mean over phases of the largest tolerated force, N
+    "reset": {"forward": 4.83, "backward": -1.58},
+    "no_reset": {"forward": 1.79, "backward": -0.88},
+}
+PAPER_EXTREMES = "forward max 9.1 N at 1.1 rad, min 2.2 N at 2.7 rad; backward max -2.4 N at 4.9 rad, min -1.0 N at 0.4-0.5 rad"
+
+
+def tolerance(forces, tolerated):
+  """(monotone, max_any) for one (phase, direction): magnitudes on a grid and their outcomes.
+
+  monotone: the largest |force| such that it and every smaller grid force were tolerated (0 if
+  the smallest failed, or NaN if nothing was run); max_any: the largest tolerated |force| at all
+  (NaN if none). forces: (F,) magnitudes; tolerated: (F,) bool, or None entries for no case.
+  """
+  forces = np.asarray(forces, float)
+  tol = np.asarray(tolerated, float)  # NaN = not run
+  ran = ~np.isnan(tol)
+  if not ran.any():
+    return np.nan, np.nan
+  order = np.argsort(forces[ran])
+  f, t = forces[ran][order], tol[ran][order] > 0.5
+  fails = np.flatnonzero(~t)
+  monotone = f[-1] if fails.size == 0 else (f[fails[0] - 1] if fails[0] > 0 else 0.0)
+  max_any = f[t].max() if t.any() else np.nan
+  return float(monotone), float(max_any)
+
+
+def tolerance_table(sp, table):
+  """Rows of tolerance per (gait, duration, direction, phase), with signed forces (backward < 0)."""
+  from mjxwalk.sweep import TOLERATED, UNVISITED, NO_GAIT
+  rows = []
+  gaits = sp.gaits()
+  for g, (cond, vals) in enumerate(gaits):
+    for dur in sp.durations:
+      for di, dname in enumerate(sp.directions):
+        sign = 1.0 if dname == "forward" else -1.0
+        for pi, ph in enumerate(sp.phases):
+          sel = (table["gait"] == g) & (table["direction"] == di) & (table["phase"] == pi) & \
+                np.isclose(table["duration"], dur)
+          st = table["status"][sel]
+          mags = np.abs(table["force"][sel])
+          run = (st != UNVISITED) & (st != NO_GAIT)
+          tol = np.where(run, (st == TOLERATED).astype(float), np.nan)
+          mono, mx = tolerance(mags, tol)
+          state = "ok" if run.any() else ("no_gait" if (st == NO_GAIT).any() else "unvisited")
+          rows.append(dict(gait=g, condition=cond, params=vals, duration_s=dur, direction=dname, phase_rad=ph,
+                           visited=state == "ok", state=state, monotone_N=sign * mono, max_tolerated_N=sign * mx))
+  return rows
+
+
+def summarize(sp, rows):
+  """Per (gait, duration, direction): mean / max / min of the monotone tolerance over visited phases."""
+  out = []
+  keys = sorted({(r["gait"], r["duration_s"], r["direction"]) for r in rows})
+  for g, dur, dname in keys:
+    sel = [r for r in rows if (r["gait"], r["duration_s"], r["direction"]) == (g, dur, dname) and r["visited"]]
+    cond, vals = sp.gaits()[g]
+    entry = dict(gait=g, condition=cond, params=vals, duration_s=dur, direction=dname, phases_visited=len(sel),
+                 phases_total=len(sp.phases))
+    if sel:
+      v = np.array([r["monotone_N"] for r in sel])
+      ph = np.array([r["phase_rad"] for r in sel])
+      mag = np.abs(v)
+      entry.update(mean_tolerated_N=float(v.mean()), max_N=float(v[mag.argmax()]), max_at_rad=float(ph[mag.argmax()]),
+                   min_N=float(v[mag.argmin()]), min_at_rad=float(ph[mag.argmin()]))
+    else:
+      entry.update(mean_tolerated_N=None)
+    out.append(entry)
+  return out
+
+
+def write_summary(out_dir, sp, table, manifest):
+  """Writes summary.json, summary.md and tolerance.csv into the results folder."""
+  rows = tolerance_table(sp, table)
+  groups = summarize(sp, rows)
+  doc = dict(name=sp.name, cases=manifest["cases"], cases_run=manifest.get("cases_run"),
+             wall_s=manifest["timings"]["total_s"], device=manifest["device"], paper=PAPER, groups=groups)
+  # The headline: per condition and direction at the first duration and default parameters.
+  for cond in sp.conditions:
+    doc[cond] = {}
+    for e in groups:
+      if e["condition"] == cond and e["gait"] == min(x["gait"] for x in groups if x["condition"] == cond) \
+         and e["duration_s"] == sp.durations[0]:
+        doc[cond][e["direction"]] = {k: e.get(k) for k in ("mean_tolerated_N", "max_N", "max_at_rad", "min_N",
+                                                            "min_at_rad", "phases_visited")}
+  _atomic_write(os.path.join(out_dir, "summary.json"), json.dumps(doc, indent=1, default=float))
+  _atomic_write(os.path.join(out_dir, "summary.md"), summary_markdown(doc))
+  lines = ["condition,params,duration_s,direction,phase_rad,state,monotone_N,max_tolerated_N"]
+  for r in rows:
+    params = ";".join(f"{k}={v:g}" for k, v in sorted(r["params"].items()))
+    lines.append(f"{r['condition']},{params},{r['duration_s']:.4f},{r['direction']},{r['phase_rad']:.4f},"
+                 f"{r['state']},{r['monotone_N']:.4f},{r['max_tolerated_N']:.4f}")
+  _atomic_write(os.path.join(out_dir, "tolerance.csv"), "\n".join(lines) + "\n")
+  return doc
+
+
+def summary_markdown(doc):
+  """The headline table, ours beside the paper's."""
+  lines = [f"## {doc['name']}: mean tolerated force over visited phases",
+           "", f"{doc['cases']} cases ({doc['cases_run']} run) in {doc['wall_s']:.1f} s on {doc['device']}", "",
+           "| condition | direction | mjxwalk mean [N] | paper mean [N] | max [N] @ phase | min [N] @ phase | phases visited |",
+           "| --- | --- | --- | --- | --- | --- | --- |"]
+  for cond in ("reset", "no_reset"):
+    for dname in ("forward", "backward"):
+      e = doc.get(cond, {}).get(dname)
+      if not e:
+        continue
+      paper = PAPER[cond][dname]
+      if e["mean_tolerated_N"] is None:
+        lines.append(f"| {cond} | {dname} | no visited phase | {paper:+.2f} | | | 0 |")
+        continue
+      lines.append(f"| {cond} | {dname} | {e['mean_tolerated_N']:+.2f} | {paper:+.2f} | {e['max_N']:+.1f} @ "
+                   f"{e['max_at_rad']:.1f} | {e['min_N']:+.1f} @ {e['min_at_rad']:.1f} | {e['phases_visited']} |")
+  for dname in ("forward", "backward"):
+    a, b = doc.get("reset", {}).get(dname), doc.get("no_reset", {}).get(dname)
+    if a and b and a["mean_tolerated_N"] and b["mean_tolerated_N"]:
+      lines.append(f"\nratio with / without reset, {dname}: {a['mean_tolerated_N'] / b['mean_tolerated_N']:.2f} "
+                   f"(paper {PAPER['reset'][dname] / PAPER['no_reset'][dname]:.2f})")
+  lines.append(f"\npaper extremes: {PAPER_EXTREMES}")
+  return "\n".join(lines) + "\n"
+
+
+def _atomic_write(path, text):
+  tmp = path + ".tmp"
+  with open(tmp, "w") as f:
+    f.write(text)
+  os.replace(tmp, path)

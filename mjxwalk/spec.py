@@ -1,0 +1,193 @@
+"""Sweep configs: TOML files parsed once (stdlib tomllib) into a validated, frozen `SweepSpec`.
+
+Every error names the file, the field, the value and what is allowed. See sweeps/*.toml.
+"""
+
+import dataclasses
+import itertools
+import math
+
+try:
+  import tomllib
+except ModuleNotFoundError:  # Python 3.10
+  import tomli as tomllib  # type: ignore
+
+DIRECTIONS = ("forward", "backward")
+CONDITIONS = ("reset", "no_reset")
+# Controller parameters a sweep may vary (cpg.CPGParams leaves), with their allowed ranges.
+PARAMS = {
+    "K0": (0.0, 10.0), "alpha": (-2 * math.pi, 2 * math.pi), "omega0": (0.5, 50.0),
+    "anneal": (0.0, 1.0), "kappa": (0.0, 1000.0), "kappa_ref": (0.0, 1000.0),
+}
+PROTOCOL_DEFAULTS = dict(settle_s=10.0, steps_after=30, horizon_s=22.0, chunk=256, window_s=1.0)
+
+
+class SpecError(ValueError):
+  """A sweep config that cannot be run; the message names the field."""
+
+
+@dataclasses.dataclass(frozen=True)
+class SweepSpec:
+  """A validated sweep: protocol settings and the grid axes (tuples of floats / names)."""
+
+  name: str
+  description: str
+  settle_s: float
+  steps_after: int
+  horizon_s: float
+  chunk: int
+  window_s: float
+  forces: dict  # direction -> tuple of force magnitudes, N (>= 0)
+  phases: tuple  # rad, in [0, 2pi)
+  durations: tuple  # s, > 0
+  directions: tuple
+  conditions: tuple
+  params: dict  # name -> tuple of values (each a grid axis); empty: the defaults
+
+  def gaits(self):
+    """The (condition, params dict) pairs, each walked to its own steady gait, in order."""
+    names = sorted(self.params)
+    combos = list(itertools.product(*(self.params[n] for n in names))) or [()]
+    return [(c, dict(zip(names, vals))) for c in self.conditions for vals in combos]
+
+  def to_dict(self):
+    return dataclasses.asdict(self)
+
+
+def _where(path, key):
+  return f"{path}: {key}"
+
+
+def _number(path, key, v, lo=None, hi=None, lo_open=False, integer=False):
+  if isinstance(v, bool) or not isinstance(v, (int, float)) or (integer and not isinstance(v, int)):
+    kind = "an integer" if integer else "a number"
+    raise SpecError(f"{_where(path, key)} must be {kind}, got {v!r} ({type(v).__name__})")
+  if not math.isfinite(v):
+    raise SpecError(f"{_where(path, key)} must be finite, got {v!r}")
+  if lo is not None and (v <= lo if lo_open else v < lo):
+    raise SpecError(f"{_where(path, key)} must be {'>' if lo_open else '>='} {lo}, got {v!r}")
+  if hi is not None and v > hi:
+    raise SpecError(f"{_where(path, key)} must be <= {hi}, got {v!r}")
+  return v
+
+
+def _axis(path, key, v, lo=None, hi=None, lo_open=False, hi_open=False):
+  """A list of numbers, or a {start, stop, step} range (stop included), as a sorted tuple."""
+  if isinstance(v, dict):
+    unknown = set(v) - {"start", "stop", "step"}
+    if unknown:
+      raise SpecError(f"{_where(path, key)}: unknown key {sorted(unknown)[0]!r}; allowed: start, stop, step")
+    for k in ("start", "stop", "step"):
+      if k not in v:
+        raise SpecError(f"{_where(path, key)}.{k} is missing (a range needs start, stop, step)")
+      _number(path, f"{key}.{k}", v[k])
+    if v["step"] <= 0:
+      raise SpecError(f"{_where(path, key)}.step must be > 0, got {v['step']!r}")
+    if v["stop"] < v["start"]:
+      raise SpecError(f"{_where(path, key)} is empty: stop {v['stop']!r} < start {v['start']!r}")
+    n = int(math.floor((v["stop"] - v["start"]) / v["step"] + 1e-9)) + 1
+    values = [round(v["start"] + k * v["step"], 9) for k in range(n)]
+  elif isinstance(v, list):
+    if not v:
+      raise SpecError(f"{_where(path, key)} is empty; give at least one value")
+    values = [_number(path, f"{key}[{i}]", x) for i, x in enumerate(v)]
+  else:
+    _number(path, key, v)
+    values = [v]
+  for i, x in enumerate(values):
+    bad = (lo is not None and (x <= lo if lo_open else x < lo)) or (hi is not None and (x >= hi if hi_open else x > hi))
+    if bad:
+      lo_s = "" if lo is None else f"{'>' if lo_open else '>='} {lo:g}"
+      hi_s = "" if hi is None else f"{'<' if hi_open else '<='} {hi:g}"
+      allowed = " and ".join(s for s in (lo_s, hi_s) if s)
+      raise SpecError(f"{_where(path, key)} value {x!r} is out of range; allowed: {allowed}")
+  if len(set(values)) != len(values):
+    raise SpecError(f"{_where(path, key)} has repeated values")
+  return tuple(sorted(float(x) for x in values))
+
+
+def _names(path, key, v, allowed):
+  if isinstance(v, str):
+    v = [v]
+  if not isinstance(v, list) or not v:
+    raise SpecError(f"{_where(path, key)} must be a non-empty list of {', '.join(allowed)}; got {v!r}")
+  for x in v:
+    if x not in allowed:
+      raise SpecError(f"{_where(path, key)} value {x!r} is not allowed; allowed: {', '.join(allowed)}")
+  if len(set(v)) != len(v):
+    raise SpecError(f"{_where(path, key)} has repeated values")
+  return tuple(v)
+
+
+def _check_keys(path, section, table, allowed):
+  if not isinstance(table, dict):
+    raise SpecError(f"{path}: [{section}] must be a table, got {type(table).__name__}")
+  for k in table:
+    if k not in allowed:
+      where = f"{section}.{k}" if section else k
+      raise SpecError(f"{path}: unknown key {where!r}; allowed: {', '.join(sorted(allowed))}")
+
+
+def parse(doc: dict, path: str = "<config>") -> SweepSpec:
+  """Validates a parsed TOML document into a SweepSpec."""
+  _check_keys(path, "", doc, {"name", "description", "protocol", "grid", "params"})
+  name = doc.get("name", "sweep")
+  if not isinstance(name, str) or not name or not all(ch.isalnum() or ch in "-_" for ch in name):
+    raise SpecError(f"{path}: name must be a non-empty string of letters, digits, '-' and '_', got {name!r}")
+  desc = doc.get("description", "")
+  if not isinstance(desc, str):
+    raise SpecError(f"{path}: description must be a string, got {desc!r}")
+
+  prot = dict(PROTOCOL_DEFAULTS)
+  table = doc.get("protocol", {})
+  _check_keys(path, "protocol", table, set(PROTOCOL_DEFAULTS))
+  prot.update(table)
+  _number(path, "protocol.settle_s", prot["settle_s"], lo=0.0, lo_open=True)
+  _number(path, "protocol.steps_after", prot["steps_after"], lo=1, integer=True)
+  _number(path, "protocol.horizon_s", prot["horizon_s"], lo=0.0, lo_open=True)
+  _number(path, "protocol.chunk", prot["chunk"], lo=1, integer=True)
+  _number(path, "protocol.window_s", prot["window_s"], lo=0.0, lo_open=True)
+
+  grid = doc.get("grid")
+  if grid is None:
+    raise SpecError(f"{path}: [grid] is missing (force_N, phase_rad, duration_s, direction, condition)")
+  _check_keys(path, "grid", grid, {"force_N", "phase_rad", "duration_s", "direction", "condition"})
+  for k in ("force_N", "phase_rad"):
+    if k not in grid:
+      raise SpecError(f"{path}: grid.{k} is missing")
+  directions = _names(path, "grid.direction", grid.get("direction", list(DIRECTIONS)), DIRECTIONS)
+  conditions = _names(path, "grid.condition", grid.get("condition", list(CONDITIONS)), CONDITIONS)
+  fv = grid["force_N"]
+  if isinstance(fv, dict) and set(fv) & set(DIRECTIONS):
+    _check_keys(path, "grid.force_N", fv, set(DIRECTIONS))
+    missing = [d for d in directions if d not in fv]
+    if missing:
+      raise SpecError(f"{path}: grid.force_N.{missing[0]} is missing (direction {missing[0]!r} is swept)")
+    forces = {d: _axis(path, f"grid.force_N.{d}", fv[d], lo=0.0) for d in directions}
+  else:
+    axis = _axis(path, "grid.force_N", fv, lo=0.0)
+    forces = {d: axis for d in directions}
+  phases = _axis(path, "grid.phase_rad", grid["phase_rad"], lo=0.0, hi=2 * math.pi, hi_open=True)
+  durations = _axis(path, "grid.duration_s", grid.get("duration_s", [0.1]), lo=0.0, lo_open=True)
+  if max(durations) >= prot["horizon_s"]:
+    raise SpecError(f"{path}: grid.duration_s value {max(durations)!r} must be < protocol.horizon_s "
+                    f"{prot['horizon_s']!r}")
+
+  ptable = doc.get("params", {})
+  _check_keys(path, "params", ptable, set(PARAMS))
+  params = {k: _axis(path, f"params.{k}", v, lo=PARAMS[k][0], hi=PARAMS[k][1]) for k, v in ptable.items()}
+  return SweepSpec(name=name, description=desc, forces=forces, phases=phases, durations=durations,
+                   directions=directions, conditions=conditions, params=params,
+                   **{k: prot[k] for k in PROTOCOL_DEFAULTS})
+
+
+def load(path: str) -> SweepSpec:
+  """Reads and validates a sweep config file."""
+  try:
+    with open(path, "rb") as f:
+      doc = tomllib.load(f)
+  except FileNotFoundError:
+    raise SpecError(f"{path}: no such file") from None
+  except tomllib.TOMLDecodeError as e:
+    raise SpecError(f"{path}: not valid TOML: {e}") from None
+  return parse(doc, path)

@@ -105,6 +105,60 @@ def demo_rms(p, t, q, period, phase0):
   return np.asarray(demo.reproduction_error(p, t, q, period, phase0))
 
 
+def cmd_sweep(a):
+  from mjxwalk import spec, sweep
+  sp = spec.load(a.config)
+  print(f"mjxwalk sweep {sp.name}: {sweep.case_table(sp)['force'].size} cases on {sweep.device_name()} -> {a.out}")
+  man = sweep.run(sp, a.out, resume=a.resume, weights=a.weights, progress=not a.quiet)
+  if man["status"] != "done":
+    print(f"sweep {man['status']}: rerun with --resume to continue", file=sys.stderr)
+    return 1
+  with open(os.path.join(a.out, "summary.md")) as f:
+    print(f.read())
+  return 0
+
+
+def cmd_figure(a):
+  from mjxwalk import plots
+  if not os.path.isdir(a.dir):
+    print(f"mjxwalk figure: error: {a.dir} is not a results folder", file=sys.stderr)
+    return 2
+  need = "tolerance.csv" if a.kind == "fig3" else "results.csv"
+  if not os.path.exists(os.path.join(a.dir, need)):
+    print(f"mjxwalk figure: error: {a.dir} has no {need} (run `mjxwalk sweep` to the end first)", file=sys.stderr)
+    return 2
+  out = a.out or os.path.join(a.dir, f"{a.kind}.png")
+  {"fig3": plots.fig3, "map": plots.survival_map, "impulse": plots.impulse_map}[a.kind](a.dir, out)
+  print(f"wrote {out} (+ .pdf)")
+  return 0
+
+
+def cmd_response(a):
+  from mjxwalk import biped, plots, rollout, walk
+  import jax.numpy as jnp
+  conds = {"both": ("reset", "no_reset"), "reset": ("reset",), "no_reset": ("no_reset",)}[
+      "no_reset" if a.no_reset else a.condition]
+  results = {}
+  for cond in conds:
+    reset = 1.0 if cond == "reset" else 0.0
+    try:
+      t0 = walk.push_time(a.phase, a.settle, reset=reset)
+    except ValueError as e:
+      print(f"mjxwalk response: {cond}: {e}", file=sys.stderr)
+      return 1
+    push = rollout.Push(force=jnp.float32(a.force), t_start=jnp.float32(t0), duration=jnp.float32(a.duration))
+    res = walk.walk(t0 + a.after, push=push, trace_every=5, reset=reset)
+    label = "with phase reset" if cond == "reset" else "without phase reset"
+    results[label] = (res, t0, a.duration)
+    print(f"{label}: push {a.force:+g} N for {a.duration:g} s at phi_ref = {a.phase:g} rad (t = {t0:.3f} s): "
+          + (f"fell at {res.fall_time:.2f} s ({res.fall_cause})" if res.fell else f"walks on ({res.steps} steps)"))
+  out = a.out or f"response_{a.force:+g}N_{a.phase:g}rad.png"
+  plots.response_figure(biped.load_model(), results, out,
+                        f"Push of {a.force:+g} N for {a.duration:g} s at phi_ref = {a.phase:g} rad (cf. paper Figs. 4, 5)")
+  print(f"wrote {out} (+ .pdf)")
+  return 0
+
+
 def build_parser():
   ap = argparse.ArgumentParser(prog="mjxwalk", description=__doc__.splitlines()[0] if __doc__ else None)
   sub = ap.add_subparsers(dest="cmd", required=True)
@@ -137,15 +191,53 @@ def build_parser():
   lr.add_argument("--kernels", type=int, default=25)
   lr.add_argument("--method", choices=("batch", "incremental"), default="batch")
   lr.set_defaults(fn=cmd_learn)
+  sw = sub.add_parser("sweep", help="run a perturbation sweep config (TOML) into a results folder")
+  sw.add_argument("config")
+  sw.add_argument("--out", required=True, metavar="DIR")
+  sw.add_argument("--resume", action="store_true", help="continue an interrupted sweep in DIR")
+  sw.add_argument("--weights", default=None, help="DMP weights JSON (default: the shipped ones)")
+  sw.add_argument("--quiet", action="store_true", help="no progress line")
+  sw.set_defaults(fn=cmd_sweep)
+
+  fg = sub.add_parser("figure", help="draw a figure from a sweep's results folder")
+  fg.add_argument("kind", choices=("fig3", "map", "impulse"))
+  fg.add_argument("dir")
+  fg.add_argument("--out", default=None, metavar="PNG", help="default: DIR/KIND.png")
+  fg.set_defaults(fn=cmd_figure)
+
+  rp = sub.add_parser("response", help="one push at a phase, with and without reset (paper Figs. 4, 5)")
+  rp.add_argument("--force", type=finite_float("--force"), required=True, help="N, forward > 0")
+  rp.add_argument("--phase", type=finite_float("--phase"), required=True, help="phi_ref at the push, rad")
+  rp.add_argument("--duration", type=positive_float("--duration"), default=0.1)
+  rp.add_argument("--condition", choices=("both", "reset", "no_reset"), default="both")
+  rp.add_argument("--no-reset", action="store_true", help="only the run without reset")
+  rp.add_argument("--settle", type=positive_float("--settle"), default=10.0, help="s of walking before the push")
+  rp.add_argument("--after", type=positive_float("--after"), default=5.0, help="s simulated after the push")
+  rp.add_argument("--out", default=None, metavar="PNG")
+  rp.set_defaults(fn=cmd_response)
   return ap
 
 
+def use_all_cpu_cores():
+  """On the CPU, one XLA host device per core, so sweeps shard over all cores (set before jax starts).
+
+  Harmless on a GPU machine: it only adds CPU devices, and the default backend stays the GPU.
+  """
+  flags = os.environ.get("XLA_FLAGS", "")
+  if "xla_force_host_platform_device_count" not in flags:  # read when the CPU backend starts
+    n = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    os.environ["XLA_FLAGS"] = f"{flags} --xla_force_host_platform_device_count={n}".strip()
+
+
 def main(argv=None):
+  use_all_cpu_cores()
   args = build_parser().parse_args(argv)
   from mjxwalk.demo import DemoError
+  from mjxwalk.spec import SpecError
+  from mjxwalk.sweep import SweepError
   try:
     return args.fn(args)
-  except DemoError as e:
+  except (DemoError, SpecError, SweepError) as e:
     print(f"mjxwalk {args.cmd}: error: {e}", file=sys.stderr)
     return 2
 

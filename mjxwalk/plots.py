@@ -149,3 +149,169 @@ def _render_mujoco(m, qpos_rows):
     out.append(r.render())
   r.close()
   return out
+
+
+# ----------------------------------------------------------------------------- sweep figures
+
+COND_STYLE = {"reset": dict(color="tab:blue", marker="o", label="with phase reset"),
+              "no_reset": dict(color="tab:orange", marker="s", label="without phase reset")}
+
+
+def _tolerance_rows(results_dir):
+  import csv
+  with open(os.path.join(results_dir, "tolerance.csv")) as f:
+    return list(csv.DictReader(f))
+
+
+def fig3(results_dir: str, path_png: str, duration: float = None, params: str = None):
+  """Paper Fig. 3: the largest tolerated force (every smaller grid force tolerated too) against
+  phi_ref, forward (> 0) and backward (< 0), with and without reset. Unvisited phases: x marks."""
+  rows = _tolerance_rows(results_dir)
+  durs = sorted({float(r["duration_s"]) for r in rows})
+  dur = durs[0] if duration is None else duration
+  prm = sorted({r["params"] for r in rows})[0] if params is None else params
+  rows = [r for r in rows if np.isclose(float(r["duration_s"]), dur) and r["params"] == prm]
+  fig, ax = plt.subplots(figsize=(9, 5), constrained_layout=True)
+  for cond, style in COND_STYLE.items():
+    for dname in ("forward", "backward"):
+      sel = [r for r in rows if r["condition"] == cond and r["direction"] == dname]
+      if not sel:
+        continue
+      ph = np.array([float(r["phase_rad"]) for r in sel])
+      v = np.array([float(r["monotone_N"]) if r["state"] == "ok" else np.nan for r in sel])
+      ax.plot(ph, v, lw=1.3, ms=4, color=style["color"], marker=style["marker"],
+              label=f"{style['label']}" if dname == "forward" else None)
+      un = np.array([r["state"] != "ok" for r in sel])
+      if un.any():
+        ax.plot(ph[un], np.zeros(un.sum()) + (0.15 if dname == "forward" else -0.15) * (1 if cond == "reset" else 2),
+                "x", color=style["color"], ms=5, label=f"not visited ({cond})" if dname == "forward" else None)
+  ax.axhline(0, color="k", lw=0.8)
+  ax.set_xlim(0, 2 * np.pi)
+  ax.set_xlabel(r"phase of the reference oscillator $\phi_{ref}$ at the push [rad]")
+  ax.set_ylabel("largest tolerated force [N]  (forward > 0, backward < 0)")
+  extra = f", {prm}" if prm else ""
+  ax.set_title(f"Tolerated pushes of {dur:g} s (survive the push and walk on; cf. paper Fig. 3){extra}")
+  ax.legend(fontsize=8, loc="upper right")
+  ax.grid(alpha=0.3)
+  save(fig, path_png)
+
+
+def _edges(v):
+  """Cell edges around sorted centres v (midpoints; the ends mirrored), for uneven grids."""
+  v = np.asarray(v, float)
+  if v.size == 1:
+    return np.array([v[0] - 0.05, v[0] + 0.05])
+  mid = (v[1:] + v[:-1]) / 2
+  return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
+
+
+def survival_map(results_dir: str, path_png: str, duration: float = None):
+  """Force x phase map of outcomes per condition: tolerated, fell, unvisited."""
+  from mjxwalk import sweep
+  res = sweep.read_results_csv(os.path.join(results_dir, "results.csv"))
+  dur = np.unique(res["duration_s"])[0] if duration is None else duration
+  keep = np.isclose(res["duration_s"], dur) & (res["params"] == np.unique(res["params"])[0])
+  conds = [c for c in ("reset", "no_reset") if (res["condition"][keep] == c).any()]
+  fig, axes = plt.subplots(1, len(conds), figsize=(6 * len(conds), 5), constrained_layout=True, squeeze=False)
+  codes = {"tolerated": 2, "fell": 0, "diverged": 0, "timeout": 0, "unvisited": 1, "no_gait": 1}
+  cmap = matplotlib.colors.ListedColormap(["tab:red", "0.85", "tab:green"])
+  for ax, cond in zip(axes[0], conds):
+    sel = keep & (res["condition"] == cond)
+    ph, fo = np.unique(res["phase_rad"][sel]), np.unique(res["force_N"][sel])
+    grid = np.full((fo.size, ph.size), np.nan)
+    for p, f, s in zip(res["phase_rad"][sel], res["force_N"][sel], res["status"][sel]):
+      grid[np.searchsorted(fo, f), np.searchsorted(ph, p)] = codes[s]
+    ax.pcolormesh(_edges(ph), _edges(fo), grid, cmap=cmap, vmin=0, vmax=2, shading="flat")
+    ax.axhline(0, color="k", lw=0.6)
+    ax.set_title(f"{COND_STYLE[cond]['label']}: {int((grid == 2).sum())} tolerated / "
+                 f"{int(np.isfinite(grid).sum() - (grid == 1).sum())} run")
+    ax.set_xlabel(r"$\phi_{ref}$ at the push [rad]")
+    ax.set_ylabel(f"force [N] for {dur:g} s (forward > 0)")
+  handles = [matplotlib.patches.Patch(color=c, label=l) for c, l in
+             (("tab:green", "tolerated"), ("tab:red", "fell"), ("0.85", "phase not visited"))]
+  axes[0][-1].legend(handles=handles, fontsize=8, loc="upper right")
+  save(fig, path_png)
+
+
+def impulse_map(results_dir: str, path_png: str):
+  """Force x duration outcomes at each swept phase (per condition), with curves of equal impulse."""
+  from mjxwalk import sweep
+  res = sweep.read_results_csv(os.path.join(results_dir, "results.csv"))
+  conds = [c for c in ("reset", "no_reset") if (res["condition"] == c).any()]
+  phases = np.unique(res["phase_rad"])
+  fig, axes = plt.subplots(len(conds), len(phases), figsize=(3.2 * len(phases), 3.2 * len(conds)),
+                           constrained_layout=True, squeeze=False, sharex=True, sharey=True)
+  for r, cond in enumerate(conds):
+    for c, ph in enumerate(phases):
+      ax = axes[r][c]
+      sel = (res["condition"] == cond) & np.isclose(res["phase_rad"], ph)
+      st = res["status"][sel]
+      if (st == "unvisited").all():
+        ax.text(0.5, 0.5, "phase not visited", transform=ax.transAxes, ha="center", color="0.5")
+      else:
+        ok = st == "tolerated"
+        ax.scatter(res["duration_s"][sel][ok], res["force_N"][sel][ok], s=9, color="tab:green", label="tolerated")
+        ax.scatter(res["duration_s"][sel][~ok], res["force_N"][sel][~ok], s=9, color="tab:red", label="fell")
+      ds = np.linspace(max(0.01, res["duration_s"].min()), res["duration_s"].max(), 100)
+      for imp in (0.2, 0.5, 1.0):
+        for sgn in (1, -1):
+          y = sgn * imp / ds
+          m = np.abs(y) <= np.abs(res["force_N"]).max()
+          ax.plot(ds[m], y[m], ":", color="0.4", lw=0.8)
+      ax.set_title(f"{cond}, phi = {ph:.1f} rad", fontsize=9)
+      if r == len(conds) - 1:
+        ax.set_xlabel("duration [s]")
+      if c == 0:
+        ax.set_ylabel("force [N]")
+  axes[0][0].legend(fontsize=7, loc="upper right")
+  fig.suptitle("Which pushes the gait absorbs (dotted: equal impulse 0.2, 0.5, 1.0 N s)")
+  save(fig, path_png)
+
+
+def response_figure(m, results: dict, path_png: str, title: str):
+  """Paper Figs. 4/5: one push, with reset and without: joint angles, hip height, phase, sticks.
+
+  results: {label: (WalkResult, push t_start, push duration)}.
+  """
+  n = len(results)
+  fig = plt.figure(figsize=(12, 3.2 + 5.6 * n), constrained_layout=True)
+  gs = fig.add_gridspec(4 * n, 1, height_ratios=[1, 1, 1, 1.1] * n)
+  for i, (label, (res, t0, dur)) in enumerate(results.items()):
+    tr = res.trace
+    keep = (tr["t"] >= t0 - 1.0) & (tr["t"] <= t0 + 3.0)
+    t = tr["t"][keep]
+    ax = fig.add_subplot(gs[4 * i])
+    for j, name in enumerate(("L-HIP", "L-KNEE", "R-HIP", "R-KNEE")):
+      ax.plot(t, tr["q"][keep, j], lw=1, label=name)
+    ax.axvspan(t0, t0 + dur, color="tab:purple", alpha=0.2, label="push")
+    outcome = f"fell at {res.fall_time:.2f} s ({res.fall_cause})" if res.fell else "walks on"
+    ax.set_title(f"({chr(97 + i)}) {label}: {outcome}")
+    ax.set_ylabel("joint [rad]")
+    ax.legend(fontsize=7, ncol=5, loc="upper right")
+    ax = fig.add_subplot(gs[4 * i + 1])
+    ax.plot(t, tr["hip_z"][keep], color="k")
+    ax.axhline(biped.FALL_HIP_HEIGHT, color="tab:red", ls=":", lw=0.8)
+    ax.axvspan(t0, t0 + dur, color="tab:purple", alpha=0.2)
+    ax.set_ylabel("hip height [m]")
+    ax = fig.add_subplot(gs[4 * i + 2])
+    ax.plot(t, tr["phi_ref"][keep], color="tab:blue", lw=1, label=r"$\phi_{ref}$")
+    ax.plot(t, tr["phi"][keep, 0], color="tab:red", lw=1, ls="--", label=r"$\phi_1$ (L-HIP)")
+    ax.axvspan(t0, t0 + dur, color="tab:purple", alpha=0.2)
+    ax.set_ylabel("phase [rad]")
+    ax.set_xlabel("time [s]")
+    ax.legend(fontsize=7, loc="upper right")
+    ax = fig.add_subplot(gs[4 * i + 3])
+    end = min(t[-1], res.fall_time if res.fell else t[-1])
+    ks = np.searchsorted(tr["t"], np.linspace(t0 - 0.2, end, 10))
+    ks = np.clip(ks, 0, len(tr["t"]) - 1)
+    pts = stick_points(m, tr["qpos"][ks])
+    for k in range(len(ks)):
+      draw_stick(ax, pts, k, dx=0.3 * k)
+      ax.text(pts["hip"][k, 0] + 0.3 * k, 0.7, f"{tr['t'][ks[k]]:.2f}", ha="center", fontsize=7)
+    ax.axhline(0, color="k", lw=1)
+    ax.set_aspect("equal")
+    ax.set_ylim(-0.05, 0.78)
+    ax.set_yticks([])
+    ax.set_xlabel("x [m] (frame k drawn 0.3 k m further on; time above)")
+  fig.suptitle(title)
+  save(fig, path_png)

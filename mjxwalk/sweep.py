@@ -3,10 +3,12 @@
 For each gait (condition x controller parameters) the robot walks once from the default start to
 its steady gait; the full state (mjx.Data + controller state) is snapshotted when phi_ref first
 crosses each target phase; every case (force, direction, duration at that phase) starts from its
-snapshot. Cases run in fixed-size chunks, vmapped and sharded over all local devices, in time
-windows until every case in the chunk is done (fell, or walked `steps_after` more steps). The pure
-part (`settle`, `run_chunk`) knows no files; `run` is the shell: chunks written atomically,
-resumable, a progress line, a manifest.
+snapshot. A fixed-size batch of slots, vmapped and sharded over all local devices, runs in time
+windows; after each window the finished cases (fell, or walked `steps_after` more steps) leave and
+pending cases take their slots (stream compaction), so a sweep costs the steps its cases need.
+A case's outcome depends on nothing but its own inputs, so batch layout, device count and resuming
+do not change results. The pure part (`settle`, `refill`, `advance`) knows no files; `run` is the
+shell: every `chunk` finished cases written atomically, resumable, a progress line, a manifest.
 """
 
 import dataclasses
@@ -23,12 +25,16 @@ import jax.numpy as jnp
 import numpy as np
 from jax.sharding import Mesh, NamedSharding, PartitionSpec
 
+from mujoco import mjx
+
 from mjxwalk import biped, rollout, spec as spec_mod, walk
-from mjxwalk.controller import ControllerParams
+from mjxwalk._pytree import pytree_dataclass
+from mjxwalk.controller import ControllerParams, ControllerState
 
 STATUS = ("tolerated", "fell", "diverged", "unvisited", "no_gait", "timeout")
 TOLERATED, FELL, DIVERGED, UNVISITED, NO_GAIT, TIMEOUT = range(len(STATUS))
 CHUNK_FIELDS = ("status", "steps", "fall_time", "fall_cause")
+PART = "part_{:06d}.npz"  # one file per `chunk` finished cases
 
 
 # ----------------------------------------------------------------------------- pure core
@@ -69,34 +75,49 @@ def settle(m, ix, p: ControllerParams, cs, d, phases, settle_steps: int, window_
   return ~sm.fell, snap_cs, snap_d, visited, sm
 
 
-@functools.partial(jax.jit, static_argnames=("ix", "window_steps", "max_windows"))
-def run_chunk(m, ix, gait_p: ControllerParams, snap_cs, snap_d, gait, phase, force, duration,
-              steps_after, window_steps: int, max_windows: int):
-  """Runs a chunk of cases (C,) from their snapshots until all are done or max_windows pass.
+@pytree_dataclass
+class Slots:
+  """The batch in flight: one case per slot (C,), each with its own state.
 
-  gait_p and snap_* carry leading axes (G,) and (G, P); gait, phase index them per case; force
-  (signed, N) and duration (s) define each push, which starts at the snapshot's time. Returns
-  (status, steps, fall_time since the push, fall_cause), each (C,).
+  case: index into the case table (-1: empty slot); windows: windows run so far."""
+
+  case: jax.Array
+  gait: jax.Array
+  cs: ControllerState
+  d: mjx.Data
+  push: rollout.Push
+  sm: rollout.Summary
+  windows: jax.Array
+
+
+@jax.jit
+def refill(snap_cs, snap_d, slots: Slots, take, case, gait, phase, force, duration, steps_after) -> Slots:
+  """Starts new cases in the slots where take (C,) is set, each from its (gait, phase) snapshot.
+
+  The push of force (N, signed) for duration (s) starts at the snapshot's time.
   """
   cs = _tree_index(snap_cs, gait, phase)
   d = _tree_index(snap_d, gait, phase)
-  p = _tree_index(gait_p, gait)
-  push = rollout.Push(force=force, t_start=d.time, duration=duration)
-  sm = jax.vmap(lambda t0: rollout.init_summary(1, t0, steps_after))(d.time)
+  fresh = Slots(case=case, gait=gait, cs=cs, d=d, push=rollout.Push(force=force, t_start=d.time, duration=duration),
+                sm=jax.vmap(lambda t0: rollout.init_summary(1, t0, steps_after))(d.time),
+                windows=jnp.zeros_like(case))
+  pick = lambda new, old: jnp.where(take.reshape(take.shape + (1,) * (old.ndim - 1)), new, old)
+  return jax.tree.map(pick, fresh, slots)
+
+
+@functools.partial(jax.jit, static_argnames=("ix", "window_steps"))
+def advance(m, ix, gait_p: ControllerParams, slots: Slots, window_steps: int) -> Slots:
+  """Runs every slot window_steps physics steps (a finished case's summary no longer changes)."""
+  p = _tree_index(gait_p, slots.gait)
   run = jax.vmap(lambda p, cs, d, push, sm: rollout.rollout(m, ix, p, cs, d, push, n_steps=window_steps,
                                                             max_strikes=1, sm=sm)[:3])
+  sm, cs, d = run(p, slots.cs, slots.d, slots.push, slots.sm)
+  return slots.replace(cs=cs, d=d, sm=sm, windows=slots.windows + 1)
 
-  def cond(c):
-    k, _, _, sm = c
-    return (k < max_windows) & ~jnp.all(sm.done())
 
-  def body(c):
-    k, cs, d, sm = c
-    sm, cs, d = run(p, cs, d, push, sm)
-    return k + 1, cs, d, sm
-
-  _, _, _, sm = jax.lax.while_loop(cond, body, (jnp.int32(0), cs, d, sm))
-  status = jnp.where(sm.steps >= steps_after, TOLERATED,
+def outcome(sm: rollout.Summary):
+  """(status, steps, fall time since the push, fall cause) of finished summaries."""
+  status = jnp.where(sm.steps >= sm.stop_after, TOLERATED,
            jnp.where(sm.fall_cause == biped.FALL_DIVERGED, DIVERGED, jnp.where(sm.fell, FELL, TIMEOUT)))
   return status, sm.steps, sm.fall_time - sm.t0, sm.fall_cause
 
@@ -206,12 +227,13 @@ class SweepError(RuntimeError):
 
 
 def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, progress: bool = True,
-        model: str = "biped.xml", stop_after_chunks: int = None) -> dict:
+        model: str = "biped.xml", stop_after_parts: int = None) -> dict:
   """Runs a sweep into folder `out` (results.csv, chunks/, manifest.json, summary.json/.md).
 
-  resume: continue a sweep of the same config in `out`, skipping its finished chunks. Without it,
-  a folder that already holds chunks is an error (nothing is overwritten). stop_after_chunks:
-  stop after running this many chunks (to test resuming). Returns the manifest.
+  resume: continue a sweep of the same config in `out`, skipping the cases already written.
+  Without it, a folder that already holds results is an error (nothing is overwritten).
+  stop_after_parts: return after writing this many part files (to test resuming). Returns the
+  manifest.
   """
   from mjxwalk import analysis
   t_all = time.perf_counter()
@@ -227,79 +249,59 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
     if not resume:
       raise SweepError(f"{out} already holds results of this sweep; pass --resume to continue it, "
                        f"or choose another --out")
+  elif resume and os.path.isdir(out) and os.listdir(out):
+    raise SweepError(f"{out} has no manifest.json: not a sweep folder to resume")
   os.makedirs(chunks_dir, exist_ok=True)
 
   m = biped.load_model(model)
   ix = biped.Index.of(m)
   gp, plist = gait_params(sp, weights)
-  n_g = len(plist)
   cases = case_table(sp)
   n_cases = cases["force"].size
   case_sh, repl, n_dev = _sharding(n_cases)
   chunk = int(np.ceil(sp.chunk / n_dev) * n_dev)
-  n_chunks = int(np.ceil(n_cases / chunk))
   manifest = dict(spec=sp.to_dict(), spec_hash=h, versions=_versions(), device=device_name(), devices=n_dev,
-                  git_revision=_git_revision(), cases=int(n_cases), chunk=chunk, chunks=n_chunks,
-                  status="running", timings={})
+                  git_revision=_git_revision(), cases=int(n_cases), chunk=chunk, status="running", timings={})
   _write_json(man_path, manifest)
 
   # Steady gaits and snapshots, all gaits vmapped in one program.
   t0 = time.perf_counter()
   starts = [walk.start(m, p) for p in plist]
   mx = rollout.put(m, starts[0][1], starts[0][2])[0]
-  ds = [rollout.put(m, q, v)[1] for _, q, v in starts]
   cs0 = jax.tree.map(lambda *a: jnp.stack(a), *[s[0] for s in starts])
-  d0 = jax.tree.map(lambda *a: jnp.stack(a), *ds)
+  d0 = jax.tree.map(lambda *a: jnp.stack(a), *[rollout.put(m, q, v)[1] for _, q, v in starts])
   phases = jnp.asarray(sp.phases, jnp.float32)
   settle_steps = int(round(sp.settle_s / m.opt.timestep))
   window_steps = int(round(1.3 / m.opt.timestep))  # one stride of the slowest gait and a margin
-  ok, snap_cs, snap_d, visited, settle_sm = jax.vmap(
+  ok, snap_cs, snap_d, visited, _ = jax.vmap(
       lambda p, cs, d: settle(mx, ix, p, cs, d, phases, settle_steps, window_steps))(gp, cs0, d0)
   ok, visited = np.asarray(ok), np.asarray(visited)
   manifest["timings"]["settle_s"] = time.perf_counter() - t0
   manifest["gaits"] = [dict(condition=c, params=v, steady=bool(ok[g]), phases_visited=int(visited[g].sum()))
                        for g, (c, v) in enumerate(sp.gaits())]
 
-  runnable = ok[cases["gait"]] & visited[cases["gait"], cases["phase"]]
-  run_idx = np.flatnonzero(runnable)
-  win = int(round(sp.window_s / m.opt.timestep))
-  max_windows = int(np.ceil(sp.horizon_s / sp.window_s))
-  snap_cs, snap_d, gp_dev = jax.device_put((snap_cs, snap_d, gp), repl)
-  n_run_chunks = int(np.ceil(run_idx.size / chunk))
-  bar = Progress(run_idx.size, progress)
-  t_chunks, compile_s, ran = [], None, 0
-  for k in range(n_run_chunks):
-    path = os.path.join(chunks_dir, f"chunk_{k:06d}.npz")
-    idx = run_idx[k * chunk:(k + 1) * chunk]
-    if os.path.exists(path):
-      bar.update(idx.size, 0.0)
-      continue
-    if stop_after_chunks is not None and ran >= stop_after_chunks:
-      break
-    pad = np.concatenate([idx, np.full(chunk - idx.size, idx[-1] if idx.size else 0)])
-    args = [jax.device_put(jnp.asarray(cases[name][pad]), case_sh) for name in ("gait", "phase", "force", "duration")]
-    tc = time.perf_counter()
-    out_arrays = run_chunk(mx, ix, gp_dev, snap_cs, snap_d, *args, jnp.int32(sp.steps_after), window_steps=win,
-                           max_windows=max_windows)
-    out_arrays = [np.asarray(a)[: idx.size] for a in jax.device_get(out_arrays)]
-    wall = time.perf_counter() - tc
-    if compile_s is None:
-      compile_s = wall
-    else:
-      t_chunks.append(wall)
-    _write_npz(path, case=idx, **dict(zip(CHUNK_FIELDS, out_arrays)))
-    ran += 1
-    bar.update(idx.size, wall)
-
-  finished = all(os.path.exists(os.path.join(chunks_dir, f"chunk_{k:06d}.npz")) for k in range(n_run_chunks))
-  manifest["timings"].update(first_chunk_s=compile_s, chunk_median_s=float(np.median(t_chunks)) if t_chunks else None,
-                             total_s=time.perf_counter() - t_all)
+  run_idx = np.flatnonzero(ok[cases["gait"]] & visited[cases["gait"], cases["phase"]])
+  done_parts = sorted(f for f in os.listdir(chunks_dir) if f.startswith("part_") and f.endswith(".npz"))
+  finished = set()
+  for f in done_parts:
+    with np.load(os.path.join(chunks_dir, f), allow_pickle=False) as z:
+      finished.update(int(c) for c in z["case"])
+  pending = [int(c) for c in run_idx if int(c) not in finished]
+  stats = _stream(jax.device_put(mx, repl), ix, jax.device_put(gp, repl), jax.device_put((snap_cs, snap_d), repl), cases, pending,
+                  chunk, case_sh, sp, m.opt.timestep, chunks_dir, len(done_parts), stop_after_parts,
+                  Progress(run_idx.size, progress), len(finished))
+  manifest["timings"].update(stats, total_s=time.perf_counter() - t_all)
   manifest["cases_run"] = int(run_idx.size)
-  if not finished:
+  written = set()
+  for f in sorted(os.listdir(chunks_dir)):
+    if f.startswith("part_") and f.endswith(".npz"):
+      with np.load(os.path.join(chunks_dir, f), allow_pickle=False) as z:
+        written.update(int(c) for c in z["case"])
+  if not set(int(c) for c in run_idx) <= written:
     manifest["status"] = "interrupted"
     _write_json(man_path, manifest)
     return manifest
-  table = assemble(sp, cases, ok, visited, run_idx, chunks_dir, n_run_chunks)
+  table = assemble(cases, ok, visited, chunks_dir)
   write_results_csv(os.path.join(out, "results.csv"), sp, table)
   manifest["status"] = "done"
   manifest["timings"]["total_s"] = time.perf_counter() - t_all
@@ -308,15 +310,101 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
   return manifest
 
 
-def assemble(sp, cases, ok, visited, run_idx, chunks_dir, n_chunks):
-  """The full case table with outcomes: runnable cases from the chunk files, the rest marked."""
+def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_dir, part0, stop_after_parts, bar,
+            already):
+  """The host loop of stream compaction: advance all slots a window, retire the finished cases,
+  refill their slots with pending ones; write a part file per `chunk` retired cases."""
+  snap_cs, snap_d = snaps
+  win = int(round(sp.window_s / dt))
+  max_windows = int(np.ceil(sp.horizon_s / sp.window_s))
+  steps_after = jnp.int32(sp.steps_after)
+  put = lambda a: jax.device_put(jnp.asarray(a), case_sh)
+  queue = list(pending)
+  n_slots = chunk
+
+  def take_cases(mask_np):
+    k = int(mask_np.sum())
+    new = [queue.pop(0) for _ in range(min(k, len(queue)))]
+    idx = np.full(n_slots, -1, np.int64)
+    idx[np.flatnonzero(mask_np)[:len(new)]] = new
+    take = idx >= 0
+    src = np.where(take, idx, 0)
+    return take, idx, src
+
+  # Start every slot empty, from the first case's snapshot, then fill.
+  init_take = np.ones(n_slots, bool)
+  take, idx, src = take_cases(init_take)
+  empty = None
+  slots = refill(snap_cs, snap_d, _empty_slots(snap_cs, snap_d, n_slots, put), put(np.ones(n_slots, bool)),
+                 put(idx.astype(np.int32)), put(cases["gait"][src]), put(cases["phase"][src]),
+                 put(cases["force"][src]), put(cases["duration"][src]), steps_after)
+  buf = {k: [] for k in ("case",) + CHUNK_FIELDS}
+  part, parts_written, windows, t_first, slot_steps, busy_steps = part0, 0, 0, None, 0, 0
+  t_start = time.perf_counter()
+  while True:
+    active = np.asarray(jax.device_get(slots.case)) >= 0
+    if not active.any():
+      break
+    tw = time.perf_counter()
+    slots = advance(mx, ix, gp, slots, win)
+    done = slots.sm.done() | (slots.windows >= max_windows)
+    res = jax.device_get((slots.case, done) + tuple(outcome(slots.sm)))
+    windows += 1
+    slot_steps += n_slots * win
+    busy_steps += int(active.sum()) * win
+    if t_first is None:
+      t_first = time.perf_counter() - tw
+    case_np, done_np = res[0], res[1] & (res[0] >= 0)
+    for k, name in enumerate(CHUNK_FIELDS):
+      buf[name].append(np.asarray(res[2 + k])[done_np])
+    buf["case"].append(case_np[done_np])
+    bar.update(int(done_np.sum()), time.perf_counter() - tw)
+    n_buf = sum(a.size for a in buf["case"])
+    flush = n_buf >= chunk or (not queue and not (active & ~done_np).any())
+    if flush and n_buf:
+      arrays = {k: np.concatenate(v) for k, v in buf.items()}
+      arrays["fall_time"] = arrays["fall_time"].astype(np.float32)
+      _write_npz(os.path.join(chunks_dir, PART.format(part)), **arrays)
+      part += 1
+      parts_written += 1
+      buf = {k: [] for k in buf}
+      if stop_after_parts is not None and parts_written >= stop_after_parts:
+        break
+    if done_np.any() or not queue:
+      retire = done_np | (case_np < 0)
+      take, idx, src = take_cases(retire)
+      keep_idx = np.where(retire & ~take, -1, case_np)  # retired slots with nothing new go empty
+      idx = np.where(take, idx, keep_idx)
+      slots = refill(snap_cs, snap_d, slots.replace(case=put(keep_idx.astype(np.int32))), put(take),
+                     put(idx.astype(np.int32)), put(cases["gait"][src]), put(cases["phase"][src]),
+                     put(cases["force"][src]), put(cases["duration"][src]), steps_after)
+  wall = time.perf_counter() - t_start
+  return dict(stream_s=wall, first_window_s=t_first, windows=windows, slot_steps=int(slot_steps),
+              busy_steps=int(busy_steps), env_steps_per_s=slot_steps / wall if wall > 0 else None,
+              slot_utilisation=busy_steps / slot_steps if slot_steps else None)
+
+
+def _empty_slots(snap_cs, snap_d, n, put):
+  """Slots holding snapshot (0, 0) and no case, the right shapes to refill."""
+  z = jnp.zeros(n, jnp.int32)
+  cs = _tree_index(snap_cs, z, z)
+  d = _tree_index(snap_d, z, z)
+  return Slots(case=put(np.full(n, -1, np.int32)), gait=z, cs=cs, d=d,
+               push=rollout.Push(force=jnp.zeros(n), t_start=d.time, duration=jnp.zeros(n)),
+               sm=jax.vmap(lambda t0: rollout.init_summary(1, t0, 1))(d.time), windows=z)
+
+
+def assemble(cases, ok, visited, chunks_dir):
+  """The full case table with outcomes: run cases from the part files, the rest marked."""
   n = cases["force"].size
   status = np.where(ok[cases["gait"]], UNVISITED, NO_GAIT).astype(np.int32)
   steps = np.zeros(n, np.int32)
   fall_time = np.full(n, np.nan, np.float32)
   fall_cause = np.zeros(n, np.int32)
-  for k in range(n_chunks):
-    with np.load(os.path.join(chunks_dir, f"chunk_{k:06d}.npz"), allow_pickle=False) as z:
+  for f in sorted(os.listdir(chunks_dir)):
+    if not (f.startswith("part_") and f.endswith(".npz")):
+      continue
+    with np.load(os.path.join(chunks_dir, f), allow_pickle=False) as z:
       c = z["case"]
       status[c], steps[c], fall_cause[c] = z["status"], z["steps"], z["fall_cause"]
       fall_time[c] = np.where(np.isfinite(z["fall_time"]), z["fall_time"], np.nan)

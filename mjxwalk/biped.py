@@ -24,9 +24,11 @@ LEG_PHASE = (0.0, np.pi)  # phase of the mechanical oscillator at each leg's hee
 # Fall limits (DESIGN.md): hip below this height, or torso pitch beyond this angle.
 FALL_HIP_HEIGHT = 0.25  # m
 FALL_PITCH = 1.0  # rad
-# Fall causes, as stored in rollout summaries.
-FALL_NONE, FALL_HIP_LOW, FALL_PITCH_OVER, FALL_NO_STRIKE, FALL_DOUBLE_STRIKE, FALL_DIVERGED = range(6)
-FALL_CAUSES = ("none", "hip_low", "pitch", "no_strike", "double_strike", "diverged")
+# Fall causes, as stored in rollout summaries. (Only the soles collide with the floor, so a knee or
+# the torso on the ground shows as hip_low.) A sole striking twice in a row is a stumble, not a fall:
+# it is not counted as a step (rollout.py).
+FALL_NONE, FALL_HIP_LOW, FALL_PITCH_OVER, FALL_NO_STRIKE, FALL_DIVERGED = range(5)
+FALL_CAUSES = ("none", "hip_low", "pitch", "no_strike", "diverged")
 
 
 def model_path(name: str = "biped.xml") -> str:
@@ -34,9 +36,14 @@ def model_path(name: str = "biped.xml") -> str:
   return str(importlib.resources.files("mjxwalk") / "assets" / name)
 
 
-def load_model(name: str = "biped.xml") -> mujoco.MjModel:
-  """Loads a shipped MJCF model with MuJoCo C."""
-  return mujoco.MjModel.from_xml_path(model_path(name))
+def load_model(name: str = "biped.xml", iterations: int = 0, ls_iterations: int = 0) -> mujoco.MjModel:
+  """Loads a shipped MJCF model with MuJoCo C; iterations / ls_iterations > 0 override the solver's."""
+  m = mujoco.MjModel.from_xml_path(model_path(name))
+  if iterations:
+    m.opt.iterations = iterations
+  if ls_iterations:
+    m.opt.ls_iterations = ls_iterations
+  return m
 
 
 @dataclasses.dataclass(frozen=True)

@@ -159,6 +159,17 @@ def cmd_response(a):
   return 0
 
 
+def cmd_bench(a):
+  from mjxwalk import bench
+  batches = [int(x) for x in a.batches.split(",")]
+  doc = bench.run(batches, a.window_steps, a.windows, a.baseline_seconds, a.procs, a.iterations, a.ls_iterations)
+  if a.json:
+    write_json(a.json, doc)
+  if a.plot:
+    bench.plot(doc, a.plot)
+  return 0
+
+
 def build_parser():
   ap = argparse.ArgumentParser(prog="mjxwalk", description=__doc__.splitlines()[0] if __doc__ else None)
   sub = ap.add_subparsers(dest="cmd", required=True)
@@ -215,6 +226,17 @@ def build_parser():
   rp.add_argument("--after", type=positive_float("--after"), default=5.0, help="s simulated after the push")
   rp.add_argument("--out", default=None, metavar="PNG")
   rp.set_defaults(fn=cmd_response)
+  b = sub.add_parser("bench", help="sweep-kernel throughput vs a MuJoCo C + numpy baseline")
+  b.add_argument("--batches", default="256,1024", help="comma-separated batch sizes")
+  b.add_argument("--window-steps", type=int, default=1000)
+  b.add_argument("--windows", type=int, default=3, help="timed windows per batch size (median)")
+  b.add_argument("--baseline-seconds", type=float, default=10.0, help="0: skip the baseline")
+  b.add_argument("--procs", type=int, default=None, help="baseline processes (default: one per core)")
+  b.add_argument("--iterations", type=int, default=0, help="solver iterations (0: the model's)")
+  b.add_argument("--ls-iterations", type=int, default=0, help="line-search iterations (0: the model's)")
+  b.add_argument("--json", default=None, metavar="FILE")
+  b.add_argument("--plot", default=None, metavar="PNG")
+  b.set_defaults(fn=cmd_bench)
   return ap
 
 

@@ -85,7 +85,8 @@ def init_summary(max_strikes: int, t0, stop_after=2**30) -> Summary:
 
 
 def _bookkeep(ix, sm: Summary, cs_old: ControllerState, cs: ControllerState, d) -> Summary:
-  """Counts heel strikes and detects the first fall (pose, missed strikes, double strike, NaN)."""
+  """Counts steps (heel strikes of the other leg than the last one) and detects the first fall:
+  hip or pitch past its limit, no heel strike for NO_STRIKE_LIMIT s, or blown-up physics."""
   c = cs.cpg
   strike = c.strike[0] | c.strike[1]
   leg = c.last_leg
@@ -95,8 +96,7 @@ def _bookkeep(ix, sm: Summary, cs_old: ControllerState, cs: ControllerState, d) 
   finite = jnp.all(jnp.isfinite(d.qpos)) & jnp.all(jnp.abs(d.qvel) < DIVERGED_SPEED)
   last = jnp.maximum(c.t_strike, sm.t0)
   cause = jnp.where(~finite, biped.FALL_DIVERGED,
-          jnp.where(double, biped.FALL_DOUBLE_STRIKE,
-          jnp.where(t - last > NO_STRIKE_LIMIT, biped.FALL_NO_STRIKE, biped.fall_cause(ix, d.qpos))))
+          jnp.where(t - last > NO_STRIKE_LIMIT, biped.FALL_NO_STRIKE, biped.fall_cause(ix, d.qpos)))
   alive = ~sm.done()
   falls = alive & (cause != biped.FALL_NONE)
   counts = alive & strike & ~double

@@ -19,7 +19,8 @@ PARAMS = {
     "K0": (0.0, 10.0), "alpha": (-2 * math.pi, 2 * math.pi), "omega0": (0.5, 50.0),
     "anneal": (0.0, 1.0), "kappa": (0.0, 1000.0), "kappa_ref": (0.0, 1000.0),
 }
-PROTOCOL_DEFAULTS = dict(settle_s=10.0, steps_after=30, horizon_s=22.0, chunk=256, window_s=1.0)
+PROTOCOL_DEFAULTS = dict(settle_s=10.0, steps_after=30, horizon_s=22.0, chunk=256, window_s=1.0,
+                         solver_iterations=0, ls_iterations=0)  # 0: the MJCF's solver settings
 
 
 class SpecError(ValueError):
@@ -37,6 +38,8 @@ class SweepSpec:
   horizon_s: float
   chunk: int
   window_s: float
+  solver_iterations: int
+  ls_iterations: int
   forces: dict  # direction -> tuple of force magnitudes, N (>= 0)
   phases: tuple  # rad, in [0, 2pi)
   durations: tuple  # s, > 0
@@ -147,6 +150,8 @@ def parse(doc: dict, path: str = "<config>") -> SweepSpec:
   _number(path, "protocol.horizon_s", prot["horizon_s"], lo=0.0, lo_open=True)
   _number(path, "protocol.chunk", prot["chunk"], lo=1, integer=True)
   _number(path, "protocol.window_s", prot["window_s"], lo=0.0, lo_open=True)
+  _number(path, "protocol.solver_iterations", prot["solver_iterations"], lo=0, hi=1000, integer=True)
+  _number(path, "protocol.ls_iterations", prot["ls_iterations"], lo=0, hi=1000, integer=True)
 
   grid = doc.get("grid")
   if grid is None:

@@ -16,6 +16,7 @@ import functools
 import hashlib
 import json
 import os
+import re
 import subprocess
 import sys
 import time
@@ -176,10 +177,10 @@ def _git_revision():
 
 def _versions():
   import mujoco
-  import matplotlib
   from mjxwalk import __version__
-  return dict(mjxwalk=__version__, jax=jax.__version__, mujoco=mujoco.__version__, numpy=np.__version__,
-              matplotlib=matplotlib.__version__, python=sys.version.split()[0])
+  return dict(mjxwalk=__version__, jax=jax.__version__, jaxlib=getattr(jax.lib, "__version__", None) or
+              __import__("jaxlib").__version__, mujoco=mujoco.__version__, numpy=np.__version__,
+              python=sys.version.split()[0])
 
 
 def device_name():
@@ -210,9 +211,15 @@ class Progress:
 
 
 def _write_npz(path, **arrays):
-  tmp = path + ".tmp.npz"
+  """np.savez to a hidden temporary name, then an atomic rename: a kill leaves no half part."""
+  tmp = os.path.join(os.path.dirname(path), "." + os.path.basename(path) + ".tmp.npz")
   np.savez(tmp, **arrays)
   os.replace(tmp, path)
+
+
+def _part_files(chunks_dir):
+  """The finished part files in a results folder, in order."""
+  return sorted(f for f in os.listdir(chunks_dir) if re.fullmatch(r"part_\d{6}\.npz", f))
 
 
 def _write_json(path, doc):
@@ -253,7 +260,7 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
     raise SweepError(f"{out} has no manifest.json: not a sweep folder to resume")
   os.makedirs(chunks_dir, exist_ok=True)
 
-  m = biped.load_model(model)
+  m = biped.load_model(model, sp.solver_iterations, sp.ls_iterations)
   ix = biped.Index.of(m)
   gp, plist = gait_params(sp, weights)
   cases = case_table(sp)
@@ -281,7 +288,7 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
                        for g, (c, v) in enumerate(sp.gaits())]
 
   run_idx = np.flatnonzero(ok[cases["gait"]] & visited[cases["gait"], cases["phase"]])
-  done_parts = sorted(f for f in os.listdir(chunks_dir) if f.startswith("part_") and f.endswith(".npz"))
+  done_parts = _part_files(chunks_dir)
   finished = set()
   for f in done_parts:
     with np.load(os.path.join(chunks_dir, f), allow_pickle=False) as z:
@@ -293,10 +300,9 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
   manifest["timings"].update(stats, total_s=time.perf_counter() - t_all)
   manifest["cases_run"] = int(run_idx.size)
   written = set()
-  for f in sorted(os.listdir(chunks_dir)):
-    if f.startswith("part_") and f.endswith(".npz"):
-      with np.load(os.path.join(chunks_dir, f), allow_pickle=False) as z:
-        written.update(int(c) for c in z["case"])
+  for f in _part_files(chunks_dir):
+    with np.load(os.path.join(chunks_dir, f), allow_pickle=False) as z:
+      written.update(int(c) for c in z["case"])
   if not set(int(c) for c in run_idx) <= written:
     manifest["status"] = "interrupted"
     _write_json(man_path, manifest)
@@ -401,9 +407,7 @@ def assemble(cases, ok, visited, chunks_dir):
   steps = np.zeros(n, np.int32)
   fall_time = np.full(n, np.nan, np.float32)
   fall_cause = np.zeros(n, np.int32)
-  for f in sorted(os.listdir(chunks_dir)):
-    if not (f.startswith("part_") and f.endswith(".npz")):
-      continue
+  for f in _part_files(chunks_dir):
     with np.load(os.path.join(chunks_dir, f), allow_pickle=False) as z:
       c = z["case"]
       status[c], steps[c], fall_cause[c] = z["status"], z["steps"], z["fall_cause"]

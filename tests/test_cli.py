@@ -97,3 +97,19 @@ def test_walk_json_and_figures(tmp_path, capsys):
   assert doc["fell"] is False and doc["steps"] >= 8
   assert 0.3 < doc["period_s"] < 0.5
   assert os.path.getsize(out / "gait.png") > 10_000 and os.path.getsize(out / "strip.png") > 10_000
+
+
+def test_sweep_bad_config_names_field(tmp_path, capsys):
+  cfg = write(tmp_path / "bad.toml", 'name = "x"\n[grid]\nforce_N = {start = 0.0, stop = 2.0, step = -1.0}\n'
+              'phase_rad = [1.0]\n')
+  code, text = run_cli(["sweep", cfg, "--out", str(tmp_path / "out")], capsys)
+  assert code == 2 and "grid.force_N.step must be > 0, got -1.0" in text
+
+
+def test_figure_needs_results(tmp_path, capsys):
+  code, text = run_cli(["figure", "fig3", str(tmp_path / "nothing")], capsys)
+  assert code == 2 and "not a results folder" in text
+  code, text = run_cli(["figure", "map", str(tmp_path)], capsys)
+  assert code == 2 and "has no results.csv" in text
+  code, text = run_cli(["figure", "fig9", str(tmp_path)], capsys)
+  assert code == 2 and "invalid choice: 'fig9'" in text

@@ -1,0 +1,213 @@
+"""`mjxwalk bench`: throughput of the real sweep kernel against a MuJoCo C + numpy baseline.
+
+Measures, in one run on the current device: (a) closed-loop env-steps/s of the sweep kernel
+(`sweep.advance`: controller + mjx.step + event bookkeeping, every slot pushed differently) at
+each batch size, compile time apart; (b) the baseline a user would otherwise write: MuJoCo C
+stepping the same model with the same controller maths in numpy, one process per CPU core;
+(c) the ratio; (d) peak device memory per case where the device reports it.
+"""
+
+import json
+import multiprocessing as mp
+import os
+import time
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from mjxwalk import biped, cpg as cpg_mod, rollout, sweep, walk
+
+
+# ----------------------------------------------------------------------------- the JAX kernel
+
+
+def kernel_setup(iterations: int = 0, ls_iterations: int = 0, settle_s: float = 3.0):
+  """(mx, ix, gait params (1,), snapshot cs, snapshot d) of the reset gait at phi_ref = 1.5."""
+  m = biped.load_model(iterations=iterations, ls_iterations=ls_iterations)
+  ix = biped.Index.of(m)
+  p = walk.default_params()
+  cs, qpos, qvel = walk.start(m, p)
+  mx, dx = rollout.put(m, qpos, qvel)
+  ok, snap_cs, snap_d, visited, _ = sweep.settle(mx, ix, p, cs, dx, jnp.array([1.5]),
+                                                 int(settle_s / m.opt.timestep), 1300)
+  if not (bool(ok) and bool(visited[0])):
+    raise RuntimeError("the benchmark gait did not settle")
+  add = lambda t: jax.tree.map(lambda a: a[None], t)
+  return mx, ix, add(p), add(snap_cs), add(snap_d)
+
+
+def measure_kernel(setup, batch: int, window_steps: int = 1000, windows: int = 3):
+  """Env-steps/s of `sweep.advance` over `windows` windows of a batch, after one compile window."""
+  mx, ix, gp, snap_cs, snap_d = setup
+  sh, repl, n_dev = sweep._sharding(batch)
+  batch = int(np.ceil(batch / n_dev) * n_dev)
+  put = lambda a: jax.device_put(jnp.asarray(a), sh)
+  mx, gp, snap_cs, snap_d = jax.device_put((mx, gp, snap_cs, snap_d), repl)
+  zeros = np.zeros(batch, np.int32)
+  empty = sweep._empty_slots(snap_cs, snap_d, batch, put)
+  forces = np.linspace(-10.0, 30.0, batch).astype(np.float32)  # every slot its own push
+  slots = sweep.refill(snap_cs, snap_d, empty, put(np.ones(batch, bool)), put(np.arange(batch, dtype=np.int32)),
+                       put(zeros), put(zeros), put(forces), put(np.full(batch, 0.1, np.float32)), jnp.int32(2**30))
+  t0 = time.perf_counter()
+  slots = sweep.advance(mx, ix, gp, slots, window_steps)
+  jax.block_until_ready(slots.d.qpos)
+  first = time.perf_counter() - t0
+  times = []
+  for _ in range(windows):
+    t0 = time.perf_counter()
+    slots = sweep.advance(mx, ix, gp, slots, window_steps)
+    jax.block_until_ready(slots.d.qpos)
+    times.append(time.perf_counter() - t0)
+  med = float(np.median(times))
+  peak = None
+  try:
+    stats = jax.local_devices()[0].memory_stats() or {}
+    peak = stats.get("peak_bytes_in_use")
+  except Exception:
+    pass
+  fell = float(np.mean(np.asarray(slots.sm.fell)))
+  return dict(batch=batch, compile_and_first_window_s=first, window_median_s=med,
+              compile_s=max(first - med, 0.0), env_steps_per_s=batch * window_steps / med,
+              peak_bytes=peak, peak_bytes_per_case=(peak / batch) if peak else None, fraction_fallen=fell)
+
+
+# ----------------------------------------------------------------------------- the baseline
+
+
+class NumpyController:
+  """The controller maths of mjxwalk.controller (CPG, DMP, PD) in plain numpy, for the baseline.
+
+  What a user without MJX would write for MuJoCo C. tests/test_bench.py pins it to the JAX
+  controller_step, so the two cannot drift apart.
+  """
+
+  def __init__(self, p, cs):
+    g = lambda a: np.asarray(a, np.float64)
+    c, d = p.cpg, p.dmp
+    self.K0, self.anneal, self.alpha, self.reset = float(c.K0), float(c.anneal), float(c.alpha), float(c.reset)
+    self.kappa, self.kref, self.mu, self.r0, self.min_air = float(c.kappa), float(c.kappa_ref), float(c.mu), g(c.r0), float(c.min_air)
+    self.C, self.w, self.c, self.h, self.ym = g(c.C), g(d.w), g(d.c), g(d.h), g(d.y_m)
+    self.az, self.bz = float(d.alpha_z), float(d.beta_z)
+    self.kp, self.kd, self.tmax, self.dt = g(p.kp), g(p.kd), g(p.tau_max), float(p.dt)
+    s = cs.cpg
+    self.phi_ref, self.om_hat, self.phi, self.om, self.r = float(s.phi_ref), float(s.omega_hat), g(s.phi), g(s.omega), g(s.r)
+    self.n, self.t_strike, self.contact, self.t_off = 0, -np.inf, np.asarray(s.contact, bool), g(s.t_off)
+    self.y, self.z = g(cs.dmp.y), g(cs.dmp.z)
+    self.off = np.asarray(cpg_mod.LIMB_OFFSET, np.float64)
+
+  def step(self, t, q, dq, contact):
+    """One tick: returns joint torques (4,)."""
+    two_pi = 2 * np.pi
+    psi = np.exp(-self.h * (np.mod(self.phi, two_pi)[:, None] - self.c) ** 2)
+    v = np.stack([self.r * np.cos(self.phi), self.r * np.sin(self.phi)], 1)
+    f = np.sum(psi * np.einsum("jnk,jk->jn", self.w, v), 1) / np.sum(psi, 1)
+    dy = self.om * (self.z + f)
+    q_des = self.y
+    tau = np.clip(self.kp * (q_des - q) + self.kd * (dy - dq), -self.tmax, self.tmax)
+    self.z = self.z + self.dt * self.om * self.az * (self.bz * (self.ym - self.y) - self.z)
+    self.y = self.y + self.dt * dy
+    strike = contact & ~self.contact & (t - self.t_off >= self.min_air)
+    phi_ref_old = self.phi_ref
+    om_hat_old = self.om_hat
+    if strike.any():
+      leg = 0 if strike[0] else 1
+      self.n += 1
+      if self.n > 1:
+        gain = self.K0 / max(self.n - 1, 1) ** self.anneal
+        self.om_hat = om_hat_old + gain * (np.pi / (t - self.t_strike) - om_hat_old)
+      self.t_strike = t
+      self.om = np.full(4, self.om_hat)
+    om_limb = self.om
+    if strike.any() and self.reset > 0.5:
+      self.phi_ref = np.mod((0.0 if strike[0] else np.pi) + self.alpha, two_pi)
+    else:
+      self.phi_ref = np.mod(phi_ref_old + om_hat_old * self.dt, two_pi)
+    diff = self.phi[None, :] - self.phi[:, None]
+    dphi = om_limb + self.kappa * np.sum(self.C * np.sin(diff), 1) + self.kref * np.sin(phi_ref_old + self.off - self.phi)
+    self.r = self.r + self.dt * om_limb * self.mu * (self.r0 - self.r)
+    self.phi = np.mod(self.phi + self.dt * dphi, two_pi)
+    self.t_off = np.where(~contact & self.contact, t, self.t_off)
+    self.contact = contact
+    return tau
+
+
+def _baseline_worker(args):
+  seconds, iterations, ls_iterations = args
+  import mujoco
+  m = biped.load_model(iterations=iterations, ls_iterations=ls_iterations)
+  ix = biped.Index.of(m)
+  p = walk.default_params()
+  cs, qpos, qvel = walk.start(m, p)
+  d = mujoco.MjData(m)
+  d.qpos[:], d.qvel[:] = qpos, qvel
+  ctl = NumpyController(p, cs)
+  q_i, dq_i, touch, gear = list(ix.q), list(ix.dq), list(ix.touch), np.array(ix.gear)
+  steps, t0 = 0, time.perf_counter()
+  while time.perf_counter() - t0 < seconds:
+    for _ in range(1000):
+      tau = ctl.step(d.time, d.qpos[q_i], d.qvel[dq_i], d.sensordata[touch] > 0)
+      d.ctrl[:] = tau / gear
+      mujoco.mj_step(m, d)
+    steps += 1000
+  return steps, time.perf_counter() - t0, float(d.qpos[ix.root_x])
+
+
+def measure_baseline(procs: int = None, seconds: float = 10.0, iterations: int = 0, ls_iterations: int = 0):
+  """Total MuJoCo C + numpy steps/s over `procs` processes (default: one per CPU core)."""
+  procs = procs or len(os.sched_getaffinity(0))
+  ctx = mp.get_context("spawn")
+  with ctx.Pool(procs) as pool:
+    out = pool.map(_baseline_worker, [(seconds, iterations, ls_iterations)] * procs)
+  return dict(procs=procs, steps_per_s=float(sum(s / w for s, w, _ in out)),
+              per_proc_steps_per_s=float(np.median([s / w for s, w, _ in out])),
+              walked_m=float(np.median([x for _, _, x in out])))
+
+
+def run(batches, window_steps=1000, windows=3, baseline_seconds=10.0, procs=None, iterations=0, ls_iterations=0):
+  """The whole benchmark: kernel at each batch size, baseline, ratio. Returns the JSON document."""
+  setup = kernel_setup(iterations, ls_iterations)
+  rows = []
+  for b in batches:
+    try:
+      rows.append(measure_kernel(setup, b, window_steps, windows))
+    except Exception as e:  # out of memory at the largest sizes: record and stop
+      rows.append(dict(batch=b, error=f"{type(e).__name__}: {str(e)[:200]}"))
+      break
+    r = rows[-1]
+    print(f"  batch {r['batch']:>8d}: {r['env_steps_per_s'] / 1e6:8.2f} M env-steps/s  (window "
+          f"{r['window_median_s'] * 1e3:.0f} ms, compile {r['compile_s']:.1f} s"
+          + (f", {r['peak_bytes_per_case'] / 1024:.1f} KiB/case" if r["peak_bytes_per_case"] else "") + ")", flush=True)
+  good = [r for r in rows if "env_steps_per_s" in r]
+  best = max(good, key=lambda r: r["env_steps_per_s"])
+  base = measure_baseline(procs, baseline_seconds, iterations, ls_iterations) if baseline_seconds > 0 else None
+  doc = dict(device=sweep.device_name(), solver_iterations=iterations or None, ls_iterations=ls_iterations or None,
+             window_steps=window_steps, rows=rows, best_env_steps_per_s=best["env_steps_per_s"],
+             best_batch=best["batch"], baseline=base,
+             baseline_steps_per_s=base["steps_per_s"] if base else None,
+             ratio=best["env_steps_per_s"] / base["steps_per_s"] if base else None,
+             versions=sweep._versions())
+  if base:
+    print(f"  baseline: MuJoCo C + numpy controller, {base['procs']} processes: {base['steps_per_s'] / 1e6:.3f} M "
+          f"steps/s ({base['per_proc_steps_per_s'] / 1e3:.1f} k/s each)")
+    print(f"  best: {best['env_steps_per_s'] / 1e6:.2f} M env-steps/s at batch {best['batch']} = "
+          f"{doc['ratio']:.1f} x the baseline, on {doc['device']}")
+  return doc
+
+
+def plot(doc, path_png):
+  """Throughput against batch size (log-log), the baseline as a line."""
+  from mjxwalk import plots
+  import matplotlib.pyplot as plt
+  good = [r for r in doc["rows"] if "env_steps_per_s" in r]
+  fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
+  ax.loglog([r["batch"] for r in good], [r["env_steps_per_s"] for r in good], "o-", label="mjxwalk sweep kernel (MJX)")
+  if doc.get("baseline_steps_per_s"):
+    ax.axhline(doc["baseline_steps_per_s"], color="tab:red", ls="--",
+               label=f"MuJoCo C + numpy, {doc['baseline']['procs']} processes")
+  ax.set_xlabel("batch (cases in flight)")
+  ax.set_ylabel("closed-loop env-steps / s")
+  ax.set_title(f"Throughput on {doc['device']}")
+  ax.grid(alpha=0.3, which="both")
+  ax.legend(fontsize=8)
+  plots.save(fig, path_png)

@@ -1,0 +1,47 @@
+"""Tolerance extraction on hand-made survival tables."""
+
+import math
+
+import numpy as np
+
+from mjxwalk import analysis, spec, sweep
+
+
+def test_monotone_table():
+  assert analysis.tolerance([1, 2, 3, 4], [1, 1, 1, 0]) == (3.0, 3.0)
+  assert analysis.tolerance([1, 2, 3, 4], [1, 1, 1, 1]) == (4.0, 4.0)
+
+
+def test_non_monotone_table():
+  """A failure below a success: Fig. 3's value stops at the first failure; max_any sees past it."""
+  assert analysis.tolerance([4, 1, 3, 2, 5], [1, 1, 0, 1, 0]) == (2.0, 4.0)
+
+
+def test_smallest_fails_and_nothing_run():
+  mono, mx = analysis.tolerance([1, 2], [0, 0])
+  assert mono == 0.0 and math.isnan(mx)
+  mono, mx = analysis.tolerance([1, 2], [np.nan, np.nan])
+  assert math.isnan(mono) and math.isnan(mx)
+
+
+def test_table_with_unvisited_phase():
+  """Per phase and direction, unvisited phases are reported as such and left out of the mean."""
+  sp = spec.parse({"name": "t", "grid": {"force_N": [1.0, 2.0, 3.0], "phase_rad": [0.5, 1.5, 2.5],
+                                         "direction": ["forward", "backward"], "condition": ["reset"]}})
+  t = sweep.case_table(sp)
+  status = np.full(t["force"].size, sweep.TOLERATED)
+  mag = np.abs(t["force"])
+  fwd = t["direction"] == 0
+  status[(t["phase"] == 0) & fwd & (mag == 3.0)] = sweep.FELL  # forward at 0.5: 2 N
+  status[(t["phase"] == 0) & ~fwd & (mag == 2.0)] = sweep.FELL  # backward at 0.5: 1 N, 3 N tolerated
+  status[t["phase"] == 1] = sweep.UNVISITED
+  table = dict(t, status=status)
+  rows = analysis.tolerance_table(sp, table)
+  by = {(r["direction"], r["phase_rad"]): r for r in rows}
+  assert by[("forward", 0.5)]["monotone_N"] == 2.0
+  assert by[("backward", 0.5)]["monotone_N"] == -1.0 and by[("backward", 0.5)]["max_tolerated_N"] == -3.0
+  assert by[("forward", 1.5)]["state"] == "unvisited" and math.isnan(by[("forward", 1.5)]["monotone_N"])
+  assert by[("forward", 2.5)]["monotone_N"] == 3.0
+  s = {e["direction"]: e for e in analysis.summarize(sp, rows)}
+  assert s["forward"]["mean_tolerated_N"] == 2.5 and s["forward"]["phases_visited"] == 2
+  assert s["backward"]["mean_tolerated_N"] == -2.0

@@ -1,0 +1,86 @@
+"""Sweep config validation: every bad field gets a message naming it."""
+
+import math
+import os
+
+import pytest
+
+from mjxwalk import spec
+from mjxwalk.spec import SpecError
+
+SWEEPS = os.path.join(os.path.dirname(__file__), "..", "sweeps")
+
+
+def base():
+  return {"name": "t", "grid": {"force_N": [1.0, 2.0], "phase_rad": [0.5], "duration_s": [0.1]}}
+
+
+def with_grid(**changes):
+  d = base()
+  d["grid"].update(changes)
+  return d
+
+
+def test_shipped_configs_parse():
+  for name, cases in (("quick", 624), ("fig3", None), ("impulse", None), ("tiny", 32)):
+    sp = spec.load(os.path.join(SWEEPS, f"{name}.toml"))
+    if cases:
+      from mjxwalk import sweep
+      assert sweep.case_table(sp)["force"].size == cases
+
+
+def test_fig3_is_paper_protocol():
+  sp = spec.load(os.path.join(SWEEPS, "fig3.toml"))
+  assert sp.durations == (0.1,) and sp.steps_after == 30
+  assert len(sp.phases) == 63 and sp.phases[0] == 0.0 and math.isclose(sp.phases[-1], 6.2)
+  for d in ("forward", "backward"):
+    steps = {round(b - a, 6) for a, b in zip(sp.forces[d][:-1], sp.forces[d][1:])}
+    assert steps == {0.1}
+  assert set(sp.conditions) == {"reset", "no_reset"} and set(sp.directions) == {"forward", "backward"}
+
+
+@pytest.mark.parametrize("doc, needle", [
+    ({**base(), "colour": 1}, "unknown key 'colour'"),
+    (with_grid(wind=[1]), "unknown key 'grid.wind'"),
+    ({**base(), "protocol": {"chunks": 4}}, "unknown key 'protocol.chunks'"),
+    (with_grid(force_N="ten"), "grid.force_N must be a number, got 'ten'"),
+    ({**base(), "protocol": {"steps_after": 2.5}}, "protocol.steps_after must be an integer"),
+    (with_grid(force_N={"start": 0.0, "stop": 5.0, "step": -0.5}), "grid.force_N.step must be > 0, got -0.5"),
+    (with_grid(force_N=[-1.0]), "grid.force_N value -1.0 is out of range"),
+    (with_grid(phase_rad=[7.0]), "grid.phase_rad value 7.0 is out of range; allowed: >= 0 and < 6.28319"),
+    (with_grid(phase_rad=[]), "grid.phase_rad is empty"),
+    (with_grid(force_N={"start": 5.0, "stop": 1.0, "step": 0.5}), "grid.force_N is empty: stop 1.0 < start 5.0"),
+    (with_grid(duration_s=[0.0]), "grid.duration_s value 0.0 is out of range; allowed: > 0"),
+    (with_grid(duration_s=[-0.1]), "grid.duration_s value -0.1 is out of range"),
+    (with_grid(direction=["sideways"]), "grid.direction value 'sideways' is not allowed"),
+    (with_grid(condition=["maybe"]), "grid.condition value 'maybe' is not allowed"),
+    (with_grid(force_N={"forward": [1.0]}, direction=["forward", "backward"]), "grid.force_N.backward is missing"),
+    ({**base(), "params": {"gain": [1.0]}}, "unknown key 'params.gain'"),
+    ({**base(), "params": {"K0": [-0.1]}}, "params.K0 value -0.1 is out of range"),
+    ({"name": "t"}, "[grid] is missing"),
+    ({**base(), "protocol": {"horizon_s": 0.05}}, "must be < protocol.horizon_s"),
+    ({**base(), "name": "a b"}, "name must be"),
+])
+def test_bad_field_is_named(doc, needle):
+  with pytest.raises(SpecError) as e:
+    spec.parse(doc, "cfg.toml")
+  assert needle in str(e.value) and str(e.value).startswith("cfg.toml")
+
+
+def test_range_includes_stop_and_params_make_gaits():
+  d = base()
+  d["grid"]["force_N"] = {"start": 0.1, "stop": 0.5, "step": 0.1}
+  d["params"] = {"K0": [0.0, 0.05], "alpha": [0.0, 0.8]}
+  sp = spec.parse(d)
+  assert sp.forces["forward"] == (0.1, 0.2, 0.3, 0.4, 0.5)
+  gaits = sp.gaits()
+  assert len(gaits) == 2 * 4 and gaits[0] == ("reset", {"K0": 0.0, "alpha": 0.0})
+
+
+def test_bad_toml_and_missing_file(tmp_path):
+  p = tmp_path / "x.toml"
+  p.write_text("name = [unclosed\n")
+  with pytest.raises(SpecError, match="not valid TOML"):
+    spec.load(str(p))
+  with pytest.raises(SpecError, match="no such file"):
+    spec.load(str(tmp_path / "nope.toml"))

@@ -1,0 +1,129 @@
+"""The sweep engine: resume, determinism, sharding, diverged cases, refusing to overwrite."""
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from mjxwalk import spec, sweep
+
+ROOT = os.path.join(os.path.dirname(__file__), "..")
+TINY = os.path.join(ROOT, "sweeps", "tiny.toml")
+
+
+def outcomes(folder):
+  with open(os.path.join(folder, "results.csv")) as f:
+    return f.read()
+
+
+@pytest.fixture(scope="module")
+def tiny():
+  return spec.load(TINY)
+
+
+@pytest.fixture(scope="module")
+def full_run(tiny, tmp_path_factory):
+  out = str(tmp_path_factory.mktemp("full"))
+  man = sweep.run(tiny, out, progress=False)
+  assert man["status"] == "done"
+  return out
+
+
+def test_results_have_every_case_and_outcomes(full_run, tiny):
+  res = sweep.read_results_csv(os.path.join(full_run, "results.csv"))
+  assert res["case"].size == sweep.case_table(tiny)["force"].size
+  st = set(res["status"])
+  assert "tolerated" in st and "fell" in st and "unvisited" in st  # reset jumps over some phases
+  assert (res["status"][res["condition"] == "no_reset"] != "unvisited").all()
+  with open(os.path.join(full_run, "manifest.json")) as f:
+    man = json.load(f)
+  for key in ("spec", "versions", "device", "git_revision", "timings", "cases"):
+    assert key in man
+  with open(os.path.join(full_run, "summary.json")) as f:
+    summ = json.load(f)
+  for cond in ("reset", "no_reset"):
+    for d in ("forward", "backward"):
+      assert summ[cond][d]["mean_tolerated_N"] is not None
+  assert summ["cases"] == 32 and summ["wall_s"] > 0 and summ["device"]
+
+
+def test_same_config_twice_is_identical(full_run, tiny, tmp_path):
+  sweep.run(tiny, str(tmp_path), progress=False)
+  assert outcomes(tmp_path) == outcomes(full_run)
+
+
+def test_interrupted_then_resumed_is_identical(full_run, tiny, tmp_path):
+  man = sweep.run(tiny, str(tmp_path), progress=False, stop_after_parts=1)
+  assert man["status"] == "interrupted"
+  parts = os.listdir(tmp_path / "chunks")
+  assert len(parts) == 1 and not (tmp_path / "results.csv").exists()
+  # a half-written file left by a kill is not a part
+  (tmp_path / "chunks" / ".part_000001.npz.tmp.npz").write_bytes(b"garbage")
+  man = sweep.run(tiny, str(tmp_path), progress=False, resume=True)
+  assert man["status"] == "done"
+  assert outcomes(tmp_path) == outcomes(full_run)
+
+
+def test_refuses_to_overwrite(full_run, tiny):
+  before = outcomes(full_run)
+  with pytest.raises(sweep.SweepError, match="--resume"):
+    sweep.run(tiny, full_run, progress=False)
+  other = spec.parse({"name": "other", "grid": {"force_N": [1.0], "phase_rad": [1.0]}})
+  with pytest.raises(sweep.SweepError, match="another config"):
+    sweep.run(other, full_run, progress=False)
+  assert outcomes(full_run) == before
+
+
+def test_diverged_case_is_recorded_and_isolated(full_run, tmp_path):
+  """A 1e9 N push blows the physics up: 'diverged', and its neighbours' outcomes do not change."""
+  doc = {"name": "tiny", "protocol": {"settle_s": 3.0, "steps_after": 4, "horizon_s": 4.0, "chunk": 8,
+                                      "window_s": 0.5},
+         "grid": {"force_N": {"forward": [0.0, 4.0, 30.0, 1e9], "backward": [2.0]},
+                  "phase_rad": [0.5, 1.5, 3.5, 5.0], "duration_s": [0.1]}}
+  sp = spec.parse(doc)
+  sweep.run(sp, str(tmp_path), progress=False)
+  new = sweep.read_results_csv(os.path.join(tmp_path, "results.csv"))
+  old = sweep.read_results_csv(os.path.join(full_run, "results.csv"))
+  big = new["force_N"] == 1e9
+  ran = big & (new["status"] != "unvisited")
+  assert ran.any() and (new["status"][ran] == "diverged").all()
+  assert (new["fall_cause"][ran] == "diverged").all()
+  key = lambda r, i: (r["condition"][i], r["phase_rad"][i], r["force_N"][i])
+  old_by = {key(old, i): (old["status"][i], old["steps_after"][i]) for i in range(old["case"].size)}
+  for i in np.flatnonzero(~big):
+    assert old_by[key(new, i)] == (new["status"][i], new["steps_after"][i])
+
+
+def test_four_devices_give_the_same_results(full_run, tmp_path):
+  """The batch sharded over 4 forced CPU devices gives the results of 1 device."""
+  env = dict(os.environ, XLA_FLAGS="--xla_force_host_platform_device_count=4", JAX_PLATFORMS="cpu")
+  code = ("import json, sys; from mjxwalk import spec, sweep; import jax; assert len(jax.devices()) == 4;"
+          f"m = sweep.run(spec.load({TINY!r}), {str(tmp_path)!r}, progress=False); print(m['devices'])")
+  r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=900)
+  assert r.returncode == 0, r.stderr[-3000:]
+  assert r.stdout.strip().splitlines()[-1] == "4"
+  assert outcomes(tmp_path) == outcomes(full_run)
+
+
+def test_killed_then_resumed_is_identical(full_run, tmp_path):
+  """`mjxwalk sweep` killed (SIGKILL) once its first part is on disk, then resumed: same results."""
+  import signal
+  import time
+  out = tmp_path / "killed"
+  cmd = [sys.executable, "-m", "mjxwalk.cli", "sweep", TINY, "--out", str(out), "--quiet"]
+  proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=dict(os.environ, XLA_FLAGS=""))
+  deadline = time.time() + 600
+  while time.time() < deadline and proc.poll() is None:
+    if (out / "chunks").is_dir() and any(f.startswith("part_") for f in os.listdir(out / "chunks")):
+      break
+    time.sleep(0.05)
+  assert proc.poll() is None, "the sweep finished before it could be killed"
+  proc.send_signal(signal.SIGKILL)
+  proc.wait()
+  assert not (out / "results.csv").exists()
+  man = sweep.run(spec.load(TINY), str(out), progress=False, resume=True)
+  assert man["status"] == "done"
+  assert outcomes(out) == outcomes(full_run)

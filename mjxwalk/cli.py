@@ -170,6 +170,46 @@ def cmd_bench(a):
   return 0
 
 
+def cmd_hw(a):
+  import threading
+  from mjxwalk import biped, walk
+  from mjxwalk.hardware import loop, robots
+  m = biped.load_model()
+  p = walk.default_params(weights=a.weights, reset=0.0 if a.no_reset else 1.0)
+  cs, qpos, qvel = walk.start(m, p)
+  safety = loop.Safety(watchdog_s=a.watchdog_ms / 1000.0, safe=a.safe, on_fault=a.on_fault)
+  if a.backend == "mujoco":
+    robot = robots.MujocoRobot(qpos, qvel)
+  else:
+    robot = robots.UdpRobot(a.host, a.port)
+  try:
+    rep = loop.run(robot, p, cs, rate=a.rate, seconds=a.seconds, safety=safety, log_path=a.log)
+  finally:
+    robot.close()
+  print(f"mjxwalk hw --backend {a.backend}: {rep['ticks']} ticks at {a.rate:g} Hz, {rep['steps']} heel strikes, "
+        f"stop: {rep['stop_reason'] or 'time'}")
+  print(f"  controller tick (CPU jit): p50 {rep['tick_p50_us']:.1f} us, p99 {rep['tick_p99_us']:.1f} us, "
+        f"max {rep['tick_max_us']:.1f} us")
+  print(f"  loop jitter: p50 {rep['jitter_p50_us']:.1f} us, p99 {rep['jitter_p99_us']:.1f} us, "
+        f"max {rep['jitter_max_us']:.1f} us; missed ticks {rep['missed_ticks']}; watchdog trips {rep['watchdog_trips']}")
+  if rep["link"]:
+    print(f"  link: {rep['link']}")
+  if a.json:
+    write_json(a.json, rep)
+  return 0 if not rep["fell"] else 1
+
+
+def cmd_robot_sim(a):
+  from mjxwalk import biped, walk
+  from mjxwalk.hardware import sim_server
+  m = biped.load_model()
+  _, qpos, qvel = walk.start(m, walk.default_params())
+  print(f"robot-sim: MuJoCo C biped at {a.rate:g} Hz on udp://{a.host}:{a.port}, waiting for a client", flush=True)
+  stats = sim_server.serve(a.port, a.host, a.rate, a.seconds, a.watchdog_ms / 1000.0, qpos, qvel, wait_s=a.wait)
+  print(f"robot-sim: {stats}")
+  return 0
+
+
 def build_parser():
   ap = argparse.ArgumentParser(prog="mjxwalk", description=__doc__.splitlines()[0] if __doc__ else None)
   sub = ap.add_subparsers(dest="cmd", required=True)
@@ -237,6 +277,31 @@ def build_parser():
   b.add_argument("--json", default=None, metavar="FILE")
   b.add_argument("--plot", default=None, metavar="PNG")
   b.set_defaults(fn=cmd_bench)
+  hw = sub.add_parser("hw", help="run the controller tick by tick against a robot (1 kHz, CPU jit)")
+  hw.add_argument("--backend", choices=("mujoco", "udp"), default="mujoco")
+  hw.add_argument("--rate", type=positive_float("--rate"), default=1000.0, help="Hz")
+  hw.add_argument("--seconds", type=positive_float("--seconds"), default=20.0)
+  hw.add_argument("--host", default="127.0.0.1", help="UDP robot address")
+  hw.add_argument("--port", type=int, default=47010)
+  hw.add_argument("--watchdog-ms", type=positive_float("--watchdog-ms"), default=20.0)
+  hw.add_argument("--safe", choices=("zero", "damping"), default="damping", help="the safe output")
+  hw.add_argument("--on-fault", choices=("stop", "recover"), default="recover")
+  hw.add_argument("--no-reset", action="store_true")
+  hw.add_argument("--weights", default=None)
+  hw.add_argument("--log", default=None, metavar="NPZ", help="every tick's sensors, commands and timing")
+  hw.add_argument("--json", default=None, metavar="FILE")
+  hw.add_argument("--cpu", type=int, default=None, help="core to pin the loop to (default: the last)")
+  hw.set_defaults(fn=cmd_hw)
+
+  rs = sub.add_parser("robot-sim", help="a simulated robot (MuJoCo C, 1 kHz) behind the UDP robot link")
+  rs.add_argument("--port", type=int, default=47010)
+  rs.add_argument("--host", default="127.0.0.1", help="bind address (default: loopback only)")
+  rs.add_argument("--rate", type=positive_float("--rate"), default=1000.0)
+  rs.add_argument("--seconds", type=positive_float("--seconds"), default=None, help="robot time, then exit")
+  rs.add_argument("--watchdog-ms", type=positive_float("--watchdog-ms"), default=50.0)
+  rs.add_argument("--wait", type=positive_float("--wait"), default=60.0, help="s to wait for a client")
+  rs.add_argument("--cpu", type=int, default=0, help="core to pin the simulator to")
+  rs.set_defaults(fn=cmd_robot_sim)
   return ap
 
 
@@ -251,9 +316,28 @@ def use_all_cpu_cores():
     os.environ["XLA_FLAGS"] = f"{flags} --xla_force_host_platform_device_count={n}".strip()
 
 
+def pin_to_one_core(core=None):
+  """Pins this process (and the threads XLA starts later) to one core: for a 1 kHz loop, XLA's
+  thread pool handing tiny ops between cores costs more than the ops (p50 ~140 us -> ~30 us here)."""
+  if hasattr(os, "sched_setaffinity"):
+    cores = sorted(os.sched_getaffinity(0))
+    target = {cores[-1] if core is None else core}
+    tids = os.listdir("/proc/self/task") if os.path.isdir("/proc/self/task") else ["0"]
+    for tid in tids:  # threads already started (XLA's pools) as well as this one
+      try:
+        os.sched_setaffinity(int(tid), target)
+      except OSError:
+        pass
+
+
 def main(argv=None):
-  use_all_cpu_cores()
   args = build_parser().parse_args(argv)
+  if args.cmd in ("hw", "robot-sim"):
+    pin_to_one_core(getattr(args, "cpu", None))
+    import jax
+    jax.config.update("jax_cpu_enable_async_dispatch", False)  # run each tick on this thread
+  else:
+    use_all_cpu_cores()
   from mjxwalk.demo import DemoError
   from mjxwalk.spec import SpecError
   from mjxwalk.sweep import SweepError

@@ -58,7 +58,7 @@ def forcing(p: DMPParams, phi, r):
   """f(v~, phi) of Eq. (5) for each joint. phi, r: (J,) -> (J,)."""
   psi = kernels(phi, p.c, p.h)  # (J, N)
   v = amplitude_signal(phi, r)  # (J, 2)
-  local = jnp.einsum("jnk,jk->jn", p.w, v)
+  local = jnp.sum(p.w * v[:, None, :], axis=-1)  # (J, N); elementwise, so XLA CPU fuses it
   return jnp.sum(psi * local, axis=-1) / jnp.sum(psi, axis=-1)
 
 

@@ -1,0 +1,172 @@
+"""The 1 kHz control loop: the same `controller_step` as the MJX rollouts, jitted for the CPU."""
+
+import dataclasses
+import gc
+import json
+import os
+import time
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+from jax.flatten_util import ravel_pytree
+
+from mjxwalk import controller
+from mjxwalk.controller import Sensors
+
+
+@dataclasses.dataclass(frozen=True)
+class Safety:
+  """Safety settings.
+
+  watchdog_s: sensor data older than this (none valid since) trips the watchdog; safe: the safe
+  output, "zero" (zero torque) or "damping" (tau = -damping * dq); on_fault: "stop" ends the run
+  at a watchdog trip, "recover" resumes control when valid data returns; joint_limits: (4, 2)
+  rad, leaving them stops the run; damping: N m s/rad.
+  """
+
+  watchdog_s: float = 0.02
+  safe: str = "damping"
+  on_fault: str = "recover"
+  joint_limits: tuple = ((-1.5, 1.5), (-0.1, 2.2), (-1.5, 1.5), (-0.1, 2.2))
+  damping: float = 0.5
+
+  def __post_init__(self):
+    if self.safe not in ("zero", "damping"):
+      raise ValueError(f"safe must be 'zero' or 'damping', got {self.safe!r}")
+    if self.on_fault not in ("stop", "recover"):
+      raise ValueError(f"on_fault must be 'stop' or 'recover', got {self.on_fault!r}")
+    if not self.watchdog_s > 0:
+      raise ValueError(f"watchdog_s must be > 0, got {self.watchdog_s!r}")
+
+
+def make_step(p: controller.ControllerParams, cs: controller.ControllerState):
+  """controller_step with the parameters compiled in, jitted for the CPU, on flat arrays.
+
+  Returns (step, flat0, unravel): step(flat_state, sensors (11,) = [t, q (4), dq (4), contact
+  (2)]) -> (flat_state, out (12,) = [tau (4), q_des (4), phi_ref, strike (2), heel strikes]).
+  One array in and out instead of the state's pytree keeps the per-tick dispatch small.
+  """
+  cpu = jax.devices("cpu")[0]
+  p = jax.device_put(p, cpu)
+  flat0, unravel = ravel_pytree(cs)
+
+  def step(flat, x):
+    sens = Sensors(time=x[0], q=x[1:5], dq=x[5:9], contact=x[9:11] > 0.5)
+    s, tau = controller.controller_step(p, unravel(flat), sens)
+    c = s.cpg
+    out = jnp.concatenate([tau, s.q_des, c.phi_ref[None], c.strike.astype(tau.dtype), c.n[None].astype(tau.dtype)])
+    return ravel_pytree(s)[0], out
+
+  return jax.jit(step, device=cpu), jax.device_put(flat0, cpu), unravel
+
+
+def run(robot, p: controller.ControllerParams, cs: controller.ControllerState, rate: float = 1000.0,
+        seconds: float = 20.0, safety: Safety = Safety(), log_path: str = None, realtime: bool = True) -> dict:
+  """Runs the loop for `seconds` (ticks = rate * seconds) and returns its report.
+
+  Each tick: read the sensors (waiting at most the watchdog for a self-paced robot), call the
+  jitted controller, clamp, write the torques. Without fresh data past the watchdog, or beyond a
+  joint limit, or after a fall, the robot gets the safe output. Ctrl-C stops with a safe command.
+  """
+  step, flat, unravel = make_step(p, cs)
+  tau_max = np.asarray(p.tau_max, np.float64)
+  lim = np.asarray(safety.joint_limits, np.float64)
+  period = 1.0 / rate
+  n = int(round(seconds * rate))
+  # Compile (and warm up) before the loop, on the real first reading.
+  first = robot.read(timeout=1.0)
+  if first is None:
+    raise RuntimeError("no sensor data from the robot within 1 s")
+  x = np.zeros(11, np.float32)
+  pack = lambda t, q, dq, c: (x.__setitem__(0, t), x.__setitem__(slice(1, 5), q), x.__setitem__(slice(5, 9), dq),
+                              x.__setitem__(slice(9, 11), c), x)[-1]
+  for _ in range(3):
+    jax.block_until_ready(step(flat, pack(*first)))
+  out = np.zeros(12)
+  log = {k: np.zeros((n,) + sh, dt) for k, sh, dt in (
+      ("t", (), np.float64), ("q", (4,), np.float32), ("dq", (4,), np.float32), ("contact", (2,), bool),
+      ("tau", (4,), np.float32), ("q_des", (4,), np.float32), ("phi_ref", (), np.float32),
+      ("safe", (), bool), ("compute_us", (), np.float32), ("jitter_us", (), np.float32),
+      ("strike", (2,), bool))}
+  compute, jitter, missed, trips, stop_reason = [], [], 0, 0, None
+  last_good = time.perf_counter()
+  tripped = False
+  reading = first
+  gc.collect()
+  gc.disable()  # no collector pauses inside the loop
+  t0 = time.perf_counter()
+  k = 0
+  try:
+    for k in range(n):
+      target = t0 + k * period
+      if realtime and not robot.self_paced:
+        while time.perf_counter() < target:  # spin: sleeping lets the core idle, and waking costs ~150 us
+          pass
+      start = time.perf_counter()
+      late = start - target
+      jitter.append(late)
+      if late > period and not robot.self_paced:  # overrun: count the ticks lost, re-phase from now
+        missed += int(late // period)
+        t0 += late
+      if k > 0:
+        reading = robot.read(timeout=safety.watchdog_s if robot.self_paced else 0.0)
+      now = time.perf_counter()
+      safe = False
+      if reading is None:
+        if now - last_good > safety.watchdog_s:
+          safe = True
+          if not tripped:
+            trips += 1
+            tripped = True
+          if safety.on_fault == "stop":
+            stop_reason = "watchdog"
+      else:
+        t, q, dq, c = reading
+        last_good = now
+        tripped = False
+        if np.any(q < lim[:, 0]) or np.any(q > lim[:, 1]):
+          safe, stop_reason = True, "joint_limit"
+        elif robot.fallen:
+          safe, stop_reason = True, "fall"
+      if not safe:
+        tc = time.perf_counter()
+        flat, out_j = step(flat, pack(t, q, dq, c))
+        out = np.asarray(out_j)
+        tau = np.clip(out[:4].astype(np.float64), -tau_max, tau_max)
+        compute.append(time.perf_counter() - tc)
+      else:
+        dq_now = reading[2] if reading is not None else np.zeros(4)
+        tau = np.zeros(4) if safety.safe == "zero" else np.clip(-safety.damping * np.asarray(dq_now), -tau_max, tau_max)
+      robot.write(tau, safe=safe)
+      if reading is not None:
+        log["t"][k], log["q"][k], log["dq"][k], log["contact"][k] = reading[0], reading[1], reading[2], reading[3]
+      log["tau"][k], log["safe"][k] = tau, safe
+      log["q_des"][k], log["phi_ref"][k], log["strike"][k] = out[4:8], out[8], out[9:11] > 0.5
+      log["compute_us"][k] = compute[-1] * 1e6 if not safe and compute else np.nan
+      log["jitter_us"][k] = late * 1e6
+      if stop_reason:
+        break
+  except KeyboardInterrupt:
+    stop_reason = "interrupted"
+    robot.write(np.zeros(4), safe=True)
+  gc.enable()
+  ticks = k + 1
+  cs = unravel(flat)
+  log = {key: v[:ticks] for key, v in log.items()}
+  c_us = np.array(compute) * 1e6
+  j_us = np.array(jitter) * 1e6
+  report = dict(
+      backend=type(robot).__name__, rate_hz=rate, seconds=seconds, ticks=ticks, steps=int(np.asarray(cs.cpg.n)),
+      fell=stop_reason == "fall", stop_reason=stop_reason, watchdog_trips=trips, safe_ticks=int(log["safe"].sum()),
+      tick_p50_us=float(np.percentile(c_us, 50)) if c_us.size else None,
+      tick_p99_us=float(np.percentile(c_us, 99)) if c_us.size else None,
+      tick_max_us=float(c_us.max()) if c_us.size else None,
+      jitter_p50_us=float(np.percentile(j_us, 50)), jitter_p99_us=float(np.percentile(j_us, 99)),
+      jitter_max_us=float(j_us.max()), missed_ticks=int(missed), link=dict(getattr(robot, "stats", {})))
+  if log_path:
+    os.makedirs(os.path.dirname(os.path.abspath(log_path)) or ".", exist_ok=True)
+    tmp = os.path.join(os.path.dirname(os.path.abspath(log_path)), "." + os.path.basename(log_path) + ".tmp.npz")
+    np.savez(tmp, report=np.array(json.dumps(report)), **log)
+    os.replace(tmp, log_path)
+  return report

@@ -1,0 +1,107 @@
+"""Robot backends: MuJoCo C in process, and a robot process over UDP."""
+
+import socket
+import time
+
+import mujoco
+import numpy as np
+
+from mjxwalk import biped
+from mjxwalk.hardware import protocol
+
+
+class MujocoRobot:
+  """The biped in MuJoCo C, in this process: each `write` applies torques and steps the physics.
+
+  Its clock is simulation time, so a run matches the MJX rollout of the same start tick for tick.
+  The loop paces it against the wall clock.
+  """
+
+  self_paced = False
+
+  def __init__(self, qpos, qvel, model: str = "biped.xml"):
+    self.m = biped.load_model(model)
+    self.ix = biped.Index.of(self.m)
+    self.d = mujoco.MjData(self.m)
+    self.d.qpos[:], self.d.qvel[:] = qpos, qvel
+    mujoco.mj_forward(self.m, self.d)
+    self._q, self._dq, self._touch = list(self.ix.q), list(self.ix.dq), list(self.ix.touch)
+    self.gear = np.array(self.ix.gear)
+    self.stats = dict(rejected=0)
+
+  def read(self, timeout: float):
+    """(t, q, dq, contact) now; never late."""
+    d = self.d
+    return float(d.time), d.qpos[self._q].copy(), d.qvel[self._dq].copy(), d.sensordata[self._touch] > 0
+
+  def write(self, tau, safe: bool = False):
+    self.d.ctrl[:] = 0.0 if safe else np.asarray(tau) / self.gear
+    mujoco.mj_step(self.m, self.d)
+
+  @property
+  def fallen(self):
+    q = self.d.qpos
+    return bool(biped.hip_height(self.ix, q) < biped.FALL_HIP_HEIGHT or abs(biped.torso_pitch(self.ix, q)) > biped.FALL_PITCH)
+
+  def pose(self):
+    """(hip height, pitch, x) for logs (a real robot reports none: None)."""
+    return biped.hip_height(self.ix, self.d.qpos), biped.torso_pitch(self.ix, self.d.qpos), self.d.qpos[self.ix.root_x]
+
+  def close(self):
+    pass
+
+
+class UdpRobot:
+  """A robot process speaking the mjxwalk link (hardware/protocol.py) on UDP.
+
+  `read` waits up to `timeout` s for the next valid sensor packet and returns None if none came;
+  bad packets (size, magic, version, checksum, non-finite) and stale ones (duplicate or older
+  seq) are dropped and counted in `stats`. The robot's sensor stream paces the loop.
+  """
+
+  self_paced = True
+
+  def __init__(self, host: str = "127.0.0.1", port: int = 47010, bind_port: int = 0):
+    self.addr = (host, port)
+    self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    self.sock.bind(("127.0.0.1" if host in ("127.0.0.1", "localhost") else "0.0.0.0", bind_port))
+    self.last_seq = None
+    self.fallen = False
+    self.stats = dict(received=0, rejected=0, stale=0, corrupt=0)
+    self.sock.sendto(protocol.pack_command(0, time.monotonic(), np.zeros(4), safe=True), self.addr)  # hello
+
+  def read(self, timeout: float):
+    deadline = time.perf_counter() + timeout
+    while True:
+      left = deadline - time.perf_counter()
+      if left <= 0:
+        return None
+      self.sock.settimeout(left)
+      try:
+        data, _ = self.sock.recvfrom(256)
+      except (socket.timeout, BlockingIOError):
+        return None
+      try:
+        seq, t, q, dq, contact, flags = protocol.unpack_sensors(data)
+      except protocol.PacketError:
+        self.stats["rejected"] += 1
+        self.stats["corrupt"] += 1
+        continue
+      if self.last_seq is not None and not 0 < ((seq - self.last_seq) & 0xFFFFFFFF) < 0x80000000:
+        self.stats["rejected"] += 1
+        self.stats["stale"] += 1
+        continue
+      self.last_seq = seq
+      self.stats["received"] += 1
+      self.fallen = bool(flags & protocol.FLAG_FALLEN)
+      return t, q, dq, contact
+
+  def write(self, tau, safe: bool = False):
+    self.sock.sendto(protocol.pack_command(self.last_seq or 0, time.monotonic(), tau, safe), self.addr)
+
+  def pose(self):
+    """The link carries no pose; the robot reports a fall in its flags instead."""
+    return None
+
+  def close(self):
+    self.sock.close()

@@ -1,0 +1,88 @@
+"""`mjxwalk robot-sim`: the biped simulated with MuJoCo C at 1 kHz behind the UDP robot link.
+
+Each tick it sends a sensor packet to the client (the address of the first command packet it
+got), collects commands until the tick's deadline, applies the newest valid one (clamped to the
+torque limits), and steps the physics. No valid command for `watchdog_s` means zero torque.
+"""
+
+import socket
+import time
+
+import mujoco
+import numpy as np
+
+from mjxwalk import biped
+from mjxwalk.hardware import protocol
+
+
+def serve(port: int = 47010, host: str = "127.0.0.1", rate: float = 1000.0, seconds: float = None,
+          watchdog_s: float = 0.05, qpos=None, qvel=None, model: str = "biped.xml", realtime: bool = True,
+          wait_s: float = 30.0, faults=None):
+  """Serves until `seconds` of robot time pass (None: forever) or Ctrl-C. Returns its stats.
+
+  faults: optional callable(seq, packet bytes) -> list of datagrams to send instead (tests use it
+  to drop, delay, duplicate, reorder and corrupt packets).
+  """
+  m = biped.load_model(model)
+  ix = biped.Index.of(m)
+  d = mujoco.MjData(m)
+  if qpos is not None:
+    d.qpos[:], d.qvel[:] = qpos, qvel
+  mujoco.mj_forward(m, d)
+  sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+  sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+  sock.bind((host, port))
+  sock.settimeout(wait_s)
+  stats = dict(ticks=0, commands=0, rejected=0, watchdog_ticks=0, fell=False)
+  try:
+    data, client = sock.recvfrom(256)  # hello: any command packet
+  except socket.timeout:
+    sock.close()
+    raise RuntimeError(f"robot-sim: no client within {wait_s} s") from None
+  gear, tau_max = np.array(ix.gear), np.array(ix.tau_max)
+  q_i, dq_i, touch = list(ix.q), list(ix.dq), list(ix.touch)
+  tau, t_cmd = np.zeros(4), time.perf_counter()
+  period = 1.0 / rate
+  t0 = time.perf_counter()
+  seq = 0
+  try:
+    while seconds is None or d.time < seconds:
+      fallen = bool(biped.hip_height(ix, d.qpos) < biped.FALL_HIP_HEIGHT or abs(d.qpos[ix.pitch]) > biped.FALL_PITCH)
+      stats["fell"] |= fallen
+      pkt = protocol.pack_sensors(seq, d.time, d.qpos[q_i], d.qvel[dq_i], d.sensordata[touch] > 0,
+                                  protocol.FLAG_FALLEN if fallen else 0)
+      for out in (faults(seq, pkt) if faults else [pkt]):
+        sock.sendto(out, client)
+      deadline = t0 + (seq + 1) * period
+      got = False
+      while True:
+        left = deadline - time.perf_counter() if realtime else (0.002 if not got else 0.0)
+        if left <= 0:
+          break
+        sock.settimeout(left)
+        try:
+          data, _ = sock.recvfrom(256)
+        except (socket.timeout, BlockingIOError):
+          break
+        try:
+          cseq, _, ctau, safe = protocol.unpack_command(data)
+        except protocol.PacketError:
+          stats["rejected"] += 1
+          continue
+        stats["commands"] += 1
+        tau, t_cmd, got = (np.zeros(4) if safe else np.clip(ctau, -tau_max, tau_max)), time.perf_counter(), True
+        if cseq == seq and not realtime:
+          break
+      if time.perf_counter() - t_cmd > watchdog_s:
+        tau = np.zeros(4)
+        stats["watchdog_ticks"] += 1
+      d.ctrl[:] = tau / gear
+      mujoco.mj_step(m, d)
+      seq += 1
+      stats["ticks"] = seq
+  except KeyboardInterrupt:
+    pass
+  finally:
+    sock.close()
+  stats["x"] = float(d.qpos[ix.root_x])
+  return stats

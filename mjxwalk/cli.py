@@ -300,7 +300,6 @@ def build_parser():
   rs.add_argument("--seconds", type=positive_float("--seconds"), default=None, help="robot time, then exit")
   rs.add_argument("--watchdog-ms", type=positive_float("--watchdog-ms"), default=50.0)
   rs.add_argument("--wait", type=positive_float("--wait"), default=60.0, help="s to wait for a client")
-  rs.add_argument("--cpu", type=int, default=0, help="core to pin the simulator to")
   rs.set_defaults(fn=cmd_robot_sim)
   return ap
 
@@ -332,11 +331,11 @@ def pin_to_one_core(core=None):
 
 def main(argv=None):
   args = build_parser().parse_args(argv)
-  if args.cmd in ("hw", "robot-sim"):
-    pin_to_one_core(getattr(args, "cpu", None))
+  if args.cmd == "hw":
+    pin_to_one_core(args.cpu)
     import jax
     jax.config.update("jax_cpu_enable_async_dispatch", False)  # run each tick on this thread
-  else:
+  elif args.cmd != "robot-sim":
     use_all_cpu_cores()
   from mjxwalk.demo import DemoError
   from mjxwalk.spec import SpecError

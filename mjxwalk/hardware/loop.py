@@ -58,7 +58,7 @@ def make_step(p: controller.ControllerParams, cs: controller.ControllerState):
     out = jnp.concatenate([tau, s.q_des, c.phi_ref[None], c.strike.astype(tau.dtype), c.n[None].astype(tau.dtype)])
     return ravel_pytree(s)[0], out
 
-  return jax.jit(step, device=cpu), jax.device_put(flat0, cpu), unravel
+  return jax.jit(step), jax.device_put(flat0, cpu), unravel  # runs where its committed input lives: the CPU
 
 
 def run(robot, p: controller.ControllerParams, cs: controller.ControllerState, rate: float = 1000.0,
@@ -74,15 +74,11 @@ def run(robot, p: controller.ControllerParams, cs: controller.ControllerState, r
   lim = np.asarray(safety.joint_limits, np.float64)
   period = 1.0 / rate
   n = int(round(seconds * rate))
-  # Compile (and warm up) before the loop, on the real first reading.
-  first = robot.read(timeout=1.0)
-  if first is None:
-    raise RuntimeError("no sensor data from the robot within 1 s")
   x = np.zeros(11, np.float32)
   pack = lambda t, q, dq, c: (x.__setitem__(0, t), x.__setitem__(slice(1, 5), q), x.__setitem__(slice(5, 9), dq),
                               x.__setitem__(slice(9, 11), c), x)[-1]
-  for _ in range(3):
-    jax.block_until_ready(step(flat, pack(*first)))
+  for _ in range(3):  # compile and warm up before the robot is contacted: no compile in the loop
+    jax.block_until_ready(step(flat, x))
   out = np.zeros(12)
   log = {k: np.zeros((n,) + sh, dt) for k, sh, dt in (
       ("t", (), np.float64), ("q", (4,), np.float32), ("dq", (4,), np.float32), ("contact", (2,), bool),
@@ -90,12 +86,15 @@ def run(robot, p: controller.ControllerParams, cs: controller.ControllerState, r
       ("safe", (), bool), ("compute_us", (), np.float32), ("jitter_us", (), np.float32),
       ("strike", (2,), bool))}
   compute, jitter, missed, trips, stop_reason = [], [], 0, 0, None
-  last_good = time.perf_counter()
   tripped = False
-  reading = first
   gc.collect()
   gc.disable()  # no collector pauses inside the loop
-  t0 = time.perf_counter()
+  first = robot.read(timeout=1.0)
+  if first is None:
+    gc.enable()
+    raise RuntimeError("no sensor data from the robot within 1 s")
+  reading = first
+  t0 = prev_start = last_good = time.perf_counter()
   k = 0
   try:
     for k in range(n):
@@ -105,6 +104,9 @@ def run(robot, p: controller.ControllerParams, cs: controller.ControllerState, r
           pass
       start = time.perf_counter()
       late = start - target
+      if robot.self_paced:  # paced by the robot's packets: jitter is the arrival interval's error
+        late = (start - prev_start - period) if k > 0 else 0.0
+      prev_start = start
       jitter.append(late)
       if late > period and not robot.self_paced:  # overrun: count the ticks lost, re-phase from now
         missed += int(late // period)
@@ -156,12 +158,11 @@ def run(robot, p: controller.ControllerParams, cs: controller.ControllerState, r
   log = {key: v[:ticks] for key, v in log.items()}
   c_us = np.array(compute) * 1e6
   j_us = np.array(jitter) * 1e6
+  pct = lambda a, q: float(np.percentile(a, q)) if a.size else float("nan")
   report = dict(
       backend=type(robot).__name__, rate_hz=rate, seconds=seconds, ticks=ticks, steps=int(np.asarray(cs.cpg.n)),
       fell=stop_reason == "fall", stop_reason=stop_reason, watchdog_trips=trips, safe_ticks=int(log["safe"].sum()),
-      tick_p50_us=float(np.percentile(c_us, 50)) if c_us.size else None,
-      tick_p99_us=float(np.percentile(c_us, 99)) if c_us.size else None,
-      tick_max_us=float(c_us.max()) if c_us.size else None,
+      tick_p50_us=pct(c_us, 50), tick_p99_us=pct(c_us, 99), tick_max_us=pct(c_us, 100),
       jitter_p50_us=float(np.percentile(j_us, 50)), jitter_p99_us=float(np.percentile(j_us, 99)),
       jitter_max_us=float(j_us.max()), missed_ticks=int(missed), link=dict(getattr(robot, "stats", {})))
   if log_path:

@@ -1,6 +1,6 @@
 """The mjxwalk robot link, version 1: two fixed-size little-endian UDP datagrams.
 
-Sensor packet, robot -> controller (58 bytes):
+Sensor packet, robot -> controller (60 bytes):
   magic b"MJXS" | version u8 = 1 | flags u8 (bit 0: robot in safe mode, bit 1: fallen) | reserved u16 |
   seq u32 (increments by 1 per robot tick) | t f64 (robot clock, s) | q 4 x f32 (rad) |
   dq 4 x f32 (rad/s) | contact u8 (bit 0 left sole, bit 1 right) | pad 3 bytes | crc32 u32
@@ -56,11 +56,11 @@ def pack_sensors(seq: int, t: float, q, dq, contact, flags: int = 0) -> bytes:
 def unpack_sensors(data: bytes):
   """(seq, t, q (4,), dq (4,), contact (2,) bool, flags)."""
   v = _SENSOR.unpack(_open(data, SENSOR_SIZE, SENSOR_MAGIC, "sensor packet"))
-  bits = v[13]
-  q, dq = np.array(v[5:9], np.float32), np.array(v[9:13], np.float32)
-  if not (np.all(np.isfinite(q)) and np.all(np.isfinite(dq)) and np.isfinite(v[4])):
+  seq, t, bits = v[4], v[5], v[14]
+  q, dq = np.array(v[6:10], np.float32), np.array(v[10:14], np.float32)
+  if not (np.all(np.isfinite(q)) and np.all(np.isfinite(dq)) and np.isfinite(t)):
     raise PacketError("sensor packet: non-finite value")
-  return v[3], v[4], q, dq, np.array([bits & 1, bits & 2], bool), v[2]
+  return seq, t, q, dq, np.array([bits & 1, bits & 2], bool), v[2]
 
 
 def pack_command(seq: int, t: float, tau, safe: bool = False) -> bytes:
@@ -73,4 +73,4 @@ def unpack_command(data: bytes):
   tau = np.array(v[6:10], np.float64)
   if not np.all(np.isfinite(tau)):
     raise PacketError("command packet: non-finite torque")
-  return v[3], v[4], tau, bool(v[2] & FLAG_SAFE)
+  return v[4], v[5], tau, bool(v[2] & FLAG_SAFE)

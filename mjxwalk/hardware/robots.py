@@ -68,19 +68,38 @@ class UdpRobot:
     self.last_seq = None
     self.fallen = False
     self.stats = dict(received=0, rejected=0, stale=0, corrupt=0)
-    self.sock.sendto(protocol.pack_command(0, time.monotonic(), np.zeros(4), safe=True), self.addr)  # hello
+    self.connected = False
+    self.sock.setblocking(False)
 
   def read(self, timeout: float):
+    """The newest valid sensor reading, waiting up to `timeout` s for one; None if none came.
+
+    The first call says hello (a safe command) so the robot starts streaming. Packets queued
+    behind the newest are read and dropped: the controller acts on the freshest data.
+    """
+    if not self.connected:
+      self.sock.sendto(protocol.pack_command(0, time.monotonic(), np.zeros(4), safe=True), self.addr)
+      self.connected = True
+    got = self._recv(timeout)
+    while got is not None:
+      newer = self._recv(0.0)
+      if newer is None:
+        break
+      got = newer
+    return got
+
+  def _recv(self, timeout: float):
+    """Polls (spins) for a valid packet until the deadline: a core kept busy answers in
+    microseconds, while one woken from a blocking wait costs ~150 us (see the README)."""
     deadline = time.perf_counter() + timeout
     while True:
-      left = deadline - time.perf_counter()
-      if left <= 0:
-        return None
-      self.sock.settimeout(left)
       try:
         data, _ = self.sock.recvfrom(256)
-      except (socket.timeout, BlockingIOError):
-        return None
+      except BlockingIOError:
+        if time.perf_counter() >= deadline:
+          return None
+        time.sleep(0)  # yield the GIL (a simulator thread in the same process) without idling
+        continue
       try:
         seq, t, q, dq, contact, flags = protocol.unpack_sensors(data)
       except protocol.PacketError:

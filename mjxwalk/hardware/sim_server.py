@@ -17,11 +17,13 @@ from mjxwalk.hardware import protocol
 
 def serve(port: int = 47010, host: str = "127.0.0.1", rate: float = 1000.0, seconds: float = None,
           watchdog_s: float = 0.05, qpos=None, qvel=None, model: str = "biped.xml", realtime: bool = True,
-          wait_s: float = 30.0, faults=None):
+          wait_s: float = 30.0, faults=None, on_bind=None):
   """Serves until `seconds` of robot time pass (None: forever) or Ctrl-C. Returns its stats.
 
   faults: optional callable(seq, packet bytes) -> list of datagrams to send instead (tests use it
-  to drop, delay, duplicate, reorder and corrupt packets).
+  to drop, delay, duplicate, reorder and corrupt packets). on_bind: called with the bound
+  (host, port) once the socket listens. realtime=False runs in lockstep: each tick waits (up to
+  50 ms) for the command answering its sensor packet instead of for the wall clock.
   """
   m = biped.load_model(model)
   ix = biped.Index.of(m)
@@ -32,6 +34,8 @@ def serve(port: int = 47010, host: str = "127.0.0.1", rate: float = 1000.0, seco
   sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
   sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
   sock.bind((host, port))
+  if on_bind:
+    on_bind(sock.getsockname())
   sock.settimeout(wait_s)
   stats = dict(ticks=0, commands=0, rejected=0, watchdog_ticks=0, fell=False)
   try:
@@ -51,12 +55,14 @@ def serve(port: int = 47010, host: str = "127.0.0.1", rate: float = 1000.0, seco
       stats["fell"] |= fallen
       pkt = protocol.pack_sensors(seq, d.time, d.qpos[q_i], d.qvel[dq_i], d.sensordata[touch] > 0,
                                   protocol.FLAG_FALLEN if fallen else 0)
-      for out in (faults(seq, pkt) if faults else [pkt]):
+      outs = faults(seq, pkt) if faults else [pkt]
+      for out in outs:
         sock.sendto(out, client)
-      deadline = t0 + (seq + 1) * period
-      got = False
+      # realtime: collect commands until the tick's wall-clock deadline; lockstep: wait (at most
+      # 50 ms) for the answer to this tick's packet, if it was sent at all.
+      deadline = t0 + (seq + 1) * period if realtime else time.perf_counter() + (0.05 if pkt in outs else 0.0)
       while True:
-        left = deadline - time.perf_counter() if realtime else (0.002 if not got else 0.0)
+        left = deadline - time.perf_counter()
         if left <= 0:
           break
         sock.settimeout(left)
@@ -70,7 +76,7 @@ def serve(port: int = 47010, host: str = "127.0.0.1", rate: float = 1000.0, seco
           stats["rejected"] += 1
           continue
         stats["commands"] += 1
-        tau, t_cmd, got = (np.zeros(4) if safe else np.clip(ctau, -tau_max, tau_max)), time.perf_counter(), True
+        tau, t_cmd = (np.zeros(4) if safe else np.clip(ctau, -tau_max, tau_max)), time.perf_counter()
         if cseq == seq and not realtime:
           break
       if time.perf_counter() - t_cmd > watchdog_s:

@@ -1,0 +1,156 @@
+"""Hardware adapter: the link protocol, the in-process loop against MJX, UDP with injected faults."""
+
+import socket
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from mjxwalk import cli, walk
+from mjxwalk.hardware import loop, protocol, robots, sim_server
+
+IN_PROCESS_Q_TOL = 2e-3  # rad: in-process MuJoCo C loop against the MJX rollout over 0.5 s
+STRIKE_TOL = 0.003  # s: heel-strike times of the two over the first 2.3 s (float32 vs float64 physics)
+
+
+def free_port():
+  with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+    s.bind(("127.0.0.1", 0))
+    return s.getsockname()[1]
+
+
+def test_protocol_round_trip_and_rejects():
+  pkt = protocol.pack_sensors(7, 1.25, [0.1, 0.2, 0.3, 0.4], [1, 2, 3, 4], [True, False], protocol.FLAG_FALLEN)
+  seq, t, q, dq, c, flags = protocol.unpack_sensors(pkt)
+  assert (seq, t, flags) == (7, 1.25, protocol.FLAG_FALLEN) and list(c) == [True, False]
+  np.testing.assert_allclose(q, [0.1, 0.2, 0.3, 0.4], rtol=1e-6)
+  bad = bytearray(pkt)
+  bad[20] ^= 0x40
+  with pytest.raises(protocol.PacketError, match="checksum"):
+    protocol.unpack_sensors(bytes(bad))
+  with pytest.raises(protocol.PacketError, match="bytes, expected"):
+    protocol.unpack_sensors(pkt[:-1])
+  with pytest.raises(protocol.PacketError, match="magic"):
+    protocol.unpack_sensors(protocol._seal(b"XXXX" + pkt[4:-4]))
+  assert protocol.SENSOR_SIZE == 60 and protocol.COMMAND_SIZE == 40
+  cmd = protocol.pack_command(9, 2.0, [1.0, -2.0, 3.0, -4.0], safe=True)
+  assert protocol.unpack_command(cmd)[0] == 9 and protocol.unpack_command(cmd)[3] is True
+  nan = protocol.pack_command(9, 2.0, [np.nan, 0, 0, 0])
+  with pytest.raises(protocol.PacketError, match="non-finite"):
+    protocol.unpack_command(nan)
+
+
+@pytest.fixture(scope="module")
+def controller_and_start(model):
+  p = walk.default_params()
+  cs, qpos, qvel = walk.start(model, p)
+  return p, cs, qpos, qvel
+
+
+def test_in_process_loop_matches_mjx(controller_and_start, short_trace, walk_with_reset):
+  """The jitted controller ticking MuJoCo C in process retraces the MJX rollout of the same start."""
+  p, cs, qpos, qvel = controller_and_start
+  rep_log = "/tmp/_mjxwalk_hw_test.npz"
+  rep = loop.run(robots.MujocoRobot(qpos, qvel), p, cs, seconds=3.0, realtime=False, log_path=rep_log)
+  assert rep["ticks"] == 3000 and not rep["fell"]
+  log = np.load(rep_log, allow_pickle=False)
+  _, tr = short_trace
+  # log row k holds the sensors read at tick k (state after k steps); trace row k the state after k + 1
+  err = np.max(np.abs(log["q"][1:501] - tr["q"][:500]))
+  assert err < IN_PROCESS_Q_TOL, err
+  # a strike is seen in the sensors of tick k and stamped t_k; MJX stamps it after the step, t_k + dt
+  strikes_hw = log["t"][np.flatnonzero(log["strike"].any(axis=1))] + 0.001
+  strikes_mjx = walk_with_reset.strike_t[walk_with_reset.strike_t < 2.3]
+  assert len(strikes_hw) >= len(strikes_mjx) >= 5
+  np.testing.assert_allclose(strikes_hw[:len(strikes_mjx)], strikes_mjx, atol=STRIKE_TOL)
+
+
+def run_udp(p, cs, qpos, qvel, seconds, faults=None, safety=loop.Safety(), realtime=False):
+  port = free_port()
+  out = {}
+  bound = threading.Event()
+  th = threading.Thread(target=lambda: out.update(sim_server.serve(
+      port, "127.0.0.1", seconds=seconds + 0.5, qpos=qpos, qvel=qvel, realtime=realtime, faults=faults,
+      wait_s=30, on_bind=lambda addr: (out.update(addr=addr), bound.set()))), daemon=True)
+  th.start()
+  bound.wait(10)
+  robot = robots.UdpRobot("127.0.0.1", port)
+  try:
+    rep = loop.run(robot, p, cs, seconds=seconds, safety=safety, log_path="/tmp/_mjxwalk_udp_test.npz")
+  finally:
+    robot.close()
+  th.join(30)
+  return rep, out, np.load("/tmp/_mjxwalk_udp_test.npz", allow_pickle=False)
+
+
+def test_udp_faults_never_crash_and_are_counted(controller_and_start):
+  """Dropped, delayed, duplicated, reordered and corrupted sensor packets: rejected, counted, walking on."""
+  p, cs, qpos, qvel = controller_and_start
+  held = {}
+
+  def faults(seq, pkt):
+    if seq % 97 == 5:
+      return []  # dropped
+    if seq % 89 == 7:
+      return [pkt, pkt]  # duplicated
+    if seq % 83 == 9:
+      bad = bytearray(pkt)
+      bad[30] ^= 0xFF
+      return [bytes(bad), pkt]  # corrupted, then the good one
+    if seq % 79 == 11:
+      held["r"] = pkt
+      return []  # held back: sent after the next one (reordered)
+    if "r" in held:
+      return [pkt, held.pop("r")]
+    if seq % 71 == 13:
+      held.setdefault("late", []).append((seq + 30, pkt))
+      return [pkt]
+    late = [x for s, x in held.get("late", []) if s == seq]
+    return [pkt] + late  # delayed copies arrive 30 ticks late
+  rep, sim, log = run_udp(p, cs, qpos, qvel, 8.0, faults)
+  link = rep["link"]
+  assert link["corrupt"] >= 5 and link["stale"] >= 10  # duplicates, reordered and late packets
+  assert rep["stop_reason"] is None and not rep["fell"] and rep["steps"] >= 14
+  assert sim["addr"][0] == "127.0.0.1"
+
+
+def test_watchdog_trips_and_recovers(controller_and_start):
+  """100 ms without sensor data: the safe command within the watchdog bound, then control resumes."""
+  p, cs, qpos, qvel = controller_and_start
+  gap = range(1500, 1600)
+
+  def faults(seq, pkt):
+    if seq in gap:
+      time.sleep(0.001)  # lockstep: hold the robot's clock to the wall clock through the gap
+      return []
+    return [pkt]
+  rep, _, log = run_udp(p, cs, qpos, qvel, 3.0, faults,
+                        safety=loop.Safety(watchdog_s=0.02, safe="zero", on_fault="recover"))
+  assert rep["watchdog_trips"] >= 1
+  safe = np.flatnonzero(log["safe"])
+  assert abs(log["t"][safe[0] - 1] - 1.499) < 0.002  # the trip follows the last reading before the gap
+  assert safe.size > 0 and np.all(log["tau"][safe] == 0.0)
+  assert rep["ticks"] > safe[-1] + 100  # it went on after the gap
+  assert not log["safe"][safe[-1] + 2:].any()
+
+
+def test_watchdog_stop_policy(controller_and_start):
+  p, cs, qpos, qvel = controller_and_start
+  rep, _, _ = run_udp(p, cs, qpos, qvel, 3.0, lambda seq, pkt: [] if seq >= 1000 else [pkt],
+                      safety=loop.Safety(watchdog_s=0.02, on_fault="stop"))
+  assert rep["stop_reason"] == "watchdog" and rep["ticks"] < 1100
+
+
+def test_robot_sim_binds_loopback_by_default():
+  args = cli.build_parser().parse_args(["robot-sim"])
+  assert args.host == "127.0.0.1"
+
+
+def test_safety_config_is_validated():
+  with pytest.raises(ValueError, match="safe must be"):
+    loop.Safety(safe="brake")
+  with pytest.raises(ValueError, match="on_fault must be"):
+    loop.Safety(on_fault="ignore")

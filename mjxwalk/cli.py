@@ -120,6 +120,14 @@ def cmd_sweep(a):
 
 def cmd_figure(a):
   from mjxwalk import plots
+  if a.kind == "hwlog":
+    if not os.path.isfile(a.dir):
+      print(f"mjxwalk figure: error: {a.dir} is not a hardware log (mjxwalk hw --log FILE)", file=sys.stderr)
+      return 2
+    out = a.out or os.path.splitext(a.dir)[0] + ".png"
+    plots.hw_figure(a.dir, out)
+    print(f"wrote {out} (+ .pdf)")
+    return 0
   if not os.path.isdir(a.dir):
     print(f"mjxwalk figure: error: {a.dir} is not a results folder", file=sys.stderr)
     return 2
@@ -251,8 +259,8 @@ def build_parser():
   sw.set_defaults(fn=cmd_sweep)
 
   fg = sub.add_parser("figure", help="draw a figure from a sweep's results folder")
-  fg.add_argument("kind", choices=("fig3", "map", "impulse"))
-  fg.add_argument("dir")
+  fg.add_argument("kind", choices=("fig3", "map", "impulse", "hwlog"))
+  fg.add_argument("dir", help="a sweep's results folder (hwlog: an `mjxwalk hw --log` file)")
   fg.add_argument("--out", default=None, metavar="PNG", help="default: DIR/KIND.png")
   fg.set_defaults(fn=cmd_figure)
 

@@ -315,3 +315,39 @@ def response_figure(m, results: dict, path_png: str, title: str):
     ax.set_xlabel("x [m] (frame k drawn 0.3 k m further on; time above)")
   fig.suptitle(title)
   save(fig, path_png)
+
+
+def hw_figure(log_path: str, path_png: str):
+  """Figs. 9-11 from a hardware-loop log: left-leg joints desired vs actual with heel strikes,
+  torque commands, and stepping period per step."""
+  import json
+  z = np.load(log_path, allow_pickle=False)
+  rep = json.loads(str(z["report"]))
+  t, ok = z["t"], z["t"] > 0
+  strikes = np.flatnonzero(z["strike"].any(axis=1))
+  st, legs = t[strikes], np.where(z["strike"][strikes, 0], 0, 1)
+  end = t[ok][-1]
+  keep = ok & (t >= end - 4.0)
+  fig, axes = plt.subplots(4, 1, figsize=(9, 10), constrained_layout=True)
+  for ax, j, name in ((axes[0], 0, "L-HIP"), (axes[1], 1, "L-KNEE")):
+    ax.plot(t[keep], z["q_des"][keep, j], "--", color="k", lw=1, label="desired")
+    ax.plot(t[keep], z["q"][keep, j], color="tab:red", lw=1.2, label="actual")
+    for ts, leg in zip(st, legs):
+      if leg == biped.LEFT and t[keep][0] <= ts <= end:
+        ax.axvline(ts, color="0.6", lw=0.6, zorder=0)
+    ax.set_ylabel(f"{name} [rad]")
+    ax.legend(fontsize=8, loc="upper right")
+  axes[0].set_title(f"{rep['backend']} at {rep['rate_hz']:g} Hz: tick p50 {rep['tick_p50_us']:.0f} us, "
+                    f"p99 {rep['tick_p99_us']:.0f} us (grey: left heel strikes)")
+  ax = axes[2]
+  ax.plot(t[keep], z["tau"][keep, 0], lw=1, label="L-HIP")
+  ax.plot(t[keep], z["tau"][keep, 1], lw=1, label="L-KNEE")
+  ax.set_ylabel("torque command [N m]")
+  ax.set_xlabel("robot time [s]")
+  ax.legend(fontsize=8, loc="upper right")
+  ax = axes[3]
+  if st.size > 1:
+    ax.plot(np.arange(2, st.size + 1), np.diff(st), "o-", ms=3)
+  ax.set_xlabel("step")
+  ax.set_ylabel("stepping period [s]")
+  save(fig, path_png)

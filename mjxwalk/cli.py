@@ -87,8 +87,7 @@ def cmd_demo(a):
 
 
 def cmd_learn(a):
-  import numpy as np
-  from mjxwalk import demo, dmp
+  from mjxwalk import demo
   t, q = demo.read_csv(a.csv)
   p = demo.learn(t, q, period=a.period, phase0=a.phase0, n_kernels=a.kernels, method=a.method)
   rms = demo_rms(p, t, q, a.period, a.phase0)

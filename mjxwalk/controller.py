@@ -131,11 +131,11 @@ def controller_step(p: ControllerParams, s: ControllerState, sensors: Sensors):
 
 
 def make_params(dmp_params=None, generator: str = "dmp", dt: float = 0.001, **cpg_changes) -> ControllerParams:
-  """Controller parameters with the default gains and CPG; dmp_params defaults to the shipped ones."""
+  """Controller parameters with the default gains and CPG (`walk.default_params` loads the shipped
+  DMP weights; this core module reads no files)."""
   if dmp_params is None:
     if generator == "dmp":
-      from mjxwalk import demo  # the shipped weights; imported late to keep this module I/O free
-      dmp_params = demo.load_weights()
+      raise ValueError("generator 'dmp' needs dmp_params (e.g. mjxwalk.demo.load_weights())")
     else:
       c, h = dmp.kernel_grid(25)
       dmp_params = dmp.DMPParams(w=jnp.zeros((4, 25, 2)), c=c, h=h, y_m=jnp.zeros(4),

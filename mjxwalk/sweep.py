@@ -338,9 +338,7 @@ def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_di
     return take, idx, src
 
   # Start every slot empty, from the first case's snapshot, then fill.
-  init_take = np.ones(n_slots, bool)
-  take, idx, src = take_cases(init_take)
-  empty = None
+  take, idx, src = take_cases(np.ones(n_slots, bool))
   slots = refill(snap_cs, snap_d, _empty_slots(snap_cs, snap_d, n_slots, put), put(np.ones(n_slots, bool)),
                  put(idx.astype(np.int32)), put(cases["gait"][src]), put(cases["phase"][src]),
                  put(cases["force"][src]), put(cases["duration"][src]), steps_after)

@@ -128,13 +128,14 @@ def test_watchdog_trips_and_recovers(controller_and_start):
       return []
     return [pkt]
   rep, _, log = run_udp(p, cs, qpos, qvel, 3.0, faults,
-                        safety=loop.Safety(watchdog_s=0.02, safe="zero", on_fault="recover"))
+                        safety=loop.Safety(watchdog_s=0.03, safe="zero", on_fault="recover"))
   assert rep["watchdog_trips"] >= 1
-  safe = np.flatnonzero(log["safe"])
-  assert abs(log["t"][safe[0] - 1] - 1.499) < 0.002  # the trip follows the last reading before the gap
-  assert safe.size > 0 and np.all(log["tau"][safe] == 0.0)
-  assert rep["ticks"] > safe[-1] + 100  # it went on after the gap
-  assert not log["safe"][safe[-1] + 2:].any()
+  before = int(np.flatnonzero(np.abs(log["t"] - 1.499) < 5e-4)[0])  # the tick of the last reading before the gap
+  after = int(np.flatnonzero(np.abs(log["t"] - 1.600) < 5e-4)[0])  # the first reading after it
+  assert log["safe"][before + 1:after].all()  # every tick in between got the safe command ...
+  assert np.all(log["tau"][before + 1:after] == 0.0)  # ... zero torque
+  assert not log["safe"][after]  # control resumed with the data
+  assert rep["stop_reason"] is None and rep["ticks"] == 3000
 
 
 def test_watchdog_stop_policy(controller_and_start):

@@ -253,7 +253,7 @@ def impulse_map(results_dir: str, path_png: str):
         ax.scatter(res["duration_s"][sel][ok], res["force_N"][sel][ok], s=9, color="tab:green", label="tolerated")
         ax.scatter(res["duration_s"][sel][~ok], res["force_N"][sel][~ok], s=9, color="tab:red", label="fell")
       ds = np.linspace(max(0.01, res["duration_s"].min()), res["duration_s"].max(), 100)
-      for imp in (0.2, 0.5, 1.0):
+      for imp in (1.0, 2.0, 4.0):
         for sgn in (1, -1):
           y = sgn * imp / ds
           m = np.abs(y) <= np.abs(res["force_N"]).max()
@@ -264,7 +264,7 @@ def impulse_map(results_dir: str, path_png: str):
       if c == 0:
         ax.set_ylabel("force [N]")
   axes[0][0].legend(fontsize=7, loc="upper right")
-  fig.suptitle("Which pushes the gait absorbs (dotted: equal impulse 0.2, 0.5, 1.0 N s)")
+  fig.suptitle("Which pushes the gait absorbs (dotted: equal impulse 1, 2, 4 N s)")
   save(fig, path_png)
 
 

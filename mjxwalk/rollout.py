@@ -84,7 +84,7 @@ def init_summary(max_strikes: int, t0, stop_after=2**30) -> Summary:
                  omega_hat=f(0.0), t0=jnp.asarray(t0, f), stop_after=jnp.asarray(stop_after, jnp.int32))
 
 
-def _bookkeep(ix, sm: Summary, cs_old: ControllerState, cs: ControllerState, d) -> Summary:
+def bookkeep(ix, sm: Summary, cs_old: ControllerState, cs: ControllerState, d) -> Summary:
   """Counts steps (heel strikes of the other leg than the last one) and detects the first fall:
   hip or pitch past its limit, no heel strike for NO_STRIKE_LIMIT s, or blown-up physics."""
   c = cs.cpg
@@ -143,7 +143,7 @@ def rollout(m: mjx.Model, ix: biped.Index, p: ControllerParams, cs: ControllerSt
   def tick(carry, _):
     cs, d, sm = carry
     cs_new, d, tau, force = physics_tick(m, ix, p, cs, d, push)
-    sm = _bookkeep(ix, sm, cs, cs_new, d)
+    sm = bookkeep(ix, sm, cs, cs_new, d)
     return (cs_new, d, sm), (tau, force)
 
   def outer(carry, _):

@@ -61,7 +61,7 @@ def settle(m, ix, p: ControllerParams, cs, d, phases, settle_steps: int, window_
   def tick(carry, _):
     cs, d, snap_cs, snap_d, visited, sm = carry
     cs2, d2, _, _ = rollout.physics_tick(m, ix, p, cs, d, rollout.no_push())
-    sm = rollout._bookkeep(ix, sm, cs, cs2, d2)
+    sm = rollout.bookkeep(ix, sm, cs, cs2, d2)
     prev, cur = cs.cpg.phi_ref, cs2.cpg.phi_ref
     delta = jnp.mod(cur - prev, 2 * jnp.pi)
     smooth = jnp.abs(delta - cs.cpg.omega_hat * dt) < 1e-3  # no reset jump on this tick

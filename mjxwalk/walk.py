@@ -89,19 +89,20 @@ def walk(seconds: float = 20.0, generator: str = "dmp", weights=None, vx: float 
 def push_time(phase: float, settle_s: float = 10.0, **cpg_changes) -> float:
   """When phi_ref first advances across `phase` (not jumped over) after settle_s of walking, s.
 
-  The sweep's snapshot rule, on a host-side trace; raises ValueError if the phase is never
-  visited within the stride after settling, or the robot fell.
+  The sweep's own snapshot rule (`sweep.settle`), so a response push starts where the sweep's
+  case at that phase starts; raises ValueError if the robot fell or the phase is not visited.
   """
-  r = walk(settle_s + 1.3, trace_every=1, **cpg_changes)
-  if r.fell:
-    raise ValueError(f"the robot fell at {r.fall_time:.2f} s ({r.fall_cause}) before settling")
-  t, phi, om = r.trace["t"], r.trace["phi_ref"], r.trace["omega_hat"]
-  k0 = int(np.searchsorted(t, settle_s))
-  prev, cur = phi[k0:-1], phi[k0 + 1:]
-  delta = np.mod(cur - prev, 2 * np.pi)
-  smooth = np.abs(delta - om[k0:-1] * 0.001) < 1e-3
-  rel = np.mod(phase - prev, 2 * np.pi)
-  hit = np.flatnonzero(smooth & (rel < delta) & (rel > 0))
-  if hit.size == 0:
+  import jax.numpy as jnp
+  from mjxwalk import sweep  # the sweep engine builds on this module; imported here, not at the top
+  m = biped.load_model()
+  ix = biped.Index.of(m)
+  p = default_params(**cpg_changes)
+  cs, qpos, qvel = start(m, p)
+  mx, dx = rollout.put(m, qpos, qvel)
+  ok, _, snap_d, visited, sm = sweep.settle(mx, ix, p, cs, dx, jnp.array([phase], jnp.float32),
+                                            int(round(settle_s / m.opt.timestep)), 1300)
+  if not bool(ok):
+    raise ValueError(f"the robot fell at {float(sm.fall_time):.2f} s before settling")
+  if not bool(visited[0]):
     raise ValueError(f"phase {phase:g} rad is not visited by steady walking (phi_ref jumps over it)")
-  return float(t[k0 + 1 + hit[0]])
+  return float(snap_d.time[0])

@@ -48,8 +48,13 @@ def test_wrong_joint_count(tmp_path, capsys):
   assert code == 2 and "has 4 columns; expected 5" in text
 
 
+def demo_rows():
+  """50 rows of a valid (if dull) demo CSV: time, 4 joint angles."""
+  return [f"{k * 0.001},0.1,0.2,0.3,0.4" for k in range(50)]
+
+
 def test_nan_in_csv(tmp_path, capsys):
-  rows = [f"{k * 0.001},0.1,0.2,0.3,0.4" for k in range(50)]
+  rows = demo_rows()
   rows[7] = "0.007,0.1,nan,0.3,0.4"
   csv = write(tmp_path / "d.csv", "\n".join(rows) + "\n")
   code, text = run_cli(["learn", csv, "--out", str(tmp_path / "w.json")], capsys)
@@ -57,7 +62,7 @@ def test_nan_in_csv(tmp_path, capsys):
 
 
 def test_non_increasing_time(tmp_path, capsys):
-  rows = [f"{k * 0.001},0.1,0.2,0.3,0.4" for k in range(50)]
+  rows = demo_rows()
   rows[10] = "0.0,0.1,0.2,0.3,0.4"
   csv = write(tmp_path / "d.csv", "\n".join(rows) + "\n")
   code, text = run_cli(["learn", csv, "--out", str(tmp_path / "w.json")], capsys)
@@ -65,8 +70,7 @@ def test_non_increasing_time(tmp_path, capsys):
 
 
 def test_period_longer_than_demo(tmp_path, capsys):
-  rows = [f"{k * 0.001},0.1,0.2,0.3,0.4" for k in range(50)]
-  csv = write(tmp_path / "d.csv", "\n".join(rows) + "\n")
+  csv = write(tmp_path / "d.csv", "\n".join(demo_rows()) + "\n")
   code, text = run_cli(["learn", csv, "--out", str(tmp_path / "w.json"), "--period", "2"], capsys)
   assert code == 2 and "period must be" in text
 
@@ -113,3 +117,9 @@ def test_figure_needs_results(tmp_path, capsys):
   assert code == 2 and "has no results.csv" in text
   code, text = run_cli(["figure", "fig9", str(tmp_path)], capsys)
   assert code == 2 and "invalid choice: 'fig9'" in text
+
+
+def test_response_at_unvisited_phase_is_refused(capsys):
+  """With reset, phi_ref jumps over 0.5 rad: `response` says so instead of pushing elsewhere."""
+  code, text = run_cli(["response", "--force", "5", "--phase", "0.5", "--condition", "reset", "--settle", "3"], capsys)
+  assert code == 1 and "phase 0.5 rad is not visited" in text

@@ -22,9 +22,11 @@ from mjxwalk import biped, cpg as cpg_mod, rollout, sweep, walk
 # ----------------------------------------------------------------------------- the JAX kernel
 
 
-def kernel_setup(iterations: int = 0, ls_iterations: int = 0, settle_s: float = 3.0):
-  """(mx, ix, gait params (1,), snapshot cs, snapshot d) of the reset gait at phi_ref = 1.5."""
-  m = biped.load_model(iterations=iterations, ls_iterations=ls_iterations)
+def kernel_setup(opts: dict = None, settle_s: float = 3.0):
+  """(mx, ix, gait params (1,), snapshot cs, snapshot d) of the reset gait at phi_ref = 1.5.
+
+  opts: solver overrides for biped.load_model (iterations, ls_iterations, solver, eulerdamp)."""
+  m = biped.load_model(**(opts or {}))
   ix = biped.Index.of(m)
   p = walk.default_params()
   cs, qpos, qvel = walk.start(m, p)
@@ -133,9 +135,9 @@ class NumpyController:
 
 
 def _baseline_worker(args):
-  seconds, iterations, ls_iterations = args
+  seconds, opts = args
   import mujoco
-  m = biped.load_model(iterations=iterations, ls_iterations=ls_iterations)
+  m = biped.load_model(**opts)
   ix = biped.Index.of(m)
   p = walk.default_params()
   cs, qpos, qvel = walk.start(m, p)
@@ -153,43 +155,93 @@ def _baseline_worker(args):
   return steps, time.perf_counter() - t0, float(d.qpos[ix.root_x])
 
 
-def measure_baseline(procs: int = None, seconds: float = 10.0, iterations: int = 0, ls_iterations: int = 0):
+def measure_baseline(procs: int = None, seconds: float = 10.0, opts: dict = None):
   """Total MuJoCo C + numpy steps/s over `procs` processes (default: one per CPU core)."""
   procs = procs or len(os.sched_getaffinity(0))
   ctx = mp.get_context("spawn")
   with ctx.Pool(procs) as pool:
-    out = pool.map(_baseline_worker, [(seconds, iterations, ls_iterations)] * procs)
+    out = pool.map(_baseline_worker, [(seconds, opts or {})] * procs)
   return dict(procs=procs, steps_per_s=float(sum(s / w for s, w, _ in out)),
               per_proc_steps_per_s=float(np.median([s / w for s, w, _ in out])),
               walked_m=float(np.median([x for _, _, x in out])))
 
 
-def run(batches, window_steps=1000, windows=3, baseline_seconds=10.0, procs=None, iterations=0, ls_iterations=0):
-  """The whole benchmark: kernel at each batch size, baseline, ratio. Returns the JSON document."""
-  setup = kernel_setup(iterations, ls_iterations)
+def parse_variant(text: str) -> dict:
+  """A solver variant "iterations=2,ls_iterations=2,solver=cg,eulerdamp=0" ("default": none) as
+  load_model keyword arguments; unknown names or bad values raise ValueError naming them."""
+  text = text.strip()
+  if text in ("", "default"):
+    return {}
+  out = {}
+  for item in text.split(","):
+    key, sep, val = item.partition("=")
+    key = key.strip()
+    if not sep or key not in ("iterations", "ls_iterations", "solver", "eulerdamp"):
+      raise ValueError(f"variant item {item!r}: expected NAME=VALUE with NAME one of iterations, "
+                       f"ls_iterations, solver, eulerdamp")
+    if key == "solver":
+      if val not in biped.SOLVERS:
+        raise ValueError(f"variant solver={val!r} is not allowed; allowed: {', '.join(biped.SOLVERS)}")
+      out[key] = val
+    elif key == "eulerdamp":
+      if val not in ("0", "1"):
+        raise ValueError(f"variant eulerdamp={val!r} is not allowed; allowed: 0, 1")
+      out[key] = val == "1"
+    else:
+      if not val.isdigit() or int(val) < 1:
+        raise ValueError(f"variant {key}={val!r} must be an integer >= 1")
+      out[key] = int(val)
+  return out
+
+
+def variant_name(opts: dict) -> str:
+  return ",".join(f"{k}={int(v) if isinstance(v, bool) else v}" for k, v in sorted(opts.items())) or "default"
+
+
+def _print_row(r, label=""):
+  print(f"  {label}batch {r['batch']:>8d}: {r['env_steps_per_s'] / 1e6:8.2f} M env-steps/s  (window "
+        f"{r['window_median_s'] * 1e3:.0f} ms, compile {r['compile_s']:.1f} s"
+        + (f", {r['peak_bytes_per_case'] / 1024:.1f} KiB/case" if r["peak_bytes_per_case"] else "") + ")", flush=True)
+
+
+def run(batches, window_steps=1000, windows=3, baseline_seconds=10.0, procs=None, opts=None, variants=(),
+        variant_batch=None):
+  """The whole benchmark: kernel at each batch size, baseline, ratio; then each solver variant
+  (load_model overrides) at variant_batch (default: the best batch). Returns the JSON document."""
+  opts = opts or {}
+  setup = kernel_setup(opts)
   rows = []
   for b in batches:
     try:
       rows.append(measure_kernel(setup, b, window_steps, windows))
     except Exception as e:  # out of memory at the largest sizes: record and stop
       rows.append(dict(batch=b, error=f"{type(e).__name__}: {str(e)[:200]}"))
+      print(f"  batch {b:>8d}: {rows[-1]['error']}", flush=True)
       break
-    r = rows[-1]
-    print(f"  batch {r['batch']:>8d}: {r['env_steps_per_s'] / 1e6:8.2f} M env-steps/s  (window "
-          f"{r['window_median_s'] * 1e3:.0f} ms, compile {r['compile_s']:.1f} s"
-          + (f", {r['peak_bytes_per_case'] / 1024:.1f} KiB/case" if r["peak_bytes_per_case"] else "") + ")", flush=True)
+    _print_row(rows[-1])
   good = [r for r in rows if "env_steps_per_s" in r]
   best = max(good, key=lambda r: r["env_steps_per_s"])
-  base = measure_baseline(procs, baseline_seconds, iterations, ls_iterations) if baseline_seconds > 0 else None
-  doc = dict(device=sweep.device_name(), solver_iterations=iterations or None, ls_iterations=ls_iterations or None,
-             window_steps=window_steps, rows=rows, best_env_steps_per_s=best["env_steps_per_s"],
-             best_batch=best["batch"], baseline=base,
-             baseline_steps_per_s=base["steps_per_s"] if base else None,
+  vrows = []
+  for v in variants:
+    try:
+      row = measure_kernel(kernel_setup(v), variant_batch or best["batch"], window_steps, windows)
+    except Exception as e:
+      row = dict(batch=variant_batch or best["batch"], error=f"{type(e).__name__}: {str(e)[:200]}")
+    row["variant"] = variant_name(v)
+    vrows.append(row)
+    if "error" in row:
+      print(f"  [{row['variant']}] {row['error']}", flush=True)
+    else:
+      _print_row(row, f"[{row['variant']}] ")
+  base = measure_baseline(procs, baseline_seconds) if baseline_seconds > 0 else None
+  doc = dict(device=sweep.device_name(), solver=variant_name(opts), window_steps=window_steps, rows=rows,
+             best_env_steps_per_s=best["env_steps_per_s"], best_batch=best["batch"], variants=vrows,
+             baseline=base, baseline_steps_per_s=base["steps_per_s"] if base else None,
              ratio=best["env_steps_per_s"] / base["steps_per_s"] if base else None,
              versions=sweep._versions())
   if base:
-    print(f"  baseline: MuJoCo C + numpy controller, {base['procs']} processes: {base['steps_per_s'] / 1e6:.3f} M "
-          f"steps/s ({base['per_proc_steps_per_s'] / 1e3:.1f} k/s each)")
+    print(f"  baseline: MuJoCo C (default solver) + numpy controller, {base['procs']} processes: "
+          f"{base['steps_per_s'] / 1e6:.3f} M steps/s ({base['per_proc_steps_per_s'] / 1e3:.1f} k/s each)")
     print(f"  best: {best['env_steps_per_s'] / 1e6:.2f} M env-steps/s at batch {best['batch']} = "
           f"{doc['ratio']:.1f} x the baseline, on {doc['device']}")
   return doc

@@ -36,13 +36,27 @@ def model_path(name: str = "biped.xml") -> str:
   return str(importlib.resources.files("mjxwalk") / "assets" / name)
 
 
-def load_model(name: str = "biped.xml", iterations: int = 0, ls_iterations: int = 0) -> mujoco.MjModel:
-  """Loads a shipped MJCF model with MuJoCo C; iterations / ls_iterations > 0 override the solver's."""
+SOLVERS = {"newton": mujoco.mjtSolver.mjSOL_NEWTON, "cg": mujoco.mjtSolver.mjSOL_CG}
+
+
+def load_model(name: str = "biped.xml", iterations: int = 0, ls_iterations: int = 0, solver: str = "",
+               eulerdamp: bool = True) -> mujoco.MjModel:
+  """Loads a shipped MJCF model with MuJoCo C, with optional solver overrides.
+
+  iterations / ls_iterations > 0 override the solver's; solver "newton" or "cg" ("" keeps the
+  MJCF's); eulerdamp False skips the implicit joint-damping solve of the Euler integrator.
+  """
   m = mujoco.MjModel.from_xml_path(model_path(name))
   if iterations:
     m.opt.iterations = iterations
   if ls_iterations:
     m.opt.ls_iterations = ls_iterations
+  if solver:
+    if solver not in SOLVERS:
+      raise ValueError(f"solver {solver!r} is not allowed; allowed: {', '.join(SOLVERS)}")
+    m.opt.solver = SOLVERS[solver]
+  if not eulerdamp:
+    m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_EULERDAMP
   return m
 
 

@@ -106,7 +106,7 @@ def demo_rms(p, t, q, period, phase0):
 
 def cmd_sweep(a):
   from mjxwalk import spec, sweep
-  sp = spec.load(a.config)
+  sp = spec.load(a.config, dict(spec.protocol_override(t) for t in a.protocol))
   print(f"mjxwalk sweep {sp.name}: {sweep.case_table(sp)['force'].size} cases on {sweep.device_name()} -> {a.out}")
   man = sweep.run(sp, a.out, resume=a.resume, weights=a.weights, progress=not a.quiet)
   if man["status"] != "done":
@@ -169,7 +169,13 @@ def cmd_response(a):
 def cmd_bench(a):
   from mjxwalk import bench
   batches = [int(x) for x in a.batches.split(",")]
-  doc = bench.run(batches, a.window_steps, a.windows, a.baseline_seconds, a.procs, a.iterations, a.ls_iterations)
+  try:
+    opts = bench.parse_variant(a.solver)
+    variants = [bench.parse_variant(v) for v in a.variants.split(";") if v.strip()]
+  except ValueError as e:
+    print(f"mjxwalk bench: error: {e}", file=sys.stderr)
+    return 2
+  doc = bench.run(batches, a.window_steps, a.windows, a.baseline_seconds, a.procs, opts, variants, a.variant_batch)
   if a.json:
     write_json(a.json, doc)
   if a.plot:
@@ -255,6 +261,8 @@ def build_parser():
   sw.add_argument("--resume", action="store_true", help="continue an interrupted sweep in DIR")
   sw.add_argument("--weights", default=None, help="DMP weights JSON (default: the shipped ones)")
   sw.add_argument("--quiet", action="store_true", help="no progress line")
+  sw.add_argument("--protocol", action="append", default=[], metavar="KEY=VALUE",
+                  help="replace a [protocol] setting of the config, e.g. chunk=32768 or solver_iterations=2")
   sw.set_defaults(fn=cmd_sweep)
 
   fg = sub.add_parser("figure", help="draw a figure from a sweep's results folder")
@@ -279,8 +287,11 @@ def build_parser():
   b.add_argument("--windows", type=int, default=3, help="timed windows per batch size (median)")
   b.add_argument("--baseline-seconds", type=float, default=10.0, help="0: skip the baseline")
   b.add_argument("--procs", type=int, default=None, help="baseline processes (default: one per core)")
-  b.add_argument("--iterations", type=int, default=0, help="solver iterations (0: the model's)")
-  b.add_argument("--ls-iterations", type=int, default=0, help="line-search iterations (0: the model's)")
+  b.add_argument("--solver", default="default", metavar="VARIANT",
+                 help="solver settings of the batch scan, e.g. iterations=2,ls_iterations=2,solver=cg,eulerdamp=0")
+  b.add_argument("--variants", default="", metavar="V1;V2",
+                 help="';'-separated solver variants, each measured at --variant-batch")
+  b.add_argument("--variant-batch", type=int, default=None, help="default: the best batch of the scan")
   b.add_argument("--json", default=None, metavar="FILE")
   b.add_argument("--plot", default=None, metavar="PNG")
   b.set_defaults(fn=cmd_bench)
@@ -322,6 +333,17 @@ def use_all_cpu_cores():
     os.environ["XLA_FLAGS"] = f"{flags} --xla_force_host_platform_device_count={n}".strip()
 
 
+def use_compilation_cache():
+  """JAX's persistent compilation cache in MJXWALK_CACHE (default ~/.cache/mjxwalk/xla; "off":
+  none), so a second sweep or benchmark of the same shapes skips XLA's compile."""
+  where = os.environ.get("MJXWALK_CACHE", os.path.join(os.path.expanduser("~"), ".cache", "mjxwalk", "xla"))
+  if where == "off":
+    return
+  import jax
+  jax.config.update("jax_compilation_cache_dir", where)
+  jax.config.update("jax_persistent_cache_min_compile_time_secs", 1.0)
+
+
 def pin_to_one_core(core=None):
   """Pins this process (and the threads XLA starts later) to one core: for a 1 kHz loop, XLA's
   thread pool handing tiny ops between cores costs more than the ops (p50 ~140 us -> ~30 us here)."""
@@ -344,6 +366,7 @@ def main(argv=None):
     jax.config.update("jax_cpu_enable_async_dispatch", False)  # run each tick on this thread
   elif args.cmd != "robot-sim":
     use_all_cpu_cores()
+    use_compilation_cache()
   from mjxwalk.demo import DemoError
   from mjxwalk.spec import SpecError
   from mjxwalk.sweep import SweepError

@@ -20,7 +20,8 @@ PARAMS = {
     "anneal": (0.0, 1.0), "kappa": (0.0, 1000.0), "kappa_ref": (0.0, 1000.0),
 }
 PROTOCOL_DEFAULTS = dict(settle_s=10.0, steps_after=30, horizon_s=22.0, chunk=256, window_s=1.0,
-                         solver_iterations=0, ls_iterations=0)  # 0: the MJCF's solver settings
+                         solver_iterations=0, ls_iterations=0,  # 0: the MJCF's solver settings
+                         solver="", eulerdamp=True)  # "": the MJCF's solver; "newton" or "cg"
 
 
 class SpecError(ValueError):
@@ -40,6 +41,8 @@ class SweepSpec:
   window_s: float
   solver_iterations: int
   ls_iterations: int
+  solver: str
+  eulerdamp: bool
   forces: dict  # direction -> tuple of force magnitudes, N (>= 0)
   phases: tuple  # rad, in [0, 2pi)
   durations: tuple  # s, > 0
@@ -52,6 +55,11 @@ class SweepSpec:
     names = sorted(self.params)
     combos = list(itertools.product(*(self.params[n] for n in names))) or [()]
     return [(c, dict(zip(names, vals))) for c in self.conditions for vals in combos]
+
+  def solver_options(self):
+    """The keyword arguments of biped.load_model that this sweep's protocol sets."""
+    return dict(iterations=self.solver_iterations, ls_iterations=self.ls_iterations, solver=self.solver,
+                eulerdamp=self.eulerdamp)
 
   def to_dict(self):
     return dataclasses.asdict(self)
@@ -152,6 +160,10 @@ def parse(doc: dict, path: str = "<config>") -> SweepSpec:
   _number(path, "protocol.window_s", prot["window_s"], lo=0.0, lo_open=True)
   _number(path, "protocol.solver_iterations", prot["solver_iterations"], lo=0, hi=1000, integer=True)
   _number(path, "protocol.ls_iterations", prot["ls_iterations"], lo=0, hi=1000, integer=True)
+  if prot["solver"] not in ("", "newton", "cg"):
+    raise SpecError(f"{path}: protocol.solver value {prot['solver']!r} is not allowed; allowed: newton, cg")
+  if not isinstance(prot["eulerdamp"], bool):
+    raise SpecError(f"{path}: protocol.eulerdamp must be true or false, got {prot['eulerdamp']!r}")
 
   grid = doc.get("grid")
   if grid is None:
@@ -186,8 +198,22 @@ def parse(doc: dict, path: str = "<config>") -> SweepSpec:
                    **{k: prot[k] for k in PROTOCOL_DEFAULTS})
 
 
-def load(path: str) -> SweepSpec:
-  """Reads and validates a sweep config file."""
+def protocol_override(text: str):
+  """A command-line `KEY=VALUE` for [protocol] as (key, value); the value is read as TOML (a bare
+  word is a string). The key and value are checked by `parse`, like the file's own."""
+  key, sep, val = text.partition("=")
+  key = key.strip()
+  if not sep or not key:
+    raise SpecError(f"--protocol {text!r}: expected KEY=VALUE, KEY one of {', '.join(PROTOCOL_DEFAULTS)}")
+  try:
+    value = tomllib.loads(f"v = {val.strip()}")["v"]
+  except tomllib.TOMLDecodeError:
+    value = val.strip()
+  return key, value
+
+
+def load(path: str, protocol: dict = None) -> SweepSpec:
+  """Reads and validates a sweep config file; `protocol` entries replace the file's [protocol] ones."""
   try:
     with open(path, "rb") as f:
       doc = tomllib.load(f)
@@ -195,4 +221,9 @@ def load(path: str) -> SweepSpec:
     raise SpecError(f"{path}: no such file") from None
   except tomllib.TOMLDecodeError as e:
     raise SpecError(f"{path}: not valid TOML: {e}") from None
+  if protocol:
+    doc.setdefault("protocol", {})
+    if isinstance(doc["protocol"], dict):
+      doc["protocol"].update(protocol)
+    path = f"{path} (with --protocol {', '.join(f'{k}={v!r}' for k, v in protocol.items())})"
   return parse(doc, path)

@@ -11,7 +11,7 @@ do not change results. The pure part (`settle`, `refill`, `advance`) knows no fi
 shell: every `chunk` finished cases written atomically, resumable, a progress line, a manifest.
 """
 
-import dataclasses
+import collections
 import functools
 import hashlib
 import json
@@ -163,7 +163,9 @@ def _sharding(n_cases):
 
 
 def spec_hash(sp: spec_mod.SweepSpec) -> str:
-  return hashlib.sha256(json.dumps(sp.to_dict(), sort_keys=True).encode()).hexdigest()[:16]
+  """Identifies a sweep's results: everything but `chunk`, which sets the batch layout only."""
+  doc = {k: v for k, v in sp.to_dict().items() if k != "chunk"}
+  return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:16]
 
 
 def _git_revision():
@@ -260,7 +262,7 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
     raise SweepError(f"{out} has no manifest.json: not a sweep folder to resume")
   os.makedirs(chunks_dir, exist_ok=True)
 
-  m = biped.load_model(model, sp.solver_iterations, sp.ls_iterations)
+  m = biped.load_model(model, **sp.solver_options())
   ix = biped.Index.of(m)
   gp, plist = gait_params(sp, weights)
   cases = case_table(sp)
@@ -325,12 +327,12 @@ def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_di
   max_windows = int(np.ceil(sp.horizon_s / sp.window_s))
   steps_after = jnp.int32(sp.steps_after)
   put = lambda a: jax.device_put(jnp.asarray(a), case_sh)
-  queue = list(pending)
+  queue = collections.deque(pending)
   n_slots = chunk
 
   def take_cases(mask_np):
     k = int(mask_np.sum())
-    new = [queue.pop(0) for _ in range(min(k, len(queue)))]
+    new = [queue.popleft() for _ in range(min(k, len(queue)))]
     idx = np.full(n_slots, -1, np.int64)
     idx[np.flatnonzero(mask_np)[:len(new)]] = new
     take = idx >= 0

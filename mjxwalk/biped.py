@@ -46,7 +46,12 @@ def load_model(name: str = "biped.xml", iterations: int = 0, ls_iterations: int 
   iterations / ls_iterations > 0 override the solver's; solver "newton" or "cg" ("" keeps the
   MJCF's); eulerdamp False skips the implicit joint-damping solve of the Euler integrator.
   """
-  m = mujoco.MjModel.from_xml_path(model_path(name))
+  return apply_options(mujoco.MjModel.from_xml_path(model_path(name)), iterations, ls_iterations, solver, eulerdamp)
+
+
+def apply_options(m: mujoco.MjModel, iterations: int = 0, ls_iterations: int = 0, solver: str = "",
+                  eulerdamp: bool = True) -> mujoco.MjModel:
+  """Sets load_model's solver overrides on a model in place; returns it."""
   if iterations:
     m.opt.iterations = iterations
   if ls_iterations:

@@ -42,29 +42,56 @@ def write_json(path, doc):
   os.replace(tmp, path)
 
 
-def cmd_walk(a):
-  from mjxwalk import biped, plots, walk
-  changes = dict(reset=0.0 if a.no_reset else 1.0)
-  if a.reset_off_at is not None:
-    changes["reset_until"] = a.reset_off_at
-  res = walk.walk(a.seconds, generator=a.generator, weights=a.weights, vx=a.vx, trace_every=10, **changes)
-  cond = "no reset" if a.no_reset else ("reset off at %.1f s" % a.reset_off_at if a.reset_off_at else "with reset")
-  print(f"mjxwalk walk: {a.seconds:g} s, generator {a.generator}, {cond}")
+def _print_walk(label, res, a):
+  from mjxwalk import walk
+  print(f"mjxwalk walk: {a.seconds:g} s, generator {a.generator}, ground {a.ground}"
+        + (f" {a.slope_deg:+g} deg" if a.ground == "slope" else "") + f", {label}")
   print(f"  {'':24s}{'mjxwalk':>10s}{'paper':>10s}")
   print(f"  {'steps':24s}{res.steps:>10d}{'':>10s}")
   print(f"  {'fell':24s}{str(res.fell) + (f' @ {res.fall_time:.2f}s ({res.fall_cause})' if res.fell else ''):>10s}")
   print(f"  {'steady step period [s]':24s}{res.period_s:>10.3f}{walk.PAPER['period_s']:>10.2f}")
   print(f"  {'speed [m/s]':24s}{res.speed_mps:>10.3f}{walk.PAPER['speed_mps']:>10.2f}")
   print(f"  {'adapted omega_hat [rad/s]':24s}{res.omega_hat:>10.3f}{'':>10s}")
+
+
+def cmd_walk(a):
+  from mjxwalk import ground, plots, walk
+  try:
+    m = ground.load(a.ground, a.slope_deg)
+  except ground.GroundError as e:
+    print(f"mjxwalk walk: error: {e}", file=sys.stderr)
+    return 2
+  base = {}
+  if a.reset_off_at is not None:
+    base["reset_until"] = a.reset_off_at
+  if a.both:
+    runs = [("with reset", dict(base, reset=1.0)), ("no reset", dict(base, reset=0.0))]
+  else:
+    cond = "no reset" if a.no_reset else ("reset off at %.1f s" % a.reset_off_at if a.reset_off_at else "with reset")
+    runs = [(cond, dict(base, reset=0.0 if a.no_reset else 1.0))]
+  results = {}
+  for label, changes in runs:
+    res = walk.walk(a.seconds, generator=a.generator, weights=a.weights, vx=a.vx, trace_every=10, ground=a.ground,
+                    slope_deg=a.slope_deg, **changes)
+    results[label] = res
+    _print_walk(label, res, a)
   if a.json:
-    write_json(a.json, dict(res.metrics(), seconds=a.seconds, generator=a.generator, condition=cond))
+    docs = {label: dict(res.metrics(), seconds=a.seconds, generator=a.generator, condition=label, ground=a.ground,
+                        slope_deg=a.slope_deg, strike_t=res.strike_t.tolist())
+            for label, res in results.items()}
+    write_json(a.json, docs if a.both else next(iter(docs.values())))
   if a.out:
-    m = biped.load_model()
-    plots.gait_figure(res, os.path.join(a.out, "gait.png"), f"walk, {cond}")
-    plots.strip_figure(m, res, os.path.join(a.out, "strip.png"), f"walk, {cond}")
-    print(f"  figures: {a.out}/gait.png, {a.out}/strip.png")
+    where = "" if a.ground == "flat" else f" on {a.ground}"
+    for label, res in results.items():
+      tag = "" if len(results) == 1 else "_" + label.replace(" ", "_")
+      plots.gait_figure(res, os.path.join(a.out, f"gait{tag}.png"), f"walk{where}, {label}")
+      plots.strip_figure(m, res, os.path.join(a.out, f"strip{tag}.png"), f"walk{where}, {label}")
+    print(f"  figures: gait*.png, strip*.png in {a.out}")
+    if a.ground != "flat":
+      plots.course_figure(m, results, os.path.join(a.out, "course.png"), a.ground)
+      print(f"  course figure (cf. paper Figs. 9-11): {a.out}/course.png")
   if a.gif:
-    m = biped.load_model()
+    res = next(iter(results.values()))
     how = plots.gif(m, res, a.gif, seconds=min(a.seconds, 6.0))
     print(f"  animation: {a.gif} ({how})")
   return 0
@@ -117,6 +144,39 @@ def cmd_sweep(a):
   return 0
 
 
+def cmd_study(a):
+  from mjxwalk import spec, study, sweep
+  sp = spec.load(a.config, dict(spec.protocol_override(t) for t in a.protocol))
+  if not sp.params:
+    raise spec.SpecError(f"{a.config}: a study needs a [params] grid (e.g. K0, alpha, anneal, omega0)")
+  n_g = len(sp.gaits())
+  print(f"mjxwalk study {sp.name}: {n_g} grid points x {sweep.case_table(sp)['force'].size // n_g} push cases "
+        f"on {sweep.device_name()} -> {a.out}")
+  doc = study.run(sp, a.out, resume=a.resume, weights=a.weights, progress=not a.quiet)
+  if doc["status"] != "done":
+    print(f"study {doc['status']}: rerun with --resume to continue", file=sys.stderr)
+    return 1
+  rows = study.read_rows(os.path.join(a.out, "study.csv"))
+  names = sorted(sp.params)
+  print(f"  {'condition':10s}" + "".join(f"{n:>8s}" for n in names) +
+        f"{'steady':>8s}{'period':>8s}{'speed':>8s}{'w_hat':>8s}{'conv':>6s}{'fwd N':>8s}{'bwd N':>8s}")
+  for r in rows:
+    print(f"  {r['condition']:10s}" + "".join(f"{r[n]:8.3g}" for n in names) +
+          f"{str(r['steady']):>8s}{r['period_s']:8.3f}{r['speed_mps']:8.3f}{r['omega_hat']:8.3f}"
+          f"{r['steps_to_converge']:6.0f}{r['mean_forward_N']:8.2f}{r['mean_backward_N']:8.2f}")
+  if not a.no_figures:
+    _study_figures(a.out, rows)
+  print(f"  {doc['timings']['total_s']:.0f} s; wrote {a.out}/study.csv, study.json")
+  return 0
+
+
+def _study_figures(out, rows):
+  from mjxwalk import plots
+  plots.study_heatmaps(rows, os.path.join(out, "study_heatmaps.png"))
+  plots.period_vs_alpha(rows, os.path.join(out, "period_vs_alpha.png"))
+  print(f"wrote {out}/study_heatmaps.png, period_vs_alpha.png (+ .pdf)")
+
+
 def cmd_figure(a):
   from mjxwalk import plots
   if a.kind == "hwlog":
@@ -130,6 +190,13 @@ def cmd_figure(a):
   if not os.path.isdir(a.dir):
     print(f"mjxwalk figure: error: {a.dir} is not a results folder", file=sys.stderr)
     return 2
+  if a.kind == "study":
+    from mjxwalk import study
+    if not os.path.exists(os.path.join(a.dir, "study.csv")):
+      print(f"mjxwalk figure: error: {a.dir} has no study.csv (run `mjxwalk study` to the end first)", file=sys.stderr)
+      return 2
+    _study_figures(a.dir, study.read_rows(os.path.join(a.dir, "study.csv")))
+    return 0
   need = "tolerance.csv" if a.kind == "fig3" else "results.csv"
   if not os.path.exists(os.path.join(a.dir, need)):
     print(f"mjxwalk figure: error: {a.dir} has no {need} (run `mjxwalk sweep` to the end first)", file=sys.stderr)
@@ -230,6 +297,10 @@ def build_parser():
   w = sub.add_parser("walk", help="walk the biped from the default start and report the gait")
   w.add_argument("--seconds", type=positive_float("--seconds"), default=20.0)
   w.add_argument("--no-reset", action="store_true", help="disable the phase reset of Eq. (11)")
+  w.add_argument("--both", action="store_true", help="walk twice, with and without the phase reset")
+  w.add_argument("--ground", choices=("flat", "patches", "slope", "seesaw"), default="flat",
+                 help="patches: carpet/cork/metal friction; slope: see --slope-deg; seesaw: paper Fig. 8")
+  w.add_argument("--slope-deg", type=finite_float("--slope-deg"), default=0.0, help="uphill > 0 (ground slope)")
   w.add_argument("--reset-off-at", type=positive_float("--reset-off-at"), default=None, metavar="T",
                  help="switch the phase reset off at T seconds")
   w.add_argument("--generator", choices=("dmp", "pattern"), default="dmp")
@@ -265,8 +336,19 @@ def build_parser():
                   help="replace a [protocol] setting of the config, e.g. chunk=32768 or solver_iterations=2")
   sw.set_defaults(fn=cmd_sweep)
 
+  st = sub.add_parser("study", help="a parameter study (K0, alpha, anneal, omega0 x condition): gait metrics, "
+                      "push robustness and heatmaps")
+  st.add_argument("config")
+  st.add_argument("--out", required=True, metavar="DIR")
+  st.add_argument("--resume", action="store_true", help="continue an interrupted study in DIR")
+  st.add_argument("--weights", default=None)
+  st.add_argument("--quiet", action="store_true")
+  st.add_argument("--no-figures", action="store_true", help="only the CSV/JSON (e.g. where matplotlib is missing)")
+  st.add_argument("--protocol", action="append", default=[], metavar="KEY=VALUE")
+  st.set_defaults(fn=cmd_study)
+
   fg = sub.add_parser("figure", help="draw a figure from a sweep's results folder")
-  fg.add_argument("kind", choices=("fig3", "map", "impulse", "hwlog"))
+  fg.add_argument("kind", choices=("fig3", "map", "impulse", "hwlog", "study"))
   fg.add_argument("dir", help="a sweep's results folder (hwlog: an `mjxwalk hw --log` file)")
   fg.add_argument("--out", default=None, metavar="PNG", help="default: DIR/KIND.png")
   fg.set_defaults(fn=cmd_figure)

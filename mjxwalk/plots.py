@@ -351,3 +351,174 @@ def hw_figure(log_path: str, path_png: str):
   ax.set_xlabel("step")
   ax.set_ylabel("stepping period [s]")
   save(fig, path_png)
+
+
+STUDY_PANELS = (("period_s", "step period [s]", "viridis"), ("speed_mps", "speed [m/s]", "viridis"),
+                ("omega_hat", "omega_hat at the end [rad/s]", "viridis"),
+                ("steps_to_converge", "steps to converge", "magma_r"),
+                ("mean_forward_N", "mean tolerated forward [N]", "plasma"),
+                ("mean_backward_N", "mean tolerated backward [N]", "plasma_r"))
+
+
+def _study_facets(rows):
+  """Facets of a study: (condition, anneal, omega0) combinations present, in order."""
+  key = lambda r: (r["condition"], r.get("anneal", 1.0), r.get("omega0", 5.71))
+  return sorted({key(r) for r in rows}, key=lambda k: (k[0] != "reset", -k[1], k[2])), key
+
+
+def study_heatmaps(rows, path_png: str, title: str = ""):
+  """One heatmap per metric (rows) and facet (columns: condition, anneal, omega0), K0 against
+  alpha; hatched cells: no steady gait; the paper's choice (K0 0.05, alpha 0.8) ringed."""
+  from mjxwalk.study import PAPER_CHOICE
+  facets, key = _study_facets(rows)
+  k0s = sorted({r.get("K0", PAPER_CHOICE["K0"]) for r in rows})
+  alphas = sorted({r.get("alpha", PAPER_CHOICE["alpha"]) for r in rows})
+  fig, axes = plt.subplots(len(STUDY_PANELS), len(facets), figsize=(2.9 * len(facets) + 1.2, 2.3 * len(STUDY_PANELS)),
+                           squeeze=False, constrained_layout=True)
+  for i, (metric, label, cmap) in enumerate(STUDY_PANELS):
+    grids = []
+    for f in facets:
+      g = np.full((len(k0s), len(alphas)), np.nan)
+      steady = np.zeros_like(g, bool)
+      for r in rows:
+        if key(r) == f:
+          a, b = k0s.index(r.get("K0", PAPER_CHOICE["K0"])), alphas.index(r.get("alpha", PAPER_CHOICE["alpha"]))
+          g[a, b], steady[a, b] = r[metric], r["steady"]
+      grids.append((g, steady))
+    vals = np.concatenate([g[s & np.isfinite(g)] for g, s in grids]) if grids else np.array([])
+    vmin, vmax = (np.nanmin(vals), np.nanmax(vals)) if vals.size else (0, 1)
+    for j, (f, (g, steady)) in enumerate(zip(facets, grids)):
+      ax = axes[i, j]
+      shown = np.where(steady, g, np.nan)
+      im = ax.imshow(shown, origin="lower", aspect="auto", cmap=cmap, vmin=vmin, vmax=vmax)
+      for a in range(len(k0s)):
+        for b in range(len(alphas)):
+          if not steady[a, b]:
+            ax.add_patch(plt.Rectangle((b - 0.5, a - 0.5), 1, 1, fill=False, hatch="xx", color="0.6", lw=0))
+          elif np.isfinite(g[a, b]):
+            rgb = im.cmap(im.norm(g[a, b]))[:3]
+            ax.text(b, a, f"{g[a, b]:.2f}" if abs(g[a, b]) < 10 else f"{g[a, b]:.0f}", ha="center", va="center",
+                    fontsize=6, color="k" if 0.3 * rgb[0] + 0.59 * rgb[1] + 0.11 * rgb[2] > 0.5 else "w")
+      if f[0] == "reset" and abs(f[1] - PAPER_CHOICE["anneal"]) < 1e-9 and PAPER_CHOICE["K0"] in k0s \
+         and PAPER_CHOICE["alpha"] in alphas:
+        ax.add_patch(plt.Rectangle((alphas.index(PAPER_CHOICE["alpha"]) - 0.5, k0s.index(PAPER_CHOICE["K0"]) - 0.5),
+                                   1, 1, fill=False, ec="red", lw=2))
+      ax.set_xticks(range(len(alphas)), [f"{a:g}" for a in alphas], fontsize=7)
+      ax.set_yticks(range(len(k0s)), [f"{k:g}" for k in k0s], fontsize=7)
+      if i == 0:
+        ax.set_title(f"{f[0]}, {'K = K0/n' if f[1] == 1 else ('K = K0 (constant)' if f[1] == 0 else f'K = K0/n^{f[1]:g}')}"
+                     + (f", omega0 {f[2]:g}" if len({x[2] for x in facets}) > 1 else ""), fontsize=8)
+      if i == len(STUDY_PANELS) - 1:
+        ax.set_xlabel("alpha [rad]")
+      if j == 0:
+        ax.set_ylabel("K0")
+    fig.colorbar(im, ax=axes[i, :], shrink=0.9, label=label)
+  fig.suptitle(title or "Parameter study (red: the paper's K0 = 0.05, alpha = 0.8; hatched: no steady gait)", fontsize=10)
+  save(fig, path_png)
+
+
+def period_vs_alpha(rows, path_png: str, title: str = ""):
+  """Step period (and mean tolerated forces) against alpha, one line per K0 (reset, anneal 1)."""
+  from mjxwalk.study import PAPER_CHOICE
+  sel = [r for r in rows if r["condition"] == "reset" and abs(r.get("anneal", 1.0) - 1.0) < 1e-9
+         and abs(r.get("omega0", 5.71) - 5.71) < 1e-6]
+  noreset = [r for r in rows if r["condition"] == "no_reset" and abs(r.get("anneal", 1.0) - 1.0) < 1e-9
+             and abs(r.get("omega0", 5.71) - 5.71) < 1e-6]
+  k0s = sorted({r.get("K0", PAPER_CHOICE["K0"]) for r in sel})
+  fig, axes = plt.subplots(1, 3, figsize=(13, 3.8), constrained_layout=True)
+  colors = plt.cm.viridis(np.linspace(0, 0.9, max(len(k0s), 1)))
+  for metric, ax, label in zip(("period_s", "mean_forward_N", "mean_backward_N"), axes,
+                               ("step period [s]", "mean tolerated forward [N]", "mean tolerated backward [N]")):
+    for k0, c in zip(k0s, colors):
+      rs = sorted([r for r in sel if r.get("K0", PAPER_CHOICE["K0"]) == k0], key=lambda r: r.get("alpha", 0.8))
+      a = np.array([r.get("alpha", PAPER_CHOICE["alpha"]) for r in rs])
+      v = np.array([r[metric] if r["steady"] else np.nan for r in rs])
+      ax.plot(a, v, "o-", color=c, ms=3, label=f"K0 = {k0:g}")
+    nr = [r[metric] for r in noreset if r["steady"] and abs(r.get("K0", 0.05) - PAPER_CHOICE["K0"]) < 1e-9]
+    if nr:
+      ax.axhline(float(np.median(nr)), color="k", ls=":", label="no reset (K0 0.05)")
+    ax.axvline(PAPER_CHOICE["alpha"], color="red", lw=0.8, alpha=0.6)
+    ax.set_xlabel("alpha [rad]")
+    ax.set_ylabel(label)
+    ax.grid(alpha=0.3)
+  axes[0].legend(fontsize=7)
+  fig.suptitle(title or "Reset offset alpha: period and robustness (reset, K = K0/n; red line: the paper's alpha)",
+               fontsize=10)
+  save(fig, path_png)
+
+
+def _ground_regions(ground: str):
+  """(x from, x to, label, colour) of the special ground stretches."""
+  from mjxwalk import ground as g
+  if ground == "seesaw":
+    s = g.SEESAW
+    return [(s["x"] - s["half_length"], s["x"] + s["half_length"], "see-saw", "tab:brown")]
+  if ground == "patches":
+    colours = dict(carpet="tab:red", cork="tab:orange", metal="tab:blue")
+    return [(x0, x1, f"{name} (mu {g.FRICTION[name]:g})", colours[name]) for name, x0, x1 in g.PATCHES]
+  return []
+
+
+def course_figure(m, results: dict, path_png: str, ground: str):
+  """Paper Figs. 9-11 over a ground course, one column per condition: left hip and knee desired
+  vs actual with heel strikes (Fig. 9), the four torque commands (Fig. 10), and the stepping
+  period per step against where the step landed (Fig. 11); the special ground shaded."""
+  regions = _ground_regions(ground)
+  fig, axes = plt.subplots(4, len(results), figsize=(6.5 * len(results), 10), squeeze=False, constrained_layout=True)
+  for col, (label, res) in enumerate(results.items()):
+    tr = res.trace
+    t, x = tr["t"], tr["x"]
+    if regions:  # the stretch from 0.6 m before the first region to 0.6 m after the last
+      lo, hi = regions[0][0] - 0.6, regions[-1][1] + 0.6
+      sel = (x >= lo) & (x <= hi)
+      if not sel.any():
+        sel = np.ones_like(t, bool)
+    else:
+      sel = np.ones_like(t, bool)
+    end = res.fall_time + 0.3 if res.fell else t[-1]
+    sel &= t <= end
+    ts = t[sel]
+
+    def shade(ax):
+      for x0, x1, name, c in regions:
+        on = sel & (x >= x0) & (x <= x1)
+        if on.any():
+          ax.axvspan(t[on][0], t[on][-1], color=c, alpha=0.12, lw=0)
+
+    for row, (j, name) in enumerate(((0, "L-HIP"), (1, "L-KNEE"))):
+      ax = axes[row, col]
+      ax.plot(ts, tr["q_des"][sel, j], "--", color="k", lw=0.9, label="desired")
+      ax.plot(ts, tr["q"][sel, j], color="tab:red", lw=1.1, label="actual")
+      for s_t, leg in zip(res.strike_t, res.strike_leg):
+        if leg == biped.LEFT and ts[0] <= s_t <= ts[-1]:
+          ax.axvline(s_t, color="0.6", lw=0.5, zorder=0)
+      shade(ax)
+      ax.set_ylabel(f"{name} [rad]")
+      ax.legend(loc="upper right", fontsize=7)
+    axes[0, col].set_title(f"{label}: {'fell at %.2f s' % res.fall_time if res.fell else 'walked'}, "
+                           f"{res.steps} steps (grey: left heel strikes)", fontsize=9)
+    ax = axes[2, col]
+    for j, name in enumerate(biped.JOINTS):
+      ax.plot(ts, tr["tau"][sel, j], lw=0.8, label=name)
+    shade(ax)
+    ax.set_ylabel("torque command [N m]")
+    ax.set_xlabel("time [s]")
+    ax.legend(loc="upper right", fontsize=7, ncol=4)
+    ax = axes[3, col]
+    st = res.strike_t
+    if st.size > 1:
+      xs = np.interp(st[1:], t, x)
+      ax.plot(xs, np.diff(st), "o-", ms=3, color="tab:purple")
+    for x0, x1, name, c in regions:
+      ax.axvspan(x0, x1, color=c, alpha=0.15, lw=0, label=name)
+    ax.axhline(walk_paper_period(), color="tab:orange", ls=":", label="paper 0.37 s")
+    ax.set_xlabel("hip x at the heel strike [m]")
+    ax.set_ylabel("stepping period [s]")
+    ax.legend(fontsize=7)
+  fig.suptitle(f"Walking over {ground} (cf. paper Figs. 9-11)", fontsize=11)
+  save(fig, path_png)
+
+
+def walk_paper_period():
+  from mjxwalk import walk
+  return walk.PAPER["period_s"]

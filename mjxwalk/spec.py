@@ -22,6 +22,8 @@ PARAMS = {
 PROTOCOL_DEFAULTS = dict(settle_s=10.0, steps_after=30, horizon_s=22.0, chunk=256, window_s=1.0,
                          solver_iterations=0, ls_iterations=0,  # 0: the MJCF's solver settings
                          solver="", eulerdamp=True)  # "": the MJCF's solver; "newton" or "cg"
+# `mjxwalk study` only: the unpushed walk each grid point's gait metrics come from.
+STUDY_DEFAULTS = dict(walk_s=20.0, steady_tol=0.05, converge_tol=0.02)
 
 
 class SpecError(ValueError):
@@ -49,6 +51,7 @@ class SweepSpec:
   directions: tuple
   conditions: tuple
   params: dict  # name -> tuple of values (each a grid axis); empty: the defaults
+  study: dict = dataclasses.field(default_factory=lambda: dict(STUDY_DEFAULTS))  # see STUDY_DEFAULTS
 
   def gaits(self):
     """The (condition, params dict) pairs, each walked to its own steady gait, in order."""
@@ -141,7 +144,7 @@ def _check_keys(path, section, table, allowed):
 
 def parse(doc: dict, path: str = "<config>") -> SweepSpec:
   """Validates a parsed TOML document into a SweepSpec."""
-  _check_keys(path, "", doc, {"name", "description", "protocol", "grid", "params"})
+  _check_keys(path, "", doc, {"name", "description", "protocol", "grid", "params", "study"})
   name = doc.get("name", "sweep")
   if not isinstance(name, str) or not name or not all(ch.isalnum() or ch in "-_" for ch in name):
     raise SpecError(f"{path}: name must be a non-empty string of letters, digits, '-' and '_', got {name!r}")
@@ -193,8 +196,15 @@ def parse(doc: dict, path: str = "<config>") -> SweepSpec:
   ptable = doc.get("params", {})
   _check_keys(path, "params", ptable, set(PARAMS))
   params = {k: _axis(path, f"params.{k}", v, lo=PARAMS[k][0], hi=PARAMS[k][1]) for k, v in ptable.items()}
+  study = dict(STUDY_DEFAULTS)
+  stable = doc.get("study", {})
+  _check_keys(path, "study", stable, set(STUDY_DEFAULTS))
+  study.update(stable)
+  _number(path, "study.walk_s", study["walk_s"], lo=2.0, hi=600.0)
+  _number(path, "study.steady_tol", study["steady_tol"], lo=0.0, hi=1.0, lo_open=True)
+  _number(path, "study.converge_tol", study["converge_tol"], lo=0.0, hi=1.0, lo_open=True)
   return SweepSpec(name=name, description=desc, forces=forces, phases=phases, durations=durations,
-                   directions=directions, conditions=conditions, params=params,
+                   directions=directions, conditions=conditions, params=params, study=study,
                    **{k: prot[k] for k in PROTOCOL_DEFAULTS})
 
 

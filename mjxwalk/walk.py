@@ -16,9 +16,15 @@ def default_params(generator: str = "dmp", weights=None, **cpg_changes) -> contr
   return controller.make_params(dmp_params, generator=generator, **cpg_changes)
 
 
-def start(m, p: controller.ControllerParams, vx: float = 0.4, phi_ref=None):
-  """(ControllerState, qpos, qvel): the generator's posture at phi_ref = alpha, on the left sole."""
-  phi = float(p.cpg.alpha) if phi_ref is None else phi_ref
+START_PHASE = 0.8  # rad: where phi_ref is just after a left heel strike with the paper's alpha
+
+
+def start(m, p: controller.ControllerParams, vx: float = 0.4, phi_ref: float = START_PHASE):
+  """(ControllerState, qpos, qvel): the generator's posture at phi_ref, on the left sole.
+
+  The same start for every parameter set (alpha included), so that a study compares the gaits
+  the parameters lead to, not how well each one's own first posture happens to balance."""
+  phi = phi_ref
   cs = controller.init_state(p, phi)
   qpos, qvel = biped.start_state(m, np.asarray(cs.q_des), vx)
   return cs, qpos, qvel
@@ -72,9 +78,12 @@ def summarize(sm: rollout.Summary, trace=None) -> WalkResult:
 
 
 def walk(seconds: float = 20.0, generator: str = "dmp", weights=None, vx: float = 0.4,
-         push: rollout.Push = None, trace_every: int = 10, model: str = "biped.xml", **cpg_changes) -> WalkResult:
-  """Walks from the default start for `seconds` in MJX and returns the metrics and trace."""
-  m = biped.load_model(model)
+         push: rollout.Push = None, trace_every: int = 10, ground: str = "flat", slope_deg: float = 0.0,
+         **cpg_changes) -> WalkResult:
+  """Walks from the default start for `seconds` in MJX (on `ground`, see mjxwalk.ground) and returns
+  the metrics and trace."""
+  from mjxwalk import ground as ground_mod
+  m = ground_mod.load(ground, slope_deg)
   ix = biped.Index.of(m)
   p = default_params(generator, weights, **cpg_changes)
   cs, qpos, qvel = start(m, p, vx)

@@ -31,7 +31,8 @@
 
   <worldbody>
     <light pos="0 -2 3" dir="0 1 -1" directional="true"/>
-    <geom name="floor" type="plane" size="50 2 0.1" material="grid" contype="1" conaffinity="1" condim="3"/>
+    <!-- priority 1: the floor's friction is the contact's (ground variants and friction sweeps set it) -->
+    <geom name="floor" type="plane" size="50 2 0.1" material="grid" contype="1" conaffinity="1" condim="3" priority="1"/>
     <body name="torso" pos="0 0 0.44">
       <camera name="side" mode="trackcom" pos="0 -1.6 0.1" xyaxes="1 0 0 0 0 1"/>
       <joint name="rootx" type="slide" axis="1 0 0" damping="0" armature="0"/>

@@ -177,6 +177,61 @@ def _study_figures(out, rows):
   print(f"wrote {out}/study_heatmaps.png, period_vs_alpha.png (+ .pdf)")
 
 
+def _range(name, text, lo, hi):
+  try:
+    a, b = (float(x) for x in text.split(","))
+  except ValueError:
+    raise SystemExit(f"mjxwalk ground-sweep: error: {name} must be LOW,HIGH (two numbers), got {text!r}")
+  if not (math.isfinite(a) and math.isfinite(b) and lo <= a <= b <= hi):
+    raise SystemExit(f"mjxwalk ground-sweep: error: {name} {text!r} must satisfy {lo:g} <= LOW <= HIGH <= {hi:g}")
+  return a, b
+
+
+def cmd_ground_sweep(a):
+  import numpy as np
+  from mjxwalk import ground, plots, sweep
+  f_lo, f_hi = _range("--friction", a.friction, 0.01, 5.0)
+  s_lo, s_hi = _range("--slope-deg", a.slope_deg, -15.0, 15.0)
+  if os.path.exists(os.path.join(a.out, "ground_sweep.json")):
+    print(f"mjxwalk ground-sweep: error: {a.out} already holds a ground sweep; choose another --out", file=sys.stderr)
+    return 2
+  rng = np.random.default_rng(a.seed)
+  fr = rng.uniform(f_lo, f_hi, a.samples)
+  sl = rng.uniform(s_lo, s_hi, a.samples)
+  if a.samples < 1 or a.chunk < 1:
+    print(f"mjxwalk ground-sweep: error: --samples {a.samples} and --chunk {a.chunk} must be >= 1", file=sys.stderr)
+    return 2
+  print(f"mjxwalk ground-sweep: {a.samples} grounds (friction {f_lo:g}-{f_hi:g}, slope {s_lo:+g}..{s_hi:+g} deg) "
+        f"x reset/no_reset, {a.seconds:g} s each, on {sweep.device_name()}")
+  import time
+  t0 = time.perf_counter()
+  r = ground.survival(fr, sl, a.seconds, chunk=a.chunk)
+  wall = time.perf_counter() - t0
+  os.makedirs(a.out, exist_ok=True)
+  lines = ["sample,friction,slope_deg,condition,survived,steps,fall_time_s,fall_cause"]
+  from mjxwalk import biped
+  for ci, cond in enumerate(r["conditions"]):
+    for k in range(a.samples):
+      ft = r["fall_time"][ci, k]
+      lines.append(f"{k},{fr[k]:.4f},{sl[k]:.4f},{cond},{not r['fell'][ci, k]},{r['steps'][ci, k]},"
+                   f"{'' if not np.isfinite(ft) else f'{ft:.3f}'},{biped.FALL_CAUSES[r['fall_cause'][ci, k]]}")
+  tmp = os.path.join(a.out, "ground_sweep.csv.tmp")
+  with open(tmp, "w") as f:
+    f.write("\n".join(lines) + "\n")
+  os.replace(tmp, os.path.join(a.out, "ground_sweep.csv"))
+  surv = {c: float(1.0 - r["fell"][ci].mean()) for ci, c in enumerate(r["conditions"])}
+  doc = dict(samples=a.samples, seed=a.seed, seconds=a.seconds, friction=[f_lo, f_hi], slope_deg=[s_lo, s_hi],
+             survival=surv, wall_s=wall, device=sweep.device_name(), friction_assumed=ground.FRICTION)
+  write_json(os.path.join(a.out, "ground_sweep.json"), doc)
+  for c, v in surv.items():
+    print(f"  {c:9s} survival {100 * v:5.1f} % of {a.samples}")
+  print(f"  {wall:.0f} s; wrote {a.out}/ground_sweep.csv, ground_sweep.json")
+  if not a.no_figures:
+    plots.ground_sweep_figure(os.path.join(a.out, "ground_sweep.csv"), os.path.join(a.out, "ground_sweep.png"))
+    print(f"wrote {a.out}/ground_sweep.png (+ .pdf)")
+  return 0
+
+
 def cmd_figure(a):
   from mjxwalk import plots
   if a.kind == "hwlog":
@@ -346,6 +401,17 @@ def build_parser():
   st.add_argument("--no-figures", action="store_true", help="only the CSV/JSON (e.g. where matplotlib is missing)")
   st.add_argument("--protocol", action="append", default=[], metavar="KEY=VALUE")
   st.set_defaults(fn=cmd_study)
+
+  gs = sub.add_parser("ground-sweep", help="survival over randomised floor friction and slope, with and without reset")
+  gs.add_argument("--samples", type=int, default=256)
+  gs.add_argument("--friction", default="0.1,1.0", metavar="LOW,HIGH", help="floor sliding friction range")
+  gs.add_argument("--slope-deg", default="-4,4", metavar="LOW,HIGH", help="slope range, uphill > 0")
+  gs.add_argument("--seconds", type=positive_float("--seconds"), default=15.0)
+  gs.add_argument("--seed", type=int, default=0)
+  gs.add_argument("--chunk", type=int, default=64, help="walks per compiled batch (GPU: thousands)")
+  gs.add_argument("--out", required=True, metavar="DIR")
+  gs.add_argument("--no-figures", action="store_true")
+  gs.set_defaults(fn=cmd_ground_sweep)
 
   fg = sub.add_parser("figure", help="draw a figure from a sweep's results folder")
   fg.add_argument("kind", choices=("fig3", "map", "impulse", "hwlog", "study"))

@@ -18,6 +18,7 @@ For sweeps, friction and slope are model fields (`geom_friction`, `opt.gravity`)
 gives a batch of mjx.Models differing only there, vmapped without recompiling.
 """
 
+import functools
 import math
 import xml.etree.ElementTree as ET
 
@@ -82,7 +83,7 @@ def model_xml(ground: str = "flat", slope_deg: float = 0.0, name: str = "biped.x
     lim = seesaw_tilt_limit()
     body = ET.SubElement(world, "body", name="seesaw", pos=f"{s['x']} 0 {s['top_z']}")
     ET.SubElement(body, "joint", name="seesaw", type="hinge", axis="0 1 0", damping=str(s["damping"]),
-                  armature=str(s["armature"]), limited="true", range=f"{-lim:.6g} {lim:.6g}",
+                  armature=str(s["armature"]), limited="true", range=f"{-lim:.9g} {lim:.9g}",
                   solreflimit="0.005 1")
     # contype 2 / conaffinity 2 meets the soles (conaffinity 3 below), not the floor (1 / 1).
     ET.SubElement(body, "geom", name="seesaw", type="box", pos=f"0 0 {-s['box_depth'] / 2}",
@@ -103,8 +104,14 @@ def load(ground: str = "flat", slope_deg: float = 0.0, iterations: int = 0, ls_i
   return biped.apply_options(m, iterations, ls_iterations, solver, eulerdamp)
 
 
+def batch_axes(mx):
+  """vmap in_axes for a `randomised` model: 0 for the batched fields, None elsewhere."""
+  axes = jax.tree.map(lambda _: None, mx)
+  return axes.tree_replace({"geom_friction": 0, "opt.gravity": 0})
+
+
 def randomised(mx, m: mujoco.MjModel, friction, slope_deg):
-  """(batched mjx.Model, in_axes) for vmapping over floor friction (B,) and slope, deg (B,).
+  """A batched mjx.Model for vmapping (in_axes: batch_axes) over floor friction (B,) and slope, deg (B,).
 
   Only `geom_friction` (the floor's sliding coefficient) and `opt.gravity` get a batch axis; every
   other field is shared, so one compiled program serves every sample.
@@ -115,7 +122,57 @@ def randomised(mx, m: mujoco.MjModel, friction, slope_deg):
   gf = jnp.broadcast_to(mx.geom_friction, friction.shape + mx.geom_friction.shape)
   gf = gf.at[:, floor, 0].set(friction)
   grav = jnp.stack([-9.81 * jnp.sin(a), jnp.zeros_like(a), -9.81 * jnp.cos(a)], -1)
-  batched = mx.tree_replace({"geom_friction": gf, "opt.gravity": grav})
-  axes = jax.tree.map(lambda _: None, mx)
-  axes = axes.tree_replace({"geom_friction": 0, "opt.gravity": 0})
-  return batched, axes
+  return mx.tree_replace({"geom_friction": gf, "opt.gravity": grav})
+
+
+@functools.partial(jax.jit, static_argnames=("ix", "n_steps", "max_strikes"))
+def _walk_batch(mx_b, ix, gp, cs0, d0, n_steps: int, max_strikes: int):
+  from mjxwalk import rollout
+  axes = batch_axes(mx_b)
+  run = lambda m, p, cs, d: rollout.rollout(m, ix, p, cs, d, rollout.no_push(), n_steps=n_steps,
+                                            max_strikes=max_strikes)[0]
+  return jax.vmap(run, in_axes=(axes, 0, 0, 0))(mx_b, gp, cs0, d0)
+
+
+def survival(friction, slope_deg, seconds: float = 20.0, conditions=("reset", "no_reset"), weights=None,
+             chunk: int = 64) -> dict:
+  """Walks the flat-floor biped from the default start for `seconds` on each (friction, slope)
+  sample under each condition, all vmapped in one program (model fields batched).
+
+  Runs `chunk` walks at a time (XLA on the CPU is fastest at small batches). Returns dict of
+  (C, B) arrays: fell, steps, fall_time (s, inf if none), fall_cause; and the
+  conditions. friction: (B,) floor sliding coefficients; slope_deg: (B,) uphill > 0.
+  """
+  from mjxwalk import rollout, walk
+  friction = np.asarray(friction, np.float32)
+  slope_deg = np.asarray(slope_deg, np.float32)
+  if friction.shape != slope_deg.shape or friction.ndim != 1:
+    raise GroundError(f"friction {friction.shape} and slope_deg {slope_deg.shape} must be equal-length 1-d arrays")
+  if not (np.all(friction > 0) and np.all(np.isfinite(friction))):
+    raise GroundError("friction values must be finite and > 0")
+  if not np.all(np.abs(slope_deg) <= 15.0):
+    raise GroundError("slope_deg values must lie in -15 .. 15 degrees")
+  m = biped.load_model()
+  ix = biped.Index.of(m)
+  n_b, n_c = friction.size, len(conditions)
+  plist = [walk.default_params("dmp", weights, reset=1.0 if c == "reset" else 0.0) for c in conditions]
+  starts = [walk.start(m, p) for p in plist]
+  mx, d_start = rollout.put(m, starts[0][1], starts[0][2])
+  rep = lambda tree: jax.tree.map(lambda a: jnp.repeat(a[None], n_b, 0), tree)
+  gp = jax.tree.map(lambda *a: jnp.concatenate(a), *[rep(p) for p in plist])
+  cs0 = jax.tree.map(lambda *a: jnp.concatenate(a), *[rep(s[0]) for s in starts])
+  d0 = jax.tree.map(lambda a: jnp.repeat(a[None], n_b * n_c, 0), d_start)
+  n_steps = int(round(seconds / m.opt.timestep))
+  max_strikes = int(seconds / 0.15) + 8
+  fr_all, sl_all = np.tile(friction, n_c), np.tile(slope_deg, n_c)
+  parts = []
+  for lo in range(0, n_b * n_c, chunk):  # one compiled program: every chunk padded to `chunk`
+    idx = np.arange(lo, lo + chunk) % (n_b * n_c)
+    pick = lambda tree: jax.tree.map(lambda a: a[idx], tree)
+    mx_b = randomised(mx, m, fr_all[idx], sl_all[idx])
+    sm = _walk_batch(mx_b, ix, pick(gp), pick(cs0), pick(d0), n_steps, max_strikes)
+    parts.append(jax.device_get(sm))
+  sm = jax.tree.map(lambda *a: np.concatenate(a)[:n_b * n_c], *parts)
+  shape = lambda a: np.asarray(a).reshape(n_c, n_b)
+  return dict(conditions=tuple(conditions), friction=friction, slope_deg=slope_deg, fell=shape(sm.fell),
+              steps=shape(sm.steps), fall_time=shape(sm.fall_time), fall_cause=shape(sm.fall_cause))

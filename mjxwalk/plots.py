@@ -522,3 +522,40 @@ def course_figure(m, results: dict, path_png: str, ground: str):
 def walk_paper_period():
   from mjxwalk import walk
   return walk.PAPER["period_s"]
+
+
+def ground_sweep_figure(csv_path: str, path_png: str):
+  """Randomised ground: each sample at (friction, slope), survived or fell, per condition; and
+  survival rate against slope (friction halves apart)."""
+  rows = [line.rstrip("\n").split(",") for line in open(csv_path)][1:]
+  conds = sorted({r[3] for r in rows}, key=lambda c: c != "reset")
+  fig, axes = plt.subplots(1, len(conds) + 1, figsize=(5 * (len(conds) + 1), 4), constrained_layout=True)
+  for ax, c in zip(axes, conds):
+    rs = [r for r in rows if r[3] == c]
+    f = np.array([float(r[1]) for r in rs])
+    s = np.array([float(r[2]) for r in rs])
+    ok = np.array([r[4] == "True" for r in rs])
+    ax.scatter(s[ok], f[ok], s=10, c="tab:green", label=f"walked ({ok.sum()})")
+    ax.scatter(s[~ok], f[~ok], s=10, c="tab:red", marker="x", label=f"fell ({(~ok).sum()})")
+    ax.set_xlabel("slope [deg] (uphill > 0)")
+    ax.set_ylabel("floor friction")
+    ax.set_title(f"{c}: survival {100 * ok.mean():.0f} %")
+    ax.legend(fontsize=7, loc="upper right")
+  ax = axes[-1]
+  all_s = np.array([float(r[2]) for r in rows])
+  edges = np.linspace(all_s.min(), all_s.max(), 9)
+  mid = 0.5 * (edges[1:] + edges[:-1])
+  for c, ls in zip(conds, ("-", "--")):
+    rs = [r for r in rows if r[3] == c]
+    s = np.array([float(r[2]) for r in rs])
+    ok = np.array([r[4] == "True" for r in rs])
+    k = np.clip(np.digitize(s, edges) - 1, 0, len(mid) - 1)
+    rate = [ok[k == i].mean() if (k == i).any() else np.nan for i in range(len(mid))]
+    ax.plot(mid, rate, "o" + ls, label=c)
+  ax.set_xlabel("slope [deg]")
+  ax.set_ylabel("survival rate")
+  ax.set_ylim(-0.05, 1.05)
+  ax.grid(alpha=0.3)
+  ax.legend(fontsize=8)
+  fig.suptitle("Randomised ground (friction and slope as vmapped model fields)", fontsize=10)
+  save(fig, path_png)

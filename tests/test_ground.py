@@ -1,0 +1,99 @@
+"""Ground variants: the see-saw in MJX against MuJoCo C, friction patches, randomised grounds
+against one-by-one runs, and clear errors for bad grounds."""
+
+import jax
+import mujoco
+import numpy as np
+import pytest
+
+from mjxwalk import biped, ground, rollout, walk
+
+SEESAW_TOL = 5e-3  # max |qpos| difference, MJX vs C, over 0.4 s of replayed torques on the plate
+
+
+def _on_plate(m):
+  """A start with the hip over the see-saw's centre, raised onto the plate (7 mm)."""
+  p = walk.default_params()
+  cs, qpos, qvel = walk.start(m, p)
+  ix = biped.Index.of(m)
+  qpos[ix.root_x] += ground.SEESAW["x"] - 0.05
+  qpos[ix.root_z] += ground.SEESAW["top_z"]
+  return p, cs, qpos, qvel, ix
+
+
+def test_seesaw_loads_and_mjx_matches_c():
+  m = ground.load("seesaw")
+  assert m.nq == 8 and m.joint("seesaw").range[1] == pytest.approx(ground.seesaw_tilt_limit(), rel=1e-6)
+  p, cs, qpos, qvel, ix = _on_plate(m)
+  mx, dx = rollout.put(m, qpos, qvel)
+  _, _, _, tr = rollout.rollout(mx, ix, p, cs, dx, rollout.no_push(), n_steps=400, trace_every=1)
+  tr = {k: np.asarray(v) for k, v in jax.device_get(tr).items()}
+  d = mujoco.MjData(m)
+  d.qpos[:], d.qvel[:] = qpos, qvel
+  gear = np.array(ix.gear)
+  qs, plate_contacts = [], 0
+  plate = m.geom("seesaw").id
+  for k in range(400):
+    d.ctrl[:] = tr["tau"][k] / gear
+    mujoco.mj_step(m, d)
+    qs.append(d.qpos.copy())
+    plate_contacts += sum(plate in (c.geom1, c.geom2) for c in d.contact[:d.ncon])
+  tilt = m.jnt_qposadr[m.joint("seesaw").id]
+  assert plate_contacts > 100  # the soles stood on the plate, not on the floor
+  assert np.ptp(tr["qpos"][:, tilt]) > 1e-3  # and the plate tipped
+  err = np.max(np.abs(np.array(qs) - tr["qpos"]))
+  assert err < SEESAW_TOL, err
+
+
+def test_patch_friction_is_the_contacts():
+  """A sole standing on each patch gets that patch's friction (ground geoms have priority)."""
+  m = ground.load("patches")
+  ix = biped.Index.of(m)
+  p = walk.default_params()
+  for surface, x0, x1 in ground.PATCHES:
+    _, qpos, qvel = walk.start(m, p)
+    qpos[ix.root_x] += 0.5 * (x0 + x1)
+    qpos[ix.root_z] -= 0.002  # 1 mm into the ground
+    d = mujoco.MjData(m)
+    d.qpos[:] = qpos
+    mujoco.mj_forward(m, d)
+    assert d.ncon >= 1
+    for c in d.contact[:d.ncon]:
+      assert c.friction[0] == pytest.approx(ground.FRICTION[surface])
+
+
+def test_slope_is_rotated_gravity():
+  g = ground.load("slope", 3.0).opt.gravity
+  np.testing.assert_allclose(np.linalg.norm(g), 9.81, rtol=1e-9)
+  assert np.degrees(np.arctan2(-g[0], -g[2])) == pytest.approx(3.0)
+
+
+@pytest.mark.parametrize("kw, msg", [
+    (dict(ground="ice"), "ground 'ice' is not allowed; allowed: flat, patches, slope, seesaw"),
+    (dict(ground="slope", slope_deg=40.0), "slope_deg 40.0 is out of range"),
+    (dict(ground="seesaw", slope_deg=2.0), "slope_deg 2.0 needs ground 'slope'"),
+])
+def test_bad_ground_is_named(kw, msg):
+  with pytest.raises(ground.GroundError, match=msg.replace("(", r"\(")):
+    ground.model_xml(**kw)
+
+
+def test_randomised_grounds_equal_one_by_one():
+  """The vmapped friction/slope batch gives what each ground gives when built and run alone."""
+  fr, sl = np.array([1.0, 0.15, 0.6]), np.array([0.0, -2.0, 3.0])
+  got = ground.survival(fr, sl, seconds=2.0, conditions=("reset",))
+  m0 = biped.load_model()
+  ix = biped.Index.of(m0)
+  p = walk.default_params()
+  cs, qpos, qvel = walk.start(m0, p)
+  for k in range(fr.size):
+    m = biped.load_model()
+    m.geom_friction[m.geom("floor").id, 0] = fr[k]
+    m.opt.gravity[:] = ground.gravity(sl[k])
+    mx, dx = rollout.put(m, qpos, qvel)
+    sm = jax.device_get(rollout.rollout(mx, ix, p, cs, dx, rollout.no_push(), n_steps=2000,
+                                        max_strikes=int(2.0 / 0.15) + 8)[0])
+    assert got["steps"][0, k] == sm.steps and got["fell"][0, k] == sm.fell
+    if sm.fell:
+      assert got["fall_time"][0, k] == pytest.approx(float(sm.fall_time), abs=2e-3)
+  assert len(set(got["steps"][0].tolist()) | set(got["fell"][0].tolist())) > 1  # the grounds differ

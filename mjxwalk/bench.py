@@ -254,6 +254,8 @@ def plot(doc, path_png):
   good = [r for r in doc["rows"] if "env_steps_per_s" in r]
   fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
   ax.loglog([r["batch"] for r in good], [r["env_steps_per_s"] for r in good], "o-", label="mjxwalk sweep kernel (MJX)")
+  for i, v in enumerate(r for r in doc.get("variants", []) if "env_steps_per_s" in r):
+    ax.plot([v["batch"]], [v["env_steps_per_s"]], "s", ms=6, color=plt.cm.tab10(i + 2), label=f"solver: {v['variant']}")
   if doc.get("baseline_steps_per_s"):
     ax.axhline(doc["baseline_steps_per_s"], color="tab:red", ls="--",
                label=f"MuJoCo C + numpy, {doc['baseline']['procs']} processes")

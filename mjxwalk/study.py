@@ -27,11 +27,32 @@ METRICS = ("steady", "period_s", "speed_mps", "omega_hat", "steps_to_converge", 
 PAPER_CHOICE = dict(K0=0.05, alpha=0.8, anneal=1.0, omega0=5.71)  # paper Sec. III-IV
 
 
-@functools.partial(jax.jit, static_argnames=("ix", "n_steps", "max_strikes"))
-def walk_gaits(m, ix, gp, cs0, d0, n_steps: int, max_strikes: int) -> rollout.Summary:
-  """Walks every gait (leading axis of gp, cs0, d0) n_steps without a push; Summary (G,)."""
-  return jax.vmap(lambda p, cs, d: rollout.rollout(m, ix, p, cs, d, rollout.no_push(), n_steps=n_steps,
-                                                   max_strikes=max_strikes)[0])(gp, cs0, d0)
+@functools.partial(jax.jit, static_argnames=("ix", "n_steps"))
+def _walk_window(m, ix, gp, cs, d, sm, cs0, d0, n_steps: int):
+  """n_steps more of every gait; then a fallen robot is put back at its start (its summary is
+  final already), so no time goes into simulating a robot thrashing on the floor: under vmap the
+  constraint solver iterates until every member converges, and a fallen one converges slowly."""
+  sm, cs, d = jax.vmap(lambda p, cs, d, sm: rollout.rollout(m, ix, p, cs, d, rollout.no_push(), n_steps=n_steps,
+                                                            sm=sm)[:3])(gp, cs, d, sm)
+  back = lambda new, old: jnp.where(sm.fell.reshape(sm.fell.shape + (1,) * (old.ndim - 1)), new, old)
+  return sm, jax.tree.map(back, cs0, cs), jax.tree.map(back, d0, d)
+
+
+def walk_gaits(m, ix, gp, cs0, d0, n_steps: int, max_strikes: int, window_steps: int = 1000) -> rollout.Summary:
+  """Walks every gait (leading axis of gp, cs0, d0) n_steps without a push; Summary (G,).
+
+  Runs in windows of window_steps and stops early once every gait has fallen."""
+  n_g = jax.tree.leaves(gp)[0].shape[0]
+  sm = jax.vmap(lambda t0: rollout.init_summary(max_strikes, t0))(d0.time)
+  cs, d, done = cs0, d0, 0
+  while done < n_steps:
+    k = min(window_steps, n_steps - done)
+    sm, cs, d = _walk_window(m, ix, gp, cs, d, sm, cs0, d0, k)
+    done += k
+    if bool(jnp.all(sm.fell)):
+      break
+  assert sm.steps.shape == (n_g,)
+  return sm
 
 
 def gait_metrics(strike_t, strike_x, fell, omega_hat, steady_tol=0.05, converge_tol=0.02) -> dict:

@@ -329,6 +329,7 @@ def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_di
   put = lambda a: jax.device_put(jnp.asarray(a), case_sh)
   queue = collections.deque(pending)
   n_slots = chunk
+  rest = pending[0] if pending else 0  # an empty slot idles on this case's (walking) snapshot, unpushed
 
   def take_cases(mask_np):
     k = int(mask_np.sum())
@@ -336,14 +337,15 @@ def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_di
     idx = np.full(n_slots, -1, np.int64)
     idx[np.flatnonzero(mask_np)[:len(new)]] = new
     take = idx >= 0
-    src = np.where(take, idx, 0)
+    src = np.where(take, idx, rest)
     return take, idx, src
 
   # Start every slot empty, from the first case's snapshot, then fill.
   take, idx, src = take_cases(np.ones(n_slots, bool))
   slots = refill(snap_cs, snap_d, _empty_slots(snap_cs, snap_d, n_slots, put), put(np.ones(n_slots, bool)),
                  put(idx.astype(np.int32)), put(cases["gait"][src]), put(cases["phase"][src]),
-                 put(cases["force"][src]), put(cases["duration"][src]), steps_after)
+                 put(np.where(take, cases["force"][src], 0.0).astype(np.float32)), put(cases["duration"][src]),
+                 steps_after)
   buf = {k: [] for k in ("case",) + CHUNK_FIELDS}
   part, parts_written, windows, t_first, slot_steps, busy_steps = part0, 0, 0, None, 0, 0
   t_start = time.perf_counter()
@@ -381,9 +383,12 @@ def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_di
       take, idx, src = take_cases(retire)
       keep_idx = np.where(retire & ~take, -1, case_np)  # retired slots with nothing new go empty
       idx = np.where(take, idx, keep_idx)
-      slots = refill(snap_cs, snap_d, slots.replace(case=put(keep_idx.astype(np.int32))), put(take),
+      # Every retired slot restarts from a snapshot, an empty one unpushed: a fallen robot left to
+      # thrash would hold the vmapped constraint solver at its iteration limit for the whole batch.
+      slots = refill(snap_cs, snap_d, slots.replace(case=put(keep_idx.astype(np.int32))), put(retire),
                      put(idx.astype(np.int32)), put(cases["gait"][src]), put(cases["phase"][src]),
-                     put(cases["force"][src]), put(cases["duration"][src]), steps_after)
+                     put(np.where(take, cases["force"][src], 0.0).astype(np.float32)),
+                     put(cases["duration"][src]), steps_after)
   wall = time.perf_counter() - t_start
   return dict(stream_s=wall, first_window_s=t_first, windows=windows, slot_steps=int(slot_steps),
               busy_steps=int(busy_steps), env_steps_per_s=slot_steps / wall if wall > 0 else None,

@@ -387,6 +387,8 @@ def study_heatmaps(rows, path_png: str, title: str = ""):
       grids.append((g, steady))
     vals = np.concatenate([g[s & np.isfinite(g)] for g, s in grids]) if grids else np.array([])
     vmin, vmax = (np.nanmin(vals), np.nanmax(vals)) if vals.size else (0, 1)
+    if vmax - vmin < 1e-9:  # one value everywhere: one colour, not the ends of the map
+      vmin, vmax = vmin - 0.5, vmax + 0.5
     for j, (f, (g, steady)) in enumerate(zip(facets, grids)):
       ax = axes[i, j]
       shown = np.where(steady, g, np.nan)

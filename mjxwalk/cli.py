@@ -178,20 +178,25 @@ def _study_figures(out, rows):
 
 
 def _range(name, text, lo, hi):
+  """(low, high) from "LOW,HIGH" within [lo, hi]; raises ValueError naming the option."""
   try:
     a, b = (float(x) for x in text.split(","))
   except ValueError:
-    raise SystemExit(f"mjxwalk ground-sweep: error: {name} must be LOW,HIGH (two numbers), got {text!r}")
+    raise ValueError(f"{name} must be LOW,HIGH (two numbers), got {text!r}") from None
   if not (math.isfinite(a) and math.isfinite(b) and lo <= a <= b <= hi):
-    raise SystemExit(f"mjxwalk ground-sweep: error: {name} {text!r} must satisfy {lo:g} <= LOW <= HIGH <= {hi:g}")
+    raise ValueError(f"{name} {text!r} must satisfy {lo:g} <= LOW <= HIGH <= {hi:g}")
   return a, b
 
 
 def cmd_ground_sweep(a):
   import numpy as np
   from mjxwalk import ground, plots, sweep
-  f_lo, f_hi = _range("--friction", a.friction, 0.01, 5.0)
-  s_lo, s_hi = _range("--slope-deg", a.slope_deg, -15.0, 15.0)
+  try:
+    f_lo, f_hi = _range("--friction", a.friction, 0.01, 5.0)
+    s_lo, s_hi = _range("--slope-deg", a.slope_deg, -15.0, 15.0)
+  except ValueError as e:
+    print(f"mjxwalk ground-sweep: error: {e}", file=sys.stderr)
+    return 2
   if os.path.exists(os.path.join(a.out, "ground_sweep.json")):
     print(f"mjxwalk ground-sweep: error: {a.out} already holds a ground sweep; choose another --out", file=sys.stderr)
     return 2

@@ -97,3 +97,18 @@ def test_randomised_grounds_equal_one_by_one():
     if sm.fell:
       assert got["fall_time"][0, k] == pytest.approx(float(sm.fall_time), abs=2e-3)
   assert len(set(got["steps"][0].tolist()) | set(got["fell"][0].tolist())) > 1  # the grounds differ
+
+
+@pytest.mark.parametrize("argv, msg", [
+    (["walk", "--ground", "seesaw", "--slope-deg", "2"], "slope_deg 2.0 needs ground 'slope'"),
+    (["walk", "--ground", "slope", "--slope-deg", "30"], "slope_deg 30.0 is out of range"),
+    (["ground-sweep", "--friction", "1.0,0.1", "--out", "X"], "--friction '1.0,0.1' must satisfy"),
+    (["ground-sweep", "--slope-deg", "-4", "--out", "X"], "--slope-deg must be LOW,HIGH"),
+    (["ground-sweep", "--samples", "0", "--out", "X"], "--samples 0 and --chunk 64 must be >= 1"),
+])
+def test_ground_cli_errors_are_named(tmp_path, capsys, argv, msg):
+  from mjxwalk import cli
+  argv = [str(tmp_path / a) if a == "X" else a for a in argv]
+  assert cli.main(argv) == 2
+  assert msg in capsys.readouterr().err
+  assert not any(tmp_path.iterdir())  # nothing written

@@ -465,6 +465,8 @@ def course_figure(m, results: dict, path_png: str, ground: str):
   """Paper Figs. 9-11 over a ground course, one column per condition: left hip and knee desired
   vs actual with heel strikes (Fig. 9), the four torque commands (Fig. 10), and the stepping
   period per step against where the step landed (Fig. 11); the special ground shaded."""
+  from mjxwalk.walk import PAPER
+  paper_period = PAPER["period_s"]
   regions = _ground_regions(ground)
   fig, axes = plt.subplots(4, len(results), figsize=(6.5 * len(results), 10), squeeze=False, constrained_layout=True)
   for col, (label, res) in enumerate(results.items()):
@@ -513,17 +515,12 @@ def course_figure(m, results: dict, path_png: str, ground: str):
       ax.plot(xs, np.diff(st), "o-", ms=3, color="tab:purple")
     for x0, x1, name, c in regions:
       ax.axvspan(x0, x1, color=c, alpha=0.15, lw=0, label=name)
-    ax.axhline(walk_paper_period(), color="tab:orange", ls=":", label="paper 0.37 s")
+    ax.axhline(paper_period, color="tab:orange", ls=":", label=f"paper {paper_period:g} s")
     ax.set_xlabel("hip x at the heel strike [m]")
     ax.set_ylabel("stepping period [s]")
     ax.legend(fontsize=7)
   fig.suptitle(f"Walking over {ground} (cf. paper Figs. 9-11)", fontsize=11)
   save(fig, path_png)
-
-
-def walk_paper_period():
-  from mjxwalk import walk
-  return walk.PAPER["period_s"]
 
 
 def ground_sweep_figure(csv_path: str, path_png: str):

@@ -20,7 +20,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from mjxwalk import biped, rollout, sweep, walk
+from mjxwalk import biped, rollout, sweep
 
 METRICS = ("steady", "period_s", "speed_mps", "omega_hat", "steps_to_converge", "mean_forward_N",
            "mean_backward_N")
@@ -42,7 +42,6 @@ def walk_gaits(m, ix, gp, cs0, d0, n_steps: int, max_strikes: int, window_steps:
   """Walks every gait (leading axis of gp, cs0, d0) n_steps without a push; Summary (G,).
 
   Runs in windows of window_steps and stops early once every gait has fallen."""
-  n_g = jax.tree.leaves(gp)[0].shape[0]
   sm = jax.vmap(lambda t0: rollout.init_summary(max_strikes, t0))(d0.time)
   cs, d, done = cs0, d0, 0
   while done < n_steps:
@@ -51,7 +50,6 @@ def walk_gaits(m, ix, gp, cs0, d0, n_steps: int, max_strikes: int, window_steps:
     done += k
     if bool(jnp.all(sm.fell)):
       break
-  assert sm.steps.shape == (n_g,)
   return sm
 
 
@@ -86,19 +84,12 @@ def gait_metrics(strike_t, strike_x, fell, omega_hat, steady_tol=0.05, converge_
   return out
 
 
-def _stack(trees):
-  return jax.tree.map(lambda *a: jnp.stack(a), *trees)
-
-
 def gait_walks(sp, weights=None, model: str = "biped.xml"):
   """Walks every gait of the spec (unpushed, study.walk_s, vmapped); list of gait_metrics dicts."""
   m = biped.load_model(model, **sp.solver_options())
   ix = biped.Index.of(m)
   gp, plist = sweep.gait_params(sp, weights)
-  starts = [walk.start(m, p) for p in plist]
-  mx = rollout.put(m, starts[0][1], starts[0][2])[0]
-  cs0 = _stack([s[0] for s in starts])
-  d0 = _stack([rollout.put(m, q, v)[1] for _, q, v in starts])
+  mx, cs0, d0 = sweep.gait_starts(m, plist)
   n_steps = int(round(sp.study["walk_s"] / m.opt.timestep))
   sm = jax.device_get(walk_gaits(mx, ix, gp, cs0, d0, n_steps, int(sp.study["walk_s"] / 0.15) + 8))
   return [gait_metrics(sm.strike_t[g], sm.strike_x[g], sm.fell[g], sm.omega_hat[g], sp.study["steady_tol"],

@@ -153,6 +153,14 @@ def gait_params(sp: spec_mod.SweepSpec, weights=None):
   return jax.tree.map(lambda *a: jnp.stack(a), *ps), ps
 
 
+def gait_starts(m, plist):
+  """(mjx.Model, stacked ControllerState (G,), stacked mjx.Data (G,)): each gait's default start."""
+  starts = [walk.start(m, p) for p in plist]
+  stack = lambda trees: jax.tree.map(lambda *a: jnp.stack(a), *trees)
+  mx = rollout.put(m, starts[0][1], starts[0][2])[0]
+  return mx, stack([s[0] for s in starts]), stack([rollout.put(m, q, v)[1] for _, q, v in starts])
+
+
 # ----------------------------------------------------------------------------- shell
 
 
@@ -275,10 +283,7 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
 
   # Steady gaits and snapshots, all gaits vmapped in one program.
   t0 = time.perf_counter()
-  starts = [walk.start(m, p) for p in plist]
-  mx = rollout.put(m, starts[0][1], starts[0][2])[0]
-  cs0 = jax.tree.map(lambda *a: jnp.stack(a), *[s[0] for s in starts])
-  d0 = jax.tree.map(lambda *a: jnp.stack(a), *[rollout.put(m, q, v)[1] for _, q, v in starts])
+  mx, cs0, d0 = gait_starts(m, plist)
   phases = jnp.asarray(sp.phases, jnp.float32)
   settle_steps = int(round(sp.settle_s / m.opt.timestep))
   window_steps = int(round(1.3 / m.opt.timestep))  # one stride of the slowest gait and a margin

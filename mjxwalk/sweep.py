@@ -317,7 +317,10 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
   table = assemble(cases, ok, visited, chunks_dir)
   write_results_csv(os.path.join(out, "results.csv"), sp, table)
   manifest["status"] = "done"
-  manifest["timings"]["total_s"] = time.perf_counter() - t_all
+  manifest["timings"]["total_s"] = total = time.perf_counter() - t_all
+  # Early exit's worth: the steps every run case would cost without it (its whole horizon), per second.
+  full = int(run_idx.size) * int(np.ceil(sp.horizon_s / sp.window_s)) * int(round(sp.window_s / m.opt.timestep))
+  manifest["timings"].update(full_length_steps=full, effective_env_steps_per_s=full / total if total > 0 else None)
   _write_json(man_path, manifest)
   analysis.write_summary(out, sp, table, manifest)
   return manifest

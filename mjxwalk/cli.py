@@ -133,9 +133,22 @@ def demo_rms(p, t, q, period, phase0):
 
 def cmd_sweep(a):
   from mjxwalk import spec, sweep
+  if a.num_processes < 1:
+    raise sweep.SweepError(f"--num-processes must be at least 1, got {a.num_processes}")
+  if not 0 <= a.process_id < a.num_processes:
+    raise sweep.SweepError(f"--process-id {a.process_id} is not allowed: 0..{a.num_processes - 1} "
+                           f"for --num-processes {a.num_processes}")
   sp = spec.load(a.config, dict(spec.protocol_override(t) for t in a.protocol))
-  print(f"mjxwalk sweep {sp.name}: {sweep.case_table(sp)['force'].size} cases on {sweep.device_name()} -> {a.out}")
-  man = sweep.run(sp, a.out, resume=a.resume, weights=a.weights, progress=not a.quiet)
+  if a.coordinator:  # one process per host, each taking its share of the cases
+    import jax
+    jax.distributed.initialize(a.coordinator, num_processes=a.num_processes, process_id=a.process_id)
+  share = f" (share {a.process_id} of {a.num_processes})" if a.num_processes > 1 else ""
+  print(f"mjxwalk sweep {sp.name}: {sweep.case_table(sp)['force'].size} cases{share} on {sweep.device_name()} -> {a.out}")
+  man = sweep.run(sp, a.out, resume=a.resume, weights=a.weights, progress=not a.quiet,
+                  process=(a.process_id, a.num_processes))
+  if man["status"] == "share_done":
+    print(f"process {a.process_id}: its {man['share']} cases are in {a.out}/chunks; process 0 writes the results")
+    return 0
   if man["status"] != "done":
     print(f"sweep {man['status']}: rerun with --resume to continue", file=sys.stderr)
     return 1
@@ -394,6 +407,12 @@ def build_parser():
   sw.add_argument("--quiet", action="store_true", help="no progress line")
   sw.add_argument("--protocol", action="append", default=[], metavar="KEY=VALUE",
                   help="replace a [protocol] setting of the config, e.g. chunk=32768 or solver_iterations=2")
+  sw.add_argument("--num-processes", type=int, default=1, metavar="N",
+                  help="run as one of N processes (one per host), each taking every N-th case")
+  sw.add_argument("--process-id", type=int, default=0, metavar="I", help="this process's share, 0..N-1")
+  sw.add_argument("--coordinator", default=None, metavar="HOST:PORT",
+                  help="jax.distributed coordinator (process 0's address): the processes meet at a barrier "
+                       "and process 0 writes the merged results into the shared --out")
   sw.set_defaults(fn=cmd_sweep)
 
   st = sub.add_parser("study", help="a parameter study (K0, alpha, anneal, omega0 x condition): gait metrics, "

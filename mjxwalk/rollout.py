@@ -163,4 +163,5 @@ def put(m: mujoco.MjModel, qpos, qvel):
   dc.qpos[:] = qpos
   dc.qvel[:] = qvel
   mujoco.mj_forward(m, dc)
-  return mjx.put_model(m, impl="jax"), mjx.put_data(m, dc, impl="jax")
+  dev = jax.local_devices()[0]  # MJX's default is jax.devices()[0]: another process's under jax.distributed
+  return mjx.put_model(m, device=dev, impl="jax"), mjx.put_data(m, dc, device=dev, impl="jax")

@@ -36,6 +36,7 @@ STATUS = ("tolerated", "fell", "diverged", "unvisited", "no_gait", "timeout")
 TOLERATED, FELL, DIVERGED, UNVISITED, NO_GAIT, TIMEOUT = range(len(STATUS))
 CHUNK_FIELDS = ("status", "steps", "fall_time", "fall_cause")
 PART = "part_{:06d}.npz"  # one file per `chunk` finished cases
+PART_OF = "part_p{:03d}_{:06d}.npz"  # the same, written by process p of several
 
 
 # ----------------------------------------------------------------------------- pure core
@@ -201,8 +202,8 @@ def device_name():
 class Progress:
   """A one-line progress report on stderr: chunks, cases, cases/s and ETA."""
 
-  def __init__(self, total_cases, enabled=True):
-    self.total, self.done, self.t0, self.enabled = total_cases, 0, time.perf_counter(), enabled
+  def __init__(self, total_cases, enabled=True, done=0):
+    self.total, self.done, self.t0, self.enabled = total_cases, done, time.perf_counter(), enabled
     self.rate_cases, self.rate_t = 0, 0.0
 
   def update(self, n, wall):
@@ -229,7 +230,23 @@ def _write_npz(path, **arrays):
 
 def _part_files(chunks_dir):
   """The finished part files in a results folder, in order."""
-  return sorted(f for f in os.listdir(chunks_dir) if re.fullmatch(r"part_\d{6}\.npz", f))
+  return sorted(f for f in os.listdir(chunks_dir) if re.fullmatch(r"part_(p\d{3}_)?\d{6}\.npz", f))
+
+
+def _barrier(name, timeout_s=7 * 24 * 3600):
+  """Waits until every jax.distributed process gets here. The coordination service's barrier, since
+  a collective (multihost_utils.sync_global_devices) gives up after 30 s on the CPU (gloo), and
+  processes finish their shares minutes apart."""
+  try:
+    from jax._src import distributed
+    client = distributed.global_state.client
+  except (ImportError, AttributeError):
+    client = None
+  if client is None:
+    from jax.experimental import multihost_utils
+    multihost_utils.sync_global_devices(name)
+  else:
+    client.wait_at_barrier(name, timeout_in_ms=int(timeout_s * 1000))
 
 
 def _write_json(path, doc):
@@ -244,29 +261,39 @@ class SweepError(RuntimeError):
 
 
 def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, progress: bool = True,
-        model: str = "biped.xml", stop_after_parts: int = None) -> dict:
+        model: str = "biped.xml", stop_after_parts: int = None, process: tuple = None) -> dict:
   """Runs a sweep into folder `out` (results.csv, chunks/, manifest.json, summary.json/.md).
 
   resume: continue a sweep of the same config in `out`, skipping the cases already written.
   Without it, a folder that already holds results is an error (nothing is overwritten).
-  stop_after_parts: return after writing this many part files (to test resuming). Returns the
-  manifest.
+  stop_after_parts: return after writing this many part files (to test resuming).
+  process: (index, count): run one share of the cases (every count-th runnable case from index)
+  as one of `count` processes; default (jax.process_index(), jax.process_count()), so under
+  jax.distributed each process takes its share. Each process writes its own part files into
+  out/chunks; process 0 alone writes the manifest and, once every process has passed a barrier
+  (jax.distributed) and every case is on disk (a shared folder), the results. Without a shared
+  folder, copy the chunks/ folders together and rerun process 0 with resume to merge.
+  Returns the manifest (status "share_done" for a process other than 0).
   """
   from mjxwalk import analysis
   t_all = time.perf_counter()
   chunks_dir = os.path.join(out, "chunks")
   man_path = os.path.join(out, "manifest.json")
   h = spec_hash(sp)
+  p_index, p_count = process or (jax.process_index(), jax.process_count())
+  if not 0 <= p_index < p_count:
+    raise SweepError(f"process index {p_index} is not in 0..{p_count - 1}")
+  lead = p_index == 0
   if os.path.exists(man_path):
     with open(man_path) as f:
       old = json.load(f)
     if old.get("spec_hash") != h:
       raise SweepError(f"{out} holds results of another config ({old.get('spec', {}).get('name')!r}); "
                        f"choose another --out")
-    if not resume:
+    if not resume and lead:
       raise SweepError(f"{out} already holds results of this sweep; pass --resume to continue it, "
                        f"or choose another --out")
-  elif resume and os.path.isdir(out) and os.listdir(out):
+  elif resume and lead and os.path.isdir(out) and os.listdir(out):
     raise SweepError(f"{out} has no manifest.json: not a sweep folder to resume")
   os.makedirs(chunks_dir, exist_ok=True)
 
@@ -278,8 +305,10 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
   case_sh, repl, n_dev = _sharding(n_cases)
   chunk = int(np.ceil(sp.chunk / n_dev) * n_dev)
   manifest = dict(spec=sp.to_dict(), spec_hash=h, versions=_versions(), device=device_name(), devices=n_dev,
-                  git_revision=_git_revision(), cases=int(n_cases), chunk=chunk, status="running", timings={})
-  _write_json(man_path, manifest)
+                  git_revision=_git_revision(), cases=int(n_cases), chunk=chunk, processes=p_count,
+                  status="running", timings={})
+  if lead:
+    _write_json(man_path, manifest)
 
   # Steady gaits and snapshots, all gaits vmapped in one program.
   t0 = time.perf_counter()
@@ -295,17 +324,23 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
                        for g, (c, v) in enumerate(sp.gaits())]
 
   run_idx = np.flatnonzero(ok[cases["gait"]] & visited[cases["gait"], cases["phase"]])
-  done_parts = _part_files(chunks_dir)
   finished = set()
-  for f in done_parts:
+  for f in _part_files(chunks_dir):
     with np.load(os.path.join(chunks_dir, f), allow_pickle=False) as z:
       finished.update(int(c) for c in z["case"])
-  pending = [int(c) for c in run_idx if int(c) not in finished]
+  share = run_idx[p_index::p_count]
+  pending = [int(c) for c in share if int(c) not in finished]
+  part_name = PART.format if p_count == 1 else functools.partial(PART_OF.format, p_index)
+  own = [f for f in _part_files(chunks_dir) if f == part_name(int(f[-10:-4]))]  # this process's parts
   stats = _stream(jax.device_put(mx, repl), ix, jax.device_put(gp, repl), jax.device_put((snap_cs, snap_d), repl), cases, pending,
-                  chunk, case_sh, sp, m.opt.timestep, chunks_dir, len(done_parts), stop_after_parts,
-                  Progress(run_idx.size, progress), len(finished))
+                  chunk, case_sh, sp, m.opt.timestep, chunks_dir, len(own), stop_after_parts,
+                  Progress(share.size, progress, done=share.size - len(pending)), part_name)
   manifest["timings"].update(stats, total_s=time.perf_counter() - t_all)
   manifest["cases_run"] = int(run_idx.size)
+  if p_count > 1 and jax.process_count() > 1:
+    _barrier(f"mjxwalk-sweep-{h}")  # every process has written its share
+  if not lead:
+    return dict(manifest, status="share_done", share=int(share.size))
   written = set()
   for f in _part_files(chunks_dir):
     with np.load(os.path.join(chunks_dir, f), allow_pickle=False) as z:
@@ -327,7 +362,7 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
 
 
 def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_dir, part0, stop_after_parts, bar,
-            already):
+            part_name=PART.format):
   """The host loop of stream compaction: advance all slots a window, retire the finished cases,
   refill their slots with pending ones; write a part file per `chunk` retired cases."""
   snap_cs, snap_d = snaps
@@ -380,7 +415,7 @@ def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_di
     if flush and n_buf:
       arrays = {k: np.concatenate(v) for k, v in buf.items()}
       arrays["fall_time"] = arrays["fall_time"].astype(np.float32)
-      _write_npz(os.path.join(chunks_dir, PART.format(part)), **arrays)
+      _write_npz(os.path.join(chunks_dir, part_name(part)), **arrays)
       part += 1
       parts_written += 1
       buf = {k: [] for k in buf}

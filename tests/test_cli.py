@@ -110,6 +110,14 @@ def test_sweep_bad_config_names_field(tmp_path, capsys):
   assert code == 2 and "grid.force_N.step must be > 0, got -1.0" in text
 
 
+@pytest.mark.parametrize("args, message", [
+    (["--num-processes", "0"], "--num-processes must be at least 1, got 0"),
+    (["--num-processes", "2", "--process-id", "2"], "--process-id 2 is not allowed: 0..1 for --num-processes 2")])
+def test_sweep_bad_process_share_is_named(tmp_path, capsys, args, message):
+  code, text = run_cli(["sweep", "sweeps/tiny.toml", "--out", str(tmp_path / "out")] + args, capsys)
+  assert code == 2 and message in text and not (tmp_path / "out").exists()
+
+
 def test_figure_needs_results(tmp_path, capsys):
   code, text = run_cli(["figure", "fig3", str(tmp_path / "nothing")], capsys)
   assert code == 2 and "not a results folder" in text

@@ -127,3 +127,45 @@ def test_killed_then_resumed_is_identical(full_run, tmp_path):
   man = sweep.run(spec.load(TINY), str(out), progress=False, resume=True)
   assert man["status"] == "done"
   assert outcomes(out) == outcomes(full_run)
+
+
+def _free_port():
+  import socket
+  with socket.socket() as s:
+    s.bind(("127.0.0.1", 0))
+    return s.getsockname()[1]
+
+
+def test_two_processes_merge_to_the_single_process_result(full_run, tmp_path):
+  """Two jax.distributed processes (CPU, one device each), each running its share into one folder:
+  process 0 merges them into the results of the single-process run."""
+  out = tmp_path / "two"
+  env = dict(os.environ, XLA_FLAGS="--xla_force_host_platform_device_count=1", JAX_PLATFORMS="cpu")
+  port = _free_port()
+  cmd = lambda i: [sys.executable, "-m", "mjxwalk.cli", "sweep", TINY, "--out", str(out), "--quiet",
+                   "--coordinator", f"127.0.0.1:{port}", "--num-processes", "2", "--process-id", str(i)]
+  procs = [subprocess.Popen(cmd(i), env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+           for i in (0, 1)]
+  logs = [p.communicate(timeout=900) for p in procs]
+  for p, (o, e) in zip(procs, logs):
+    assert p.returncode == 0, e[-3000:]
+  assert "process 1: its" in logs[1][0]
+  parts = os.listdir(out / "chunks")
+  assert any(f.startswith("part_p000_") for f in parts) and any(f.startswith("part_p001_") for f in parts)
+  assert outcomes(out) == outcomes(full_run)
+  assert json.load(open(out / "manifest.json"))["processes"] == 2
+
+
+def test_shares_without_a_shared_folder_merge_by_resume(full_run, tiny, tmp_path):
+  """Hosts without a shared folder: each runs its share (--num-processes, no coordinator), the
+  chunks are copied together, and a resume merges them into the single-process result."""
+  import shutil
+  a, b = tmp_path / "a", tmp_path / "b"
+  man_a = sweep.run(tiny, str(a), progress=False, process=(0, 2))
+  man_b = sweep.run(tiny, str(b), progress=False, process=(1, 2))
+  assert man_a["status"] == "interrupted" and man_b["status"] == "share_done"
+  for f in os.listdir(b / "chunks"):
+    shutil.copy(b / "chunks" / f, a / "chunks" / f)
+  man = sweep.run(tiny, str(a), progress=False, resume=True)
+  assert man["status"] == "done" and man["timings"]["windows"] == 0  # nothing left to run
+  assert outcomes(a) == outcomes(full_run)

@@ -323,6 +323,30 @@ def cmd_bench(a):
   return 0
 
 
+def cmd_scaling(a):
+  from mjxwalk import scaling, spec
+  spec.load(a.config)  # a bad config is named here, before any sweep starts
+  try:
+    counts = [int(x) for x in a.devices.split(",")]
+  except ValueError:
+    counts = []
+  if not counts or min(counts) < 1:
+    print(f"mjxwalk scaling: error: --devices {a.devices!r} must be a comma-separated list of counts >= 1",
+          file=sys.stderr)
+    return 2
+  have = 0 if a.cpu else scaling.gpu_count()
+  if have and max(counts) > have:
+    print(f"mjxwalk scaling: error: --devices asks for {max(counts)} GPUs; this host has {have}", file=sys.stderr)
+    return 2
+  print(f"mjxwalk scaling {a.config}: {counts} {'GPUs' if have else 'forced CPU devices'} -> {a.out}")
+  doc = scaling.run(a.config, counts, a.out, gpus=bool(have), protocol=a.protocol)
+  if a.json:
+    write_json(a.json, doc)
+  if a.plot:
+    scaling.plot(doc, a.plot)
+  return 0
+
+
 def cmd_hw(a):
   import threading
   from mjxwalk import biped, walk
@@ -467,6 +491,16 @@ def build_parser():
   b.add_argument("--json", default=None, metavar="FILE")
   b.add_argument("--plot", default=None, metavar="PNG")
   b.set_defaults(fn=cmd_bench)
+  sc = sub.add_parser("scaling", help="the same sweep on 1, 2, 4, ... devices: wall time, efficiency, same outcomes")
+  sc.add_argument("config")
+  sc.add_argument("--out", required=True, metavar="DIR", help="one sweep folder per device count")
+  sc.add_argument("--devices", default="1,2,4", metavar="N1,N2", help="device counts (default 1,2,4)")
+  sc.add_argument("--cpu", action="store_true", help="forced host CPU devices even where there are GPUs")
+  sc.add_argument("--protocol", action="append", default=[], metavar="KEY=VALUE")
+  sc.add_argument("--json", default=None, metavar="FILE")
+  sc.add_argument("--plot", default=None, metavar="PNG")
+  sc.set_defaults(fn=cmd_scaling)
+
   hw = sub.add_parser("hw", help="run the controller tick by tick against a robot (1 kHz, CPU jit)")
   hw.add_argument("--backend", choices=("mujoco", "udp"), default="mujoco")
   hw.add_argument("--rate", type=positive_float("--rate"), default=1000.0, help="Hz")

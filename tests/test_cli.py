@@ -118,6 +118,22 @@ def test_sweep_bad_process_share_is_named(tmp_path, capsys, args, message):
   assert code == 2 and message in text and not (tmp_path / "out").exists()
 
 
+@pytest.mark.parametrize("devices", ["0,1", "two", ""])
+def test_scaling_bad_device_counts_are_named(tmp_path, capsys, devices):
+  code, text = run_cli(["scaling", "sweeps/tiny.toml", "--out", str(tmp_path / "s"), "--devices", devices, "--cpu"],
+                       capsys)
+  assert code == 2 and f"--devices {devices!r} must be a comma-separated list of counts >= 1" in text
+  assert not (tmp_path / "s").exists()
+
+
+def test_scaling_environment_sets_the_device_count():
+  from mjxwalk import scaling
+  env = scaling.device_env(3, gpus=False)
+  assert env["JAX_PLATFORMS"] == "cpu" and env["XLA_FLAGS"].split().count("--xla_force_host_platform_device_count=3") == 1
+  assert "device_count" not in env["XLA_FLAGS"].replace("device_count=3", "")
+  assert scaling.device_env(2, gpus=True)["CUDA_VISIBLE_DEVICES"] == "0,1"
+
+
 def test_figure_needs_results(tmp_path, capsys):
   code, text = run_cli(["figure", "fig3", str(tmp_path / "nothing")], capsys)
   assert code == 2 and "not a results folder" in text

@@ -159,8 +159,18 @@ def measure_baseline(procs: int = None, seconds: float = 10.0, opts: dict = None
   """Total MuJoCo C + numpy steps/s over `procs` processes (default: one per CPU core)."""
   procs = procs or len(os.sched_getaffinity(0))
   ctx = mp.get_context("spawn")
-  with ctx.Pool(procs) as pool:
-    out = pool.map(_baseline_worker, [(seconds, opts or {})] * procs)
+  # The workers' JAX (the controller's parameters are jnp arrays) stays on the CPU: on a GPU host
+  # each worker would otherwise try to take the GPU that this process holds (out of memory).
+  saved = os.environ.get("JAX_PLATFORMS")
+  os.environ["JAX_PLATFORMS"] = "cpu"
+  try:
+    with ctx.Pool(procs) as pool:
+      out = pool.map(_baseline_worker, [(seconds, opts or {})] * procs)
+  finally:
+    if saved is None:
+      del os.environ["JAX_PLATFORMS"]
+    else:
+      os.environ["JAX_PLATFORMS"] = saved
   return dict(procs=procs, steps_per_s=float(sum(s / w for s, w, _ in out)),
               per_proc_steps_per_s=float(np.median([s / w for s, w, _ in out])),
               walked_m=float(np.median([x for _, _, x in out])))
@@ -205,44 +215,59 @@ def _print_row(r, label=""):
 
 
 def run(batches, window_steps=1000, windows=3, baseline_seconds=10.0, procs=None, opts=None, variants=(),
-        variant_batch=None):
-  """The whole benchmark: kernel at each batch size, baseline, ratio; then each solver variant
-  (load_model overrides) at variant_batch (default: the best batch). Returns the JSON document."""
+        variant_batch=None, emit=None):
+  """The whole benchmark: the baseline, the kernel at each batch size, the ratio; then each solver
+  variant (load_model overrides) at variant_batch (default: the best batch). Returns the JSON
+  document; emit(doc), if given, gets it after every measurement, so a run stopped part way (a
+  time limit) keeps what it measured."""
   opts = opts or {}
+  doc = dict(device=sweep.device_name(), solver=variant_name(opts), window_steps=window_steps, rows=[],
+             best_env_steps_per_s=None, best_batch=None, variants=[], baseline=None, baseline_steps_per_s=None,
+             ratio=None, versions=sweep._versions())
+
+  def publish():
+    good = [r for r in doc["rows"] if "env_steps_per_s" in r]
+    if good:
+      best = max(good, key=lambda r: r["env_steps_per_s"])
+      doc.update(best_env_steps_per_s=best["env_steps_per_s"], best_batch=best["batch"])
+    if doc["baseline"] and doc["best_env_steps_per_s"]:
+      doc["ratio"] = doc["best_env_steps_per_s"] / doc["baseline_steps_per_s"]
+    if emit:
+      emit(doc)
+
+  # The baseline first, on the CPU cores alone: nothing of the device's is held yet.
+  if baseline_seconds > 0:
+    base = measure_baseline(procs, baseline_seconds)
+    doc.update(baseline=base, baseline_steps_per_s=base["steps_per_s"])
+    print(f"  baseline: MuJoCo C (default solver) + numpy controller, {base['procs']} processes: "
+          f"{base['steps_per_s'] / 1e6:.3f} M steps/s ({base['per_proc_steps_per_s'] / 1e3:.1f} k/s each)", flush=True)
+    publish()
   setup = kernel_setup(opts)
-  rows = []
   for b in batches:
     try:
-      rows.append(measure_kernel(setup, b, window_steps, windows))
+      doc["rows"].append(measure_kernel(setup, b, window_steps, windows))
     except Exception as e:  # out of memory at the largest sizes: record and stop
-      rows.append(dict(batch=b, error=f"{type(e).__name__}: {str(e)[:200]}"))
-      print(f"  batch {b:>8d}: {rows[-1]['error']}", flush=True)
+      doc["rows"].append(dict(batch=b, error=f"{type(e).__name__}: {str(e)[:200]}"))
+      print(f"  batch {b:>8d}: {doc['rows'][-1]['error']}", flush=True)
       break
-    _print_row(rows[-1])
-  good = [r for r in rows if "env_steps_per_s" in r]
-  best = max(good, key=lambda r: r["env_steps_per_s"])
-  vrows = []
+    _print_row(doc["rows"][-1])
+    publish()
   for v in variants:
+    batch = variant_batch or doc["best_batch"]
     try:
-      row = measure_kernel(kernel_setup(v), variant_batch or best["batch"], window_steps, windows)
+      row = measure_kernel(kernel_setup(v), batch, window_steps, windows)
     except Exception as e:
-      row = dict(batch=variant_batch or best["batch"], error=f"{type(e).__name__}: {str(e)[:200]}")
+      row = dict(batch=batch, error=f"{type(e).__name__}: {str(e)[:200]}")
     row["variant"] = variant_name(v)
-    vrows.append(row)
+    doc["variants"].append(row)
     if "error" in row:
       print(f"  [{row['variant']}] {row['error']}", flush=True)
     else:
       _print_row(row, f"[{row['variant']}] ")
-  base = measure_baseline(procs, baseline_seconds) if baseline_seconds > 0 else None
-  doc = dict(device=sweep.device_name(), solver=variant_name(opts), window_steps=window_steps, rows=rows,
-             best_env_steps_per_s=best["env_steps_per_s"], best_batch=best["batch"], variants=vrows,
-             baseline=base, baseline_steps_per_s=base["steps_per_s"] if base else None,
-             ratio=best["env_steps_per_s"] / base["steps_per_s"] if base else None,
-             versions=sweep._versions())
-  if base:
-    print(f"  baseline: MuJoCo C (default solver) + numpy controller, {base['procs']} processes: "
-          f"{base['steps_per_s'] / 1e6:.3f} M steps/s ({base['per_proc_steps_per_s'] / 1e3:.1f} k/s each)")
-    print(f"  best: {best['env_steps_per_s'] / 1e6:.2f} M env-steps/s at batch {best['batch']} = "
+    publish()
+  publish()
+  if doc["ratio"]:
+    print(f"  best: {doc['best_env_steps_per_s'] / 1e6:.2f} M env-steps/s at batch {doc['best_batch']} = "
           f"{doc['ratio']:.1f} x the baseline, on {doc['device']}")
   return doc
 

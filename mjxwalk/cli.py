@@ -315,9 +315,9 @@ def cmd_bench(a):
   except ValueError as e:
     print(f"mjxwalk bench: error: {e}", file=sys.stderr)
     return 2
-  doc = bench.run(batches, a.window_steps, a.windows, a.baseline_seconds, a.procs, opts, variants, a.variant_batch)
-  if a.json:
-    write_json(a.json, doc)
+  emit = (lambda doc: write_json(a.json, doc)) if a.json else None  # after every measurement
+  doc = bench.run(batches, a.window_steps, a.windows, a.baseline_seconds, a.procs, opts, variants, a.variant_batch,
+                  emit)
   if a.plot:
     bench.plot(doc, a.plot)
   return 0

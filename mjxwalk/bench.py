@@ -278,7 +278,7 @@ def plot(doc, path_png):
   import matplotlib.pyplot as plt
   good = [r for r in doc["rows"] if "env_steps_per_s" in r]
   fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
-  ax.loglog([r["batch"] for r in good], [r["env_steps_per_s"] for r in good], "o-", label="mjxwalk sweep kernel (MJX)")
+  ax.loglog([r["batch"] for r in good], [r["env_steps_per_s"] for r in good], "o-", label=f"mjxwalk sweep kernel (MJX), solver: {doc.get('solver') or 'default'}")
   for i, v in enumerate(r for r in doc.get("variants", []) if "env_steps_per_s" in r):
     ax.plot([v["batch"]], [v["env_steps_per_s"]], "s", ms=6, color=plt.cm.tab10(i + 2), label=f"solver: {v['variant']}")
   if doc.get("baseline_steps_per_s"):

@@ -226,17 +226,7 @@ def cmd_ground_sweep(a):
   r = ground.survival(fr, sl, a.seconds, chunk=a.chunk)
   wall = time.perf_counter() - t0
   os.makedirs(a.out, exist_ok=True)
-  lines = ["sample,friction,slope_deg,condition,survived,steps,fall_time_s,fall_cause"]
-  from mjxwalk import biped
-  for ci, cond in enumerate(r["conditions"]):
-    for k in range(a.samples):
-      ft = r["fall_time"][ci, k]
-      lines.append(f"{k},{fr[k]:.4f},{sl[k]:.4f},{cond},{not r['fell'][ci, k]},{r['steps'][ci, k]},"
-                   f"{'' if not np.isfinite(ft) else f'{ft:.3f}'},{biped.FALL_CAUSES[r['fall_cause'][ci, k]]}")
-  tmp = os.path.join(a.out, "ground_sweep.csv.tmp")
-  with open(tmp, "w") as f:
-    f.write("\n".join(lines) + "\n")
-  os.replace(tmp, os.path.join(a.out, "ground_sweep.csv"))
+  ground.write_survival_csv(os.path.join(a.out, "ground_sweep.csv"), r)
   surv = {c: float(1.0 - r["fell"][ci].mean()) for ci, c in enumerate(r["conditions"])}
   doc = dict(samples=a.samples, seed=a.seed, seconds=a.seconds, friction=[f_lo, f_hi], slope_deg=[s_lo, s_hi],
              survival=surv, wall_s=wall, device=sweep.device_name(), friction_assumed=ground.FRICTION)

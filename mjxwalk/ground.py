@@ -20,6 +20,7 @@ gives a batch of mjx.Models differing only there, vmapped without recompiling.
 
 import functools
 import math
+import os
 import xml.etree.ElementTree as ET
 
 import jax
@@ -143,7 +144,7 @@ def survival(friction, slope_deg, seconds: float = 20.0, conditions=("reset", "n
   (C, B) arrays: fell, steps, fall_time (s, inf if none), fall_cause; and the
   conditions. friction: (B,) floor sliding coefficients; slope_deg: (B,) uphill > 0.
   """
-  from mjxwalk import rollout, walk
+  from mjxwalk import sweep, walk
   friction = np.asarray(friction, np.float32)
   slope_deg = np.asarray(slope_deg, np.float32)
   if friction.shape != slope_deg.shape or friction.ndim != 1:
@@ -156,12 +157,9 @@ def survival(friction, slope_deg, seconds: float = 20.0, conditions=("reset", "n
   ix = biped.Index.of(m)
   n_b, n_c = friction.size, len(conditions)
   plist = [walk.default_params("dmp", weights, reset=1.0 if c == "reset" else 0.0) for c in conditions]
-  starts = [walk.start(m, p) for p in plist]
-  mx, d_start = rollout.put(m, starts[0][1], starts[0][2])
-  rep = lambda tree: jax.tree.map(lambda a: jnp.repeat(a[None], n_b, 0), tree)
-  gp = jax.tree.map(lambda *a: jnp.concatenate(a), *[rep(p) for p in plist])
-  cs0 = jax.tree.map(lambda *a: jnp.concatenate(a), *[rep(s[0]) for s in starts])
-  d0 = jax.tree.map(lambda a: jnp.repeat(a[None], n_b * n_c, 0), d_start)
+  mx, cs_g, d_g = sweep.gait_starts(m, plist)  # each condition's default start, stacked (C,)
+  rep = lambda tree: jax.tree.map(lambda a: jnp.repeat(a, n_b, 0), tree)  # (C,) -> (C * B,), condition-major
+  gp, cs0, d0 = rep(jax.tree.map(lambda *a: jnp.stack(a), *plist)), rep(cs_g), rep(d_g)
   n_steps = int(round(seconds / m.opt.timestep))
   max_strikes = int(seconds / 0.15) + 8
   fr_all, sl_all = np.tile(friction, n_c), np.tile(slope_deg, n_c)
@@ -176,3 +174,18 @@ def survival(friction, slope_deg, seconds: float = 20.0, conditions=("reset", "n
   shape = lambda a: np.asarray(a).reshape(n_c, n_b)
   return dict(conditions=tuple(conditions), friction=friction, slope_deg=slope_deg, fell=shape(sm.fell),
               steps=shape(sm.steps), fall_time=shape(sm.fall_time), fall_cause=shape(sm.fall_cause))
+
+
+def write_survival_csv(path: str, r: dict):
+  """survival()'s result as CSV, one row per (condition, sample), written atomically."""
+  lines = ["sample,friction,slope_deg,condition,survived,steps,fall_time_s,fall_cause"]
+  fr, sl = r["friction"], r["slope_deg"]
+  for ci, cond in enumerate(r["conditions"]):
+    for k in range(fr.size):
+      ft = r["fall_time"][ci, k]
+      lines.append(f"{k},{fr[k]:.4f},{sl[k]:.4f},{cond},{not r['fell'][ci, k]},{r['steps'][ci, k]},"
+                   f"{'' if not np.isfinite(ft) else f'{ft:.3f}'},{biped.FALL_CAUSES[r['fall_cause'][ci, k]]}")
+  tmp = os.path.join(os.path.dirname(os.path.abspath(path)), "." + os.path.basename(path) + ".tmp")
+  with open(tmp, "w") as f:
+    f.write("\n".join(lines) + "\n")
+  os.replace(tmp, path)

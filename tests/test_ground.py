@@ -112,3 +112,23 @@ def test_ground_cli_errors_are_named(tmp_path, capsys, argv, msg):
   assert cli.main(argv) == 2
   assert msg in capsys.readouterr().err
   assert not any(tmp_path.iterdir())  # nothing written
+
+
+def test_survival_csv_rows_and_figure(tmp_path):
+  """survival()'s result as CSV: one row per (condition, sample), falls with their time and cause,
+  and the ground-sweep figure reads it back."""
+  from mjxwalk import biped, plots
+  r = dict(conditions=("reset", "no_reset"), friction=np.array([0.2, 0.9], np.float32),
+           slope_deg=np.array([-1.5, 2.0], np.float32), fell=np.array([[False, True], [True, False]]),
+           steps=np.array([[40, 7], [3, 38]]), fall_time=np.array([[np.inf, 3.25], [1.5, np.inf]]),
+           fall_cause=np.array([[0, 1], [2, 0]]))
+  path = tmp_path / "g.csv"
+  ground.write_survival_csv(str(path), r)
+  lines = path.read_text().splitlines()
+  assert lines[0] == "sample,friction,slope_deg,condition,survived,steps,fall_time_s,fall_cause"
+  assert lines[1] == f"0,0.2000,-1.5000,reset,True,40,,{biped.FALL_CAUSES[0]}"
+  assert lines[2] == f"1,0.9000,2.0000,reset,False,7,3.250,{biped.FALL_CAUSES[1]}"
+  assert lines[3] == f"0,0.2000,-1.5000,no_reset,False,3,1.500,{biped.FALL_CAUSES[2]}"
+  assert len(lines) == 5 and not list(tmp_path.glob(".*.tmp"))
+  plots.ground_sweep_figure(str(path), str(tmp_path / "g.png"))
+  assert (tmp_path / "g.png").stat().st_size > 10_000

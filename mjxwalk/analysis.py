@@ -132,3 +132,60 @@ def _atomic_write(path, text):
   with open(tmp, "w") as f:
     f.write(text)
   os.replace(tmp, path)
+
+
+class CompareError(ValueError):
+  """Two sweeps that cannot be compared case by case."""
+
+
+_INPUTS = ("condition", "params", "phase_rad", "duration_s", "direction", "force_N")
+_NOT_RUN = ("unvisited", "no_gait")
+
+
+def compare(res_a, res_b, tol_a, tol_b) -> dict:
+  """Case-by-case agreement of two sweeps of the same grid (e.g. tuned solver settings against
+  MuJoCo's defaults): the share of cases run in both with the same outcome (per condition and
+  direction too), and how far the tolerance curves lie apart, in newtons and in force steps.
+
+  res_*: results tables (sweep.read_results_csv); tol_*: tolerance.csv rows (dicts of strings).
+  """
+  n = res_a["status"].size
+  if res_b["status"].size != n:
+    raise CompareError(f"the sweeps have {n} and {res_b['status'].size} cases: not the same grid")
+  for key in _INPUTS:
+    a, b = res_a[key], res_b[key]
+    same = np.isclose(a, b, atol=1e-6) if a.dtype.kind == "f" else (a == b)
+    if not same.all():
+      i = int(np.flatnonzero(~same)[0])
+      raise CompareError(f"case {i} differs in {key} ({a[i]} vs {b[i]}): not the same grid")
+  run = ~np.isin(res_a["status"], _NOT_RUN) & ~np.isin(res_b["status"], _NOT_RUN)
+  same = res_a["status"] == res_b["status"]
+  groups = {}
+  for cond in sorted(set(res_a["condition"])):
+    for dname in sorted(set(res_a["direction"])):
+      sel = run & (res_a["condition"] == cond) & (res_a["direction"] == dname)
+      if sel.any():
+        groups[f"{cond}/{dname}"] = dict(cases=int(sel.sum()), same_outcome=float(same[sel].mean()))
+  # Tolerance curves: the grid's force step per direction, the largest gap between its magnitudes.
+  step = {}
+  for dname in set(res_a["direction"]):
+    mags = np.unique(np.round(np.abs(res_a["force_N"][res_a["direction"] == dname]), 6))
+    step[dname] = float(np.diff(mags).min()) if mags.size > 1 else float("nan")
+  key = lambda r: (r["condition"], r["params"], r["duration_s"], r["direction"], r["phase_rad"])
+  tb = {key(r): r for r in tol_b}
+  gaps, within = [], 0
+  for r in tol_a:
+    o = tb.get(key(r))
+    if o is None or r["state"] != "ok" or o["state"] != "ok":
+      continue
+    gap = abs(float(r["monotone_N"]) - float(o["monotone_N"]))
+    gaps.append(gap)
+    st = step[r["direction"]]
+    within += gap <= (st * (1 + 1e-6) if np.isfinite(st) else 1e-9)  # one force on the grid: equal or not
+  gaps = np.array(gaps)
+  differ = np.flatnonzero(run & ~same)
+  return dict(cases=n, cases_run_in_both=int(run.sum()), same_outcome=float(same[run].mean()) if run.any() else None,
+              cases_differing=int(differ.size), first_differing=[int(i) for i in differ[:20]], groups=groups,
+              force_step_N=step, curves=int(gaps.size), curves_within_one_step=int(within),
+              curve_max_gap_N=float(gaps.max()) if gaps.size else None,
+              curve_mean_gap_N=float(gaps.mean()) if gaps.size else None)

@@ -270,6 +270,36 @@ def cmd_figure(a):
   return 0
 
 
+def cmd_compare(a):
+  import csv
+  from mjxwalk import analysis, sweep
+  loaded = []
+  for d in (a.a, a.b):
+    res = next((os.path.join(d, f) for f in ("results.csv", "results.csv.gz") if os.path.isfile(os.path.join(d, f))), None)
+    for need, have in (("results.csv", res), ("tolerance.csv", os.path.isfile(os.path.join(d, "tolerance.csv")))):
+      if not have:
+        print(f"mjxwalk compare: error: {d} has no {need} (a finished `mjxwalk sweep` folder is needed)", file=sys.stderr)
+        return 2
+    with open(os.path.join(d, "tolerance.csv")) as f:
+      loaded.append((sweep.read_results_csv(res), list(csv.DictReader(f))))
+  try:
+    doc = analysis.compare(loaded[0][0], loaded[1][0], loaded[0][1], loaded[1][1])
+  except analysis.CompareError as e:
+    print(f"mjxwalk compare: error: {e}", file=sys.stderr)
+    return 2
+  doc.update(a=a.a, b=a.b)
+  print(f"mjxwalk compare {a.a} vs {a.b}: {doc['cases_run_in_both']} cases run in both, "
+        f"{100 * doc['same_outcome']:.2f} % same outcome ({doc['cases_differing']} differ)")
+  for g, e in doc["groups"].items():
+    print(f"  {g:20s} {100 * e['same_outcome']:6.2f} % of {e['cases']}")
+  if doc["curves"]:
+    print(f"  tolerance curves: {doc['curves_within_one_step']} of {doc['curves']} within one force step; "
+          f"largest gap {doc['curve_max_gap_N']:.2f} N, mean {doc['curve_mean_gap_N']:.3f} N")
+  if a.json:
+    write_json(a.json, doc)
+  return 0
+
+
 def cmd_response(a):
   from mjxwalk import biped, plots, rollout, walk
   import jax.numpy as jnp
@@ -456,6 +486,13 @@ def build_parser():
   fg.add_argument("dir", help="a sweep's results folder (hwlog: an `mjxwalk hw --log` file)")
   fg.add_argument("--out", default=None, metavar="PNG", help="default: DIR/KIND.png")
   fg.set_defaults(fn=cmd_figure)
+
+  cp = sub.add_parser("compare", help="two sweeps of one grid case by case (e.g. solver settings): same outcomes, "
+                      "tolerance-curve gaps")
+  cp.add_argument("a", help="a finished sweep folder (the reference)")
+  cp.add_argument("b", help="another sweep folder of the same grid")
+  cp.add_argument("--json", default=None, metavar="FILE")
+  cp.set_defaults(fn=cmd_compare)
 
   rp = sub.add_parser("response", help="one push at a phase, with and without reset (paper Figs. 4, 5)")
   rp.add_argument("--force", type=finite_float("--force"), required=True, help="N, forward > 0")

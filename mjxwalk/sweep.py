@@ -485,8 +485,10 @@ def write_results_csv(path, sp, table):
 
 
 def read_results_csv(path):
-  """The results table of write_results_csv as a dict of numpy arrays (strings kept as str)."""
-  with open(path) as f:
+  """The results table of write_results_csv as a dict of numpy arrays (strings kept as str); a
+  path ending in .gz is read through gzip (figures/ keeps its results that way)."""
+  import gzip
+  with (gzip.open(path, "rt") if path.endswith(".gz") else open(path)) as f:
     header = f.readline().strip().split(",")
     rows = [line.rstrip("\n").split(",") for line in f]
   cols = {h: [r[i] for r in rows] for i, h in enumerate(header)}

@@ -169,3 +169,31 @@ def test_shares_without_a_shared_folder_merge_by_resume(full_run, tiny, tmp_path
   man = sweep.run(tiny, str(a), progress=False, resume=True)
   assert man["status"] == "done" and man["timings"]["windows"] == 0  # nothing left to run
   assert outcomes(a) == outcomes(full_run)
+
+
+def test_compare_counts_differing_cases_and_refuses_other_grids(full_run, tmp_path, capsys):
+  """`mjxwalk compare`: a sweep against itself agrees fully; one flipped outcome is counted and
+  named; a sweep of another grid is refused by name."""
+  import shutil
+  from mjxwalk import cli
+  code = cli.main(["compare", full_run, full_run, "--json", str(tmp_path / "self.json")])
+  doc = json.load(open(tmp_path / "self.json"))
+  assert code == 0 and doc["same_outcome"] == 1.0 and doc["cases_differing"] == 0
+  assert doc["curves_within_one_step"] == doc["curves"] > 0 and doc["curve_max_gap_N"] == 0.0
+  flip = tmp_path / "flip"
+  shutil.copytree(full_run, flip)
+  lines = (flip / "results.csv").read_text().splitlines()
+  k = next(i for i, line in enumerate(lines) if ",tolerated," in line)
+  lines[k] = lines[k].replace(",tolerated,", ",fell,")
+  (flip / "results.csv").write_text("\n".join(lines) + "\n")
+  assert cli.main(["compare", full_run, str(flip), "--json", str(tmp_path / "flip.json")]) == 0
+  doc = json.load(open(tmp_path / "flip.json"))
+  assert doc["cases_differing"] == 1 and doc["first_differing"] == [int(lines[k].split(",")[0])]
+  assert doc["same_outcome"] == 1 - 1 / doc["cases_run_in_both"]
+  lines[k] = lines[k].replace(",4.0000,", ",5.0000,") if ",4.0000," in lines[k] else lines[k].replace(",0.0000,", ",1.0000,", 1)
+  (flip / "results.csv").write_text("\n".join(lines) + "\n")
+  capsys.readouterr()
+  assert cli.main(["compare", full_run, str(flip)]) == 2
+  assert "not the same grid" in capsys.readouterr().err
+  assert cli.main(["compare", full_run, str(tmp_path / "nothing")]) == 2
+  assert "has no results.csv" in capsys.readouterr().err

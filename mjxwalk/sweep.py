@@ -439,13 +439,15 @@ def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_di
 
 
 def _empty_slots(snap_cs, snap_d, n, put):
-  """Slots holding snapshot (0, 0) and no case, the right shapes to refill."""
+  """Slots holding snapshot (0, 0) and no case, the right shapes to refill, laid out (sharded) as
+  every later batch is, so refill compiles once per sweep."""
   z = jnp.zeros(n, jnp.int32)
   cs = _tree_index(snap_cs, z, z)
   d = _tree_index(snap_d, z, z)
-  return Slots(case=put(np.full(n, -1, np.int32)), gait=z, cs=cs, d=d,
-               push=rollout.Push(force=jnp.zeros(n), t_start=d.time, duration=jnp.zeros(n)),
-               sm=jax.vmap(lambda t0: rollout.init_summary(1, t0, 1))(d.time), windows=z)
+  slots = Slots(case=np.full(n, -1, np.int32), gait=z, cs=cs, d=d,
+                push=rollout.Push(force=jnp.zeros(n), t_start=d.time, duration=jnp.zeros(n)),
+                sm=jax.vmap(lambda t0: rollout.init_summary(1, t0, 1))(d.time), windows=z)
+  return jax.tree.map(put, slots)
 
 
 def assemble(cases, ok, visited, chunks_dir):

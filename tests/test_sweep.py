@@ -197,3 +197,30 @@ def test_compare_counts_differing_cases_and_refuses_other_grids(full_run, tmp_pa
   assert "not the same grid" in capsys.readouterr().err
   assert cli.main(["compare", full_run, str(tmp_path / "nothing")]) == 2
   assert "has no results.csv" in capsys.readouterr().err
+
+
+def test_no_recompile_across_windows_chunks_or_parameter_values(tmp_path):
+  """One XLA compile of each sweep kernel (settle, refill, advance) for a whole sweep of many
+  windows and refills over 2 devices, and none for a second sweep of the same shapes with other
+  parameter values (K0, alpha): counted in JAX's compile log."""
+  text = open(TINY).read()
+  cfgs = []
+  for k, (k0, alpha) in enumerate([(0.05, 0.8), (0.1, 0.9)]):
+    cfgs.append(tmp_path / f"p{k}.toml")
+    cfgs[-1].write_text(text.replace('condition = ["reset", "no_reset"]', 'condition = ["reset"]') +
+                        f"\n[params]\nK0 = [{k0}]\nalpha = [{alpha}]\n")
+  code = ("import jax, sys; jax.config.update('jax_log_compiles', True)\n"
+          "from mjxwalk import spec, sweep\n"
+          f"for k, c in enumerate({[str(c) for c in cfgs]!r}):\n"
+          "  print(f'== sweep {k}', file=sys.stderr, flush=True)\n"
+          f"  m = sweep.run(spec.load(c), {str(tmp_path)!r} + f'/out{{k}}', progress=False)\n"
+          "  print(f'windows {m[\"timings\"][\"windows\"]}', file=sys.stderr, flush=True)\n")
+  env = dict(os.environ, XLA_FLAGS="--xla_force_host_platform_device_count=2", JAX_PLATFORMS="cpu")
+  r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=900)
+  assert r.returncode == 0, r.stderr[-3000:]
+  first, second = r.stderr.split("== sweep 0")[1].split("== sweep 1")
+  count = lambda log, f: log.count(f"Compiling jit({f})")
+  assert [count(first, f) for f in ("settle", "refill", "advance")] == [1, 1, 1]
+  assert [count(second, f) for f in ("settle", "refill", "advance")] == [0, 0, 0]
+  windows = [int(x.split("windows ")[1].split()[0]) for x in (first, second)]
+  assert min(windows) > 3  # several windows, and refills between them

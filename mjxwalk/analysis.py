@@ -90,14 +90,14 @@ def write_summary(out_dir, sp, table, manifest):
          and e["duration_s"] == sp.durations[0]:
         doc[cond][e["direction"]] = {k: e.get(k) for k in ("mean_tolerated_N", "max_N", "max_at_rad", "min_N",
                                                             "min_at_rad", "phases_visited")}
-  _atomic_write(os.path.join(out_dir, "summary.json"), json.dumps(doc, indent=1, default=float))
-  _atomic_write(os.path.join(out_dir, "summary.md"), summary_markdown(doc))
+  write_text(os.path.join(out_dir, "summary.json"), json.dumps(doc, indent=1, default=float))
+  write_text(os.path.join(out_dir, "summary.md"), summary_markdown(doc))
   lines = ["condition,params,duration_s,direction,phase_rad,state,monotone_N,max_tolerated_N"]
   for r in rows:
     params = ";".join(f"{k}={v:g}" for k, v in sorted(r["params"].items()))
     lines.append(f"{r['condition']},{params},{r['duration_s']:.4f},{r['direction']},{r['phase_rad']:.4f},"
                  f"{r['state']},{r['monotone_N']:.4f},{r['max_tolerated_N']:.4f}")
-  _atomic_write(os.path.join(out_dir, "tolerance.csv"), "\n".join(lines) + "\n")
+  write_text(os.path.join(out_dir, "tolerance.csv"), "\n".join(lines) + "\n")
   return doc
 
 
@@ -127,11 +127,19 @@ def summary_markdown(doc):
   return "\n".join(lines) + "\n"
 
 
-def _atomic_write(path, text):
+def write_text(path, text):
+  """Writes a text file atomically (a temporary file renamed into place)."""
   tmp = path + ".tmp"
   with open(tmp, "w") as f:
     f.write(text)
   os.replace(tmp, path)
+
+
+def read_tolerance(results_dir):
+  """The rows of a results folder's tolerance.csv (write_summary), as dicts of strings."""
+  import csv
+  with open(os.path.join(results_dir, "tolerance.csv")) as f:
+    return list(csv.DictReader(f))
 
 
 class CompareError(ValueError):

@@ -271,7 +271,6 @@ def cmd_figure(a):
 
 
 def cmd_compare(a):
-  import csv
   from mjxwalk import analysis, sweep
   loaded = []
   for d in (a.a, a.b):
@@ -280,8 +279,7 @@ def cmd_compare(a):
       if not have:
         print(f"mjxwalk compare: error: {d} has no {need} (a finished `mjxwalk sweep` folder is needed)", file=sys.stderr)
         return 2
-    with open(os.path.join(d, "tolerance.csv")) as f:
-      loaded.append((sweep.read_results_csv(res), list(csv.DictReader(f))))
+    loaded.append((sweep.read_results_csv(res), analysis.read_tolerance(d)))
   try:
     doc = analysis.compare(loaded[0][0], loaded[1][0], loaded[0][1], loaded[1][1])
   except analysis.CompareError as e:

@@ -20,7 +20,6 @@ gives a batch of mjx.Models differing only there, vmapped without recompiling.
 
 import functools
 import math
-import os
 import xml.etree.ElementTree as ET
 
 import jax
@@ -185,7 +184,5 @@ def write_survival_csv(path: str, r: dict):
       ft = r["fall_time"][ci, k]
       lines.append(f"{k},{fr[k]:.4f},{sl[k]:.4f},{cond},{not r['fell'][ci, k]},{r['steps'][ci, k]},"
                    f"{'' if not np.isfinite(ft) else f'{ft:.3f}'},{biped.FALL_CAUSES[r['fall_cause'][ci, k]]}")
-  tmp = os.path.join(os.path.dirname(os.path.abspath(path)), "." + os.path.basename(path) + ".tmp")
-  with open(tmp, "w") as f:
-    f.write("\n".join(lines) + "\n")
-  os.replace(tmp, path)
+  from mjxwalk import analysis
+  analysis.write_text(path, "\n".join(lines) + "\n")

@@ -157,16 +157,11 @@ COND_STYLE = {"reset": dict(color="tab:blue", marker="o", label="with phase rese
               "no_reset": dict(color="tab:orange", marker="s", label="without phase reset")}
 
 
-def _tolerance_rows(results_dir):
-  import csv
-  with open(os.path.join(results_dir, "tolerance.csv")) as f:
-    return list(csv.DictReader(f))
-
-
 def fig3(results_dir: str, path_png: str, duration: float = None, params: str = None):
   """Paper Fig. 3: the largest tolerated force (every smaller grid force tolerated too) against
   phi_ref, forward (> 0) and backward (< 0), with and without reset. Unvisited phases: x marks."""
-  rows = _tolerance_rows(results_dir)
+  from mjxwalk import analysis
+  rows = analysis.read_tolerance(results_dir)
   durs = sorted({float(r["duration_s"]) for r in rows})
   dur = durs[0] if duration is None else duration
   prm = sorted({r["params"] for r in rows})[0] if params is None else params

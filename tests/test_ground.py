@@ -129,6 +129,6 @@ def test_survival_csv_rows_and_figure(tmp_path):
   assert lines[1] == f"0,0.2000,-1.5000,reset,True,40,,{biped.FALL_CAUSES[0]}"
   assert lines[2] == f"1,0.9000,2.0000,reset,False,7,3.250,{biped.FALL_CAUSES[1]}"
   assert lines[3] == f"0,0.2000,-1.5000,no_reset,False,3,1.500,{biped.FALL_CAUSES[2]}"
-  assert len(lines) == 5 and not list(tmp_path.glob(".*.tmp"))
+  assert len(lines) == 5 and not list(tmp_path.glob("*.tmp")) and not list(tmp_path.glob(".*.tmp"))
   plots.ground_sweep_figure(str(path), str(tmp_path / "g.png"))
   assert (tmp_path / "g.png").stat().st_size > 10_000

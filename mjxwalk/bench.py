@@ -22,11 +22,12 @@ from mjxwalk import biped, cpg as cpg_mod, rollout, sweep, walk
 # ----------------------------------------------------------------------------- the JAX kernel
 
 
-def kernel_setup(opts: dict = None, settle_s: float = 3.0):
+def kernel_setup(opts: dict = None, settle_s: float = 3.0, model=None):
   """(mx, ix, gait params (1,), sweep.Snapshots (1, 1)) of the reset gait at phi_ref = 1.5.
 
-  opts: solver overrides for biped.load_model (iterations, ls_iterations, solver, eulerdamp)."""
-  m = biped.load_model(**(opts or {}))
+  opts: solver overrides for biped.load_model (iterations, ls_iterations, solver, eulerdamp);
+  model: a MuJoCo model to use instead of the shipped one (opts are applied to it)."""
+  m = biped.load_model(**(opts or {})) if model is None else biped.apply_options(model, **(opts or {}))
   ix = biped.Index.of(m)
   p = walk.default_params()
   cs, qpos, qvel = walk.start(m, p)
@@ -39,8 +40,9 @@ def kernel_setup(opts: dict = None, settle_s: float = 3.0):
   return mx, ix, add(p), sweep.Snapshots(cs=add(snap_cs), d=add(snap_d), ref=add(ref))
 
 
-def measure_kernel(setup, batch: int, window_steps: int = 1000, windows: int = 3):
-  """Env-steps/s of `sweep.advance` over `windows` windows of a batch, after one compile window."""
+def measure_kernel(setup, batch: int, window_steps: int = 1000, windows: int = 3, unroll: int = 1):
+  """Env-steps/s of `sweep.advance` over `windows` windows of a batch, after one compile window
+  (unroll: physics steps per turn of the window's loop)."""
   mx, ix, gp, snaps = setup
   sh, repl, n_dev = sweep._sharding(batch)
   batch = int(np.ceil(batch / n_dev) * n_dev)
@@ -53,13 +55,13 @@ def measure_kernel(setup, batch: int, window_steps: int = 1000, windows: int = 3
                        put(zeros), put(zeros), put(forces), put(np.full(batch, 0.1, np.float32)), jnp.int32(2**30),
                        jnp.int32(0))  # no case finishes: every window runs the whole batch
   t0 = time.perf_counter()
-  slots = sweep.advance(mx, ix, gp, slots, window_steps)
+  slots = sweep.advance(mx, ix, gp, slots, window_steps, unroll)
   jax.block_until_ready(slots.d.qpos)
   first = time.perf_counter() - t0
   times = []
   for _ in range(windows):
     t0 = time.perf_counter()
-    slots = sweep.advance(mx, ix, gp, slots, window_steps)
+    slots = sweep.advance(mx, ix, gp, slots, window_steps, unroll)
     jax.block_until_ready(slots.d.qpos)
     times.append(time.perf_counter() - t0)
   med = float(np.median(times))

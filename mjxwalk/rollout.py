@@ -14,7 +14,7 @@ import mujoco
 from mujoco import mjx
 import numpy as np
 
-from mjxwalk import biped
+from mjxwalk import biped, physics
 from mjxwalk.controller import ControllerParams, ControllerState, Sensors, controller_step
 from mjxwalk._pytree import pytree_dataclass
 
@@ -169,17 +169,19 @@ def physics_tick(m, ix, p: ControllerParams, cs: ControllerState, d, push: Push)
   cs, tau = controller_step(p, cs, read_sensors(ix, d))
   xfrc = push_wrench(ix, push, d.time, d.xfrc_applied.shape[0])
   d = d.replace(ctrl=biped.ctrl_from_torque(ix, tau), xfrc_applied=xfrc)
-  return cs, mjx.step(m, d), tau, xfrc[ix.torso_body, 0]
+  return cs, physics.step(m, d), tau, xfrc[ix.torso_body, 0]
 
 
-@functools.partial(jax.jit, static_argnames=("ix", "n_steps", "max_strikes", "trace_every"))
+@functools.partial(jax.jit, static_argnames=("ix", "n_steps", "max_strikes", "trace_every", "unroll"))
 def rollout(m: mjx.Model, ix: biped.Index, p: ControllerParams, cs: ControllerState, d: mjx.Data,
-            push: Push, n_steps: int, max_strikes: int = 128, trace_every: int = 0, sm: Summary = None):
+            push: Push, n_steps: int, max_strikes: int = 128, trace_every: int = 0, sm: Summary = None,
+            unroll: int = 1):
   """Runs n_steps physics steps from (cs, d). Returns (Summary, ControllerState, Data, trace).
 
   trace_every > 0 records a row every trace_every steps (n_steps must be a multiple), else trace
   is None. The first fall (or sm.stop_after strikes) makes the summary final; the physics runs
   on. Pass the summary of a previous call as `sm` to continue it (max_strikes is then its own).
+  unroll: steps (or trace rows) per turn of the loop (lax.scan's unroll).
   """
   every = trace_every if trace_every > 0 else 1
   if n_steps % every:
@@ -198,7 +200,7 @@ def rollout(m: mjx.Model, ix: biped.Index, p: ControllerParams, cs: ControllerSt
     return carry, row
 
   carry0 = (cs, d, init_summary(max_strikes, d.time) if sm is None else sm)
-  (cs, d, sm), trace = jax.lax.scan(outer, carry0, None, length=n_steps // every)
+  (cs, d, sm), trace = jax.lax.scan(outer, carry0, None, length=n_steps // every, unroll=unroll)
   return sm, cs, d, trace
 
 

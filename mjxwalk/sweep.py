@@ -135,14 +135,20 @@ def refill(snaps: Snapshots, slots: Slots, take, case, gait, phase, force, durat
   return jax.tree.map(pick, fresh, slots)
 
 
-@functools.partial(jax.jit, static_argnames=("ix", "window_steps"))
-def advance(m, ix, gait_p: ControllerParams, slots: Slots, window_steps: int) -> Slots:
+@functools.partial(jax.jit, static_argnames=("ix", "window_steps", "unroll"))
+def advance(m, ix, gait_p: ControllerParams, slots: Slots, window_steps: int, unroll: int = 1) -> Slots:
   """Runs every slot window_steps physics steps (a finished case's summary no longer changes)."""
   p = _tree_index(gait_p, slots.gait)
   run = jax.vmap(lambda p, cs, d, push, sm: rollout.rollout(m, ix, p, cs, d, push, n_steps=window_steps,
-                                                            max_strikes=1, sm=sm)[:3])
+                                                            max_strikes=1, sm=sm, unroll=unroll)[:3])
   sm, cs, d = run(p, slots.cs, slots.d, slots.push, slots.sm)
   return slots.replace(cs=cs, d=d, sm=sm, windows=slots.windows + 1)
+
+
+@jax.jit
+def _harvest(slots: Slots, max_windows):
+  """What the host loop reads after a window: (case, done, *outcome) per slot, in one program."""
+  return (slots.case, slots.sm.done() | (slots.windows >= max_windows)) + tuple(outcome(slots.sm))
 
 
 def outcome(sm: rollout.Summary):
@@ -174,20 +180,31 @@ def case_table(sp: spec_mod.SweepSpec):
               force=np.array(rows["force"], np.float32))
 
 
+def _on_host():
+  """Where the setup's small eager computations run: the CPU. On a GPU each eager op is a
+  program of its own to compile (tens of ms each, hundreds of them for a sweep's setup)."""
+  return jax.default_device(jax.devices("cpu")[0])
+
+
+def _stack(trees):
+  return jax.tree.map(lambda *a: jax.device_put(np.stack([np.asarray(x) for x in a])), *trees)
+
+
 def gait_params(sp: spec_mod.SweepSpec, weights=None):
   """(stacked ControllerParams (G,), list of per-gait params) for the spec's gaits."""
-  ps = []
-  for cond, vals in sp.gaits():
-    ps.append(walk.default_params("dmp", weights, reset=1.0 if cond == "reset" else 0.0, **vals))
-  return jax.tree.map(lambda *a: jnp.stack(a), *ps), ps
+  with _on_host():
+    ps = [walk.default_params("dmp", weights, reset=1.0 if cond == "reset" else 0.0, **vals)
+          for cond, vals in sp.gaits()]
+    return _stack(ps), ps
 
 
 def gait_starts(m, plist):
   """(mjx.Model, stacked ControllerState (G,), stacked mjx.Data (G,)): each gait's default start."""
-  starts = [walk.start(m, p) for p in plist]
-  stack = lambda trees: jax.tree.map(lambda *a: jnp.stack(a), *trees)
+  with _on_host():
+    starts = [walk.start(m, p) for p in plist]
+    cs = _stack([s[0] for s in starts])
   mx = rollout.put(m, starts[0][1], starts[0][2])[0]
-  return mx, stack([s[0] for s in starts]), stack([rollout.put(m, q, v)[1] for _, q, v in starts])
+  return mx, cs, _stack([rollout.put(m, q, v)[1] for _, q, v in starts])
 
 
 # ----------------------------------------------------------------------------- shell
@@ -344,14 +361,17 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
   args = (mx, gp, cs0, d0, phases)
   if sp.settle_device == "cpu":
     args = jax.device_put(args, jax.devices("cpu")[0])
+  t_tr = time.perf_counter()
   traced = settle_gaits.trace(args[0], ix, *args[1:], settle_steps, window_steps)  # its shapes size the kernels below
   settled = _in_thread(lambda: traced.lower().compile()(*args))  # the static arguments are compiled in
   t_c = time.perf_counter()
   shapes = traced.out_info
-  _precompile(jax.device_put(mx, repl), ix, jax.device_put(gp, repl), Snapshots(*shapes[1:3], shapes[4]),
-              chunk, int(round(sp.window_s / m.opt.timestep)), repl, case_sh, sp)
-  manifest["timings"]["precompile_s"] = time.perf_counter() - t_c
+  pre = _precompile(jax.device_put(mx, repl), ix, jax.device_put(gp, repl), Snapshots(*shapes[1:3], shapes[4]),
+                    chunk, int(round(sp.window_s / m.opt.timestep)), repl, case_sh, sp)
+  t_w = time.perf_counter()
+  manifest["timings"].update(setup_s=t_tr - t0, settle_trace_s=t_c - t_tr, precompile_s=t_w - t_c, **pre)
   ok, snap_cs, snap_d, visited, ref, _ = settled()
+  manifest["timings"]["settle_wait_s"] = time.perf_counter() - t_w
   snaps = Snapshots(cs=snap_cs, d=snap_d, ref=ref)
   ok, visited = np.asarray(ok), np.asarray(visited)
   manifest["timings"]["settle_s"] = time.perf_counter() - t0
@@ -433,8 +453,7 @@ def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_di
       break
     tw = time.perf_counter()
     slots = advance(mx, ix, gp, slots, win)
-    done = slots.sm.done() | (slots.windows >= max_windows)
-    res = jax.device_get((slots.case, done) + tuple(outcome(slots.sm)))
+    res = jax.device_get(_harvest(slots, max_windows))
     windows += 1
     slot_steps += n_slots * win
     busy_steps += int(active.sum()) * win
@@ -498,25 +517,35 @@ def _in_thread(fn, *args):
 
 def _precompile(mx, ix, gp, snaps_shape: Snapshots, n_slots, win, repl, case_sh, sp):
   """Compiles refill and advance for the stream's shapes and layouts from stand-in inputs
-  (zeros shaped like the snapshots), so that the stream's calls find them compiled."""
-  snaps = jax.device_put(jax.tree.map(lambda a: jnp.zeros(a.shape, a.dtype), snaps_shape), repl)
+  (zeros shaped like the snapshots), so that the stream's calls find them compiled. Returns the
+  seconds each part took."""
+  t0 = time.perf_counter()
+  snaps = jax.device_put(jax.tree.map(lambda a: np.zeros(a.shape, a.dtype), snaps_shape), repl)
   put = lambda a: jax.device_put(jnp.asarray(a), case_sh)
   col = lambda dt: put(np.zeros(n_slots, dt))
   slots = refill(snaps, _empty_slots(snaps, n_slots, put), col(bool), col(np.int32), col(np.int32), col(np.int32),
                  col(np.float32), col(np.float32), jnp.int32(sp.steps_after), jnp.int32(sp.converge_strikes))
-  advance.lower(mx, ix, gp, slots, win).compile()
+  t1 = time.perf_counter()
+  traced = advance.trace(mx, ix, gp, slots, win)
+  t2 = time.perf_counter()
+  traced.lower().compile()
+  return dict(refill_compile_s=t1 - t0, advance_trace_s=t2 - t1, advance_compile_s=time.perf_counter() - t2)
 
 
 def _empty_slots(snaps: Snapshots, n, put):
   """Slots holding snapshot (0, 0) and no case, the right shapes to refill, laid out (sharded) as
   every later batch is, so refill compiles once per sweep."""
+  return jax.tree.map(put, _empty(snaps, n))
+
+
+@functools.partial(jax.jit, static_argnames=("n",))
+def _empty(snaps: Snapshots, n):  # one program (eager, its ops would each compile on their own)
   z = jnp.zeros(n, jnp.int32)
   cs = _tree_index(snaps.cs, z, z)
   d = _tree_index(snaps.d, z, z)
-  slots = Slots(case=np.full(n, -1, np.int32), gait=z, cs=cs, d=d,
-                push=rollout.Push(force=jnp.zeros(n), t_start=d.time, duration=jnp.zeros(n)),
-                sm=jax.vmap(lambda t0, ref: rollout.init_summary(1, t0, 1, ref, 0))(d.time, snaps.ref[z]), windows=z)
-  return jax.tree.map(put, slots)
+  return Slots(case=jnp.full(n, -1, jnp.int32), gait=z, cs=cs, d=d,
+               push=rollout.Push(force=jnp.zeros(n), t_start=d.time, duration=jnp.zeros(n)),
+               sm=jax.vmap(lambda t0, ref: rollout.init_summary(1, t0, 1, ref, 0))(d.time, snaps.ref[z]), windows=z)
 
 
 def assemble(cases, ok, visited, chunks_dir):

@@ -6,7 +6,7 @@
   Assumed here (not in the paper), chosen so the DESIGN.md pattern walks in MuJoCo 3.17 at dt = 1 ms:
     - planar root: slide x (forward), slide z (up), hinge y (torso pitch); the tether boom is not modelled
     - torso COM on the hip axis; torso inertia of a 0.10 x 0.06 x 0.20 m box of 2.0 kg
-    - sole: a sphere of radius 0.04 m centred at the shank tip; only soles collide with the floor
+    - sole: a sphere of radius 0.04 m centred at the shank tip; only soles collide, with the floor only
     - armature 0.002 (hip) / 0.004 (knee) kg m^2, joint damping 0.01 N m s/rad, friction 1.0
     - hip torque limit 4 N m; knee motor limit 2 N m (gear 2, so 4 N m at the joint)
     - knee range -0.1 .. 2.2 rad (a mechanical stop against hyperextension)
@@ -65,6 +65,12 @@
       </body>
     </body>
   </worldbody>
+
+  <contact>
+    <!-- only sole-floor pairs (DESIGN.md): the soles, 0.08 m apart across the plane, would
+         otherwise form a pair whose rows MJX carries (inactive) at every step -->
+    <exclude body1="lshank" body2="rshank"/>
+  </contact>
 
   <actuator>
     <motor name="lhip" joint="lhip" gear="1" ctrlrange="-4 4"/>

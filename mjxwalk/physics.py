@@ -1,0 +1,85 @@
+"""MJX's step with its constraint solver's iteration loop unrolled: the same arithmetic, no loop.
+
+`mjx.step` (MuJoCo MJX 3.17, JAX implementation) runs its Newton/CG solver in a
+`lax.while_loop` that stops once every case of the batch has converged or `opt.iterations` is
+reached. Under vmap that loop is one loop for the whole batch, and on a GPU each of its turns
+is a round trip to the host (the loop's predicate is read there before the next turn is
+launched), so with the few iterations a sweep uses the loop costs more than its arithmetic.
+`solve` unrolls it into `opt.iterations` masked turns: a case whose loop condition is false
+keeps its context, exactly as inside the vmapped while loop, so the result is the same (to
+float reassociation) for every case; only the loop is gone. `step` is `mjx.step` with this
+solver: the same stages of mujoco.mjx._src.forward, in the same order.
+
+MJX's private solver pieces are used as they are; mujoco-mjx is pinned (pyproject.toml), and
+tests/test_physics.py checks `step` against `mjx.step` and MuJoCo C.
+"""
+
+import jax
+import jax.numpy as jnp
+from mujoco import mjx
+from mujoco.mjx._src import forward as mjx_forward
+from mujoco.mjx._src import math as mjx_math
+from mujoco.mjx._src import sensor as mjx_sensor
+from mujoco.mjx._src import solver as mjx_solver
+from mujoco.mjx._src.types import IntegratorType, SolverType
+
+UNROLL_MAX = 8  # above this many solver iterations the loop is kept (unrolling would bloat the program)
+
+
+def solve(m: mjx.Model, d: mjx.Data) -> mjx.Data:
+  """mjx_solver.solve with its iteration loop unrolled into opt.iterations masked turns."""
+  iters = int(m.opt.iterations)
+  if iters > UNROLL_MAX or iters == 1:  # MJX's own (it has no loop at one iteration)
+    return mjx_solver.solve(m, d)
+
+  def cond(ctx):  # mjx_solver.solve's loop condition
+    improvement = mjx_solver._rescale(m, d, ctx.prev_cost - ctx.cost)
+    gradient = mjx_solver._rescale(m, d, mjx_math.norm(ctx.grad))
+    done = (ctx.solver_niter >= iters) | (improvement < m.opt.tolerance) | (gradient < m.opt.tolerance)
+    return ~done
+
+  def body(ctx):  # mjx_solver.solve's loop body
+    ctx = mjx_solver._linesearch(m, d, ctx)
+    prev_grad, prev_mgrad = ctx.grad, ctx.Mgrad
+    ctx = mjx_solver._update_constraint(m, d, ctx)
+    ctx = mjx_solver._update_gradient(m, d, ctx)
+    if m.opt.solver == SolverType.NEWTON:
+      search = -ctx.Mgrad
+    else:  # Polak-Ribiere
+      beta = jnp.dot(ctx.grad, ctx.Mgrad - prev_mgrad)
+      beta = jnp.maximum(0, beta / jnp.maximum(mjx_solver.mujoco.mjMINVAL, jnp.dot(prev_grad, prev_mgrad)))
+      search = -ctx.Mgrad + beta * ctx.search
+    return ctx.replace(search=search, solver_niter=ctx.solver_niter + 1)
+
+  qacc = d.qacc_smooth
+  if not m.opt.disableflags & mjx_solver.DisableBit.WARMSTART:  # warm start, as MJX does
+    warm = mjx_solver.Context.create(m, d.replace(qacc=d.qacc_warmstart), grad=False)
+    smooth = mjx_solver.Context.create(m, d.replace(qacc=d.qacc_smooth), grad=False)
+    qacc = jnp.where(warm.cost < smooth.cost, d.qacc_warmstart, d.qacc_smooth)
+  d = d.replace(qacc=qacc)
+  ctx = mjx_solver.Context.create(m, d)
+  for _ in range(iters):
+    go = cond(ctx)
+    ctx = jax.tree.map(lambda new, old: jnp.where(go, new, old), body(ctx), ctx)
+  return d.tree_replace({"qfrc_constraint": ctx.qfrc_constraint, "qacc": ctx.qacc, "_impl.efc_force": ctx.efc_force})
+
+
+def forward(m: mjx.Model, d: mjx.Data) -> mjx.Data:
+  """mjx.forward (JAX implementation) with `solve`."""
+  d = mjx_forward.fwd_position(m, d)
+  d = mjx_sensor.sensor_pos(m, d)
+  d = mjx_forward.fwd_velocity(m, d)
+  d = mjx_sensor.sensor_vel(m, d)
+  d = mjx_forward.fwd_actuation(m, d)
+  d = mjx_forward.fwd_acceleration(m, d)
+  if d._impl.efc_J.size == 0:
+    return d.replace(qacc=d.qacc_smooth)
+  d = solve(m, d)
+  return mjx_sensor.sensor_acc(m, d)
+
+
+def step(m: mjx.Model, d: mjx.Data) -> mjx.Data:
+  """mjx.step (JAX implementation, Euler integrator) with `solve`."""
+  if m.opt.integrator != IntegratorType.EULER:
+    raise NotImplementedError(f"physics.step integrates with Euler only, not {m.opt.integrator}")
+  return mjx_forward.euler(m, forward(m, d))

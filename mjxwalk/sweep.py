@@ -183,7 +183,7 @@ def case_table(sp: spec_mod.SweepSpec):
 def _on_host():
   """Where the setup's small eager computations run: the CPU. On a GPU each eager op is a
   program of its own to compile (tens of ms each, hundreds of them for a sweep's setup)."""
-  return jax.default_device(jax.devices("cpu")[0])
+  return jax.default_device(jax.local_devices(backend="cpu")[0])
 
 
 def _stack(trees):
@@ -360,7 +360,7 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
   window_steps = int(round(1.3 / m.opt.timestep))  # one stride of the slowest gait and a margin
   args = (mx, gp, cs0, d0, phases)
   if sp.settle_device == "cpu":
-    args = jax.device_put(args, jax.devices("cpu")[0])
+    args = jax.device_put(args, jax.local_devices(backend="cpu")[0])
   t_tr = time.perf_counter()
   traced = settle_gaits.trace(args[0], ix, *args[1:], settle_steps, window_steps)  # its shapes size the kernels below
   settled = _in_thread(lambda: traced.lower().compile()(*args))  # the static arguments are compiled in

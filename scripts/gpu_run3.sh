@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Session 5's GPU runs (README, "Speed"): the kernel's levers side by side, then Fig. 3 with the
 # fast protocol, cold and warm cache, with JAX's compile log.
-# Usage: scripts/gpu_run3.sh OUT levers|fig3
+# Usage: scripts/gpu_run3.sh OUT levers|old
+# old: the same two Fig. 3 runs with session 4's code (git archive 2d4b178 mjxwalk sweeps into .old/).
 set -u
-OUT=${1:?usage: scripts/gpu_run3.sh OUT levers|fig3}
-MODE=${2:?usage: scripts/gpu_run3.sh OUT levers|fig3}
+OUT=${1:?usage: scripts/gpu_run3.sh OUT levers|old}
+MODE=${2:?usage: scripts/gpu_run3.sh OUT levers|old}
 export PYTHONUNBUFFERED=1 MJXWALK_CACHE=${MJXWALK_CACHE:-/tmp/xla}
 FAST="solver_iterations=2 ls_iterations=4 converge_strikes=4 settle_device=cpu"
 nvidia-smi --query-gpu=name,memory.total --format=csv,noheader
@@ -24,5 +25,9 @@ case $MODE in
     timeout 330 python3 scripts/kernel_levers.py "$OUT/levers.json" 16384 65536 2>&1 | grep -v "import warp\|mujoco_warp"
     sweep fig3_cold sweeps/fig3.toml 120 chunk=16384 $FAST
     sweep fig3_warm sweeps/fig3.toml 120 chunk=16384 $FAST
+    ;;
+  old)
+    ( cd .old && export MJXWALK_CACHE=/tmp/xla_old && sweep fig3_old_cold sweeps/fig3.toml 120 chunk=16384 $FAST \
+      && sweep fig3_old_warm sweeps/fig3.toml 120 chunk=16384 $FAST )
     ;;
 esac

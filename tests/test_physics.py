@@ -1,0 +1,72 @@
+"""physics.step (MJX's step, the solver's loop unrolled) against mjx.step; the model's contacts."""
+
+import jax
+import jax.numpy as jnp
+import mujoco
+import numpy as np
+from mujoco import mjx
+
+from mjxwalk import biped, physics, rollout, walk
+
+# float32 rounding only: the same arithmetic in another order (in float64 the two agree to 1e-14)
+UNROLLED_QPOS_TOL = 1e-5  # m or rad, after STEPS steps
+UNROLLED_QVEL_TOL = 1e-3  # m/s or rad/s (contact impulses)
+STEPS = 40
+
+
+def _states(m):
+  """Three states (batch of 3): walking with a sole on the floor, the same lifted 0.2 m into
+  the air (no contact: the solver's loop ends at once there) and mid-step a little later."""
+  p = walk.default_params()
+  cs, qpos, qvel = walk.start(m, p)
+  mx, dx = rollout.put(m, qpos, qvel)
+  _, _, d300, _ = rollout.rollout(mx, biped.Index.of(m), p, cs, dx, rollout.no_push(), n_steps=300)
+  _, _, d450, _ = rollout.rollout(mx, biped.Index.of(m), p, cs, dx, rollout.no_push(), n_steps=450)
+  lifted = d300.replace(qpos=d300.qpos.at[biped.Index.of(m).root_z].add(0.2))
+  return mx, jax.tree.map(lambda *a: jnp.stack(a), d300, lifted, d450)
+
+
+def test_unrolled_solver_matches_mjx_loop():
+  m = biped.load_model(iterations=3, ls_iterations=4)
+  mx, d0 = _states(m)
+  dist = jax.jit(jax.vmap(mjx.forward, in_axes=(None, 0)))(mx, d0)._impl.contact.dist
+  assert bool(jnp.any(dist[0] < 0)) and not bool(jnp.any(dist[1] < 0))  # on the floor; in the air
+
+  def run(step):
+    def body(d, _):
+      d = jax.vmap(step, in_axes=(None, 0))(mx, d)
+      return d, None
+    return jax.jit(lambda d: jax.lax.scan(body, d, None, length=STEPS)[0])(d0)
+
+  a, b = run(mjx.step), run(physics.step)
+  assert float(jnp.max(jnp.abs(a.qpos - d0.qpos))) > 1e-3  # the states did move
+  np.testing.assert_allclose(b.qpos, a.qpos, atol=UNROLLED_QPOS_TOL)
+  np.testing.assert_allclose(b.qvel, a.qvel, atol=UNROLLED_QVEL_TOL)
+  np.testing.assert_allclose(b.qfrc_constraint, a.qfrc_constraint, atol=1e-2)
+
+
+def test_many_iterations_keep_mjx_loop():
+  """Above UNROLL_MAX iterations physics.solve is MJX's own (the same program)."""
+  m = biped.load_model()
+  assert m.opt.iterations > physics.UNROLL_MAX
+  mx, d0 = _states(m)
+  one = lambda d: jax.tree.map(lambda x: x[0], d)
+  a = jax.jit(mjx.step)(mx, one(d0))
+  b = jax.jit(physics.step)(mx, one(d0))
+  np.testing.assert_array_equal(np.asarray(a.qvel), np.asarray(b.qvel))
+
+
+def test_only_sole_floor_contacts():
+  """DESIGN.md: only the soles collide, and only with the floor (the soles side by side, at the
+  same height and x, would touch each other across the plane)."""
+  m = biped.load_model()
+  d = mujoco.MjData(m)
+  ix = biped.Index.of(m)
+  d.qpos[ix.root_z] = -0.002  # legs straight down (sole bottoms at the root's height): 2 mm into the floor
+  mujoco.mj_forward(m, d)
+  names = {frozenset((m.geom(c.geom1).name, m.geom(c.geom2).name)) for c in d.contact[:d.ncon]}
+  assert names == {frozenset(("floor", "lsole")), frozenset(("floor", "rsole"))}
+  mx = mjx.put_model(m)
+  pairs = {tuple(sorted(g)) for g in np.asarray(jax.jit(mjx.forward)(mx, mjx.put_data(m, d))._impl.contact.geom)}
+  floor, lsole, rsole = (mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, n) for n in ("floor", "lsole", "rsole"))
+  assert pairs == {(floor, lsole), (floor, rsole)}

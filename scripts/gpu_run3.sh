@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Session 5's GPU runs (README, "Speed"): the kernel's levers side by side, then Fig. 3 with the
 # fast protocol, cold and warm cache, with JAX's compile log.
-# Usage: scripts/gpu_run3.sh OUT levers|old
+# Usage: scripts/gpu_run3.sh OUT levers|old|more
+# more: session 4's code on Fig. 3 (cold, warm), the new code at 3 iterations and at chunk 32768,
+# and the benchmark at 2 iterations / 4 line-search.
 # old: the same two Fig. 3 runs with session 4's code (git archive 2d4b178 mjxwalk sweeps into .old/).
 set -u
-OUT=${1:?usage: scripts/gpu_run3.sh OUT levers|old}
-MODE=${2:?usage: scripts/gpu_run3.sh OUT levers|old}
+OUT=${1:?usage: scripts/gpu_run3.sh OUT levers|old|more}
+MODE=${2:?usage: scripts/gpu_run3.sh OUT levers|old|more}
 export PYTHONUNBUFFERED=1 MJXWALK_CACHE=${MJXWALK_CACHE:-/tmp/xla}
 FAST="solver_iterations=2 ls_iterations=4 converge_strikes=4 settle_device=cpu"
 nvidia-smi --query-gpu=name,memory.total --format=csv,noheader
@@ -29,5 +31,13 @@ case $MODE in
   old)
     ( cd .old && export MJXWALK_CACHE=/tmp/xla_old && sweep fig3_old_cold sweeps/fig3.toml 120 chunk=16384 $FAST \
       && sweep fig3_old_warm sweeps/fig3.toml 120 chunk=16384 $FAST )
+    ;;
+  more)
+    bash "$0" "$OUT" old
+    sweep fig3_it3 sweeps/fig3.toml 120 chunk=16384 solver_iterations=3 ls_iterations=4 converge_strikes=4 settle_device=cpu
+    sweep fig3_c32k sweeps/fig3.toml 120 chunk=32768 $FAST
+    timeout 260 python3 -m mjxwalk.cli bench --solver iterations=2,ls_iterations=4 --batches 16384,65536,131072,262144 \
+      --variants "iterations=1,ls_iterations=1;iterations=3,ls_iterations=4" --variant-batch 131072 \
+      --baseline-seconds 10 --json "$OUT/bench.json" --plot "$OUT/bench.png" 2>&1 | grep -v "import warp\|mujoco_warp"
     ;;
 esac

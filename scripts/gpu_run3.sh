@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Session 5's GPU runs (README, "Speed"): the kernel's levers side by side, then Fig. 3 with the
 # fast protocol, cold and warm cache, with JAX's compile log.
-# Usage: scripts/gpu_run3.sh OUT levers|old|more
+# Usage: scripts/gpu_run3.sh OUT levers|old|all|more
 # more: session 4's code on Fig. 3 (cold, warm), the new code at 3 iterations and at chunk 32768,
 # and the benchmark at 2 iterations / 4 line-search.
 # old: the same two Fig. 3 runs with session 4's code (git archive 2d4b178 mjxwalk sweeps into .old/).
 set -u
-OUT=${1:?usage: scripts/gpu_run3.sh OUT levers|old|more}
-MODE=${2:?usage: scripts/gpu_run3.sh OUT levers|old|more}
+OUT=${1:?usage: scripts/gpu_run3.sh OUT levers|old|all|more}
+MODE=${2:?usage: scripts/gpu_run3.sh OUT levers|old|all|more}
 export PYTHONUNBUFFERED=1 MJXWALK_CACHE=${MJXWALK_CACHE:-/tmp/xla}
 FAST="solver_iterations=2 ls_iterations=4 converge_strikes=4 settle_device=cpu"
 nvidia-smi --query-gpu=name,memory.total --format=csv,noheader
@@ -31,6 +31,12 @@ case $MODE in
   old)
     ( cd .old && export MJXWALK_CACHE=/tmp/xla_old && sweep fig3_old_cold sweeps/fig3.toml 120 chunk=16384 $FAST \
       && sweep fig3_old_warm sweeps/fig3.toml 120 chunk=16384 $FAST )
+    ;;
+  all)  # one call: the new code's Fig. 3 runs, session 4's on the same card, then the levers
+    sweep fig3_cold sweeps/fig3.toml 120 chunk=16384 $FAST
+    sweep fig3_warm sweeps/fig3.toml 120 chunk=16384 $FAST
+    bash "$0" "$OUT" old
+    timeout 230 python3 scripts/kernel_levers.py "$OUT/levers.json" 16384 65536 2>&1 | grep -v "import warp\|mujoco_warp"
     ;;
   more)
     bash "$0" "$OUT" old

@@ -14,8 +14,8 @@ xml = open(biped.model_path("biped.xml")).read()
 with_pair = mujoco.MjModel.from_xml_string(re.sub(r"<contact>.*?</contact>", "", xml, flags=re.S))
 opts = dict(iterations=2, ls_iterations=4)
 unrolled = physics.step
-variants = [("sole pair, MJX loop", with_pair, mjx.step, 1), ("sole pair, unrolled", with_pair, unrolled, 1),
-            ("no pair, MJX loop", None, mjx.step, 1), ("no pair, unrolled", None, unrolled, 1),
+variants = [("sole pair, MJX loop", with_pair, mjx.step, 1), ("no pair, MJX loop", None, mjx.step, 1),
+            ("no pair, unrolled", None, unrolled, 1),
             ("no pair, unrolled, scan unroll 2", None, unrolled, 2)]
 rows = []
 for name, model, step, unroll in variants:

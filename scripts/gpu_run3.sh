@@ -2,9 +2,9 @@
 # Session 5's GPU runs (README, "Speed"): the kernel's levers side by side, then Fig. 3 with the
 # fast protocol, cold and warm cache, with JAX's compile log.
 # Usage: scripts/gpu_run3.sh OUT levers|old|all|more
-# more: session 4's code on Fig. 3 (cold, warm), the new code at 3 iterations and at chunk 32768,
-# and the benchmark at 2 iterations / 4 line-search.
 # old: the same two Fig. 3 runs with session 4's code (git archive 2d4b178 mjxwalk sweeps into .old/).
+# all: fig3 cold and warm, old, levers, in one call.
+# more: the new code at 3 iterations and at chunk 32768, the benchmark at 2 iterations / 4 line-search.
 set -u
 OUT=${1:?usage: scripts/gpu_run3.sh OUT levers|old|all|more}
 MODE=${2:?usage: scripts/gpu_run3.sh OUT levers|old|all|more}
@@ -39,7 +39,6 @@ case $MODE in
     timeout 230 python3 scripts/kernel_levers.py "$OUT/levers.json" 16384 65536 2>&1 | grep -v "import warp\|mujoco_warp"
     ;;
   more)
-    bash "$0" "$OUT" old
     sweep fig3_it3 sweeps/fig3.toml 120 chunk=16384 solver_iterations=3 ls_iterations=4 converge_strikes=4 settle_device=cpu
     sweep fig3_c32k sweeps/fig3.toml 120 chunk=32768 $FAST
     timeout 260 python3 -m mjxwalk.cli bench --solver iterations=2,ls_iterations=4 --batches 16384,65536,131072,262144 \

@@ -359,15 +359,18 @@ def cmd_scaling(a):
   return 0
 
 
+def _jitter_line(rep, extra):
+  return (f"  loop jitter: p50 {rep['jitter_p50_us']:.1f} us, p99 {rep['jitter_p99_us']:.1f} us, "
+          f"max {rep['jitter_max_us']:.1f} us; missed ticks {rep['missed_ticks']}; {extra}")
+
+
 def cmd_hw(a):
   from mjxwalk import biped, walk
   from mjxwalk.hardware import loop, robots
   if a.backend == "idle":
     rep = loop.idle(a.rate, a.seconds)
     print(f"mjxwalk hw --backend idle: the pacing loop alone, {rep['ticks']} ticks at {a.rate:g} Hz")
-    print(f"  loop jitter: p50 {rep['jitter_p50_us']:.1f} us, p99 {rep['jitter_p99_us']:.1f} us, "
-          f"max {rep['jitter_max_us']:.1f} us; missed ticks {rep['missed_ticks']}; "
-          f"{rep['ticks_late_100us']} ticks late by > 100 us")
+    print(_jitter_line(rep, f"{rep['ticks_late_100us']} ticks late by > 100 us"))
     if a.json:
       write_json(a.json, rep)
     return 0
@@ -387,8 +390,7 @@ def cmd_hw(a):
         f"stop: {rep['stop_reason'] or 'time'}")
   print(f"  controller tick (CPU jit): p50 {rep['tick_p50_us']:.1f} us, p99 {rep['tick_p99_us']:.1f} us, "
         f"max {rep['tick_max_us']:.1f} us")
-  print(f"  loop jitter: p50 {rep['jitter_p50_us']:.1f} us, p99 {rep['jitter_p99_us']:.1f} us, "
-        f"max {rep['jitter_max_us']:.1f} us; missed ticks {rep['missed_ticks']}; watchdog trips {rep['watchdog_trips']}")
+  print(_jitter_line(rep, f"watchdog trips {rep['watchdog_trips']}"))
   if rep["link"]:
     print(f"  link: {rep['link']}")
   if a.json:

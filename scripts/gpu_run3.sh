@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Session 5's GPU runs (README, "Speed"): the kernel's levers side by side, then Fig. 3 with the
 # fast protocol, cold and warm cache, with JAX's compile log.
-# Usage: scripts/gpu_run3.sh OUT levers|old|all|more
+# Usage: scripts/gpu_run3.sh OUT levers|old|all|final|more
 # old: the same two Fig. 3 runs with session 4's code (git archive 2d4b178 mjxwalk sweeps into .old/).
-# all: fig3 cold and warm, old, levers, in one call.
+# all: fig3 cold and warm, old, levers, in one call. final: fig3 cold and warm, the benchmark.
 # more: the new code at 3 iterations and at chunk 32768, the benchmark at 2 iterations / 4 line-search.
 set -u
-OUT=${1:?usage: scripts/gpu_run3.sh OUT levers|old|all|more}
-MODE=${2:?usage: scripts/gpu_run3.sh OUT levers|old|all|more}
+OUT=${1:?usage: scripts/gpu_run3.sh OUT levers|old|all|final|more}
+MODE=${2:?usage: scripts/gpu_run3.sh OUT levers|old|all|final|more}
 export PYTHONUNBUFFERED=1 MJXWALK_CACHE=${MJXWALK_CACHE:-/tmp/xla}
 FAST="solver_iterations=2 ls_iterations=4 converge_strikes=4 settle_device=cpu"
 nvidia-smi --query-gpu=name,memory.total --format=csv,noheader
@@ -37,6 +37,12 @@ case $MODE in
     sweep fig3_warm sweeps/fig3.toml 120 chunk=16384 $FAST
     bash "$0" "$OUT" old
     timeout 230 python3 scripts/kernel_levers.py "$OUT/levers.json" 16384 65536 2>&1 | grep -v "import warp\|mujoco_warp"
+    ;;
+  final)  # the new code's Fig. 3 (cold, warm), then the benchmark at 2 iterations / 4 line-search
+    sweep fig3_cold sweeps/fig3.toml 100 chunk=16384 $FAST
+    sweep fig3_warm sweeps/fig3.toml 100 chunk=16384 $FAST
+    timeout 200 python3 -m mjxwalk.cli bench --solver iterations=2,ls_iterations=4 --batches 65536,131072,262144 \
+      --baseline-seconds 5 --json "$OUT/bench.json" --plot "$OUT/bench.png" 2>&1 | grep -v "import warp\|mujoco_warp"
     ;;
   more)
     sweep fig3_it3 sweeps/fig3.toml 120 chunk=16384 solver_iterations=3 ls_iterations=4 converge_strikes=4 settle_device=cpu

@@ -1,7 +1,7 @@
 """`mjxwalk bench`: throughput of the real sweep kernel against a MuJoCo C + numpy baseline.
 
 Measures, in one run on the current device: (a) closed-loop env-steps/s of the sweep kernel
-(`sweep.advance`: controller + mjx.step + event bookkeeping, every slot pushed differently) at
+(`sweep.advance`: controller + physics.step (MJX) + event bookkeeping, every slot pushed differently) at
 each batch size, compile time apart; (b) the baseline a user would otherwise write: MuJoCo C
 stepping the same model with the same controller maths in numpy, one process per CPU core;
 (c) the ratio; (d) peak device memory per case where the device reports it.

@@ -6,19 +6,7 @@
 set -u
 OUT=${1:?usage: scripts/gpu_run2.sh OUT fig3|million}
 MODE=${2:?usage: scripts/gpu_run2.sh OUT fig3|fig3again|million|extra}
-export PYTHONUNBUFFERED=1 MJXWALK_CACHE=${MJXWALK_CACHE:-/tmp/xla}
-FAST="solver_iterations=2 ls_iterations=4 converge_strikes=4 settle_device=cpu"
-nvidia-smi --query-gpu=name,memory.total --format=csv,noheader
-sweep() {  # name, config, timeout, protocol overrides...
-  local name=$1 config=$2 limit=$3; shift 3
-  local args=(); for o in "$@"; do args+=(--protocol "$o"); done
-  echo "== sweep $config -> $name ($*)"
-  ( time timeout "$limit" python3 -m mjxwalk.cli sweep "$config" --out "/tmp/runs/$name" --quiet "${args[@]}" ) 2>&1 | tail -n 25
-  python3 -c "import json; m = json.load(open('/tmp/runs/$name/manifest.json')); print(json.dumps(dict(m['timings'], status=m['status'], cases_converged=m.get('cases_converged'))))"
-  [ -f "/tmp/runs/$name/results.csv" ] && gzip -f "/tmp/runs/$name/results.csv"
-  tar czf "$OUT/$name.tgz" -C /tmp/runs --exclude chunks "$name"
-}
-mkdir -p /tmp/runs
+source "$(dirname "$0")/gpu_common.sh"
 case $MODE in
   fig3)
     sweep fig3_conv_cold sweeps/fig3.toml 200 chunk=16384 $FAST          # empty XLA cache

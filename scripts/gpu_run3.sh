@@ -8,20 +8,8 @@
 set -u
 OUT=${1:?usage: scripts/gpu_run3.sh OUT levers|old|all|final|more}
 MODE=${2:?usage: scripts/gpu_run3.sh OUT levers|old|all|final|more}
-export PYTHONUNBUFFERED=1 MJXWALK_CACHE=${MJXWALK_CACHE:-/tmp/xla}
-FAST="solver_iterations=2 ls_iterations=4 converge_strikes=4 settle_device=cpu"
-nvidia-smi --query-gpu=name,memory.total --format=csv,noheader
-sweep() {  # name, config, timeout, protocol overrides...
-  local name=$1 config=$2 limit=$3; shift 3
-  local args=(); for o in "$@"; do args+=(--protocol "$o"); done
-  echo "== sweep $config -> $name ($*)"
-  ( time JAX_LOG_COMPILES=1 timeout "$limit" python3 -m mjxwalk.cli sweep "$config" --out "/tmp/runs/$name" --quiet "${args[@]}" ) > "/tmp/runs/$name.log" 2>&1
-  tail -n 4 "/tmp/runs/$name.log"
-  python3 -c "import json; m = json.load(open('/tmp/runs/$name/manifest.json')); print(json.dumps(dict(m['timings'], status=m['status'], cases_converged=m.get('cases_converged'))))"
-  [ -f "/tmp/runs/$name/results.csv" ] && gzip -f "/tmp/runs/$name/results.csv"
-  tar czf "$OUT/$name.tgz" -C /tmp/runs --exclude chunks "$name" "$name.log"
-}
-mkdir -p /tmp/runs
+source "$(dirname "$0")/gpu_common.sh"
+LOG_COMPILES=1 TAIL=4  # the sweeps log their compiles (figures/fig3_h200/runs.json counts them)
 case $MODE in
   levers)
     timeout 330 python3 scripts/kernel_levers.py "$OUT/levers.json" 16384 65536 2>&1 | grep -v "import warp\|mujoco_warp"

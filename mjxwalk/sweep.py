@@ -448,7 +448,7 @@ def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_di
   part, parts_written, windows, t_first, slot_steps, busy_steps = part0, 0, 0, None, 0, 0
   t_start = time.perf_counter()
   while True:
-    active = np.asarray(jax.device_get(slots.case)) >= 0
+    active = idx >= 0  # the slots' cases as last set on the host (refill), not read back
     if not active.any():
       break
     tw = time.perf_counter()

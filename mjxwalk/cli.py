@@ -577,7 +577,7 @@ def use_compilation_cache():
     return
   import jax
   jax.config.update("jax_compilation_cache_dir", where)
-  jax.config.update("jax_persistent_cache_min_compile_time_secs", 1.0)
+  jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.0)  # the small programs too (setup, refill)
 
 
 def pin_to_one_core(core=None):

@@ -1,18 +1,22 @@
-"""MJX's step with its constraint solver's iteration loop unrolled: the same arithmetic, no loop.
+"""MJX's step with its constraint solver's loops unrolled: the same arithmetic, no loop.
 
 `mjx.step` (MuJoCo MJX 3.17, JAX implementation) runs its Newton/CG solver in a
 `lax.while_loop` that stops once every case of the batch has converged or `opt.iterations` is
-reached. Under vmap that loop is one loop for the whole batch, and on a GPU each of its turns
-is a round trip to the host (the loop's predicate is read there before the next turn is
-launched), so with the few iterations a sweep uses the loop costs more than its arithmetic.
-`solve` unrolls it into `opt.iterations` masked turns: a case whose loop condition is false
-keeps its context, exactly as inside the vmapped while loop, so the result is the same (to
-float reassociation) for every case; only the loop is gone. `step` is `mjx.step` with this
-solver: the same stages of mujoco.mjx._src.forward, in the same order.
+reached, and each iteration's line search in a `lax.scan` of `opt.ls_iterations` turns whose
+body is a `lax.cond` (under vmap, a select of both branches). Under vmap each loop is one loop
+for the whole batch, and on a GPU each of its turns is a round trip to the host (the loop's
+predicate or counter is read there before the next turn is launched), so with the few
+iterations a sweep uses the loops cost more than their arithmetic. `solve` unrolls both into
+masked turns: a case whose loop condition is false keeps its context, exactly as inside the
+vmapped loops, so the result is the same (to float reassociation) for every case; only the
+loops are gone. `step` is `mjx.step` with this solver: the same stages of
+mujoco.mjx._src.forward, in the same order.
 
 MJX's private solver pieces are used as they are; mujoco-mjx is pinned (pyproject.toml), and
 tests/test_physics.py checks `step` against `mjx.step` and MuJoCo C.
 """
+
+import contextlib
 
 import jax
 import jax.numpy as jnp
@@ -26,8 +30,36 @@ from mujoco.mjx._src.types import IntegratorType, SolverType
 UNROLL_MAX = 8  # above this many solver iterations the loop is kept (unrolling would bloat the program)
 
 
+def _masked(go, new, old):
+  return jax.tree.map(lambda n, o: jnp.where(go, n, o), new, old)
+
+
+def _while_loop_unrolled(cond_fun, body_fun, init_val, max_iter):
+  """mjx_solver._while_loop_scan (a scan of max_iter turns, each `body if cond else no-op`) as
+  max_iter masked turns: under vmap the scan's cond is a select of both branches, as here."""
+  val, go = init_val, cond_fun(init_val)
+  for _ in range(max_iter):
+    val = _masked(go, body_fun(val), val)
+    go = go & cond_fun(val)
+  return val
+
+
+@contextlib.contextmanager
+def _line_search_unrolled():
+  """While tracing, MJX's line search (mjx_solver._linesearch, which calls the module's
+  _while_loop_scan) runs its turns unrolled. Trace-time only: the traced program is unchanged
+  otherwise, and the module is restored on exit."""
+  scan_loop = mjx_solver._while_loop_scan
+  mjx_solver._while_loop_scan = _while_loop_unrolled
+  try:
+    yield
+  finally:
+    mjx_solver._while_loop_scan = scan_loop
+
+
 def solve(m: mjx.Model, d: mjx.Data) -> mjx.Data:
-  """mjx_solver.solve with its iteration loop unrolled into opt.iterations masked turns."""
+  """mjx_solver.solve with its iteration loop unrolled into opt.iterations masked turns, and
+  each line search into opt.ls_iterations masked turns."""
   iters = int(m.opt.iterations)
   if iters > UNROLL_MAX or iters == 1:  # MJX's own (it has no loop at one iteration)
     return mjx_solver.solve(m, d)
@@ -58,9 +90,9 @@ def solve(m: mjx.Model, d: mjx.Data) -> mjx.Data:
     qacc = jnp.where(warm.cost < smooth.cost, d.qacc_warmstart, d.qacc_smooth)
   d = d.replace(qacc=qacc)
   ctx = mjx_solver.Context.create(m, d)
-  for _ in range(iters):
-    go = cond(ctx)
-    ctx = jax.tree.map(lambda new, old: jnp.where(go, new, old), body(ctx), ctx)
+  with _line_search_unrolled():
+    for _ in range(iters):
+      ctx = _masked(cond(ctx), body(ctx), ctx)
   return d.tree_replace({"qfrc_constraint": ctx.qfrc_constraint, "qacc": ctx.qacc, "_impl.efc_force": ctx.efc_force})
 
 

@@ -20,6 +20,7 @@ PARAMS = {
     "anneal": (0.0, 1.0), "kappa": (0.0, 1000.0), "kappa_ref": (0.0, 1000.0),
 }
 PROTOCOL_DEFAULTS = dict(settle_s=10.0, steps_after=30, horizon_s=22.0, chunk=256, window_s=1.0,
+                         tail_chunk=0,  # > 0: once no case is pending and at most this many run, run on this many slots
                          solver_iterations=0, ls_iterations=0,  # 0: the MJCF's solver settings
                          solver="", eulerdamp=True,  # "": the MJCF's solver; "newton" or "cg"
                          converge_strikes=0,  # > 0: tolerated once this many heel strikes in a row are back on the steady gait
@@ -43,6 +44,7 @@ class SweepSpec:
   horizon_s: float
   chunk: int
   window_s: float
+  tail_chunk: int
   solver_iterations: int
   ls_iterations: int
   solver: str
@@ -164,6 +166,7 @@ def parse(doc: dict, path: str = "<config>") -> SweepSpec:
   _number(path, "protocol.steps_after", prot["steps_after"], lo=1, integer=True)
   _number(path, "protocol.horizon_s", prot["horizon_s"], lo=0.0, lo_open=True)
   _number(path, "protocol.chunk", prot["chunk"], lo=1, integer=True)
+  _number(path, "protocol.tail_chunk", prot["tail_chunk"], lo=0, integer=True)
   _number(path, "protocol.window_s", prot["window_s"], lo=0.0, lo_open=True)
   _number(path, "protocol.solver_iterations", prot["solver_iterations"], lo=0, hi=1000, integer=True)
   _number(path, "protocol.ls_iterations", prot["ls_iterations"], lo=0, hi=1000, integer=True)

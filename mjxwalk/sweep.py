@@ -217,11 +217,12 @@ def _sharding(n_cases):
 
 
 def spec_hash(sp: spec_mod.SweepSpec) -> str:
-  """Identifies a sweep's results: everything but `chunk`, which sets the batch layout only.
-  Keys added since (converge_strikes, settle_device) count only when not at their defaults, so
-  older sweeps keep their hash."""
+  """Identifies a sweep's results: everything but `chunk` and `tail_chunk`, which set the batch
+  layout only. Keys added since (converge_strikes, settle_device) count only when not at their
+  defaults, so older sweeps keep their hash."""
   later = dict(converge_strikes=0, settle_device="default")
-  doc = {k: v for k, v in sp.to_dict().items() if k != "chunk" and not (k in later and v == later[k])}
+  layout = ("chunk", "tail_chunk")
+  doc = {k: v for k, v in sp.to_dict().items() if k not in layout and not (k in later and v == later[k])}
   return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:16]
 
 
@@ -366,8 +367,13 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
   settled = _in_thread(lambda: traced.lower().compile()(*args))  # the static arguments are compiled in
   t_c = time.perf_counter()
   shapes = traced.out_info
-  pre = _precompile(jax.device_put(mx, repl), ix, jax.device_put(gp, repl), Snapshots(*shapes[1:3], shapes[4]),
-                    chunk, int(round(sp.window_s / m.opt.timestep)), repl, case_sh, sp)
+  pre_args = (jax.device_put(mx, repl), ix, jax.device_put(gp, repl), Snapshots(*shapes[1:3], shapes[4]))
+  win_steps = int(round(sp.window_s / m.opt.timestep))
+  # The tail's programs (fewer slots) trace once the stream's are traced, and compile in a thread.
+  tail = int(np.ceil(sp.tail_chunk / n_dev) * n_dev) if 0 < sp.tail_chunk < chunk else 0
+  tail_box = {}
+  start_tail = lambda: tail_box.update(ready=_in_thread(_precompile, *pre_args, tail, win_steps, repl, case_sh, sp))
+  pre = _precompile(*pre_args, chunk, win_steps, repl, case_sh, sp, traced_then=start_tail if tail else None)
   t_w = time.perf_counter()
   manifest["timings"].update(setup_s=t_tr - t0, settle_trace_s=t_c - t_tr, precompile_s=t_w - t_c, **pre)
   ok, snap_cs, snap_d, visited, ref, _ = settled()
@@ -389,7 +395,8 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
   own = [f for f in _part_files(chunks_dir) if f == part_name(int(f[-10:-4]))]  # this process's parts
   stats = _stream(jax.device_put(mx, repl), ix, jax.device_put(gp, repl), jax.device_put(snaps, repl), cases, pending,
                   chunk, case_sh, sp, m.opt.timestep, chunks_dir, len(own), stop_after_parts,
-                  Progress(share.size, progress, done=share.size - len(pending)), part_name)
+                  Progress(share.size, progress, done=share.size - len(pending)), part_name, tail,
+                  tail_box.get("ready"))
   manifest["timings"].update(stats, total_s=time.perf_counter() - t_all)
   manifest["cases_run"] = int(run_idx.size)
   if p_count > 1 and jax.process_count() > 1:
@@ -418,9 +425,11 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
 
 
 def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_dir, part0, stop_after_parts, bar,
-            part_name=PART.format):
+            part_name=PART.format, tail=0, tail_ready=None):
   """The host loop of stream compaction: advance all slots a window, retire the finished cases,
-  refill their slots with pending ones; write a part file per `chunk` retired cases."""
+  refill their slots with pending ones; write a part file per `chunk` retired cases. With tail >
+  0, once no case is pending and at most `tail` are in flight, the loop goes on with `tail` slots
+  (tail_ready() waits for their programs' compile)."""
   win = int(round(sp.window_s / dt))
   max_windows = int(np.ceil(sp.horizon_s / sp.window_s))
   steps_after, converge_after = jnp.int32(sp.steps_after), jnp.int32(sp.converge_strikes)
@@ -432,7 +441,7 @@ def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_di
   def take_cases(mask_np):
     k = int(mask_np.sum())
     new = [queue.popleft() for _ in range(min(k, len(queue)))]
-    idx = np.full(n_slots, -1, np.int64)
+    idx = np.full(mask_np.size, -1, np.int64)
     idx[np.flatnonzero(mask_np)[:len(new)]] = new
     take = idx >= 0
     src = np.where(take, idx, rest)
@@ -446,17 +455,31 @@ def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_di
                  steps_after, converge_after)
   buf = {k: [] for k in ("case",) + CHUNK_FIELDS}
   part, parts_written, windows, t_first, slot_steps, busy_steps = part0, 0, 0, None, 0, 0
+  window_log, t_tail = [], None
   t_start = time.perf_counter()
   while True:
     active = idx >= 0  # the slots' cases as last set on the host (refill), not read back
     if not active.any():
       break
+    if tail and n_slots > tail and not queue and active.sum() <= tail:
+      # Nothing pending and few cases left: carry on with `tail` slots, the cases in flight first.
+      t_tail = time.perf_counter()
+      if tail_ready is not None:
+        tail_ready()
+      live = np.flatnonzero(active)
+      keep = np.concatenate([live, np.full(tail - live.size, live[0])])
+      idx = np.where(np.arange(tail) < live.size, idx[keep], -1)  # the padding: copies, no case
+      slots = jax.device_put(_compact(slots, put(keep.astype(np.int32))), case_sh)
+      slots = slots.replace(case=put(idx.astype(np.int32)))
+      n_slots, active = tail, idx >= 0
+      t_tail = time.perf_counter() - t_tail
     tw = time.perf_counter()
     slots = advance(mx, ix, gp, slots, win)
     res = jax.device_get(_harvest(slots, max_windows))
     windows += 1
     slot_steps += n_slots * win
     busy_steps += int(active.sum()) * win
+    window_log.append((n_slots, int(active.sum()), round(time.perf_counter() - tw, 4)))
     if t_first is None:
       t_first = time.perf_counter() - tw
     case_np, done_np = res[0], res[1] & (res[0] >= 0)
@@ -487,9 +510,12 @@ def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_di
                      put(np.where(take, cases["force"][src], 0.0).astype(np.float32)),
                      put(cases["duration"][src]), steps_after, converge_after)
   wall = time.perf_counter() - t_start
+  tail_pre = tail_ready() if tail_ready is not None else None  # not left compiling behind the caller's back
   return dict(stream_s=wall, first_window_s=t_first, windows=windows, slot_steps=int(slot_steps),
               busy_steps=int(busy_steps), env_steps_per_s=slot_steps / wall if wall > 0 else None,
-              slot_utilisation=busy_steps / slot_steps if slot_steps else None)
+              slot_utilisation=busy_steps / slot_steps if slot_steps else None,
+              tail_slots=tail or None, tail_switch_s=t_tail, tail_precompile=tail_pre,
+              window_log=dict(columns=["slots", "cases", "seconds"], rows=window_log))
 
 
 def _in_thread(fn, *args):
@@ -515,10 +541,10 @@ def _in_thread(fn, *args):
   return result
 
 
-def _precompile(mx, ix, gp, snaps_shape: Snapshots, n_slots, win, repl, case_sh, sp):
+def _precompile(mx, ix, gp, snaps_shape: Snapshots, n_slots, win, repl, case_sh, sp, traced_then=None):
   """Compiles refill and advance for the stream's shapes and layouts from stand-in inputs
-  (zeros shaped like the snapshots), so that the stream's calls find them compiled. Returns the
-  seconds each part took."""
+  (zeros shaped like the snapshots), so that the stream's calls find them compiled. Calls
+  traced_then() once advance is traced (before its compile). Returns the seconds each part took."""
   t0 = time.perf_counter()
   snaps = jax.device_put(jax.tree.map(lambda a: np.zeros(a.shape, a.dtype), snaps_shape), repl)
   put = lambda a: jax.device_put(jnp.asarray(a), case_sh)
@@ -528,8 +554,16 @@ def _precompile(mx, ix, gp, snaps_shape: Snapshots, n_slots, win, repl, case_sh,
   t1 = time.perf_counter()
   traced = advance.trace(mx, ix, gp, slots, win)
   t2 = time.perf_counter()
+  if traced_then is not None:
+    traced_then()
   traced.lower().compile()
   return dict(refill_compile_s=t1 - t0, advance_trace_s=t2 - t1, advance_compile_s=time.perf_counter() - t2)
+
+
+@jax.jit
+def _compact(slots: Slots, keep):
+  """The slots at indices keep (the stream's tail: fewer slots)."""
+  return jax.tree.map(lambda a: a[keep], slots)
 
 
 def _empty_slots(snaps: Snapshots, n, put):

@@ -45,6 +45,7 @@ def test_fig3_is_paper_protocol():
     ({**base(), "protocol": {"chunks": 4}}, "unknown key 'protocol.chunks'"),
     (with_grid(force_N="ten"), "grid.force_N must be a number, got 'ten'"),
     ({**base(), "protocol": {"steps_after": 2.5}}, "protocol.steps_after must be an integer"),
+    ({**base(), "protocol": {"tail_chunk": -8}}, "protocol.tail_chunk must be >= 0, got -8"),
     (with_grid(force_N={"start": 0.0, "stop": 5.0, "step": -0.5}), "grid.force_N.step must be > 0, got -0.5"),
     (with_grid(force_N=[-1.0]), "grid.force_N value -1.0 is out of range"),
     (with_grid(phase_rad=[7.0]), "grid.phase_rad value 7.0 is out of range; allowed: >= 0 and < 6.28319"),

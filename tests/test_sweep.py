@@ -55,6 +55,17 @@ def test_same_config_twice_is_identical(full_run, tiny, tmp_path):
   assert outcomes(tmp_path) == outcomes(full_run)
 
 
+def test_tail_on_fewer_slots_is_identical(full_run, tmp_path):
+  """tail_chunk: once nothing is pending and few cases run, the stream goes on with fewer slots
+  (the cases in flight gathered into them): the same results, in fewer slot-steps."""
+  man = sweep.run(spec.load(TINY, dict(tail_chunk=4)), str(tmp_path), progress=False)
+  assert outcomes(tmp_path) == outcomes(full_run)
+  slots = [row[0] for row in man["timings"]["window_log"]["rows"]]
+  assert slots[0] == 8 and slots[-1] == 4 and man["timings"]["tail_slots"] == 4
+  with open(os.path.join(full_run, "manifest.json")) as f:
+    assert man["timings"]["slot_steps"] < json.load(f)["timings"]["slot_steps"]
+
+
 def test_interrupted_then_resumed_is_identical(full_run, tiny, tmp_path):
   man = sweep.run(tiny, str(tmp_path), progress=False, stop_after_parts=1)
   assert man["status"] == "interrupted"

@@ -12,7 +12,7 @@ source "$(dirname "$0")/gpu_common.sh"
 LOG_COMPILES=1 TAIL=4  # the sweeps log their compiles (figures/fig3_h200/runs.json counts them)
 case $MODE in
   levers)
-    timeout 330 python3 scripts/kernel_levers.py "$OUT/levers.json" 16384 65536 2>&1 | grep -v "import warp\|mujoco_warp"
+    timeout 330 python3 scripts/kernel_levers.py "$OUT/levers.json" s5 16384 65536 2>&1 | grep -v "import warp\|mujoco_warp"
     sweep fig3_cold sweeps/fig3.toml 120 chunk=16384 $FAST
     sweep fig3_warm sweeps/fig3.toml 120 chunk=16384 $FAST
     ;;
@@ -24,7 +24,7 @@ case $MODE in
     sweep fig3_cold sweeps/fig3.toml 120 chunk=16384 $FAST
     sweep fig3_warm sweeps/fig3.toml 120 chunk=16384 $FAST
     bash "$0" "$OUT" old
-    timeout 230 python3 scripts/kernel_levers.py "$OUT/levers.json" 16384 65536 2>&1 | grep -v "import warp\|mujoco_warp"
+    timeout 230 python3 scripts/kernel_levers.py "$OUT/levers.json" s5 16384 65536 2>&1 | grep -v "import warp\|mujoco_warp"
     ;;
   final)  # the new code's Fig. 3 (cold, warm), then the benchmark at 2 iterations / 4 line-search
     sweep fig3_cold sweeps/fig3.toml 100 chunk=16384 $FAST

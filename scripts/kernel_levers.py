@@ -1,28 +1,36 @@
-"""The sweep kernel's levers measured side by side in one process on one device (session 5):
-the model with or without the sole-sole pair (MJX carries its rows at every step), MJX's solver
-loop or physics.solve's unrolled one, and the window loop's scan unroll.
-Usage: python scripts/kernel_levers.py OUT.json [batch ...] (default batches 16384 65536).
+"""The sweep kernel's levers measured side by side in one process on one device.
+
+Set s5 (session 5): the model with or without the sole-sole pair (MJX carries its rows at every
+step), MJX's solver loop or physics.solve's unrolled one, and the window loop's scan unroll.
+Set s6 (session 6): physics.solve's line search as MJX's scan or unrolled, and the scan unroll.
+Usage: python scripts/kernel_levers.py OUT.json s5|s6 [batch ...] (default batches 16384 65536).
 Prints one JSON line per measurement and writes them all to OUT.json after each."""
-import json, re, sys
+import contextlib, json, re, sys
 import jax, mujoco
 from mujoco import mjx
 from mjxwalk import analysis, bench, biped, cli, physics, sweep
 
 cli.use_compilation_cache()
-out, batches = sys.argv[1], [int(b) for b in sys.argv[2:]] or [16384, 65536]
+out, which, batches = sys.argv[1], sys.argv[2], [int(b) for b in sys.argv[3:]] or [16384, 65536]
 xml = open(biped.model_path("biped.xml")).read()
-with_pair = mujoco.MjModel.from_xml_string(re.sub(r"<contact>.*?</contact>", "", xml, flags=re.S))
+with_pair = lambda: mujoco.MjModel.from_xml_string(re.sub(r"<contact>.*?</contact>", "", xml, flags=re.S))
+unrolled, ls_unrolled = physics.step, physics._line_search_unrolled
+# (name, model (None: the shipped one), physics.step, line search unrolled?, scan unroll)
+SETS = dict(
+    s5=[("sole pair, MJX loop", with_pair, mjx.step, True, 1), ("no pair, MJX loop", None, mjx.step, True, 1),
+        ("no pair, unrolled", None, unrolled, False, 1), ("no pair, unrolled, scan unroll 2", None, unrolled, False, 2)],
+    s6=[("line search as MJX's scan (session 5)", None, unrolled, False, 1),
+        ("line search unrolled", None, unrolled, True, 1),
+        ("line search unrolled, scan unroll 2", None, unrolled, True, 2)])
+ONLY = {"line search unrolled, scan unroll 2": {16384}}  # variants measured at these batches only (compile time)
 opts = dict(iterations=2, ls_iterations=4)
-unrolled = physics.step
-variants = [("sole pair, MJX loop", with_pair, mjx.step, 1), ("no pair, MJX loop", None, mjx.step, 1),
-            ("no pair, unrolled", None, unrolled, 1),
-            ("no pair, unrolled, scan unroll 2", None, unrolled, 2)]
 rows = []
-for name, model, step, unroll in variants:
+for name, model, step, ls, unroll in SETS[which]:
   physics.step = step  # rollout.physics_tick calls physics.step
+  physics._line_search_unrolled = ls_unrolled if ls else contextlib.nullcontext
   jax.clear_caches()
-  setup = bench.kernel_setup(opts, model=model)
-  for b in batches:
+  setup = bench.kernel_setup(opts, model=model() if model else None)
+  for b in [b for b in batches if b in ONLY.get(name, {b})]:
     r = dict(bench.measure_kernel(setup, b, 1000, 3, unroll), variant=name, device=sweep.device_name(), **opts)
     rows.append(r)
     print(json.dumps(r), flush=True)

@@ -364,16 +364,17 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
     args = jax.device_put(args, jax.local_devices(backend="cpu")[0])
   t_tr = time.perf_counter()
   traced = settle_gaits.trace(args[0], ix, *args[1:], settle_steps, window_steps)  # its shapes size the kernels below
-  settled = _in_thread(lambda: traced.lower().compile()(*args))  # the static arguments are compiled in
+  settled = _Job(lambda: traced.lower().compile()(*args)).result  # the static arguments are compiled in
   t_c = time.perf_counter()
   shapes = traced.out_info
   pre_args = (jax.device_put(mx, repl), ix, jax.device_put(gp, repl), Snapshots(*shapes[1:3], shapes[4]))
   win_steps = int(round(sp.window_s / m.opt.timestep))
-  # The tail's programs (fewer slots) trace once the stream's are traced, and compile in a thread.
-  tail = int(np.ceil(sp.tail_chunk / n_dev) * n_dev) if 0 < sp.tail_chunk < chunk else 0
-  tail_box = {}
-  start_tail = lambda: tail_box.update(ready=_in_thread(_precompile, *pre_args, tail, win_steps, repl, case_sh, sp))
-  pre = _precompile(*pre_args, chunk, win_steps, repl, case_sh, sp, traced_then=start_tail if tail else None)
+  # The tail's programs (fewer slots) trace once the stream's are traced, and compile in threads.
+  tails = tail_sizes(chunk, sp.tail_chunk, n_dev)
+  tail_jobs = {}
+  start_tails = lambda: tail_jobs.update(
+      {n: _Job(_precompile, *pre_args, n, win_steps, repl, case_sh, sp) for n in tails})
+  pre = _precompile(*pre_args, chunk, win_steps, repl, case_sh, sp, traced_then=start_tails if tails else None)
   t_w = time.perf_counter()
   manifest["timings"].update(setup_s=t_tr - t0, settle_trace_s=t_c - t_tr, precompile_s=t_w - t_c, **pre)
   ok, snap_cs, snap_d, visited, ref, _ = settled()
@@ -395,8 +396,7 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
   own = [f for f in _part_files(chunks_dir) if f == part_name(int(f[-10:-4]))]  # this process's parts
   stats = _stream(jax.device_put(mx, repl), ix, jax.device_put(gp, repl), jax.device_put(snaps, repl), cases, pending,
                   chunk, case_sh, sp, m.opt.timestep, chunks_dir, len(own), stop_after_parts,
-                  Progress(share.size, progress, done=share.size - len(pending)), part_name, tail,
-                  tail_box.get("ready"))
+                  Progress(share.size, progress, done=share.size - len(pending)), part_name, tail_jobs)
   manifest["timings"].update(stats, total_s=time.perf_counter() - t_all)
   manifest["cases_run"] = int(run_idx.size)
   if p_count > 1 and jax.process_count() > 1:
@@ -425,11 +425,12 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
 
 
 def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_dir, part0, stop_after_parts, bar,
-            part_name=PART.format, tail=0, tail_ready=None):
+            part_name=PART.format, tail_jobs=None):
   """The host loop of stream compaction: advance all slots a window, retire the finished cases,
-  refill their slots with pending ones; write a part file per `chunk` retired cases. With tail >
-  0, once no case is pending and at most `tail` are in flight, the loop goes on with `tail` slots
-  (tail_ready() waits for their programs' compile)."""
+  refill their slots with pending ones; write a part file per `chunk` retired cases.
+  tail_jobs: {slots: compile job (_Job)} of fewer slots: once no case is pending, the loop
+  goes on with the fewest of those whose programs are compiled and that hold the cases in flight
+  (it never waits for a compile)."""
   win = int(round(sp.window_s / dt))
   max_windows = int(np.ceil(sp.horizon_s / sp.window_s))
   steps_after, converge_after = jnp.int32(sp.steps_after), jnp.int32(sp.converge_strikes)
@@ -455,24 +456,24 @@ def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_di
                  steps_after, converge_after)
   buf = {k: [] for k in ("case",) + CHUNK_FIELDS}
   part, parts_written, windows, t_first, slot_steps, busy_steps = part0, 0, 0, None, 0, 0
-  window_log, t_tail = [], None
+  window_log, t_tail = [], 0.0
   t_start = time.perf_counter()
   while True:
     active = idx >= 0  # the slots' cases as last set on the host (refill), not read back
     if not active.any():
       break
-    if tail and n_slots > tail and not queue and active.sum() <= tail:
-      # Nothing pending and few cases left: carry on with `tail` slots, the cases in flight first.
-      t_tail = time.perf_counter()
-      if tail_ready is not None:
-        tail_ready()
+    fits = [n for n, job in (tail_jobs or {}).items() if active.sum() <= n < n_slots and job.done()]
+    if fits and not queue:
+      # Nothing pending and fewer cases left: carry on with fewer slots, the cases in flight first.
+      t0, n_slots = time.perf_counter(), min(fits)
+      tail_jobs[n_slots].result()  # its compile's errors, if any
       live = np.flatnonzero(active)
-      keep = np.concatenate([live, np.full(tail - live.size, live[0])])
-      idx = np.where(np.arange(tail) < live.size, idx[keep], -1)  # the padding: copies, no case
+      keep = np.concatenate([live, np.full(n_slots - live.size, live[0])])
+      idx = np.where(np.arange(n_slots) < live.size, idx[keep], -1)  # the padding: copies, no case
       slots = jax.device_put(_compact(slots, put(keep.astype(np.int32))), case_sh)
       slots = slots.replace(case=put(idx.astype(np.int32)))
-      n_slots, active = tail, idx >= 0
-      t_tail = time.perf_counter() - t_tail
+      active = idx >= 0
+      t_tail += time.perf_counter() - t0
     tw = time.perf_counter()
     slots = advance(mx, ix, gp, slots, win)
     res = jax.device_get(_harvest(slots, max_windows))
@@ -510,35 +511,48 @@ def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_di
                      put(np.where(take, cases["force"][src], 0.0).astype(np.float32)),
                      put(cases["duration"][src]), steps_after, converge_after)
   wall = time.perf_counter() - t_start
-  tail_pre = tail_ready() if tail_ready is not None else None  # not left compiling behind the caller's back
+  tail_pre = {str(n): job.result() for n, job in (tail_jobs or {}).items()}  # none left compiling behind our back
   return dict(stream_s=wall, first_window_s=t_first, windows=windows, slot_steps=int(slot_steps),
               busy_steps=int(busy_steps), env_steps_per_s=slot_steps / wall if wall > 0 else None,
               slot_utilisation=busy_steps / slot_steps if slot_steps else None,
-              tail_slots=tail or None, tail_switch_s=t_tail, tail_precompile=tail_pre,
+              tail_slots=sorted(tail_jobs or ()), tail_switch_s=t_tail, tail_precompile=tail_pre,
               window_log=dict(columns=["slots", "cases", "seconds"], rows=window_log))
 
 
-def _in_thread(fn, *args):
-  """Starts fn(*args) in a thread; returns a function that waits for its result (or raises).
-  XLA's compile and run release the GIL, so another thread may compile meanwhile."""
-  box = {}
+class _Job:
+  """fn(*args) run in a thread: done() says whether it has ended, result() waits for its result
+  (or raises its error). XLA's compile and run release the GIL, so another thread may compile
+  meanwhile."""
 
-  def work():
+  def __init__(self, fn, *args):
+    self._box = {}
+    self._thread = threading.Thread(target=self._work, args=(fn, args), daemon=True)
+    self._thread.start()
+
+  def _work(self, fn, args):
     try:
-      box["out"] = jax.block_until_ready(fn(*args))
+      self._box["out"] = jax.block_until_ready(fn(*args))
     except BaseException as e:  # handed to the caller
-      box["err"] = e
+      self._box["err"] = e
 
-  th = threading.Thread(target=work, daemon=True)
-  th.start()
+  def done(self):
+    return not self._thread.is_alive()
 
-  def result():
-    th.join()
-    if "err" in box:
-      raise box["err"]
-    return box["out"]
+  def result(self):
+    self._thread.join()
+    if "err" in self._box:
+      raise self._box["err"]
+    return self._box["out"]
 
-  return result
+
+def tail_sizes(chunk, tail_chunk, n_dev=1):
+  """The stream's tail batch sizes, largest first: chunk halved while that leaves at least
+  tail_chunk, each rounded up to a multiple of n_dev (none for tail_chunk 0 or > chunk / 2)."""
+  sizes, n = [], chunk // 2
+  while tail_chunk and n >= tail_chunk:
+    sizes.append(int(np.ceil(n / n_dev) * n_dev))
+    n //= 2
+  return sorted({s for s in sizes if s < chunk}, reverse=True)
 
 
 def _precompile(mx, ix, gp, snaps_shape: Snapshots, n_slots, win, repl, case_sh, sp, traced_then=None):

@@ -3,9 +3,10 @@
 Set s5 (session 5): the model with or without the sole-sole pair (MJX carries its rows at every
 step), MJX's solver loop or physics.solve's unrolled one, and the window loop's scan unroll.
 Set s6 (session 6): physics.solve's line search as MJX's scan or unrolled, and the scan unroll.
-Usage: python scripts/kernel_levers.py OUT.json s5|s6 [batch ...] (default batches 16384 65536).
+Set now: the shipped kernel alone (to compare XLA_FLAGS, which each row records, across processes).
+Usage: python scripts/kernel_levers.py OUT.json s5|s6|now [batch ...] (default batches 16384 65536).
 Prints one JSON line per measurement and writes them all to OUT.json after each."""
-import contextlib, json, re, sys
+import contextlib, json, os, re, sys
 import jax, mujoco
 from mujoco import mjx
 from mjxwalk import analysis, bench, biped, cli, physics, sweep
@@ -21,7 +22,8 @@ SETS = dict(
         ("no pair, unrolled", None, unrolled, False, 1), ("no pair, unrolled, scan unroll 2", None, unrolled, False, 2)],
     s6=[("line search as MJX's scan (session 5)", None, unrolled, False, 1),
         ("line search unrolled", None, unrolled, True, 1),
-        ("line search unrolled, scan unroll 2", None, unrolled, True, 2)])
+        ("line search unrolled, scan unroll 2", None, unrolled, True, 2)],
+    now=[("shipped", None, unrolled, True, 1)])
 ONLY = {"line search unrolled, scan unroll 2": {16384}}  # variants measured at these batches only (compile time)
 opts = dict(iterations=2, ls_iterations=4)
 rows = []
@@ -31,7 +33,8 @@ for name, model, step, ls, unroll in SETS[which]:
   jax.clear_caches()
   setup = bench.kernel_setup(opts, model=model() if model else None)
   for b in [b for b in batches if b in ONLY.get(name, {b})]:
-    r = dict(bench.measure_kernel(setup, b, 1000, 3, unroll), variant=name, device=sweep.device_name(), **opts)
+    r = dict(bench.measure_kernel(setup, b, 1000, 3, unroll), variant=name, device=sweep.device_name(),
+             xla_flags=os.environ.get("XLA_FLAGS", ""), cache=os.environ.get("MJXWALK_CACHE", ""), **opts)
     rows.append(r)
     print(json.dumps(r), flush=True)
     analysis.write_json(out, dict(rows=rows))

@@ -57,11 +57,14 @@ def test_same_config_twice_is_identical(full_run, tiny, tmp_path):
 
 def test_tail_on_fewer_slots_is_identical(full_run, tmp_path):
   """tail_chunk: once nothing is pending and few cases run, the stream goes on with fewer slots
-  (the cases in flight gathered into them): the same results, in fewer slot-steps."""
-  man = sweep.run(spec.load(TINY, dict(tail_chunk=4)), str(tmp_path), progress=False)
-  assert outcomes(tmp_path) == outcomes(full_run)
+  (the cases in flight gathered into them): the same results, in fewer slot-steps. The stream
+  never waits for the tail's compile, so the second run (its programs compiled) shows the switch."""
+  sp = spec.load(TINY, dict(tail_chunk=4))
+  for k in range(2):
+    man = sweep.run(sp, str(tmp_path / f"run{k}"), progress=False)
+    assert outcomes(tmp_path / f"run{k}") == outcomes(full_run)
   slots = [row[0] for row in man["timings"]["window_log"]["rows"]]
-  assert slots[0] == 8 and slots[-1] == 4 and man["timings"]["tail_slots"] == 4
+  assert slots[0] == 8 and slots[-1] == 4 and man["timings"]["tail_slots"] == [4]
   with open(os.path.join(full_run, "manifest.json")) as f:
     assert man["timings"]["slot_steps"] < json.load(f)["timings"]["slot_steps"]
 

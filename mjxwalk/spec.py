@@ -20,7 +20,7 @@ PARAMS = {
     "anneal": (0.0, 1.0), "kappa": (0.0, 1000.0), "kappa_ref": (0.0, 1000.0),
 }
 PROTOCOL_DEFAULTS = dict(settle_s=10.0, steps_after=30, horizon_s=22.0, chunk=256, window_s=1.0,
-                         tail_chunk=0,  # > 0: the fewest slots the stream's tail runs on (chunk halved down to it as cases run out)
+                         tail_chunk=0,  # > 0: once no case is pending and at most this many run, the stream runs on this many slots
                          solver_iterations=0, ls_iterations=0,  # 0: the MJCF's solver settings
                          solver="", eulerdamp=True,  # "": the MJCF's solver; "newton" or "cg"
                          converge_strikes=0,  # > 0: tolerated once this many heel strikes in a row are back on the steady gait

@@ -546,13 +546,12 @@ class _Job:
 
 
 def tail_sizes(chunk, tail_chunk, n_dev=1):
-  """The stream's tail batch sizes, largest first: chunk halved while that leaves at least
-  tail_chunk, each rounded up to a multiple of n_dev (none for tail_chunk 0 or > chunk / 2)."""
-  sizes, n = [], chunk // 2
-  while tail_chunk and n >= tail_chunk:
-    sizes.append(int(np.ceil(n / n_dev) * n_dev))
-    n //= 2
-  return sorted({s for s in sizes if s < chunk}, reverse=True)
+  """The stream's tail batch size as a list: [tail_chunk rounded up to a multiple of n_dev], or
+  [] for tail_chunk 0 or >= chunk. One size: each would trace in a thread of this process, and
+  on the host (session 6, one H100) three such threads took the GIL from the stream's loop
+  (its first window 3.8 s instead of 1.0) and, cold, each other's CPU (compiles of 32-39 s)."""
+  n = int(np.ceil(tail_chunk / n_dev) * n_dev)
+  return [n] if 0 < tail_chunk and n < chunk else []
 
 
 def _precompile(mx, ix, gp, snaps_shape: Snapshots, n_slots, win, repl, case_sh, sp, traced_then=None):

@@ -2,13 +2,15 @@
 # Session 6's GPU runs (README, "Speed"): Fig. 3 with the line search unrolled and the stream's
 # tail on fewer slots, cold and warm cache; the kernel's line-search levers side by side; session
 # 5's code on the same card; the benchmark.
-# Usage: scripts/gpu_run4.sh OUT fig3|old|more|bench
+# Usage: scripts/gpu_run4.sh OUT fig3|old|more|final|bench
 # fig3: Fig. 3 cold and warm (tail_chunk 2048), the levers (scripts/kernel_levers.py s6), then
 #   Fig. 3 warm without the tail and with tail_chunk 4096.
 # old: the same cold and warm runs with session 5's code (git archive 3361bda mjxwalk sweeps into
 #   .old/), tail_chunk unknown to it. bench: `mjxwalk bench` at 2 iterations / 4 line-search.
 # more: Fig. 3 cold and warm with the tail halving down to 2048 slots, old, then the kernel at
 #   16384 without the compilation cache under three XLA_FLAGS settings (one process each).
+#   (Session 6 ran more while the tail halved its slots in three threads: slower, see sweep.tail_sizes.)
+# final: Fig. 3 cold and warm with tail_chunk 2048, warm without it, then bench.
 set -u
 OUT=${1:?usage: scripts/gpu_run4.sh OUT fig3|old|bench}
 MODE=${2:?usage: scripts/gpu_run4.sh OUT fig3|old|bench}
@@ -42,8 +44,15 @@ case $MODE in
     done
     tar czf "$OUT/flags.tgz" -C /tmp flags
     ;;
+  final)  # Fig. 3 cold and warm (tail_chunk 2048), warm without the tail, then the benchmark
+    export MJXWALK_CACHE=/tmp/xla7
+    sweep fig3_cold sweeps/fig3.toml 100 chunk=16384 tail_chunk=2048 $FAST
+    sweep fig3_warm sweeps/fig3.toml 100 chunk=16384 tail_chunk=2048 $FAST
+    sweep fig3_notail sweeps/fig3.toml 100 chunk=16384 tail_chunk=0 $FAST
+    bash "$0" "$OUT" bench
+    ;;
   bench)
-    timeout 300 python3 -m mjxwalk.cli bench --solver iterations=2,ls_iterations=4 \
+    timeout 280 python3 -m mjxwalk.cli bench --solver iterations=2,ls_iterations=4 \
       --batches 1024,4096,16384,65536,131072,262144 --baseline-seconds 10 \
       --json "$OUT/bench.json" --plot "$OUT/bench.png" 2>&1 | grep -v "import warp\|mujoco_warp"
     ;;

@@ -49,11 +49,11 @@ case $MODE in
     sweep fig3_cold sweeps/fig3.toml 100 chunk=16384 tail_chunk=2048 $FAST
     sweep fig3_warm sweeps/fig3.toml 100 chunk=16384 tail_chunk=2048 $FAST
     sweep fig3_notail sweeps/fig3.toml 100 chunk=16384 tail_chunk=0 $FAST
-    bash "$0" "$OUT" bench
+    BATCHES=16384,65536,131072,262144 BASELINE_S=5 bash "$0" "$OUT" bench
     ;;
   bench)
     timeout 280 python3 -m mjxwalk.cli bench --solver iterations=2,ls_iterations=4 \
-      --batches 1024,4096,16384,65536,131072,262144 --baseline-seconds 10 \
+      --batches ${BATCHES:-1024,4096,16384,65536,131072,262144} --baseline-seconds ${BASELINE_S:-10} \
       --json "$OUT/bench.json" --plot "$OUT/bench.png" 2>&1 | grep -v "import warp\|mujoco_warp"
     ;;
 esac

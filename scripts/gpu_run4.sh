@@ -48,6 +48,7 @@ case $MODE in
     export MJXWALK_CACHE=/tmp/xla7
     sweep fig3_cold sweeps/fig3.toml 100 chunk=16384 tail_chunk=2048 $FAST
     sweep fig3_warm sweeps/fig3.toml 100 chunk=16384 tail_chunk=2048 $FAST
+    [ -n "${SHORT:-}" ] && exit 0  # SHORT=1: the two Fig. 3 runs only
     sweep fig3_notail sweeps/fig3.toml 100 chunk=16384 tail_chunk=0 $FAST
     BATCHES=16384,65536,131072,262144 BASELINE_S=5 bash "$0" "$OUT" bench
     ;;

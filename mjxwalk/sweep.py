@@ -369,7 +369,7 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
   shapes = traced.out_info
   pre_args = (jax.device_put(mx, repl), ix, jax.device_put(gp, repl), Snapshots(*shapes[1:3], shapes[4]))
   win_steps = int(round(sp.window_s / m.opt.timestep))
-  # The tail's programs (fewer slots) trace once the stream's are traced, and compile in threads.
+  # The tail's program (fewer slots) traces once the stream's is traced, and compiles in a thread.
   tails = tail_sizes(chunk, sp.tail_chunk, n_dev)
   tail_jobs = {}
   start_tails = lambda: tail_jobs.update(

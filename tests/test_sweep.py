@@ -112,14 +112,19 @@ def test_diverged_case_is_recorded_and_isolated(full_run, tmp_path):
 
 
 def test_four_devices_give_the_same_results(full_run, tmp_path):
-  """The batch sharded over 4 forced CPU devices gives the results of 1 device."""
+  """The batch sharded over 4 forced CPU devices gives the results of 1 device, and so does its
+  tail gathered into fewer slots (tail_chunk; the second such run finds the tail compiled)."""
   env = dict(os.environ, XLA_FLAGS="--xla_force_host_platform_device_count=4", JAX_PLATFORMS="cpu")
-  code = ("import json, sys; from mjxwalk import spec, sweep; import jax; assert len(jax.devices()) == 4;"
-          f"m = sweep.run(spec.load({TINY!r}), {str(tmp_path)!r}, progress=False); print(m['devices'])")
+  code = ("import json, sys; from mjxwalk import spec, sweep; import jax; assert len(jax.devices()) == 4\n"
+          f"m = sweep.run(spec.load({TINY!r}), {str(tmp_path / 'all')!r}, progress=False); print(m['devices'])\n"
+          "for k in range(2):\n"
+          f"  m = sweep.run(spec.load({TINY!r}, dict(tail_chunk=4)), {str(tmp_path)!r} + f'/tail{{k}}', progress=False)\n"
+          "print([row[0] for row in m['timings']['window_log']['rows']][-1])")
   r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=900)
   assert r.returncode == 0, r.stderr[-3000:]
-  assert r.stdout.strip().splitlines()[-1] == "4"
-  assert outcomes(tmp_path) == outcomes(full_run)
+  assert r.stdout.strip().splitlines()[-2:] == ["4", "4"]  # devices; the tail's slots at the end
+  for run in ("all", "tail0", "tail1"):
+    assert outcomes(tmp_path / run) == outcomes(full_run)
 
 
 def test_killed_then_resumed_is_identical(full_run, tmp_path):

@@ -198,6 +198,17 @@ def gait_params(sp: spec_mod.SweepSpec, weights=None):
     return _stack(ps), ps
 
 
+def settle_inputs(sp: spec_mod.SweepSpec, m, gp, plist):
+  """What settle_gaits takes for a sweep: (mjx.Model, its array arguments (mx, gp, cs, d, phases)
+  on the device protocol.settle_device names, its static (settle_steps, window_steps))."""
+  mx, cs0, d0 = gait_starts(m, plist)
+  args = (mx, gp, cs0, d0, jnp.asarray(sp.phases, jnp.float32))
+  if sp.settle_device == "cpu":
+    args = jax.device_put(args, jax.local_devices(backend="cpu")[0])
+  window_steps = int(round(1.3 / m.opt.timestep))  # one stride of the slowest gait and a margin
+  return mx, args, (int(round(sp.settle_s / m.opt.timestep)), window_steps)
+
+
 def gait_starts(m, plist):
   """(mjx.Model, stacked ControllerState (G,), stacked mjx.Data (G,)): each gait's default start."""
   with _on_host():
@@ -355,15 +366,9 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
   # Steady gaits and snapshots, all gaits vmapped in one program, compiled and run in a thread
   # (on the sweep's device, or the CPU) while this one compiles the stream's kernels.
   t0 = time.perf_counter()
-  mx, cs0, d0 = gait_starts(m, plist)
-  phases = jnp.asarray(sp.phases, jnp.float32)
-  settle_steps = int(round(sp.settle_s / m.opt.timestep))
-  window_steps = int(round(1.3 / m.opt.timestep))  # one stride of the slowest gait and a margin
-  args = (mx, gp, cs0, d0, phases)
-  if sp.settle_device == "cpu":
-    args = jax.device_put(args, jax.local_devices(backend="cpu")[0])
+  mx, args, steps = settle_inputs(sp, m, gp, plist)
   t_tr = time.perf_counter()
-  traced = settle_gaits.trace(args[0], ix, *args[1:], settle_steps, window_steps)  # its shapes size the kernels below
+  traced = settle_gaits.trace(args[0], ix, *args[1:], *steps)  # its shapes size the kernels below
   settled = _Job(lambda: traced.lower().compile()(*args)).result  # the static arguments are compiled in
   t_c = time.perf_counter()
   shapes = traced.out_info

@@ -23,10 +23,10 @@ case $MODE in
     ;;
   extra)
     for flags in "" "--xla_gpu_enable_command_buffer=FUSION,CUBLAS,CUBLASLT,CUSTOM_CALL,CUDNN,WHILE,CONDITIONAL --xla_gpu_graph_min_graph_size=1"; do
-      XLA_FLAGS="$flags" timeout 120 python3 scripts/settle_time.py sweeps/fig3.toml default solver_iterations=2 ls_iterations=4 2>&1 | tail -n 1
+      XLA_FLAGS="$flags" timeout 120 python3 scripts/settle_time.py sweeps/fig3.toml settle_device=default solver_iterations=2 ls_iterations=4 2>&1 | tail -n 1
       echo "   XLA_FLAGS='$flags'"
     done
-    timeout 100 python3 scripts/settle_time.py sweeps/fig3.toml cpu solver_iterations=2 ls_iterations=4 2>&1 | tail -n 1
+    timeout 100 python3 scripts/settle_time.py sweeps/fig3.toml settle_device=cpu solver_iterations=2 ls_iterations=4 2>&1 | tail -n 1
     sweep fig3_conv_w05 sweeps/fig3.toml 150 chunk=16384 window_s=0.5 $FAST
     timeout 300 python3 -m mjxwalk.cli scaling sweeps/fig3_fine.toml --devices 1 --out /tmp/runs/scaling \
       --json "$OUT/scaling.json" $(for o in $FAST; do echo --protocol $o; done) 2>&1 | tail -n 20

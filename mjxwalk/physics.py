@@ -17,6 +17,7 @@ tests/test_physics.py checks `step` against `mjx.step` and MuJoCo C.
 """
 
 import contextlib
+import threading
 
 import jax
 import jax.numpy as jnp
@@ -44,17 +45,22 @@ def _while_loop_unrolled(cond_fun, body_fun, init_val, max_iter):
   return val
 
 
+_SWAP = threading.Lock()  # one trace at a time swaps MJX's loop (the sweep traces in threads)
+
+
 @contextlib.contextmanager
 def _line_search_unrolled():
   """While tracing, MJX's line search (mjx_solver._linesearch, which calls the module's
   _while_loop_scan) runs its turns unrolled. Trace-time only: the traced program is unchanged
-  otherwise, and the module is restored on exit."""
-  scan_loop = mjx_solver._while_loop_scan
-  mjx_solver._while_loop_scan = _while_loop_unrolled
-  try:
-    yield
-  finally:
-    mjx_solver._while_loop_scan = scan_loop
+  otherwise, and the module is restored on exit. A lock keeps a second thread's trace from
+  restoring the loop in the middle of this one."""
+  with _SWAP:
+    scan_loop = mjx_solver._while_loop_scan
+    mjx_solver._while_loop_scan = _while_loop_unrolled
+    try:
+      yield
+    finally:
+      mjx_solver._while_loop_scan = scan_loop
 
 
 def solve(m: mjx.Model, d: mjx.Data) -> mjx.Data:

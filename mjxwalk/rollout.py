@@ -206,9 +206,18 @@ def rollout(m: mjx.Model, ix: biped.Index, p: ControllerParams, cs: ControllerSt
 
 def put(m: mujoco.MjModel, qpos, qvel):
   """(mjx.Model, mjx.Data) on the default device for a MuJoCo model and start state."""
+  return put_model(m), put_data(m, qpos, qvel)
+
+
+def put_model(m: mujoco.MjModel) -> mjx.Model:
+  # MJX's default is jax.devices()[0]: another process's under jax.distributed
+  return mjx.put_model(m, device=jax.local_devices()[0], impl="jax")
+
+
+def put_data(m: mujoco.MjModel, qpos, qvel) -> mjx.Data:
+  """The start state (qpos, qvel), forward-computed by MuJoCo C, as mjx.Data on the default device."""
   dc = mujoco.MjData(m)
   dc.qpos[:] = qpos
   dc.qvel[:] = qvel
   mujoco.mj_forward(m, dc)
-  dev = jax.local_devices()[0]  # MJX's default is jax.devices()[0]: another process's under jax.distributed
-  return mjx.put_model(m, device=dev, impl="jax"), mjx.put_data(m, dc, device=dev, impl="jax")
+  return mjx.put_data(m, dc, device=jax.local_devices()[0], impl="jax")

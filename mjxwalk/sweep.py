@@ -214,8 +214,7 @@ def gait_starts(m, plist):
   with _on_host():
     starts = [walk.start(m, p) for p in plist]
     cs = _stack([s[0] for s in starts])
-  mx = rollout.put(m, starts[0][1], starts[0][2])[0]
-  return mx, cs, _stack([rollout.put(m, q, v)[1] for _, q, v in starts])
+  return rollout.put_model(m), cs, _stack([rollout.put_data(m, q, v) for _, q, v in starts])
 
 
 # ----------------------------------------------------------------------------- shell
@@ -375,11 +374,10 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
   pre_args = (jax.device_put(mx, repl), ix, jax.device_put(gp, repl), Snapshots(*shapes[1:3], shapes[4]))
   win_steps = int(round(sp.window_s / m.opt.timestep))
   # The tail's program (fewer slots) traces once the stream's is traced, and compiles in a thread.
-  tails = tail_sizes(chunk, sp.tail_chunk, n_dev)
-  tail_jobs = {}
-  start_tails = lambda: tail_jobs.update(
-      {n: _Job(_precompile, *pre_args, n, win_steps, repl, case_sh, sp) for n in tails})
-  pre = _precompile(*pre_args, chunk, win_steps, repl, case_sh, sp, traced_then=start_tails if tails else None)
+  tail = tail_size(chunk, sp.tail_chunk, n_dev)
+  tail_job = []
+  start_tail = lambda: tail_job.append(_Job(_precompile, *pre_args, tail, win_steps, repl, case_sh, sp))
+  pre = _precompile(*pre_args, chunk, win_steps, repl, case_sh, sp, traced_then=start_tail if tail else None)
   t_w = time.perf_counter()
   manifest["timings"].update(setup_s=t_tr - t0, settle_trace_s=t_c - t_tr, precompile_s=t_w - t_c, **pre)
   ok, snap_cs, snap_d, visited, ref, _ = settled()
@@ -401,7 +399,8 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
   own = [f for f in _part_files(chunks_dir) if f == part_name(int(f[-10:-4]))]  # this process's parts
   stats = _stream(jax.device_put(mx, repl), ix, jax.device_put(gp, repl), jax.device_put(snaps, repl), cases, pending,
                   chunk, case_sh, sp, m.opt.timestep, chunks_dir, len(own), stop_after_parts,
-                  Progress(share.size, progress, done=share.size - len(pending)), part_name, tail_jobs)
+                  Progress(share.size, progress, done=share.size - len(pending)), part_name, tail,
+                  tail_job[0] if tail_job else None)
   manifest["timings"].update(stats, total_s=time.perf_counter() - t_all)
   manifest["cases_run"] = int(run_idx.size)
   if p_count > 1 and jax.process_count() > 1:
@@ -430,12 +429,11 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
 
 
 def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_dir, part0, stop_after_parts, bar,
-            part_name=PART.format, tail_jobs=None):
+            part_name=PART.format, tail=0, tail_job=None):
   """The host loop of stream compaction: advance all slots a window, retire the finished cases,
   refill their slots with pending ones; write a part file per `chunk` retired cases.
-  tail_jobs: {slots: compile job (_Job)} of fewer slots: once no case is pending, the loop
-  goes on with the fewest of those whose programs are compiled and that hold the cases in flight
-  (it never waits for a compile)."""
+  tail > 0: once no case is pending and at most `tail` are in flight, the loop goes on with
+  `tail` slots, if tail_job (their programs' compile, a _Job) is done: it never waits for it."""
   win = int(round(sp.window_s / dt))
   max_windows = int(np.ceil(sp.horizon_s / sp.window_s))
   steps_after, converge_after = jnp.int32(sp.steps_after), jnp.int32(sp.converge_strikes)
@@ -467,11 +465,10 @@ def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_di
     active = idx >= 0  # the slots' cases as last set on the host (refill), not read back
     if not active.any():
       break
-    fits = [n for n, job in (tail_jobs or {}).items() if active.sum() <= n < n_slots and job.done()]
-    if fits and not queue:
-      # Nothing pending and fewer cases left: carry on with fewer slots, the cases in flight first.
-      t0, n_slots = time.perf_counter(), min(fits)
-      tail_jobs[n_slots].result()  # its compile's errors, if any
+    if tail_job is not None and active.sum() <= tail < n_slots and not queue and tail_job.done():
+      # Nothing pending and few cases left: carry on with `tail` slots, the cases in flight first.
+      t0, n_slots = time.perf_counter(), tail
+      tail_job.result()  # its compile's errors, if any
       live = np.flatnonzero(active)
       keep = np.concatenate([live, np.full(n_slots - live.size, live[0])])
       idx = np.where(np.arange(n_slots) < live.size, idx[keep], -1)  # the padding: copies, no case
@@ -516,11 +513,11 @@ def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_di
                      put(np.where(take, cases["force"][src], 0.0).astype(np.float32)),
                      put(cases["duration"][src]), steps_after, converge_after)
   wall = time.perf_counter() - t_start
-  tail_pre = {str(n): job.result() for n, job in (tail_jobs or {}).items()}  # none left compiling behind our back
+  tail_pre = tail_job.result() if tail_job is not None else None  # none left compiling behind our back
   return dict(stream_s=wall, first_window_s=t_first, windows=windows, slot_steps=int(slot_steps),
               busy_steps=int(busy_steps), env_steps_per_s=slot_steps / wall if wall > 0 else None,
               slot_utilisation=busy_steps / slot_steps if slot_steps else None,
-              tail_slots=sorted(tail_jobs or ()), tail_switch_s=t_tail, tail_precompile=tail_pre,
+              tail_slots=tail or None, tail_switch_s=t_tail, tail_precompile=tail_pre,
               window_log=dict(columns=["slots", "cases", "seconds"], rows=window_log))
 
 
@@ -550,13 +547,13 @@ class _Job:
     return self._box["out"]
 
 
-def tail_sizes(chunk, tail_chunk, n_dev=1):
-  """The stream's tail batch size as a list: [tail_chunk rounded up to a multiple of n_dev], or
-  [] for tail_chunk 0 or >= chunk. One size: each would trace in a thread of this process, and
-  on the host (session 6, one H100) three such threads took the GIL from the stream's loop
-  (its first window 3.8 s instead of 1.0) and, cold, each other's CPU (compiles of 32-39 s)."""
+def tail_size(chunk, tail_chunk, n_dev=1):
+  """The stream's tail batch size: tail_chunk rounded up to a multiple of n_dev, or 0 (none) for
+  tail_chunk 0 or >= chunk. One size: each would trace in a thread of this process, and on the
+  host (session 6, one H100) three such threads took the GIL from the stream's loop (its first
+  window 3.8 s instead of 1.0) and, cold, each other's CPU (compiles of 32-39 s)."""
   n = int(np.ceil(tail_chunk / n_dev) * n_dev)
-  return [n] if 0 < tail_chunk and n < chunk else []
+  return n if 0 < tail_chunk and n < chunk else 0
 
 
 def _precompile(mx, ix, gp, snaps_shape: Snapshots, n_slots, win, repl, case_sh, sp, traced_then=None):

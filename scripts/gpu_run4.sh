@@ -9,7 +9,7 @@
 #   .old/), tail_chunk unknown to it. bench: `mjxwalk bench` at 2 iterations / 4 line-search.
 # more: Fig. 3 cold and warm with the tail halving down to 2048 slots, old, then the kernel at
 #   16384 without the compilation cache under three XLA_FLAGS settings (one process each).
-#   (Session 6 ran more while the tail halved its slots in three threads: slower, see sweep.tail_sizes.)
+#   (Session 6 ran more while the tail halved its slots in three threads: slower, see sweep.tail_size.)
 # final: Fig. 3 cold and warm with tail_chunk 2048, warm without it, then bench.
 set -u
 OUT=${1:?usage: scripts/gpu_run4.sh OUT fig3|old|bench}

@@ -64,7 +64,7 @@ def test_tail_on_fewer_slots_is_identical(full_run, tmp_path):
     man = sweep.run(sp, str(tmp_path / f"run{k}"), progress=False)
     assert outcomes(tmp_path / f"run{k}") == outcomes(full_run)
   slots = [row[0] for row in man["timings"]["window_log"]["rows"]]
-  assert slots[0] == 8 and slots[-1] == 4 and man["timings"]["tail_slots"] == [4]
+  assert slots[0] == 8 and slots[-1] == 4 and man["timings"]["tail_slots"] == 4
   with open(os.path.join(full_run, "manifest.json")) as f:
     assert man["timings"]["slot_steps"] < json.load(f)["timings"]["slot_steps"]
 

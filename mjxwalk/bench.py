@@ -40,9 +40,9 @@ def kernel_setup(opts: dict = None, settle_s: float = 3.0, model=None):
   return mx, ix, add(p), sweep.Snapshots(cs=add(snap_cs), d=add(snap_d), ref=add(ref))
 
 
-def measure_kernel(setup, batch: int, window_steps: int = 1000, windows: int = 3, unroll: int = 1):
-  """Env-steps/s of `sweep.advance` over `windows` windows of a batch, after one compile window
-  (unroll: physics steps per turn of the window's loop)."""
+def kernel_inputs(setup, batch: int):
+  """(mx, ix, gait params, slots) for `sweep.advance` at a batch (rounded up to the devices),
+  every slot pushed differently and none ever finishing."""
   mx, ix, gp, snaps = setup
   sh, repl, n_dev = sweep._sharding(batch)
   batch = int(np.ceil(batch / n_dev) * n_dev)
@@ -54,14 +54,23 @@ def measure_kernel(setup, batch: int, window_steps: int = 1000, windows: int = 3
   slots = sweep.refill(snaps, empty, put(np.ones(batch, bool)), put(np.arange(batch, dtype=np.int32)),
                        put(zeros), put(zeros), put(forces), put(np.full(batch, 0.1, np.float32)), jnp.int32(2**30),
                        jnp.int32(0))  # no case finishes: every window runs the whole batch
+  return mx, ix, gp, slots
+
+
+def measure_kernel(setup, batch: int, window_steps: int = 1000, windows: int = 3, unroll: int = 1,
+                   linalg: str = "mjx"):
+  """Env-steps/s of `sweep.advance` over `windows` windows of a batch, after one compile window
+  (unroll: physics steps per turn of the window's loop; linalg: physics.LINALG)."""
+  mx, ix, gp, slots = kernel_inputs(setup, batch)
+  batch = slots.case.shape[0]
   t0 = time.perf_counter()
-  slots = sweep.advance(mx, ix, gp, slots, window_steps, unroll)
+  slots = sweep.advance(mx, ix, gp, slots, window_steps, unroll, linalg)
   jax.block_until_ready(slots.d.qpos)
   first = time.perf_counter() - t0
   times = []
   for _ in range(windows):
     t0 = time.perf_counter()
-    slots = sweep.advance(mx, ix, gp, slots, window_steps, unroll)
+    slots = sweep.advance(mx, ix, gp, slots, window_steps, unroll, linalg)
     jax.block_until_ready(slots.d.qpos)
     times.append(time.perf_counter() - t0)
   med = float(np.median(times))

@@ -1,4 +1,5 @@
-"""MJX's step with its constraint solver's loops unrolled: the same arithmetic, no loop.
+"""MJX's step with its constraint solver's loops unrolled and its small dense factorizations
+written out: the same arithmetic, no loop, no library call.
 
 `mjx.step` (MuJoCo MJX 3.17, JAX implementation) runs its Newton/CG solver in a
 `lax.while_loop` that stops once every case of the batch has converged or `opt.iterations` is
@@ -12,11 +13,24 @@ vmapped loops, so the result is the same (to float reassociation) for every case
 loops are gone. `step` is `mjx.step` with this solver: the same stages of
 mujoco.mjx._src.forward, in the same order.
 
+A step also factors and solves with the joint-space inertia (and the Newton solver's Hessian)
+five times: MJX calls jax.scipy.linalg.cho_factor / cho_solve, library calls (LAPACK on a CPU,
+cuSOLVER and cuBLAS on a GPU) batched over 7x7 matrices, which XLA cannot fuse with anything.
+With linalg="inline" a dense model of at most DENSE_MAX dofs has them written out as elementwise
+arithmetic on the matrix entries instead (`cho_factor`, `cho_solve`: the same Cholesky in
+another rounding order), which XLA fuses with what surrounds it. linalg="mjx" (the default) keeps
+MJX's calls.
+
+`step` is jitted (linalg static), so that every program that steps a model of the same shapes
+(the sweep's settle, its kernel, the kernel's tail) reuses one trace of it: tracing MJX's step is
+seconds of Python, and the outer programs differ only in what surrounds it.
+
 MJX's private solver pieces are used as they are; mujoco-mjx is pinned (pyproject.toml), and
 tests/test_physics.py checks `step` against `mjx.step` and MuJoCo C.
 """
 
 import contextlib
+import functools
 import threading
 
 import jax
@@ -24,11 +38,81 @@ import jax.numpy as jnp
 from mujoco import mjx
 from mujoco.mjx._src import forward as mjx_forward
 from mujoco.mjx._src import math as mjx_math
+from mujoco.mjx._src import collision_driver as mjx_collision
+from mujoco.mjx._src import constraint as mjx_constraint
 from mujoco.mjx._src import sensor as mjx_sensor
+from mujoco.mjx._src import smooth as mjx_smooth
 from mujoco.mjx._src import solver as mjx_solver
-from mujoco.mjx._src.types import IntegratorType, SolverType
+from mujoco.mjx._src import support as mjx_support
+from mujoco.mjx._src.types import ConeType, DisableBit, IntegratorType, SolverType
 
 UNROLL_MAX = 8  # above this many solver iterations the loop is kept (unrolling would bloat the program)
+DENSE_MAX = 16  # dense factorizations up to this many dofs are written out (O(nv^3) ops in the program)
+LINALG = ("mjx", "inline")  # physics.step's linalg: MJX's cho_factor / cho_solve, or written out
+
+
+def cho_factor(a: jax.Array) -> jax.Array:
+  """The upper Cholesky factor u of a symmetric positive definite (n, n) matrix, a = u^T u, as
+  jax.scipy.linalg.cho_factor(a)[0] (zeros below the diagonal), in elementwise ops on its entries."""
+  n = a.shape[-1]
+  u = [[None] * n for _ in range(n)]
+  for j in range(n):
+    s = a[j, j] - sum(u[k][j] * u[k][j] for k in range(j))
+    inv = jax.lax.rsqrt(s)  # one reciprocal a row: a divide with many users would end a fusion each time
+    u[j][j] = s * inv
+    for i in range(j + 1, n):
+      u[j][i] = (a[j, i] - sum(u[k][j] * u[k][i] for k in range(j))) * inv
+  zero = jnp.zeros_like(a[0, 0])
+  return jnp.stack([jnp.stack([u[j][i] if i >= j else zero for i in range(n)]) for j in range(n)])
+
+
+def cho_solve(u: jax.Array, b: jax.Array) -> jax.Array:
+  """x with u^T u x = b for the upper factor u of cho_factor, as jax.scipy.linalg.cho_solve((u,
+  False), b) for a vector b: forward substitution with u^T, then back substitution with u."""
+  n = b.shape[-1]
+  r = 1.0 / jnp.diagonal(u)
+  y = []
+  for i in range(n):
+    y.append((b[i] - sum(u[k, i] * y[k] for k in range(i))) * r[i])
+  x = [None] * n
+  for i in reversed(range(n)):
+    x[i] = (y[i] - sum(u[i, k] * x[k] for k in range(i + 1, n))) * r[i]
+  return jnp.stack(x)
+
+
+def _written_out(m: mjx.Model, linalg: str) -> bool:
+  """Whether the step's factorizations are cho_factor / cho_solve here, else MJX's own."""
+  if linalg not in LINALG:
+    raise ValueError(f"physics linalg={linalg!r} is not allowed; allowed: {', '.join(LINALG)}")
+  return linalg == "inline" and not mjx_support.is_sparse(m) and m.nv <= DENSE_MAX
+
+
+def factor_m(m: mjx.Model, d: mjx.Data, linalg: str = "mjx") -> mjx.Data:
+  """mjx smooth.factor_m (qLD: the upper factor of M, for a dense model)."""
+  if not _written_out(m, linalg):
+    return mjx_smooth.factor_m(m, d)
+  return d.tree_replace({"_impl.qLD": cho_factor(d._impl.M)})
+
+
+def solve_m(m: mjx.Model, d: mjx.Data, x: jax.Array, linalg: str = "mjx") -> jax.Array:
+  """mjx smooth.solve_m: inv(M) x with the factor of factor_m."""
+  if not _written_out(m, linalg):
+    return mjx_smooth.solve_m(m, d, x)
+  return cho_solve(d._impl.qLD, x)
+
+
+def _update_gradient(m: mjx.Model, d: mjx.Data, ctx, linalg: str):
+  """mjx_solver._update_gradient, with cho_factor / cho_solve for the Newton step (pyramidal
+  cones; elliptic ones are MJX's), and the Hessian's J^T D J as a sum of products."""
+  if not _written_out(m, linalg) or (m.opt.solver == SolverType.NEWTON and m.opt.cone != ConeType.PYRAMIDAL):
+    return mjx_solver._update_gradient(m, d, ctx)
+  grad = ctx.Ma - d.qfrc_smooth - ctx.qfrc_constraint
+  if m.opt.solver == SolverType.CG:
+    return ctx.replace(grad=grad, Mgrad=solve_m(m, d, grad, linalg))
+  j = d._impl.efc_J
+  h = d._impl.M + jnp.sum((j * (d._impl.efc_D * ctx.active)[:, None])[:, :, None] * j[:, None, :], axis=0)
+  h = (h + h.T) * 0.5  # as MJX does, for the Cholesky
+  return ctx.replace(grad=grad, Mgrad=cho_solve(cho_factor(h), grad))
 
 
 def _masked(go, new, old):
@@ -63,7 +147,7 @@ def _line_search_unrolled():
       mjx_solver._while_loop_scan = scan_loop
 
 
-def solve(m: mjx.Model, d: mjx.Data) -> mjx.Data:
+def solve(m: mjx.Model, d: mjx.Data, linalg: str = "mjx") -> mjx.Data:
   """mjx_solver.solve with its iteration loop unrolled into opt.iterations masked turns, and
   each line search into opt.ls_iterations masked turns."""
   iters = int(m.opt.iterations)
@@ -80,7 +164,7 @@ def solve(m: mjx.Model, d: mjx.Data) -> mjx.Data:
     ctx = mjx_solver._linesearch(m, d, ctx)
     prev_grad, prev_mgrad = ctx.grad, ctx.Mgrad
     ctx = mjx_solver._update_constraint(m, d, ctx)
-    ctx = mjx_solver._update_gradient(m, d, ctx)
+    ctx = _update_gradient(m, d, ctx, linalg)
     if m.opt.solver == SolverType.NEWTON:
       search = -ctx.Mgrad
     else:  # Polak-Ribiere
@@ -95,29 +179,66 @@ def solve(m: mjx.Model, d: mjx.Data) -> mjx.Data:
     smooth = mjx_solver.Context.create(m, d.replace(qacc=d.qacc_smooth), grad=False)
     qacc = jnp.where(warm.cost < smooth.cost, d.qacc_warmstart, d.qacc_smooth)
   d = d.replace(qacc=qacc)
-  ctx = mjx_solver.Context.create(m, d)
+  ctx = _update_gradient(m, d, mjx_solver.Context.create(m, d, grad=False), linalg)  # Context.create(m, d)
+  ctx = ctx.replace(search=-ctx.Mgrad)
   with _line_search_unrolled():
     for _ in range(iters):
       ctx = _masked(cond(ctx), body(ctx), ctx)
   return d.tree_replace({"qfrc_constraint": ctx.qfrc_constraint, "qacc": ctx.qacc, "_impl.efc_force": ctx.efc_force})
 
 
-def forward(m: mjx.Model, d: mjx.Data) -> mjx.Data:
-  """mjx.forward (JAX implementation) with `solve`."""
-  d = mjx_forward.fwd_position(m, d)
+def fwd_position(m: mjx.Model, d: mjx.Data, linalg: str = "mjx") -> mjx.Data:
+  """mjx forward.fwd_position with `factor_m`."""
+  d = mjx_smooth.kinematics(m, d)
+  d = mjx_smooth.com_pos(m, d)
+  d = mjx_smooth.camlight(m, d)
+  d = mjx_smooth.tendon(m, d)
+  d = mjx_smooth.crb(m, d)
+  d = mjx_smooth.tendon_armature(m, d)
+  d = factor_m(m, d, linalg)
+  d = mjx_collision.collision(m, d)
+  d = mjx_constraint.make_constraint(m, d)
+  return mjx_smooth.transmission(m, d)
+
+
+def fwd_acceleration(m: mjx.Model, d: mjx.Data, linalg: str = "mjx") -> mjx.Data:
+  """mjx forward.fwd_acceleration with `solve_m`."""
+  qfrc_applied = d.qfrc_applied + mjx_support.xfrc_accumulate(m, d)
+  qfrc_smooth = d.qfrc_passive - d.qfrc_bias + d.qfrc_actuator + qfrc_applied
+  return d.replace(qfrc_smooth=qfrc_smooth, qacc_smooth=solve_m(m, d, qfrc_smooth, linalg))
+
+
+def euler(m: mjx.Model, d: mjx.Data, linalg: str = "mjx") -> mjx.Data:
+  """mjx forward.euler (damping integrated implicitly) with `factor_m` and `solve_m`."""
+  qacc = d.qacc
+  if not m.opt.disableflags & DisableBit.EULERDAMP:
+    if mjx_support.is_sparse(m):
+      diag_adr = m.M_rowadr + m.M_rownnz - 1
+      mh = d._impl.M.at[diag_adr].add(m.opt.timestep * m.dof_damping)
+    else:
+      mh = d._impl.M + jnp.diag(m.opt.timestep * m.dof_damping)
+    dh = factor_m(m, d.tree_replace({"_impl.M": mh}), linalg)
+    qacc = solve_m(m, dh, d.qfrc_smooth + d.qfrc_constraint, linalg)
+  return mjx_forward._advance(m, d, d.act_dot, qacc)
+
+
+def forward(m: mjx.Model, d: mjx.Data, linalg: str = "mjx") -> mjx.Data:
+  """mjx.forward (JAX implementation) with `solve`, `fwd_position` and `fwd_acceleration`."""
+  d = fwd_position(m, d, linalg)
   d = mjx_sensor.sensor_pos(m, d)
   d = mjx_forward.fwd_velocity(m, d)
   d = mjx_sensor.sensor_vel(m, d)
   d = mjx_forward.fwd_actuation(m, d)
-  d = mjx_forward.fwd_acceleration(m, d)
+  d = fwd_acceleration(m, d, linalg)
   if d._impl.efc_J.size == 0:
     return d.replace(qacc=d.qacc_smooth)
-  d = solve(m, d)
+  d = solve(m, d, linalg)
   return mjx_sensor.sensor_acc(m, d)
 
 
-def step(m: mjx.Model, d: mjx.Data) -> mjx.Data:
-  """mjx.step (JAX implementation, Euler integrator) with `solve`."""
+@functools.partial(jax.jit, static_argnames=("linalg",))
+def step(m: mjx.Model, d: mjx.Data, linalg: str = "mjx") -> mjx.Data:
+  """mjx.step (JAX implementation, Euler integrator) with `solve`; linalg: LINALG."""
   if m.opt.integrator != IntegratorType.EULER:
     raise NotImplementedError(f"physics.step integrates with Euler only, not {m.opt.integrator}")
-  return mjx_forward.euler(m, forward(m, d))
+  return euler(m, forward(m, d, linalg), linalg)

@@ -164,24 +164,25 @@ def _trace_row(ix, d, cs: ControllerState, tau, force):
               strike=c.strike, force=force, qpos=d.qpos, qvel=d.qvel)
 
 
-def physics_tick(m, ix, p: ControllerParams, cs: ControllerState, d, push: Push):
-  """One control tick and one physics step. Returns (ControllerState, Data, torque, force)."""
+def physics_tick(m, ix, p: ControllerParams, cs: ControllerState, d, push: Push, linalg: str = "mjx"):
+  """One control tick and one physics step (linalg: physics.LINALG). Returns (ControllerState,
+  Data, torque, force)."""
   cs, tau = controller_step(p, cs, read_sensors(ix, d))
   xfrc = push_wrench(ix, push, d.time, d.xfrc_applied.shape[0])
   d = d.replace(ctrl=biped.ctrl_from_torque(ix, tau), xfrc_applied=xfrc)
-  return cs, physics.step(m, d), tau, xfrc[ix.torso_body, 0]
+  return cs, physics.step(m, d, linalg), tau, xfrc[ix.torso_body, 0]
 
 
-@functools.partial(jax.jit, static_argnames=("ix", "n_steps", "max_strikes", "trace_every", "unroll"))
+@functools.partial(jax.jit, static_argnames=("ix", "n_steps", "max_strikes", "trace_every", "unroll", "linalg"))
 def rollout(m: mjx.Model, ix: biped.Index, p: ControllerParams, cs: ControllerState, d: mjx.Data,
             push: Push, n_steps: int, max_strikes: int = 128, trace_every: int = 0, sm: Summary = None,
-            unroll: int = 1):
+            unroll: int = 1, linalg: str = "mjx"):
   """Runs n_steps physics steps from (cs, d). Returns (Summary, ControllerState, Data, trace).
 
   trace_every > 0 records a row every trace_every steps (n_steps must be a multiple), else trace
   is None. The first fall (or sm.stop_after strikes) makes the summary final; the physics runs
   on. Pass the summary of a previous call as `sm` to continue it (max_strikes is then its own).
-  unroll: steps (or trace rows) per turn of the loop (lax.scan's unroll).
+  unroll: steps (or trace rows) per turn of the loop (lax.scan's unroll). linalg: physics.LINALG.
   """
   every = trace_every if trace_every > 0 else 1
   if n_steps % every:
@@ -189,7 +190,7 @@ def rollout(m: mjx.Model, ix: biped.Index, p: ControllerParams, cs: ControllerSt
 
   def tick(carry, _):
     cs, d, sm = carry
-    cs_new, d, tau, force = physics_tick(m, ix, p, cs, d, push)
+    cs_new, d, tau, force = physics_tick(m, ix, p, cs, d, push, linalg)
     sm = bookkeep(ix, sm, cs, cs_new, d)
     return (cs_new, d, sm), (tau, force)
 

@@ -24,7 +24,11 @@ PROTOCOL_DEFAULTS = dict(settle_s=10.0, steps_after=30, horizon_s=22.0, chunk=25
                          solver_iterations=0, ls_iterations=0,  # 0: the MJCF's solver settings
                          solver="", eulerdamp=True,  # "": the MJCF's solver; "newton" or "cg"
                          converge_strikes=0,  # > 0: tolerated once this many heel strikes in a row are back on the steady gait
-                         settle_device="default")  # "cpu": walk the gaits to steady state on the CPU (the GPU compiles meanwhile)
+                         settle_device="default",  # "cpu": walk the gaits to steady state on the CPU (the GPU compiles meanwhile)
+                         linalg="mjx",  # "inline": the step's small factorizations written out (physics.LINALG)
+                         matmul_precision="default")  # "highest": float32 dots on GPUs (JAX's default there is TF32)
+LINALG = ("mjx", "inline")  # as physics.LINALG (spec reads no JAX)
+MATMUL_PRECISION = ("default", "highest")
 # `mjxwalk study` only: the unpushed walk each grid point's gait metrics come from.
 STUDY_DEFAULTS = dict(walk_s=20.0, steady_tol=0.05, converge_tol=0.02)
 
@@ -51,6 +55,8 @@ class SweepSpec:
   eulerdamp: bool
   converge_strikes: int
   settle_device: str
+  linalg: str
+  matmul_precision: str
   forces: dict  # direction -> tuple of force magnitudes, N (>= 0)
   phases: tuple  # rad, in [0, 2pi)
   durations: tuple  # s, > 0
@@ -175,6 +181,9 @@ def parse(doc: dict, path: str = "<config>") -> SweepSpec:
   _number(path, "protocol.converge_strikes", prot["converge_strikes"], lo=0, hi=prot["steps_after"], integer=True)
   if prot["settle_device"] not in ("default", "cpu"):
     raise SpecError(f"{path}: protocol.settle_device value {prot['settle_device']!r} is not allowed; allowed: default, cpu")
+  for key, allowed in (("linalg", LINALG), ("matmul_precision", MATMUL_PRECISION)):
+    if prot[key] not in allowed:
+      raise SpecError(f"{path}: protocol.{key} value {prot[key]!r} is not allowed; allowed: {', '.join(allowed)}")
   if not isinstance(prot["eulerdamp"], bool):
     raise SpecError(f"{path}: protocol.eulerdamp must be true or false, got {prot['eulerdamp']!r}")
 

@@ -13,6 +13,7 @@ shell: every `chunk` finished cases written atomically, resumable, a progress li
 """
 
 import collections
+import contextlib
 import functools
 import hashlib
 import json
@@ -48,8 +49,8 @@ def _tree_index(tree, *idx):
   return jax.tree.map(lambda a: a[idx], tree)
 
 
-@functools.partial(jax.jit, static_argnames=("ix", "settle_steps", "window_steps"))
-def settle(m, ix, p: ControllerParams, cs, d, phases, settle_steps: int, window_steps: int):
+@functools.partial(jax.jit, static_argnames=("ix", "settle_steps", "window_steps", "linalg"))
+def settle(m, ix, p: ControllerParams, cs, d, phases, settle_steps: int, window_steps: int, linalg: str = "mjx"):
   """Walks one gait to steady state, then snapshots (cs, d) at each target phase (P,).
 
   Returns (ok, snap_cs, snap_d, visited (P,), ref (2, D), summary of the settling walk). A phase
@@ -75,7 +76,7 @@ def settle(m, ix, p: ControllerParams, cs, d, phases, settle_steps: int, window_
 
   def tick(carry, k):  # one scan for the walk and the window: the physics is traced once
     cs, d, obs, sm = carry
-    cs2, d2, _, _ = rollout.physics_tick(m, ix, p, cs, d, rollout.no_push())
+    cs2, d2, _, _ = rollout.physics_tick(m, ix, p, cs, d, rollout.no_push(), linalg)
     sm = rollout.bookkeep(ix, sm, cs, cs2, d2)
     obs = jax.lax.cond(k >= settle_steps, lambda o: observe(cs, cs2, d2, o), lambda o: o, obs)
     return (cs2, d2, obs, sm), None
@@ -86,10 +87,10 @@ def settle(m, ix, p: ControllerParams, cs, d, phases, settle_steps: int, window_
   return ~sm.fell, snap_cs, snap_d, visited, ref, sm
 
 
-@functools.partial(jax.jit, static_argnames=("ix", "settle_steps", "window_steps"))
-def settle_gaits(m, ix, gp: ControllerParams, cs, d, phases, settle_steps: int, window_steps: int):
+@functools.partial(jax.jit, static_argnames=("ix", "settle_steps", "window_steps", "linalg"))
+def settle_gaits(m, ix, gp: ControllerParams, cs, d, phases, settle_steps: int, window_steps: int, linalg: str = "mjx"):
   """settle for every gait (G,) of gp, cs, d at once, vmapped."""
-  return jax.vmap(lambda p, c, x: settle(m, ix, p, c, x, phases, settle_steps, window_steps))(gp, cs, d)
+  return jax.vmap(lambda p, c, x: settle(m, ix, p, c, x, phases, settle_steps, window_steps, linalg))(gp, cs, d)
 
 
 @pytree_dataclass
@@ -135,12 +136,14 @@ def refill(snaps: Snapshots, slots: Slots, take, case, gait, phase, force, durat
   return jax.tree.map(pick, fresh, slots)
 
 
-@functools.partial(jax.jit, static_argnames=("ix", "window_steps", "unroll"))
-def advance(m, ix, gait_p: ControllerParams, slots: Slots, window_steps: int, unroll: int = 1) -> Slots:
-  """Runs every slot window_steps physics steps (a finished case's summary no longer changes)."""
+@functools.partial(jax.jit, static_argnames=("ix", "window_steps", "unroll", "linalg"))
+def advance(m, ix, gait_p: ControllerParams, slots: Slots, window_steps: int, unroll: int = 1,
+            linalg: str = "mjx") -> Slots:
+  """Runs every slot window_steps physics steps (a finished case's summary no longer changes);
+  linalg: physics.LINALG."""
   p = _tree_index(gait_p, slots.gait)
   run = jax.vmap(lambda p, cs, d, push, sm: rollout.rollout(m, ix, p, cs, d, push, n_steps=window_steps,
-                                                            max_strikes=1, sm=sm, unroll=unroll)[:3])
+                                                            max_strikes=1, sm=sm, unroll=unroll, linalg=linalg)[:3])
   sm, cs, d = run(p, slots.cs, slots.d, slots.push, slots.sm)
   return slots.replace(cs=cs, d=d, sm=sm, windows=slots.windows + 1)
 
@@ -200,13 +203,13 @@ def gait_params(sp: spec_mod.SweepSpec, weights=None):
 
 def settle_inputs(sp: spec_mod.SweepSpec, m, gp, plist):
   """What settle_gaits takes for a sweep: (mjx.Model, its array arguments (mx, gp, cs, d, phases)
-  on the device protocol.settle_device names, its static (settle_steps, window_steps))."""
+  on the device protocol.settle_device names, its static (settle_steps, window_steps, linalg))."""
   mx, cs0, d0 = gait_starts(m, plist)
   args = (mx, gp, cs0, d0, jnp.asarray(sp.phases, jnp.float32))
   if sp.settle_device == "cpu":
     args = jax.device_put(args, jax.local_devices(backend="cpu")[0])
   window_steps = int(round(1.3 / m.opt.timestep))  # one stride of the slowest gait and a margin
-  return mx, args, (int(round(sp.settle_s / m.opt.timestep)), window_steps)
+  return mx, args, (int(round(sp.settle_s / m.opt.timestep)), window_steps, sp.linalg)
 
 
 def gait_starts(m, plist):
@@ -230,7 +233,7 @@ def spec_hash(sp: spec_mod.SweepSpec) -> str:
   """Identifies a sweep's results: everything but `chunk` and `tail_chunk`, which set the batch
   layout only. Keys added since (converge_strikes, settle_device) count only when not at their
   defaults, so older sweeps keep their hash."""
-  later = dict(converge_strikes=0, settle_device="default")
+  later = dict(converge_strikes=0, settle_device="default", linalg="mjx", matmul_precision="default")
   layout = ("chunk", "tail_chunk")
   doc = {k: v for k, v in sp.to_dict().items() if k not in layout and not (k in later and v == later[k])}
   return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:16]
@@ -325,8 +328,19 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
   out/chunks; process 0 alone writes the manifest and, once every process has passed a barrier
   (jax.distributed) and every case is on disk (a shared folder), the results. Without a shared
   folder, copy the chunks/ folders together and rerun process 0 with resume to merge.
-  Returns the manifest (status "share_done" for a process other than 0).
+  Returns the manifest (status "share_done" for a process other than 0). Every program is traced
+  under protocol.matmul_precision (jax.default_matmul_precision), in this thread and its jobs'.
   """
+  with matmul_precision(sp.matmul_precision):
+    return _run(sp, out, resume, weights, progress, model, stop_after_parts, process)
+
+
+def matmul_precision(name: str):
+  """jax.default_matmul_precision for a protocol.matmul_precision ("default": JAX's own)."""
+  return contextlib.nullcontext() if name == "default" else jax.default_matmul_precision(name)
+
+
+def _run(sp, out, resume, weights, progress, model, stop_after_parts, process):
   from mjxwalk import analysis
   t_all = time.perf_counter()
   chunks_dir = os.path.join(out, "chunks")
@@ -477,7 +491,7 @@ def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_di
       active = idx >= 0
       t_tail += time.perf_counter() - t0
     tw = time.perf_counter()
-    slots = advance(mx, ix, gp, slots, win)
+    slots = advance(mx, ix, gp, slots, win, linalg=sp.linalg)
     res = jax.device_get(_harvest(slots, max_windows))
     windows += 1
     slot_steps += n_slots * win
@@ -524,16 +538,18 @@ def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_di
 class _Job:
   """fn(*args) run in a thread: done() says whether it has ended, result() waits for its result
   (or raises its error). XLA's compile and run release the GIL, so another thread may compile
-  meanwhile."""
+  meanwhile. It traces under the caller's matmul precision (JAX's config is per thread)."""
 
   def __init__(self, fn, *args):
     self._box = {}
-    self._thread = threading.Thread(target=self._work, args=(fn, args), daemon=True)
+    precision = jax.config.jax_default_matmul_precision
+    self._thread = threading.Thread(target=self._work, args=(fn, args, precision), daemon=True)
     self._thread.start()
 
-  def _work(self, fn, args):
+  def _work(self, fn, args, precision):
     try:
-      self._box["out"] = jax.block_until_ready(fn(*args))
+      with contextlib.nullcontext() if precision is None else jax.default_matmul_precision(precision):
+        self._box["out"] = jax.block_until_ready(fn(*args))
     except BaseException as e:  # handed to the caller
       self._box["err"] = e
 
@@ -567,7 +583,7 @@ def _precompile(mx, ix, gp, snaps_shape: Snapshots, n_slots, win, repl, case_sh,
   slots = refill(snaps, _empty_slots(snaps, n_slots, put), col(bool), col(np.int32), col(np.int32), col(np.int32),
                  col(np.float32), col(np.float32), jnp.int32(sp.steps_after), jnp.int32(sp.converge_strikes))
   t1 = time.perf_counter()
-  traced = advance.trace(mx, ix, gp, slots, win)
+  traced = advance.trace(mx, ix, gp, slots, win, linalg=sp.linalg)  # as _stream calls it
   t2 = time.perf_counter()
   if traced_then is not None:
     traced_then()

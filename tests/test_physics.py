@@ -4,6 +4,7 @@ import jax
 import jax.numpy as jnp
 import mujoco
 import numpy as np
+import pytest
 from mujoco import mjx
 
 from mjxwalk import biped, physics, rollout, walk
@@ -26,7 +27,12 @@ def _states(m):
   return mx, jax.tree.map(lambda *a: jnp.stack(a), d300, lifted, d450)
 
 
-def test_unrolled_solver_matches_mjx_loop():
+one = lambda d: jax.tree.map(lambda x: x[0], d)  # the first state of a batch
+
+
+@pytest.mark.parametrize("linalg", physics.LINALG)
+def test_unrolled_solver_matches_mjx_loop(linalg):
+  """mjx.step against physics.step, with MJX's factorizations and with them written out."""
   m = biped.load_model(iterations=3, ls_iterations=4)
   mx, d0 = _states(m)
   dist = jax.jit(jax.vmap(mjx.forward, in_axes=(None, 0)))(mx, d0)._impl.contact.dist
@@ -36,9 +42,11 @@ def test_unrolled_solver_matches_mjx_loop():
     def body(d, _):
       d = jax.vmap(step, in_axes=(None, 0))(mx, d)
       return d, None
-    return jax.jit(lambda d: jax.lax.scan(body, d, None, length=STEPS)[0])(d0)
+    compiled = jax.jit(lambda d: jax.lax.scan(body, d, None, length=STEPS)[0]).lower(d0).compile()
+    return compiled(d0), compiled.as_text()
 
-  a, b = run(mjx.step), run(physics.step)
+  (a, _), (b, text) = run(mjx.step), run(lambda m, d: physics.step(m, d, linalg))
+  assert ("potrf" in text) == (linalg == "mjx")  # inline: no factorization call (LAPACK here) left
   assert float(jnp.max(jnp.abs(a.qpos - d0.qpos))) > 1e-3  # the states did move
   np.testing.assert_allclose(b.qpos, a.qpos, atol=UNROLLED_QPOS_TOL)
   np.testing.assert_allclose(b.qvel, a.qvel, atol=UNROLLED_QVEL_TOL)
@@ -50,7 +58,6 @@ def test_many_iterations_keep_mjx_loop():
   m = biped.load_model()
   assert m.opt.iterations > physics.UNROLL_MAX
   mx, d0 = _states(m)
-  one = lambda d: jax.tree.map(lambda x: x[0], d)
   a = jax.jit(mjx.step)(mx, one(d0))
   b = jax.jit(physics.step)(mx, one(d0))
   np.testing.assert_array_equal(np.asarray(a.qvel), np.asarray(b.qvel))
@@ -70,3 +77,30 @@ def test_only_sole_floor_contacts():
   pairs = {tuple(sorted(g)) for g in np.asarray(jax.jit(mjx.forward)(mx, mjx.put_data(m, d))._impl.contact.geom)}
   floor, lsole, rsole = (mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, n) for n in ("floor", "lsole", "rsole"))
   assert pairs == {(floor, lsole), (floor, rsole)}
+
+
+def test_cho_factor_and_solve_known_solutions():
+  """physics.cho_factor / cho_solve against numpy's Cholesky and solve, in float64 (a random SPD
+  matrix of the model's size and one of DENSE_MAX), and vmapped against a loop."""
+  rng = np.random.default_rng(7)
+  with jax.enable_x64(True):
+    for n in (7, physics.DENSE_MAX):
+      g = rng.normal(size=(n, n))
+      a = g @ g.T + n * np.eye(n)
+      b = rng.normal(size=n)
+      u = np.asarray(physics.cho_factor(jnp.asarray(a)))
+      np.testing.assert_allclose(u, np.linalg.cholesky(a).T, rtol=0, atol=1e-12)
+      assert np.all(np.tril(u, -1) == 0)
+      np.testing.assert_allclose(np.asarray(physics.cho_solve(jnp.asarray(u), jnp.asarray(b))), np.linalg.solve(a, b),
+                                 rtol=0, atol=1e-12)
+    g = rng.normal(size=(5, 7, 7))
+    a = np.einsum("bij,bkj->bik", g, g) + 7 * np.eye(7)
+    b = rng.normal(size=(5, 7))
+    x = jax.jit(jax.vmap(lambda a, b: physics.cho_solve(physics.cho_factor(a), b)))(a, b)
+    np.testing.assert_allclose(np.asarray(x), np.stack([np.linalg.solve(a[i], b[i]) for i in range(5)]), atol=1e-12)
+
+
+def test_bad_linalg_is_named():
+  m = biped.load_model(iterations=2, ls_iterations=4)
+  with pytest.raises(ValueError, match=r"linalg='lu' is not allowed; allowed: mjx, inline"):
+    physics.step.trace(mjx.put_model(m), mjx.put_data(m, mujoco.MjData(m)), "lu")

@@ -5,6 +5,7 @@ import os
 import subprocess
 import sys
 
+import jax
 import numpy as np
 import pytest
 
@@ -67,6 +68,31 @@ def test_tail_on_fewer_slots_is_identical(full_run, tmp_path):
   assert slots[0] == 8 and slots[-1] == 4 and man["timings"]["tail_slots"] == 4
   with open(os.path.join(full_run, "manifest.json")) as f:
     assert man["timings"]["slot_steps"] < json.load(f)["timings"]["slot_steps"]
+
+
+def test_linalg_and_precision_levers(full_run, tmp_path):
+  """protocol.linalg = "inline" reaches the settle and the kernel (the step's factorizations
+  written out: another rounding, so fall times move by a few ticks) and gives the same outcomes
+  on this grid; matmul_precision reaches the programs traced in the sweep's threads too. Neither
+  changes the identity of results run without them (the committed runs' spec_hash)."""
+  for name in ("quick", "fig3"):
+    with open(os.path.join(ROOT, "figures", name, "manifest.json")) as f:
+      assert sweep.spec_hash(spec.load(os.path.join(ROOT, "sweeps", f"{name}.toml"))) == json.load(f)["spec_hash"]
+  sp = spec.load(TINY, dict(linalg="inline", matmul_precision="highest"))
+  assert sweep.spec_hash(sp) != sweep.spec_hash(spec.load(TINY))
+  sweep.run(sp, str(tmp_path), progress=False)
+  a = sweep.read_results_csv(os.path.join(full_run, "results.csv"))
+  b = sweep.read_results_csv(os.path.join(tmp_path, "results.csv"))
+  for k in ("status", "steps_after", "fall_cause"):
+    np.testing.assert_array_equal(a[k], b[k])
+  fell = a["status"] == "fell"
+  dt = np.abs(a["fall_time_s"][fell] - b["fall_time_s"][fell])
+  assert dt.max() < 0.05 and dt.max() > 0  # the same falls, in another rounding
+
+  dot = lambda: str(jax.jit(lambda x: x @ x).trace(np.ones((2, 2), np.float32)).jaxpr)
+  with sweep.matmul_precision("highest"):
+    assert "HIGHEST" in sweep._Job(dot).result()
+  assert "HIGHEST" not in sweep._Job(dot).result()
 
 
 def test_interrupted_then_resumed_is_identical(full_run, tiny, tmp_path):

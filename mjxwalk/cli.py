@@ -137,7 +137,7 @@ def cmd_sweep(a):
   share = f" (share {a.process_id} of {a.num_processes})" if a.num_processes > 1 else ""
   print(f"mjxwalk sweep {sp.name}: {sweep.case_table(sp)['force'].size} cases{share} on {sweep.device_name()} -> {a.out}")
   man = sweep.run(sp, a.out, resume=a.resume, weights=a.weights, progress=not a.quiet,
-                  process=(a.process_id, a.num_processes))
+                  process=(a.process_id, a.num_processes), traces=trace_folder())
   if man["status"] == "share_done":
     print(f"process {a.process_id}: its {man['share']} cases are in {a.out}/chunks; process 0 writes the results")
     return 0
@@ -569,11 +569,22 @@ def use_all_cpu_cores():
     os.environ["XLA_FLAGS"] = f"{flags} --xla_force_host_platform_device_count={n}".strip()
 
 
+def _cache_folder():
+  where = os.environ.get("MJXWALK_CACHE", os.path.join(os.path.expanduser("~"), ".cache", "mjxwalk", "xla"))
+  return None if where == "off" else where
+
+
+def trace_folder():
+  """Where a sweep keeps its traced programs (aot.trace): MJXWALK_CACHE/traces, or None ("off")."""
+  where = _cache_folder()
+  return None if where is None else os.path.join(where, "traces")
+
+
 def use_compilation_cache():
   """JAX's persistent compilation cache in MJXWALK_CACHE (default ~/.cache/mjxwalk/xla; "off":
   none), so a second sweep or benchmark of the same shapes skips XLA's compile."""
-  where = os.environ.get("MJXWALK_CACHE", os.path.join(os.path.expanduser("~"), ".cache", "mjxwalk", "xla"))
-  if where == "off":
+  where = _cache_folder()
+  if where is None:
     return
   import jax
   jax.config.update("jax_compilation_cache_dir", where)

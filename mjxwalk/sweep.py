@@ -31,7 +31,7 @@ from jax.sharding import Mesh, NamedSharding, PartitionSpec
 
 from mujoco import mjx
 
-from mjxwalk import biped, rollout, spec as spec_mod, walk
+from mjxwalk import aot, biped, rollout, spec as spec_mod, walk
 from mjxwalk._pytree import pytree_dataclass
 from mjxwalk.controller import ControllerParams, ControllerState
 
@@ -316,7 +316,7 @@ class SweepError(RuntimeError):
 
 
 def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, progress: bool = True,
-        model: str = "biped.xml", stop_after_parts: int = None, process: tuple = None) -> dict:
+        model: str = "biped.xml", stop_after_parts: int = None, process: tuple = None, traces: str = None) -> dict:
   """Runs a sweep into folder `out` (results.csv, chunks/, manifest.json, summary.json/.md).
 
   resume: continue a sweep of the same config in `out`, skipping the cases already written.
@@ -328,11 +328,13 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
   out/chunks; process 0 alone writes the manifest and, once every process has passed a barrier
   (jax.distributed) and every case is on disk (a shared folder), the results. Without a shared
   folder, copy the chunks/ folders together and rerun process 0 with resume to merge.
+  traces: a folder of traced programs (aot.trace): the settle and the kernels are loaded from
+  it when it holds them for these shapes and this code, else traced and written there.
   Returns the manifest (status "share_done" for a process other than 0). Every program is traced
   under protocol.matmul_precision (jax.default_matmul_precision), in this thread and its jobs'.
   """
   with matmul_precision(sp.matmul_precision):
-    return _run(sp, out, resume, weights, progress, model, stop_after_parts, process)
+    return _run(sp, out, resume, weights, progress, model, stop_after_parts, process, traces)
 
 
 def matmul_precision(name: str):
@@ -340,7 +342,7 @@ def matmul_precision(name: str):
   return contextlib.nullcontext() if name == "default" else jax.default_matmul_precision(name)
 
 
-def _run(sp, out, resume, weights, progress, model, stop_after_parts, process):
+def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, traces):
   from mjxwalk import analysis
   t_all = time.perf_counter()
   chunks_dir = os.path.join(out, "chunks")
@@ -381,19 +383,23 @@ def _run(sp, out, resume, weights, progress, model, stop_after_parts, process):
   t0 = time.perf_counter()
   mx, args, steps = settle_inputs(sp, m, gp, plist)
   t_tr = time.perf_counter()
-  traced = settle_gaits.trace(args[0], ix, *args[1:], *steps)  # its shapes size the kernels below
-  settled = _Job(lambda: traced.lower().compile()(*args)).result  # the static arguments are compiled in
+  # its shapes size the kernels below; the static arguments are compiled in
+  settle_prog = aot.trace(settle_gaits, args, {1: ix, 6: steps[0], 7: steps[1], 8: steps[2]}, traces)
+  settled = _Job(lambda: settle_prog.compile()(*args)).result
   t_c = time.perf_counter()
-  shapes = traced.out_info
+  shapes = settle_prog.out_info
   pre_args = (jax.device_put(mx, repl), ix, jax.device_put(gp, repl), Snapshots(*shapes[1:3], shapes[4]))
   win_steps = int(round(sp.window_s / m.opt.timestep))
   # The tail's program (fewer slots) traces once the stream's is traced, and compiles in a thread.
   tail = tail_size(chunk, sp.tail_chunk, n_dev)
   tail_job = []
-  start_tail = lambda: tail_job.append(_Job(_precompile, *pre_args, tail, win_steps, repl, case_sh, sp))
-  pre = _precompile(*pre_args, chunk, win_steps, repl, case_sh, sp, traced_then=start_tail if tail else None)
+  start_tail = lambda: tail_job.append(_Job(_precompile, *pre_args, tail, win_steps, repl, case_sh, sp, traces))
+  pre, kernel = _precompile(*pre_args, chunk, win_steps, repl, case_sh, sp, traces,
+                            traced_then=start_tail if tail else None)
   t_w = time.perf_counter()
   manifest["timings"].update(setup_s=t_tr - t0, settle_trace_s=t_c - t_tr, precompile_s=t_w - t_c, **pre)
+  if traces is not None:
+    manifest["timings"]["traces_loaded"] = dict(settle=settle_prog.hit, kernel=pre["advance_loaded"])
   ok, snap_cs, snap_d, visited, ref, _ = settled()
   manifest["timings"]["settle_wait_s"] = time.perf_counter() - t_w
   snaps = Snapshots(cs=snap_cs, d=snap_d, ref=ref)
@@ -411,7 +417,7 @@ def _run(sp, out, resume, weights, progress, model, stop_after_parts, process):
   pending = [int(c) for c in share if int(c) not in finished]
   part_name = PART.format if p_count == 1 else functools.partial(PART_OF.format, p_index)
   own = [f for f in _part_files(chunks_dir) if f == part_name(int(f[-10:-4]))]  # this process's parts
-  stats = _stream(jax.device_put(mx, repl), ix, jax.device_put(gp, repl), jax.device_put(snaps, repl), cases, pending,
+  stats = _stream(kernel, jax.device_put(mx, repl), jax.device_put(gp, repl), jax.device_put(snaps, repl), cases, pending,
                   chunk, case_sh, sp, m.opt.timestep, chunks_dir, len(own), stop_after_parts,
                   Progress(share.size, progress, done=share.size - len(pending)), part_name, tail,
                   tail_job[0] if tail_job else None)
@@ -442,10 +448,11 @@ def _run(sp, out, resume, weights, progress, model, stop_after_parts, process):
   return manifest
 
 
-def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_dir, part0, stop_after_parts, bar,
+def _stream(kernel, mx, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_dir, part0, stop_after_parts, bar,
             part_name=PART.format, tail=0, tail_job=None):
-  """The host loop of stream compaction: advance all slots a window, retire the finished cases,
-  refill their slots with pending ones; write a part file per `chunk` retired cases.
+  """The host loop of stream compaction: advance all slots a window (kernel(mx, gp, slots), from
+  _precompile), retire the finished cases, refill their slots with pending ones; write a part
+  file per `chunk` retired cases.
   tail > 0: once no case is pending and at most `tail` are in flight, the loop goes on with
   `tail` slots, if tail_job (their programs' compile, a _Job) is done: it never waits for it."""
   win = int(round(sp.window_s / dt))
@@ -482,7 +489,7 @@ def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_di
     if tail_job is not None and active.sum() <= tail < n_slots and not queue and tail_job.done():
       # Nothing pending and few cases left: carry on with `tail` slots, the cases in flight first.
       t0, n_slots = time.perf_counter(), tail
-      tail_job.result()  # its compile's errors, if any
+      kernel = tail_job.result()[1]  # (raises its compile's errors, if any)
       live = np.flatnonzero(active)
       keep = np.concatenate([live, np.full(n_slots - live.size, live[0])])
       idx = np.where(np.arange(n_slots) < live.size, idx[keep], -1)  # the padding: copies, no case
@@ -491,7 +498,7 @@ def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_di
       active = idx >= 0
       t_tail += time.perf_counter() - t0
     tw = time.perf_counter()
-    slots = advance(mx, ix, gp, slots, win, linalg=sp.linalg)
+    slots = kernel(mx, gp, slots)
     res = jax.device_get(_harvest(slots, max_windows))
     windows += 1
     slot_steps += n_slots * win
@@ -527,7 +534,7 @@ def _stream(mx, ix, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunks_di
                      put(np.where(take, cases["force"][src], 0.0).astype(np.float32)),
                      put(cases["duration"][src]), steps_after, converge_after)
   wall = time.perf_counter() - t_start
-  tail_pre = tail_job.result() if tail_job is not None else None  # none left compiling behind our back
+  tail_pre = tail_job.result()[0] if tail_job is not None else None  # none left compiling behind our back
   return dict(stream_s=wall, first_window_s=t_first, windows=windows, slot_steps=int(slot_steps),
               busy_steps=int(busy_steps), env_steps_per_s=slot_steps / wall if wall > 0 else None,
               slot_utilisation=busy_steps / slot_steps if slot_steps else None,
@@ -572,10 +579,12 @@ def tail_size(chunk, tail_chunk, n_dev=1):
   return n if 0 < tail_chunk and n < chunk else 0
 
 
-def _precompile(mx, ix, gp, snaps_shape: Snapshots, n_slots, win, repl, case_sh, sp, traced_then=None):
+def _precompile(mx, ix, gp, snaps_shape: Snapshots, n_slots, win, repl, case_sh, sp, traces=None, traced_then=None):
   """Compiles refill and advance for the stream's shapes and layouts from stand-in inputs
-  (zeros shaped like the snapshots), so that the stream's calls find them compiled. Calls
-  traced_then() once advance is traced (before its compile). Returns the seconds each part took."""
+  (zeros shaped like the snapshots), so that the stream's calls find them compiled; advance's
+  trace from the folder traces when it is there (aot.trace). Calls traced_then() once advance
+  is traced (before its compile). Returns (the seconds each part took, the kernel: (mx, gp,
+  slots) -> slots a window later)."""
   t0 = time.perf_counter()
   snaps = jax.device_put(jax.tree.map(lambda a: np.zeros(a.shape, a.dtype), snaps_shape), repl)
   put = lambda a: jax.device_put(jnp.asarray(a), case_sh)
@@ -583,12 +592,16 @@ def _precompile(mx, ix, gp, snaps_shape: Snapshots, n_slots, win, repl, case_sh,
   slots = refill(snaps, _empty_slots(snaps, n_slots, put), col(bool), col(np.int32), col(np.int32), col(np.int32),
                  col(np.float32), col(np.float32), jnp.int32(sp.steps_after), jnp.int32(sp.converge_strikes))
   t1 = time.perf_counter()
-  traced = advance.trace(mx, ix, gp, slots, win, linalg=sp.linalg)  # as _stream calls it
+  prog = aot.trace(advance, (mx, gp, slots), {1: ix, 4: win, "linalg": sp.linalg}, traces)
   t2 = time.perf_counter()
   if traced_then is not None:
     traced_then()
-  traced.lower().compile()
-  return dict(refill_compile_s=t1 - t0, advance_trace_s=t2 - t1, advance_compile_s=time.perf_counter() - t2)
+  compiled = prog.compile()
+  times = dict(refill_compile_s=t1 - t0, advance_trace_s=t2 - t1, advance_compile_s=time.perf_counter() - t2,
+               advance_loaded=prog.hit)
+  if traces is None:  # jit's own dispatch, as compiled just now
+    return times, lambda mx, gp, slots: advance(mx, ix, gp, slots, win, linalg=sp.linalg)
+  return times, compiled
 
 
 @jax.jit

@@ -6,10 +6,11 @@ import subprocess
 import sys
 
 import jax
+import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from mjxwalk import spec, sweep
+from mjxwalk import aot, spec, sweep
 
 ROOT = os.path.join(os.path.dirname(__file__), "..")
 TINY = os.path.join(ROOT, "sweeps", "tiny.toml")
@@ -93,6 +94,47 @@ def test_linalg_and_precision_levers(full_run, tmp_path):
   with sweep.matmul_precision("highest"):
     assert "HIGHEST" in sweep._Job(dot).result()
   assert "HIGHEST" not in sweep._Job(dot).result()
+
+
+def test_traced_programs_from_the_folder_give_the_same_results(full_run, tmp_path):
+  """traces: the first run traces the settle and the kernels (the tail's too) and writes them;
+  the next (as a new process) loads them, with no tracing, and gives the same results."""
+  sp = spec.load(TINY, dict(tail_chunk=4))
+  folder = tmp_path / "traces"
+  mans = []
+  for k in range(2):
+    aot._MEMO.clear()  # as a new process: nothing loaded yet
+    mans.append(sweep.run(sp, str(tmp_path / f"run{k}"), progress=False, traces=str(folder)))
+    assert outcomes(tmp_path / f"run{k}") == outcomes(full_run)
+  t0, t1 = mans[0]["timings"], mans[1]["timings"]
+  assert t0["traces_loaded"] == dict(settle=False, kernel=False) and t0["tail_precompile"]["advance_loaded"] is False
+  assert t1["traces_loaded"] == dict(settle=True, kernel=True) and t1["tail_precompile"]["advance_loaded"] is True
+  assert sorted(f.split("-")[0] for f in os.listdir(folder)) == ["advance", "advance", "settle_gaits"]
+
+
+def test_trace_folder_keys_and_repairs(tmp_path):
+  """aot.trace: the same function, static arguments and shapes load the program written before
+  (the same numbers as jit); another static value or shape gets a program of its own; a file
+  that cannot be read is traced anew and replaced."""
+  f = jax.jit(lambda x, n, scale=1.0: jnp.cumsum(x * scale)[-n:], static_argnums=1, static_argnames="scale")
+  x = jnp.arange(6.0)
+  run = lambda x, n, scale: aot.trace(f, (x,), {1: n, "scale": scale}, str(tmp_path))
+  first = run(x, 2, 3.0)
+  np.testing.assert_array_equal(first.compile()(x), f(x, 2, scale=3.0))
+  aot._MEMO.clear()
+  again = run(x, 2, 3.0)
+  assert (first.hit, again.hit) == (False, True) and again.out_info.shape == (2,)
+  np.testing.assert_array_equal(again.compile()(x), f(x, 2, scale=3.0))
+  for other in (run(x, 3, 3.0), run(x, 2, 2.0), run(jnp.arange(7.0), 2, 3.0)):
+    assert other.hit is False
+  assert len(os.listdir(tmp_path)) == 4
+  for p in tmp_path.iterdir():
+    p.write_bytes(b"not a program")
+  aot._MEMO.clear()
+  repaired = run(x, 2, 3.0)
+  assert repaired.hit is False
+  np.testing.assert_array_equal(repaired.compile()(x), f(x, 2, scale=3.0))
+  assert sorted(p.stat().st_size > 100 for p in tmp_path.iterdir()) == [False, False, False, True]  # it alone rewritten
 
 
 def test_interrupted_then_resumed_is_identical(full_run, tiny, tmp_path):

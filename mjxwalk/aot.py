@@ -100,11 +100,10 @@ def trace(fn, args: tuple, static: dict, folder: str = None) -> Program:
   ({position: value}, or a name: value for keyword ones); from folder when it holds the same
   trace (see the module's docstring), else traced and written there. The program's compile()
   takes args without the static ones, as a compiled jit does."""
-  n = len(args) + sum(isinstance(k, int) for k in static)
   pos = {k: v for k, v in static.items() if isinstance(k, int)}
   kw = {k: v for k, v in static.items() if not isinstance(k, int)}
-  it = iter(args)
-  full = [pos[i] if i in pos else next(it) for i in range(n)]
+  full = lambda dyn: [pos[i] if i in pos else next(dyn) for i in range(len(args) + len(pos))]  # fn's positional args
+  by_jit = lambda: _jit_program(fn, full(iter(args)), kw)
   leaves, in_tree = jax.tree.flatten(tuple(args))
   devices = {d for a in leaves for d in a.devices()}
   try:
@@ -112,8 +111,7 @@ def trace(fn, args: tuple, static: dict, folder: str = None) -> Program:
   except ValueError:  # nothing to key it by: traced as without a folder
     name = None
   if not name:
-    traced = fn.trace(*full, **kw)
-    return Program(traced.out_info, lambda: traced.lower().compile(), hit=None)
+    return by_jit()
   path = os.path.join(folder, name)
   if path in _MEMO and os.path.exists(path):  # this process has it compiled, as jit keeps its own
     return dataclasses.replace(_MEMO[path], hit=True)
@@ -122,8 +120,7 @@ def trace(fn, args: tuple, static: dict, folder: str = None) -> Program:
     box = {}
 
     def flat(*ls):  # exported programs take and give flat lists (MJX's tree types cannot be serialized)
-      it = iter(jax.tree.unflatten(in_tree, ls))
-      out = fn(*[pos[i] if i in pos else next(it) for i in range(n)], **kw)
+      out = fn(*full(iter(jax.tree.unflatten(in_tree, ls))), **kw)
       leaves_out, box["tree"] = jax.tree.flatten(out)
       return leaves_out
 
@@ -132,9 +129,8 @@ def trace(fn, args: tuple, static: dict, folder: str = None) -> Program:
     platforms = None if platform == jax.default_backend() else [platform]
     try:
       exp = jax.export.export(jax.jit(flat, in_shardings=shardings), platforms=platforms)(*leaves)
-    except Exception:  # not exportable (a custom call jax.export refuses, say): jit's own trace; a real
-      traced = fn.trace(*full, **kw)  # error in the program raises here again
-      return Program(traced.out_info, lambda: traced.lower().compile(), hit=None)
+    except Exception:  # not exportable (a custom call jax.export refuses, say): jit's own trace, where
+      return by_jit()  # a real error in the program raises again
     try:
       _save(path, exp.serialize(), box["tree"])
     except ImportError:  # jax.export's serialization needs flatbuffers: used now, not kept
@@ -159,15 +155,19 @@ def trace(fn, args: tuple, static: dict, folder: str = None) -> Program:
   return _MEMO[path]
 
 
+def _jit_program(fn, args, kw):
+  traced = fn.trace(*args, **kw)
+  return Program(traced.out_info, lambda: traced.lower().compile(), hit=None)
+
+
 def _load(path):
-  """(Exported, output tree) from path, or None when it is missing or unreadable (traced anew)."""
+  """(Exported, output tree) from path, or None when it is missing, partial or foreign (then it
+  is traced anew and replaced)."""
   try:
     with open(path, "rb") as f:
       blob, out_tree = pickle.load(f)
     return jax.export.deserialize(blob), out_tree
-  except FileNotFoundError:
-    return None
-  except Exception:  # a partial or foreign file: trace anew and replace it
+  except Exception:
     return None
 
 

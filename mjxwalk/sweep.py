@@ -555,7 +555,7 @@ class _Job:
 
   def _work(self, fn, args, precision):
     try:
-      with contextlib.nullcontext() if precision is None else jax.default_matmul_precision(precision):
+      with matmul_precision(precision or "default"):
         self._box["out"] = jax.block_until_ready(fn(*args))
     except BaseException as e:  # handed to the caller
       self._box["err"] = e

@@ -143,13 +143,8 @@ def trace(fn, args: tuple, static: dict, folder: str = None) -> Program:
 
   @functools.cache
   def compile_():
-    compiled = jax.jit(exp.call).lower(*specs).compile()
-    want = compiled.input_shardings[0]
-
-    def call(*a):  # laid out as compiled (an empty array's sharding may differ between callers: moved)
-      ls = [x if x.sharding == w else jax.device_put(x, w) for x, w in zip(jax.tree.leaves(a), want)]
-      return jax.tree.unflatten(out_tree, compiled(*ls))
-    return call
+    call = laid_out(jax.jit(exp.call).lower(*specs).compile())
+    return lambda *a: jax.tree.unflatten(out_tree, call(*jax.tree.leaves(a)))
 
   _MEMO[path] = Program(out_info, compile_, hit)
   return _MEMO[path]
@@ -157,7 +152,19 @@ def trace(fn, args: tuple, static: dict, folder: str = None) -> Program:
 
 def _jit_program(fn, args, kw):
   traced = fn.trace(*args, **kw)
-  return Program(traced.out_info, lambda: traced.lower().compile(), hit=None)
+  return Program(traced.out_info, functools.cache(lambda: laid_out(traced.lower().compile())), hit=None)
+
+
+def laid_out(compiled):
+  """compiled (a jax.stages.Compiled), its arguments first moved where it was compiled to take
+  them: an array whose sharding differs (an empty one's can, between callers) is copied."""
+  want = jax.tree.leaves(compiled.input_shardings[0], is_leaf=lambda w: w is None)  # None: an argument it drops
+
+  def call(*a):
+    leaves, tree = jax.tree.flatten(a)
+    return compiled(*jax.tree.unflatten(tree, [x if w is None or x.sharding == w else jax.device_put(x, w)
+                                               for x, w in zip(leaves, want, strict=True)]))
+  return call
 
 
 def _load(path):

@@ -599,8 +599,6 @@ def _precompile(mx, ix, gp, snaps_shape: Snapshots, n_slots, win, repl, case_sh,
   compiled = prog.compile()
   times = dict(refill_compile_s=t1 - t0, advance_trace_s=t2 - t1, advance_compile_s=time.perf_counter() - t2,
                advance_loaded=prog.hit)
-  if traces is None:  # jit's own dispatch, as compiled just now
-    return times, lambda mx, gp, slots: advance(mx, ix, gp, slots, win, linalg=sp.linalg)
   return times, compiled
 
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Session 7's levers, for a GPU (README, "Speed", session 7: written, not yet run on a GPU).
-# Usage: scripts/gpu_run5.sh OUT levers|fig3|ref|traces|fidelity|inline
+# Usage: scripts/gpu_run5.sh OUT levers|fig3|ref|traces|fidelity|inline|short
 # levers: scripts/kernel_levers.py s7 (MJX's factorizations or written out, TF32 or float32 dots)
 #   at 16384, 65536 and 131072 slots, with the compiled kernel's custom calls and fusions counted.
 # fig3: Fig. 3 (fast protocol, chunk 16384, tail 2048) cold and warm as shipped, then cold and warm
@@ -10,10 +10,11 @@
 #   (`mjxwalk compare`); figures/fig3 was run with JAX's default (TF32) dots.
 # traces: scripts/trace_ab.sh on Fig. 3 (the traced programs kept on disk against tracing anew).
 # fidelity (session 8's first call): Fig. 3 cold and warm as shipped, with float32 dots, and ref.
+# short (session 8, when little device time was left): fidelity without ref.
 # inline (session 8's second call): Fig. 3 cold and warm with linalg=inline.
 set -u
-OUT=${1:?usage: scripts/gpu_run5.sh OUT levers|fig3|ref|traces|fidelity|inline}
-MODE=${2:?usage: scripts/gpu_run5.sh OUT levers|fig3|ref|traces|fidelity|inline}
+OUT=${1:?usage: scripts/gpu_run5.sh OUT levers|fig3|ref|traces|fidelity|inline|short}
+MODE=${2:?usage: scripts/gpu_run5.sh OUT levers|fig3|ref|traces|fidelity|inline|short}
 source "$(dirname "$0")/gpu_common.sh"
 TAIL=4
 export MJXWALK_CACHE=/tmp/xla8
@@ -32,11 +33,11 @@ case $MODE in
   traces)
     timeout 560 bash scripts/trace_ab.sh sweeps/fig3.toml chunk=16384 tail_chunk=2048 $FAST | tee "$OUT/trace_ab.jsonl"
     ;;
-  fidelity)
+  fidelity|short)
     sweep fig3_cold sweeps/fig3.toml 100 chunk=16384 tail_chunk=2048 $FAST
     sweep fig3_warm sweeps/fig3.toml 100 chunk=16384 tail_chunk=2048 $FAST
     sweep fig3_f32dots sweeps/fig3.toml 100 chunk=16384 tail_chunk=2048 matmul_precision=highest $FAST
-    sweep fig3_ref_f32dots sweeps/fig3.toml 330 chunk=65536 converge_strikes=4 matmul_precision=highest
+    [ "$MODE" = short ] || sweep fig3_ref_f32dots sweeps/fig3.toml 330 chunk=65536 converge_strikes=4 matmul_precision=highest
     ;;
   inline)
     sweep fig3_inline_cold sweeps/fig3.toml 100 chunk=16384 tail_chunk=2048 linalg=inline $FAST

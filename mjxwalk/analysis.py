@@ -177,13 +177,7 @@ _INPUTS = ("condition", "params", "phase_rad", "duration_s", "direction", "force
 _NOT_RUN = ("unvisited", "no_gait")
 
 
-def compare(res_a, res_b, tol_a, tol_b) -> dict:
-  """Case-by-case agreement of two sweeps of the same grid (e.g. tuned solver settings against
-  MuJoCo's defaults): the share of cases run in both with the same outcome (per condition and
-  direction too), and how far the tolerance curves lie apart, in newtons and in force steps.
-
-  res_*: results tables (sweep.read_results_csv); tol_*: tolerance.csv rows (dicts of strings).
-  """
+def _same_grid(res_a, res_b):
   n = res_a["status"].size
   if res_b["status"].size != n:
     raise CompareError(f"the sweeps have {n} and {res_b['status'].size} cases: not the same grid")
@@ -193,8 +187,43 @@ def compare(res_a, res_b, tol_a, tol_b) -> dict:
     if not same.all():
       i = int(np.flatnonzero(~same)[0])
       raise CompareError(f"case {i} differs in {key} ({a[i]} vs {b[i]}): not the same grid")
-  run = ~np.isin(res_a["status"], _NOT_RUN) & ~np.isin(res_b["status"], _NOT_RUN)
+
+
+def _ran(res):
+  return ~np.isin(res["status"], _NOT_RUN)
+
+
+def compare(res_a, res_b, tol_a, tol_b, rounding=()) -> dict:
+  """Case-by-case agreement of two sweeps of the same grid (e.g. tuned solver settings against
+  MuJoCo's defaults): the share of cases run in both with the same outcome (per condition and
+  direction too), and how far the tolerance curves lie apart, in newtons and in force steps.
+
+  res_*: results tables (sweep.read_results_csv); tol_*: tolerance.csv rows (dicts of strings).
+  rounding: results tables of the same grid run with a's settings but other rounding (another
+  linalg, card or batch size). A case whose outcome differs between a and any of them is
+  rounding-sensitive: its outcome is decided by rounding, not by the settings. Then the doc also
+  counts them (`rounding_sensitive`, each run's own agreement with a in `rounding_floor`) and
+  gives b's agreement with a on the other cases (`same_outcome_robust`, `cases_differing_robust`).
+  """
+  n = res_a["status"].size
+  _same_grid(res_a, res_b)
+  run = _ran(res_a) & _ran(res_b)
   same = res_a["status"] == res_b["status"]
+  robust = {}
+  if rounding:
+    sensitive, floor = np.zeros(n, bool), []
+    for res_r in rounding:
+      _same_grid(res_a, res_r)
+      both = _ran(res_a) & _ran(res_r)
+      differ_r = both & (res_a["status"] != res_r["status"])
+      floor.append(dict(cases_run_in_both=int(both.sum()), cases_differing=int(differ_r.sum()),
+                        same_outcome=float(1 - differ_r.sum() / both.sum()) if both.any() else None))
+      sensitive |= differ_r
+    keep = run & ~sensitive
+    robust = dict(rounding_floor=floor, rounding_sensitive=int((run & sensitive).sum()),
+                  cases_robust=int(keep.sum()), cases_differing_robust=int((keep & ~same).sum()),
+                  same_outcome_robust=float(same[keep].mean()) if keep.any() else None,
+                  differing_robust=[int(i) for i in np.flatnonzero(keep & ~same)[:20]])
   groups = {}
   for cond in sorted(set(res_a["condition"])):
     for dname in sorted(set(res_a["direction"])):
@@ -223,4 +252,4 @@ def compare(res_a, res_b, tol_a, tol_b) -> dict:
               cases_differing=int(differ.size), first_differing=[int(i) for i in differ[:20]], groups=groups,
               force_step_N=step, curves=int(gaps.size), curves_within_one_step=int(within),
               curve_max_gap_N=float(gaps.max()) if gaps.size else None,
-              curve_mean_gap_N=float(gaps.mean()) if gaps.size else None)
+              curve_mean_gap_N=float(gaps.mean()) if gaps.size else None, **robust)

@@ -267,7 +267,7 @@ def cmd_figure(a):
 def cmd_compare(a):
   from mjxwalk import analysis, sweep
   loaded = []
-  for d in (a.a, a.b):
+  for d in (a.a, a.b, *a.rounding):
     res = sweep.results_path(d)
     for need, have in (("results.csv", res), ("tolerance.csv", os.path.isfile(os.path.join(d, "tolerance.csv")))):
       if not have:
@@ -275,11 +275,11 @@ def cmd_compare(a):
         return 2
     loaded.append((sweep.read_results_csv(res), analysis.read_tolerance(d)))
   try:
-    doc = analysis.compare(loaded[0][0], loaded[1][0], loaded[0][1], loaded[1][1])
+    doc = analysis.compare(loaded[0][0], loaded[1][0], loaded[0][1], loaded[1][1], [r for r, _ in loaded[2:]])
   except analysis.CompareError as e:
     print(f"mjxwalk compare: error: {e}", file=sys.stderr)
     return 2
-  doc.update(a=a.a, b=a.b)
+  doc.update(a=a.a, b=a.b, **(dict(rounding=a.rounding) if a.rounding else {}))
   print(f"mjxwalk compare {a.a} vs {a.b}: {doc['cases_run_in_both']} cases run in both, "
         f"{100 * doc['same_outcome']:.2f} % same outcome ({doc['cases_differing']} differ)")
   for g, e in doc["groups"].items():
@@ -287,6 +287,12 @@ def cmd_compare(a):
   if doc["curves"]:
     print(f"  tolerance curves: {doc['curves_within_one_step']} of {doc['curves']} within one force step; "
           f"largest gap {doc['curve_max_gap_N']:.2f} N, mean {doc['curve_mean_gap_N']:.3f} N")
+  pct = lambda x: "no case" if x is None else f"{100 * x:.2f} %"
+  for d, f in zip(a.rounding, doc.get("rounding_floor", ())):
+    print(f"  rounding floor: {a.a} vs {d}: {pct(f['same_outcome'])} same outcome ({f['cases_differing']} differ)")
+  if a.rounding:
+    print(f"  outside the {doc['rounding_sensitive']} rounding-sensitive cases: {pct(doc['same_outcome_robust'])} "
+          f"same outcome ({doc['cases_differing_robust']} of {doc['cases_robust']} differ)")
   if a.json:
     write_json(a.json, doc)
   return 0
@@ -493,6 +499,9 @@ def build_parser():
                       "tolerance-curve gaps")
   cp.add_argument("a", help="a finished sweep folder (the reference)")
   cp.add_argument("b", help="another sweep folder of the same grid")
+  cp.add_argument("--rounding", nargs="+", default=[], metavar="DIR",
+                  help="sweeps of the same grid with a's settings but other rounding (e.g. --protocol linalg=inline, "
+                  "another card): the cases whose outcome they change are set apart as rounding-sensitive")
   cp.add_argument("--json", default=None, metavar="FILE")
   cp.set_defaults(fn=cmd_compare)
 

@@ -2,6 +2,7 @@
 
 import json
 import os
+import pathlib
 import subprocess
 import sys
 
@@ -284,6 +285,39 @@ def test_compare_counts_differing_cases_and_refuses_other_grids(full_run, tmp_pa
   assert "not the same grid" in capsys.readouterr().err
   assert cli.main(["compare", full_run, str(tmp_path / "nothing")]) == 2
   assert "has no results.csv" in capsys.readouterr().err
+
+
+def test_compare_sets_apart_the_cases_rounding_moves(full_run, tmp_path, capsys):
+  """`mjxwalk compare A B --rounding C`: a case whose outcome C (A's settings, other rounding)
+  changes is rounding-sensitive; B's agreement with A is also given on the other cases."""
+  import shutil
+  from mjxwalk import cli
+  lines = (pathlib.Path(full_run) / "results.csv").read_text().splitlines()
+  tol = [i for i, line in enumerate(lines) if ",tolerated," in line]
+  assert len(tol) >= 2
+
+  def flipped(name, rows):
+    d = tmp_path / name
+    shutil.copytree(full_run, d)
+    out = [line.replace(",tolerated,", ",fell,") if i in rows else line for i, line in enumerate(lines)]
+    (d / "results.csv").write_text("\n".join(out) + "\n")
+    return str(d)
+
+  c, b = flipped("c", {tol[0]}), flipped("b", {tol[0], tol[-1]})  # b: one case rounding moves too, one it does not
+  assert cli.main(["compare", full_run, b, "--rounding", c, full_run, "--json", str(tmp_path / "r.json")]) == 0
+  doc = json.load(open(tmp_path / "r.json"))
+  n = doc["cases_run_in_both"]
+  assert doc["cases_differing"] == 2 and doc["rounding_sensitive"] == 1
+  assert [f["cases_differing"] for f in doc["rounding_floor"]] == [1, 0]
+  assert doc["cases_robust"] == n - 1 and doc["cases_differing_robust"] == 1
+  assert doc["differing_robust"] == [int(lines[tol[-1]].split(",")[0])]
+  assert doc["same_outcome_robust"] == 1 - 1 / (n - 1)
+  assert "outside the 1 rounding-sensitive cases" in capsys.readouterr().out
+  other = tmp_path / "other"
+  shutil.copytree(full_run, other)
+  (other / "results.csv").write_text("\n".join(lines[:-1]) + "\n")  # one case fewer
+  assert cli.main(["compare", full_run, b, "--rounding", str(other)]) == 2
+  assert "not the same grid" in capsys.readouterr().err
 
 
 def test_no_recompile_across_windows_chunks_or_parameter_values(tmp_path):

@@ -193,12 +193,46 @@ def _ran(res):
   return ~np.isin(res["status"], _NOT_RUN)
 
 
+def boundary_band(res):
+  """Each case's curve's boundary band in |force|: (lo, hi) per case, NaN for cases not run.
+
+  A curve is one (condition, params, duration, direction, phase). lo is its monotone tolerance
+  (the largest |force| below the smallest one that fell; 0 if that was the grid's smallest), hi
+  the smallest |force| that fell above the largest tolerated one (inf if none fell there). Below
+  lo every case was tolerated, above hi every case fell; inside, the outcome may alternate with
+  force, and where it does not the band is the two cases either side of the boundary.
+  """
+  run = _ran(res)
+  mag = np.abs(res["force_N"])
+  tol = res["status"] == "tolerated"
+  curve = np.zeros(mag.shape, np.int64)
+  for k in ("condition", "params", "duration_s", "direction", "phase_rad"):  # one integer per curve
+    values, idx = np.unique(res[k], return_inverse=True)
+    curve = curve * values.size + idx.ravel()
+  _, curve = np.unique(curve, return_inverse=True)
+  curve = curve.ravel()
+  n = int(curve.max()) + 1 if curve.size else 0
+
+  def extreme(ufunc, init, sel):
+    out = np.full(n, init)
+    ufunc.at(out, curve[sel], mag[sel])
+    return out
+
+  first_fell = extreme(np.minimum, np.inf, run & ~tol)
+  last_tol = extreme(np.maximum, -np.inf, run & tol)
+  lo = np.maximum(extreme(np.maximum, -np.inf, run & tol & (mag < first_fell[curve])), 0.0)
+  hi = extreme(np.minimum, np.inf, run & ~tol & (mag > last_tol[curve]))
+  return np.where(run, lo[curve], np.nan), np.where(run, hi[curve], np.nan)
+
+
 def compare(res_a, res_b, tol_a, tol_b, rounding=()) -> dict:
   """Case-by-case agreement of two sweeps of the same grid (e.g. tuned solver settings against
   MuJoCo's defaults): the share of cases run in both with the same outcome (per condition and
   direction too), and how far the tolerance curves lie apart, in newtons and in force steps.
 
   res_*: results tables (sweep.read_results_csv); tol_*: tolerance.csv rows (dicts of strings).
+  boundary_band: outside a's boundary bands (`boundary_band`), and one and two force steps
+  further out, the cases and b's agreement with a there.
   rounding: results tables of the same grid run with a's settings but other rounding (another
   linalg, card or batch size). A case whose outcome differs between a and any of them is
   rounding-sensitive: its outcome is decided by rounding, not by the settings. Then the doc also
@@ -232,7 +266,7 @@ def compare(res_a, res_b, tol_a, tol_b, rounding=()) -> dict:
         groups[f"{cond}/{dname}"] = dict(cases=int(sel.sum()), same_outcome=float(same[sel].mean()))
   # Tolerance curves: the grid's force step per direction, the largest gap between its magnitudes.
   step = {}
-  for dname in set(res_a["direction"]):
+  for dname in sorted(set(res_a["direction"])):
     mags = np.unique(np.round(np.abs(res_a["force_N"][res_a["direction"] == dname]), 6))
     step[dname] = float(np.diff(mags).min()) if mags.size > 1 else float("nan")
   key = lambda r: (r["condition"], r["params"], r["duration_s"], r["direction"], r["phase_rad"])
@@ -247,9 +281,23 @@ def compare(res_a, res_b, tol_a, tol_b, rounding=()) -> dict:
     st = step[r["direction"]]
     within += gap <= (st * (1 + 1e-6) if np.isfinite(st) else 1e-9)  # one force on the grid: equal or not
   gaps = np.array(gaps)
+  # a's boundary bands: the agreement on the cases outside them, and a margin of force steps on.
+  lo, hi = boundary_band(res_a)
+  mag = np.abs(res_a["force_N"])
+  case_step = np.array([step[d] for d in res_a["direction"]]) if n else np.zeros(0)
+  outside = []
+  for m in (0, 1, 2):
+    out = run & ((mag < lo - m * case_step - 1e-6) | (mag > hi + m * case_step + 1e-6))
+    outside.append(dict(margin_steps=m, cases=int(out.sum()), cases_differing=int((out & ~same).sum()),
+                        same_outcome=float(same[out].mean()) if out.any() else None))
+  width = (hi - lo)[run]
+  width = width[np.isfinite(width)]
+  band = dict(cases_inside=int((run & (mag >= lo - 1e-6) & (mag <= hi + 1e-6)).sum()), outside=outside,
+              width_median_N=float(np.median(width)) if width.size else None,
+              width_max_N=float(width.max()) if width.size else None)
   differ = np.flatnonzero(run & ~same)
   return dict(cases=n, cases_run_in_both=int(run.sum()), same_outcome=float(same[run].mean()) if run.any() else None,
               cases_differing=int(differ.size), first_differing=[int(i) for i in differ[:20]], groups=groups,
               force_step_N=step, curves=int(gaps.size), curves_within_one_step=int(within),
               curve_max_gap_N=float(gaps.max()) if gaps.size else None,
-              curve_mean_gap_N=float(gaps.mean()) if gaps.size else None, **robust)
+              curve_mean_gap_N=float(gaps.mean()) if gaps.size else None, boundary_band=band, **robust)

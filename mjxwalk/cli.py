@@ -288,6 +288,13 @@ def cmd_compare(a):
     print(f"  tolerance curves: {doc['curves_within_one_step']} of {doc['curves']} within one force step; "
           f"largest gap {doc['curve_max_gap_N']:.2f} N, mean {doc['curve_mean_gap_N']:.3f} N")
   pct = lambda x: "no case" if x is None else f"{100 * x:.2f} %"
+  bb = doc["boundary_band"]
+  if bb["width_median_N"] is not None:
+    print(f"  {a.a}'s boundary bands (below: every case tolerated, above: every case fell; width median "
+          f"{bb['width_median_N']:.2f} N, largest {bb['width_max_N']:.2f} N) hold {bb['cases_inside']} cases")
+  for o in bb["outside"]:
+    where = "outside them" if o["margin_steps"] == 0 else f"{o['margin_steps']} force step(s) further out"
+    print(f"    {where}: {pct(o['same_outcome'])} same outcome ({o['cases_differing']} of {o['cases']} differ)")
   for d, f in zip(a.rounding, doc.get("rounding_floor", ())):
     print(f"  rounding floor: {a.a} vs {d}: {pct(f['same_outcome'])} same outcome ({f['cases_differing']} differ)")
   if a.rounding:

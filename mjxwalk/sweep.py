@@ -183,6 +183,19 @@ def case_table(sp: spec_mod.SweepSpec):
               force=np.array(rows["force"], np.float32))
 
 
+def queue_order(cases, pending):
+  """The order in which pending cases (indices into case_table) enter the stream: the hardest
+  push first (largest |force| x duration), the table's order among equals.
+
+  Hard pushes make the long cases (a gait that takes many strikes to settle near its tolerance)
+  and the quick falls above it; starting them first leaves the quick small pushes for the end,
+  so the stream's last windows run fewer cases in a half-empty batch (longest-first scheduling).
+  Outcomes do not depend on the order (a case's arithmetic is its own)."""
+  pending = np.asarray(pending, np.int64)
+  impulse = np.abs(cases["force"][pending].astype(np.float64) * cases["duration"][pending])
+  return [int(c) for c in pending[np.argsort(-impulse, kind="stable")]]
+
+
 def _on_host():
   """Where the setup's small eager computations run: the CPU. On a GPU each eager op is a
   program of its own to compile (tens of ms each, hundreds of them for a sweep's setup)."""
@@ -414,7 +427,7 @@ def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, t
     with np.load(os.path.join(chunks_dir, f), allow_pickle=False) as z:
       finished.update(int(c) for c in z["case"])
   share = run_idx[p_index::p_count]
-  pending = [int(c) for c in share if int(c) not in finished]
+  pending = queue_order(cases, [int(c) for c in share if int(c) not in finished])
   part_name = PART.format if p_count == 1 else functools.partial(PART_OF.format, p_index)
   own = [f for f in _part_files(chunks_dir) if f == part_name(int(f[-10:-4]))]  # this process's parts
   stats = _stream(kernel, jax.device_put(mx, repl), jax.device_put(gp, repl), jax.device_put(snaps, repl), cases, pending,

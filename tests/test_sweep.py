@@ -53,9 +53,19 @@ def test_results_have_every_case_and_outcomes(full_run, tiny):
   assert summ["cases"] == 32 and summ["wall_s"] > 0 and summ["device"]
 
 
-def test_same_config_twice_is_identical(full_run, tiny, tmp_path):
+def test_same_config_twice_is_identical(full_run, tiny, tmp_path, monkeypatch):
+  """The same config again, its cases entering in the table's order instead of the hardest push
+  first: the same results."""
+  monkeypatch.setattr(sweep, "queue_order", lambda cases, pending: list(pending))
   sweep.run(tiny, str(tmp_path), progress=False)
   assert outcomes(tmp_path) == outcomes(full_run)
+
+
+def test_queue_order_is_the_hardest_push_first():
+  cases = dict(force=np.array([1.0, -4.0, 2.0, 4.0, 2.0], np.float32),
+               duration=np.array([0.1, 0.1, 0.1, 0.1, 0.3], np.float32))
+  assert sweep.queue_order(cases, [0, 1, 2, 3, 4]) == [4, 1, 3, 2, 0]  # N s: 0.6, 0.4, 0.4 (table order), 0.2, 0.1
+  assert sweep.queue_order(cases, [4, 0, 2]) == [4, 2, 0] and sweep.queue_order(cases, []) == []
 
 
 def test_tail_on_fewer_slots_is_identical(full_run, tmp_path):

@@ -25,6 +25,10 @@ DIVERGED_SPEED = 1e3  # |qvel| beyond this is blown-up physics
 # from stride to stride (pitch rate, the noisiest, within 0.15 rad/s); a robot that is falling
 # is outside it by 1-10x at every strike (README, "Converged exit").
 BAND_QPOS, BAND_QVEL, BAND_PHASE = 0.02, 0.25, 0.1
+# A gait that a push shifted (a hard push with reset can leave the adapted frequency higher, and
+# the gait walks on a neighbouring cycle) converges too: a strike within BAND_WIDE bands of the
+# steady gait that repeats the same leg's previous strike within BAND_REPEAT of the band.
+BAND_REPEAT, BAND_WIDE = 0.5, 2.0
 
 
 @pytree_dataclass
@@ -49,9 +53,10 @@ class Summary:
   past the last); strike_leg: (S,) leg of each strike (-1 past the last); x: final hip x, m;
   t: final time, s; omega_hat: final adapted frequency, rad/s; t0: start time, s; stop_after:
   heel strikes after which the summary is final (the case is done); ref: (2, D) the steady
-  gait's strike_state after a left (0) and a right (1) heel strike, or (2, 0) for none; band:
-  consecutive heel strikes so far within the band of ref; converge_after: this many such strikes
-  also make the summary final, as converged back to the steady gait (0: never)."""
+  gait's strike_state after a left (0) and a right (1) heel strike, or (2, 0) for none; last:
+  (2, D) the strike_state at each leg's last counted strike (NaN before the first); band:
+  consecutive heel strikes so far near the steady gait (`near_steady`); converge_after: this many
+  such strikes also make the summary final, as converged back to a steady gait (0: never)."""
 
   steps: jax.Array
   fell: jax.Array
@@ -66,6 +71,7 @@ class Summary:
   t0: jax.Array
   stop_after: jax.Array
   ref: jax.Array
+  last: jax.Array
   band: jax.Array
   converge_after: jax.Array
 
@@ -93,11 +99,12 @@ def push_wrench(ix: biped.Index, push: Push, t, nbody: int):
 def init_summary(max_strikes: int, t0, stop_after=2**30, ref=None, converge_after=0) -> Summary:
   """An empty summary for a rollout starting at time t0 (ref, converge_after: see Summary)."""
   f = jnp.float32
+  ref = jnp.zeros((2, 0), f) if ref is None else jnp.asarray(ref, f)
   return Summary(steps=jnp.int32(0), fell=jnp.bool_(False), fall_time=f(jnp.inf), fall_cause=jnp.int32(0),
                  strike_t=jnp.full(max_strikes, jnp.nan, f), strike_x=jnp.full(max_strikes, jnp.nan, f),
                  strike_leg=jnp.full(max_strikes, -1, jnp.int32), x=f(0.0), t=jnp.asarray(t0, f),
                  omega_hat=f(0.0), t0=jnp.asarray(t0, f), stop_after=jnp.asarray(stop_after, jnp.int32),
-                 ref=jnp.zeros((2, 0), f) if ref is None else jnp.asarray(ref, f), band=jnp.int32(0),
+                 ref=ref, last=jnp.full_like(ref, jnp.nan), band=jnp.int32(0),
                  converge_after=jnp.asarray(converge_after, jnp.int32))
 
 
@@ -115,10 +122,18 @@ def strike_band(d):
 
 
 def in_band(x, ref, band):
-  """Whether strike_state x lies within band of the steady gait's ref (phi_ref wrapped)."""
+  """Whether strike_state x lies within band of the steady gait's ref (phi_ref wrapped); False
+  where ref is NaN."""
   diff = x - ref
   diff = diff.at[-1].set(jnp.mod(diff[-1] + jnp.pi, 2 * jnp.pi) - jnp.pi)
   return jnp.all(jnp.abs(diff) <= band)
+
+
+def near_steady(x, ref, last, band):
+  """Whether a heel strike's strike_state x is on a steady gait: within band of the steady
+  gait's ref, or within BAND_WIDE bands of it while repeating last (the same leg's previous
+  strike) within BAND_REPEAT bands."""
+  return in_band(x, ref, band) | (in_band(x, ref, BAND_WIDE * band) & in_band(x, last, BAND_REPEAT * band))
 
 
 def counted_strike(cs_old: ControllerState, cs: ControllerState):
@@ -142,10 +157,12 @@ def bookkeep(ix, sm: Summary, cs_old: ControllerState, cs: ControllerState, d) -
   falls = alive & (cause != biped.FALL_NONE)
   counts = alive & counted_strike(cs_old, cs)
   k = sm.steps
-  band = sm.band
+  band, last = sm.band, sm.last
   if sm.ref.shape[-1]:  # a steady gait to converge to (static shape: no branch on values)
-    near = in_band(strike_state(ix, cs, d), sm.ref[leg], strike_band(d))
+    state = strike_state(ix, cs, d)
+    near = near_steady(state, sm.ref[leg], sm.last[leg], strike_band(d))
     band = jnp.where(counts, jnp.where(near & ~falls, band + 1, 0), band)
+    last = jnp.where(counts, sm.last.at[leg].set(state), sm.last)
   return Summary(
       steps=k + counts.astype(jnp.int32), fell=sm.fell | falls,
       fall_time=jnp.where(falls, t, sm.fall_time), fall_cause=jnp.where(falls, cause, sm.fall_cause),
@@ -153,7 +170,7 @@ def bookkeep(ix, sm: Summary, cs_old: ControllerState, cs: ControllerState, d) -
       strike_x=jnp.where(counts, sm.strike_x.at[k].set(x, mode="drop"), sm.strike_x),
       strike_leg=jnp.where(counts, sm.strike_leg.at[k].set(leg, mode="drop"), sm.strike_leg),
       x=jnp.where(alive, x, sm.x), t=jnp.where(alive, t, sm.t), omega_hat=jnp.where(alive, c.omega_hat, sm.omega_hat),
-      t0=sm.t0, stop_after=sm.stop_after, ref=sm.ref, band=band, converge_after=sm.converge_after)
+      t0=sm.t0, stop_after=sm.stop_after, ref=sm.ref, last=last, band=band, converge_after=sm.converge_after)
 
 
 def _trace_row(ix, d, cs: ControllerState, tau, force):

@@ -87,3 +87,17 @@ def test_learned_dmps_walk_with_reset(walk_with_reset):
   assert 0.30 <= r.period_s <= 0.45
   assert 0.35 <= r.speed_mps <= 0.70
   np.testing.assert_array_equal(r.strike_leg[1:], 1 - r.strike_leg[:-1])  # legs alternate
+
+
+def test_near_steady_gait_in_its_band_or_repeating_near_it():
+  """A strike is near the steady gait within its band, or within BAND_WIDE bands while
+  repeating the same leg's previous strike within BAND_REPEAT bands; phi_ref's difference wraps."""
+  band = np.array([0.02, 0.25, 0.1], np.float32)
+  ref = np.array([0.0, 0.0, 3.1], np.float32)
+  near = lambda x, last: bool(rollout.near_steady(jnp.array(x, jnp.float32), ref, jnp.array(last, jnp.float32), band))
+  nan = [np.nan] * 3
+  assert near([0.019, -0.24, -3.1], nan)  # in the band (phi_ref 0.08 rad away across 2 pi)
+  assert not near([0.021, 0.0, 3.1], nan)  # just outside, nothing to repeat
+  assert near([0.035, 0.4, 3.1], [0.03, 0.3, 3.12])  # 1.75 / 1.6 bands out, repeating within 0.25 / 0.4
+  assert not near([0.035, 0.4, 3.1], [0.02, 0.4, 3.1])  # ... moved 0.75 of the band since the last strike
+  assert not near([0.045, 0.0, 3.1], [0.045, 0.0, 3.1])  # repeating exactly, but 2.25 bands out

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Session 7's levers, for a GPU (README, "Speed", session 7: written, not yet run on a GPU).
-# Usage: scripts/gpu_run5.sh OUT levers|fig3|ref|traces|fidelity|inline|short
+# Usage: scripts/gpu_run5.sh OUT levers|fig3|ref|traces|fidelity|inline|short|stream
 # levers: scripts/kernel_levers.py s7 (MJX's factorizations or written out, TF32 or float32 dots)
 #   at 16384, 65536 and 131072 slots, with the compiled kernel's custom calls and fusions counted.
 # fig3: Fig. 3 (fast protocol, chunk 16384, tail 2048) cold and warm as shipped, then cold and warm
@@ -12,9 +12,12 @@
 # fidelity (session 8's first call): Fig. 3 cold and warm as shipped, with float32 dots, and ref.
 # short (session 8, when little device time was left): fidelity without ref.
 # inline (session 8's second call): Fig. 3 cold and warm with linalg=inline.
+# stream (session 9): scripts/stream_ab.sh on Fig. 3 (the queue's order and the converged exit's
+#   shifted-gait rule, each patched out), then Fig. 3 at the fast settings with the full 30-strike
+#   count, to check the rule against (`mjxwalk compare fig3_fast_full fig3_warm`).
 set -u
-OUT=${1:?usage: scripts/gpu_run5.sh OUT levers|fig3|ref|traces|fidelity|inline|short}
-MODE=${2:?usage: scripts/gpu_run5.sh OUT levers|fig3|ref|traces|fidelity|inline|short}
+OUT=${1:?usage: scripts/gpu_run5.sh OUT levers|fig3|ref|traces|fidelity|inline|short|stream}
+MODE=${2:?usage: scripts/gpu_run5.sh OUT levers|fig3|ref|traces|fidelity|inline|short|stream}
 source "$(dirname "$0")/gpu_common.sh"
 TAIL=4
 export MJXWALK_CACHE=/tmp/xla8
@@ -42,6 +45,10 @@ case $MODE in
   inline)
     sweep fig3_inline_cold sweeps/fig3.toml 100 chunk=16384 tail_chunk=2048 linalg=inline $FAST
     sweep fig3_inline_warm sweeps/fig3.toml 100 chunk=16384 tail_chunk=2048 linalg=inline $FAST
+    ;;
+  stream)
+    timeout 380 bash scripts/stream_ab.sh sweeps/fig3.toml 1 chunk=16384 tail_chunk=2048 $FAST | tee "$OUT/stream_ab.jsonl"
+    sweep fig3_fast_full sweeps/fig3.toml 150 chunk=16384 tail_chunk=2048 solver_iterations=2 ls_iterations=4 settle_device=cpu
     ;;
   ref)
     sweep fig3_ref_f32dots sweeps/fig3.toml 400 chunk=65536 converge_strikes=4 matmul_precision=highest

@@ -284,7 +284,9 @@ def compare(res_a, res_b, tol_a, tol_b, rounding=()) -> dict:
   # a's boundary bands: the agreement on the cases outside them, and a margin of force steps on.
   lo, hi = boundary_band(res_a)
   mag = np.abs(res_a["force_N"])
-  case_step = np.array([step[d] for d in res_a["direction"]]) if n else np.zeros(0)
+  case_step = np.zeros(n)
+  for dname, st in step.items():
+    case_step[res_a["direction"] == dname] = st
   outside = []
   for m in (0, 1, 2):
     out = run & ((mag < lo - m * case_step - 1e-6) | (mag > hi + m * case_step + 1e-6))

@@ -27,7 +27,7 @@ import time
 import jax
 import jax.numpy as jnp
 import numpy as np
-from jax.sharding import Mesh, NamedSharding, PartitionSpec, SingleDeviceSharding
+from jax.sharding import Mesh, NamedSharding, PartitionSpec
 
 from mujoco import mjx
 
@@ -236,16 +236,8 @@ def gait_starts(m, plist):
 # ----------------------------------------------------------------------------- shell
 
 
-def _sharding(n_cases, devs=None):
-  """(the cases' layout, the replicated layout, the device count) over devs (the local devices).
-
-  On one device both are that device's, with no mesh: a mesh's axis is part of every traced
-  value's type, so the stream's kernel would then trace MJX's step anew instead of reusing the
-  settle's trace (physics.step's jit cache), which on the CPU or the GPU carries none."""
-  devs = jax.local_devices() if devs is None else list(devs)
-  if len(devs) == 1:
-    one = SingleDeviceSharding(devs[0])
-    return one, one, 1
+def _sharding(n_cases):
+  devs = jax.local_devices()
   mesh = Mesh(np.array(devs), ("cases",))
   return NamedSharding(mesh, PartitionSpec("cases")), NamedSharding(mesh, PartitionSpec()), len(devs)
 

@@ -15,9 +15,11 @@
 # stream (session 9): scripts/stream_ab.sh on Fig. 3 (the queue's order and the converged exit's
 #   shifted-gait rule, each patched out), then Fig. 3 at the fast settings with the full 30-strike
 #   count, to check the rule against (`mjxwalk compare fig3_fast_full fig3_warm`).
+# mesh (session 10): scripts/mesh_ab.py on Fig. 3, cold, alternating: one device on a mesh (the
+#   kernel traces MJX's step again) against the plain single-device layout (it reuses the settle's).
 set -u
-OUT=${1:?usage: scripts/gpu_run5.sh OUT levers|fig3|ref|traces|fidelity|inline|short|stream}
-MODE=${2:?usage: scripts/gpu_run5.sh OUT levers|fig3|ref|traces|fidelity|inline|short|stream}
+OUT=${1:?usage: scripts/gpu_run5.sh OUT levers|fig3|ref|traces|fidelity|inline|short|stream|mesh}
+MODE=${2:?usage: scripts/gpu_run5.sh OUT levers|fig3|ref|traces|fidelity|inline|short|stream|mesh}
 source "$(dirname "$0")/gpu_common.sh"
 TAIL=4
 export MJXWALK_CACHE=/tmp/xla8
@@ -49,6 +51,9 @@ case $MODE in
   stream)
     timeout 380 bash scripts/stream_ab.sh sweeps/fig3.toml 1 chunk=16384 tail_chunk=2048 $FAST | tee "$OUT/stream_ab.jsonl"
     sweep fig3_fast_full sweeps/fig3.toml 150 chunk=16384 tail_chunk=2048 solver_iterations=2 ls_iterations=4 settle_device=cpu
+    ;;
+  mesh)
+    timeout 420 python3 scripts/mesh_ab.py sweeps/fig3.toml 2 chunk=16384 tail_chunk=2048 $FAST | tee "$OUT/mesh_ab.jsonl"
     ;;
   ref)
     sweep fig3_ref_f32dots sweeps/fig3.toml 400 chunk=65536 converge_strikes=4 matmul_precision=highest

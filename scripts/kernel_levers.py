@@ -7,8 +7,9 @@ Set s7 (session 7): the step's small factorizations as MJX's cho_factor / cho_so
 on a GPU) or written out (physics.cho_factor / cho_solve, fused), each with JAX's default matmul
 precision (TF32 on an H100/H200) or float32 dots (jax_default_matmul_precision "highest"); each
 row also counts the compiled kernel's custom calls and fusions (`ops`).
+Set inline: s7's first two rows (the factorizations, TF32 dots), a short device call.
 Set now: the shipped kernel alone (to compare XLA_FLAGS, which each row records, across processes).
-Usage: python scripts/kernel_levers.py OUT.json s5|s6|s7|now [batch ...] (default batches 16384 65536).
+Usage: python scripts/kernel_levers.py OUT.json s5|s6|s7|inline|now [batch ...] (default batches 16384 65536).
 Prints one JSON line per measurement and writes them all to OUT.json after each."""
 import collections, contextlib, json, os, re, sys
 import jax, mujoco
@@ -33,6 +34,7 @@ SETS = dict(
         ("written out, float32 dots", None, unrolled, True, 1, "inline", "highest"),
         ("MJX's factorizations, float32 dots", None, unrolled, True, 1, "mjx", "highest")],
     now=[("shipped", None, unrolled, True, 1)])
+SETS["inline"] = SETS["s7"][:2]
 ONLY = {"line search unrolled, scan unroll 2": {16384}}  # variants measured at these batches only (compile time)
 opts = dict(iterations=2, ls_iterations=4)
 
@@ -56,7 +58,7 @@ for name, model, step, ls, unroll, *more in SETS[which]:
     r = dict(bench.measure_kernel(setup, b, 1000, 3, unroll, linalg), variant=name, device=sweep.device_name(),
              xla_flags=os.environ.get("XLA_FLAGS", ""), cache=os.environ.get("MJXWALK_CACHE", ""),
              linalg=linalg, matmul_precision=precision, **opts)
-    if which == "s7" and i == 0:
+    if which in ("s7", "inline") and i == 0:
       r["ops"] = census(setup, b, unroll, linalg)
     rows.append(r)
     print(json.dumps(r), flush=True)

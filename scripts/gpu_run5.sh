@@ -8,14 +8,15 @@
 # ref: the fidelity reference at float32 dots: Fig. 3 with MuJoCo's default solver, converged exit,
 #   matmul_precision=highest (about 200 s on an H100), to compare the fast runs against
 #   (`mjxwalk compare`); figures/fig3 was run with JAX's default (TF32) dots.
-# traces: scripts/trace_ab.sh on Fig. 3 (the traced programs kept on disk against tracing anew).
+# traces: scripts/sweep_ab.py on Fig. 3, modes notraces,new (the traced programs kept on disk
+#   against tracing anew), cold twice and warm three times.
 # fidelity (session 8's first call): Fig. 3 cold and warm as shipped, with float32 dots, and ref.
 # short (session 8, when little device time was left): fidelity without ref.
 # inline (session 8's second call): Fig. 3 cold and warm with linalg=inline.
-# stream (session 9): scripts/stream_ab.sh on Fig. 3 (the queue's order and the converged exit's
+# stream (session 9): scripts/sweep_ab.py on Fig. 3, modes new,order,rule,old (the queue's order and the converged exit's
 #   shifted-gait rule, each patched out), then Fig. 3 at the fast settings with the full 30-strike
 #   count, to check the rule against (`mjxwalk compare fig3_fast_full fig3_warm`).
-# mesh (session 10): scripts/mesh_ab.py on Fig. 3, cold, alternating: one device on a mesh (the
+# mesh (session 10): scripts/sweep_ab.py on Fig. 3, modes new,single, no caches: one device on a mesh (the
 #   kernel traces MJX's step again) against the plain single-device layout (it reuses the settle's).
 set -u
 OUT=${1:?usage: scripts/gpu_run5.sh OUT levers|fig3|ref|traces|fidelity|inline|short|stream|mesh}
@@ -36,7 +37,7 @@ case $MODE in
     sweep fig3_f32dots sweeps/fig3.toml 100 chunk=16384 tail_chunk=2048 matmul_precision=highest $FAST
     ;;
   traces)
-    timeout 560 bash scripts/trace_ab.sh sweeps/fig3.toml chunk=16384 tail_chunk=2048 $FAST | tee "$OUT/trace_ab.jsonl"
+    timeout 560 python3 scripts/sweep_ab.py sweeps/fig3.toml notraces,new --cold 2 --warm 3 --shared chunk=16384 tail_chunk=2048 $FAST | tee "$OUT/trace_ab.jsonl"
     ;;
   fidelity|short)
     sweep fig3_cold sweeps/fig3.toml 100 chunk=16384 tail_chunk=2048 $FAST
@@ -49,11 +50,11 @@ case $MODE in
     sweep fig3_inline_warm sweeps/fig3.toml 100 chunk=16384 tail_chunk=2048 linalg=inline $FAST
     ;;
   stream)
-    timeout 380 bash scripts/stream_ab.sh sweeps/fig3.toml 1 chunk=16384 tail_chunk=2048 $FAST | tee "$OUT/stream_ab.jsonl"
+    timeout 380 python3 scripts/sweep_ab.py sweeps/fig3.toml new,order,rule,old --warm 1 chunk=16384 tail_chunk=2048 $FAST | tee "$OUT/stream_ab.jsonl"
     sweep fig3_fast_full sweeps/fig3.toml 150 chunk=16384 tail_chunk=2048 solver_iterations=2 ls_iterations=4 settle_device=cpu
     ;;
   mesh)
-    timeout 420 python3 scripts/mesh_ab.py sweeps/fig3.toml 2 chunk=16384 tail_chunk=2048 $FAST | tee "$OUT/mesh_ab.jsonl"
+    timeout 420 python3 scripts/sweep_ab.py sweeps/fig3.toml new,single --off 2 chunk=16384 tail_chunk=2048 $FAST | tee "$OUT/mesh_ab.jsonl"
     ;;
   ref)
     sweep fig3_ref_f32dots sweeps/fig3.toml 400 chunk=65536 converge_strikes=4 matmul_precision=highest

@@ -8,8 +8,11 @@ on a GPU) or written out (physics.cho_factor / cho_solve, fused), each with JAX'
 precision (TF32 on an H100/H200) or float32 dots (jax_default_matmul_precision "highest"); each
 row also counts the compiled kernel's custom calls and fusions (`ops`).
 Set inline: s7's first two rows (the factorizations, TF32 dots), a short device call.
+Set rows (session 11): fewer constraint rows or another solver, each a model variant: the knees'
+end stops off (8 rows instead of 10; the arithmetic differs only where a knee passes its range),
+elliptic friction cones (3 rows a contact instead of 4; another friction model), the CG solver.
 Set now: the shipped kernel alone (to compare XLA_FLAGS, which each row records, across processes).
-Usage: python scripts/kernel_levers.py OUT.json s5|s6|s7|inline|now [batch ...] (default batches 16384 65536).
+Usage: python scripts/kernel_levers.py OUT.json s5|s6|s7|inline|rows|now [batch ...] (default batches 16384 65536).
 Prints one JSON line per measurement and writes them all to OUT.json after each."""
 import collections, contextlib, json, os, re, sys
 import jax, mujoco
@@ -20,6 +23,10 @@ cli.use_compilation_cache()
 out, which, batches = sys.argv[1], sys.argv[2], [int(b) for b in sys.argv[3:]] or [16384, 65536]
 xml = open(biped.model_path("biped.xml")).read()
 with_pair = lambda: mujoco.MjModel.from_xml_string(re.sub(r"<contact>.*?</contact>", "", xml, flags=re.S))
+no_knee_limits = lambda: mujoco.MjModel.from_xml_string(
+    re.sub(r'(name="[lr]knee" type="hinge"[^/]*?) range="[^"]*"', r"\1", xml))
+elliptic = lambda: mujoco.MjModel.from_xml_string(xml.replace("<option ", '<option cone="elliptic" '))
+cg = lambda: biped.apply_options(mujoco.MjModel.from_xml_string(xml), solver="cg")
 unrolled, ls_unrolled = physics.step, physics._line_search_unrolled
 # (name, model (None: the shipped one), physics.step, line search unrolled?, scan unroll[, linalg,
 #  matmul precision])
@@ -33,6 +40,8 @@ SETS = dict(
         ("factorizations written out", None, unrolled, True, 1, "inline", None),
         ("written out, float32 dots", None, unrolled, True, 1, "inline", "highest"),
         ("MJX's factorizations, float32 dots", None, unrolled, True, 1, "mjx", "highest")],
+    rows=[("shipped (10 rows)", None, unrolled, True, 1), ("knee limits off (8 rows)", no_knee_limits, unrolled, True, 1),
+          ("elliptic cones (8 rows)", elliptic, unrolled, True, 1), ("CG solver", cg, unrolled, True, 1)],
     now=[("shipped", None, unrolled, True, 1)])
 SETS["inline"] = SETS["s7"][:2]
 ONLY = {"line search unrolled, scan unroll 2": {16384}}  # variants measured at these batches only (compile time)

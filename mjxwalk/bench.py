@@ -16,7 +16,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from mjxwalk import biped, cpg as cpg_mod, rollout, sweep, walk
+from mjxwalk import biped, cpg as cpg_mod, physics, rollout, sweep, walk
 
 
 # ----------------------------------------------------------------------------- the JAX kernel
@@ -227,13 +227,16 @@ def _print_row(r, label=""):
 
 
 def run(batches, window_steps=1000, windows=3, baseline_seconds=10.0, procs=None, opts=None, variants=(),
-        variant_batch=None, emit=None):
+        variant_batch=None, emit=None, linalg="auto"):
   """The whole benchmark: the baseline, the kernel at each batch size, the ratio; then each solver
-  variant (load_model overrides) at variant_batch (default: the best batch). Returns the JSON
+  variant (load_model overrides) at variant_batch (default: the best batch). linalg: the kernel's,
+  as a sweep's protocol.linalg ("auto": what a sweep on this platform runs). Returns the JSON
   document; emit(doc), if given, gets it after every measurement, so a run stopped part way (a
   time limit) keeps what it measured."""
   opts = opts or {}
-  doc = dict(device=sweep.device_name(), solver=variant_name(opts), window_steps=window_steps, rows=[],
+  if linalg == "auto":
+    linalg = physics.auto_linalg(jax.default_backend())
+  doc = dict(device=sweep.device_name(), solver=variant_name(opts), linalg=linalg, window_steps=window_steps, rows=[],
              best_env_steps_per_s=None, best_batch=None, variants=[], baseline=None, baseline_steps_per_s=None,
              ratio=None, versions=sweep._versions())
 
@@ -257,7 +260,7 @@ def run(batches, window_steps=1000, windows=3, baseline_seconds=10.0, procs=None
   setup = kernel_setup(opts)
   for b in batches:
     try:
-      doc["rows"].append(measure_kernel(setup, b, window_steps, windows))
+      doc["rows"].append(measure_kernel(setup, b, window_steps, windows, linalg=linalg))
     except Exception as e:  # out of memory at the largest sizes: record and stop
       doc["rows"].append(dict(batch=b, error=f"{type(e).__name__}: {str(e)[:200]}"))
       print(f"  batch {b:>8d}: {doc['rows'][-1]['error']}", flush=True)
@@ -267,7 +270,7 @@ def run(batches, window_steps=1000, windows=3, baseline_seconds=10.0, procs=None
   for v in variants:
     batch = variant_batch or doc["best_batch"]
     try:
-      row = measure_kernel(kernel_setup(v), batch, window_steps, windows)
+      row = measure_kernel(kernel_setup(v), batch, window_steps, windows, linalg=linalg)
     except Exception as e:
       row = dict(batch=batch, error=f"{type(e).__name__}: {str(e)[:200]}")
     row["variant"] = variant_name(v)
@@ -290,7 +293,7 @@ def plot(doc, path_png):
   import matplotlib.pyplot as plt
   good = [r for r in doc["rows"] if "env_steps_per_s" in r]
   fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
-  ax.loglog([r["batch"] for r in good], [r["env_steps_per_s"] for r in good], "o-", label=f"mjxwalk sweep kernel (MJX), solver: {doc.get('solver') or 'default'}")
+  ax.loglog([r["batch"] for r in good], [r["env_steps_per_s"] for r in good], "o-", label=f"mjxwalk sweep kernel (MJX), solver: {doc.get('solver') or 'default'}, linalg: {doc.get('linalg', 'mjx')}")
   for i, v in enumerate(r for r in doc.get("variants", []) if "env_steps_per_s" in r):
     ax.plot([v["batch"]], [v["env_steps_per_s"]], "s", ms=6, color=plt.cm.tab10(i + 2), label=f"solver: {v['variant']}")
   if doc.get("baseline_steps_per_s"):

@@ -6,6 +6,7 @@ import os
 import sys
 
 from mjxwalk.analysis import write_json
+from mjxwalk.spec import LINALG as LINALG_CHOICES
 
 
 def positive_float(name):
@@ -342,7 +343,7 @@ def cmd_bench(a):
     return 2
   emit = (lambda doc: write_json(a.json, doc)) if a.json else None  # after every measurement
   doc = bench.run(batches, a.window_steps, a.windows, a.baseline_seconds, a.procs, opts, variants, a.variant_batch,
-                  emit)
+                  emit, a.linalg)
   if a.plot:
     bench.plot(doc, a.plot)
   return 0
@@ -533,6 +534,8 @@ def build_parser():
   b.add_argument("--variants", default="", metavar="V1;V2",
                  help="';'-separated solver variants, each measured at --variant-batch")
   b.add_argument("--variant-batch", type=int, default=None, help="default: the best batch of the scan")
+  b.add_argument("--linalg", default="auto", choices=LINALG_CHOICES,
+                 help="the step's factorizations: MJX's (mjx) or written out (inline); auto, as a sweep: inline on a GPU")
   b.add_argument("--json", default=None, metavar="FILE")
   b.add_argument("--plot", default=None, metavar="PNG")
   b.set_defaults(fn=cmd_bench)

@@ -25,9 +25,9 @@ PROTOCOL_DEFAULTS = dict(settle_s=10.0, steps_after=30, horizon_s=22.0, chunk=25
                          solver="", eulerdamp=True,  # "": the MJCF's solver; "newton" or "cg"
                          converge_strikes=0,  # > 0: tolerated once this many heel strikes in a row are back on the steady gait
                          settle_device="default",  # "cpu": walk the gaits to steady state on the CPU (the GPU compiles meanwhile)
-                         linalg="mjx",  # "inline": the step's small factorizations written out (physics.LINALG)
+                         linalg="auto",  # "inline": the step's small factorizations written out; "mjx": MJX's; "auto": inline on a GPU
                          matmul_precision="default")  # "highest": float32 dots on GPUs (JAX's default there is TF32)
-LINALG = ("mjx", "inline")  # as physics.LINALG (spec reads no JAX)
+LINALG = ("auto", "mjx", "inline")  # physics.LINALG and "auto", which sweep.run resolves (spec reads no JAX)
 MATMUL_PRECISION = ("default", "highest")
 # `mjxwalk study` only: the unpushed walk each grid point's gait metrics come from.
 STUDY_DEFAULTS = dict(walk_s=20.0, steady_tol=0.05, converge_tol=0.02)

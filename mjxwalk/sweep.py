@@ -14,6 +14,7 @@ shell: every `chunk` finished cases written atomically, resumable, a progress li
 
 import collections
 import contextlib
+import dataclasses
 import functools
 import hashlib
 import json
@@ -31,7 +32,7 @@ from jax.sharding import Mesh, NamedSharding, PartitionSpec
 
 from mujoco import mjx
 
-from mjxwalk import aot, biped, rollout, spec as spec_mod, walk
+from mjxwalk import aot, biped, physics, rollout, spec as spec_mod, walk
 from mjxwalk._pytree import pytree_dataclass
 from mjxwalk.controller import ControllerParams, ControllerState
 
@@ -245,7 +246,9 @@ def _sharding(n_cases):
 def spec_hash(sp: spec_mod.SweepSpec) -> str:
   """Identifies a sweep's results: everything but `chunk` and `tail_chunk`, which set the batch
   layout only. Keys added since (converge_strikes, settle_device) count only when not at their
-  defaults, so older sweeps keep their hash."""
+  defaults, so older sweeps keep their hash. linalg "auto" counts as what it means here
+  (resolve_linalg): on the CPU the hash of MJX's own, as before "auto" was the default."""
+  sp = resolve_linalg(sp)
   later = dict(converge_strikes=0, settle_device="default", linalg="mjx", matmul_precision="default")
   layout = ("chunk", "tail_chunk")
   doc = {k: v for k, v in sp.to_dict().items() if k not in layout and not (k in later and v == later[k])}
@@ -345,9 +348,20 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
   it when it holds them for these shapes and this code, else traced and written there.
   Returns the manifest (status "share_done" for a process other than 0). Every program is traced
   under protocol.matmul_precision (jax.default_matmul_precision), in this thread and its jobs'.
+  protocol.linalg "auto" becomes what it means on this platform (resolve_linalg) before anything
+  else, so the manifest, the results' hash and the kept traces record what ran.
   """
+  sp = resolve_linalg(sp)
   with matmul_precision(sp.matmul_precision):
     return _run(sp, out, resume, weights, progress, model, stop_after_parts, process, traces)
+
+
+def resolve_linalg(sp: spec_mod.SweepSpec, platform: str = None) -> spec_mod.SweepSpec:
+  """sp with protocol.linalg "auto" replaced by physics.auto_linalg of platform (default: JAX's
+  default backend, where the kernel runs); other values are kept."""
+  if sp.linalg != "auto":
+    return sp
+  return dataclasses.replace(sp, linalg=physics.auto_linalg(platform or jax.default_backend()))
 
 
 def matmul_precision(name: str):

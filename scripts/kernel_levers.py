@@ -10,9 +10,9 @@ row also counts the compiled kernel's custom calls and fusions (`ops`).
 Set inline: s7's first two rows (the factorizations, TF32 dots), a short device call.
 Set rows (session 11): fewer constraint rows or another solver, each a model variant: the knees'
 end stops off (8 rows instead of 10; the arithmetic differs only where a knee passes its range),
-elliptic friction cones (3 rows a contact instead of 4; another friction model), the CG solver.
+elliptic friction cones (3 rows a contact instead of 4; another friction model), the CG solver. Set rows_inline: the shipped model, CG and the knees' stops off, written out.
 Set now: the shipped kernel alone (to compare XLA_FLAGS, which each row records, across processes).
-Usage: python scripts/kernel_levers.py OUT.json s5|s6|s7|inline|rows|now [batch ...] (default batches 16384 65536).
+Usage: python scripts/kernel_levers.py OUT.json s5|s6|s7|inline|rows|rows_inline|now [batch ...] (default batches 16384 65536).
 Prints one JSON line per measurement and writes them all to OUT.json after each."""
 import collections, contextlib, json, os, re, sys
 import jax, mujoco
@@ -42,6 +42,9 @@ SETS = dict(
         ("MJX's factorizations, float32 dots", None, unrolled, True, 1, "mjx", "highest")],
     rows=[("shipped (10 rows)", None, unrolled, True, 1), ("knee limits off (8 rows)", no_knee_limits, unrolled, True, 1),
           ("elliptic cones (8 rows)", elliptic, unrolled, True, 1), ("CG solver", cg, unrolled, True, 1)],
+    rows_inline=[("shipped, written out", None, unrolled, True, 1, "inline", None),
+                 ("CG solver, written out", cg, unrolled, True, 1, "inline", None),
+                 ("knee limits off, written out", no_knee_limits, unrolled, True, 1, "inline", None)],
     now=[("shipped", None, unrolled, True, 1)])
 SETS["inline"] = SETS["s7"][:2]
 ONLY = {"line search unrolled, scan unroll 2": {16384}}  # variants measured at these batches only (compile time)

@@ -8,7 +8,7 @@ from mjxwalk import biped, cli, spec, sweep
 cli.use_compilation_cache()
 
 config, over = sys.argv[1], sys.argv[2:]
-sp = spec.load(config, dict(spec.protocol_override(o) for o in over))
+sp = sweep.resolve_linalg(spec.load(config, dict(spec.protocol_override(o) for o in over)))
 m = biped.load_model(**sp.solver_options())
 ix = biped.Index.of(m)
 gp, plist = sweep.gait_params(sp)

@@ -45,3 +45,4 @@ def test_run_emits_after_each_measurement(monkeypatch):
   assert len(seen) >= 2 and seen[-1]["rows"][0]["batch"] == 4
   assert doc["ratio"] == doc["best_env_steps_per_s"] / doc["baseline_steps_per_s"]
   assert doc["best_batch"] == 4 and doc["best_env_steps_per_s"] > 0
+  assert doc["linalg"] == "mjx"  # the default, "auto", on the CPU (as a sweep's)

@@ -46,7 +46,7 @@ def test_fig3_is_paper_protocol():
     (with_grid(force_N="ten"), "grid.force_N must be a number, got 'ten'"),
     ({**base(), "protocol": {"steps_after": 2.5}}, "protocol.steps_after must be an integer"),
     ({**base(), "protocol": {"tail_chunk": -8}}, "protocol.tail_chunk must be >= 0, got -8"),
-    ({**base(), "protocol": {"linalg": "lu"}}, "protocol.linalg value 'lu' is not allowed; allowed: mjx, inline"),
+    ({**base(), "protocol": {"linalg": "lu"}}, "protocol.linalg value 'lu' is not allowed; allowed: auto, mjx, inline"),
     ({**base(), "protocol": {"matmul_precision": "tf32"}},
      "protocol.matmul_precision value 'tf32' is not allowed; allowed: default, highest"),
     (with_grid(force_N={"start": 0.0, "stop": 5.0, "step": -0.5}), "grid.force_N.step must be > 0, got -0.5"),

@@ -92,6 +92,8 @@ def test_linalg_and_precision_levers(full_run, tmp_path):
       assert sweep.spec_hash(spec.load(os.path.join(ROOT, "sweeps", f"{name}.toml"))) == json.load(f)["spec_hash"]
   sp = spec.load(TINY, dict(linalg="inline", matmul_precision="highest"))
   assert sweep.spec_hash(sp) != sweep.spec_hash(spec.load(TINY))
+  with open(os.path.join(full_run, "manifest.json")) as f:
+    assert json.load(f)["spec"]["linalg"] == "mjx"  # the default, "auto", as it ran on the CPU
   sweep.run(sp, str(tmp_path), progress=False)
   a = sweep.read_results_csv(os.path.join(full_run, "results.csv"))
   b = sweep.read_results_csv(os.path.join(tmp_path, "results.csv"))
@@ -105,6 +107,18 @@ def test_linalg_and_precision_levers(full_run, tmp_path):
   with sweep.matmul_precision("highest"):
     assert "HIGHEST" in sweep._Job(dot).result()
   assert "HIGHEST" not in sweep._Job(dot).result()
+
+
+def test_auto_linalg_is_inline_on_a_gpu_only():
+  """protocol.linalg "auto" (the default) becomes "inline" on a GPU, "mjx" elsewhere; the values
+  named in a config are kept. The hash of "auto" on the CPU is that of "mjx"."""
+  tiny = spec.load(TINY)
+  assert tiny.linalg == "auto"
+  assert sweep.resolve_linalg(tiny, "gpu").linalg == "inline"
+  assert sweep.resolve_linalg(tiny, "cpu").linalg == "mjx"
+  for named in ("mjx", "inline"):
+    assert sweep.resolve_linalg(spec.load(TINY, dict(linalg=named)), "gpu").linalg == named
+  assert sweep.spec_hash(tiny) == sweep.spec_hash(spec.load(TINY, dict(linalg="mjx")))
 
 
 def test_traced_programs_from_the_folder_give_the_same_results(full_run, tmp_path):

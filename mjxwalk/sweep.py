@@ -28,7 +28,7 @@ import time
 import jax
 import jax.numpy as jnp
 import numpy as np
-from jax.sharding import Mesh, NamedSharding, PartitionSpec
+from jax.sharding import Mesh, NamedSharding, PartitionSpec, SingleDeviceSharding
 
 from mujoco import mjx
 
@@ -237,8 +237,20 @@ def gait_starts(m, plist):
 # ----------------------------------------------------------------------------- shell
 
 
-def _sharding(n_cases):
-  devs = jax.local_devices()
+def _sharding(n_cases, devs=None, plain=None):
+  """(the cases' layout, the replicated layout, the device count) over devs (the local devices).
+
+  plain: both layouts are devs[0]'s, with no mesh; by default only for a single GPU. A mesh's
+  axis is part of every traced value's type, so on a mesh the stream's kernel traces MJX's step
+  anew instead of reusing the CPU settle's trace (physics.step's jit cache): 2.5 s of Python on
+  the H200 host, cold (README, Speed, session 11). On the CPU the mesh is kept: there the
+  kernel's compile, started earlier, competed with the settle's on 2 cores (session 10)."""
+  devs = jax.local_devices() if devs is None else list(devs)
+  if plain is None:
+    plain = len(devs) == 1 and devs[0].platform == "gpu"
+  if plain:
+    one = SingleDeviceSharding(devs[0])
+    return one, one, 1
   mesh = Mesh(np.array(devs), ("cases",))
   return NamedSharding(mesh, PartitionSpec("cases")), NamedSharding(mesh, PartitionSpec()), len(devs)
 

@@ -410,3 +410,49 @@ def test_figures_from_a_sweep_folder_and_its_gzipped_copy(full_run, tmp_path):
     out = tmp_path / f"{kind}_{os.path.basename(folder)}.png"
     assert cli.main(["figure", kind, folder, "--out", str(out)]) == 0
     assert out.stat().st_size > 10_000 and out.with_suffix(".pdf").exists()
+
+
+def test_plain_one_device_layout_reuses_the_settles_trace_of_the_step(tmp_path, monkeypatch):
+  """The layout a single GPU gets (sweep._sharding plain: that device's, no mesh): the stream's
+  kernel takes MJX's step as the CPU settle traced it, so physics.forward runs in Python once, not
+  again for the kernel (on a mesh, every traced value's type carries the mesh's axis); the CPU
+  keeps the mesh. Solver settings no other test uses, so no earlier trace is hit."""
+  from mjxwalk import biped, physics
+  cfg = tmp_path / "t.toml"
+  cfg.write_text(open(TINY).read().replace(
+      "[protocol]", '[protocol]\nsettle_device = "cpu"\nsolver_iterations = 3\nls_iterations = 3'))
+  sp = sweep.resolve_linalg(spec.load(str(cfg)))
+  calls = []
+  forward = physics.forward
+  monkeypatch.setattr(physics, "forward", lambda m, d, linalg="mjx": calls.append(1) or forward(m, d, linalg))
+  m = biped.load_model(**sp.solver_options())
+  ix = biped.Index.of(m)
+  gp, plist = sweep.gait_params(sp)
+  mx, args, steps = sweep.settle_inputs(sp, m, gp, plist)
+  settle = aot.trace(sweep.settle_gaits, args, {1: ix, 6: steps[0], 7: steps[1], 8: steps[2]})
+  assert len(calls) == 1
+  assert isinstance(sweep._sharding(8)[0], jax.sharding.NamedSharding)  # the CPU: a mesh
+  case_sh, repl, n_dev = sweep._sharding(8, plain=True)
+  assert n_dev == 1 and isinstance(case_sh, jax.sharding.SingleDeviceSharding)
+  shapes = settle.out_info
+  snaps = jax.device_put(jax.tree.map(lambda a: np.zeros(a.shape, a.dtype),
+                                      sweep.Snapshots(*shapes[1:3], shapes[4])), repl)
+  col = lambda dt: jax.device_put(np.zeros(8, dt), case_sh)
+  slots = sweep.refill(snaps, sweep._empty_slots(snaps, 8, lambda a: jax.device_put(a, case_sh)), col(bool),
+                       col(np.int32), col(np.int32), col(np.int32), col(np.float32), col(np.float32),
+                       jnp.int32(4), jnp.int32(0))
+  aot.trace(sweep.advance, (jax.device_put(mx, repl), jax.device_put(gp, repl), slots), {1: ix, 4: 500, "linalg": sp.linalg})
+  assert len(calls) == 1
+
+
+def test_plain_one_device_layout_gives_the_same_results(full_run, tmp_path, monkeypatch):
+  """A sweep on the plain one-device layout (what a single GPU runs), its tail on fewer slots and
+  its programs kept (exported, then compiled from the export, as a later run's load is), ends as
+  on the CPU's mesh."""
+  plain = sweep._sharding
+  monkeypatch.setattr(sweep, "_sharding", lambda n, devs=None, plain_=None: plain(n, devs, True))
+  aot._MEMO.clear()
+  man = sweep.run(spec.load(TINY, dict(tail_chunk=4)), str(tmp_path / "run"), progress=False,
+                  traces=str(tmp_path / "traces"))
+  assert outcomes(tmp_path / "run") == outcomes(full_run)
+  assert man["timings"]["tail_slots"] == 4 and len(os.listdir(tmp_path / "traces")) == 3

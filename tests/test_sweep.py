@@ -82,21 +82,38 @@ def test_tail_on_fewer_slots_is_identical(full_run, tmp_path):
     assert man["timings"]["slot_steps"] < json.load(f)["timings"]["slot_steps"]
 
 
-def test_linalg_and_precision_levers(full_run, tmp_path):
-  """protocol.linalg = "inline" reaches the settle and the kernel (the step's factorizations
-  written out: another rounding, so fall times move by a few ticks) and gives the same outcomes
-  on this grid; matmul_precision reaches the programs traced in the sweep's threads too. Neither
-  changes the identity of results run without them (the committed runs' spec_hash)."""
+def test_gpu_levers_and_layout(full_run, tmp_path, monkeypatch):
+  """What a single-GPU sweep runs, on the CPU: protocol.linalg = "inline" reaches the settle and
+  the kernel (the step's factorizations written out: another rounding, so fall times move by a
+  few ticks) and gives the same outcomes on this grid; matmul_precision reaches the programs
+  traced in the sweep's threads. Neither changes the identity of results run without them (the
+  committed runs' spec_hash). The layout a single GPU gets (sweep._sharding plain: that device's,
+  no mesh; the CPU keeps its mesh): with the settle on the CPU, the stream's kernels (the tail's
+  too, its programs kept) take MJX's step as the settle traced it, so physics.forward runs in
+  Python once in the whole sweep; on a mesh every traced value's type carries the mesh's axis,
+  and the kernel traced the step anew."""
+  from mjxwalk import physics
   for name in ("quick", "fig3"):
     with open(os.path.join(ROOT, "figures", name, "manifest.json")) as f:
       assert sweep.spec_hash(spec.load(os.path.join(ROOT, "sweeps", f"{name}.toml"))) == json.load(f)["spec_hash"]
-  sp = spec.load(TINY, dict(linalg="inline", matmul_precision="highest"))
+  sp = spec.load(TINY, dict(linalg="inline", matmul_precision="highest", settle_device="cpu", tail_chunk=4))
   assert sweep.spec_hash(sp) != sweep.spec_hash(spec.load(TINY))
   with open(os.path.join(full_run, "manifest.json")) as f:
     assert json.load(f)["spec"]["linalg"] == "mjx"  # the default, "auto", as it ran on the CPU
-  sweep.run(sp, str(tmp_path), progress=False)
+  assert isinstance(sweep._sharding(8)[0], jax.sharding.NamedSharding)  # the CPU: a mesh
+  case_sh, _, n_dev = sweep._sharding(8, plain=True)
+  assert n_dev == 1 and isinstance(case_sh, jax.sharding.SingleDeviceSharding)
+  plain = sweep._sharding
+  monkeypatch.setattr(sweep, "_sharding", lambda n, devs=None, plain_=None: plain(n, devs, True))
+  calls = []
+  forward = physics.forward
+  monkeypatch.setattr(physics, "forward", lambda m, d, linalg="mjx": calls.append(1) or forward(m, d, linalg))
+  aot._MEMO.clear()
+  sweep.run(sp, str(tmp_path / "run"), progress=False, traces=str(tmp_path / "traces"))
+  assert len(calls) == 1  # no other test traces the step with these settings
+  assert len(os.listdir(tmp_path / "traces")) == 3  # the settle, the kernel and the tail's, kept
   a = sweep.read_results_csv(os.path.join(full_run, "results.csv"))
-  b = sweep.read_results_csv(os.path.join(tmp_path, "results.csv"))
+  b = sweep.read_results_csv(os.path.join(tmp_path / "run", "results.csv"))
   for k in ("status", "steps_after", "fall_cause"):
     np.testing.assert_array_equal(a[k], b[k])
   fell = a["status"] == "fell"
@@ -410,49 +427,3 @@ def test_figures_from_a_sweep_folder_and_its_gzipped_copy(full_run, tmp_path):
     out = tmp_path / f"{kind}_{os.path.basename(folder)}.png"
     assert cli.main(["figure", kind, folder, "--out", str(out)]) == 0
     assert out.stat().st_size > 10_000 and out.with_suffix(".pdf").exists()
-
-
-def test_plain_one_device_layout_reuses_the_settles_trace_of_the_step(tmp_path, monkeypatch):
-  """The layout a single GPU gets (sweep._sharding plain: that device's, no mesh): the stream's
-  kernel takes MJX's step as the CPU settle traced it, so physics.forward runs in Python once, not
-  again for the kernel (on a mesh, every traced value's type carries the mesh's axis); the CPU
-  keeps the mesh. Solver settings no other test uses, so no earlier trace is hit."""
-  from mjxwalk import biped, physics
-  cfg = tmp_path / "t.toml"
-  cfg.write_text(open(TINY).read().replace(
-      "[protocol]", '[protocol]\nsettle_device = "cpu"\nsolver_iterations = 3\nls_iterations = 3'))
-  sp = sweep.resolve_linalg(spec.load(str(cfg)))
-  calls = []
-  forward = physics.forward
-  monkeypatch.setattr(physics, "forward", lambda m, d, linalg="mjx": calls.append(1) or forward(m, d, linalg))
-  m = biped.load_model(**sp.solver_options())
-  ix = biped.Index.of(m)
-  gp, plist = sweep.gait_params(sp)
-  mx, args, steps = sweep.settle_inputs(sp, m, gp, plist)
-  settle = aot.trace(sweep.settle_gaits, args, {1: ix, 6: steps[0], 7: steps[1], 8: steps[2]})
-  assert len(calls) == 1
-  assert isinstance(sweep._sharding(8)[0], jax.sharding.NamedSharding)  # the CPU: a mesh
-  case_sh, repl, n_dev = sweep._sharding(8, plain=True)
-  assert n_dev == 1 and isinstance(case_sh, jax.sharding.SingleDeviceSharding)
-  shapes = settle.out_info
-  snaps = jax.device_put(jax.tree.map(lambda a: np.zeros(a.shape, a.dtype),
-                                      sweep.Snapshots(*shapes[1:3], shapes[4])), repl)
-  col = lambda dt: jax.device_put(np.zeros(8, dt), case_sh)
-  slots = sweep.refill(snaps, sweep._empty_slots(snaps, 8, lambda a: jax.device_put(a, case_sh)), col(bool),
-                       col(np.int32), col(np.int32), col(np.int32), col(np.float32), col(np.float32),
-                       jnp.int32(4), jnp.int32(0))
-  aot.trace(sweep.advance, (jax.device_put(mx, repl), jax.device_put(gp, repl), slots), {1: ix, 4: 500, "linalg": sp.linalg})
-  assert len(calls) == 1
-
-
-def test_plain_one_device_layout_gives_the_same_results(full_run, tmp_path, monkeypatch):
-  """A sweep on the plain one-device layout (what a single GPU runs), its tail on fewer slots and
-  its programs kept (exported, then compiled from the export, as a later run's load is), ends as
-  on the CPU's mesh."""
-  plain = sweep._sharding
-  monkeypatch.setattr(sweep, "_sharding", lambda n, devs=None, plain_=None: plain(n, devs, True))
-  aot._MEMO.clear()
-  man = sweep.run(spec.load(TINY, dict(tail_chunk=4)), str(tmp_path / "run"), progress=False,
-                  traces=str(tmp_path / "traces"))
-  assert outcomes(tmp_path / "run") == outcomes(full_run)
-  assert man["timings"]["tail_slots"] == 4 and len(os.listdir(tmp_path / "traces")) == 3

@@ -234,8 +234,7 @@ def run(batches, window_steps=1000, windows=3, baseline_seconds=10.0, procs=None
   document; emit(doc), if given, gets it after every measurement, so a run stopped part way (a
   time limit) keeps what it measured."""
   opts = opts or {}
-  if linalg == "auto":
-    linalg = physics.auto_linalg(jax.default_backend())
+  linalg = physics.resolve_linalg(linalg)
   doc = dict(device=sweep.device_name(), solver=variant_name(opts), linalg=linalg, window_steps=window_steps, rows=[],
              best_env_steps_per_s=None, best_batch=None, variants=[], baseline=None, baseline_steps_per_s=None,
              ratio=None, versions=sweep._versions())

@@ -51,11 +51,14 @@ DENSE_MAX = 16  # dense factorizations up to this many dofs are written out (O(n
 LINALG = ("mjx", "inline")  # physics.step's linalg: MJX's cho_factor / cho_solve, or written out
 
 
-def auto_linalg(platform: str) -> str:
-  """The linalg a sweep's "auto" means on a JAX platform: written out ("inline") on a GPU, where
-  it makes the kernel 1.6x faster (37.3 M against 23.4 M env-steps/s at 65,536 slots on an H200;
-  README, Speed), MJX's own elsewhere (on the CPU the two run at the same speed)."""
-  return "inline" if platform == "gpu" else "mjx"
+def resolve_linalg(linalg: str, platform: str = None) -> str:
+  """A LINALG value for linalg, "auto" or one of LINALG (kept). "auto" is written out ("inline")
+  on a GPU, where it makes the kernel 1.6x faster (37.3 M against 23.4 M env-steps/s at 65,536
+  slots on an H200; README, Speed), MJX's own elsewhere (on the CPU the two run at the same
+  speed). platform: a JAX platform name, default JAX's default backend."""
+  if linalg != "auto":
+    return linalg
+  return "inline" if (platform or jax.default_backend()) == "gpu" else "mjx"
 
 
 def cho_factor(a: jax.Array) -> jax.Array:

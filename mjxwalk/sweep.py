@@ -369,11 +369,9 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
 
 
 def resolve_linalg(sp: spec_mod.SweepSpec, platform: str = None) -> spec_mod.SweepSpec:
-  """sp with protocol.linalg "auto" replaced by physics.auto_linalg of platform (default: JAX's
-  default backend, where the kernel runs); other values are kept."""
-  if sp.linalg != "auto":
-    return sp
-  return dataclasses.replace(sp, linalg=physics.auto_linalg(platform or jax.default_backend()))
+  """sp with protocol.linalg "auto" replaced by what it means on platform (physics.resolve_linalg;
+  default: JAX's default backend, where the kernel runs); other values are kept."""
+  return dataclasses.replace(sp, linalg=physics.resolve_linalg(sp.linalg, platform))
 
 
 def matmul_precision(name: str):

@@ -10,7 +10,8 @@ row also counts the compiled kernel's custom calls and fusions (`ops`).
 Set inline: s7's first two rows (the factorizations, TF32 dots), a short device call.
 Set rows (session 11): fewer constraint rows or another solver, each a model variant: the knees'
 end stops off (8 rows instead of 10; the arithmetic differs only where a knee passes its range),
-elliptic friction cones (3 rows a contact instead of 4; another friction model), the CG solver. Set rows_inline: the shipped model, CG and the knees' stops off, written out.
+elliptic friction cones (3 rows a contact instead of 4; another friction model), the CG solver.
+Set rows_inline: the shipped model, CG and the knees' stops off, each written out.
 Set now: the shipped kernel alone (to compare XLA_FLAGS, which each row records, across processes).
 Usage: python scripts/kernel_levers.py OUT.json s5|s6|s7|inline|rows|rows_inline|now [batch ...] (default batches 16384 65536).
 Prints one JSON line per measurement and writes them all to OUT.json after each."""

@@ -63,7 +63,7 @@ def key(fn, static: dict, in_tree, leaves) -> str:
                repr((jax.config.jax_enable_x64, jax.config.jax_default_matmul_precision))):
     h.update(repr(part).encode())
   h.update(repr(_tree_signature(in_tree)).encode())
-  devices = {d for a in leaves for d in a.devices()}
+  devices = {d for a in leaves for d in a.sharding.device_set}
   h.update(repr((len(devices), sorted({(d.platform, d.device_kind) for d in devices}))).encode())
   for a in leaves:
     h.update(repr((np.shape(a), str(a.dtype), repr(a.sharding))).encode())
@@ -105,7 +105,7 @@ def trace(fn, args: tuple, static: dict, folder: str = None) -> Program:
   full = lambda dyn: [pos[i] if i in pos else next(dyn) for i in range(len(args) + len(pos))]  # fn's positional args
   by_jit = lambda: _jit_program(fn, full(iter(args)), kw)
   leaves, in_tree = jax.tree.flatten(tuple(args))
-  devices = {d for a in leaves for d in a.devices()}
+  devices = {d for a in leaves for d in a.sharding.device_set}
   try:
     name = folder and f"{fn.__name__}-{key(fn, {str(k): v for k, v in static.items()}, in_tree, leaves)}.jaxexport"
   except ValueError:  # nothing to key it by: traced as without a folder

@@ -617,25 +617,33 @@ def tail_size(chunk, tail_chunk, n_dev=1):
 
 
 def _precompile(mx, ix, gp, snaps_shape: Snapshots, n_slots, win, repl, case_sh, sp, traces=None, traced_then=None):
-  """Compiles refill and advance for the stream's shapes and layouts from stand-in inputs
-  (zeros shaped like the snapshots), so that the stream's calls find them compiled; advance's
-  trace from the folder traces when it is there (aot.trace). Calls traced_then() once advance
-  is traced (before its compile). Returns (the seconds each part took, the kernel: (mx, gp,
-  slots) -> slots a window later)."""
+  """Compiles refill and advance for the stream's shapes and layouts, so that the stream's calls
+  find them compiled: advance traced on the slots' shapes (refill's, laid out over case_sh),
+  from the folder traces when it is there (aot.trace), then compiled while refill compiles and
+  runs once, in a thread, on stand-in inputs (zeros shaped like the snapshots). Calls
+  traced_then() once advance is traced (before its compile). Returns (the seconds each part
+  took, the kernel: (mx, gp, slots) -> slots a window later)."""
   t0 = time.perf_counter()
   snaps = jax.device_put(jax.tree.map(lambda a: np.zeros(a.shape, a.dtype), snaps_shape), repl)
   put = lambda a: jax.device_put(jnp.asarray(a), case_sh)
   col = lambda dt: put(np.zeros(n_slots, dt))
-  slots = refill(snaps, _empty_slots(snaps, n_slots, put), col(bool), col(np.int32), col(np.int32), col(np.int32),
-                 col(np.float32), col(np.float32), jnp.int32(sp.steps_after), jnp.int32(sp.converge_strikes))
+  fill = lambda: refill(snaps, _empty_slots(snaps, n_slots, put), col(bool), col(np.int32), col(np.int32),
+                        col(np.int32), col(np.float32), col(np.float32), jnp.int32(sp.steps_after),
+                        jnp.int32(sp.converge_strikes))
+  # laid out as refill lays them out (an empty leaf, such as a Data field of size 0, replicated)
+  slots = jax.tree.map(lambda a: jax.ShapeDtypeStruct(a.shape, a.dtype, sharding=case_sh if a.size else repl),
+                       jax.eval_shape(fill))
   t1 = time.perf_counter()
   prog = aot.trace(advance, (mx, gp, slots), {1: ix, 4: win, "linalg": sp.linalg}, traces)
   t2 = time.perf_counter()
   if traced_then is not None:
     traced_then()
+  filled = _Job(lambda: (jax.block_until_ready(fill()), time.perf_counter())[1])
   compiled = prog.compile()
-  times = dict(refill_compile_s=t1 - t0, advance_trace_s=t2 - t1, advance_compile_s=time.perf_counter() - t2,
-               advance_loaded=prog.hit)
+  t3 = time.perf_counter()
+  t_fill = filled.result()
+  times = dict(slots_trace_s=t1 - t0, advance_trace_s=t2 - t1, advance_compile_s=t3 - t2,
+               refill_compile_s=t_fill - t2, refill_wait_s=time.perf_counter() - t3, advance_loaded=prog.hit)
   return times, compiled
 
 

@@ -223,16 +223,23 @@ def test_diverged_case_is_recorded_and_isolated(full_run, tmp_path):
 
 def test_four_devices_give_the_same_results(full_run, tmp_path):
   """The batch sharded over 4 forced CPU devices gives the results of 1 device, and so does its
-  tail gathered into fewer slots (tail_chunk; the second such run finds the tail compiled)."""
+  tail gathered into fewer slots (tail_chunk; the second such run finds the tail compiled). The
+  kernel was compiled for the slots' layout: no call copies a slot array to another layout."""
   env = dict(os.environ, XLA_FLAGS="--xla_force_host_platform_device_count=4", JAX_PLATFORMS="cpu")
-  code = ("import json, sys; from mjxwalk import spec, sweep; import jax; assert len(jax.devices()) == 4\n"
+  code = ("import json, sys; from mjxwalk import aot, spec, sweep; import jax; assert len(jax.devices()) == 4\n"
+          "moved, laid = [], aot.laid_out\n"
+          "def counted(c):\n"
+          "  want, call = jax.tree.leaves(c.input_shardings[0], is_leaf=lambda w: w is None), laid(c)\n"
+          "  return lambda *a: moved.extend(x.shape for x, w in zip(jax.tree.leaves(a), want)\n"
+          "                                 if w is not None and x.size and x.sharding != w) or call(*a)\n"
+          "aot.laid_out = counted\n"
           f"m = sweep.run(spec.load({TINY!r}), {str(tmp_path / 'all')!r}, progress=False); print(m['devices'])\n"
           "for k in range(2):\n"
           f"  m = sweep.run(spec.load({TINY!r}, dict(tail_chunk=4)), {str(tmp_path)!r} + f'/tail{{k}}', progress=False)\n"
-          "print([row[0] for row in m['timings']['window_log']['rows']][-1])")
+          "print([row[0] for row in m['timings']['window_log']['rows']][-1]); print(moved)")
   r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=900)
   assert r.returncode == 0, r.stderr[-3000:]
-  assert r.stdout.strip().splitlines()[-2:] == ["4", "4"]  # devices; the tail's slots at the end
+  assert r.stdout.strip().splitlines()[-3:] == ["4", "4", "[]"]  # devices; the tail's slots; no copies
   for run in ("all", "tail0", "tail1"):
     assert outcomes(tmp_path / run) == outcomes(full_run)
 

@@ -96,10 +96,11 @@ def _by_content(x):
 
 
 def trace(fn, args: tuple, static: dict, folder: str = None) -> Program:
-  """fn (a jitted function) traced on args, its static arguments given by position in static
-  ({position: value}, or a name: value for keyword ones); from folder when it holds the same
-  trace (see the module's docstring), else traced and written there. The program's compile()
-  takes args without the static ones, as a compiled jit does."""
+  """fn (a jitted function) traced on args (arrays, or jax.ShapeDtypeStructs with their
+  shardings), its static arguments given by position in static ({position: value}, or a
+  name: value for keyword ones); from folder when it holds the same trace (see the module's
+  docstring), else traced and written there. The program's compile() takes args without the
+  static ones, as a compiled jit does."""
   pos = {k: v for k, v in static.items() if isinstance(k, int)}
   kw = {k: v for k, v in static.items() if not isinstance(k, int)}
   full = lambda dyn: [pos[i] if i in pos else next(dyn) for i in range(len(args) + len(pos))]  # fn's positional args

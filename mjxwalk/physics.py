@@ -161,7 +161,9 @@ def solve(m: mjx.Model, d: mjx.Data, linalg: str = "mjx") -> mjx.Data:
   """mjx_solver.solve with its iteration loop unrolled into opt.iterations masked turns, and
   each line search into opt.ls_iterations masked turns."""
   iters = int(m.opt.iterations)
-  if iters > UNROLL_MAX or iters == 1:  # MJX's own (it has no loop at one iteration)
+  # MJX's own above UNROLL_MAX, and at one iteration (no loop to unroll) unless its Newton step's
+  # factorization is to be written out (MJX's would call cuSOLVER again)
+  if iters > UNROLL_MAX or (iters == 1 and not _written_out(m, linalg)):
     return mjx_solver.solve(m, d)
 
   def cond(ctx):  # mjx_solver.solve's loop condition

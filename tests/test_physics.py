@@ -30,11 +30,18 @@ def _states(m):
 one = lambda d: jax.tree.map(lambda x: x[0], d)  # the first state of a batch
 
 
-@pytest.mark.parametrize("linalg", physics.LINALG)
-def test_unrolled_solver_matches_mjx_loop(linalg):
-  """mjx.step against physics.step, with MJX's factorizations and with them written out."""
-  m = biped.load_model(iterations=3, ls_iterations=4)
-  mx, d0 = _states(m)
+@pytest.fixture(scope="module")
+def states3():
+  """_states of the model at 3 iterations / 4 line-search (the start states of the test below)."""
+  return _states(biped.load_model(iterations=3, ls_iterations=4))[1]
+
+
+@pytest.mark.parametrize("linalg, iterations", [(linalg, 3) for linalg in physics.LINALG] + [("inline", 1)])
+def test_unrolled_solver_matches_mjx_loop(linalg, iterations, states3):
+  """mjx.step against physics.step, with MJX's factorizations and with them written out (at one
+  iteration too, where there is no loop to unroll but the Newton step's factorization)."""
+  m = biped.load_model(iterations=iterations, ls_iterations=4)
+  mx, d0 = rollout.put_model(m), states3
   dist = jax.jit(jax.vmap(mjx.forward, in_axes=(None, 0)))(mx, d0)._impl.contact.dist
   assert bool(jnp.any(dist[0] < 0)) and not bool(jnp.any(dist[1] < 0))  # on the floor; in the air
 
@@ -53,11 +60,11 @@ def test_unrolled_solver_matches_mjx_loop(linalg):
   np.testing.assert_allclose(b.qfrc_constraint, a.qfrc_constraint, atol=1e-2)
 
 
-def test_many_iterations_keep_mjx_loop():
+def test_many_iterations_keep_mjx_loop(states3):
   """Above UNROLL_MAX iterations physics.solve is MJX's own (the same program)."""
   m = biped.load_model()
   assert m.opt.iterations > physics.UNROLL_MAX
-  mx, d0 = _states(m)
+  mx, d0 = rollout.put_model(m), states3
   a = jax.jit(mjx.step)(mx, one(d0))
   b = jax.jit(physics.step)(mx, one(d0))
   np.testing.assert_array_equal(np.asarray(a.qvel), np.asarray(b.qvel))

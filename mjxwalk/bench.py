@@ -44,7 +44,7 @@ def kernel_inputs(setup, batch: int):
   """(mx, ix, gait params, slots) for `sweep.advance` at a batch (rounded up to the devices),
   every slot pushed differently and none ever finishing."""
   mx, ix, gp, snaps = setup
-  sh, repl, n_dev = sweep._sharding(batch)
+  sh, repl, n_dev = sweep._sharding()
   batch = int(np.ceil(batch / n_dev) * n_dev)
   put = lambda a: jax.device_put(jnp.asarray(a), sh)
   mx, gp, snaps = jax.device_put((mx, gp, snaps), repl)

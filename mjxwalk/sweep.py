@@ -237,7 +237,7 @@ def gait_starts(m, plist):
 # ----------------------------------------------------------------------------- shell
 
 
-def _sharding(n_cases, devs=None, plain=None):
+def _sharding(devs=None, plain=None):
   """(the cases' layout, the replicated layout, the device count) over devs (the local devices).
 
   plain: both layouts are devs[0]'s, with no mesh; by default only for a single GPU. A mesh's
@@ -407,7 +407,7 @@ def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, t
   gp, plist = gait_params(sp, weights)
   cases = case_table(sp)
   n_cases = cases["force"].size
-  case_sh, repl, n_dev = _sharding(n_cases)
+  case_sh, repl, n_dev = _sharding()
   chunk = int(np.ceil(sp.chunk / n_dev) * n_dev)
   manifest = dict(spec=sp.to_dict(), spec_hash=h, versions=_versions(), device=device_name(), devices=n_dev,
                   git_revision=_git_revision(), cases=int(n_cases), chunk=chunk, processes=p_count,

@@ -44,7 +44,7 @@ if mode == "single":
   from jax.sharding import SingleDeviceSharding
   assert len(jax.local_devices()) == 1, "mode single: one device only"
   one = SingleDeviceSharding(jax.local_devices()[0])
-  sweep._sharding = lambda n_cases: (one, one, 1)
+  sweep._sharding = lambda devs=None, plain=None: (one, one, 1)
 cli.main(["sweep", config, "--out", out, "--quiet"] + [a for kv in proto for a in ("--protocol", kv)])
 m = json.load(open(out + "/manifest.json"))
 t = m["timings"]

@@ -32,7 +32,7 @@ one = lambda d: jax.tree.map(lambda x: x[0], d)  # the first state of a batch
 
 @pytest.fixture(scope="module")
 def states3():
-  """_states of the model at 3 iterations / 4 line-search (the start states of the test below)."""
+  """_states of the model at 3 iterations / 4 line-search (the start states of the tests below)."""
   return _states(biped.load_model(iterations=3, ls_iterations=4))[1]
 
 

@@ -100,11 +100,11 @@ def test_gpu_levers_and_layout(full_run, tmp_path, monkeypatch):
   assert sweep.spec_hash(sp) != sweep.spec_hash(spec.load(TINY))
   with open(os.path.join(full_run, "manifest.json")) as f:
     assert json.load(f)["spec"]["linalg"] == "mjx"  # the default, "auto", as it ran on the CPU
-  assert isinstance(sweep._sharding(8)[0], jax.sharding.NamedSharding)  # the CPU: a mesh
-  case_sh, _, n_dev = sweep._sharding(8, plain=True)
+  assert isinstance(sweep._sharding()[0], jax.sharding.NamedSharding)  # the CPU: a mesh
+  case_sh, _, n_dev = sweep._sharding(plain=True)
   assert n_dev == 1 and isinstance(case_sh, jax.sharding.SingleDeviceSharding)
   plain = sweep._sharding
-  monkeypatch.setattr(sweep, "_sharding", lambda n, devs=None, plain_=None: plain(n, devs, True))
+  monkeypatch.setattr(sweep, "_sharding", lambda devs=None, plain_=None: plain(devs, True))
   calls = []
   forward = physics.forward
   monkeypatch.setattr(physics, "forward", lambda m, d, linalg="mjx": calls.append(1) or forward(m, d, linalg))

@@ -415,30 +415,30 @@ def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, t
   if lead:
     analysis.write_json(man_path, manifest)
 
-  # Steady gaits and snapshots, all gaits vmapped in one program, compiled and run in a thread
-  # (on the sweep's device, or the CPU) while this one compiles the stream's kernels.
+  # Steady gaits and snapshots, all gaits vmapped in one program (on the sweep's device, or the
+  # CPU), traced, compiled and run in a thread once the stream's kernel is traced: its shapes are
+  # known without it (snapshot_shapes), so its trace (Python) overlaps the kernel's XLA compile.
   t0 = time.perf_counter()
   mx, args, steps = settle_inputs(sp, m, gp, plist)
-  t_tr = time.perf_counter()
-  # its shapes size the kernels below; the static arguments are compiled in
-  settle_prog = aot.trace(settle_gaits, args, {1: ix, 6: steps[0], 7: steps[1], 8: steps[2]}, traces)
-  settled = _Job(lambda: settle_prog.compile()(*args)).result
-  t_c = time.perf_counter()
-  shapes = settle_prog.out_info
-  pre_args = (jax.device_put(mx, repl), ix, jax.device_put(gp, repl), Snapshots(*shapes[1:3], shapes[4]))
+  snaps_shape = snapshot_shapes(ix, args)
+  pre_args = (jax.device_put(mx, repl), ix, jax.device_put(gp, repl), snaps_shape)
   win_steps = int(round(sp.window_s / m.opt.timestep))
-  # The tail's program (fewer slots) traces once the stream's is traced, and compiles in a thread.
+  # The tail's program (fewer slots) traces once the settle is traced, and compiles in a thread.
   tail = tail_size(chunk, sp.tail_chunk, n_dev)
-  tail_job = []
-  start_tail = lambda: tail_job.append(_Job(_precompile, *pre_args, tail, win_steps, repl, case_sh, sp, traces))
-  pre, kernel = _precompile(*pre_args, chunk, win_steps, repl, case_sh, sp, traces,
-                            traced_then=start_tail if tail else None)
+  jobs = {}
+  start_tail = lambda: jobs.setdefault("tail", _Job(_precompile, *pre_args, tail, win_steps, repl, case_sh, sp, traces))
+  start_settle = lambda: jobs.setdefault("settle", _Job(_settle_job, args, ix, steps, traces,
+                                                        start_tail if tail else None))
+  t_tr = time.perf_counter()
+  pre, kernel = _precompile(*pre_args, chunk, win_steps, repl, case_sh, sp, traces, traced_then=start_settle)
   t_w = time.perf_counter()
-  manifest["timings"].update(setup_s=t_tr - t0, settle_trace_s=t_c - t_tr, precompile_s=t_w - t_c, **pre)
+  manifest["timings"].update(setup_s=t_tr - t0, precompile_s=t_w - t_tr, **pre)
+  (ok, snap_cs, snap_d, visited, ref, _), settle_times = jobs["settle"].result()
+  settle_loaded = settle_times.pop("settle_loaded")
+  manifest["timings"].update(settle_times, settle_wait_s=time.perf_counter() - t_w)
   if traces is not None:
-    manifest["timings"]["traces_loaded"] = dict(settle=settle_prog.hit, kernel=pre["advance_loaded"])
-  ok, snap_cs, snap_d, visited, ref, _ = settled()
-  manifest["timings"]["settle_wait_s"] = time.perf_counter() - t_w
+    manifest["timings"]["traces_loaded"] = dict(settle=settle_loaded, kernel=pre["advance_loaded"])
+  tail_job = jobs.get("tail")
   snaps = Snapshots(cs=snap_cs, d=snap_d, ref=ref)
   ok, visited = np.asarray(ok), np.asarray(visited)
   manifest["timings"]["settle_s"] = time.perf_counter() - t0
@@ -456,8 +456,7 @@ def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, t
   own = [f for f in _part_files(chunks_dir) if f == part_name(int(f[-10:-4]))]  # this process's parts
   stats = _stream(kernel, jax.device_put(mx, repl), jax.device_put(gp, repl), jax.device_put(snaps, repl), cases, pending,
                   chunk, case_sh, sp, m.opt.timestep, chunks_dir, len(own), stop_after_parts,
-                  Progress(share.size, progress, done=share.size - len(pending)), part_name, tail,
-                  tail_job[0] if tail_job else None)
+                  Progress(share.size, progress, done=share.size - len(pending)), part_name, tail, tail_job)
   manifest["timings"].update(stats, total_s=time.perf_counter() - t_all)
   manifest["cases_run"] = int(run_idx.size)
   if p_count > 1 and jax.process_count() > 1:
@@ -614,6 +613,32 @@ def tail_size(chunk, tail_chunk, n_dev=1):
   window 3.8 s instead of 1.0) and, cold, each other's CPU (compiles of 32-39 s)."""
   n = int(np.ceil(tail_chunk / n_dev) * n_dev)
   return n if 0 < tail_chunk and n < chunk else 0
+
+
+def snapshot_shapes(ix, args) -> Snapshots:
+  """The shapes settle_gaits(mx, ix, gp, cs, d, phases, ...) gives its snapshots, from its
+  arguments' (cs, d (G,), phases (P,)), without tracing it: cs and d (G, P), ref (G, 2, D)."""
+  _, _, cs, d, phases = args
+  grow = lambda a: jax.ShapeDtypeStruct(a.shape[:1] + phases.shape + a.shape[1:], a.dtype)
+  ref = jax.eval_shape(jax.vmap(lambda c, x: rollout.strike_state(ix, c, x)), cs, d)
+  return Snapshots(cs=jax.tree.map(grow, cs), d=jax.tree.map(grow, d),
+                   ref=jax.ShapeDtypeStruct(ref.shape[:1] + (2,) + ref.shape[1:], jnp.float32))
+
+
+def _settle_job(args, ix, steps, traces=None, traced_then=None):
+  """settle_gaits on args (settle_inputs), traced (from the folder traces when it is there),
+  compiled and run; calls traced_then() once it is traced. Returns (its outputs, the seconds each
+  part took)."""
+  t0 = time.perf_counter()
+  prog = aot.trace(settle_gaits, args, {1: ix, 6: steps[0], 7: steps[1], 8: steps[2]}, traces)
+  t1 = time.perf_counter()
+  if traced_then is not None:
+    traced_then()
+  compiled = prog.compile()
+  t2 = time.perf_counter()
+  out = jax.block_until_ready(compiled(*args))
+  return out, dict(settle_trace_s=t1 - t0, settle_compile_s=t2 - t1, settle_run_s=time.perf_counter() - t2,
+                   settle_loaded=prog.hit)
 
 
 def _precompile(mx, ix, gp, snaps_shape: Snapshots, n_slots, win, repl, case_sh, sp, traces=None, traced_then=None):

@@ -4,6 +4,7 @@
 # Each run's folder and log go to $OUT/NAME.tgz (gpu_common.sh's sweep helper), timings printed.
 # Session 12 ran it for the refill overlapped with the kernel's compile: scripts/ab_code.sh OUT c88ef10 2
 # (from an untracked copy of c88ef10's sweep.py; the rest of the package is this checkout's).
+# REV may be a file instead: that sweep.py (for a device whose git lacks the revision).
 set -u
 OUT=${1:?usage: scripts/ab_code.sh OUT REV [PAIRS]}
 REV=${2:?usage: scripts/ab_code.sh OUT REV [PAIRS]}
@@ -13,7 +14,7 @@ source "$(dirname "$0")/gpu_common.sh"
 export TAIL=2
 F="solver_iterations=2 ls_iterations=4 converge_strikes=4 settle_device=cpu chunk=16384"
 rm -rf /tmp/old && mkdir -p /tmp/old && cp -r mjxwalk /tmp/old/
-git show "$REV:mjxwalk/sweep.py" > /tmp/old/mjxwalk/sweep.py || exit 1
+if [ -f "$REV" ]; then cp "$REV" /tmp/old/mjxwalk/sweep.py; else git show "$REV:mjxwalk/sweep.py" > /tmp/old/mjxwalk/sweep.py; fi || exit 1
 one() {  # NAME old|new: python -m runs the package of the folder it starts in
   export MJXWALK_CACHE=/tmp/xab_$1
   if [ "$2" = old ]; then (cd /tmp/old && sweep "$1" "$REPO/sweeps/fig3.toml" 100 $F); else sweep "$1" sweeps/fig3.toml 100 $F; fi

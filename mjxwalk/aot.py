@@ -30,9 +30,10 @@ _MEMO = {}  # path -> Program: what this process loaded or traced, compiled once
 
 @dataclasses.dataclass
 class Program:
-  """A traced program: out_info (its outputs' shapes and dtypes, a tree), compile() -> a callable
-  on the same arguments but the static ones, and whether it came from the folder (hit; None:
-  traced by jit, no folder)."""
+  """A traced program: out_info (its outputs' shapes and dtypes, a tree), compile(options=()) -> a
+  callable on the same arguments but the static ones (options: XLA compiler options as (name,
+  value) pairs, as jax's Lowered.compile takes them), and whether it came from the folder (hit;
+  None: traced by jit, no folder)."""
 
   out_info: object
   compile: object
@@ -143,8 +144,8 @@ def trace(fn, args: tuple, static: dict, folder: str = None) -> Program:
   specs = [jax.ShapeDtypeStruct(a.shape, a.dtype, sharding=a.sharding) for a in leaves]  # holds no arrays
 
   @functools.cache
-  def compile_():
-    call = laid_out(jax.jit(exp.call).lower(*specs).compile())
+  def compile_(options=()):
+    call = laid_out(jax.jit(exp.call).lower(*specs).compile(dict(options) or None))
     return lambda *a: jax.tree.unflatten(out_tree, call(*jax.tree.leaves(a)))
 
   _MEMO[path] = Program(out_info, compile_, hit)
@@ -153,7 +154,8 @@ def trace(fn, args: tuple, static: dict, folder: str = None) -> Program:
 
 def _jit_program(fn, args, kw):
   traced = fn.trace(*args, **kw)
-  return Program(traced.out_info, functools.cache(lambda: laid_out(traced.lower().compile())), hit=None)
+  return Program(traced.out_info, functools.cache(lambda options=(): laid_out(traced.lower().compile(dict(options) or None))),
+                 hit=None)
 
 
 def laid_out(compiled):

@@ -58,19 +58,22 @@ def kernel_inputs(setup, batch: int):
 
 
 def measure_kernel(setup, batch: int, window_steps: int = 1000, windows: int = 3, unroll: int = 1,
-                   linalg: str = "mjx"):
+                   linalg: str = "mjx", kernel_opt_level="default"):
   """Env-steps/s of `sweep.advance` over `windows` windows of a batch, after one compile window
-  (unroll: physics steps per turn of the window's loop; linalg: physics.LINALG)."""
+  (unroll: physics steps per turn of the window's loop; linalg: physics.LINALG; kernel_opt_level:
+  as a sweep's protocol.kernel_opt_level, sweep.kernel_compiler_options)."""
   mx, ix, gp, slots = kernel_inputs(setup, batch)
   batch = slots.case.shape[0]
   t0 = time.perf_counter()
-  slots = sweep.advance(mx, ix, gp, slots, window_steps, unroll, linalg)
+  options = sweep.kernel_compiler_options(kernel_opt_level)
+  kernel = sweep.advance.lower(mx, ix, gp, slots, window_steps, unroll, linalg).compile(dict(options) or None)
+  slots = kernel(mx, gp, slots)
   jax.block_until_ready(slots.d.qpos)
   first = time.perf_counter() - t0
   times = []
   for _ in range(windows):
     t0 = time.perf_counter()
-    slots = sweep.advance(mx, ix, gp, slots, window_steps, unroll, linalg)
+    slots = kernel(mx, gp, slots)
     jax.block_until_ready(slots.d.qpos)
     times.append(time.perf_counter() - t0)
   med = float(np.median(times))
@@ -227,7 +230,7 @@ def _print_row(r, label=""):
 
 
 def run(batches, window_steps=1000, windows=3, baseline_seconds=10.0, procs=None, opts=None, variants=(),
-        variant_batch=None, emit=None, linalg="auto"):
+        variant_batch=None, emit=None, linalg="auto", kernel_opt_level="auto"):
   """The whole benchmark: the baseline, the kernel at each batch size, the ratio; then each solver
   variant (load_model overrides) at variant_batch (default: the best batch). linalg: the kernel's,
   as a sweep's protocol.linalg ("auto": what a sweep on this platform runs). Returns the JSON
@@ -235,7 +238,8 @@ def run(batches, window_steps=1000, windows=3, baseline_seconds=10.0, procs=None
   time limit) keeps what it measured."""
   opts = opts or {}
   linalg = physics.resolve_linalg(linalg)
-  doc = dict(device=sweep.device_name(), solver=variant_name(opts), linalg=linalg, window_steps=window_steps, rows=[],
+  doc = dict(device=sweep.device_name(), solver=variant_name(opts), linalg=linalg,
+             kernel_compiler_options=dict(sweep.kernel_compiler_options(kernel_opt_level)), window_steps=window_steps, rows=[],
              best_env_steps_per_s=None, best_batch=None, variants=[], baseline=None, baseline_steps_per_s=None,
              ratio=None, versions=sweep._versions())
 
@@ -259,7 +263,7 @@ def run(batches, window_steps=1000, windows=3, baseline_seconds=10.0, procs=None
   setup = kernel_setup(opts)
   for b in batches:
     try:
-      doc["rows"].append(measure_kernel(setup, b, window_steps, windows, linalg=linalg))
+      doc["rows"].append(measure_kernel(setup, b, window_steps, windows, linalg=linalg, kernel_opt_level=kernel_opt_level))
     except Exception as e:  # out of memory at the largest sizes: record and stop
       doc["rows"].append(dict(batch=b, error=f"{type(e).__name__}: {str(e)[:200]}"))
       print(f"  batch {b:>8d}: {doc['rows'][-1]['error']}", flush=True)
@@ -269,7 +273,8 @@ def run(batches, window_steps=1000, windows=3, baseline_seconds=10.0, procs=None
   for v in variants:
     batch = variant_batch or doc["best_batch"]
     try:
-      row = measure_kernel(kernel_setup(v), batch, window_steps, windows, linalg=linalg)
+      row = measure_kernel(kernel_setup(v), batch, window_steps, windows, linalg=linalg,
+                           kernel_opt_level=kernel_opt_level)
     except Exception as e:
       row = dict(batch=batch, error=f"{type(e).__name__}: {str(e)[:200]}")
     row["variant"] = variant_name(v)

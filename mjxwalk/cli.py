@@ -332,6 +332,15 @@ def cmd_response(a):
   return 0
 
 
+def _opt_level(text):
+  """--kernel-opt-level: one of spec.KERNEL_OPT_LEVELS (argparse reports a bad one and exits 2)."""
+  from mjxwalk import spec
+  value = int(text) if text.isdigit() else text
+  if value not in spec.KERNEL_OPT_LEVELS:
+    raise argparse.ArgumentTypeError(f"{text!r} is not allowed; allowed: {', '.join(map(str, spec.KERNEL_OPT_LEVELS))}")
+  return value
+
+
 def cmd_bench(a):
   from mjxwalk import bench
   batches = [int(x) for x in a.batches.split(",")]
@@ -343,7 +352,7 @@ def cmd_bench(a):
     return 2
   emit = (lambda doc: write_json(a.json, doc)) if a.json else None  # after every measurement
   doc = bench.run(batches, a.window_steps, a.windows, a.baseline_seconds, a.procs, opts, variants, a.variant_batch,
-                  emit, a.linalg)
+                  emit, a.linalg, a.kernel_opt_level)
   if a.plot:
     bench.plot(doc, a.plot)
   return 0
@@ -536,6 +545,8 @@ def build_parser():
   b.add_argument("--variant-batch", type=int, default=None, help="default: the best batch of the scan")
   b.add_argument("--linalg", default="auto", choices=LINALG_CHOICES,
                  help="the step's factorizations: MJX's (mjx) or written out (inline); auto, as a sweep: inline on a GPU")
+  b.add_argument("--kernel-opt-level", default="auto", type=_opt_level, metavar="LEVEL",
+                 help="LLVM's level for the kernel: 0-3, default (XLA's), auto (as a sweep: 1 on a GPU)")
   b.add_argument("--json", default=None, metavar="FILE")
   b.add_argument("--plot", default=None, metavar="PNG")
   b.set_defaults(fn=cmd_bench)

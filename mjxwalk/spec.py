@@ -26,9 +26,11 @@ PROTOCOL_DEFAULTS = dict(settle_s=10.0, steps_after=30, horizon_s=22.0, chunk=25
                          converge_strikes=0,  # > 0: tolerated once this many heel strikes in a row are back on the steady gait
                          settle_device="default",  # "cpu": walk the gaits to steady state on the CPU (the GPU compiles meanwhile)
                          linalg="auto",  # "inline": the step's small factorizations written out; "mjx": MJX's; "auto": inline on a GPU
-                         matmul_precision="default")  # "highest": float32 dots on GPUs (JAX's default there is TF32)
+                         matmul_precision="default",  # "highest": float32 dots on GPUs (JAX's default there is TF32)
+                         kernel_opt_level="auto")  # LLVM's level for the stream's kernel: 0-3, "default" (XLA's), "auto" (1 on a GPU)
 LINALG = ("auto", "mjx", "inline")  # physics.LINALG and "auto", which sweep.run resolves (spec reads no JAX)
 MATMUL_PRECISION = ("default", "highest")
+KERNEL_OPT_LEVELS = ("auto", "default", 0, 1, 2, 3)  # sweep.kernel_compiler_options
 # `mjxwalk study` only: the unpushed walk each grid point's gait metrics come from.
 STUDY_DEFAULTS = dict(walk_s=20.0, steady_tol=0.05, converge_tol=0.02)
 
@@ -57,6 +59,7 @@ class SweepSpec:
   settle_device: str
   linalg: str
   matmul_precision: str
+  kernel_opt_level: object  # one of KERNEL_OPT_LEVELS
   forces: dict  # direction -> tuple of force magnitudes, N (>= 0)
   phases: tuple  # rad, in [0, 2pi)
   durations: tuple  # s, > 0
@@ -184,6 +187,10 @@ def parse(doc: dict, path: str = "<config>") -> SweepSpec:
   for key, allowed in (("linalg", LINALG), ("matmul_precision", MATMUL_PRECISION)):
     if prot[key] not in allowed:
       raise SpecError(f"{path}: protocol.{key} value {prot[key]!r} is not allowed; allowed: {', '.join(allowed)}")
+  level = prot["kernel_opt_level"]
+  if isinstance(level, bool) or level not in KERNEL_OPT_LEVELS:
+    raise SpecError(f"{path}: protocol.kernel_opt_level value {level!r} is not allowed; allowed: "
+                    f"{', '.join(map(str, KERNEL_OPT_LEVELS))}")
   if not isinstance(prot["eulerdamp"], bool):
     raise SpecError(f"{path}: protocol.eulerdamp must be true or false, got {prot['eulerdamp']!r}")
 

@@ -257,12 +257,13 @@ def _sharding(devs=None, plain=None):
 
 def spec_hash(sp: spec_mod.SweepSpec) -> str:
   """Identifies a sweep's results: everything but `chunk` and `tail_chunk`, which set the batch
-  layout only. Keys added since (converge_strikes, settle_device) count only when not at their
+  layout only, and `kernel_opt_level`, how its kernel is compiled (its rounding may differ, as
+  another card's does). Keys added since (converge_strikes, settle_device) count only when not at their
   defaults, so older sweeps keep their hash. linalg "auto" counts as what it means here
   (resolve_linalg): on the CPU the hash of MJX's own, as before "auto" was the default."""
   sp = resolve_linalg(sp)
   later = dict(converge_strikes=0, settle_device="default", linalg="mjx", matmul_precision="default")
-  layout = ("chunk", "tail_chunk")
+  layout = ("chunk", "tail_chunk", "kernel_opt_level")
   doc = {k: v for k, v in sp.to_dict().items() if k not in layout and not (k in later and v == later[k])}
   return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:16]
 
@@ -374,6 +375,18 @@ def resolve_linalg(sp: spec_mod.SweepSpec, platform: str = None) -> spec_mod.Swe
   return dataclasses.replace(sp, linalg=physics.resolve_linalg(sp.linalg, platform))
 
 
+def kernel_compiler_options(level, platform: str = None) -> tuple:
+  """XLA compiler options, as (name, value) pairs, for the stream's kernel (advance) at
+  protocol.kernel_opt_level: LLVM's optimization level (xla_backend_optimization_level) 0-3;
+  "default": XLA's own (none set); "auto": 1 on a GPU, where it compiled the kernel 13 % faster at
+  the same speed (one H100, session 13: 14.5 s against 16.7 s, 0.69 against 0.70 s a window of
+  16,384 slots; level 0 halves its speed), XLA's own elsewhere (on the CPU 1 saved no compile).
+  platform: a JAX platform name, default JAX's default backend."""
+  if level == "auto":
+    level = 1 if (platform or jax.default_backend()) == "gpu" else "default"
+  return () if level == "default" else (("xla_backend_optimization_level", int(level)),)
+
+
 def matmul_precision(name: str):
   """jax.default_matmul_precision for a protocol.matmul_precision ("default": JAX's own)."""
   return contextlib.nullcontext() if name == "default" else jax.default_matmul_precision(name)
@@ -411,7 +424,7 @@ def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, t
   chunk = int(np.ceil(sp.chunk / n_dev) * n_dev)
   manifest = dict(spec=sp.to_dict(), spec_hash=h, versions=_versions(), device=device_name(), devices=n_dev,
                   git_revision=_git_revision(), cases=int(n_cases), chunk=chunk, processes=p_count,
-                  status="running", timings={})
+                  kernel_compiler_options=dict(kernel_compiler_options(sp.kernel_opt_level)), status="running", timings={})
   if lead:
     analysis.write_json(man_path, manifest)
 
@@ -423,14 +436,20 @@ def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, t
   snaps_shape = snapshot_shapes(ix, args)
   pre_args = (jax.device_put(mx, repl), ix, jax.device_put(gp, repl), snaps_shape)
   win_steps = int(round(sp.window_s / m.opt.timestep))
-  # The tail's program (fewer slots) traces once the settle is traced, and compiles in a thread.
+  # The tail's program (fewer slots) traces in a thread once the settle is traced, and compiles
+  # once the stream's kernel has: two XLA compiles at once each took longer (the kernel's 23-28 s
+  # against 17 s alone on one H100 host, session 13), and the tail is only wanted at the end.
   tail = tail_size(chunk, sp.tail_chunk, n_dev)
-  jobs = {}
-  start_tail = lambda: jobs.setdefault("tail", _Job(_precompile, *pre_args, tail, win_steps, repl, case_sh, sp, traces))
+  jobs, kernel_compiled = {}, threading.Event()
+  start_tail = lambda: jobs.setdefault("tail", _Job(_precompile, *pre_args, tail, win_steps, repl, case_sh, sp, traces,
+                                                    None, kernel_compiled))
   start_settle = lambda: jobs.setdefault("settle", _Job(_settle_job, args, ix, steps, traces,
                                                         start_tail if tail else None))
   t_tr = time.perf_counter()
-  pre, kernel = _precompile(*pre_args, chunk, win_steps, repl, case_sh, sp, traces, traced_then=start_settle)
+  try:
+    pre, kernel = _precompile(*pre_args, chunk, win_steps, repl, case_sh, sp, traces, traced_then=start_settle)
+  finally:
+    kernel_compiled.set()
   t_w = time.perf_counter()
   manifest["timings"].update(setup_s=t_tr - t0, precompile_s=t_w - t_tr, **pre)
   (ok, snap_cs, snap_d, visited, ref, _), settle_times = jobs["settle"].result()
@@ -641,7 +660,8 @@ def _settle_job(args, ix, steps, traces=None, traced_then=None):
                    settle_loaded=prog.hit)
 
 
-def _precompile(mx, ix, gp, snaps_shape: Snapshots, n_slots, win, repl, case_sh, sp, traces=None, traced_then=None):
+def _precompile(mx, ix, gp, snaps_shape: Snapshots, n_slots, win, repl, case_sh, sp, traces=None, traced_then=None,
+                compile_after=None):
   """Compiles refill and advance for the stream's shapes and layouts, so that the stream's calls
   find them compiled: advance traced on the slots' shapes (refill's, laid out over case_sh),
   from the folder traces when it is there (aot.trace), then compiled while refill compiles and
@@ -664,10 +684,13 @@ def _precompile(mx, ix, gp, snaps_shape: Snapshots, n_slots, win, repl, case_sh,
   if traced_then is not None:
     traced_then()
   filled = _Job(lambda: (jax.block_until_ready(fill()), time.perf_counter())[1])
-  compiled = prog.compile()
+  if compile_after is not None:
+    compile_after.wait()
+  t_c = time.perf_counter()
+  compiled = prog.compile(kernel_compiler_options(sp.kernel_opt_level))
   t3 = time.perf_counter()
   t_fill = filled.result()
-  times = dict(slots_trace_s=t1 - t0, advance_trace_s=t2 - t1, advance_compile_s=t3 - t2,
+  times = dict(slots_trace_s=t1 - t0, advance_trace_s=t2 - t1, advance_compile_s=t3 - t_c, compile_wait_s=t_c - t2,
                refill_compile_s=t_fill - t2, refill_wait_s=time.perf_counter() - t3, advance_loaded=prog.hit)
   return times, compiled
 

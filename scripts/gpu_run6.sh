@@ -1,16 +1,19 @@
 #!/usr/bin/env bash
-# Session 13's device calls. Usage: scripts/gpu_run6.sh OUT compile|ab
+# Session 13's device calls. Usage: scripts/gpu_run6.sh OUT compile|ab|both|opt
 # compile: scripts/compile_profile.py at 16,384 slots, each variant in a process of its own with no
 #   cache: as shipped (XLA's own timers logged to $OUT/vlog_shipped.txt), the line search as MJX's
 #   scan, and XLA's LLVM optimization level 1 and 0 (--xla_backend_optimization_level).
 # ab: Fig. 3 cold, this checkout's sweep.py (the settle traced while the kernel compiles) against
 #   68eb5d6's, two pairs and a warm run (scripts/ab_code.sh).
+# opt (the second call): Fig. 3 cold as shipped (the kernel at LLVM level 1, the tail compiled after
+#   the kernel), 68eb5d6's sweep.py, as shipped again, with kernel_opt_level=default, then warm;
+#   then compile_profile.py at 16,384 and 65,536 slots at XLA's default level and at level 1.
 set -u
-OUT=${1:?usage: scripts/gpu_run6.sh OUT compile|ab}
-MODE=${2:?usage: scripts/gpu_run6.sh OUT compile|ab}
-prof() {  # VARIANT XLA_FLAGS [extra env]
+OUT=${1:?usage: scripts/gpu_run6.sh OUT compile|ab|both|opt}
+MODE=${2:?usage: scripts/gpu_run6.sh OUT compile|ab|both|opt}
+prof() {  # VARIANT XLA_FLAGS [BATCH]
   echo "== compile_profile $1 XLA_FLAGS='$2'"
-  XLA_FLAGS="$2" MJXWALK_CACHE=off timeout 120 python3 scripts/compile_profile.py "$OUT/compile.json" "$1" 16384 \
+  XLA_FLAGS="$2" MJXWALK_CACHE=off timeout 120 python3 scripts/compile_profile.py "$OUT/compile.json" "$1" "${3:-16384}" \
     2> "$OUT/stderr_$1_${#2}.txt" | cut -c1-700
   tail -n 3 "$OUT/stderr_$1_${#2}.txt" | cut -c1-300
 }
@@ -28,5 +31,21 @@ case $MODE in
     ;;&
   ab|both)
     bash scripts/ab_code.sh "$OUT" .ab/sweep_68eb5d6.py 2  # 68eb5d6:mjxwalk/sweep.py, carried
+    ;;
+  opt)
+    source scripts/gpu_common.sh
+    export TAIL=2
+    F="solver_iterations=2 ls_iterations=4 converge_strikes=4 settle_device=cpu chunk=16384"
+    rm -rf /tmp/old && mkdir -p /tmp/old && cp -r mjxwalk /tmp/old/ && cp .ab/sweep_68eb5d6.py /tmp/old/mjxwalk/sweep.py
+    REPO=$PWD
+    MJXWALK_CACHE=/tmp/xo_new0 sweep new0 sweeps/fig3.toml 100 $F
+    (cd /tmp/old && MJXWALK_CACHE=/tmp/xo_old1 sweep old1 "$REPO/sweeps/fig3.toml" 100 $F)
+    MJXWALK_CACHE=/tmp/xo_new1 sweep new1 sweeps/fig3.toml 100 $F
+    MJXWALK_CACHE=/tmp/xo_def1 sweep def1 sweeps/fig3.toml 100 $F kernel_opt_level=default
+    MJXWALK_CACHE=/tmp/xo_new1 sweep new1_warm sweeps/fig3.toml 100 $F
+    for b in 16384 65536; do
+      prof shipped "" $b; prof shipped "--xla_backend_optimization_level=1" $b
+    done
+    rm -f "$OUT"/stderr_*
     ;;
 esac

@@ -138,6 +138,20 @@ def test_auto_linalg_is_inline_on_a_gpu_only():
   assert sweep.spec_hash(tiny) == sweep.spec_hash(spec.load(TINY, dict(linalg="mjx")))
 
 
+def test_kernel_opt_level_reaches_xla():
+  """protocol.kernel_opt_level: "auto" is LLVM level 1 on a GPU and XLA's own elsewhere, a number
+  is that level; the options reach XLA's compile (one it does not know is refused there), and they
+  are not part of the results' identity."""
+  assert sweep.kernel_compiler_options("auto", "gpu") == (("xla_backend_optimization_level", 1),)
+  assert sweep.kernel_compiler_options("auto", "cpu") == () == sweep.kernel_compiler_options("default", "gpu")
+  assert sweep.kernel_compiler_options(3, "cpu") == (("xla_backend_optimization_level", 3),)
+  prog = aot.trace(jax.jit(lambda x: jnp.sin(x) * 2), (jnp.ones(3),), {}, None)
+  assert np.allclose(prog.compile(sweep.kernel_compiler_options(0, "cpu"))(jnp.ones(3)), 2 * np.sin(1.0))
+  with pytest.raises(Exception, match="xla_no_such_option"):
+    prog.compile((("xla_no_such_option", 1),))
+  assert sweep.spec_hash(spec.load(TINY)) == sweep.spec_hash(spec.load(TINY, dict(kernel_opt_level=2)))
+
+
 def test_traced_programs_from_the_folder_give_the_same_results(full_run, tmp_path):
   """traces: the first run traces the settle and the kernels (the tail's too) and writes them;
   the next (as a new process) loads them, with no tracing, and gives the same results."""

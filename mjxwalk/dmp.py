@@ -76,7 +76,7 @@ def dmp_step(p: DMPParams, s: DMPState, phi, r, omega, dt):
 
 def init_state(p: DMPParams, phi, r, omega, dt, periods: int = 3):
   """A state on the primitive's limit cycle at phase phi: run `periods` cycles ending at phi."""
-  n = int(round(float(TWO_PI / omega) / dt)) * periods
+  n = int(round(TWO_PI / float(omega) / float(dt))) * periods  # omega, dt concrete: also under eval_shape
   phi0 = phi - n * omega * dt
   s0 = DMPState(y=p.y_m, z=jnp.zeros_like(p.y_m))
 

@@ -32,7 +32,7 @@ from jax.sharding import Mesh, NamedSharding, PartitionSpec, SingleDeviceShardin
 
 from mujoco import mjx
 
-from mjxwalk import aot, biped, physics, rollout, spec as spec_mod, walk
+from mjxwalk import aot, biped, controller, physics, rollout, spec as spec_mod, walk
 from mjxwalk._pytree import pytree_dataclass
 from mjxwalk.controller import ControllerParams, ControllerState
 
@@ -429,12 +429,12 @@ def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, t
     analysis.write_json(man_path, manifest)
 
   # Steady gaits and snapshots, all gaits vmapped in one program (on the sweep's device, or the
-  # CPU), traced, compiled and run in a thread once the stream's kernel is traced: its shapes are
-  # known without it (snapshot_shapes), so its trace (Python) overlaps the kernel's XLA compile.
+  # CPU), their start states computed, traced, compiled and run in a thread once the stream's
+  # kernel is traced: its shapes are known without them (gait_shapes, snapshot_shapes), so that
+  # this Python work overlaps the kernel's XLA compile, which then starts sooner.
   t0 = time.perf_counter()
-  mx, args, steps = settle_inputs(sp, m, gp, plist)
-  snaps_shape = snapshot_shapes(ix, args)
-  pre_args = (jax.device_put(mx, repl), ix, jax.device_put(gp, repl), snaps_shape)
+  snaps_shape = snapshot_shapes(ix, *gait_shapes(m, plist), len(sp.phases))
+  pre_args = (jax.device_put(rollout.put_model(m), repl), ix, jax.device_put(gp, repl), snaps_shape)
   win_steps = int(round(sp.window_s / m.opt.timestep))
   # The tail's program (fewer slots) traces in a thread once the settle is traced, and compiles
   # once the stream's kernel has: two XLA compiles at once each took longer (the kernel's 23-28 s
@@ -443,7 +443,7 @@ def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, t
   jobs, kernel_compiled = {}, threading.Event()
   start_tail = lambda: jobs.setdefault("tail", _Job(_precompile, *pre_args, tail, win_steps, repl, case_sh, sp, traces,
                                                     None, kernel_compiled))
-  start_settle = lambda: jobs.setdefault("settle", _Job(_settle_job, args, ix, steps, traces,
+  start_settle = lambda: jobs.setdefault("settle", _Job(_settle_job, sp, m, ix, gp, plist, snaps_shape, traces,
                                                         start_tail if tail else None))
   t_tr = time.perf_counter()
   try:
@@ -473,7 +473,7 @@ def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, t
   pending = queue_order(cases, [int(c) for c in share if int(c) not in finished])
   part_name = PART.format if p_count == 1 else functools.partial(PART_OF.format, p_index)
   own = [f for f in _part_files(chunks_dir) if f == part_name(int(f[-10:-4]))]  # this process's parts
-  stats = _stream(kernel, jax.device_put(mx, repl), jax.device_put(gp, repl), jax.device_put(snaps, repl), cases, pending,
+  stats = _stream(kernel, pre_args[0], pre_args[2], jax.device_put(snaps, repl), cases, pending,
                   chunk, case_sh, sp, m.opt.timestep, chunks_dir, len(own), stop_after_parts,
                   Progress(share.size, progress, done=share.size - len(pending)), part_name, tail, tail_job)
   manifest["timings"].update(stats, total_s=time.perf_counter() - t_all)
@@ -634,30 +634,49 @@ def tail_size(chunk, tail_chunk, n_dev=1):
   return n if 0 < tail_chunk and n < chunk else 0
 
 
-def snapshot_shapes(ix, args) -> Snapshots:
-  """The shapes settle_gaits(mx, ix, gp, cs, d, phases, ...) gives its snapshots, from its
-  arguments' (cs, d (G,), phases (P,)), without tracing it: cs and d (G, P), ref (G, 2, D)."""
-  _, _, cs, d, phases = args
-  grow = lambda a: jax.ShapeDtypeStruct(a.shape[:1] + phases.shape + a.shape[1:], a.dtype)
+def gait_shapes(m, plist):
+  """The shapes and dtypes gait_starts(m, plist) gives its stacked (G,) ControllerState and
+  mjx.Data, without computing them (their start needs a few dozen small compiles)."""
+  cs = jax.eval_shape(lambda: controller.init_state(plist[0], walk.START_PHASE))  # as walk.start
+  with _on_host():
+    d = rollout.put_data(m, m.qpos0, np.zeros(m.nv))  # MJX's shapes are the model's, not the state's
+  stack = lambda a: jax.ShapeDtypeStruct((len(plist),) + a.shape, a.dtype)
+  return jax.tree.map(stack, cs), jax.tree.map(stack, d)
+
+
+def snapshot_shapes(ix, cs, d, n_phases: int) -> Snapshots:
+  """The shapes settle_gaits(mx, ix, gp, cs, d, phases, ...) gives its snapshots, from those of
+  its cs and d (G,) and the number of phases, without tracing it: cs and d (G, P), ref (G, 2, D)."""
+  grow = lambda a: jax.ShapeDtypeStruct(a.shape[:1] + (n_phases,) + a.shape[1:], a.dtype)
   ref = jax.eval_shape(jax.vmap(lambda c, x: rollout.strike_state(ix, c, x)), cs, d)
   return Snapshots(cs=jax.tree.map(grow, cs), d=jax.tree.map(grow, d),
                    ref=jax.ShapeDtypeStruct(ref.shape[:1] + (2,) + ref.shape[1:], jnp.float32))
 
 
-def _settle_job(args, ix, steps, traces=None, traced_then=None):
-  """settle_gaits on args (settle_inputs), traced (from the folder traces when it is there),
-  compiled and run; calls traced_then() once it is traced. Returns (its outputs, the seconds each
-  part took)."""
+def _signature(tree):
+  return jax.tree.structure(tree).num_leaves, [(tuple(a.shape), str(a.dtype)) for a in jax.tree.leaves(tree)]
+
+
+def _settle_job(sp, m, ix, gp, plist, snaps_shape, traces=None, traced_then=None):
+  """settle_gaits for the sweep sp (its inputs from settle_inputs), traced (from the folder traces
+  when it is there), compiled and run; calls traced_then() once it is traced. Returns (its
+  outputs, the seconds each part took). Its snapshots must have snaps_shape, which the stream's
+  kernels were compiled for."""
   t0 = time.perf_counter()
-  prog = aot.trace(settle_gaits, args, {1: ix, 6: steps[0], 7: steps[1], 8: steps[2]}, traces)
+  _, args, steps = settle_inputs(sp, m, gp, plist)
   t1 = time.perf_counter()
+  prog = aot.trace(settle_gaits, args, {1: ix, 6: steps[0], 7: steps[1], 8: steps[2]}, traces)
+  t2 = time.perf_counter()
+  got = Snapshots(*prog.out_info[1:3], prog.out_info[4])
+  if _signature(got) != _signature(snaps_shape):
+    raise RuntimeError("sweep: the settle's snapshots are not shaped as snapshot_shapes said (a bug)")
   if traced_then is not None:
     traced_then()
   compiled = prog.compile()
-  t2 = time.perf_counter()
+  t3 = time.perf_counter()
   out = jax.block_until_ready(compiled(*args))
-  return out, dict(settle_trace_s=t1 - t0, settle_compile_s=t2 - t1, settle_run_s=time.perf_counter() - t2,
-                   settle_loaded=prog.hit)
+  return out, dict(settle_inputs_s=t1 - t0, settle_trace_s=t2 - t1, settle_compile_s=t3 - t2,
+                   settle_run_s=time.perf_counter() - t3, settle_loaded=prog.hit)
 
 
 def _precompile(mx, ix, gp, snaps_shape: Snapshots, n_slots, win, repl, case_sh, sp, traces=None, traced_then=None,

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Session 13's device calls. Usage: scripts/gpu_run6.sh OUT compile|ab|both|opt
+# Session 13's device calls. Usage: scripts/gpu_run6.sh OUT compile|ab|both|opt|final
 # compile: scripts/compile_profile.py at 16,384 slots, each variant in a process of its own with no
 #   cache: as shipped (XLA's own timers logged to $OUT/vlog_shipped.txt), the line search as MJX's
 #   scan, and XLA's LLVM optimization level 1 and 0 (--xla_backend_optimization_level).
@@ -8,9 +8,11 @@
 # opt (the second call): Fig. 3 cold as shipped (the kernel at LLVM level 1, the tail compiled after
 #   the kernel), 68eb5d6's sweep.py, as shipped again, with kernel_opt_level=default, then warm;
 #   then compile_profile.py at 16,384 and 65,536 slots at XLA's default level and at level 1.
+# final (the third call): Fig. 3 cold as shipped (no tail batch, the gaits' starts in the settle's
+#   thread) against 68eb5d6's sweep.py with its tail of 2,048 slots, alternating, two pairs; then warm.
 set -u
-OUT=${1:?usage: scripts/gpu_run6.sh OUT compile|ab|both|opt}
-MODE=${2:?usage: scripts/gpu_run6.sh OUT compile|ab|both|opt}
+OUT=${1:?usage: scripts/gpu_run6.sh OUT compile|ab|both|opt|final}
+MODE=${2:?usage: scripts/gpu_run6.sh OUT compile|ab|both|opt|final}
 prof() {  # VARIANT XLA_FLAGS [BATCH]
   echo "== compile_profile $1 XLA_FLAGS='$2'"
   XLA_FLAGS="$2" MJXWALK_CACHE=off timeout 120 python3 scripts/compile_profile.py "$OUT/compile.json" "$1" "${3:-16384}" \
@@ -47,5 +49,18 @@ case $MODE in
       prof shipped "" $b; prof shipped "--xla_backend_optimization_level=1" $b
     done
     rm -f "$OUT"/stderr_*
+    ;;
+  final)
+    source scripts/gpu_common.sh
+    export TAIL=3
+    F="solver_iterations=2 ls_iterations=4 converge_strikes=4 settle_device=cpu chunk=16384"
+    rm -rf /tmp/old && mkdir -p /tmp/old && cp -r mjxwalk /tmp/old/ && cp .ab/sweep_68eb5d6.py /tmp/old/mjxwalk/sweep.py
+    REPO=$PWD
+    MJXWALK_CACHE=/tmp/xf_n0 sweep n0 sweeps/fig3.toml 100 $F
+    for i in 1 2; do
+      (cd /tmp/old && MJXWALK_CACHE=/tmp/xf_o$i sweep o$i "$REPO/sweeps/fig3.toml" 100 $F tail_chunk=2048)
+      MJXWALK_CACHE=/tmp/xf_n$i sweep n$i sweeps/fig3.toml 100 $F
+    done
+    MJXWALK_CACHE=/tmp/xf_n2 sweep n2_warm sweeps/fig3.toml 100 $F
     ;;
 esac

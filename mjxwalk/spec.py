@@ -21,6 +21,7 @@ PARAMS = {
 }
 PROTOCOL_DEFAULTS = dict(settle_s=10.0, steps_after=30, horizon_s=22.0, chunk=256, window_s=1.0,
                          tail_chunk=0,  # > 0: once no case is pending and at most this many run, the stream runs on this many slots
+                                        # (its kernel compiles after the stream's: it pays on streams longer than that compile)
                          solver_iterations=0, ls_iterations=0,  # 0: the MJCF's solver settings
                          solver="", eulerdamp=True,  # "": the MJCF's solver; "newton" or "cg"
                          converge_strikes=0,  # > 0: tolerated once this many heel strikes in a row are back on the steady gait

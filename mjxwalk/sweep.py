@@ -378,9 +378,10 @@ def resolve_linalg(sp: spec_mod.SweepSpec, platform: str = None) -> spec_mod.Swe
 def kernel_compiler_options(level, platform: str = None) -> tuple:
   """XLA compiler options, as (name, value) pairs, for the stream's kernel (advance) at
   protocol.kernel_opt_level: LLVM's optimization level (xla_backend_optimization_level) 0-3;
-  "default": XLA's own (none set); "auto": 1 on a GPU, where it compiled the kernel 13 % faster at
-  the same speed (one H100, session 13: 14.5 s against 16.7 s, 0.69 against 0.70 s a window of
-  16,384 slots; level 0 halves its speed), XLA's own elsewhere (on the CPU 1 saved no compile).
+  "default": XLA's own (none set); "auto": 1 on a GPU, where it compiled the kernel 0-13 % faster at
+  the same speed (two H100 hosts, session 13: 14.5 s against 16.7 s on one, 14.2-15.3 s against
+  14.5-15.0 s on the other; 0.69 against 0.70 s a window of 16,384 slots; level 0 halves the
+  speed), XLA's own elsewhere (on the CPU level 1 saved no compile and ran slower).
   platform: a JAX platform name, default JAX's default backend."""
   if level == "auto":
     level = 1 if (platform or jax.default_backend()) == "gpu" else "default"

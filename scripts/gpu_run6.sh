@@ -10,6 +10,8 @@
 #   then compile_profile.py at 16,384 and 65,536 slots at XLA's default level and at level 1.
 # final (the third call): Fig. 3 cold as shipped (no tail batch, the gaits' starts in the settle's
 #   thread) against 68eb5d6's sweep.py with its tail of 2,048 slots, alternating, two pairs; then warm.
+# ab, opt and final need .ab/sweep_68eb5d6.py (untracked; carried to the device), made by
+#   mkdir -p .ab && git show 68eb5d6:mjxwalk/sweep.py > .ab/sweep_68eb5d6.py
 set -u
 OUT=${1:?usage: scripts/gpu_run6.sh OUT compile|ab|both|opt|final}
 MODE=${2:?usage: scripts/gpu_run6.sh OUT compile|ab|both|opt|final}
@@ -18,6 +20,13 @@ prof() {  # VARIANT XLA_FLAGS [BATCH]
   XLA_FLAGS="$2" MJXWALK_CACHE=off timeout 120 python3 scripts/compile_profile.py "$OUT/compile.json" "$1" "${3:-16384}" \
     2> "$OUT/stderr_$1_${#2}.txt" | cut -c1-700
   tail -n 3 "$OUT/stderr_$1_${#2}.txt" | cut -c1-300
+}
+with_old() {  # TAIL: the sweep helper, F (the fast protocol), and /tmp/old: this package with 68eb5d6's sweep.py
+  source scripts/gpu_common.sh
+  export TAIL=$1
+  F="solver_iterations=2 ls_iterations=4 converge_strikes=4 settle_device=cpu chunk=16384"
+  rm -rf /tmp/old && mkdir -p /tmp/old && cp -r mjxwalk /tmp/old/ && cp .ab/sweep_68eb5d6.py /tmp/old/mjxwalk/sweep.py
+  REPO=$PWD
 }
 case $MODE in
   compile|both)
@@ -35,11 +44,7 @@ case $MODE in
     bash scripts/ab_code.sh "$OUT" .ab/sweep_68eb5d6.py 2  # 68eb5d6:mjxwalk/sweep.py, carried
     ;;
   opt)
-    source scripts/gpu_common.sh
-    export TAIL=2
-    F="solver_iterations=2 ls_iterations=4 converge_strikes=4 settle_device=cpu chunk=16384"
-    rm -rf /tmp/old && mkdir -p /tmp/old && cp -r mjxwalk /tmp/old/ && cp .ab/sweep_68eb5d6.py /tmp/old/mjxwalk/sweep.py
-    REPO=$PWD
+    with_old 2
     MJXWALK_CACHE=/tmp/xo_new0 sweep new0 sweeps/fig3.toml 100 $F
     (cd /tmp/old && MJXWALK_CACHE=/tmp/xo_old1 sweep old1 "$REPO/sweeps/fig3.toml" 100 $F)
     MJXWALK_CACHE=/tmp/xo_new1 sweep new1 sweeps/fig3.toml 100 $F
@@ -51,11 +56,7 @@ case $MODE in
     rm -f "$OUT"/stderr_*
     ;;
   final)
-    source scripts/gpu_common.sh
-    export TAIL=3
-    F="solver_iterations=2 ls_iterations=4 converge_strikes=4 settle_device=cpu chunk=16384"
-    rm -rf /tmp/old && mkdir -p /tmp/old && cp -r mjxwalk /tmp/old/ && cp .ab/sweep_68eb5d6.py /tmp/old/mjxwalk/sweep.py
-    REPO=$PWD
+    with_old 3
     MJXWALK_CACHE=/tmp/xf_n0 sweep n0 sweeps/fig3.toml 100 $F
     for i in 1 2; do
       (cd /tmp/old && MJXWALK_CACHE=/tmp/xf_o$i sweep o$i "$REPO/sweeps/fig3.toml" 100 $F tail_chunk=2048)

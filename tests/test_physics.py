@@ -21,8 +21,10 @@ def _states(m):
   p = walk.default_params()
   cs, qpos, qvel = walk.start(m, p)
   mx, dx = rollout.put(m, qpos, qvel)
-  _, _, d300, _ = rollout.rollout(mx, biped.Index.of(m), p, cs, dx, rollout.no_push(), n_steps=300)
-  _, _, d450, _ = rollout.rollout(mx, biped.Index.of(m), p, cs, dx, rollout.no_push(), n_steps=450)
+  walk150 = lambda cs, d: rollout.rollout(mx, biped.Index.of(m), p, cs, d, rollout.no_push(), n_steps=150)[1:3]
+  cs150, d150 = walk150(cs, dx)  # three calls of one program (one compile): steps 150, 300, 450
+  cs300, d300 = walk150(cs150, d150)
+  _, d450 = walk150(cs300, d300)
   lifted = d300.replace(qpos=d300.qpos.at[biped.Index.of(m).root_z].add(0.2))
   return mx, jax.tree.map(lambda *a: jnp.stack(a), d300, lifted, d450)
 
@@ -36,23 +38,36 @@ def states3():
   return _states(biped.load_model(iterations=3, ls_iterations=4))[1]
 
 
+def _run(mx, d0, step):
+  """STEPS steps of step from the batch d0, vmapped, in one scan: (the states, the program's text)."""
+  def body(d, _):
+    return jax.vmap(step, in_axes=(None, 0))(mx, d), None
+  compiled = jax.jit(lambda d: jax.lax.scan(body, d, None, length=STEPS)[0]).lower(d0).compile()
+  return compiled(d0), compiled.as_text()
+
+
+@pytest.fixture(scope="module")
+def mjx_runs(states3):
+  """iterations -> mjx.step's STEPS steps from states3 (each computed once, shared by the cases)."""
+  runs = {}
+
+  def get(iterations):
+    if iterations not in runs:
+      mx = rollout.put_model(biped.load_model(iterations=iterations, ls_iterations=4))
+      runs[iterations] = _run(mx, states3, mjx.step)[0]
+    return runs[iterations]
+  return get
+
+
 @pytest.mark.parametrize("linalg, iterations", [(linalg, 3) for linalg in physics.LINALG] + [("inline", 1)])
-def test_unrolled_solver_matches_mjx_loop(linalg, iterations, states3):
+def test_unrolled_solver_matches_mjx_loop(linalg, iterations, states3, mjx_runs):
   """mjx.step against physics.step, with MJX's factorizations and with them written out (at one
   iteration too, where there is no loop to unroll but the Newton step's factorization)."""
   m = biped.load_model(iterations=iterations, ls_iterations=4)
   mx, d0 = rollout.put_model(m), states3
   dist = jax.jit(jax.vmap(mjx.forward, in_axes=(None, 0)))(mx, d0)._impl.contact.dist
   assert bool(jnp.any(dist[0] < 0)) and not bool(jnp.any(dist[1] < 0))  # on the floor; in the air
-
-  def run(step):
-    def body(d, _):
-      d = jax.vmap(step, in_axes=(None, 0))(mx, d)
-      return d, None
-    compiled = jax.jit(lambda d: jax.lax.scan(body, d, None, length=STEPS)[0]).lower(d0).compile()
-    return compiled(d0), compiled.as_text()
-
-  (a, _), (b, text) = run(mjx.step), run(lambda m, d: physics.step(m, d, linalg))
+  a, (b, text) = mjx_runs(iterations), _run(mx, d0, lambda m, d: physics.step(m, d, linalg))
   assert ("potrf" in text) == (linalg == "mjx")  # inline: no factorization call (LAPACK here) left
   assert float(jnp.max(jnp.abs(a.qpos - d0.qpos))) > 1e-3  # the states did move
   np.testing.assert_allclose(b.qpos, a.qpos, atol=UNROLLED_QPOS_TOL)

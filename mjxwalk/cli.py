@@ -336,7 +336,7 @@ def _opt_level(text):
   """--kernel-opt-level: one of spec.KERNEL_OPT_LEVELS (argparse reports a bad one and exits 2)."""
   from mjxwalk import spec
   value = int(text) if text.isdigit() else text
-  if value not in spec.KERNEL_OPT_LEVELS:
+  if not spec.is_kernel_opt_level(value):
     raise argparse.ArgumentTypeError(f"{text!r} is not allowed; allowed: {', '.join(map(str, spec.KERNEL_OPT_LEVELS))}")
   return value
 

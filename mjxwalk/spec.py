@@ -84,6 +84,11 @@ class SweepSpec:
     return dataclasses.asdict(self)
 
 
+def is_kernel_opt_level(value) -> bool:
+  """Whether value is one of KERNEL_OPT_LEVELS (True is not 1 here)."""
+  return not isinstance(value, bool) and value in KERNEL_OPT_LEVELS
+
+
 def _where(path, key):
   return f"{path}: {key}"
 
@@ -188,10 +193,9 @@ def parse(doc: dict, path: str = "<config>") -> SweepSpec:
   for key, allowed in (("linalg", LINALG), ("matmul_precision", MATMUL_PRECISION)):
     if prot[key] not in allowed:
       raise SpecError(f"{path}: protocol.{key} value {prot[key]!r} is not allowed; allowed: {', '.join(allowed)}")
-  level = prot["kernel_opt_level"]
-  if isinstance(level, bool) or level not in KERNEL_OPT_LEVELS:
-    raise SpecError(f"{path}: protocol.kernel_opt_level value {level!r} is not allowed; allowed: "
-                    f"{', '.join(map(str, KERNEL_OPT_LEVELS))}")
+  if not is_kernel_opt_level(prot["kernel_opt_level"]):
+    raise SpecError(f"{path}: protocol.kernel_opt_level value {prot['kernel_opt_level']!r} is not allowed; "
+                    f"allowed: {', '.join(map(str, KERNEL_OPT_LEVELS))}")
   if not isinstance(prot["eulerdamp"], bool):
     raise SpecError(f"{path}: protocol.eulerdamp must be true or false, got {prot['eulerdamp']!r}")
 

@@ -126,6 +126,13 @@ def test_scaling_bad_device_counts_are_named(tmp_path, capsys, devices):
   assert not (tmp_path / "s").exists()
 
 
+@pytest.mark.parametrize("level", ["7", "fast", "-1"])
+def test_bench_bad_kernel_opt_level_is_named(tmp_path, capsys, level):
+  code, text = run_cli(["bench", f"--kernel-opt-level={level}", "--json", str(tmp_path / "b.json")], capsys)
+  assert code == 2 and f"--kernel-opt-level: {level!r} is not allowed; allowed: auto, default, 0, 1, 2, 3" in text
+  assert not (tmp_path / "b.json").exists()  # refused before measuring anything
+
+
 def test_scaling_environment_sets_the_device_count():
   from mjxwalk import scaling
   env = scaling.device_env(3, gpus=False)

@@ -112,6 +112,7 @@ class NumpyController:
     self.n, self.t_strike, self.contact, self.t_off = 0, -np.inf, np.asarray(s.contact, bool), g(s.t_off)
     self.y, self.z = g(cs.dmp.y), g(cs.dmp.z)
     self.off = np.asarray(cpg_mod.LIMB_OFFSET, np.float64)
+    self.strike_phase = np.asarray(cpg_mod.STRIKE_PHASE, np.float64)
 
   def step(self, t, q, dq, contact):
     """One tick: returns joint torques (4,)."""
@@ -137,7 +138,7 @@ class NumpyController:
       self.om = np.full(4, self.om_hat)
     om_limb = self.om
     if strike.any() and self.reset > 0.5:
-      self.phi_ref = np.mod((0.0 if strike[0] else np.pi) + self.alpha, two_pi)
+      self.phi_ref = np.mod(self.strike_phase[leg] + self.alpha, two_pi)
     else:
       self.phi_ref = np.mod(phi_ref_old + om_hat_old * self.dt, two_pi)
     diff = self.phi[None, :] - self.phi[:, None]

@@ -319,7 +319,7 @@ def cmd_response(a):
     except ValueError as e:
       print(f"mjxwalk response: {cond}: {e}", file=sys.stderr)
       return 1
-    push = rollout.Push(force=jnp.float32(a.force), t_start=jnp.float32(t0), duration=jnp.float32(a.duration))
+    push = rollout.Push(force=jnp.asarray(a.force, float), t_start=jnp.asarray(t0, float), duration=jnp.asarray(a.duration, float))
     res = walk.walk(t0 + a.after, push=push, trace_every=5, reset=reset)
     label = "with phase reset" if cond == "reset" else "without phase reset"
     results[label] = (res, t0, a.duration)

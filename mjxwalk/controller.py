@@ -42,7 +42,7 @@ class PatternParams:
 
 def default_pattern() -> PatternParams:
   """The hip/knee pattern of DESIGN.md, found to walk with alpha = 0.8."""
-  f = jnp.float32
+  f = lambda x: jnp.asarray(x, float)
   return PatternParams(A=f(0.31), h0=f(0.16), c=f(-0.5), Ak=f(0.36), k0=f(0.12), ck=f(1.22), w=f(0.45))
 
 
@@ -85,9 +85,9 @@ class ControllerState:
 
 def default_gains():
   """(kp, kd, tau_max) of DESIGN.md, joint order, joint side (the knee motor's gear included)."""
-  kp = jnp.array([17.0, 19.0, 17.0, 19.0], jnp.float32)
-  kd = jnp.array([0.29, 0.81, 0.29, 0.81], jnp.float32)
-  tau_max = jnp.array([4.0, 4.0, 4.0, 4.0], jnp.float32)
+  kp = jnp.array([17.0, 19.0, 17.0, 19.0], float)
+  kd = jnp.array([0.29, 0.81, 0.29, 0.81], float)
+  tau_max = jnp.array([4.0, 4.0, 4.0, 4.0], float)
   return kp, kd, tau_max
 
 
@@ -139,7 +139,7 @@ def make_params(dmp_params=None, generator: str = "dmp", dt: float = 0.001, **cp
     else:
       c, h = dmp.kernel_grid(25)
       dmp_params = dmp.DMPParams(w=jnp.zeros((4, 25, 2)), c=c, h=h, y_m=jnp.zeros(4),
-                                 alpha_z=jnp.float32(25.0), beta_z=jnp.float32(6.25))
+                                 alpha_z=jnp.asarray(25.0, float), beta_z=jnp.asarray(6.25, float))
   kp, kd, tau_max = default_gains()
   return ControllerParams(cpg=cpg.default_params(**cpg_changes), dmp=dmp_params, pattern=default_pattern(),
-                          kp=kp, kd=kd, tau_max=tau_max, dt=jnp.float32(dt), generator=generator)
+                          kp=kp, kd=kd, tau_max=tau_max, dt=jnp.asarray(dt, float), generator=generator)

@@ -47,11 +47,11 @@ class CPGParams:
 
 def default_params(**changes) -> CPGParams:
   """The paper's experimental setting (Sec. V): omega0 = 5.71 rad/s, K0 = 0.05, alpha = 0.8 rad."""
-  f = jnp.float32
+  f = lambda x: jnp.asarray(x, float)
   p = CPGParams(omega0=f(5.71), K0=f(0.05), anneal=f(1.0), alpha=f(0.8), reset=f(1.0),
                 reset_until=f(jnp.inf), kappa=f(2.0), kappa_ref=f(20.0), mu=f(1.0),
-                r0=jnp.ones(4, jnp.float32), min_air=f(0.1), C=jnp.asarray(COUPLING))
-  return p.replace(**{k: jnp.asarray(v, jnp.float32) for k, v in changes.items()})
+                r0=jnp.ones(4, float), min_air=f(0.1), C=jnp.asarray(COUPLING, float))
+  return p.replace(**{k: jnp.asarray(v, float) for k, v in changes.items()})
 
 
 @pytree_dataclass
@@ -76,11 +76,11 @@ class CPGState:
 
 def init_state(p: CPGParams, phi_ref, contact=(True, False)) -> CPGState:
   """Limbs at their desired phases, amplitudes at r0, no strike yet; `contact` is the start's."""
-  f = jnp.float32
+  f = float
   phi_ref = jnp.asarray(phi_ref, f)
   return CPGState(
       phi_ref=phi_ref, omega_hat=p.omega0, phi=jnp.mod(phi_ref + LIMB_OFFSET, TWO_PI),
-      omega=jnp.full((4,), p.omega0, f), r=p.r0, n=jnp.int32(0), t_strike=f(-jnp.inf),
+      omega=jnp.full((4,), p.omega0, f), r=p.r0, n=jnp.int32(0), t_strike=jnp.asarray(-jnp.inf, f),
       last_leg=jnp.int32(-1), contact=jnp.asarray(contact, bool), t_off=jnp.zeros(2, f),
       strike=jnp.zeros(2, bool))
 
@@ -105,7 +105,7 @@ def cpg_step(p: CPGParams, s: CPGState, contact, t, dt) -> CPGState:
   # Eqs. (12)-(13): needs a previous strike to measure the stepping period.
   measured = any_strike & (s.n > 0)
   omega_meas = jnp.pi / jnp.where(measured, t - s.t_strike, 1.0)
-  gain = p.K0 / jnp.maximum(n - 1, 1).astype(jnp.float32) ** p.anneal
+  gain = p.K0 / jnp.maximum(n - 1, 1).astype(float) ** p.anneal
   omega_hat = jnp.where(measured, s.omega_hat + gain * (omega_meas - s.omega_hat), s.omega_hat)
 
   # Eq. (14): the reset is a jump of phi_ref, as a mask.

@@ -131,7 +131,7 @@ def load_weights(path=None) -> dmp.DMPParams:
   """DMP parameters from JSON (default: the shipped weights learned from the shipped demo)."""
   with open(path or data_path(WEIGHTS_JSON)) as f:
     doc = json.load(f)
-  a = lambda k: jnp.asarray(doc[k], jnp.float32)
+  a = lambda k: jnp.asarray(doc[k], float)
   w = a("w")
   if w.ndim != 3 or w.shape[0] != len(biped.JOINTS) or w.shape[2] != 2:
     raise DemoError(f"{path}: 'w' must have shape (4, N, 2), got {tuple(w.shape)}")
@@ -184,7 +184,7 @@ def reproduction_error(p: dmp.DMPParams, t, q, period=None, phase0: float = 0.8,
   period = period or (t[-1] - t[0] + step)
   n = int(round(period / dt))
   omega = 2 * np.pi / (n * dt)
-  phi0 = jnp.float32(phase0) + jnp.asarray(cpg.LIMB_OFFSET)
+  phi0 = jnp.asarray(phase0, float) + jnp.asarray(cpg.LIMB_OFFSET)
   r = jnp.ones(4)
   s = dmp.init_state(p, phi0, r, omega, dt)
 

@@ -159,10 +159,10 @@ def fit(y_demo, omega, dt, n_kernels: int = 25, alpha_z: float = 25.0, beta_z: f
   Row k of joint j is taken at phase phase0[j] + omega k dt (phase0: scalar or (J,), the phase
   of each joint's own oscillator at row 0). method: "batch" or "incremental" (Eq. 8).
   """
-  y_demo = jnp.asarray(y_demo, jnp.float32)
+  y_demo = jnp.asarray(y_demo, float)
   y_m = jnp.mean(y_demo, axis=0)
   f_target = demo_targets(y_demo, omega, dt, alpha_z, beta_z, y_m)
-  phase0 = jnp.broadcast_to(jnp.asarray(phase0, jnp.float32), y_m.shape)
+  phase0 = jnp.broadcast_to(jnp.asarray(phase0, float), y_m.shape)
   phi = jnp.mod(phase0[None, :] + omega * dt * jnp.arange(y_demo.shape[0])[:, None], TWO_PI)  # (T, J)
   c, h = kernel_grid(n_kernels)
   if method == "batch":
@@ -172,4 +172,4 @@ def fit(y_demo, omega, dt, n_kernels: int = 25, alpha_z: float = 25.0, beta_z: f
   else:
     raise ValueError(f"method must be 'batch' or 'incremental', got {method!r}")
   w = jax.vmap(one, in_axes=(1, 1))(phi, f_target)
-  return DMPParams(w=w, c=c, h=h, y_m=y_m, alpha_z=jnp.float32(alpha_z), beta_z=jnp.float32(beta_z))
+  return DMPParams(w=w, c=c, h=h, y_m=y_m, alpha_z=jnp.asarray(alpha_z, float), beta_z=jnp.asarray(beta_z, float))

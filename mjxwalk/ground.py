@@ -117,8 +117,8 @@ def randomised(mx, m: mujoco.MjModel, friction, slope_deg):
   other field is shared, so one compiled program serves every sample.
   """
   floor = m.geom("floor").id
-  friction = jnp.asarray(friction, jnp.float32)
-  a = jnp.deg2rad(jnp.asarray(slope_deg, jnp.float32))
+  friction = jnp.asarray(friction, float)
+  a = jnp.deg2rad(jnp.asarray(slope_deg, float))
   gf = jnp.broadcast_to(mx.geom_friction, friction.shape + mx.geom_friction.shape)
   gf = gf.at[:, floor, 0].set(friction)
   grav = jnp.stack([-9.81 * jnp.sin(a), jnp.zeros_like(a), -9.81 * jnp.cos(a)], -1)

@@ -42,7 +42,7 @@ class Push:
 
 def no_push() -> Push:
   """A push of zero force."""
-  f = jnp.float32
+  f = lambda x: jnp.asarray(x, float)
   return Push(force=f(0.0), t_start=f(0.0), duration=f(0.0))
 
 
@@ -98,7 +98,7 @@ def push_wrench(ix: biped.Index, push: Push, t, nbody: int):
 
 def init_summary(max_strikes: int, t0, stop_after=2**30, ref=None, converge_after=0) -> Summary:
   """An empty summary for a rollout starting at time t0 (ref, converge_after: see Summary)."""
-  f = jnp.float32
+  f = float
   ref = jnp.zeros((2, 0), f) if ref is None else jnp.asarray(ref, f)
   return Summary(steps=jnp.int32(0), fell=jnp.bool_(False), fall_time=f(jnp.inf), fall_cause=jnp.int32(0),
                  strike_t=jnp.full(max_strikes, jnp.nan, f), strike_x=jnp.full(max_strikes, jnp.nan, f),
@@ -238,4 +238,6 @@ def put_data(m: mujoco.MjModel, qpos, qvel) -> mjx.Data:
   dc.qpos[:] = qpos
   dc.qvel[:] = qvel
   mujoco.mj_forward(m, dc)
-  return mjx.put_data(m, dc, device=jax.local_devices()[0], impl="jax")
+  d = mjx.put_data(m, dc, device=jax.local_devices()[0], impl="jax")
+  # Under jax_enable_x64 MJX's step returns its contacts' indices as int64: the start state's too
+  return jax.tree.map(lambda a: a.astype(int) if jnp.issubdtype(a.dtype, jnp.integer) else a, d)

@@ -152,7 +152,8 @@ def run(sp, out, resume=False, weights=None, progress=True, model: str = "biped.
   with open(os.path.join(push_dir, "summary.json")) as f:
     push_summary = json.load(f)
   t1 = time.perf_counter()
-  walks = gait_walks(sp, weights, model)
+  with jax.enable_x64(sp.dtype == "float64"):  # as the sweep's programs (sweep.numerics)
+    walks = gait_walks(sp, weights, model)
   rows = combine(sp, walks, push_summary)
   write_rows(os.path.join(out, "study.csv"), rows)
   doc = dict(name=sp.name, status="done", device=man["device"], gaits=len(rows), push_cases=man["cases"],

@@ -82,7 +82,8 @@ def settle(m, ix, p: ControllerParams, cs, d, phases, settle_steps: int, window_
     obs = jax.lax.cond(k >= settle_steps, lambda o: observe(cs, cs2, d2, o), lambda o: o, obs)
     return (cs2, d2, obs, sm), None
 
-  obs = (stack(cs), stack(d), jnp.zeros(n_p, bool), jnp.zeros((2,) + rollout.strike_state(ix, cs, d).shape, jnp.float32))
+  ss = rollout.strike_state(ix, cs, d)
+  obs = (stack(cs), stack(d), jnp.zeros(n_p, bool), jnp.zeros((2,) + ss.shape, ss.dtype))
   carry = (cs, d, obs, rollout.init_summary(8, d.time))
   (_, _, (snap_cs, snap_d, visited, ref), sm), _ = jax.lax.scan(tick, carry, jnp.arange(settle_steps + window_steps))
   return ~sm.fell, snap_cs, snap_d, visited, ref, sm
@@ -219,7 +220,7 @@ def settle_inputs(sp: spec_mod.SweepSpec, m, gp, plist):
   """What settle_gaits takes for a sweep: (mjx.Model, its array arguments (mx, gp, cs, d, phases)
   on the device protocol.settle_device names, its static (settle_steps, window_steps, linalg))."""
   mx, cs0, d0 = gait_starts(m, plist)
-  args = (mx, gp, cs0, d0, jnp.asarray(sp.phases, jnp.float32))
+  args = (mx, gp, cs0, d0, jnp.asarray(sp.phases, float))
   if sp.settle_device == "cpu":
     args = jax.device_put(args, jax.local_devices(backend="cpu")[0])
   window_steps = int(round(1.3 / m.opt.timestep))  # one stride of the slowest gait and a margin
@@ -262,7 +263,7 @@ def spec_hash(sp: spec_mod.SweepSpec) -> str:
   defaults, so older sweeps keep their hash. linalg "auto" counts as what it means here
   (resolve_linalg): on the CPU the hash of MJX's own, as before "auto" was the default."""
   sp = resolve_linalg(sp)
-  later = dict(converge_strikes=0, settle_device="default", linalg="mjx", matmul_precision="default")
+  later = dict(converge_strikes=0, settle_device="default", linalg="mjx", matmul_precision="default", dtype="float32")
   layout = ("chunk", "tail_chunk", "kernel_opt_level")
   doc = {k: v for k, v in sp.to_dict().items() if k not in layout and not (k in later and v == later[k])}
   return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:16]
@@ -360,12 +361,12 @@ def run(sp: spec_mod.SweepSpec, out: str, resume: bool = False, weights=None, pr
   traces: a folder of traced programs (aot.trace): the settle and the kernels are loaded from
   it when it holds them for these shapes and this code, else traced and written there.
   Returns the manifest (status "share_done" for a process other than 0). Every program is traced
-  under protocol.matmul_precision (jax.default_matmul_precision), in this thread and its jobs'.
+  under protocol.matmul_precision and protocol.dtype (`numerics`), in this thread and its jobs'.
   protocol.linalg "auto" becomes what it means on this platform (resolve_linalg) before anything
   else, so the manifest, the results' hash and the kept traces record what ran.
   """
   sp = resolve_linalg(sp)
-  with matmul_precision(sp.matmul_precision):
+  with numerics(sp.matmul_precision, sp.dtype):
     return _run(sp, out, resume, weights, progress, model, stop_after_parts, process, traces)
 
 
@@ -391,6 +392,15 @@ def kernel_compiler_options(level, platform: str = None) -> tuple:
 def matmul_precision(name: str):
   """jax.default_matmul_precision for a protocol.matmul_precision ("default": JAX's own)."""
   return contextlib.nullcontext() if name == "default" else jax.default_matmul_precision(name)
+
+
+@contextlib.contextmanager
+def numerics(matmul: str, dtype: str):
+  """The settings a sweep's programs are traced and run under: protocol.matmul_precision
+  (matmul_precision) and protocol.dtype ("float64": jax.enable_x64, so MJX's model and data and
+  the controller's parameters and state are float64). JAX's config is per thread."""
+  with matmul_precision(matmul), jax.enable_x64(dtype == "float64"):
+    yield
 
 
 def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, traces):
@@ -601,17 +611,19 @@ def _stream(kernel, mx, gp, snaps, cases, pending, chunk, case_sh, sp, dt, chunk
 class _Job:
   """fn(*args) run in a thread: done() says whether it has ended, result() waits for its result
   (or raises its error). XLA's compile and run release the GIL, so another thread may compile
-  meanwhile. It traces under the caller's matmul precision (JAX's config is per thread)."""
+  meanwhile. It traces under the caller's matmul precision and x64 setting (JAX's config is per
+  thread)."""
 
   def __init__(self, fn, *args):
     self._box = {}
-    precision = jax.config.jax_default_matmul_precision
-    self._thread = threading.Thread(target=self._work, args=(fn, args, precision), daemon=True)
+    precision = jax.config.jax_default_matmul_precision or "default"
+    dtype = "float64" if jax.config.jax_enable_x64 else "float32"
+    self._thread = threading.Thread(target=self._work, args=(fn, args, precision, dtype), daemon=True)
     self._thread.start()
 
-  def _work(self, fn, args, precision):
+  def _work(self, fn, args, precision, dtype):
     try:
-      with matmul_precision(precision or "default"):
+      with numerics(precision, dtype):
         self._box["out"] = jax.block_until_ready(fn(*args))
     except BaseException as e:  # handed to the caller
       self._box["err"] = e
@@ -651,7 +663,7 @@ def snapshot_shapes(ix, cs, d, n_phases: int) -> Snapshots:
   grow = lambda a: jax.ShapeDtypeStruct(a.shape[:1] + (n_phases,) + a.shape[1:], a.dtype)
   ref = jax.eval_shape(jax.vmap(lambda c, x: rollout.strike_state(ix, c, x)), cs, d)
   return Snapshots(cs=jax.tree.map(grow, cs), d=jax.tree.map(grow, d),
-                   ref=jax.ShapeDtypeStruct(ref.shape[:1] + (2,) + ref.shape[1:], jnp.float32))
+                   ref=jax.ShapeDtypeStruct(ref.shape[:1] + (2,) + ref.shape[1:], ref.dtype))
 
 
 def _signature(tree):

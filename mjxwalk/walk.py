@@ -108,7 +108,7 @@ def push_time(phase: float, settle_s: float = 10.0, **cpg_changes) -> float:
   p = default_params(**cpg_changes)
   cs, qpos, qvel = start(m, p)
   mx, dx = rollout.put(m, qpos, qvel)
-  ok, _, snap_d, visited, _, sm = sweep.settle(mx, ix, p, cs, dx, jnp.array([phase], jnp.float32),
+  ok, _, snap_d, visited, _, sm = sweep.settle(mx, ix, p, cs, dx, jnp.array([phase], float),
                                             int(round(settle_s / m.opt.timestep)), 1300)
   if not bool(ok):
     raise ValueError(f"the robot fell at {float(sm.fall_time):.2f} s before settling")

@@ -10,15 +10,16 @@ from mjxwalk import bench, rollout, walk
 from mjxwalk.controller import controller_step
 
 
-def test_numpy_baseline_matches_controller_step(model, ix, params):
-  """Side by side on one MuJoCo C walk (3 s, heel strikes and resets included): same torques."""
+def _side_by_side(model, ix, params, ticks=3000):
+  """The JAX controller_step and the numpy one on one MuJoCo C walk (the JAX torques drive it):
+  (largest torque difference, N m, heel strikes, JAX's last state, the numpy controller)."""
   cs, qpos, qvel = walk.start(model, params)
   ref = bench.NumpyController(params, cs)
   step = jax.jit(controller_step)
   d = mujoco.MjData(model)
   d.qpos[:], d.qvel[:] = qpos, qvel
   worst, strikes = 0.0, 0
-  for _ in range(3000):
+  for _ in range(ticks):
     sens = rollout.read_sensors(ix, d)
     cs, tau = step(params, cs, sens)
     tau_np = ref.step(float(d.time), d.qpos[list(ix.q)], d.qvel[list(ix.dq)], d.sensordata[list(ix.touch)] > 0)
@@ -26,9 +27,29 @@ def test_numpy_baseline_matches_controller_step(model, ix, params):
     strikes += int(np.asarray(cs.cpg.strike).any())
     d.ctrl[:] = np.asarray(tau) / np.array(ix.gear)
     mujoco.mj_step(model, d)
+  return worst, strikes, cs, ref
+
+
+def test_numpy_baseline_matches_controller_step(model, ix, params):
+  """Side by side on one MuJoCo C walk (3 s, heel strikes and resets included): same torques."""
+  worst, strikes, cs, ref = _side_by_side(model, ix, params)
   assert strikes >= 6  # the comparison went through resets and frequency updates
   assert worst < 2e-3, worst  # N m; float32 (JAX) against float64 (numpy)
   assert abs(ref.om_hat - float(cs.cpg.omega_hat)) < 1e-4
+
+
+def test_controller_in_float64_matches_numpy_to_rounding(model, ix):
+  """Under jax.enable_x64 (what protocol.dtype = "float64" sets) the controller's parameters and
+  state are float64 throughout, so its torques are the float64 numpy controller's to 1e-9 N m
+  (float32 gives 1e-4-1e-3) over the same 3 s walk."""
+  with jax.enable_x64(True):
+    params = walk.default_params()
+    worst, strikes, cs, ref = _side_by_side(model, ix, params)
+    floats = [a.dtype for a in jax.tree.leaves((params, cs)) if jax.numpy.issubdtype(a.dtype, jax.numpy.floating)]
+  assert floats and set(floats) == {np.dtype(np.float64)}, set(floats)
+  assert strikes >= 6
+  assert worst < 1e-9, worst
+  assert abs(ref.om_hat - float(cs.cpg.omega_hat)) < 1e-12
 
 
 def test_run_emits_after_each_measurement(monkeypatch):

@@ -126,6 +126,28 @@ def test_gpu_levers_and_layout(full_run, tmp_path, monkeypatch):
   assert "HIGHEST" not in sweep._Job(dot).result()
 
 
+def test_float64_sweep(full_run, tmp_path):
+  """protocol.dtype = "float64": the whole loop in double precision, in the sweep's threads too
+  (sweep.numerics), whatever the caller's x64 setting; on this grid the same outcomes as float32,
+  its falls a few ticks apart; results of their own identity (float32 keeps the committed hash)."""
+  sp = spec.load(TINY, dict(dtype="float64"))
+  assert sweep.spec_hash(sp) != sweep.spec_hash(spec.load(TINY))
+  assert sweep.spec_hash(spec.load(TINY, dict(dtype="float32"))) == sweep.spec_hash(spec.load(TINY))
+  with sweep.numerics("default", "float64"):
+    assert sweep._Job(lambda: jnp.zeros(1).dtype).result() == np.float64
+  assert sweep._Job(lambda: jnp.zeros(1).dtype).result() == np.float32
+  man = sweep.run(sp, str(tmp_path / "run"), progress=False)
+  assert man["status"] == "done" and man["spec"]["dtype"] == "float64"
+  assert not jax.config.jax_enable_x64  # the caller's setting is left as it was
+  a = sweep.read_results_csv(os.path.join(full_run, "results.csv"))
+  b = sweep.read_results_csv(os.path.join(tmp_path / "run", "results.csv"))
+  for k in ("status", "steps_after", "fall_cause"):
+    np.testing.assert_array_equal(a[k], b[k])
+  fell = a["status"] == "fell"
+  dt = np.abs(a["fall_time_s"][fell] - b["fall_time_s"][fell])
+  assert dt.max() < 0.05 and dt.max() > 0
+
+
 def test_auto_linalg_is_inline_on_a_gpu_only():
   """protocol.linalg "auto" (the default) becomes "inline" on a GPU, "mjx" elsewhere; the values
   named in a config are kept. The hash of "auto" on the CPU is that of "mjx"."""

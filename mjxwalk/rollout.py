@@ -100,10 +100,10 @@ def init_summary(max_strikes: int, t0, stop_after=2**30, ref=None, converge_afte
   """An empty summary for a rollout starting at time t0 (ref, converge_after: see Summary)."""
   f = float
   ref = jnp.zeros((2, 0), f) if ref is None else jnp.asarray(ref, f)
-  return Summary(steps=jnp.int32(0), fell=jnp.bool_(False), fall_time=f(jnp.inf), fall_cause=jnp.int32(0),
+  return Summary(steps=jnp.int32(0), fell=jnp.bool_(False), fall_time=jnp.asarray(jnp.inf, f), fall_cause=jnp.int32(0),
                  strike_t=jnp.full(max_strikes, jnp.nan, f), strike_x=jnp.full(max_strikes, jnp.nan, f),
-                 strike_leg=jnp.full(max_strikes, -1, jnp.int32), x=f(0.0), t=jnp.asarray(t0, f),
-                 omega_hat=f(0.0), t0=jnp.asarray(t0, f), stop_after=jnp.asarray(stop_after, jnp.int32),
+                 strike_leg=jnp.full(max_strikes, -1, jnp.int32), x=jnp.asarray(0.0, f), t=jnp.asarray(t0, f),
+                 omega_hat=jnp.asarray(0.0, f), t0=jnp.asarray(t0, f), stop_after=jnp.asarray(stop_after, jnp.int32),
                  ref=ref, last=jnp.full_like(ref, jnp.nan), band=jnp.int32(0),
                  converge_after=jnp.asarray(converge_after, jnp.int32))
 

@@ -82,6 +82,18 @@ def test_tail_on_fewer_slots_is_identical(full_run, tmp_path):
     assert man["timings"]["slot_steps"] < json.load(f)["timings"]["slot_steps"]
 
 
+def assert_same_outcomes_other_rounding(ref_dir, run_dir):
+  """Every case of run_dir ends as in ref_dir (status, steps, fall cause), its falls a few ticks
+  apart but not all at the same tick: the same sweep in another rounding."""
+  a = sweep.read_results_csv(os.path.join(ref_dir, "results.csv"))
+  b = sweep.read_results_csv(os.path.join(run_dir, "results.csv"))
+  for k in ("status", "steps_after", "fall_cause"):
+    np.testing.assert_array_equal(a[k], b[k])
+  fell = a["status"] == "fell"
+  dt = np.abs(a["fall_time_s"][fell] - b["fall_time_s"][fell])
+  assert dt.max() < 0.05 and dt.max() > 0
+
+
 def test_gpu_levers_and_layout(full_run, tmp_path, monkeypatch):
   """What a single-GPU sweep runs, on the CPU: protocol.linalg = "inline" reaches the settle and
   the kernel (the step's factorizations written out: another rounding, so fall times move by a
@@ -112,13 +124,7 @@ def test_gpu_levers_and_layout(full_run, tmp_path, monkeypatch):
   sweep.run(sp, str(tmp_path / "run"), progress=False, traces=str(tmp_path / "traces"))
   assert len(calls) == 1  # no other test traces the step with these settings
   assert len(os.listdir(tmp_path / "traces")) == 3  # the settle, the kernel and the tail's, kept
-  a = sweep.read_results_csv(os.path.join(full_run, "results.csv"))
-  b = sweep.read_results_csv(os.path.join(tmp_path / "run", "results.csv"))
-  for k in ("status", "steps_after", "fall_cause"):
-    np.testing.assert_array_equal(a[k], b[k])
-  fell = a["status"] == "fell"
-  dt = np.abs(a["fall_time_s"][fell] - b["fall_time_s"][fell])
-  assert dt.max() < 0.05 and dt.max() > 0  # the same falls, in another rounding
+  assert_same_outcomes_other_rounding(full_run, tmp_path / "run")
 
   dot = lambda: str(jax.jit(lambda x: x @ x).trace(np.ones((2, 2), np.float32)).jaxpr)
   with sweep.matmul_precision("highest"):
@@ -139,13 +145,7 @@ def test_float64_sweep(full_run, tmp_path):
   man = sweep.run(sp, str(tmp_path / "run"), progress=False)
   assert man["status"] == "done" and man["spec"]["dtype"] == "float64"
   assert not jax.config.jax_enable_x64  # the caller's setting is left as it was
-  a = sweep.read_results_csv(os.path.join(full_run, "results.csv"))
-  b = sweep.read_results_csv(os.path.join(tmp_path / "run", "results.csv"))
-  for k in ("status", "steps_after", "fall_cause"):
-    np.testing.assert_array_equal(a[k], b[k])
-  fell = a["status"] == "fell"
-  dt = np.abs(a["fall_time_s"][fell] - b["fall_time_s"][fell])
-  assert dt.max() < 0.05 and dt.max() > 0
+  assert_same_outcomes_other_rounding(full_run, tmp_path / "run")
 
 
 def test_auto_linalg_is_inline_on_a_gpu_only():

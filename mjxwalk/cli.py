@@ -303,6 +303,11 @@ def cmd_compare(a):
           f"same outcome ({doc['cases_differing_robust']} of {doc['cases_robust']} differ)")
   if a.json:
     write_json(a.json, doc)
+  if a.plot:
+    from mjxwalk import plots
+    names = tuple(os.path.basename(os.path.normpath(d)) for d in (a.a, a.b))
+    plots.compare_map(loaded[0][0], loaded[1][0], a.plot, names if names[0] != names[1] else ("a", "b"))
+    print(f"wrote {a.plot} (+ .pdf)")
   return 0
 
 
@@ -520,6 +525,8 @@ def build_parser():
                   help="sweeps of the same grid with a's settings but other rounding (e.g. --protocol linalg=inline, "
                   "another card): the cases whose outcome they change are set apart as rounding-sensitive")
   cp.add_argument("--json", default=None, metavar="FILE")
+  cp.add_argument("--plot", default=None, metavar="FILE.png",
+                  help="force x phase map of where the two differ, with a's boundary bands")
   cp.set_defaults(fn=cmd_compare)
 
   rp = sub.add_parser("response", help="one push at a phase, with and without reset (paper Figs. 4, 5)")

@@ -228,6 +228,55 @@ def survival_map(results_dir: str, path_png: str, duration: float = None):
   save(fig, path_png)
 
 
+def compare_map(res_a, res_b, path_png: str, names=("a", "b")) -> dict:
+  """Where two sweeps of one grid (results tables) end differently: force x phase per condition
+  (the first duration and parameter set), each case coloured by both outcomes (the differing
+  ones marked too, as a cell may be thin), with a's boundary bands (analysis.boundary_band: every
+  case below tolerated, every case above fell) as black ticks. Returns the number of cases in each colour (the differing ones are those of
+  analysis.compare)."""
+  from mjxwalk import analysis
+  lo, hi = analysis.boundary_band(res_a)
+  run = analysis._ran(res_a) & analysis._ran(res_b)
+  ta, tb = res_a["status"] == "tolerated", res_b["status"] == "tolerated"
+  same = res_a["status"] == res_b["status"]
+  kinds = (("both fell", "tab:red"), ("not run in both", "0.85"), ("both tolerated", "tab:green"),
+           (f"{names[0]} tolerated, {names[1]} fell", "tab:blue"),
+           (f"{names[1]} tolerated, {names[0]} fell", "tab:orange"), ("fell differently", "tab:purple"))
+  code = np.select([~run, same & ta, same, ta, tb], [1, 2, 0, 3, 4], 5)
+  dur = np.unique(res_a["duration_s"])[0]
+  keep = np.isclose(res_a["duration_s"], dur) & (res_a["params"] == np.unique(res_a["params"])[0])
+  conds = [c for c in ("reset", "no_reset") if (res_a["condition"][keep] == c).any()]
+  fig, axes = plt.subplots(1, len(conds), figsize=(6 * len(conds), 5), constrained_layout=True, squeeze=False)
+  cmap = matplotlib.colors.ListedColormap([c for _, c in kinds])
+  for ax, cond in zip(axes[0], conds):
+    sel = keep & (res_a["condition"] == cond)
+    ph, fo = np.unique(res_a["phase_rad"][sel]), np.unique(res_a["force_N"][sel])
+    grid = np.full((fo.size, ph.size), np.nan)
+    grid[np.searchsorted(fo, res_a["force_N"][sel]), np.searchsorted(ph, res_a["phase_rad"][sel])] = code[sel]
+    ax.pcolormesh(_edges(ph), _edges(fo), grid, cmap=cmap, vmin=-0.5, vmax=len(kinds) - 0.5, shading="flat")
+    for k in (3, 4, 5):
+      at = sel & (code == k)
+      ax.scatter(res_a["phase_rad"][at], res_a["force_N"][at], s=14, marker="o", color=kinds[k][1],
+                 edgecolors="k", linewidths=0.4, zorder=3)
+    half = 0.4 * (np.min(np.diff(ph)) if ph.size > 1 else 1.0)
+    for direction, sign in (("forward", 1.0), ("backward", -1.0)):
+      for p in ph:
+        at = sel & (res_a["direction"] == direction) & (res_a["phase_rad"] == p) & run
+        if at.any():
+          band = [lo[at][0], hi[at][0]]
+          ax.hlines([sign * b for b in band if np.isfinite(b)], p - half, p + half, colors="k", lw=1.0)
+    ax.axhline(0, color="k", lw=0.6)
+    ax.set_title(f"{COND_STYLE[cond]['label']}: {int((grid >= 3).sum())} of {int((grid != 1).sum())} run differ")
+    ax.set_xlabel(r"$\phi_{ref}$ at the push [rad]")
+    ax.set_ylabel(f"force [N] for {dur:g} s (forward > 0)")
+  handles = [matplotlib.patches.Patch(color=c, label=l) for l, c in kinds]
+  handles.append(matplotlib.lines.Line2D([], [], color="k", label=f"{names[0]}'s boundary band"))
+  fig.legend(handles=handles, fontsize=8, loc="outside lower center", ncols=4)
+  fig.suptitle(f"{names[0]} against {names[1]}, case by case")
+  save(fig, path_png)
+  return {label: int((code == k).sum()) for k, (label, _) in enumerate(kinds)}
+
+
 def durations_map(results_dir: str, path_png: str, params: str = None):
   """Fig. 3 at every push duration: the largest tolerated force (every smaller grid force
   tolerated too) over phi_ref x duration, per condition and direction, from tolerance.csv."""

@@ -11,7 +11,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from mjxwalk import aot, spec, sweep
+from mjxwalk import aot, plots, spec, sweep
 
 ROOT = os.path.join(os.path.dirname(__file__), "..")
 TINY = os.path.join(ROOT, "sweeps", "tiny.toml")
@@ -345,7 +345,8 @@ def test_shares_without_a_shared_folder_merge_by_resume(full_run, tiny, tmp_path
 
 def test_compare_counts_differing_cases_and_refuses_other_grids(full_run, tmp_path, capsys):
   """`mjxwalk compare`: a sweep against itself agrees fully; one flipped outcome is counted and
-  named; a sweep of another grid is refused by name."""
+  named, and its map (--plot) colours that one case as tolerated in a only; a sweep of another
+  grid is refused by name."""
   import shutil
   from mjxwalk import cli
   code = cli.main(["compare", full_run, full_run, "--json", str(tmp_path / "self.json")])
@@ -362,6 +363,13 @@ def test_compare_counts_differing_cases_and_refuses_other_grids(full_run, tmp_pa
   doc = json.load(open(tmp_path / "flip.json"))
   assert doc["cases_differing"] == 1 and doc["first_differing"] == [int(lines[k].split(",")[0])]
   assert doc["same_outcome"] == 1 - 1 / doc["cases_run_in_both"]
+  a, b = (sweep.read_results_csv(os.path.join(d, "results.csv")) for d in (full_run, flip))
+  counts = plots.compare_map(a, b, str(tmp_path / "flip.png"), ("a", "b"))
+  assert counts["a tolerated, b fell"] == 1 and counts["b tolerated, a fell"] == counts["fell differently"] == 0
+  assert counts["both tolerated"] == int((a["status"] == "tolerated").sum()) - 1
+  assert sum(counts.values()) == a["case"].size and os.path.getsize(tmp_path / "flip.png") > 0
+  assert cli.main(["compare", full_run, str(flip), "--plot", str(tmp_path / "cli.png")]) == 0
+  assert os.path.isfile(tmp_path / "cli.png")
   lines[k] = lines[k].replace(",4.0000,", ",5.0000,") if ",4.0000," in lines[k] else lines[k].replace(",0.0000,", ",1.0000,", 1)
   (flip / "results.csv").write_text("\n".join(lines) + "\n")
   capsys.readouterr()

@@ -189,7 +189,8 @@ def _same_grid(res_a, res_b):
       raise CompareError(f"case {i} differs in {key} ({a[i]} vs {b[i]}): not the same grid")
 
 
-def _ran(res):
+def ran(res):
+  """Per case of a results table: whether it was run (its phase visited, its gait walking)."""
   return ~np.isin(res["status"], _NOT_RUN)
 
 
@@ -202,7 +203,7 @@ def boundary_band(res):
   lo every case was tolerated, above hi every case fell; inside, the outcome may alternate with
   force, and where it does not the band is the two cases either side of the boundary.
   """
-  run = _ran(res)
+  run = ran(res)
   mag = np.abs(res["force_N"])
   tol = res["status"] == "tolerated"
   curve = np.zeros(mag.shape, np.int64)
@@ -241,14 +242,14 @@ def compare(res_a, res_b, tol_a, tol_b, rounding=()) -> dict:
   """
   n = res_a["status"].size
   _same_grid(res_a, res_b)
-  run = _ran(res_a) & _ran(res_b)
+  run = ran(res_a) & ran(res_b)
   same = res_a["status"] == res_b["status"]
   robust = {}
   if rounding:
     sensitive, floor = np.zeros(n, bool), []
     for res_r in rounding:
       _same_grid(res_a, res_r)
-      both = _ran(res_a) & _ran(res_r)
+      both = ran(res_a) & ran(res_r)
       differ_r = both & (res_a["status"] != res_r["status"])
       floor.append(dict(cases_run_in_both=int(both.sum()), cases_differing=int(differ_r.sum()),
                         same_outcome=float(1 - differ_r.sum() / both.sum()) if both.any() else None))

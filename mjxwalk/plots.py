@@ -232,11 +232,11 @@ def compare_map(res_a, res_b, path_png: str, names=("a", "b")) -> dict:
   """Where two sweeps of one grid (results tables) end differently: force x phase per condition
   (the first duration and parameter set), each case coloured by both outcomes (the differing
   ones marked too, as a cell may be thin), with a's boundary bands (analysis.boundary_band: every
-  case below tolerated, every case above fell) as black ticks. Returns the number of cases in each colour (the differing ones are those of
-  analysis.compare)."""
+  case below tolerated, every case above fell) as black ticks. Returns the number of cases in
+  each colour (the differing ones are those of analysis.compare)."""
   from mjxwalk import analysis
   lo, hi = analysis.boundary_band(res_a)
-  run = analysis._ran(res_a) & analysis._ran(res_b)
+  run = analysis.ran(res_a) & analysis.ran(res_b)
   ta, tb = res_a["status"] == "tolerated", res_b["status"] == "tolerated"
   same = res_a["status"] == res_b["status"]
   kinds = (("both fell", "tab:red"), ("not run in both", "0.85"), ("both tolerated", "tab:green"),

@@ -152,7 +152,7 @@ def run(sp, out, resume=False, weights=None, progress=True, model: str = "biped.
   with open(os.path.join(push_dir, "summary.json")) as f:
     push_summary = json.load(f)
   t1 = time.perf_counter()
-  with jax.enable_x64(sp.dtype == "float64"):  # as the sweep's programs (sweep.numerics)
+  with sweep.numerics(sp.matmul_precision, sp.dtype):  # as the sweep's programs
     walks = gait_walks(sp, weights, model)
   rows = combine(sp, walks, push_summary)
   write_rows(os.path.join(out, "study.csv"), rows)

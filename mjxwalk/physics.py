@@ -21,16 +21,17 @@ arithmetic on the matrix entries instead (`cho_factor`, `cho_solve`: the same Ch
 another rounding order), which XLA fuses with what surrounds it. linalg="mjx" (the default) keeps
 MJX's calls.
 
-`step` is jitted (linalg static), so that every program that steps a model of the same shapes
-(the sweep's settle, its kernel, the kernel's tail) reuses one trace of it: tracing MJX's step is
-seconds of Python, and the outer programs differ only in what surrounds it.
+`step` is a plain function, as `mjx.step` is: the sweep's programs trace it inside their loops,
+already batched (a vmap in the loop's body), in one pass. Jitted on its own and called under
+vmap, its trace would be batched in a second pass: tracing MJX's step is seconds of Python
+(session 15: the kernel's trace 3.2 s with a jitted step under a vmapped scan, 1.8 s as one
+pass, on a 2-core VM).
 
 MJX's private solver pieces are used as they are; mujoco-mjx is pinned (pyproject.toml), and
 tests/test_physics.py checks `step` against `mjx.step` and MuJoCo C.
 """
 
 import contextlib
-import functools
 import threading
 
 import jax
@@ -248,7 +249,6 @@ def forward(m: mjx.Model, d: mjx.Data, linalg: str = "mjx") -> mjx.Data:
   return mjx_sensor.sensor_acc(m, d)
 
 
-@functools.partial(jax.jit, static_argnames=("linalg",))
 def step(m: mjx.Model, d: mjx.Data, linalg: str = "mjx") -> mjx.Data:
   """mjx.step (JAX implementation, Euler integrator) with `solve`; linalg: LINALG."""
   if m.opt.integrator != IntegratorType.EULER:

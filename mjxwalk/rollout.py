@@ -190,6 +190,16 @@ def physics_tick(m, ix, p: ControllerParams, cs: ControllerState, d, push: Push,
   return cs, physics.step(m, d, linalg), tau, xfrc[ix.torso_body, 0]
 
 
+def tick(m, ix, p: ControllerParams, push: Push, carry, linalg: str = "mjx"):
+  """One step of a rollout: carry (ControllerState, Data, Summary) a control tick and a physics
+  step on, the summary kept. Returns (carry, (torque, force)). The sweep's programs scan it with
+  the batch inside (a vmap of tick in the loop's body), so that its trace is one pass; a vmap of
+  a scan traces the body, then batches that trace (1.5x the Python, session 15)."""
+  cs, d, sm = carry
+  cs_new, d, tau, force = physics_tick(m, ix, p, cs, d, push, linalg)
+  return (cs_new, d, bookkeep(ix, sm, cs, cs_new, d)), (tau, force)
+
+
 @functools.partial(jax.jit, static_argnames=("ix", "n_steps", "max_strikes", "trace_every", "unroll", "linalg"))
 def rollout(m: mjx.Model, ix: biped.Index, p: ControllerParams, cs: ControllerState, d: mjx.Data,
             push: Push, n_steps: int, max_strikes: int = 128, trace_every: int = 0, sm: Summary = None,
@@ -205,14 +215,8 @@ def rollout(m: mjx.Model, ix: biped.Index, p: ControllerParams, cs: ControllerSt
   if n_steps % every:
     raise ValueError(f"n_steps={n_steps} must be a multiple of trace_every={trace_every}")
 
-  def tick(carry, _):
-    cs, d, sm = carry
-    cs_new, d, tau, force = physics_tick(m, ix, p, cs, d, push, linalg)
-    sm = bookkeep(ix, sm, cs, cs_new, d)
-    return (cs_new, d, sm), (tau, force)
-
   def outer(carry, _):
-    carry, (tau, force) = jax.lax.scan(tick, carry, None, length=every)
+    carry, (tau, force) = jax.lax.scan(lambda c, _: tick(m, ix, p, push, c, linalg), carry, None, length=every)
     cs, d, _ = carry
     row = _trace_row(ix, d, cs, tau[-1], force[-1]) if trace_every > 0 else None
     return carry, row

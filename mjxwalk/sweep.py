@@ -50,6 +50,44 @@ def _tree_index(tree, *idx):
   return jax.tree.map(lambda a: a[idx], tree)
 
 
+def _settle(m, ix, p: ControllerParams, cs, d, phases, settle_steps: int, window_steps: int, linalg: str, lift):
+  """settle's loop for one gait (lift: the identity) or a batch of them (lift: jax.vmap, each
+  array a (G,) batch): one scan whose body steps the batch (lift(...) inside the loop, so that
+  the loop's trace is one pass: rollout.tick)."""
+  n_p = phases.shape[0]
+  stack = lambda x: jax.tree.map(lambda a: jnp.broadcast_to(a, (n_p,) + a.shape), x)
+
+  def observe(p, cs, cs2, d2, obs):  # in the window: snapshots and the steady strike states
+    snap_cs, snap_d, visited, ref = obs
+    ref = jnp.where(rollout.counted_strike(cs, cs2), ref.at[cs2.cpg.last_leg].set(rollout.strike_state(ix, cs2, d2)), ref)
+    prev, cur = cs.cpg.phi_ref, cs2.cpg.phi_ref
+    delta = jnp.mod(cur - prev, 2 * jnp.pi)
+    smooth = jnp.abs(delta - cs.cpg.omega_hat * p.dt) < 1e-3  # no reset jump on this tick
+    hit = ~visited & smooth & (jnp.mod(phases - prev, 2 * jnp.pi) < delta) & (jnp.mod(phases - prev, 2 * jnp.pi) > 0)
+    take = lambda new, old: jnp.where(hit.reshape((n_p,) + (1,) * (old.ndim - 1)), new, old)
+    snap_cs = jax.tree.map(lambda o, n: take(jnp.broadcast_to(n, o.shape), o), snap_cs, cs2)
+    snap_d = jax.tree.map(lambda o, n: take(jnp.broadcast_to(n, o.shape), o), snap_d, d2)
+    return snap_cs, snap_d, visited | hit, ref
+
+  def walk_on(p, cs, d, sm):
+    (cs2, d2, sm), _ = rollout.tick(m, ix, p, rollout.no_push(), (cs, d, sm), linalg)
+    return cs2, d2, sm
+
+  def tick(carry, k):  # one scan for the walk and the window: the physics is traced once
+    cs, d, obs, sm = carry
+    cs2, d2, sm = lift(walk_on)(p, cs, d, sm)
+    obs = jax.lax.cond(k >= settle_steps, lambda o: lift(observe)(p, cs, cs2, d2, o), lambda o: o, obs)
+    return (cs2, d2, obs, sm), None
+
+  def start(cs, d):
+    ss = rollout.strike_state(ix, cs, d)
+    return (stack(cs), stack(d), jnp.zeros(n_p, bool), jnp.zeros((2,) + ss.shape, ss.dtype)), rollout.init_summary(8, d.time)
+
+  obs, sm = lift(start)(cs, d)
+  (_, _, (snap_cs, snap_d, visited, ref), sm), _ = jax.lax.scan(tick, (cs, d, obs, sm), jnp.arange(settle_steps + window_steps))
+  return ~sm.fell, snap_cs, snap_d, visited, ref, sm
+
+
 @functools.partial(jax.jit, static_argnames=("ix", "settle_steps", "window_steps", "linalg"))
 def settle(m, ix, p: ControllerParams, cs, d, phases, settle_steps: int, window_steps: int, linalg: str = "mjx"):
   """Walks one gait to steady state, then snapshots (cs, d) at each target phase (P,).
@@ -59,40 +97,13 @@ def settle(m, ix, p: ControllerParams, cs, d, phases, settle_steps: int, window_
   window after settle_steps; ok is False when the robot fell before the window ended; ref is the
   steady gait's rollout.strike_state at the window's last left (0) and right (1) heel strike.
   """
-  n_p = phases.shape[0]
-  stack = lambda x: jax.tree.map(lambda a: jnp.broadcast_to(a, (n_p,) + a.shape), x)
-  dt = p.dt
-
-  def observe(cs, cs2, d2, obs):  # in the window: snapshots and the steady strike states
-    snap_cs, snap_d, visited, ref = obs
-    ref = jnp.where(rollout.counted_strike(cs, cs2), ref.at[cs2.cpg.last_leg].set(rollout.strike_state(ix, cs2, d2)), ref)
-    prev, cur = cs.cpg.phi_ref, cs2.cpg.phi_ref
-    delta = jnp.mod(cur - prev, 2 * jnp.pi)
-    smooth = jnp.abs(delta - cs.cpg.omega_hat * dt) < 1e-3  # no reset jump on this tick
-    hit = ~visited & smooth & (jnp.mod(phases - prev, 2 * jnp.pi) < delta) & (jnp.mod(phases - prev, 2 * jnp.pi) > 0)
-    take = lambda new, old: jnp.where(hit.reshape((n_p,) + (1,) * (old.ndim - 1)), new, old)
-    snap_cs = jax.tree.map(lambda o, n: take(jnp.broadcast_to(n, o.shape), o), snap_cs, cs2)
-    snap_d = jax.tree.map(lambda o, n: take(jnp.broadcast_to(n, o.shape), o), snap_d, d2)
-    return snap_cs, snap_d, visited | hit, ref
-
-  def tick(carry, k):  # one scan for the walk and the window: the physics is traced once
-    cs, d, obs, sm = carry
-    cs2, d2, _, _ = rollout.physics_tick(m, ix, p, cs, d, rollout.no_push(), linalg)
-    sm = rollout.bookkeep(ix, sm, cs, cs2, d2)
-    obs = jax.lax.cond(k >= settle_steps, lambda o: observe(cs, cs2, d2, o), lambda o: o, obs)
-    return (cs2, d2, obs, sm), None
-
-  ss = rollout.strike_state(ix, cs, d)
-  obs = (stack(cs), stack(d), jnp.zeros(n_p, bool), jnp.zeros((2,) + ss.shape, ss.dtype))
-  carry = (cs, d, obs, rollout.init_summary(8, d.time))
-  (_, _, (snap_cs, snap_d, visited, ref), sm), _ = jax.lax.scan(tick, carry, jnp.arange(settle_steps + window_steps))
-  return ~sm.fell, snap_cs, snap_d, visited, ref, sm
+  return _settle(m, ix, p, cs, d, phases, settle_steps, window_steps, linalg, lambda f: f)
 
 
 @functools.partial(jax.jit, static_argnames=("ix", "settle_steps", "window_steps", "linalg"))
 def settle_gaits(m, ix, gp: ControllerParams, cs, d, phases, settle_steps: int, window_steps: int, linalg: str = "mjx"):
-  """settle for every gait (G,) of gp, cs, d at once, vmapped."""
-  return jax.vmap(lambda p, c, x: settle(m, ix, p, c, x, phases, settle_steps, window_steps, linalg))(gp, cs, d)
+  """settle for every gait (G,) of gp, cs, d at once (each output with a leading (G,) axis)."""
+  return _settle(m, ix, gp, cs, d, phases, settle_steps, window_steps, linalg, jax.vmap)
 
 
 @pytree_dataclass
@@ -144,9 +155,9 @@ def advance(m, ix, gait_p: ControllerParams, slots: Slots, window_steps: int, un
   """Runs every slot window_steps physics steps (a finished case's summary no longer changes);
   linalg: physics.LINALG."""
   p = _tree_index(gait_p, slots.gait)
-  run = jax.vmap(lambda p, cs, d, push, sm: rollout.rollout(m, ix, p, cs, d, push, n_steps=window_steps,
-                                                            max_strikes=1, sm=sm, unroll=unroll, linalg=linalg)[:3])
-  sm, cs, d = run(p, slots.cs, slots.d, slots.push, slots.sm)
+  step = jax.vmap(lambda p, push, carry: rollout.tick(m, ix, p, push, carry, linalg)[0])  # the batch inside the loop
+  (cs, d, sm), _ = jax.lax.scan(lambda carry, _: (step(p, slots.push, carry), None), (slots.cs, slots.d, slots.sm),
+                                None, length=window_steps, unroll=unroll)
   return slots.replace(cs=cs, d=d, sm=sm, windows=slots.windows + 1)
 
 
@@ -241,11 +252,10 @@ def gait_starts(m, plist):
 def _sharding(devs=None, plain=None):
   """(the cases' layout, the replicated layout, the device count) over devs (the local devices).
 
-  plain: both layouts are devs[0]'s, with no mesh; by default only for a single GPU. A mesh's
-  axis is part of every traced value's type, so on a mesh the stream's kernel traces MJX's step
-  anew instead of reusing the CPU settle's trace (physics.step's jit cache): 2.5 s of Python on
-  the H200 host, cold (README, Speed, session 11). On the CPU the mesh is kept: there the
-  kernel's compile, started earlier, competed with the settle's on 2 cores (session 10)."""
+  plain: both layouts are devs[0]'s, with no mesh; by default only for a single GPU (session 11:
+  on a mesh the kernel could not reuse the CPU settle's trace of a then jitted physics.step; since
+  session 15 each program traces the step itself, in one pass). On the CPU the mesh is kept: there
+  the kernel's compile, started earlier, competed with the settle's on 2 cores (session 10)."""
   devs = jax.local_devices() if devs is None else list(devs)
   if plain is None:
     plain = len(devs) == 1 and devs[0].platform == "gpu"

@@ -125,4 +125,4 @@ def test_cho_factor_and_solve_known_solutions():
 def test_bad_linalg_is_named():
   m = biped.load_model(iterations=2, ls_iterations=4)
   with pytest.raises(ValueError, match=r"linalg='lu' is not allowed; allowed: mjx, inline"):
-    physics.step.trace(mjx.put_model(m), mjx.put_data(m, mujoco.MjData(m)), "lu")
+    jax.jit(physics.step, static_argnames="linalg").trace(mjx.put_model(m), mjx.put_data(m, mujoco.MjData(m)), "lu")

@@ -4,6 +4,7 @@ import argparse
 import math
 import os
 import sys
+import threading
 
 from mjxwalk.analysis import write_json
 from mjxwalk.spec import LINALG as LINALG_CHOICES
@@ -628,6 +629,23 @@ def use_compilation_cache():
   jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.0)  # the small programs too (setup, refill)
 
 
+def start_backends():
+  """Starts JAX's backends in a thread and returns it: a GPU's (its driver, context and memory
+  pool: seconds) comes up while this thread imports MJX and reads the config. The first call that
+  needs a device waits for it (JAX starts its backends once, under a lock), and raises what
+  starting them raised."""
+  import jax
+
+  def start():
+    try:
+      jax.devices()
+    except Exception:  # noqa: BLE001 (raised again, in the main thread, by the call that needs a device)
+      pass
+  t = threading.Thread(target=start, name="mjxwalk-backends", daemon=True)
+  t.start()
+  return t
+
+
 def pin_to_one_core(core=None):
   """Pins this process (and the threads XLA starts later) to one core: for a 1 kHz loop, XLA's
   thread pool handing tiny ops between cores costs more than the ops (p50 ~140 us -> ~30 us here)."""
@@ -651,6 +669,8 @@ def main(argv=None):
   elif args.cmd != "robot-sim":
     use_all_cpu_cores()
     use_compilation_cache()
+    if args.cmd in ("sweep", "study") and not getattr(args, "coordinator", None):  # distributed: initialize first
+      start_backends()
   from mjxwalk.demo import DemoError
   from mjxwalk.spec import SpecError
   from mjxwalk.sweep import SweepError

@@ -50,6 +50,7 @@ from mujoco.mjx._src.types import ConeType, DisableBit, IntegratorType, SolverTy
 UNROLL_MAX = 8  # above this many solver iterations the loop is kept (unrolling would bloat the program)
 DENSE_MAX = 16  # dense factorizations up to this many dofs are written out (O(nv^3) ops in the program)
 LINALG = ("mjx", "inline")  # physics.step's linalg: MJX's cho_factor / cho_solve, or written out
+LINE_SEARCH = ("unrolled", "scan")  # physics.step's line search: its turns written out, or MJX's scan
 
 
 def resolve_linalg(linalg: str, platform: str = None) -> str:
@@ -158,9 +159,13 @@ def _line_search_unrolled():
       mjx_solver._while_loop_scan = scan_loop
 
 
-def solve(m: mjx.Model, d: mjx.Data, linalg: str = "mjx") -> mjx.Data:
+def solve(m: mjx.Model, d: mjx.Data, linalg: str = "mjx", line_search: str = "unrolled") -> mjx.Data:
   """mjx_solver.solve with its iteration loop unrolled into opt.iterations masked turns, and
-  each line search into opt.ls_iterations masked turns."""
+  each line search into opt.ls_iterations masked turns (line_search "unrolled") or kept as MJX's
+  scan ("scan": one copy of its body in the program instead of ls_iterations; on one H100 the
+  sweep's kernel compiled 2.1 s sooner and ran 7 % slower, session 13)."""
+  if line_search not in LINE_SEARCH:
+    raise ValueError(f"physics line_search={line_search!r} is not allowed; allowed: {', '.join(LINE_SEARCH)}")
   iters = int(m.opt.iterations)
   # MJX's own above UNROLL_MAX, and at one iteration (no loop to unroll) unless its Newton step's
   # factorization is to be written out (MJX's would call cuSOLVER again)
@@ -194,7 +199,7 @@ def solve(m: mjx.Model, d: mjx.Data, linalg: str = "mjx") -> mjx.Data:
   d = d.replace(qacc=qacc)
   ctx = _update_gradient(m, d, mjx_solver.Context.create(m, d, grad=False), linalg)  # Context.create(m, d)
   ctx = ctx.replace(search=-ctx.Mgrad)
-  with _line_search_unrolled():
+  with _line_search_unrolled() if line_search == "unrolled" else contextlib.nullcontext():
     for _ in range(iters):
       ctx = _masked(cond(ctx), body(ctx), ctx)
   return d.tree_replace({"qfrc_constraint": ctx.qfrc_constraint, "qacc": ctx.qacc, "_impl.efc_force": ctx.efc_force})
@@ -235,7 +240,7 @@ def euler(m: mjx.Model, d: mjx.Data, linalg: str = "mjx") -> mjx.Data:
   return mjx_forward._advance(m, d, d.act_dot, qacc)
 
 
-def forward(m: mjx.Model, d: mjx.Data, linalg: str = "mjx") -> mjx.Data:
+def forward(m: mjx.Model, d: mjx.Data, linalg: str = "mjx", line_search: str = "unrolled") -> mjx.Data:
   """mjx.forward (JAX implementation) with `solve`, `fwd_position` and `fwd_acceleration`."""
   d = fwd_position(m, d, linalg)
   d = mjx_sensor.sensor_pos(m, d)
@@ -245,12 +250,13 @@ def forward(m: mjx.Model, d: mjx.Data, linalg: str = "mjx") -> mjx.Data:
   d = fwd_acceleration(m, d, linalg)
   if d._impl.efc_J.size == 0:
     return d.replace(qacc=d.qacc_smooth)
-  d = solve(m, d, linalg)
+  d = solve(m, d, linalg, line_search)
   return mjx_sensor.sensor_acc(m, d)
 
 
-def step(m: mjx.Model, d: mjx.Data, linalg: str = "mjx") -> mjx.Data:
-  """mjx.step (JAX implementation, Euler integrator) with `solve`; linalg: LINALG."""
+def step(m: mjx.Model, d: mjx.Data, linalg: str = "mjx", line_search: str = "unrolled") -> mjx.Data:
+  """mjx.step (JAX implementation, Euler integrator) with `solve`; linalg: LINALG; line_search:
+  LINE_SEARCH."""
   if m.opt.integrator != IntegratorType.EULER:
     raise NotImplementedError(f"physics.step integrates with Euler only, not {m.opt.integrator}")
-  return euler(m, forward(m, d, linalg), linalg)
+  return euler(m, forward(m, d, linalg, line_search), linalg)

@@ -118,6 +118,24 @@ def test_sweep_bad_process_share_is_named(tmp_path, capsys, args, message):
   assert code == 2 and message in text and not (tmp_path / "out").exists()
 
 
+def test_backends_start_early_unless_distributed(tmp_path, capsys, monkeypatch):
+  """sweep and study start JAX's backends in a thread before their imports (cli.start_backends);
+  a sweep with --coordinator does not, as jax.distributed.initialize must come before them."""
+  import jax
+  thread = cli.start_backends()
+  thread.join(timeout=60)
+  assert not thread.is_alive() and jax.devices()
+  started = []
+  monkeypatch.setattr(cli, "start_backends", lambda: started.append(1))
+  code, _ = run_cli(["sweep", str(tmp_path / "none.toml"), "--out", str(tmp_path / "out")], capsys)
+  assert code == 2 and started == [1]
+  monkeypatch.setattr(jax.distributed, "initialize", lambda *a, **k: started.append("initialize"))
+  monkeypatch.setattr(cli, "trace_folder", lambda: (_ for _ in ()).throw(KeyboardInterrupt))  # stop before the sweep
+  with pytest.raises(KeyboardInterrupt):
+    cli.main(["sweep", "sweeps/tiny.toml", "--out", str(tmp_path / "out"), "--coordinator", "localhost:1234"])
+  assert started == [1, "initialize"]
+
+
 @pytest.mark.parametrize("devices", ["0,1", "two", ""])
 def test_scaling_bad_device_counts_are_named(tmp_path, capsys, devices):
   code, text = run_cli(["scaling", "sweeps/tiny.toml", "--out", str(tmp_path / "s"), "--devices", devices, "--cpu"],

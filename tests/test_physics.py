@@ -59,16 +59,19 @@ def mjx_runs(states3):
   return get
 
 
-@pytest.mark.parametrize("linalg, iterations", [(linalg, 3) for linalg in physics.LINALG] + [("inline", 1)])
-def test_unrolled_solver_matches_mjx_loop(linalg, iterations, states3, mjx_runs):
+@pytest.mark.parametrize("linalg, iterations, line_search", [(linalg, 3, "unrolled") for linalg in physics.LINALG] +
+                         [("inline", 1, "unrolled"), ("inline", 3, "scan")])
+def test_unrolled_solver_matches_mjx_loop(linalg, iterations, line_search, states3, mjx_runs):
   """mjx.step against physics.step, with MJX's factorizations and with them written out (at one
-  iteration too, where there is no loop to unroll but the Newton step's factorization)."""
+  iteration too, where there is no loop to unroll but the Newton step's factorization), and with
+  the line search kept as MJX's scan (a loop left in the program)."""
   m = biped.load_model(iterations=iterations, ls_iterations=4)
   mx, d0 = rollout.put_model(m), states3
   dist = jax.jit(jax.vmap(mjx.forward, in_axes=(None, 0)))(mx, d0)._impl.contact.dist
   assert bool(jnp.any(dist[0] < 0)) and not bool(jnp.any(dist[1] < 0))  # on the floor; in the air
-  a, (b, text) = mjx_runs(iterations), _run(mx, d0, lambda m, d: physics.step(m, d, linalg))
+  a, (b, text) = mjx_runs(iterations), _run(mx, d0, lambda m, d: physics.step(m, d, linalg, line_search))
   assert ("potrf" in text) == (linalg == "mjx")  # inline: no factorization call (LAPACK here) left
+  assert text.count(" while(") == (1 + iterations if line_search == "scan" else 1)  # the test's scan; each line search
   assert float(jnp.max(jnp.abs(a.qpos - d0.qpos))) > 1e-3  # the states did move
   np.testing.assert_allclose(b.qpos, a.qpos, atol=UNROLLED_QPOS_TOL)
   np.testing.assert_allclose(b.qvel, a.qvel, atol=UNROLLED_QVEL_TOL)

@@ -100,10 +100,9 @@ def test_gpu_levers_and_layout(full_run, tmp_path, monkeypatch):
   few ticks) and gives the same outcomes on this grid; matmul_precision reaches the programs
   traced in the sweep's threads. Neither changes the identity of results run without them (the
   committed runs' spec_hash). The layout a single GPU gets (sweep._sharding plain: that device's,
-  no mesh; the CPU keeps its mesh): with the settle on the CPU, the stream's kernels (the tail's
-  too, its programs kept) take MJX's step as the settle traced it, so physics.forward runs in
-  Python once in the whole sweep; on a mesh every traced value's type carries the mesh's axis,
-  and the kernel traced the step anew."""
+  no mesh; the CPU keeps its mesh), with the settle on the CPU: each program (the settle, the
+  stream's kernel, the tail's, all kept) traces MJX's step once, batched inside its loop, so
+  physics.forward runs in Python three times in the whole sweep."""
   from mjxwalk import physics
   for name in ("quick", "fig3"):
     with open(os.path.join(ROOT, "figures", name, "manifest.json")) as f:
@@ -119,10 +118,10 @@ def test_gpu_levers_and_layout(full_run, tmp_path, monkeypatch):
   monkeypatch.setattr(sweep, "_sharding", lambda devs=None, plain_=None: plain(devs, True))
   calls = []
   forward = physics.forward
-  monkeypatch.setattr(physics, "forward", lambda m, d, linalg="mjx": calls.append(1) or forward(m, d, linalg))
+  monkeypatch.setattr(physics, "forward", lambda m, d, *a: calls.append(1) or forward(m, d, *a))
   aot._MEMO.clear()
   sweep.run(sp, str(tmp_path / "run"), progress=False, traces=str(tmp_path / "traces"))
-  assert len(calls) == 1  # no other test traces the step with these settings
+  assert len(calls) == 3  # the settle, the kernel, the tail
   assert len(os.listdir(tmp_path / "traces")) == 3  # the settle, the kernel and the tail's, kept
   assert_same_outcomes_other_rounding(full_run, tmp_path / "run")
 
@@ -146,6 +145,27 @@ def test_float64_sweep(full_run, tmp_path):
   assert man["status"] == "done" and man["spec"]["dtype"] == "float64"
   assert not jax.config.jax_enable_x64  # the caller's setting is left as it was
   assert_same_outcomes_other_rounding(full_run, tmp_path / "run")
+
+
+def test_line_search_scan_sweep(full_run, tmp_path, monkeypatch):
+  """protocol.line_search = "scan" (MJX's loop, a GPU's cold-compile lever) reaches every program
+  of the sweep, gives the unrolled sweep's outcomes (the same arithmetic), and keeps the results'
+  identity."""
+  from mjxwalk import physics
+  sp = spec.load(TINY, dict(line_search="scan"))
+  assert sweep.spec_hash(sp) == sweep.spec_hash(spec.load(TINY))
+  seen = []
+  solve = physics.solve
+  monkeypatch.setattr(physics, "solve", lambda m, d, linalg, line_search: seen.append(line_search) or
+                      solve(m, d, linalg, line_search))
+  man = sweep.run(sp, str(tmp_path / "run"), progress=False)
+  assert man["status"] == "done" and man["spec"]["line_search"] == "scan"
+  assert seen == ["scan", "scan"]  # the settle's trace and the kernel's
+  a = sweep.read_results_csv(os.path.join(full_run, "results.csv"))
+  b = sweep.read_results_csv(os.path.join(tmp_path / "run", "results.csv"))
+  for k in ("status", "steps_after", "fall_cause"):
+    np.testing.assert_array_equal(a[k], b[k])
+  np.testing.assert_allclose(a["fall_time_s"], b["fall_time_s"], atol=0.05)
 
 
 def test_auto_linalg_is_inline_on_a_gpu_only():

@@ -300,6 +300,19 @@ def _versions():
               python=sys.version.split()[0])
 
 
+def process_age():
+  """Seconds since this process started (Linux: /proc), or None where that is not known: what a
+  command spent before the sweep (Python's start, the imports, the backends' start)."""
+  try:
+    with open("/proc/self/stat") as f:
+      start_ticks = int(f.read().rsplit(")", 1)[1].split()[19])  # field 22, starttime
+    with open("/proc/uptime") as f:
+      uptime = float(f.read().split()[0])
+    return uptime - start_ticks / os.sysconf("SC_CLK_TCK")
+  except (OSError, ValueError, IndexError):
+    return None
+
+
 def device_name():
   d = jax.local_devices()
   return f"{len(d)} x {d[0].device_kind} ({d[0].platform})"
@@ -419,7 +432,7 @@ def numerics(matmul: str, dtype: str):
 
 def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, traces):
   from mjxwalk import analysis
-  t_all = time.perf_counter()
+  t_all, age = time.perf_counter(), process_age()
   chunks_dir = os.path.join(out, "chunks")
   man_path = os.path.join(out, "manifest.json")
   h = spec_hash(sp)
@@ -449,7 +462,8 @@ def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, t
   chunk = int(np.ceil(sp.chunk / n_dev) * n_dev)
   manifest = dict(spec=sp.to_dict(), spec_hash=h, versions=_versions(), device=device_name(), devices=n_dev,
                   git_revision=_git_revision(), cases=int(n_cases), chunk=chunk, processes=p_count,
-                  kernel_compiler_options=dict(kernel_compiler_options(sp.kernel_opt_level)), status="running", timings={})
+                  kernel_compiler_options=dict(kernel_compiler_options(sp.kernel_opt_level)), status="running",
+                  timings=dict(before_run_s=age))
   if lead:
     analysis.write_json(man_path, manifest)
 
@@ -459,6 +473,7 @@ def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, t
   # this Python work overlaps the kernel's XLA compile, which then starts sooner.
   t0 = time.perf_counter()
   snaps_shape = snapshot_shapes(ix, *gait_shapes(m, plist), len(sp.phases))
+  t_sh = time.perf_counter()
   pre_args = (jax.device_put(rollout.put_model(m), repl), ix, jax.device_put(gp, repl), snaps_shape)
   win_steps = int(round(sp.window_s / m.opt.timestep))
   # The tail's program (fewer slots) traces in a thread once the settle is traced, and compiles
@@ -476,7 +491,8 @@ def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, t
   finally:
     kernel_compiled.set()
   t_w = time.perf_counter()
-  manifest["timings"].update(setup_s=t_tr - t0, precompile_s=t_w - t_tr, **pre)
+  manifest["timings"].update(before_setup_s=t0 - t_all, setup_s=t_tr - t0, setup_shapes_s=t_sh - t0,
+                             precompile_s=t_w - t_tr, **pre)
   (ok, snap_cs, snap_d, visited, ref, _), settle_times = jobs["settle"].result()
   settle_loaded = settle_times.pop("settle_loaded")
   manifest["timings"].update(settle_times, settle_wait_s=time.perf_counter() - t_w)

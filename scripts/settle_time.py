@@ -19,5 +19,5 @@ for _ in range(2):
   jax.block_until_ready(sweep.settle_gaits(args[0], ix, *args[1:], *steps))
   times.append(time.perf_counter() - t)
 print(json.dumps(dict(where=sp.settle_device, device=str(jax.tree.leaves(args)[0].devices()), gaits=len(plist),
-                      steps=sum(steps), first_s=times[0], second_s=times[1], ms_per_step=1e3 * times[1] / sum(steps),
+                      steps=steps[0] + steps[1], first_s=times[0], second_s=times[1], ms_per_step=1e3 * times[1] / (steps[0] + steps[1]),
                       overrides=over)))

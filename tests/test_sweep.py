@@ -45,6 +45,8 @@ def test_results_have_every_case_and_outcomes(full_run, tiny):
     man = json.load(f)
   for key in ("spec", "versions", "device", "git_revision", "timings", "cases"):
     assert key in man
+  # the process's age when the sweep started: this test process's, a while before now
+  assert 0 < man["timings"]["before_run_s"] < sweep.process_age() - man["timings"]["total_s"] + 0.05  # /proc: 10 ms ticks
   with open(os.path.join(full_run, "summary.json")) as f:
     summ = json.load(f)
   for cond in ("reset", "no_reset"):

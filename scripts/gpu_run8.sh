@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Session 15's device call. Usage: scripts/gpu_run8.sh OUT
+# 1. Where a command's time goes before the sweep: fresh processes timing `import jax`, the
+#    backends' start (jax.devices()) and the package's imports, one after another and with the
+#    backends started in a thread (cli.start_backends) while the package imports.
+# 2. Fig. 3 cold (an empty MJXWALK_CACHE each run) with the fast protocol: this code with
+#    protocol.line_search = "scan" (new), with the line search unrolled (unr), and da28322's
+#    package (old: .ab/old_da28322/mjxwalk, carried), alternating after a first run that warms the
+#    machine; then a warm run of new.
+set -u
+OUT=${1:?usage: scripts/gpu_run8.sh OUT}
+REPO=$PWD
+source scripts/gpu_common.sh
+export TAIL=2
+F="solver_iterations=2 ls_iterations=4 converge_strikes=4 settle_device=cpu chunk=16384"
+imports() {  # MODE: serial | thread
+  python3 - "$1" <<'PY'
+import sys, time
+t0 = time.perf_counter()
+import jax
+t1 = time.perf_counter()
+if sys.argv[1] == "thread":
+  from mjxwalk import cli
+  th = cli.start_backends()
+  from mjxwalk import sweep  # noqa: F401 (MJX and the package)
+  t2 = time.perf_counter()
+  devs = jax.devices()
+  t3 = time.perf_counter()
+  print(f"imports thread: import jax {t1 - t0:.2f} s, package while the backends start {t2 - t1:.2f} s, "
+        f"then waited {t3 - t2:.2f} s for {devs[0]}; in all {t3 - t0:.2f} s")
+else:
+  devs = jax.devices()
+  t2 = time.perf_counter()
+  from mjxwalk import sweep  # noqa: F401
+  t3 = time.perf_counter()
+  print(f"imports serial: import jax {t1 - t0:.2f} s, backends {t2 - t1:.2f} s ({devs[0]}), package {t3 - t2:.2f} s; "
+        f"in all {t3 - t0:.2f} s")
+PY
+}
+for mode in serial thread serial thread; do imports $mode; done 2>&1 | grep -v Warning
+rm -rf /tmp/old && mkdir -p /tmp/old && cp -r .ab/old_da28322/mjxwalk /tmp/old/
+one() {  # NAME old|new|unr
+  export MJXWALK_CACHE=/tmp/x8_$1
+  case $2 in
+    old) (cd /tmp/old && sweep "$1" "$REPO/sweeps/fig3.toml" 100 $F) ;;
+    new) sweep "$1" sweeps/fig3.toml 100 $F line_search=scan ;;
+    unr) sweep "$1" sweeps/fig3.toml 100 $F ;;
+  esac
+}
+one new0 new
+one old1 old; one new1 new; one unr1 unr
+one old2 old; one new2 new; one unr2 unr
+export MJXWALK_CACHE=/tmp/x8_new2; sweep new2_warm sweeps/fig3.toml 100 $F line_search=scan

@@ -1,0 +1,34 @@
+"""How long the sweep's two big programs take to trace (Python only: no compile, no run), for a
+config: the settle (settle_gaits, every gait at once) and the stream's kernel (advance) at CHUNK
+slots, each traced REPEAT times in this process (jax.jit's trace cache cleared in between).
+Runs with whichever mjxwalk package is first on sys.path, so two revisions can be compared side
+by side: PYTHONPATH=OTHER_CHECKOUT python scripts/trace_time.py CONFIG [CHUNK] [REPEAT].
+Prints one JSON line."""
+import json, os, sys, time
+import jax
+import mjxwalk
+from mjxwalk import biped, spec, sweep
+
+config = sys.argv[1]
+chunk = int(sys.argv[2]) if len(sys.argv) > 2 else 256
+repeat = int(sys.argv[3]) if len(sys.argv) > 3 else 2
+sp = sweep.resolve_linalg(spec.load(config, dict(solver_iterations=2, ls_iterations=4)))
+m = biped.load_model(**sp.solver_options())
+ix = biped.Index.of(m)
+gp, plist = sweep.gait_params(sp)
+mx, args, steps = sweep.settle_inputs(sp, m, gp, plist)
+snaps = sweep.snapshot_shapes(ix, *sweep.gait_shapes(m, plist), len(sp.phases))
+slots = jax.eval_shape(lambda s: sweep._empty(s, chunk), snaps)
+win = int(round(sp.window_s / m.opt.timestep))
+kernel_statics = dict(linalg=sp.linalg, **({"line_search": sp.line_search} if hasattr(sp, "line_search") else {}))
+rows = {"settle_trace_s": [], "advance_trace_s": []}
+for _ in range(repeat):
+  jax.clear_caches()
+  t0 = time.perf_counter()
+  sweep.settle_gaits.trace(args[0], ix, *args[1:], *steps)
+  t1 = time.perf_counter()
+  sweep.advance.trace(args[0], ix, gp, slots, win, 1, **kernel_statics)
+  t2 = time.perf_counter()
+  rows["settle_trace_s"].append(round(t1 - t0, 3))
+  rows["advance_trace_s"].append(round(t2 - t1, 3))
+print(json.dumps(dict(package=os.path.dirname(mjxwalk.__file__), config=config, chunk=chunk, **rows)))

@@ -1,6 +1,7 @@
 """How long the sweep's two big programs take to trace (Python only: no compile, no run), for a
-config: the settle (settle_gaits, every gait at once) and the stream's kernel (advance) at CHUNK
-slots, each traced REPEAT times in this process (jax.jit's trace cache cleared in between).
+config: the stream's kernel (advance) at CHUNK slots, then the settle (settle_gaits, every gait at
+once), in the order a sweep traces them, REPEAT times in this process (JAX's caches cleared in
+between).
 Runs with whichever mjxwalk package is first on sys.path, so two revisions can be compared side
 by side: PYTHONPATH=OTHER_CHECKOUT python scripts/trace_time.py CONFIG [CHUNK] [REPEAT].
 Prints one JSON line."""
@@ -21,14 +22,14 @@ snaps = sweep.snapshot_shapes(ix, *sweep.gait_shapes(m, plist), len(sp.phases))
 slots = jax.eval_shape(lambda s: sweep._empty(s, chunk), snaps)
 win = int(round(sp.window_s / m.opt.timestep))
 kernel_statics = dict(linalg=sp.linalg, **({"line_search": sp.line_search} if hasattr(sp, "line_search") else {}))
-rows = {"settle_trace_s": [], "advance_trace_s": []}
+rows = {"advance_trace_s": [], "settle_trace_s": []}
 for _ in range(repeat):
   jax.clear_caches()
   t0 = time.perf_counter()
-  sweep.settle_gaits.trace(args[0], ix, *args[1:], *steps)
-  t1 = time.perf_counter()
   sweep.advance.trace(args[0], ix, gp, slots, win, 1, **kernel_statics)
+  t1 = time.perf_counter()
+  sweep.settle_gaits.trace(args[0], ix, *args[1:], *steps)
   t2 = time.perf_counter()
-  rows["settle_trace_s"].append(round(t1 - t0, 3))
-  rows["advance_trace_s"].append(round(t2 - t1, 3))
+  rows["advance_trace_s"].append(round(t1 - t0, 3))
+  rows["settle_trace_s"].append(round(t2 - t1, 3))
 print(json.dumps(dict(package=os.path.dirname(mjxwalk.__file__), config=config, chunk=chunk, **rows)))

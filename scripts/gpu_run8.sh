@@ -6,7 +6,7 @@
 # 2. Fig. 3 cold (an empty MJXWALK_CACHE each run) with the fast protocol: this code with
 #    protocol.line_search = "scan" (new), with the line search unrolled (unr), and da28322's
 #    package (old: .ab/old_da28322/mjxwalk, carried), alternating after a first run that warms the
-#    machine; then a warm run of new.
+#    machine (new, old, new, unrolled, old, new); then a warm run of new.
 set -u
 OUT=${1:?usage: scripts/gpu_run8.sh OUT}
 REPO=$PWD
@@ -37,7 +37,7 @@ else:
         f"in all {t3 - t0:.2f} s")
 PY
 }
-for mode in serial thread serial thread; do imports $mode; done 2>&1 | grep -v Warning
+for mode in serial thread; do imports $mode; done 2>&1 | grep -v Warning
 rm -rf /tmp/old && mkdir -p /tmp/old && cp -r .ab/old_da28322/mjxwalk /tmp/old/
 one() {  # NAME old|new|unr
   export MJXWALK_CACHE=/tmp/x8_$1
@@ -49,5 +49,5 @@ one() {  # NAME old|new|unr
 }
 one new0 new
 one old1 old; one new1 new; one unr1 unr
-one old2 old; one new2 new; one unr2 unr
+one old2 old; one new2 new
 export MJXWALK_CACHE=/tmp/x8_new2; sweep new2_warm sweeps/fig3.toml 100 $F line_search=scan

@@ -100,8 +100,9 @@ def test_gpu_levers_and_layout(full_run, tmp_path, monkeypatch):
   """What a single-GPU sweep runs, on the CPU: protocol.linalg = "inline" reaches the settle and
   the kernel (the step's factorizations written out: another rounding, so fall times move by a
   few ticks) and gives the same outcomes on this grid; matmul_precision reaches the programs
-  traced in the sweep's threads. Neither changes the identity of results run without them (the
-  committed runs' spec_hash). The layout a single GPU gets (sweep._sharding plain: that device's,
+  traced in the sweep's threads; line_search = "scan" (MJX's loop, the same arithmetic) reaches
+  every program and is left out of the results' identity. None changes the identity of results
+  run without them (the committed runs' spec_hash). The layout a single GPU gets (sweep._sharding plain: that device's,
   no mesh; the CPU keeps its mesh), with the settle on the CPU: each program (the settle, the
   stream's kernel, the tail's, all kept) traces MJX's step once, batched inside its loop, so
   physics.forward runs in Python three times in the whole sweep."""
@@ -109,8 +110,10 @@ def test_gpu_levers_and_layout(full_run, tmp_path, monkeypatch):
   for name in ("quick", "fig3"):
     with open(os.path.join(ROOT, "figures", name, "manifest.json")) as f:
       assert sweep.spec_hash(spec.load(os.path.join(ROOT, "sweeps", f"{name}.toml"))) == json.load(f)["spec_hash"]
-  sp = spec.load(TINY, dict(linalg="inline", matmul_precision="highest", settle_device="cpu", tail_chunk=4))
+  sp = spec.load(TINY, dict(linalg="inline", matmul_precision="highest", settle_device="cpu", tail_chunk=4,
+                            line_search="scan"))
   assert sweep.spec_hash(sp) != sweep.spec_hash(spec.load(TINY))
+  assert sweep.spec_hash(spec.load(TINY, dict(line_search="scan"))) == sweep.spec_hash(spec.load(TINY))
   with open(os.path.join(full_run, "manifest.json")) as f:
     assert json.load(f)["spec"]["linalg"] == "mjx"  # the default, "auto", as it ran on the CPU
   assert isinstance(sweep._sharding()[0], jax.sharding.NamedSharding)  # the CPU: a mesh
@@ -120,10 +123,10 @@ def test_gpu_levers_and_layout(full_run, tmp_path, monkeypatch):
   monkeypatch.setattr(sweep, "_sharding", lambda devs=None, plain_=None: plain(devs, True))
   calls = []
   forward = physics.forward
-  monkeypatch.setattr(physics, "forward", lambda m, d, *a: calls.append(1) or forward(m, d, *a))
+  monkeypatch.setattr(physics, "forward", lambda m, d, *a: calls.append(a) or forward(m, d, *a))
   aot._MEMO.clear()
-  sweep.run(sp, str(tmp_path / "run"), progress=False, traces=str(tmp_path / "traces"))
-  assert len(calls) == 3  # the settle, the kernel, the tail
+  man = sweep.run(sp, str(tmp_path / "run"), progress=False, traces=str(tmp_path / "traces"))
+  assert calls == [("inline", "scan")] * 3 and man["spec"]["line_search"] == "scan"  # the kernel, the settle, the tail
   assert len(os.listdir(tmp_path / "traces")) == 3  # the settle, the kernel and the tail's, kept
   assert_same_outcomes_other_rounding(full_run, tmp_path / "run")
 
@@ -147,27 +150,6 @@ def test_float64_sweep(full_run, tmp_path):
   assert man["status"] == "done" and man["spec"]["dtype"] == "float64"
   assert not jax.config.jax_enable_x64  # the caller's setting is left as it was
   assert_same_outcomes_other_rounding(full_run, tmp_path / "run")
-
-
-def test_line_search_scan_sweep(full_run, tmp_path, monkeypatch):
-  """protocol.line_search = "scan" (MJX's loop, a GPU's cold-compile lever) reaches every program
-  of the sweep, gives the unrolled sweep's outcomes (the same arithmetic), and keeps the results'
-  identity."""
-  from mjxwalk import physics
-  sp = spec.load(TINY, dict(line_search="scan"))
-  assert sweep.spec_hash(sp) == sweep.spec_hash(spec.load(TINY))
-  seen = []
-  solve = physics.solve
-  monkeypatch.setattr(physics, "solve", lambda m, d, linalg, line_search: seen.append(line_search) or
-                      solve(m, d, linalg, line_search))
-  man = sweep.run(sp, str(tmp_path / "run"), progress=False)
-  assert man["status"] == "done" and man["spec"]["line_search"] == "scan"
-  assert seen == ["scan", "scan"]  # the settle's trace and the kernel's
-  a = sweep.read_results_csv(os.path.join(full_run, "results.csv"))
-  b = sweep.read_results_csv(os.path.join(tmp_path / "run", "results.csv"))
-  for k in ("status", "steps_after", "fall_cause"):
-    np.testing.assert_array_equal(a[k], b[k])
-  np.testing.assert_allclose(a["fall_time_s"], b["fall_time_s"], atol=0.05)
 
 
 def test_auto_linalg_is_inline_on_a_gpu_only():

@@ -4,7 +4,8 @@ once), in the order a sweep traces them, REPEAT times in this process (JAX's cac
 between).
 Runs with whichever mjxwalk package is first on sys.path, so two revisions can be compared side
 by side: PYTHONPATH=OTHER_CHECKOUT python scripts/trace_time.py CONFIG [CHUNK] [REPEAT].
-Prints one JSON line."""
+LAYOUT=sweep lays the slots out as a sweep on this machine does (a mesh on the CPU). Prints one
+JSON line."""
 import json, os, sys, time
 import jax
 import mjxwalk
@@ -20,6 +21,9 @@ gp, plist = sweep.gait_params(sp)
 mx, args, steps = sweep.settle_inputs(sp, m, gp, plist)
 snaps = sweep.snapshot_shapes(ix, *sweep.gait_shapes(m, plist), len(sp.phases))
 slots = jax.eval_shape(lambda s: sweep._empty(s, chunk), snaps)
+if os.environ.get("LAYOUT") == "sweep":  # the slots laid out as the sweep lays them out here (sweep._sharding)
+  case_sh, repl, _ = sweep._sharding()
+  slots = jax.tree.map(lambda a: jax.ShapeDtypeStruct(a.shape, a.dtype, sharding=case_sh if a.size else repl), slots)
 win = int(round(sp.window_s / m.opt.timestep))
 kernel_statics = dict(linalg=sp.linalg, **({"line_search": sp.line_search} if hasattr(sp, "line_search") else {}))
 rows = {"advance_trace_s": [], "settle_trace_s": []}
@@ -32,4 +36,5 @@ for _ in range(repeat):
   t2 = time.perf_counter()
   rows["advance_trace_s"].append(round(t1 - t0, 3))
   rows["settle_trace_s"].append(round(t2 - t1, 3))
-print(json.dumps(dict(package=os.path.dirname(mjxwalk.__file__), config=config, chunk=chunk, **rows)))
+print(json.dumps(dict(package=os.path.dirname(mjxwalk.__file__), config=config, chunk=chunk,
+                      layout=os.environ.get("LAYOUT", "none"), **rows)))

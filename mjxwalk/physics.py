@@ -24,8 +24,9 @@ MJX's calls.
 `step` is a plain function, as `mjx.step` is: the sweep's programs trace it inside their loops,
 already batched (a vmap in the loop's body), in one pass. Jitted on its own and called under
 vmap, its trace would be batched in a second pass: tracing MJX's step is seconds of Python
-(session 15: the kernel's trace 3.2 s with a jitted step under a vmapped scan, 1.8 s as one
-pass, on a 2-core VM).
+(session 15, a 2-core VM: the sweep kernel's trace alone 2.4-3.2 s with a jitted step under a
+vmapped scan, 1.5-1.8 s in one pass; with its lowering, as a sweep exports it, 2.9 s against
+2.5 s).
 
 MJX's private solver pieces are used as they are; mujoco-mjx is pinned (pyproject.toml), and
 tests/test_physics.py checks `step` against `mjx.step` and MuJoCo C.

@@ -273,9 +273,10 @@ def _sharding(devs=None, plain=None):
 def spec_hash(sp: spec_mod.SweepSpec) -> str:
   """Identifies a sweep's results: everything but `chunk` and `tail_chunk`, which set the batch
   layout only, and `kernel_opt_level` and `line_search`, how its programs are compiled (the same
-  arithmetic; their rounding may differ, as another card's does). Keys added since (converge_strikes, settle_device) count only when not at their
-  defaults, so older sweeps keep their hash. linalg "auto" counts as what it means here
-  (resolve_linalg): on the CPU the hash of MJX's own, as before "auto" was the default."""
+  arithmetic; their rounding may differ, as another card's does). Keys added since
+  (converge_strikes, settle_device, ...) count only when not at their defaults, so older sweeps
+  keep their hash. linalg "auto" counts as what it means here (resolve_linalg): on the CPU the
+  hash of MJX's own, as before "auto" was the default."""
   sp = resolve_linalg(sp)
   later = dict(converge_strikes=0, settle_device="default", linalg="mjx", matmul_precision="default", dtype="float32")
   layout = ("chunk", "tail_chunk", "kernel_opt_level", "line_search")

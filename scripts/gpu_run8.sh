@@ -12,7 +12,7 @@ OUT=${1:?usage: scripts/gpu_run8.sh OUT}
 REPO=$PWD
 source scripts/gpu_common.sh
 export TAIL=2
-F="solver_iterations=2 ls_iterations=4 converge_strikes=4 settle_device=cpu chunk=16384"
+export F="solver_iterations=2 ls_iterations=4 converge_strikes=4 settle_device=cpu chunk=16384"
 imports() {  # MODE: serial | thread
   python3 - "$1" <<'PY'
 import sys, time
@@ -51,3 +51,16 @@ one new0 new
 one old1 old; one new1 new; one unr1 unr
 one old2 old; one new2 new
 export MJXWALK_CACHE=/tmp/x8_new2; sweep new2_warm sweeps/fig3.toml 100 $F line_search=scan
+# 3. The process's exit (interpreter shutdown, the backends' teardown): a warm sweep run from
+#    Python, which prints the process's age when cli.main returns; bash's time gives the rest.
+rm -rf /tmp/runs/exit_warm
+( time python3 - <<'PY'
+import os, sys, time
+from mjxwalk import cli
+code = cli.main(["sweep", "sweeps/fig3.toml", "--out", "/tmp/runs/exit_warm", "--quiet", "--protocol", "line_search=scan"]
+                + [a for kv in os.environ["F"].split() for a in ("--protocol", kv)])
+start = float(open("/proc/self/stat").read().split()[21]) / os.sysconf("SC_CLK_TCK")
+print(f"exit_warm: cli.main returned {code} at the process's age {time.clock_gettime(time.CLOCK_BOOTTIME) - start:.2f} s",
+      file=sys.stderr)
+PY
+) 2>&1 | grep -v "^ *$" | tail -5

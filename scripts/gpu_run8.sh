@@ -6,7 +6,9 @@
 # 2. Fig. 3 cold (an empty MJXWALK_CACHE each run) with the fast protocol: this code with
 #    protocol.line_search = "scan" (new), with the line search unrolled (unr), and da28322's
 #    package (old: .ab/old_da28322/mjxwalk, carried), alternating after a first run that warms the
-#    machine (new, old, new, unrolled, old, new); then a warm run of new.
+#    machine (new, old, new, unrolled, rol, old, new, rol); then a warm run of new. rol: this code
+#    with the solver's iterations as a loop too (.ab/roll/mjxwalk, carried: physics.solve's
+#    iteration loop a lax.scan of masked turns, an experiment).
 set -u
 OUT=${1:?usage: scripts/gpu_run8.sh OUT}
 REPO=$PWD
@@ -38,18 +40,19 @@ else:
 PY
 }
 for mode in serial thread; do imports $mode; done 2>&1 | grep -v Warning
-rm -rf /tmp/old && mkdir -p /tmp/old && cp -r .ab/old_da28322/mjxwalk /tmp/old/
+rm -rf /tmp/old /tmp/roll && mkdir -p /tmp/old /tmp/roll && cp -r .ab/old_da28322/mjxwalk /tmp/old/ && cp -r .ab/roll/mjxwalk /tmp/roll/
 one() {  # NAME old|new|unr
   export MJXWALK_CACHE=/tmp/x8_$1
   case $2 in
     old) (cd /tmp/old && sweep "$1" "$REPO/sweeps/fig3.toml" 100 $F) ;;
+    rol) (cd /tmp/roll && sweep "$1" "$REPO/sweeps/fig3.toml" 100 $F line_search=scan) ;;
     new) sweep "$1" sweeps/fig3.toml 100 $F line_search=scan ;;
     unr) sweep "$1" sweeps/fig3.toml 100 $F ;;
   esac
 }
 one new0 new
-one old1 old; one new1 new; one unr1 unr
-one old2 old; one new2 new
+one old1 old; one new1 new; one unr1 unr; one rol1 rol
+one old2 old; one new2 new; one rol2 rol
 export MJXWALK_CACHE=/tmp/x8_new2; sweep new2_warm sweeps/fig3.toml 100 $F line_search=scan
 # 3. The process's exit (interpreter shutdown, the backends' teardown): a warm sweep run from
 #    Python, which prints the process's age when cli.main returns; bash's time gives the rest.

@@ -10,7 +10,7 @@ predicate or counter is read there before the next turn is launched), so with th
 iterations a sweep uses the loops cost more than their arithmetic. `solve` unrolls both into
 masked turns: a case whose loop condition is false keeps its context, exactly as inside the
 vmapped loops, so the result is the same (to float reassociation) for every case; only the
-loops are gone. `step` is `mjx.step` with this solver: the same stages of
+loops are gone. Either may be kept as a loop instead (`Loops`), which compiles sooner. `step` is `mjx.step` with this solver: the same stages of
 mujoco.mjx._src.forward, in the same order.
 
 A step also factors and solves with the joint-space inertia (and the Newton solver's Hessian)
@@ -34,6 +34,7 @@ tests/test_physics.py checks `step` against `mjx.step` and MuJoCo C.
 
 import contextlib
 import threading
+from typing import NamedTuple
 
 import jax
 import jax.numpy as jnp
@@ -51,7 +52,21 @@ from mujoco.mjx._src.types import ConeType, DisableBit, IntegratorType, SolverTy
 UNROLL_MAX = 8  # above this many solver iterations the loop is kept (unrolling would bloat the program)
 DENSE_MAX = 16  # dense factorizations up to this many dofs are written out (O(nv^3) ops in the program)
 LINALG = ("mjx", "inline")  # physics.step's linalg: MJX's cho_factor / cho_solve, or written out
-LINE_SEARCH = ("unrolled", "scan")  # physics.step's line search: its turns written out, or MJX's scan
+LOOP = ("unrolled", "scan")  # how physics.step compiles each of the solver's loops: its turns written out, or a loop
+
+
+class Loops(NamedTuple):
+  """How `solve` compiles the constraint solver's two loops, each one of LOOP: "unrolled" (its
+  turns written out as masked copies: no loop left) or "scan" (kept as a loop, one copy of its
+  body in the program: it compiles sooner and, on a GPU, each turn is a round trip to the host).
+  iterations: the solver's iteration loop; line_search: each iteration's line search (MJX's scan).
+  The same arithmetic either way."""
+
+  iterations: str = "unrolled"
+  line_search: str = "unrolled"
+
+
+UNROLLED = Loops()  # no loop left: the fastest program to run
 
 
 def resolve_linalg(linalg: str, platform: str = None) -> str:
@@ -128,6 +143,16 @@ def _update_gradient(m: mjx.Model, d: mjx.Data, ctx, linalg: str):
   return ctx.replace(grad=grad, Mgrad=cho_solve(cho_factor(h), grad))
 
 
+def check_loops(loops):
+  """Raises ValueError unless loops is a Loops (or a pair) of LOOP values, naming the field."""
+  if not (isinstance(loops, tuple) and len(loops) == len(Loops._fields)):
+    raise ValueError(f"physics loops={loops!r} is not allowed; allowed: Loops(iterations, line_search), each one of "
+                     f"{', '.join(LOOP)}")
+  for name, how in zip(Loops._fields, loops):
+    if how not in LOOP:
+      raise ValueError(f"physics loops.{name}={how!r} is not allowed; allowed: {', '.join(LOOP)}")
+
+
 def _masked(go, new, old):
   return jax.tree.map(lambda n, o: jnp.where(go, n, o), new, old)
 
@@ -160,13 +185,13 @@ def _line_search_unrolled():
       mjx_solver._while_loop_scan = scan_loop
 
 
-def solve(m: mjx.Model, d: mjx.Data, linalg: str = "mjx", line_search: str = "unrolled") -> mjx.Data:
-  """mjx_solver.solve with its iteration loop unrolled into opt.iterations masked turns, and
-  each line search into opt.ls_iterations masked turns (line_search "unrolled") or kept as MJX's
-  scan ("scan": one copy of its body in the program instead of ls_iterations; on one H100 the
-  sweep's kernel compiled 2.1 s sooner and ran 7 % slower, session 13)."""
-  if line_search not in LINE_SEARCH:
-    raise ValueError(f"physics line_search={line_search!r} is not allowed; allowed: {', '.join(LINE_SEARCH)}")
+def solve(m: mjx.Model, d: mjx.Data, linalg: str = "mjx", loops: Loops = UNROLLED) -> mjx.Data:
+  """mjx_solver.solve with its iteration loop as opt.iterations masked turns, and each line
+  search as opt.ls_iterations masked turns, each written out or kept as a loop as `loops` says
+  (Loops). The line search as MJX's scan: on one H100 the sweep's kernel compiled 2.1 s sooner and
+  ran 7 % slower (session 13). A masked turn of a case whose loop has ended keeps its context, as
+  the vmapped loops do."""
+  check_loops(loops)
   iters = int(m.opt.iterations)
   # MJX's own above UNROLL_MAX, and at one iteration (no loop to unroll) unless its Newton step's
   # factorization is to be written out (MJX's would call cuSOLVER again)
@@ -200,9 +225,13 @@ def solve(m: mjx.Model, d: mjx.Data, linalg: str = "mjx", line_search: str = "un
   d = d.replace(qacc=qacc)
   ctx = _update_gradient(m, d, mjx_solver.Context.create(m, d, grad=False), linalg)  # Context.create(m, d)
   ctx = ctx.replace(search=-ctx.Mgrad)
-  with _line_search_unrolled() if line_search == "unrolled" else contextlib.nullcontext():
-    for _ in range(iters):
-      ctx = _masked(cond(ctx), body(ctx), ctx)
+  turn = lambda ctx: _masked(cond(ctx), body(ctx), ctx)
+  with _line_search_unrolled() if loops.line_search == "unrolled" else contextlib.nullcontext():
+    if loops.iterations == "scan":  # traced here, inside the `with`
+      ctx = jax.lax.scan(lambda ctx, _: (turn(ctx), None), ctx, None, length=iters)[0]
+    else:
+      for _ in range(iters):
+        ctx = turn(ctx)
   return d.tree_replace({"qfrc_constraint": ctx.qfrc_constraint, "qacc": ctx.qacc, "_impl.efc_force": ctx.efc_force})
 
 
@@ -241,7 +270,7 @@ def euler(m: mjx.Model, d: mjx.Data, linalg: str = "mjx") -> mjx.Data:
   return mjx_forward._advance(m, d, d.act_dot, qacc)
 
 
-def forward(m: mjx.Model, d: mjx.Data, linalg: str = "mjx", line_search: str = "unrolled") -> mjx.Data:
+def forward(m: mjx.Model, d: mjx.Data, linalg: str = "mjx", loops: Loops = UNROLLED) -> mjx.Data:
   """mjx.forward (JAX implementation) with `solve`, `fwd_position` and `fwd_acceleration`."""
   d = fwd_position(m, d, linalg)
   d = mjx_sensor.sensor_pos(m, d)
@@ -251,13 +280,12 @@ def forward(m: mjx.Model, d: mjx.Data, linalg: str = "mjx", line_search: str = "
   d = fwd_acceleration(m, d, linalg)
   if d._impl.efc_J.size == 0:
     return d.replace(qacc=d.qacc_smooth)
-  d = solve(m, d, linalg, line_search)
+  d = solve(m, d, linalg, loops)
   return mjx_sensor.sensor_acc(m, d)
 
 
-def step(m: mjx.Model, d: mjx.Data, linalg: str = "mjx", line_search: str = "unrolled") -> mjx.Data:
-  """mjx.step (JAX implementation, Euler integrator) with `solve`; linalg: LINALG; line_search:
-  LINE_SEARCH."""
+def step(m: mjx.Model, d: mjx.Data, linalg: str = "mjx", loops: Loops = UNROLLED) -> mjx.Data:
+  """mjx.step (JAX implementation, Euler integrator) with `solve`; linalg: LINALG; loops: Loops."""
   if m.opt.integrator != IntegratorType.EULER:
     raise NotImplementedError(f"physics.step integrates with Euler only, not {m.opt.integrator}")
-  return euler(m, forward(m, d, linalg, line_search), linalg)
+  return euler(m, forward(m, d, linalg, loops), linalg)

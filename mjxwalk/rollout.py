@@ -182,23 +182,22 @@ def _trace_row(ix, d, cs: ControllerState, tau, force):
 
 
 def physics_tick(m, ix, p: ControllerParams, cs: ControllerState, d, push: Push, linalg: str = "mjx",
-                 line_search: str = "unrolled"):
-  """One control tick and one physics step (linalg: physics.LINALG, line_search:
-  physics.LINE_SEARCH). Returns (ControllerState,
-  Data, torque, force)."""
+                 loops: physics.Loops = physics.UNROLLED):
+  """One control tick and one physics step (linalg: physics.LINALG, loops: physics.Loops).
+  Returns (ControllerState, Data, torque, force)."""
   cs, tau = controller_step(p, cs, read_sensors(ix, d))
   xfrc = push_wrench(ix, push, d.time, d.xfrc_applied.shape[0])
   d = d.replace(ctrl=biped.ctrl_from_torque(ix, tau), xfrc_applied=xfrc)
-  return cs, physics.step(m, d, linalg, line_search), tau, xfrc[ix.torso_body, 0]
+  return cs, physics.step(m, d, linalg, loops), tau, xfrc[ix.torso_body, 0]
 
 
-def tick(m, ix, p: ControllerParams, push: Push, carry, linalg: str = "mjx", line_search: str = "unrolled"):
+def tick(m, ix, p: ControllerParams, push: Push, carry, linalg: str = "mjx", loops: physics.Loops = physics.UNROLLED):
   """One step of a rollout: carry (ControllerState, Data, Summary) a control tick and a physics
   step on, the summary kept. Returns (carry, (torque, force)). The sweep's programs scan it with
   the batch inside (a vmap of tick in the loop's body), so that its trace is one pass; a vmap of
   a scan traces the body, then batches that trace (1.5x the Python, session 15)."""
   cs, d, sm = carry
-  cs_new, d, tau, force = physics_tick(m, ix, p, cs, d, push, linalg, line_search)
+  cs_new, d, tau, force = physics_tick(m, ix, p, cs, d, push, linalg, loops)
   return (cs_new, d, bookkeep(ix, sm, cs, cs_new, d)), (tau, force)
 
 

@@ -29,12 +29,13 @@ PROTOCOL_DEFAULTS = dict(settle_s=10.0, steps_after=30, horizon_s=22.0, chunk=25
                          linalg="auto",  # "inline": the step's small factorizations written out; "mjx": MJX's; "auto": inline on a GPU
                          matmul_precision="default",  # "highest": float32 dots on GPUs (JAX's default there is TF32)
                          kernel_opt_level="auto",  # LLVM's level for the stream's kernel: 0-3, "default" (XLA's), "auto" (1 on a GPU)
+                         solver_loop="unrolled",  # "scan": the solver's iterations kept as a loop (compiles sooner)
                          line_search="unrolled",  # "scan": MJX's loop (the GPU kernel compiles ~2 s sooner, runs ~7 % slower)
                          dtype="float32")  # "float64": the whole loop in double precision (jax.enable_x64), for fidelity checks
 LINALG = ("auto", "mjx", "inline")  # physics.LINALG and "auto", which sweep.run resolves (spec reads no JAX)
 MATMUL_PRECISION = ("default", "highest")
 DTYPES = ("float32", "float64")
-LINE_SEARCH = ("unrolled", "scan")  # physics.LINE_SEARCH
+LOOP = ("unrolled", "scan")  # physics.LOOP: solver_loop's and line_search's values
 KERNEL_OPT_LEVELS = ("auto", "default", 0, 1, 2, 3)  # sweep.kernel_compiler_options
 # `mjxwalk study` only: the unpushed walk each grid point's gait metrics come from.
 STUDY_DEFAULTS = dict(walk_s=20.0, steady_tol=0.05, converge_tol=0.02)
@@ -65,7 +66,8 @@ class SweepSpec:
   linalg: str
   matmul_precision: str
   kernel_opt_level: object  # one of KERNEL_OPT_LEVELS
-  line_search: str  # one of LINE_SEARCH
+  solver_loop: str  # one of LOOP
+  line_search: str  # one of LOOP
   dtype: str  # one of DTYPES
   forces: dict  # direction -> tuple of force magnitudes, N (>= 0)
   phases: tuple  # rad, in [0, 2pi)
@@ -197,7 +199,7 @@ def parse(doc: dict, path: str = "<config>") -> SweepSpec:
   if prot["settle_device"] not in ("default", "cpu"):
     raise SpecError(f"{path}: protocol.settle_device value {prot['settle_device']!r} is not allowed; allowed: default, cpu")
   for key, allowed in (("linalg", LINALG), ("matmul_precision", MATMUL_PRECISION), ("dtype", DTYPES),
-                       ("line_search", LINE_SEARCH)):
+                       ("solver_loop", LOOP), ("line_search", LOOP)):
     if prot[key] not in allowed:
       raise SpecError(f"{path}: protocol.{key} value {prot[key]!r} is not allowed; allowed: {', '.join(allowed)}")
   if not is_kernel_opt_level(prot["kernel_opt_level"]):

@@ -51,7 +51,7 @@ def _tree_index(tree, *idx):
 
 
 def _settle(m, ix, p: ControllerParams, cs, d, phases, settle_steps: int, window_steps: int, linalg: str,
-            line_search: str, lift):
+            loops: physics.Loops, lift):
   """settle's loop for one gait (lift: the identity) or a batch of them (lift: jax.vmap, each
   array a (G,) batch): one scan whose body steps the batch (lift(...) inside the loop, so that
   the loop's trace is one pass: rollout.tick)."""
@@ -71,7 +71,7 @@ def _settle(m, ix, p: ControllerParams, cs, d, phases, settle_steps: int, window
     return snap_cs, snap_d, visited | hit, ref
 
   def walk_on(p, cs, d, sm):
-    (cs2, d2, sm), _ = rollout.tick(m, ix, p, rollout.no_push(), (cs, d, sm), linalg, line_search)
+    (cs2, d2, sm), _ = rollout.tick(m, ix, p, rollout.no_push(), (cs, d, sm), linalg, loops)
     return cs2, d2, sm
 
   def tick(carry, k):  # one scan for the walk and the window: the physics is traced once
@@ -89,9 +89,9 @@ def _settle(m, ix, p: ControllerParams, cs, d, phases, settle_steps: int, window
   return ~sm.fell, snap_cs, snap_d, visited, ref, sm
 
 
-@functools.partial(jax.jit, static_argnames=("ix", "settle_steps", "window_steps", "linalg", "line_search"))
+@functools.partial(jax.jit, static_argnames=("ix", "settle_steps", "window_steps", "linalg", "loops"))
 def settle(m, ix, p: ControllerParams, cs, d, phases, settle_steps: int, window_steps: int, linalg: str = "mjx",
-           line_search: str = "unrolled"):
+           loops: physics.Loops = physics.UNROLLED):
   """Walks one gait to steady state, then snapshots (cs, d) at each target phase (P,).
 
   Returns (ok, snap_cs, snap_d, visited (P,), ref (2, D), summary of the settling walk). A phase
@@ -99,14 +99,14 @@ def settle(m, ix, p: ControllerParams, cs, d, phases, settle_steps: int, window_
   window after settle_steps; ok is False when the robot fell before the window ended; ref is the
   steady gait's rollout.strike_state at the window's last left (0) and right (1) heel strike.
   """
-  return _settle(m, ix, p, cs, d, phases, settle_steps, window_steps, linalg, line_search, lambda f: f)
+  return _settle(m, ix, p, cs, d, phases, settle_steps, window_steps, linalg, loops, lambda f: f)
 
 
-@functools.partial(jax.jit, static_argnames=("ix", "settle_steps", "window_steps", "linalg", "line_search"))
+@functools.partial(jax.jit, static_argnames=("ix", "settle_steps", "window_steps", "linalg", "loops"))
 def settle_gaits(m, ix, gp: ControllerParams, cs, d, phases, settle_steps: int, window_steps: int, linalg: str = "mjx",
-                 line_search: str = "unrolled"):
+                 loops: physics.Loops = physics.UNROLLED):
   """settle for every gait (G,) of gp, cs, d at once (each output with a leading (G,) axis)."""
-  return _settle(m, ix, gp, cs, d, phases, settle_steps, window_steps, linalg, line_search, jax.vmap)
+  return _settle(m, ix, gp, cs, d, phases, settle_steps, window_steps, linalg, loops, jax.vmap)
 
 
 @pytree_dataclass
@@ -152,13 +152,13 @@ def refill(snaps: Snapshots, slots: Slots, take, case, gait, phase, force, durat
   return jax.tree.map(pick, fresh, slots)
 
 
-@functools.partial(jax.jit, static_argnames=("ix", "window_steps", "unroll", "linalg", "line_search"))
+@functools.partial(jax.jit, static_argnames=("ix", "window_steps", "unroll", "linalg", "loops"))
 def advance(m, ix, gait_p: ControllerParams, slots: Slots, window_steps: int, unroll: int = 1,
-            linalg: str = "mjx", line_search: str = "unrolled") -> Slots:
+            linalg: str = "mjx", loops: physics.Loops = physics.UNROLLED) -> Slots:
   """Runs every slot window_steps physics steps (a finished case's summary no longer changes);
-  linalg: physics.LINALG; line_search: physics.LINE_SEARCH."""
+  linalg: physics.LINALG; loops: physics.Loops."""
   p = _tree_index(gait_p, slots.gait)
-  step = jax.vmap(lambda p, push, carry: rollout.tick(m, ix, p, push, carry, linalg, line_search)[0])  # the batch inside the loop
+  step = jax.vmap(lambda p, push, carry: rollout.tick(m, ix, p, push, carry, linalg, loops)[0])  # the batch inside the loop
   (cs, d, sm), _ = jax.lax.scan(lambda carry, _: (step(p, slots.push, carry), None), (slots.cs, slots.d, slots.sm),
                                 None, length=window_steps, unroll=unroll)
   return slots.replace(cs=cs, d=d, sm=sm, windows=slots.windows + 1)
@@ -233,13 +233,18 @@ def gait_params(sp: spec_mod.SweepSpec, weights=None):
 def settle_inputs(sp: spec_mod.SweepSpec, m, gp, plist):
   """What settle_gaits takes for a sweep: (mjx.Model, its array arguments (mx, gp, cs, d, phases)
   on the device protocol.settle_device names, its static (settle_steps, window_steps, linalg,
-  line_search))."""
+  loops))."""
   mx, cs0, d0 = gait_starts(m, plist)
   args = (mx, gp, cs0, d0, jnp.asarray(sp.phases, float))
   if sp.settle_device == "cpu":
     args = jax.device_put(args, jax.local_devices(backend="cpu")[0])
   window_steps = int(round(1.3 / m.opt.timestep))  # one stride of the slowest gait and a margin
-  return mx, args, (int(round(sp.settle_s / m.opt.timestep)), window_steps, sp.linalg, sp.line_search)
+  return mx, args, (int(round(sp.settle_s / m.opt.timestep)), window_steps, sp.linalg, solver_loops(sp))
+
+
+def solver_loops(sp: spec_mod.SweepSpec) -> physics.Loops:
+  """The physics.Loops the spec's programs are compiled with (protocol.solver_loop, line_search)."""
+  return physics.Loops(iterations=sp.solver_loop, line_search=sp.line_search)
 
 
 def gait_starts(m, plist):
@@ -272,14 +277,14 @@ def _sharding(devs=None, plain=None):
 
 def spec_hash(sp: spec_mod.SweepSpec) -> str:
   """Identifies a sweep's results: everything but `chunk` and `tail_chunk`, which set the batch
-  layout only, and `kernel_opt_level` and `line_search`, how its programs are compiled (the same
+  layout only, and `kernel_opt_level`, `solver_loop` and `line_search`, how its programs are compiled (the same
   arithmetic; their rounding may differ, as another card's does). Keys added since
   (converge_strikes, settle_device, ...) count only when not at their defaults, so older sweeps
   keep their hash. linalg "auto" counts as what it means here (resolve_linalg): on the CPU the
   hash of MJX's own, as before "auto" was the default."""
   sp = resolve_linalg(sp)
   later = dict(converge_strikes=0, settle_device="default", linalg="mjx", matmul_precision="default", dtype="float32")
-  layout = ("chunk", "tail_chunk", "kernel_opt_level", "line_search")
+  layout = ("chunk", "tail_chunk", "kernel_opt_level", "solver_loop", "line_search")
   doc = {k: v for k, v in sp.to_dict().items() if k not in layout and not (k in later and v == later[k])}
   return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:16]
 
@@ -742,7 +747,7 @@ def _precompile(mx, ix, gp, snaps_shape: Snapshots, n_slots, win, repl, case_sh,
   slots = jax.tree.map(lambda a: jax.ShapeDtypeStruct(a.shape, a.dtype, sharding=case_sh if a.size else repl),
                        jax.eval_shape(fill))
   t1 = time.perf_counter()
-  prog = aot.trace(advance, (mx, gp, slots), {1: ix, 4: win, "linalg": sp.linalg, "line_search": sp.line_search}, traces)
+  prog = aot.trace(advance, (mx, gp, slots), {1: ix, 4: win, "linalg": sp.linalg, "loops": solver_loops(sp)}, traces)
   t2 = time.perf_counter()
   if traced_then is not None:
     traced_then()

@@ -7,8 +7,7 @@
 #    protocol.line_search = "scan" (new), with the line search unrolled (unr), and da28322's
 #    package (old: .ab/old_da28322/mjxwalk, carried), alternating after a first run that warms the
 #    machine (new, old, new, unrolled, rol, old, new, rol); then a warm run of new. rol: this code
-#    with the solver's iterations as a loop too (.ab/roll/mjxwalk, carried: physics.solve's
-#    iteration loop a lax.scan of masked turns, an experiment).
+#    with the solver's iterations kept as a loop too (protocol.solver_loop = "scan", session 16).
 set -u
 OUT=${1:?usage: scripts/gpu_run8.sh OUT}
 REPO=$PWD
@@ -40,12 +39,12 @@ else:
 PY
 }
 for mode in serial thread; do imports $mode; done 2>&1 | grep -v Warning
-rm -rf /tmp/old /tmp/roll && mkdir -p /tmp/old /tmp/roll && cp -r .ab/old_da28322/mjxwalk /tmp/old/ && cp -r .ab/roll/mjxwalk /tmp/roll/
+rm -rf /tmp/old && mkdir -p /tmp/old && cp -r .ab/old_da28322/mjxwalk /tmp/old/
 one() {  # NAME old|new|unr
   export MJXWALK_CACHE=/tmp/x8_$1
   case $2 in
     old) (cd /tmp/old && sweep "$1" "$REPO/sweeps/fig3.toml" 100 $F) ;;
-    rol) (cd /tmp/roll && sweep "$1" "$REPO/sweeps/fig3.toml" 100 $F line_search=scan) ;;
+    rol) sweep "$1" sweeps/fig3.toml 100 $F solver_loop=scan line_search=scan ;;
     new) sweep "$1" sweeps/fig3.toml 100 $F line_search=scan ;;
     unr) sweep "$1" sweeps/fig3.toml 100 $F ;;
   esac

@@ -59,19 +59,25 @@ def mjx_runs(states3):
   return get
 
 
-@pytest.mark.parametrize("linalg, iterations, line_search", [(linalg, 3, "unrolled") for linalg in physics.LINALG] +
-                         [("inline", 1, "unrolled"), ("inline", 3, "scan")])
-def test_unrolled_solver_matches_mjx_loop(linalg, iterations, line_search, states3, mjx_runs):
+U, S = "unrolled", "scan"
+
+
+@pytest.mark.parametrize("linalg, iterations, loops", [(linalg, 3, physics.UNROLLED) for linalg in physics.LINALG] +
+                         [("inline", 1, physics.UNROLLED), ("inline", 3, physics.Loops(U, S)),
+                          ("inline", 3, physics.Loops(S, S))],
+                         ids=lambda v: "-".join(v) if isinstance(v, tuple) else None)
+def test_unrolled_solver_matches_mjx_loop(linalg, iterations, loops, states3, mjx_runs):
   """mjx.step against physics.step, with MJX's factorizations and with them written out (at one
   iteration too, where there is no loop to unroll but the Newton step's factorization), and with
-  the line search kept as MJX's scan (a loop left in the program)."""
+  the line search kept as MJX's scan, and the iterations too (loops left in the program)."""
   m = biped.load_model(iterations=iterations, ls_iterations=4)
   mx, d0 = rollout.put_model(m), states3
   dist = jax.jit(jax.vmap(mjx.forward, in_axes=(None, 0)))(mx, d0)._impl.contact.dist
   assert bool(jnp.any(dist[0] < 0)) and not bool(jnp.any(dist[1] < 0))  # on the floor; in the air
-  a, (b, text) = mjx_runs(iterations), _run(mx, d0, lambda m, d: physics.step(m, d, linalg, line_search))
+  a, (b, text) = mjx_runs(iterations), _run(mx, d0, lambda m, d: physics.step(m, d, linalg, loops))
   assert ("potrf" in text) == (linalg == "mjx")  # inline: no factorization call (LAPACK here) left
-  assert text.count(" while(") == (1 + iterations if line_search == "scan" else 1)  # the test's scan; each line search
+  line_searches = 0 if loops.line_search == U else 1 if loops.iterations == S else iterations  # copies in the program
+  assert text.count(" while(") == 1 + (loops.iterations == S) + line_searches  # the test's scan, the solver's, theirs
   assert float(jnp.max(jnp.abs(a.qpos - d0.qpos))) > 1e-3  # the states did move
   np.testing.assert_allclose(b.qpos, a.qpos, atol=UNROLLED_QPOS_TOL)
   np.testing.assert_allclose(b.qvel, a.qvel, atol=UNROLLED_QVEL_TOL)
@@ -125,7 +131,13 @@ def test_cho_factor_and_solve_known_solutions():
     np.testing.assert_allclose(np.asarray(x), np.stack([np.linalg.solve(a[i], b[i]) for i in range(5)]), atol=1e-12)
 
 
-def test_bad_linalg_is_named():
+def test_bad_linalg_and_loops_are_named():
   m = biped.load_model(iterations=2, ls_iterations=4)
+  mx, d = mjx.put_model(m), mjx.put_data(m, mujoco.MjData(m))
   with pytest.raises(ValueError, match=r"linalg='lu' is not allowed; allowed: mjx, inline"):
-    jax.jit(physics.step, static_argnames="linalg").trace(mjx.put_model(m), mjx.put_data(m, mujoco.MjData(m)), "lu")
+    jax.jit(physics.step, static_argnames="linalg").trace(mx, d, "lu")
+  step = jax.jit(physics.step, static_argnames=("linalg", "loops"))
+  with pytest.raises(ValueError, match=r"loops.iterations='while' is not allowed; allowed: unrolled, scan"):
+    step.trace(mx, d, "mjx", physics.Loops("while", "scan"))
+  with pytest.raises(ValueError, match=r"loops='scan' is not allowed; allowed: Loops\(iterations, line_search\)"):
+    step.trace(mx, d, "mjx", "scan")

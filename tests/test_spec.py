@@ -53,6 +53,8 @@ def test_fig3_is_paper_protocol():
      "protocol.dtype value 'float16' is not allowed; allowed: float32, float64"),
     ({**base(), "protocol": {"line_search": "while"}},
      "protocol.line_search value 'while' is not allowed; allowed: unrolled, scan"),
+    ({**base(), "protocol": {"solver_loop": "fori"}},
+     "protocol.solver_loop value 'fori' is not allowed; allowed: unrolled, scan"),
     ({**base(), "protocol": {"kernel_opt_level": 4}},
      "protocol.kernel_opt_level value 4 is not allowed; allowed: auto, default, 0, 1, 2, 3"),
     ({**base(), "protocol": {"kernel_opt_level": True}}, "protocol.kernel_opt_level value True is not allowed"),

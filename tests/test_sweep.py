@@ -100,8 +100,8 @@ def test_gpu_levers_and_layout(full_run, tmp_path, monkeypatch):
   """What a single-GPU sweep runs, on the CPU: protocol.linalg = "inline" reaches the settle and
   the kernel (the step's factorizations written out: another rounding, so fall times move by a
   few ticks) and gives the same outcomes on this grid; matmul_precision reaches the programs
-  traced in the sweep's threads; line_search = "scan" (MJX's loop, the same arithmetic) reaches
-  every program and is left out of the results' identity. None changes the identity of results
+  traced in the sweep's threads; solver_loop and line_search = "scan" (the solver's loops kept,
+  the same arithmetic) reach every program and are left out of the results' identity. None changes the identity of results
   run without them (the committed runs' spec_hash). The layout a single GPU gets (sweep._sharding plain: that device's,
   no mesh; the CPU keeps its mesh), with the settle on the CPU: each program (the settle, the
   stream's kernel, the tail's, all kept) traces MJX's step once, batched inside its loop, so
@@ -111,9 +111,10 @@ def test_gpu_levers_and_layout(full_run, tmp_path, monkeypatch):
     with open(os.path.join(ROOT, "figures", name, "manifest.json")) as f:
       assert sweep.spec_hash(spec.load(os.path.join(ROOT, "sweeps", f"{name}.toml"))) == json.load(f)["spec_hash"]
   sp = spec.load(TINY, dict(linalg="inline", matmul_precision="highest", settle_device="cpu", tail_chunk=4,
-                            line_search="scan"))
+                            solver_loop="scan", line_search="scan"))
   assert sweep.spec_hash(sp) != sweep.spec_hash(spec.load(TINY))
-  assert sweep.spec_hash(spec.load(TINY, dict(line_search="scan"))) == sweep.spec_hash(spec.load(TINY))
+  loops = dict(solver_loop="scan", line_search="scan")
+  assert sweep.spec_hash(spec.load(TINY, loops)) == sweep.spec_hash(spec.load(TINY))
   with open(os.path.join(full_run, "manifest.json")) as f:
     assert json.load(f)["spec"]["linalg"] == "mjx"  # the default, "auto", as it ran on the CPU
   assert isinstance(sweep._sharding()[0], jax.sharding.NamedSharding)  # the CPU: a mesh
@@ -126,7 +127,8 @@ def test_gpu_levers_and_layout(full_run, tmp_path, monkeypatch):
   monkeypatch.setattr(physics, "forward", lambda m, d, *a: calls.append(a) or forward(m, d, *a))
   aot._MEMO.clear()
   man = sweep.run(sp, str(tmp_path / "run"), progress=False, traces=str(tmp_path / "traces"))
-  assert calls == [("inline", "scan")] * 3 and man["spec"]["line_search"] == "scan"  # the kernel, the settle, the tail
+  assert calls == [("inline", physics.Loops("scan", "scan"))] * 3  # the kernel, the settle, the tail
+  assert {k: man["spec"][k] for k in loops} == loops
   assert len(os.listdir(tmp_path / "traces")) == 3  # the settle, the kernel and the tail's, kept
   assert_same_outcomes_other_rounding(full_run, tmp_path / "run")
 

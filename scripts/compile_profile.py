@@ -5,12 +5,13 @@ own, with MJXWALK_CACHE=off so that nothing is loaded from a cache).
 The kernel is `sweep.advance` as a Fig. 3 sweep runs it (2 iterations / 4 line-search, the
 factorizations written out unless --linalg mjx, windows of 1,000 steps) at `batch` slots, from the
 walk's start state (no settle: the kernel's arithmetic does not depend on the values).
-Variants: shipped; ls_scan (each line search as MJX's scan, one copy of its body in the program
-instead of ls_iterations).
-Usage: MJXWALK_CACHE=off python scripts/compile_profile.py OUT.json shipped|ls_scan [batch] [--linalg=mjx|inline]
+Variants: shipped (both of the solver's loops unrolled); ls_scan (each line search as MJX's scan,
+one copy of its body in the program instead of ls_iterations); loops_scan (the solver's iterations
+kept as a loop too: physics.Loops("scan", "scan")).
+Usage: MJXWALK_CACHE=off python scripts/compile_profile.py OUT.json shipped|ls_scan|loops_scan [batch] [--linalg=mjx|inline]
 Prints one JSON line (trace_s, compile_s, window_s: the median of 3, env_steps_per_s, fusions,
 xla_flags) and appends it to OUT.json's rows."""
-import contextlib, json, os, re, sys, time
+import json, os, re, sys, time
 import jax, jax.numpy as jnp, numpy as np
 from mjxwalk import analysis, biped, cli, physics, rollout, sweep, walk
 
@@ -19,10 +20,9 @@ args = [a for a in sys.argv[1:] if not a.startswith("--linalg")]
 linalg = next((a.split("=", 1)[1] for a in sys.argv[1:] if a.startswith("--linalg=")), physics.resolve_linalg("auto"))
 out, variant = args[0], args[1]
 batch = int(args[2]) if len(args) > 2 else 16384
-if variant not in ("shipped", "ls_scan"):
-  sys.exit(f"variant {variant!r} is not allowed; allowed: shipped, ls_scan")
-if variant == "ls_scan":
-  physics._line_search_unrolled = contextlib.nullcontext
+VARIANTS = dict(shipped=physics.UNROLLED, ls_scan=physics.Loops("unrolled", "scan"), loops_scan=physics.Loops("scan", "scan"))
+if variant not in VARIANTS:
+  sys.exit(f"variant {variant!r} is not allowed; allowed: {', '.join(VARIANTS)}")
 
 t_setup = time.perf_counter()
 m = biped.load_model(iterations=2, ls_iterations=4)
@@ -38,7 +38,7 @@ from mjxwalk import bench  # noqa: E402 (kernel_inputs: every slot pushed differ
 mx, ix, gp, slots = bench.kernel_inputs(setup, batch)
 jax.block_until_ready(slots.d.qpos)
 t0 = time.perf_counter()
-lowered = sweep.advance.lower(mx, ix, gp, slots, 1000, 1, linalg)
+lowered = sweep.advance.lower(mx, ix, gp, slots, 1000, 1, linalg, VARIANTS[variant])
 t1 = time.perf_counter()
 compiled = lowered.compile()
 t2 = time.perf_counter()

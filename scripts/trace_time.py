@@ -25,7 +25,10 @@ if os.environ.get("LAYOUT") == "sweep":  # the slots laid out as the sweep lays 
   case_sh, repl, _ = sweep._sharding()
   slots = jax.tree.map(lambda a: jax.ShapeDtypeStruct(a.shape, a.dtype, sharding=case_sh if a.size else repl), slots)
 win = int(round(sp.window_s / m.opt.timestep))
-kernel_statics = dict(linalg=sp.linalg, **({"line_search": sp.line_search} if hasattr(sp, "line_search") else {}))
+if hasattr(sweep, "solver_loops"):  # since session 16
+  kernel_statics = dict(linalg=sp.linalg, loops=sweep.solver_loops(sp))
+else:  # session 15's line_search, or before it neither
+  kernel_statics = dict(linalg=sp.linalg, **({"line_search": sp.line_search} if hasattr(sp, "line_search") else {}))
 rows = {"advance_trace_s": [], "settle_trace_s": []}
 for _ in range(repeat):
   jax.clear_caches()

@@ -6,7 +6,7 @@
 # 2. Fig. 3 cold (an empty MJXWALK_CACHE each run) with the fast protocol: this code with
 #    protocol.line_search = "scan" (new), with the line search unrolled (unr), and da28322's
 #    package (old: .ab/old_da28322/mjxwalk, carried), alternating after a first run that warms the
-#    machine (new, old, new, unrolled, rol, old, new, rol); then a warm run of new. rol: this code
+#    machine (new, old, new, unrolled, rol, new, rol); then a warm run of new. rol: this code
 #    with the solver's iterations kept as a loop too (protocol.solver_loop = "scan", session 16).
 set -u
 OUT=${1:?usage: scripts/gpu_run8.sh OUT}
@@ -51,7 +51,7 @@ one() {  # NAME old|new|unr
 }
 one new0 new
 one old1 old; one new1 new; one unr1 unr; one rol1 rol
-one old2 old; one new2 new; one rol2 rol
+one new2 new; one rol2 rol
 export MJXWALK_CACHE=/tmp/x8_new2; sweep new2_warm sweeps/fig3.toml 100 $F line_search=scan
 # 3. The process's exit (interpreter shutdown, the backends' teardown): a warm sweep run from
 #    Python, which prints the process's age when cli.main returns; bash's time gives the rest.

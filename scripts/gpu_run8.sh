@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# Session 15's device call. Usage: scripts/gpu_run8.sh OUT
+# Session 15's device call. Usage: [RUNS="NAME:KIND ..."] scripts/gpu_run8.sh OUT
 # 1. Where a command's time goes before the sweep: fresh processes timing `import jax`, the
 #    backends' start (jax.devices()) and the package's imports, one after another and with the
 #    backends started in a thread (cli.start_backends) while the package imports.
 # 2. Fig. 3 cold (an empty MJXWALK_CACHE each run) with the fast protocol: this code with
 #    protocol.line_search = "scan" (new), with the line search unrolled (unr), and da28322's
 #    package (old: .ab/old_da28322/mjxwalk, carried), alternating after a first run that warms the
-#    machine (new, old, new, unrolled, rol, new, rol); then a warm run of new. rol: this code
+#    machine (new, old, new, unrolled, rol, new, rol); then the last one warm. rol: this code
 #    with the solver's iterations kept as a loop too (protocol.solver_loop = "scan", session 16).
 set -u
 OUT=${1:?usage: scripts/gpu_run8.sh OUT}
@@ -40,8 +40,8 @@ PY
 }
 for mode in serial thread; do imports $mode; done 2>&1 | grep -v Warning
 rm -rf /tmp/old && mkdir -p /tmp/old && cp -r .ab/old_da28322/mjxwalk /tmp/old/
-one() {  # NAME old|new|unr
-  export MJXWALK_CACHE=/tmp/x8_$1
+one() {  # NAME old|new|unr|rol [CACHE: another run's NAME, whose caches it finds warm]
+  export MJXWALK_CACHE=/tmp/x8_${3:-$1}
   case $2 in
     old) (cd /tmp/old && sweep "$1" "$REPO/sweeps/fig3.toml" 100 $F) ;;
     rol) sweep "$1" sweeps/fig3.toml 100 $F solver_loop=scan line_search=scan ;;
@@ -49,17 +49,19 @@ one() {  # NAME old|new|unr
     unr) sweep "$1" sweeps/fig3.toml 100 $F ;;
   esac
 }
-one new0 new
-one old1 old; one new1 new; one unr1 unr; one rol1 rol
-one new2 new; one rol2 rol
-export MJXWALK_CACHE=/tmp/x8_new2; sweep new2_warm sweeps/fig3.toml 100 $F line_search=scan
+# RUNS: NAME:KIND ... in order (KIND old, new, unr or rol); the last run's cache serves the warm ones
+RUNS=${RUNS:-"new0:new old1:old new1:new unr1:unr rol1:rol new2:new rol2:rol"}
+for r in $RUNS; do one "${r%%:*}" "${r##*:}"; done
+last=${RUNS##* }
+one "${last%%:*}_warm" "${last##*:}" "${last%%:*}"
 # 3. The process's exit (interpreter shutdown, the backends' teardown): a warm sweep run from
 #    Python, which prints the process's age when cli.main returns; bash's time gives the rest.
 rm -rf /tmp/runs/exit_warm
-( time python3 - <<'PY'
+case ${last##*:} in rol) X="solver_loop=scan line_search=scan" ;; new) X="line_search=scan" ;; *) X="" ;; esac
+( time F="$F $X" python3 - <<'PY'
 import os, sys, time
 from mjxwalk import cli
-code = cli.main(["sweep", "sweeps/fig3.toml", "--out", "/tmp/runs/exit_warm", "--quiet", "--protocol", "line_search=scan"]
+code = cli.main(["sweep", "sweeps/fig3.toml", "--out", "/tmp/runs/exit_warm", "--quiet"]
                 + [a for kv in os.environ["F"].split() for a in ("--protocol", kv)])
 start = float(open("/proc/self/stat").read().split()[21]) / os.sysconf("SC_CLK_TCK")
 print(f"exit_warm: cli.main returned {code} at the process's age {time.clock_gettime(time.CLOCK_BOOTTIME) - start:.2f} s",

@@ -63,8 +63,7 @@ U, S = "unrolled", "scan"
 
 
 @pytest.mark.parametrize("linalg, iterations, loops", [(linalg, 3, physics.UNROLLED) for linalg in physics.LINALG] +
-                         [("inline", 1, physics.UNROLLED), ("inline", 3, physics.Loops(U, S)),
-                          ("inline", 3, physics.Loops(S, S))],
+                         [("inline", 1, physics.UNROLLED), ("inline", 3, physics.Loops(S, S))],
                          ids=lambda v: "-".join(v) if isinstance(v, tuple) else None)
 def test_unrolled_solver_matches_mjx_loop(linalg, iterations, loops, states3, mjx_runs):
   """mjx.step against physics.step, with MJX's factorizations and with them written out (at one

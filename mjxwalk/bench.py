@@ -58,15 +58,16 @@ def kernel_inputs(setup, batch: int):
 
 
 def measure_kernel(setup, batch: int, window_steps: int = 1000, windows: int = 3, unroll: int = 1,
-                   linalg: str = "mjx", kernel_opt_level="default"):
+                   linalg: str = "mjx", kernel_opt_level="default", loops: physics.Loops = physics.UNROLLED):
   """Env-steps/s of `sweep.advance` over `windows` windows of a batch, after one compile window
   (unroll: physics steps per turn of the window's loop; linalg: physics.LINALG; kernel_opt_level:
-  as a sweep's protocol.kernel_opt_level, sweep.kernel_compiler_options)."""
+  as a sweep's protocol.kernel_opt_level, sweep.kernel_compiler_options; loops: physics.Loops, as
+  a sweep's protocol.solver_loop and line_search)."""
   mx, ix, gp, slots = kernel_inputs(setup, batch)
   batch = slots.case.shape[0]
   t0 = time.perf_counter()
   options = sweep.kernel_compiler_options(kernel_opt_level)
-  kernel = sweep.advance.lower(mx, ix, gp, slots, window_steps, unroll, linalg).compile(dict(options) or None)
+  kernel = sweep.advance.lower(mx, ix, gp, slots, window_steps, unroll, linalg, loops).compile(dict(options) or None)
   slots = kernel(mx, gp, slots)
   jax.block_until_ready(slots.d.qpos)
   first = time.perf_counter() - t0
@@ -231,15 +232,17 @@ def _print_row(r, label=""):
 
 
 def run(batches, window_steps=1000, windows=3, baseline_seconds=10.0, procs=None, opts=None, variants=(),
-        variant_batch=None, emit=None, linalg="auto", kernel_opt_level="auto"):
+        variant_batch=None, emit=None, linalg="auto", kernel_opt_level="auto", loops: physics.Loops = physics.UNROLLED):
   """The whole benchmark: the baseline, the kernel at each batch size, the ratio; then each solver
   variant (load_model overrides) at variant_batch (default: the best batch). linalg: the kernel's,
-  as a sweep's protocol.linalg ("auto": what a sweep on this platform runs). Returns the JSON
+  as a sweep's protocol.linalg ("auto": what a sweep on this platform runs); loops: its solver's
+  loops (physics.Loops; they count only at up to physics.UNROLL_MAX iterations). Returns the JSON
   document; emit(doc), if given, gets it after every measurement, so a run stopped part way (a
   time limit) keeps what it measured."""
   opts = opts or {}
   linalg = physics.resolve_linalg(linalg)
-  doc = dict(device=sweep.device_name(), solver=variant_name(opts), linalg=linalg,
+  physics.check_loops(loops)
+  doc = dict(device=sweep.device_name(), solver=variant_name(opts), linalg=linalg, loops=physics.Loops(*loops)._asdict(),
              kernel_compiler_options=dict(sweep.kernel_compiler_options(kernel_opt_level)), window_steps=window_steps, rows=[],
              best_env_steps_per_s=None, best_batch=None, variants=[], baseline=None, baseline_steps_per_s=None,
              ratio=None, versions=sweep._versions())
@@ -264,7 +267,8 @@ def run(batches, window_steps=1000, windows=3, baseline_seconds=10.0, procs=None
   setup = kernel_setup(opts)
   for b in batches:
     try:
-      doc["rows"].append(measure_kernel(setup, b, window_steps, windows, linalg=linalg, kernel_opt_level=kernel_opt_level))
+      doc["rows"].append(measure_kernel(setup, b, window_steps, windows, linalg=linalg, kernel_opt_level=kernel_opt_level,
+                                        loops=loops))
     except Exception as e:  # out of memory at the largest sizes: record and stop
       doc["rows"].append(dict(batch=b, error=f"{type(e).__name__}: {str(e)[:200]}"))
       print(f"  batch {b:>8d}: {doc['rows'][-1]['error']}", flush=True)
@@ -275,7 +279,7 @@ def run(batches, window_steps=1000, windows=3, baseline_seconds=10.0, procs=None
     batch = variant_batch or doc["best_batch"]
     try:
       row = measure_kernel(kernel_setup(v), batch, window_steps, windows, linalg=linalg,
-                           kernel_opt_level=kernel_opt_level)
+                           kernel_opt_level=kernel_opt_level, loops=loops)
     except Exception as e:
       row = dict(batch=batch, error=f"{type(e).__name__}: {str(e)[:200]}")
     row["variant"] = variant_name(v)

@@ -7,7 +7,7 @@ import sys
 import threading
 
 from mjxwalk.analysis import write_json
-from mjxwalk.spec import LINALG as LINALG_CHOICES
+from mjxwalk.spec import LINALG as LINALG_CHOICES, LOOP as LOOP_CHOICES
 
 
 def positive_float(name):
@@ -348,7 +348,7 @@ def _opt_level(text):
 
 
 def cmd_bench(a):
-  from mjxwalk import bench
+  from mjxwalk import bench, physics
   batches = [int(x) for x in a.batches.split(",")]
   try:
     opts = bench.parse_variant(a.solver)
@@ -358,7 +358,7 @@ def cmd_bench(a):
     return 2
   emit = (lambda doc: write_json(a.json, doc)) if a.json else None  # after every measurement
   doc = bench.run(batches, a.window_steps, a.windows, a.baseline_seconds, a.procs, opts, variants, a.variant_batch,
-                  emit, a.linalg, a.kernel_opt_level)
+                  emit, a.linalg, a.kernel_opt_level, physics.Loops(a.solver_loop, a.line_search))
   if a.plot:
     bench.plot(doc, a.plot)
   return 0
@@ -555,6 +555,10 @@ def build_parser():
                  help="the step's factorizations: MJX's (mjx) or written out (inline); auto, as a sweep: inline on a GPU")
   b.add_argument("--kernel-opt-level", default="auto", type=_opt_level, metavar="LEVEL",
                  help="LLVM's level for the kernel: 0-3, default (XLA's), auto (as a sweep: 1 on a GPU)")
+  for flag, what in (("--solver-loop", "the solver's iterations"), ("--line-search", "each line search")):
+    b.add_argument(flag, default="unrolled", choices=LOOP_CHOICES,
+                   help=f"{what} written out (unrolled) or kept as a loop (scan), as a sweep's protocol; "
+                        "at up to 8 solver iterations (e.g. --solver iterations=2,ls_iterations=4)")
   b.add_argument("--json", default=None, metavar="FILE")
   b.add_argument("--plot", default=None, metavar="PNG")
   b.set_defaults(fn=cmd_bench)

@@ -54,12 +54,18 @@ def test_controller_in_float64_matches_numpy_to_rounding(model, ix):
 
 def test_run_emits_after_each_measurement(monkeypatch):
   """The baseline comes first and each measurement is published as it lands, so a run stopped by a
-  time limit keeps its numbers; the ratio is best kernel rate / baseline rate."""
+  time limit keeps its numbers; the ratio is best kernel rate / baseline rate. The solver's loops
+  asked for reach the kernel and the document."""
   import os
+  from mjxwalk import physics, sweep
   monkeypatch.delenv("JAX_PLATFORMS", raising=False)
-  seen = []
+  lowered, advance = [], sweep.advance
+  monkeypatch.setattr(sweep, "advance", type("Advance", (), dict(
+      lower=staticmethod(lambda *a: lowered.append(a[-1]) or advance.lower(*a)))))
+  seen, loops = [], physics.Loops("scan", "scan")
   doc = bench.run([4], window_steps=20, windows=1, baseline_seconds=0.5, procs=1,
-                  emit=lambda d: seen.append(json.loads(json.dumps(d, default=float))))
+                  emit=lambda d: seen.append(json.loads(json.dumps(d, default=float))), loops=loops)
+  assert lowered == [loops] and doc["loops"] == dict(iterations="scan", line_search="scan")
   assert "JAX_PLATFORMS" not in os.environ  # the workers' CPU-only setting is not left behind
   assert seen[0]["baseline"]["procs"] == 1 and seen[0]["rows"] == [] and seen[0]["ratio"] is None
   assert seen[0]["baseline"]["walked_m"] > 0  # the baseline robot walked forward

@@ -10,8 +10,8 @@ predicate or counter is read there before the next turn is launched), so with th
 iterations a sweep uses the loops cost more than their arithmetic. `solve` unrolls both into
 masked turns: a case whose loop condition is false keeps its context, exactly as inside the
 vmapped loops, so the result is the same (to float reassociation) for every case; only the
-loops are gone. Either may be kept as a loop instead (`Loops`), which compiles sooner. `step` is `mjx.step` with this solver: the same stages of
-mujoco.mjx._src.forward, in the same order.
+loops are gone. Either may be kept as a loop instead (`Loops`), which compiles sooner. `step` is
+`mjx.step` with this solver: the same stages of mujoco.mjx._src.forward, in the same order.
 
 A step also factors and solves with the joint-space inertia (and the Newton solver's Hessian)
 five times: MJX calls jax.scipy.linalg.cho_factor / cho_solve, library calls (LAPACK on a CPU,

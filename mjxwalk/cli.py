@@ -557,8 +557,9 @@ def build_parser():
                  help="LLVM's level for the kernel: 0-3, default (XLA's), auto (as a sweep: 1 on a GPU)")
   for flag, what in (("--solver-loop", "the solver's iterations"), ("--line-search", "each line search")):
     b.add_argument(flag, default="unrolled", choices=LOOP_CHOICES,
-                   help=f"{what} written out (unrolled) or kept as a loop (scan), as a sweep's protocol; "
-                        "at up to 8 solver iterations (e.g. --solver iterations=2,ls_iterations=4)")
+                   help=f"{what} written out (unrolled) or kept as a loop (scan), as a sweep's protocol; only "
+                        "where the solver is mjxwalk's, at few iterations (physics.UNROLL_MAX; e.g. --solver "
+                        "iterations=2,ls_iterations=4)")
   b.add_argument("--json", default=None, metavar="FILE")
   b.add_argument("--plot", default=None, metavar="PNG")
   b.set_defaults(fn=cmd_bench)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Session 15's device call. Usage: [RUNS="NAME:KIND ..."] scripts/gpu_run8.sh OUT
+# Sessions 15 and 16's device call. Usage: [RUNS="NAME:KIND ..."] scripts/gpu_run8.sh OUT
 # 1. Where a command's time goes before the sweep: fresh processes timing `import jax`, the
 #    backends' start (jax.devices()) and the package's imports, one after another and with the
 #    backends started in a thread (cli.start_backends) while the package imports.

@@ -101,19 +101,18 @@ def test_gpu_levers_and_layout(full_run, tmp_path, monkeypatch):
   the kernel (the step's factorizations written out: another rounding, so fall times move by a
   few ticks) and gives the same outcomes on this grid; matmul_precision reaches the programs
   traced in the sweep's threads; solver_loop and line_search = "scan" (the solver's loops kept,
-  the same arithmetic) reach every program and are left out of the results' identity. None changes the identity of results
-  run without them (the committed runs' spec_hash). The layout a single GPU gets (sweep._sharding plain: that device's,
-  no mesh; the CPU keeps its mesh), with the settle on the CPU: each program (the settle, the
+  the same arithmetic) reach every program and are left out of the results' identity. None
+  changes the identity of results run without them (the committed runs' spec_hash). The layout a
+  single GPU gets (sweep._sharding plain: that device's, no mesh; the CPU keeps its mesh), with the settle on the CPU: each program (the settle, the
   stream's kernel, the tail's, all kept) traces MJX's step once, batched inside its loop, so
   physics.forward runs in Python three times in the whole sweep."""
   from mjxwalk import physics
   for name in ("quick", "fig3"):
     with open(os.path.join(ROOT, "figures", name, "manifest.json")) as f:
       assert sweep.spec_hash(spec.load(os.path.join(ROOT, "sweeps", f"{name}.toml"))) == json.load(f)["spec_hash"]
-  sp = spec.load(TINY, dict(linalg="inline", matmul_precision="highest", settle_device="cpu", tail_chunk=4,
-                            solver_loop="scan", line_search="scan"))
-  assert sweep.spec_hash(sp) != sweep.spec_hash(spec.load(TINY))
   loops = dict(solver_loop="scan", line_search="scan")
+  sp = spec.load(TINY, dict(linalg="inline", matmul_precision="highest", settle_device="cpu", tail_chunk=4, **loops))
+  assert sweep.spec_hash(sp) != sweep.spec_hash(spec.load(TINY))
   assert sweep.spec_hash(spec.load(TINY, loops)) == sweep.spec_hash(spec.load(TINY))
   with open(os.path.join(full_run, "manifest.json")) as f:
     assert json.load(f)["spec"]["linalg"] == "mjx"  # the default, "auto", as it ran on the CPU

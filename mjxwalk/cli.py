@@ -1,6 +1,7 @@
 """The `mjxwalk` command line (a shell over the pure core)."""
 
 import argparse
+import atexit
 import math
 import os
 import sys
@@ -686,5 +687,22 @@ def main(argv=None):
     return 2
 
 
+def run():
+  """The `mjxwalk` console script: main(), then the process's end without the interpreter's
+  teardown. The exit's handlers run (logging's flush, JAX's clean-up, weakref finalizers) and the
+  streams are flushed, as a normal exit would; then os._exit skips freeing a sweep's objects and
+  JAX's runtime one by one, which the OS does at once (0.4-0.6 s of a tiny sweep's 8-11 s on 2
+  cores). An exception or SystemExit from main() (an argparse usage error) takes the normal exit.
+  Python callers use main()."""
+  code = main()
+  atexit._run_exitfuncs()  # noqa: SLF001 (the handlers a normal exit runs; os._exit runs none)
+  for stream in (sys.stdout, sys.stderr):
+    try:
+      stream.flush()
+    except (OSError, ValueError):  # a closed pipe or stream: nothing more can reach it
+      pass
+  os._exit(code or 0)
+
+
 if __name__ == "__main__":
-  sys.exit(main())
+  run()

@@ -56,15 +56,27 @@ last=${RUNS##* }
 one "${last%%:*}_warm" "${last##*:}" "${last%%:*}"
 # 3. The process's exit (interpreter shutdown, the backends' teardown): a warm sweep run from
 #    Python, which prints the process's age when cli.main returns; bash's time gives the rest.
-rm -rf /tmp/runs/exit_warm
+#    Once with Python's normal exit, once with the console script's (cli.run, session 17; the
+#    sweeps above, `python3 -m mjxwalk.cli`, end by it too, but for old).
 case ${last##*:} in rol) X="solver_loop=scan line_search=scan" ;; new) X="line_search=scan" ;; *) X="" ;; esac
-( time F="$F $X" python3 - <<'PY'
+for ending in normal fast; do  # fast: the console script's end (cli.run: os._exit after the exit's handlers)
+rm -rf /tmp/runs/exit_warm
+( time ENDING=$ending F="$F $X" python3 - <<'PY'
 import os, sys, time
 from mjxwalk import cli
-code = cli.main(["sweep", "sweeps/fig3.toml", "--out", "/tmp/runs/exit_warm", "--quiet"]
-                + [a for kv in os.environ["F"].split() for a in ("--protocol", kv)])
-start = float(open("/proc/self/stat").read().split()[21]) / os.sysconf("SC_CLK_TCK")
-print(f"exit_warm: cli.main returned {code} at the process's age {time.clock_gettime(time.CLOCK_BOOTTIME) - start:.2f} s",
-      file=sys.stderr)
+argv = ["sweep", "sweeps/fig3.toml", "--out", "/tmp/runs/exit_warm", "--quiet"] + [
+    a for kv in os.environ["F"].split() for a in ("--protocol", kv)]
+main = cli.main
+def timed(_=None):
+  code = main(argv)
+  start = float(open("/proc/self/stat").read().split()[21]) / os.sysconf("SC_CLK_TCK")
+  print(f"exit_warm {os.environ['ENDING']}: cli.main returned {code} at the process's age "
+        f"{time.clock_gettime(time.CLOCK_BOOTTIME) - start:.2f} s", file=sys.stderr)
+  return code
+if os.environ["ENDING"] == "fast":
+  cli.main = timed
+  cli.run()
+timed()
 PY
 ) 2>&1 | grep -v "^ *$" | tail -5
+done

@@ -2,6 +2,9 @@
 
 import json
 import os
+import pathlib
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -157,6 +160,25 @@ def test_scaling_environment_sets_the_device_count():
   assert env["JAX_PLATFORMS"] == "cpu" and env["XLA_FLAGS"].split().count("--xla_force_host_platform_device_count=3") == 1
   assert "device_count" not in env["XLA_FLAGS"].replace("device_count=3", "")
   assert scaling.device_env(2, gpus=True)["CUDA_VISIBLE_DEVICES"] == "0,1"
+
+
+def test_console_script_ends_with_mains_code_and_all_its_output(tmp_path, capsys):
+  """`mjxwalk` (cli.run) ends the process by os._exit after main(): what main printed into a pipe
+  (block-buffered) and wrote to files all arrives, and the exit code is main's, 0 or an error's 2."""
+  root = pathlib.Path(__file__).resolve().parents[1]
+  ref = root / "figures" / "fidelity_cpu"
+  args = ["compare", str(ref / "default"), str(ref / "fast"), "--json"]
+  script = [sys.executable, "-c", "from mjxwalk.cli import run; run()"]
+  env = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}  # the streams buffered, as by default
+  ok = subprocess.run(script + args + [str(tmp_path / "script.json")], capture_output=True, text=True, cwd=root, env=env)
+  assert ok.returncode == 0, ok.stderr
+  code, printed = run_cli(args + [str(tmp_path / "main.json")], capsys)
+  assert code == 0
+  assert ok.stdout == printed and "3240 cases run in both" in printed
+  assert json.loads((tmp_path / "script.json").read_text()) == json.loads((tmp_path / "main.json").read_text())
+  bad = subprocess.run(script + ["figure", "fig3", str(tmp_path / "none")], capture_output=True, text=True, cwd=root,
+                       env=env)
+  assert bad.returncode == 2 and "is not a results folder" in bad.stderr
 
 
 def test_figure_needs_results(tmp_path, capsys):

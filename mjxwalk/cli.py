@@ -691,7 +691,7 @@ def run():
   """The `mjxwalk` console script: main(), then the process's end without the interpreter's
   teardown. The exit's handlers run (logging's flush, JAX's clean-up, weakref finalizers) and the
   streams are flushed, as a normal exit would; then os._exit skips freeing a sweep's objects and
-  JAX's runtime one by one, which the OS does at once (0.4-0.6 s of a tiny sweep's 8-11 s on 2
+  JAX's runtime one by one, which the OS does at once (0.4-0.7 s of a tiny sweep's 8-11 s on 2
   cores). An exception or SystemExit from main() (an argparse usage error) takes the normal exit.
   Python callers use main()."""
   code = main()

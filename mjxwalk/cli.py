@@ -691,8 +691,8 @@ def run():
   """The `mjxwalk` console script: main(), then the process's end without the interpreter's
   teardown. The exit's handlers run (logging's flush, JAX's clean-up, weakref finalizers) and the
   streams are flushed, as a normal exit would; then os._exit skips freeing a sweep's objects and
-  JAX's runtime one by one, which the OS does at once (0.4-0.7 s of a tiny sweep's 8-11 s on 2
-  cores). An exception or SystemExit from main() (an argparse usage error) takes the normal exit.
+  JAX's runtime one by one, which the OS does at once (after a warm Fig. 3 on an H200: 0.42 s
+  against 1.37 s; after a tiny sweep on 2 cores: 0.09 s against 0.4-0.7 s). An exception or SystemExit from main() (an argparse usage error) takes the normal exit.
   Python callers use main()."""
   code = main()
   atexit._run_exitfuncs()  # noqa: SLF001 (the handlers a normal exit runs; os._exit runs none)

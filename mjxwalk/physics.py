@@ -189,7 +189,8 @@ def solve(m: mjx.Model, d: mjx.Data, linalg: str = "mjx", loops: Loops = UNROLLE
   """mjx_solver.solve with its iteration loop as opt.iterations masked turns, and each line
   search as opt.ls_iterations masked turns, each written out or kept as a loop as `loops` says
   (Loops). The line search as MJX's scan: on one H100 the sweep's kernel compiled 2.1 s sooner and
-  ran 7 % slower (session 13). A masked turn of a case whose loop has ended keeps its context, as
+  ran 7 % slower (session 13); both loops kept, on one H200: 2.1 s sooner, 17 % slower, so a cold
+  Fig. 3 broke even (session 17). A masked turn of a case whose loop has ended keeps its context, as
   the vmapped loops do."""
   check_loops(loops)
   iters = int(m.opt.iterations)

@@ -29,7 +29,7 @@ PROTOCOL_DEFAULTS = dict(settle_s=10.0, steps_after=30, horizon_s=22.0, chunk=25
                          linalg="auto",  # "inline": the step's small factorizations written out; "mjx": MJX's; "auto": inline on a GPU
                          matmul_precision="default",  # "highest": float32 dots on GPUs (JAX's default there is TF32)
                          kernel_opt_level="auto",  # LLVM's level for the stream's kernel: 0-3, "default" (XLA's), "auto" (1 on a GPU)
-                         solver_loop="unrolled",  # "scan": the solver's iterations kept as a loop (compiles sooner)
+                         solver_loop="unrolled",  # "scan": the solver's iterations kept as a loop (with line_search "scan", H200: compiles ~2 s sooner, runs ~17 % slower)
                          line_search="unrolled",  # "scan": MJX's loop (the GPU kernel compiles ~2 s sooner, runs ~7 % slower)
                          dtype="float32")  # "float64": the whole loop in double precision (jax.enable_x64), for fidelity checks
 LINALG = ("auto", "mjx", "inline")  # physics.LINALG and "auto", which sweep.run resolves (spec reads no JAX)

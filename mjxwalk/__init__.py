@@ -1,18 +1,30 @@
 """mjxwalk: rhythmic DMPs as a CPG with phase resetting for a planar biped, in MuJoCo MJX.
 
 The pure core (re-exported here) is jittable and does no I/O: `dmp`, `cpg`, `controller`,
-`rollout`. The shells (`walk`, `demo`, `sweep`, `analysis`, `plots`, `cli`, `hardware`) call it.
+`rollout`. The engines (`walk`, `sweep`, `study`, `ground_sweep`) and shells (`plots`, `cli`,
+`hardware`) call it. For notebooks: `run_sweep`, `load_results`, `run_study` and `run_walk`
+(mjxwalk.api), loaded on first use.
 """
-
-__version__ = "0.1.0"
 
 import contextlib as _contextlib
 import io as _io
 
+from mjxwalk.constants import VERSION as __version__  # noqa: F401
+
 with _contextlib.redirect_stdout(_io.StringIO()):  # mujoco.mjx prints "Failed to import warp" without warp
   from mujoco import mjx as _mjx  # noqa: F401
 
-from mjxwalk.controller import ControllerParams, ControllerState, Sensors, controller_step  # noqa: F401
-from mjxwalk.cpg import CPGParams, CPGState, cpg_step  # noqa: F401
-from mjxwalk.dmp import DMPParams, DMPState, dmp_step  # noqa: F401
-from mjxwalk.rollout import Push, Summary  # noqa: F401  (the function is mjxwalk.rollout.rollout)
+from mjxwalk.controller import ControllerParams, ControllerState, Sensors, controller_step  # noqa: F401, E402
+from mjxwalk.cpg import CPGParams, CPGState, cpg_step  # noqa: F401, E402
+from mjxwalk.dmp import DMPParams, DMPState, dmp_step  # noqa: F401, E402
+from mjxwalk.rollout import Push, Summary  # noqa: F401, E402  (the function is mjxwalk.rollout.rollout)
+
+_API = ("run_sweep", "load_results", "run_study", "run_walk", "Results")
+
+
+def __getattr__(name):  # PEP 562: the API's engines are imported when first asked for
+  if name in _API:
+    from mjxwalk import api
+
+    return getattr(api, name)
+  raise AttributeError(f"module 'mjxwalk' has no attribute {name!r}")

@@ -1,16 +1,14 @@
 """Tolerance extraction and the sweep summary (paper Sec. IV, Fig. 3)."""
 
-import json
+import csv
 import os
 
 import numpy as np
 
-PAPER = {  # paper Sec. IV: mean over phases of the largest tolerated force, N
-    "reset": {"forward": 4.83, "backward": -1.58},
-    "no_reset": {"forward": 1.79, "backward": -0.88},
-}
-PAPER_DURATION_S = 0.1  # the paper's push duration (Fig. 3)
-PAPER_EXTREMES = "forward max 9.1 N at 1.1 rad, min 2.2 N at 2.7 rad; backward max -2.4 N at 4.9 rad, min -1.0 N at 0.4-0.5 rad"
+from mjxwalk import files, paper
+from mjxwalk.status import NOT_RUN, Status
+
+PAPER = paper.TOLERANCE
 
 
 def tolerance(forces, tolerated):
@@ -38,7 +36,6 @@ def tolerance_table(sp, table):
 
   The cases are grouped by one stable sort on that key (the table's order kept inside a group),
   so a million-case table takes a second, not a pass over it per group."""
-  from mjxwalk.sweep import TOLERATED, UNVISITED, NO_GAIT
   gaits, n_d, n_dir, n_p = sp.gaits(), len(sp.durations), len(sp.directions), len(sp.phases)
   dur_idx = np.full(table["duration"].shape, -1, np.int64)
   for k, dur in enumerate(sp.durations):
@@ -57,10 +54,10 @@ def tolerance_table(sp, table):
           sel = order[np.searchsorted(sorted_key, want, "left"):np.searchsorted(sorted_key, want, "right")]
           st = table["status"][sel]
           mags = np.abs(table["force"][sel])
-          run = (st != UNVISITED) & (st != NO_GAIT)
-          tol = np.where(run, (st == TOLERATED).astype(float), np.nan)
+          run = (st != Status.UNVISITED) & (st != Status.NO_GAIT)
+          tol = np.where(run, (st == Status.TOLERATED).astype(float), np.nan)
           mono, mx = tolerance(mags, tol)
-          state = "ok" if run.any() else ("no_gait" if (st == NO_GAIT).any() else "unvisited")
+          state = "ok" if run.any() else ("no_gait" if (st == Status.NO_GAIT).any() else "unvisited")
           rows.append(dict(gait=g, condition=cond, params=vals, duration_s=dur, direction=dname, phase_rad=ph,
                            visited=state == "ok", state=state, monotone_N=sign * mono, max_tolerated_N=sign * mx))
   return rows
@@ -94,21 +91,21 @@ def write_summary(out_dir, sp, table, manifest):
   doc = dict(name=sp.name, cases=manifest["cases"], cases_run=manifest.get("cases_run"),
              wall_s=manifest["timings"]["total_s"], device=manifest["device"], paper=PAPER, groups=groups)
   doc.update(headline(groups, sp.conditions, sp.durations))
-  write_json(os.path.join(out_dir, "summary.json"), doc)
-  write_text(os.path.join(out_dir, "summary.md"), summary_markdown(doc))
+  files.write_json(os.path.join(out_dir, "summary.json"), doc)
+  files.write_text(os.path.join(out_dir, "summary.md"), summary_markdown(doc))
   lines = ["condition,params,duration_s,direction,phase_rad,state,monotone_N,max_tolerated_N"]
   for r in rows:
     params = ";".join(f"{k}={v:g}" for k, v in sorted(r["params"].items()))
     lines.append(f"{r['condition']},{params},{r['duration_s']:.4f},{r['direction']},{r['phase_rad']:.4f},"
                  f"{r['state']},{r['monotone_N']:.4f},{r['max_tolerated_N']:.4f}")
-  write_text(os.path.join(out_dir, "tolerance.csv"), "\n".join(lines) + "\n")
+  files.write_text(os.path.join(out_dir, "tolerance.csv"), "\n".join(lines) + "\n")
   return doc
 
 
 def headline(groups, conditions, durations):
   """The summary's headline: per condition and direction, the first gait's group (default
   parameters) at the swept duration nearest the paper's 0.1 s (headline_duration_s)."""
-  dur = min(durations, key=lambda d: (abs(d - PAPER_DURATION_S), d))
+  dur = min(durations, key=lambda d: (abs(d - paper.PUSH_DURATION_S), d))
   doc = dict(headline_duration_s=dur)
   for cond in conditions:
     doc[cond] = {}
@@ -133,38 +130,23 @@ def summary_markdown(doc):
       e = doc.get(cond, {}).get(dname)
       if not e:
         continue
-      paper = PAPER[cond][dname]
+      ref = PAPER[cond][dname]
       if e["mean_tolerated_N"] is None:
-        lines.append(f"| {cond} | {dname} | no visited phase | {paper:+.2f} | | | 0 |")
+        lines.append(f"| {cond} | {dname} | no visited phase | {ref:+.2f} | | | 0 |")
         continue
-      lines.append(f"| {cond} | {dname} | {e['mean_tolerated_N']:+.2f} | {paper:+.2f} | {e['max_N']:+.1f} @ "
+      lines.append(f"| {cond} | {dname} | {e['mean_tolerated_N']:+.2f} | {ref:+.2f} | {e['max_N']:+.1f} @ "
                    f"{e['max_at_rad']:.1f} | {e['min_N']:+.1f} @ {e['min_at_rad']:.1f} | {e['phases_visited']} |")
   for dname in ("forward", "backward"):
     a, b = doc.get("reset", {}).get(dname), doc.get("no_reset", {}).get(dname)
     if a and b and a["mean_tolerated_N"] and b["mean_tolerated_N"]:
       lines.append(f"\nratio with / without reset, {dname}: {a['mean_tolerated_N'] / b['mean_tolerated_N']:.2f} "
                    f"(paper {PAPER['reset'][dname] / PAPER['no_reset'][dname]:.2f})")
-  lines.append(f"\npaper extremes: {PAPER_EXTREMES}")
+  lines.append(f"\npaper extremes: {paper.EXTREMES}")
   return "\n".join(lines) + "\n"
-
-
-def write_text(path, text):
-  """Writes a text file atomically (a temporary file renamed into place)."""
-  tmp = path + ".tmp"
-  with open(tmp, "w") as f:
-    f.write(text)
-  os.replace(tmp, path)
-
-
-def write_json(path, doc):
-  """Writes a JSON document atomically (floats of numpy types as floats), creating its folder."""
-  os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-  write_text(path, json.dumps(doc, indent=1, default=float))
 
 
 def read_tolerance(results_dir):
   """The rows of a results folder's tolerance.csv (write_summary), as dicts of strings."""
-  import csv
   with open(os.path.join(results_dir, "tolerance.csv")) as f:
     return list(csv.DictReader(f))
 
@@ -174,7 +156,6 @@ class CompareError(ValueError):
 
 
 _INPUTS = ("condition", "params", "phase_rad", "duration_s", "direction", "force_N")
-_NOT_RUN = ("unvisited", "no_gait")
 
 
 def _same_grid(res_a, res_b):
@@ -191,7 +172,7 @@ def _same_grid(res_a, res_b):
 
 def ran(res):
   """Per case of a results table: whether it was run (its phase visited, its gait walking)."""
-  return ~np.isin(res["status"], _NOT_RUN)
+  return ~np.isin(res["status"], NOT_RUN)
 
 
 def boundary_band(res):
@@ -205,7 +186,7 @@ def boundary_band(res):
   """
   run = ran(res)
   mag = np.abs(res["force_N"])
-  tol = res["status"] == "tolerated"
+  tol = res["status"] == Status.TOLERATED.label
   curve = np.zeros(mag.shape, np.int64)
   for k in ("condition", "params", "duration_s", "direction", "phase_rad"):  # one integer per curve
     values, idx = np.unique(res[k], return_inverse=True)

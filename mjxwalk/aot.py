@@ -17,13 +17,14 @@ import dataclasses
 import functools
 import glob
 import hashlib
+import inspect
 import os
 import pickle
-import tempfile
 
 import jax
 import numpy as np
 
+from mjxwalk import files
 
 _MEMO = {}  # path -> Program: what this process loaded or traced, compiled once (a shell's cache)
 
@@ -84,7 +85,7 @@ def _tree_signature(td):
 def _by_content(x):
   if isinstance(x, np.ndarray):
     return ("array", x.shape, str(x.dtype), hashlib.sha256(np.ascontiguousarray(x).tobytes()).hexdigest())
-  if hasattr(x, "array") and isinstance(getattr(x, "array"), np.ndarray):  # MJX's hashable array wrapper
+  if hasattr(x, "array") and isinstance(x.array, np.ndarray):  # MJX's hashable array wrapper
     return _by_content(x.array)
   if isinstance(x, (tuple, list)):
     return tuple(_by_content(v) for v in x)
@@ -96,20 +97,37 @@ def _by_content(x):
   return text
 
 
+def bind(fn, args: tuple, static: dict):
+  """(positional, keyword) arguments of fn: args (the dynamic ones, in order) with the static
+  ones (by name) in their places; static ones after the last dynamic one are passed by name."""
+  names = list(inspect.signature(fn).parameters)
+  unknown = sorted(set(static) - set(names))
+  if unknown:
+    raise TypeError(f"aot: {fn.__name__} has no parameter {unknown[0]!r}")
+  pos, dyn, left = [], iter(args), len(args)
+  for name in names:
+    if left == 0:
+      break
+    if name in static:
+      pos.append(static[name])
+    else:
+      pos.append(next(dyn))
+      left -= 1
+  placed = set(names[:len(pos)])
+  return pos, {k: v for k, v in static.items() if k not in placed}
+
+
 def trace(fn, args: tuple, static: dict, folder: str = None) -> Program:
-  """fn (a jitted function) traced on args (arrays, or jax.ShapeDtypeStructs with their
-  shardings), its static arguments given by position in static ({position: value}, or a
-  name: value for keyword ones); from folder when it holds the same trace (see the module's
-  docstring), else traced and written there. The program's compile() takes args without the
-  static ones, as a compiled jit does."""
-  pos = {k: v for k, v in static.items() if isinstance(k, int)}
-  kw = {k: v for k, v in static.items() if not isinstance(k, int)}
-  full = lambda dyn: [pos[i] if i in pos else next(dyn) for i in range(len(args) + len(pos))]  # fn's positional args
-  by_jit = lambda: _jit_program(fn, full(iter(args)), kw)
+  """fn (a jitted function) traced on args (its dynamic arguments in order: arrays, or
+  jax.ShapeDtypeStructs with their shardings) and static ({name: value}); from folder when it
+  holds the same trace (see the module's docstring), else traced and written there. The
+  program's compile() takes args without the static ones, as a compiled jit does."""
+  full = lambda dyn: bind(fn, tuple(dyn), static)
+  by_jit = lambda: _jit_program(fn, *full(args))
   leaves, in_tree = jax.tree.flatten(tuple(args))
   devices = {d for a in leaves for d in a.sharding.device_set}
   try:
-    name = folder and f"{fn.__name__}-{key(fn, {str(k): v for k, v in static.items()}, in_tree, leaves)}.jaxexport"
+    name = folder and f"{fn.__name__}-{key(fn, static, in_tree, leaves)}.jaxexport"
   except ValueError:  # nothing to key it by: traced as without a folder
     name = None
   if not name:
@@ -122,7 +140,8 @@ def trace(fn, args: tuple, static: dict, folder: str = None) -> Program:
     box = {}
 
     def flat(*ls):  # exported programs take and give flat lists (MJX's tree types cannot be serialized)
-      out = fn(*full(iter(jax.tree.unflatten(in_tree, ls))), **kw)
+      pos, kw = full(jax.tree.unflatten(in_tree, ls))
+      out = fn(*pos, **kw)
       leaves_out, box["tree"] = jax.tree.flatten(out)
       return leaves_out
 
@@ -183,7 +202,5 @@ def _load(path):
 
 def _save(path, blob, out_tree):
   os.makedirs(os.path.dirname(path), exist_ok=True)
-  fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path), suffix=".tmp")
-  with os.fdopen(fd, "wb") as f:
+  with files.atomic_path(path) as tmp, open(tmp, "wb") as f:
     pickle.dump((bytes(blob), out_tree), f)
-  os.replace(tmp, path)

@@ -1,13 +1,12 @@
 """`mjxwalk bench`: throughput of the real sweep kernel against a MuJoCo C + numpy baseline.
 
 Measures, in one run on the current device: (a) closed-loop env-steps/s of the sweep kernel
-(`sweep.advance`: controller + physics.step (MJX) + event bookkeeping, every slot pushed differently) at
+(`programs.advance`: controller + physics.step (MJX) + event bookkeeping, every slot pushed differently) at
 each batch size, compile time apart; (b) the baseline a user would otherwise write: MuJoCo C
 stepping the same model with the same controller maths in numpy, one process per CPU core;
 (c) the ratio; (d) peak device memory per case where the device reports it.
 """
 
-import json
 import multiprocessing as mp
 import os
 import time
@@ -16,42 +15,42 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from mjxwalk import biped, cpg as cpg_mod, physics, rollout, sweep, walk
-
+from mjxwalk import biped, gait, physics, programs, rollout, sweep
+from mjxwalk import cpg as cpg_mod
 
 # ----------------------------------------------------------------------------- the JAX kernel
 
 
 def kernel_setup(opts: dict = None, settle_s: float = 3.0, model=None):
-  """(mx, ix, gait params (1,), sweep.Snapshots (1, 1)) of the reset gait at phi_ref = 1.5.
+  """(mx, ix, gait params (1,), programs.Snapshots (1, 1)) of the reset gait at phi_ref = 1.5.
 
   opts: solver overrides for biped.load_model (iterations, ls_iterations, solver, eulerdamp);
   model: a MuJoCo model to use instead of the shipped one (opts are applied to it)."""
   m = biped.load_model(**(opts or {})) if model is None else biped.apply_options(model, **(opts or {}))
   ix = biped.Index.of(m)
-  p = walk.default_params()
-  cs, qpos, qvel = walk.start(m, p)
+  p = gait.default_params()
+  cs, qpos, qvel = gait.start(m, p)
   mx, dx = rollout.put(m, qpos, qvel)
-  ok, snap_cs, snap_d, visited, ref, _ = sweep.settle(mx, ix, p, cs, dx, jnp.array([1.5]),
+  ok, snap_cs, snap_d, visited, ref, _ = gait.settle(mx, ix, p, cs, dx, jnp.array([1.5]),
                                                  int(settle_s / m.opt.timestep), 1300)
   if not (bool(ok) and bool(visited[0])):
     raise RuntimeError("the benchmark gait did not settle")
   add = lambda t: jax.tree.map(lambda a: a[None], t)
-  return mx, ix, add(p), sweep.Snapshots(cs=add(snap_cs), d=add(snap_d), ref=add(ref))
+  return mx, ix, add(p), programs.Snapshots(cs=add(snap_cs), d=add(snap_d), ref=add(ref))
 
 
 def kernel_inputs(setup, batch: int):
-  """(mx, ix, gait params, slots) for `sweep.advance` at a batch (rounded up to the devices),
+  """(mx, ix, gait params, slots) for `programs.advance` at a batch (rounded up to the devices),
   every slot pushed differently and none ever finishing."""
   mx, ix, gp, snaps = setup
-  sh, repl, n_dev = sweep._sharding()
+  sh, repl, n_dev = programs.sharding()
   batch = int(np.ceil(batch / n_dev) * n_dev)
   put = lambda a: jax.device_put(jnp.asarray(a), sh)
   mx, gp, snaps = jax.device_put((mx, gp, snaps), repl)
   zeros = np.zeros(batch, np.int32)
-  empty = sweep._empty_slots(snaps, batch, put)
+  empty = programs.empty_slots(snaps, batch, put)
   forces = np.linspace(-10.0, 30.0, batch).astype(np.float32)  # every slot its own push
-  slots = sweep.refill(snaps, empty, put(np.ones(batch, bool)), put(np.arange(batch, dtype=np.int32)),
+  slots = programs.refill(snaps, empty, put(np.ones(batch, bool)), put(np.arange(batch, dtype=np.int32)),
                        put(zeros), put(zeros), put(forces), put(np.full(batch, 0.1, np.float32)), jnp.int32(2**30),
                        jnp.int32(0))  # no case finishes: every window runs the whole batch
   return mx, ix, gp, slots
@@ -59,15 +58,15 @@ def kernel_inputs(setup, batch: int):
 
 def measure_kernel(setup, batch: int, window_steps: int = 1000, windows: int = 3, unroll: int = 1,
                    linalg: str = "mjx", kernel_opt_level="default", loops: physics.Loops = physics.UNROLLED):
-  """Env-steps/s of `sweep.advance` over `windows` windows of a batch, after one compile window
+  """Env-steps/s of `programs.advance` over `windows` windows of a batch, after one compile window
   (unroll: physics steps per turn of the window's loop; linalg: physics.LINALG; kernel_opt_level:
-  as a sweep's protocol.kernel_opt_level, sweep.kernel_compiler_options; loops: physics.Loops, as
+  as a sweep's protocol.kernel_opt_level, programs.kernel_compiler_options; loops: physics.Loops, as
   a sweep's protocol.solver_loop and line_search)."""
   mx, ix, gp, slots = kernel_inputs(setup, batch)
   batch = slots.case.shape[0]
   t0 = time.perf_counter()
-  options = sweep.kernel_compiler_options(kernel_opt_level)
-  kernel = sweep.advance.lower(mx, ix, gp, slots, window_steps, unroll, linalg, loops).compile(dict(options) or None)
+  options = programs.kernel_compiler_options(kernel_opt_level)
+  kernel = programs.advance.lower(mx, ix, gp, slots, window_steps, unroll, linalg, loops).compile(dict(options) or None)
   slots = kernel(mx, gp, slots)
   jax.block_until_ready(slots.d.qpos)
   first = time.perf_counter() - t0
@@ -156,8 +155,8 @@ def _baseline_worker(args):
   import mujoco
   m = biped.load_model(**opts)
   ix = biped.Index.of(m)
-  p = walk.default_params()
-  cs, qpos, qvel = walk.start(m, p)
+  p = gait.default_params()
+  cs, qpos, qvel = gait.start(m, p)
   d = mujoco.MjData(m)
   d.qpos[:], d.qvel[:] = qpos, qvel
   ctl = NumpyController(p, cs)
@@ -243,9 +242,9 @@ def run(batches, window_steps=1000, windows=3, baseline_seconds=10.0, procs=None
   linalg = physics.resolve_linalg(linalg)
   physics.check_loops(loops)
   doc = dict(device=sweep.device_name(), solver=variant_name(opts), linalg=linalg, loops=physics.Loops(*loops)._asdict(),
-             kernel_compiler_options=dict(sweep.kernel_compiler_options(kernel_opt_level)), window_steps=window_steps, rows=[],
+             kernel_compiler_options=dict(programs.kernel_compiler_options(kernel_opt_level)), window_steps=window_steps, rows=[],
              best_env_steps_per_s=None, best_batch=None, variants=[], baseline=None, baseline_steps_per_s=None,
-             ratio=None, versions=sweep._versions())
+             ratio=None, versions=sweep.versions())
 
   def publish():
     good = [r for r in doc["rows"] if "env_steps_per_s" in r]
@@ -298,8 +297,9 @@ def run(batches, window_steps=1000, windows=3, baseline_seconds=10.0, procs=None
 
 def plot(doc, path_png):
   """Throughput against batch size (log-log), the baseline as a line."""
-  from mjxwalk import plots
   import matplotlib.pyplot as plt
+
+  from mjxwalk import plots
   good = [r for r in doc["rows"] if "env_steps_per_s" in r]
   fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
   ax.loglog([r["batch"] for r in good], [r["env_steps_per_s"] for r in good], "o-", label=f"mjxwalk sweep kernel (MJX), solver: {doc.get('solver') or 'default'}, linalg: {doc.get('linalg', 'mjx')}")

@@ -8,12 +8,10 @@ DESIGN.md that walks the robot to make the demonstration the DMPs learn from).
 
 import jax
 import jax.numpy as jnp
-import numpy as np
 
 from mjxwalk import cpg, dmp
 from mjxwalk._pytree import pytree_dataclass, static_field
-
-TWO_PI = 2.0 * np.pi
+from mjxwalk.constants import TWO_PI
 
 
 @pytree_dataclass

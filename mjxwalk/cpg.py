@@ -11,8 +11,8 @@ import jax.numpy as jnp
 import numpy as np
 
 from mjxwalk._pytree import pytree_dataclass
+from mjxwalk.constants import TWO_PI
 
-TWO_PI = 2.0 * np.pi
 # Eq. (10): links of a leg in phase, legs out of phase.
 COUPLING = np.array([[0, 1, -1, -1], [1, 0, -1, -1], [-1, -1, 0, 1], [-1, -1, 1, 0]], np.float32)
 LIMB_OFFSET = np.array([0.0, 0.0, np.pi, np.pi], np.float32)  # desired phi_i - phi_ref

@@ -3,18 +3,19 @@
 The demonstration is the biped walking under the analytic phase pattern (`generator="pattern"`),
 recorded in MJX; one stride (left heel strike to left heel strike), averaged over the steady
 strides, is the demonstrated trajectory. Its joint angles (time + 4 columns, CSV) and the DMP
-weights learned from it ship in `mjxwalk/data/`; `mjxwalk demo` remakes both, `mjxwalk learn CSV`
-learns from a user's own demonstration.
+weights learned from it ship in `mjxwalk/data/`; `mjxwalk demo` remakes both (`walk.record_demo`
+records), `mjxwalk learn CSV` learns from a user's own demonstration.
 """
 
 import importlib.resources
 import json
 import math
 
+import jax
 import jax.numpy as jnp
 import numpy as np
 
-from mjxwalk import biped, cpg, dmp
+from mjxwalk import biped, cpg, dmp, files
 
 DEMO_CSV = "demo_gait.csv"
 WEIGHTS_JSON = "dmp_weights.json"
@@ -78,15 +79,9 @@ def read_csv(path: str):
 
 def write_csv(path: str, t, q, comment: str = ""):
   """Writes a demonstration CSV (atomically)."""
-  import os
-  tmp = path + ".tmp"
-  with open(tmp, "w") as f:
-    for line in comment.splitlines():
-      f.write(f"# {line}\n")
-    f.write(CSV_HEADER + "\n")
-    for ti, qi in zip(t, q):
-      f.write(f"{ti:.6f}," + ",".join(f"{v:.6f}" for v in qi) + "\n")
-  os.replace(tmp, path)
+  lines = [f"# {line}" for line in comment.splitlines()] + [CSV_HEADER]
+  lines += [f"{ti:.6f}," + ",".join(f"{v:.6f}" for v in qi) for ti, qi in zip(t, q)]
+  files.write_text(path, "\n".join(lines) + "\n")
 
 
 def learn(t, q, dt: float = 0.001, period=None, phase0: float = 0.8, n_kernels: int = 25,
@@ -117,14 +112,10 @@ def learn(t, q, dt: float = 0.001, period=None, phase0: float = 0.8, n_kernels: 
 
 def save_weights(path: str, p: dmp.DMPParams, meta: dict):
   """Writes DMP parameters as JSON (atomically)."""
-  import os
   doc = dict(meta=meta, joints=list(biped.JOINTS), w=np.asarray(p.w).tolist(), c=np.asarray(p.c).tolist(),
              h=np.asarray(p.h).tolist(), y_m=np.asarray(p.y_m).tolist(), alpha_z=float(p.alpha_z),
              beta_z=float(p.beta_z))
-  tmp = path + ".tmp"
-  with open(tmp, "w") as f:
-    json.dump(doc, f, indent=1)
-  os.replace(tmp, path)
+  files.write_json(path, doc)
 
 
 def load_weights(path=None) -> dmp.DMPParams:
@@ -138,47 +129,11 @@ def load_weights(path=None) -> dmp.DMPParams:
   return dmp.DMPParams(w=w, c=a("c"), h=a("h"), y_m=a("y_m"), alpha_z=a("alpha_z"), beta_z=a("beta_z"))
 
 
-def record(seconds: float = 20.0, settle: float = 8.0, dt: float = 0.001, source: str = "q_des", phase0: float = 0.8):
-  """Walks the pattern controller in MJX and returns one steady stride against the CPG's phase.
-
-  From `settle` s on, the recorded joint angles (source "q": measured; "q_des": commanded) are
-  binned against each joint's own limb phase less its offset (limb phases never jump; the right
-  leg's run pi ahead) and averaged, giving one
-  period on a uniform phase grid that starts at phase0. It is laid out in time at the mean
-  stride frequency, so row k is phase phase0 + omega k dt: a CSV `learn` reads with phase0.
-  Returns (t, q, info).
-  """
-  from mjxwalk import walk  # a shell of its own; imported here to keep the learning code light
-
-  r = walk.walk(seconds, generator="pattern", trace_every=1)
-  if r.fell:
-    raise RuntimeError(f"the demonstration controller fell at {r.fall_time:.2f} s ({r.fall_cause})")
-  tr = r.trace
-  keep = tr["t"] >= settle
-  qq = tr[source][keep]
-  phis = np.unwrap(tr["phi"][keep], axis=0) - cpg.LIMB_OFFSET  # each joint by its own oscillator
-  phis += 2 * np.pi * np.round((phis[:1, :1] - phis[:1]) / (2 * np.pi))  # same branch as joint 0
-  phi = phis[:, 0]
-  lefts = r.strike_t[(r.strike_leg == biped.LEFT) & (r.strike_t >= settle)]
-  stride = float(np.mean(np.diff(lefts)))
-  n = int(round(stride / dt))
-  grid = phase0 + np.arange(n) * (2 * np.pi / n)
-  k0 = np.ceil((phi[0] - phase0) / (2 * np.pi))
-  k1 = np.floor((phi[-1] - phase0) / (2 * np.pi)) - 1
-  cycles = [np.stack([np.interp(grid + 2 * np.pi * k, phis[:, j], qq[:, j]) for j in range(qq.shape[1])], 1)
-            for k in np.arange(k0, k1 + 1)]
-  q = np.mean(cycles, axis=0)
-  info = dict(cycles=len(cycles), stride_s=stride, step_s=float(r.period_s), speed_mps=float(r.speed_mps),
-              source=source, phase0=phase0)
-  return np.arange(n) * dt, q, info
-
-
 def reproduction_error(p: dmp.DMPParams, t, q, period=None, phase0: float = 0.8, dt: float = 0.001):
   """RMS error (4,) rad of the primitives run open loop (on their limit cycle) against the demo.
 
   The demo is taken as `learn` takes it (rows from phi_ref = phase0, one period averaged).
   """
-  import jax
   t, q = validate_demo(t, q)
   step = float(np.median(np.diff(t)))
   period = period or (t[-1] - t[0] + step)

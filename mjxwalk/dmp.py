@@ -9,8 +9,7 @@ import jax
 import jax.numpy as jnp
 
 from mjxwalk._pytree import pytree_dataclass
-
-TWO_PI = 2.0 * jnp.pi
+from mjxwalk.constants import TWO_PI
 
 
 @pytree_dataclass

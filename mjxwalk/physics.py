@@ -39,10 +39,10 @@ from typing import NamedTuple
 import jax
 import jax.numpy as jnp
 from mujoco import mjx
-from mujoco.mjx._src import forward as mjx_forward
-from mujoco.mjx._src import math as mjx_math
 from mujoco.mjx._src import collision_driver as mjx_collision
 from mujoco.mjx._src import constraint as mjx_constraint
+from mujoco.mjx._src import forward as mjx_forward
+from mujoco.mjx._src import math as mjx_math
 from mujoco.mjx._src import sensor as mjx_sensor
 from mujoco.mjx._src import smooth as mjx_smooth
 from mujoco.mjx._src import solver as mjx_solver

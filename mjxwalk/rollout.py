@@ -11,12 +11,12 @@ import functools
 import jax
 import jax.numpy as jnp
 import mujoco
-from mujoco import mjx
 import numpy as np
+from mujoco import mjx
 
 from mjxwalk import biped, physics
-from mjxwalk.controller import ControllerParams, ControllerState, Sensors, controller_step
 from mjxwalk._pytree import pytree_dataclass
+from mjxwalk.controller import ControllerParams, ControllerState, Sensors, controller_step
 
 NO_STRIKE_LIMIT = 2.0  # s without a heel strike counts as a fall (DESIGN.md)
 DIVERGED_SPEED = 1e3  # |qvel| beyond this is blown-up physics

@@ -11,7 +11,7 @@ import os
 import subprocess
 import sys
 
-from mjxwalk import sweep
+from mjxwalk import store, sweep
 
 
 def device_env(n: int, gpus: bool) -> dict:
@@ -50,7 +50,7 @@ def run(config: str, counts, out: str, gpus: bool, protocol=(), timeout_s: float
       man = json.load(f)
     if man["devices"] != n:
       raise sweep.SweepError(f"asked for {n} device(s), the sweep saw {man['devices']} ({man['device']})")
-    table = sweep.read_results_csv(os.path.join(folder, "results.csv"))
+    table = store.read_results_csv(os.path.join(folder, "results.csv"))
     if ref is None:
       ref = table
     differ = int(((table["status"] != ref["status"]) | (table["steps_after"] != ref["steps_after"])).sum())
@@ -69,8 +69,9 @@ def run(config: str, counts, out: str, gpus: bool, protocol=(), timeout_s: float
 
 def plot(doc, path_png):
   """Speed-up against device count, the ideal line beside it."""
-  from mjxwalk import plots
   import matplotlib.pyplot as plt
+
+  from mjxwalk import plots
   n = [r["gpus"] for r in doc["runs"]]
   fig, ax = plt.subplots(figsize=(6, 4.5), constrained_layout=True)
   ax.plot(n, n, "--", color="0.6", label="ideal")

@@ -21,7 +21,6 @@ PARAMS = {
 }
 PROTOCOL_DEFAULTS = dict(settle_s=10.0, steps_after=30, horizon_s=22.0, chunk=256, window_s=1.0,
                          tail_chunk=0,  # > 0: once no case is pending and at most this many run, the stream runs on this many slots
-                                        # (its kernel compiles after the stream's: it pays on streams longer than that compile)
                          solver_iterations=0, ls_iterations=0,  # 0: the MJCF's solver settings
                          solver="", eulerdamp=True,  # "": the MJCF's solver; "newton" or "cg"
                          converge_strikes=0,  # > 0: tolerated once this many heel strikes in a row are back on the steady gait
@@ -29,9 +28,14 @@ PROTOCOL_DEFAULTS = dict(settle_s=10.0, steps_after=30, horizon_s=22.0, chunk=25
                          linalg="auto",  # "inline": the step's small factorizations written out; "mjx": MJX's; "auto": inline on a GPU
                          matmul_precision="default",  # "highest": float32 dots on GPUs (JAX's default there is TF32)
                          kernel_opt_level="auto",  # LLVM's level for the stream's kernel: 0-3, "default" (XLA's), "auto" (1 on a GPU)
-                         solver_loop="unrolled",  # "scan": the solver's iterations kept as a loop (with line_search "scan", H200: compiles ~2 s sooner, runs ~17 % slower)
-                         line_search="unrolled",  # "scan": MJX's loop (the GPU kernel compiles ~2 s sooner, runs ~7 % slower)
-                         dtype="float32")  # "float64": the whole loop in double precision (jax.enable_x64), for fidelity checks
+                         solver_loop="unrolled",  # "scan": the solver's iterations kept as a loop (compiles sooner, runs slower)
+                         line_search="unrolled",  # "scan": MJX's line-search loop (compiles sooner, runs slower)
+                         dtype="float32",  # "float64": the whole loop in double precision (jax.enable_x64), for fidelity checks
+                         preset="")  # a name from PRESETS: its settings under the file's own (docs/config.md)
+# Named sets of protocol settings. "fast": the GPU settings whose outcomes match MuJoCo's default
+# solver to the rounding floor (docs/performance.md): 2 solver and 4 line-search iterations, a case
+# tolerated after 4 heel strikes back on its gait, the settle on the CPU, GPU-sized batches.
+PRESETS = {"fast": dict(solver_iterations=2, ls_iterations=4, converge_strikes=4, settle_device="cpu", chunk=16384)}
 LINALG = ("auto", "mjx", "inline")  # physics.LINALG and "auto", which sweep.run resolves (spec reads no JAX)
 MATMUL_PRECISION = ("default", "highest")
 DTYPES = ("float32", "float64")
@@ -69,6 +73,7 @@ class SweepSpec:
   solver_loop: str  # one of LOOP
   line_search: str  # one of LOOP
   dtype: str  # one of DTYPES
+  preset: str  # "" or a name from PRESETS (its settings are in the fields above)
   forces: dict  # direction -> tuple of force magnitudes, N (>= 0)
   phases: tuple  # rad, in [0, 2pi)
   durations: tuple  # s, > 0
@@ -183,7 +188,13 @@ def parse(doc: dict, path: str = "<config>") -> SweepSpec:
 
   prot = dict(PROTOCOL_DEFAULTS)
   table = doc.get("protocol", {})
+  if not isinstance(table, dict):
+    raise SpecError(f"{path}: [protocol] must be a table, got {table!r}")
   _check_keys(path, "protocol", table, set(PROTOCOL_DEFAULTS))
+  preset = table.get("preset", "")
+  if preset not in ("", *PRESETS):
+    raise SpecError(f"{path}: protocol.preset value {preset!r} is not allowed; allowed: {', '.join(PRESETS)}")
+  prot.update(PRESETS.get(preset, {}))
   prot.update(table)
   _number(path, "protocol.settle_s", prot["settle_s"], lo=0.0, lo_open=True)
   _number(path, "protocol.steps_after", prot["steps_after"], lo=1, integer=True)
@@ -262,8 +273,9 @@ def protocol_override(text: str):
   return key, value
 
 
-def load(path: str, protocol: dict = None) -> SweepSpec:
-  """Reads and validates a sweep config file; `protocol` entries replace the file's [protocol] ones."""
+def load(path: str, protocol: dict = None, preset: str = None) -> SweepSpec:
+  """Reads and validates a sweep config file. preset: a name from PRESETS whose settings replace
+  the file's [protocol] ones; `protocol` entries replace both."""
   try:
     with open(path, "rb") as f:
       doc = tomllib.load(f)
@@ -271,6 +283,13 @@ def load(path: str, protocol: dict = None) -> SweepSpec:
     raise SpecError(f"{path}: no such file") from None
   except tomllib.TOMLDecodeError as e:
     raise SpecError(f"{path}: not valid TOML: {e}") from None
+  if preset:
+    if preset not in PRESETS:
+      raise SpecError(f"--preset {preset!r} is not allowed; allowed: {', '.join(PRESETS)}")
+    doc.setdefault("protocol", {})
+    if isinstance(doc["protocol"], dict):
+      doc["protocol"].update(PRESETS[preset], preset=preset)
+    path = f"{path} (with --preset {preset})"
   if protocol:
     doc.setdefault("protocol", {})
     if isinstance(doc["protocol"], dict):

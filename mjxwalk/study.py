@@ -15,16 +15,18 @@ import functools
 import json
 import math
 import os
+import time
 
 import jax
 import jax.numpy as jnp
 import numpy as np
 
-from mjxwalk import analysis, biped, rollout, sweep
+from mjxwalk import biped, files, gait, paper, programs, rollout, sweep
+from mjxwalk.constants import strike_capacity
 
 METRICS = ("steady", "period_s", "speed_mps", "omega_hat", "steps_to_converge", "mean_forward_N",
            "mean_backward_N")
-PAPER_CHOICE = dict(K0=0.05, alpha=0.8, anneal=1.0, omega0=5.71)  # paper Sec. III-IV
+PAPER_CHOICE = paper.CHOICE
 
 
 @functools.partial(jax.jit, static_argnames=("ix", "n_steps"))
@@ -88,10 +90,10 @@ def gait_walks(sp, weights=None, model: str = "biped.xml"):
   """Walks every gait of the spec (unpushed, study.walk_s, vmapped); list of gait_metrics dicts."""
   m = biped.load_model(model, **sp.solver_options())
   ix = biped.Index.of(m)
-  gp, plist = sweep.gait_params(sp, weights)
-  mx, cs0, d0 = sweep.gait_starts(m, plist)
+  gp, plist = gait.gait_params(sp, weights)
+  mx, cs0, d0 = gait.gait_starts(m, plist)
   n_steps = int(round(sp.study["walk_s"] / m.opt.timestep))
-  sm = jax.device_get(walk_gaits(mx, ix, gp, cs0, d0, n_steps, int(sp.study["walk_s"] / 0.15) + 8))
+  sm = jax.device_get(walk_gaits(mx, ix, gp, cs0, d0, n_steps, strike_capacity(sp.study["walk_s"])))
   return [gait_metrics(sm.strike_t[g], sm.strike_x[g], sm.fell[g], sm.omega_hat[g], sp.study["steady_tol"],
                        sp.study["converge_tol"]) for g in range(len(plist))]
 
@@ -143,7 +145,6 @@ def read_rows(path):
 
 def run(sp, out, resume=False, weights=None, progress=True, model: str = "biped.xml") -> dict:
   """Runs a study into `out`: pushes/ (the nested sweep), study.csv, study.json. Returns study.json's doc."""
-  import time
   t0 = time.perf_counter()
   push_dir = os.path.join(out, "pushes")
   man = sweep.run(sp, push_dir, resume=resume, weights=weights, progress=progress, model=model)
@@ -152,7 +153,7 @@ def run(sp, out, resume=False, weights=None, progress=True, model: str = "biped.
   with open(os.path.join(push_dir, "summary.json")) as f:
     push_summary = json.load(f)
   t1 = time.perf_counter()
-  with sweep.numerics(sp.matmul_precision, sp.dtype):  # as the sweep's programs
+  with programs.numerics(sp.matmul_precision, sp.dtype):  # as the sweep's programs
     walks = gait_walks(sp, weights, model)
   rows = combine(sp, walks, push_summary)
   write_rows(os.path.join(out, "study.csv"), rows)
@@ -160,7 +161,7 @@ def run(sp, out, resume=False, weights=None, progress=True, model: str = "biped.
              timings=dict(pushes_s=t1 - t0, walks_s=time.perf_counter() - t1, total_s=time.perf_counter() - t0),
              study=sp.study, params={k: list(v) for k, v in sp.params.items()}, conditions=list(sp.conditions),
              paper_choice=PAPER_CHOICE, findings=findings(rows))
-  analysis.write_json(os.path.join(out, "study.json"), doc)
+  files.write_json(os.path.join(out, "study.json"), doc)
   return doc
 
 

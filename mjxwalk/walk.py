@@ -1,33 +1,15 @@
-"""Walking the biped once: set-up, MJX rollout and the gait metrics (used by the CLI and demo)."""
+"""Walking the biped once: set-up, MJX rollout and the gait metrics; recording the demonstration."""
 
 import dataclasses
 
 import jax
+import jax.numpy as jnp
 import numpy as np
 
-from mjxwalk import biped, controller, demo, rollout
-
-PAPER = dict(period_s=0.37, speed_mps=0.51)  # paper Sec. V (robot); DESIGN.md's pattern: 0.372 s, 0.52 m/s
-
-
-def default_params(generator: str = "dmp", weights=None, **cpg_changes) -> controller.ControllerParams:
-  """Controller parameters: the shipped (or given) DMP weights, default gains and CPG settings."""
-  dmp_params = demo.load_weights(weights) if generator == "dmp" else None
-  return controller.make_params(dmp_params, generator=generator, **cpg_changes)
-
-
-START_PHASE = 0.8  # rad: where phi_ref is just after a left heel strike with the paper's alpha
-
-
-def start(m, p: controller.ControllerParams, vx: float = 0.4, phi_ref: float = START_PHASE):
-  """(ControllerState, qpos, qvel): the generator's posture at phi_ref, on the left sole.
-
-  The same start for every parameter set (alpha included), so that a study compares the gaits
-  the parameters lead to, not how well each one's own first posture happens to balance."""
-  phi = phi_ref
-  cs = controller.init_state(p, phi)
-  qpos, qvel = biped.start_state(m, np.asarray(cs.q_des), vx)
-  return cs, qpos, qvel
+from mjxwalk import biped, cpg, gait, rollout
+from mjxwalk import ground as ground_mod
+from mjxwalk.constants import TWO_PI, strike_capacity
+from mjxwalk.gait import default_params, start  # noqa: F401  (re-exported: a walk's set-up)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -82,7 +64,6 @@ def walk(seconds: float = 20.0, generator: str = "dmp", weights=None, vx: float 
          **cpg_changes) -> WalkResult:
   """Walks from the default start for `seconds` in MJX (on `ground`, see mjxwalk.ground) and returns
   the metrics and trace."""
-  from mjxwalk import ground as ground_mod
   m = ground_mod.load(ground, slope_deg)
   ix = biped.Index.of(m)
   p = default_params(generator, weights, **cpg_changes)
@@ -91,27 +72,58 @@ def walk(seconds: float = 20.0, generator: str = "dmp", weights=None, vx: float 
   every = max(1, trace_every)
   n = int(round(seconds / m.opt.timestep / every)) * every
   sm, _, _, tr = rollout.rollout(mx, ix, p, cs, dx, push or rollout.no_push(), n_steps=n,
-                                 max_strikes=int(seconds / 0.15) + 8, trace_every=trace_every)
+                                 max_strikes=strike_capacity(seconds), trace_every=trace_every)
   return summarize(sm, tr)
 
 
 def push_time(phase: float, settle_s: float = 10.0, **cpg_changes) -> float:
   """When phi_ref first advances across `phase` (not jumped over) after settle_s of walking, s.
 
-  The sweep's own snapshot rule (`sweep.settle`), so a response push starts where the sweep's
+  The sweep's own snapshot rule (`gait.settle`), so a response push starts where the sweep's
   case at that phase starts; raises ValueError if the robot fell or the phase is not visited.
   """
-  import jax.numpy as jnp
-  from mjxwalk import sweep  # the sweep engine builds on this module; imported here, not at the top
   m = biped.load_model()
   ix = biped.Index.of(m)
   p = default_params(**cpg_changes)
   cs, qpos, qvel = start(m, p)
   mx, dx = rollout.put(m, qpos, qvel)
-  ok, _, snap_d, visited, _, sm = sweep.settle(mx, ix, p, cs, dx, jnp.array([phase], float),
+  ok, _, snap_d, visited, _, sm = gait.settle(mx, ix, p, cs, dx, jnp.array([phase], float),
                                             int(round(settle_s / m.opt.timestep)), 1300)
   if not bool(ok):
     raise ValueError(f"the robot fell at {float(sm.fall_time):.2f} s before settling")
   if not bool(visited[0]):
     raise ValueError(f"phase {phase:g} rad is not visited by steady walking (phi_ref jumps over it)")
   return float(snap_d.time[0])
+
+
+def record_demo(seconds: float = 20.0, settle: float = 8.0, dt: float = 0.001, source: str = "q_des", phase0: float = 0.8):
+  """Walks the pattern controller in MJX and returns one steady stride against the CPG's phase.
+
+  From `settle` s on, the recorded joint angles (source "q": measured; "q_des": commanded) are
+  binned against each joint's own limb phase less its offset (limb phases never jump; the right
+  leg's run pi ahead) and averaged, giving one
+  period on a uniform phase grid that starts at phase0. It is laid out in time at the mean
+  stride frequency, so row k is phase phase0 + omega k dt: a CSV `learn` reads with phase0.
+  Returns (t, q, info).
+  """
+  r = walk(seconds, generator="pattern", trace_every=1)
+  if r.fell:
+    raise RuntimeError(f"the demonstration controller fell at {r.fall_time:.2f} s ({r.fall_cause})")
+  tr = r.trace
+  keep = tr["t"] >= settle
+  qq = tr[source][keep]
+  phis = np.unwrap(tr["phi"][keep], axis=0) - cpg.LIMB_OFFSET  # each joint by its own oscillator
+  phis += TWO_PI * np.round((phis[:1, :1] - phis[:1]) / (TWO_PI))  # same branch as joint 0
+  phi = phis[:, 0]
+  lefts = r.strike_t[(r.strike_leg == biped.LEFT) & (r.strike_t >= settle)]
+  stride = float(np.mean(np.diff(lefts)))
+  n = int(round(stride / dt))
+  grid = phase0 + np.arange(n) * (TWO_PI / n)
+  k0 = np.ceil((phi[0] - phase0) / (TWO_PI))
+  k1 = np.floor((phi[-1] - phase0) / (TWO_PI)) - 1
+  cycles = [np.stack([np.interp(grid + TWO_PI * k, phis[:, j], qq[:, j]) for j in range(qq.shape[1])], 1)
+            for k in np.arange(k0, k1 + 1)]
+  q = np.mean(cycles, axis=0)
+  info = dict(cycles=len(cycles), stride_s=stride, step_s=float(r.period_s), speed_mps=float(r.speed_mps),
+              source=source, phase0=phase0)
+  return np.arange(n) * dt, q, info

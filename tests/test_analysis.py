@@ -4,7 +4,8 @@ import math
 
 import numpy as np
 
-from mjxwalk import analysis, spec, sweep
+from mjxwalk import analysis, cases, spec
+from mjxwalk.status import Status
 
 
 def test_monotone_table():
@@ -28,13 +29,13 @@ def test_table_with_unvisited_phase():
   """Per phase and direction, unvisited phases are reported as such and left out of the mean."""
   sp = spec.parse({"name": "t", "grid": {"force_N": [1.0, 2.0, 3.0], "phase_rad": [0.5, 1.5, 2.5],
                                          "direction": ["forward", "backward"], "condition": ["reset"]}})
-  t = sweep.case_table(sp)
-  status = np.full(t["force"].size, sweep.TOLERATED)
+  t = cases.case_table(sp)
+  status = np.full(t["force"].size, Status.TOLERATED)
   mag = np.abs(t["force"])
   fwd = t["direction"] == 0
-  status[(t["phase"] == 0) & fwd & (mag == 3.0)] = sweep.FELL  # forward at 0.5: 2 N
-  status[(t["phase"] == 0) & ~fwd & (mag == 2.0)] = sweep.FELL  # backward at 0.5: 1 N, 3 N tolerated
-  status[t["phase"] == 1] = sweep.UNVISITED
+  status[(t["phase"] == 0) & fwd & (mag == 3.0)] = Status.FELL  # forward at 0.5: 2 N
+  status[(t["phase"] == 0) & ~fwd & (mag == 2.0)] = Status.FELL  # backward at 0.5: 1 N, 3 N tolerated
+  status[t["phase"] == 1] = Status.UNVISITED
   table = dict(t, status=status)
   rows = analysis.tolerance_table(sp, table)
   by = {(r["direction"], r["phase_rad"]): r for r in rows}
@@ -60,7 +61,7 @@ def test_headline_is_at_the_duration_nearest_the_papers():
 
 
 def _results(curves):
-  """A results table (as sweep.read_results_csv gives it) from {(direction, phase): [(force, status)]}."""
+  """A results table (as store.read_results_csv gives it) from {(direction, phase): [(force, status)]}."""
   rows = [(d, ph, f, st) for (d, ph), cases in curves.items() for f, st in cases]
   col = lambda k: np.array([r[k] for r in rows])
   return dict(condition=np.array(["reset"] * len(rows)), params=np.array([""] * len(rows)),

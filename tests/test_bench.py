@@ -6,7 +6,7 @@ import jax
 import mujoco
 import numpy as np
 
-from mjxwalk import bench, rollout, walk
+from mjxwalk import bench, programs, rollout, walk
 from mjxwalk.controller import controller_step
 
 
@@ -58,9 +58,10 @@ def test_run_emits_after_each_measurement(monkeypatch):
   asked for reach the kernel and the document."""
   import os
   import types
+
   from mjxwalk import physics, sweep
   monkeypatch.delenv("JAX_PLATFORMS", raising=False)
-  lowered, advance = [], sweep.advance
+  lowered, advance = [], programs.advance
   monkeypatch.setattr(sweep, "advance", types.SimpleNamespace(lower=lambda *a: lowered.append(a[-1]) or advance.lower(*a)))
   seen, loops = [], physics.Loops("scan", "scan")
   doc = bench.run([4], window_steps=20, windows=1, baseline_seconds=0.5, procs=1,

@@ -6,7 +6,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjxwalk import biped, ground, rollout, walk
+from mjxwalk import biped, ground, ground_sweep, rollout, walk
 
 SEESAW_TOL = 5e-3  # max |qpos| difference, MJX vs C, over 0.4 s of replayed torques on the plate
 
@@ -81,7 +81,7 @@ def test_bad_ground_is_named(kw, msg):
 def test_randomised_grounds_equal_one_by_one():
   """The vmapped friction/slope batch gives what each ground gives when built and run alone."""
   fr, sl = np.array([1.0, 0.15, 0.6]), np.array([0.0, -2.0, 3.0])
-  got = ground.survival(fr, sl, seconds=2.0, conditions=("reset",))
+  got = ground_sweep.survival(fr, sl, seconds=2.0, conditions=("reset",))
   m0 = biped.load_model()
   ix = biped.Index.of(m0)
   p = walk.default_params()
@@ -123,7 +123,7 @@ def test_survival_csv_rows_and_figure(tmp_path):
            steps=np.array([[40, 7], [3, 38]]), fall_time=np.array([[np.inf, 3.25], [1.5, np.inf]]),
            fall_cause=np.array([[0, 1], [2, 0]]))
   path = tmp_path / "g.csv"
-  ground.write_survival_csv(str(path), r)
+  ground_sweep.write_survival_csv(str(path), r)
   lines = path.read_text().splitlines()
   assert lines[0] == "sample,friction,slope_deg,condition,survived,steps,fall_time_s,fall_cause"
   assert lines[1] == f"0,0.2000,-1.5000,reset,True,40,,{biped.FALL_CAUSES[0]}"

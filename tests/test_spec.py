@@ -5,7 +5,7 @@ import os
 
 import pytest
 
-from mjxwalk import spec
+from mjxwalk import cases, spec
 from mjxwalk.spec import SpecError
 
 SWEEPS = os.path.join(os.path.dirname(__file__), "..", "sweeps")
@@ -22,11 +22,10 @@ def with_grid(**changes):
 
 
 def test_shipped_configs_parse():
-  for name, cases in (("quick", 624), ("fig3", None), ("impulse", None), ("tiny", 32)):
+  for name, n_cases in (("quick", 624), ("fig3", None), ("impulse", None), ("tiny", 32)):
     sp = spec.load(os.path.join(SWEEPS, f"{name}.toml"))
-    if cases:
-      from mjxwalk import sweep
-      assert sweep.case_table(sp)["force"].size == cases
+    if n_cases:
+      assert cases.case_table(sp)["force"].size == n_cases
 
 
 def test_fig3_is_paper_protocol():

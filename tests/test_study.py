@@ -7,7 +7,7 @@ import os
 import numpy as np
 import pytest
 
-from mjxwalk import cli, spec, study, sweep, walk
+from mjxwalk import cli, spec, store, study, sweep, walk
 
 TINY_STUDY = """
 name = "study_test"
@@ -75,8 +75,8 @@ def test_grid_point_equals_the_point_alone(tiny_study, tmp_path):
   one = TINY_STUDY.replace("K0 = [0.0, 0.05]", "K0 = [0.05]")
   (tmp_path / "one.toml").write_text(one)
   sweep.run(spec.load(str(tmp_path / "one.toml")), str(tmp_path / "one"), progress=False)
-  a = sweep.read_results_csv(str(out / "res" / "pushes" / "results.csv"))
-  b = sweep.read_results_csv(str(tmp_path / "one" / "results.csv"))
+  a = store.read_results_csv(str(out / "res" / "pushes" / "results.csv"))
+  b = store.read_results_csv(str(tmp_path / "one" / "results.csv"))
   in_grid = np.array(["K0=0.05" in p for p in a["params"]])
   np.testing.assert_array_equal(a["status"][in_grid], b["status"])
   np.testing.assert_array_equal(a["steps_after"][in_grid], b["steps_after"])

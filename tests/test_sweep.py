@@ -11,7 +11,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from mjxwalk import aot, plots, spec, sweep
+from mjxwalk import aot, cases, plots, programs, spec, store, sweep
 
 ROOT = os.path.join(os.path.dirname(__file__), "..")
 TINY = os.path.join(ROOT, "sweeps", "tiny.toml")
@@ -36,8 +36,8 @@ def full_run(tiny, tmp_path_factory):
 
 
 def test_results_have_every_case_and_outcomes(full_run, tiny):
-  res = sweep.read_results_csv(os.path.join(full_run, "results.csv"))
-  assert res["case"].size == sweep.case_table(tiny)["force"].size
+  res = store.read_results_csv(os.path.join(full_run, "results.csv"))
+  assert res["case"].size == cases.case_table(tiny)["force"].size
   st = set(res["status"])
   assert "tolerated" in st and "fell" in st and "unvisited" in st  # reset jumps over some phases
   assert (res["status"][res["condition"] == "no_reset"] != "unvisited").all()
@@ -66,8 +66,8 @@ def test_same_config_twice_is_identical(full_run, tiny, tmp_path, monkeypatch):
 def test_queue_order_is_the_hardest_push_first():
   cases = dict(force=np.array([1.0, -4.0, 2.0, 4.0, 2.0], np.float32),
                duration=np.array([0.1, 0.1, 0.1, 0.1, 0.3], np.float32))
-  assert sweep.queue_order(cases, [0, 1, 2, 3, 4]) == [4, 1, 3, 2, 0]  # N s: 0.6, 0.4, 0.4 (table order), 0.2, 0.1
-  assert sweep.queue_order(cases, [4, 0, 2]) == [4, 2, 0] and sweep.queue_order(cases, []) == []
+  assert cases.queue_order(cases, [0, 1, 2, 3, 4]) == [4, 1, 3, 2, 0]  # N s: 0.6, 0.4, 0.4 (table order), 0.2, 0.1
+  assert cases.queue_order(cases, [4, 0, 2]) == [4, 2, 0] and cases.queue_order(cases, []) == []
 
 
 def test_tail_on_fewer_slots_is_identical(full_run, tmp_path):
@@ -87,8 +87,8 @@ def test_tail_on_fewer_slots_is_identical(full_run, tmp_path):
 def assert_same_outcomes_other_rounding(ref_dir, run_dir):
   """Every case of run_dir ends as in ref_dir (status, steps, fall cause), its falls a few ticks
   apart but not all at the same tick: the same sweep in another rounding."""
-  a = sweep.read_results_csv(os.path.join(ref_dir, "results.csv"))
-  b = sweep.read_results_csv(os.path.join(run_dir, "results.csv"))
+  a = store.read_results_csv(os.path.join(ref_dir, "results.csv"))
+  b = store.read_results_csv(os.path.join(run_dir, "results.csv"))
   for k in ("status", "steps_after", "fall_cause"):
     np.testing.assert_array_equal(a[k], b[k])
   fell = a["status"] == "fell"
@@ -103,7 +103,7 @@ def test_gpu_levers_and_layout(full_run, tmp_path, monkeypatch):
   traced in the sweep's threads; solver_loop and line_search = "scan" (the solver's loops kept,
   the same arithmetic) reach every program and are left out of the results' identity. None
   changes the identity of results run without them (the committed runs' spec_hash). The layout a
-  single GPU gets (sweep._sharding plain: that device's, no mesh; the CPU keeps its mesh), with the settle on the CPU: each program (the settle, the
+  single GPU gets (programs.sharding plain: that device's, no mesh; the CPU keeps its mesh), with the settle on the CPU: each program (the settle, the
   stream's kernel, the tail's, all kept) traces MJX's step once, batched inside its loop, so
   physics.forward runs in Python three times in the whole sweep."""
   from mjxwalk import physics
@@ -116,10 +116,10 @@ def test_gpu_levers_and_layout(full_run, tmp_path, monkeypatch):
   assert sweep.spec_hash(spec.load(TINY, loops)) == sweep.spec_hash(spec.load(TINY))
   with open(os.path.join(full_run, "manifest.json")) as f:
     assert json.load(f)["spec"]["linalg"] == "mjx"  # the default, "auto", as it ran on the CPU
-  assert isinstance(sweep._sharding()[0], jax.sharding.NamedSharding)  # the CPU: a mesh
-  case_sh, _, n_dev = sweep._sharding(plain=True)
+  assert isinstance(programs.sharding()[0], jax.sharding.NamedSharding)  # the CPU: a mesh
+  case_sh, _, n_dev = programs.sharding(plain=True)
   assert n_dev == 1 and isinstance(case_sh, jax.sharding.SingleDeviceSharding)
-  plain = sweep._sharding
+  plain = programs.sharding
   monkeypatch.setattr(sweep, "_sharding", lambda devs=None, plain_=None: plain(devs, True))
   calls = []
   forward = physics.forward
@@ -132,21 +132,21 @@ def test_gpu_levers_and_layout(full_run, tmp_path, monkeypatch):
   assert_same_outcomes_other_rounding(full_run, tmp_path / "run")
 
   dot = lambda: str(jax.jit(lambda x: x @ x).trace(np.ones((2, 2), np.float32)).jaxpr)
-  with sweep.matmul_precision("highest"):
-    assert "HIGHEST" in sweep._Job(dot).result()
-  assert "HIGHEST" not in sweep._Job(dot).result()
+  with programs.matmul_precision("highest"):
+    assert "HIGHEST" in programs.Job(dot).result()
+  assert "HIGHEST" not in programs.Job(dot).result()
 
 
 def test_float64_sweep(full_run, tmp_path):
   """protocol.dtype = "float64": the whole loop in double precision, in the sweep's threads too
-  (sweep.numerics), whatever the caller's x64 setting; on this grid the same outcomes as float32,
+  (programs.numerics), whatever the caller's x64 setting; on this grid the same outcomes as float32,
   its falls a few ticks apart; results of their own identity (float32 keeps the committed hash)."""
   sp = spec.load(TINY, dict(dtype="float64"))
   assert sweep.spec_hash(sp) != sweep.spec_hash(spec.load(TINY))
   assert sweep.spec_hash(spec.load(TINY, dict(dtype="float32"))) == sweep.spec_hash(spec.load(TINY))
-  with sweep.numerics("default", "float64"):
-    assert sweep._Job(lambda: jnp.zeros(1).dtype).result() == np.float64
-  assert sweep._Job(lambda: jnp.zeros(1).dtype).result() == np.float32
+  with programs.numerics("default", "float64"):
+    assert programs.Job(lambda: jnp.zeros(1).dtype).result() == np.float64
+  assert programs.Job(lambda: jnp.zeros(1).dtype).result() == np.float32
   man = sweep.run(sp, str(tmp_path / "run"), progress=False)
   assert man["status"] == "done" and man["spec"]["dtype"] == "float64"
   assert not jax.config.jax_enable_x64  # the caller's setting is left as it was
@@ -158,10 +158,10 @@ def test_auto_linalg_is_inline_on_a_gpu_only():
   named in a config are kept. The hash of "auto" on the CPU is that of "mjx"."""
   tiny = spec.load(TINY)
   assert tiny.linalg == "auto"
-  assert sweep.resolve_linalg(tiny, "gpu").linalg == "inline"
-  assert sweep.resolve_linalg(tiny, "cpu").linalg == "mjx"
+  assert programs.resolve_linalg(tiny, "gpu").linalg == "inline"
+  assert programs.resolve_linalg(tiny, "cpu").linalg == "mjx"
   for named in ("mjx", "inline"):
-    assert sweep.resolve_linalg(spec.load(TINY, dict(linalg=named)), "gpu").linalg == named
+    assert programs.resolve_linalg(spec.load(TINY, dict(linalg=named)), "gpu").linalg == named
   assert sweep.spec_hash(tiny) == sweep.spec_hash(spec.load(TINY, dict(linalg="mjx")))
 
 
@@ -169,11 +169,11 @@ def test_kernel_opt_level_reaches_xla():
   """protocol.kernel_opt_level: "auto" is LLVM level 1 on a GPU and XLA's own elsewhere, a number
   is that level; the options reach XLA's compile (one it does not know is refused there), and they
   are not part of the results' identity."""
-  assert sweep.kernel_compiler_options("auto", "gpu") == (("xla_backend_optimization_level", 1),)
-  assert sweep.kernel_compiler_options("auto", "cpu") == () == sweep.kernel_compiler_options("default", "gpu")
-  assert sweep.kernel_compiler_options(3, "cpu") == (("xla_backend_optimization_level", 3),)
+  assert programs.kernel_compiler_options("auto", "gpu") == (("xla_backend_optimization_level", 1),)
+  assert programs.kernel_compiler_options("auto", "cpu") == () == programs.kernel_compiler_options("default", "gpu")
+  assert programs.kernel_compiler_options(3, "cpu") == (("xla_backend_optimization_level", 3),)
   prog = aot.trace(jax.jit(lambda x: jnp.sin(x) * 2), (jnp.ones(3),), {}, None)
-  assert np.allclose(prog.compile(sweep.kernel_compiler_options(0, "cpu"))(jnp.ones(3)), 2 * np.sin(1.0))
+  assert np.allclose(prog.compile(programs.kernel_compiler_options(0, "cpu"))(jnp.ones(3)), 2 * np.sin(1.0))
   with pytest.raises(Exception, match="xla_no_such_option"):
     prog.compile((("xla_no_such_option", 1),))
   assert sweep.spec_hash(spec.load(TINY)) == sweep.spec_hash(spec.load(TINY, dict(kernel_opt_level=2)))
@@ -250,8 +250,8 @@ def test_diverged_case_is_recorded_and_isolated(full_run, tmp_path):
                   "phase_rad": [0.5, 1.5, 3.5, 5.0], "duration_s": [0.1]}}
   sp = spec.parse(doc)
   sweep.run(sp, str(tmp_path), progress=False)
-  new = sweep.read_results_csv(os.path.join(tmp_path, "results.csv"))
-  old = sweep.read_results_csv(os.path.join(full_run, "results.csv"))
+  new = store.read_results_csv(os.path.join(tmp_path, "results.csv"))
+  old = store.read_results_csv(os.path.join(full_run, "results.csv"))
   big = new["force_N"] == 1e9
   ran = big & (new["status"] != "unvisited")
   assert ran.any() and (new["status"][ran] == "diverged").all()
@@ -353,6 +353,7 @@ def test_compare_counts_differing_cases_and_refuses_other_grids(full_run, tmp_pa
   named, and its map (--plot) colours that one case as tolerated in a only; a sweep of another
   grid is refused by name."""
   import shutil
+
   from mjxwalk import cli
   code = cli.main(["compare", full_run, full_run, "--json", str(tmp_path / "self.json")])
   doc = json.load(open(tmp_path / "self.json"))
@@ -368,7 +369,7 @@ def test_compare_counts_differing_cases_and_refuses_other_grids(full_run, tmp_pa
   doc = json.load(open(tmp_path / "flip.json"))
   assert doc["cases_differing"] == 1 and doc["first_differing"] == [int(lines[k].split(",")[0])]
   assert doc["same_outcome"] == 1 - 1 / doc["cases_run_in_both"]
-  a, b = (sweep.read_results_csv(os.path.join(d, "results.csv")) for d in (full_run, flip))
+  a, b = (store.read_results_csv(os.path.join(d, "results.csv")) for d in (full_run, flip))
   counts = plots.compare_map(a, b, str(tmp_path / "flip.png"), ("a", "b"))
   assert counts["a tolerated, b fell"] == 1 and counts["b tolerated, a fell"] == counts["fell differently"] == 0
   assert counts["both tolerated"] == int((a["status"] == "tolerated").sum()) - 1
@@ -388,6 +389,7 @@ def test_compare_sets_apart_the_cases_rounding_moves(full_run, tmp_path, capsys)
   """`mjxwalk compare A B --rounding C`: a case whose outcome C (A's settings, other rounding)
   changes is rounding-sensitive; B's agreement with A is also given on the other cases."""
   import shutil
+
   from mjxwalk import cli
   lines = (pathlib.Path(full_run) / "results.csv").read_text().splitlines()
   tol = [i for i, line in enumerate(lines) if ",tolerated," in line]
@@ -456,8 +458,8 @@ def test_converged_exit_gives_the_outcomes_of_the_full_count(tmp_path):
   assert sweep.spec_hash(full) != sweep.spec_hash(conv)
   man_f = sweep.run(full, str(tmp_path / "full"), progress=False)
   man_c = sweep.run(conv, str(tmp_path / "conv"), progress=False)
-  a = sweep.read_results_csv(str(tmp_path / "full" / "results.csv"))
-  b = sweep.read_results_csv(str(tmp_path / "conv" / "results.csv"))
+  a = store.read_results_csv(str(tmp_path / "full" / "results.csv"))
+  b = store.read_results_csv(str(tmp_path / "conv" / "results.csv"))
   np.testing.assert_array_equal(a["status"], b["status"])
   tol = b["status"] == "tolerated"
   assert (a["steps_after"][tol] == 12).all() and (b["steps_after"][tol] <= 12).all()
@@ -473,6 +475,7 @@ def test_figures_from_a_sweep_folder_and_its_gzipped_copy(full_run, tmp_path):
   """fig3, map and durations from a finished sweep; map from a copy that keeps results.csv.gz only."""
   import gzip
   import shutil
+
   from mjxwalk import cli
   gz = tmp_path / "gz"
   gz.mkdir()

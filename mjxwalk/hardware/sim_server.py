@@ -40,7 +40,7 @@ def serve(port: int = 47010, host: str = "127.0.0.1", rate: float = 1000.0, seco
   stats = dict(ticks=0, commands=0, rejected=0, watchdog_ticks=0, fell=False)
   try:
     data, client = sock.recvfrom(256)  # hello: any command packet
-  except socket.timeout:
+  except TimeoutError:
     sock.close()
     raise RuntimeError(f"robot-sim: no client within {wait_s} s") from None
   gear, tau_max = np.array(ix.gear), np.array(ix.tau_max)
@@ -68,7 +68,7 @@ def serve(port: int = 47010, host: str = "127.0.0.1", rate: float = 1000.0, seco
         sock.settimeout(left)
         try:
           data, _ = sock.recvfrom(256)
-        except (socket.timeout, BlockingIOError):
+        except (TimeoutError, BlockingIOError):
           break
         try:
           cseq, _, ctau, safe = protocol.unpack_command(data)

@@ -1,0 +1,48 @@
+"""The `mjxwalk` command line (a shell over the pure core)."""
+
+import atexit
+import os
+import sys
+
+from mjxwalk.cli.parser import build_parser  # noqa: F401  (re-exported)
+from mjxwalk.cli.runtime import pin_to_one_core, start_backends, use_all_cpu_cores, use_compilation_cache  # noqa: F401
+
+
+def main(argv=None) -> int:
+  """Parses argv (default: sys.argv[1:]), sets JAX up for the command and runs it; returns the
+  exit code (2 for a usage or input error, with a one-line message on stderr)."""
+  args = build_parser().parse_args(argv)
+  if args.cmd == "hw":
+    pin_to_one_core(args.cpu)
+    import jax
+    jax.config.update("jax_cpu_enable_async_dispatch", False)  # run each tick on this thread
+  elif args.cmd != "robot-sim":
+    use_all_cpu_cores()
+    use_compilation_cache()
+    if args.cmd in ("sweep", "study") and not getattr(args, "coordinator", None):  # distributed: initialize first
+      start_backends()
+  from mjxwalk.demo import DemoError
+  from mjxwalk.spec import SpecError
+  from mjxwalk.sweep import SweepError
+  try:
+    return args.fn(args)
+  except (DemoError, SpecError, SweepError) as e:
+    print(f"mjxwalk {args.cmd}: error: {e}", file=sys.stderr)
+    return 2
+
+
+def run():
+  """The `mjxwalk` console script: main(), then the process's end without the interpreter's
+  teardown. The exit's handlers run (logging's flush, JAX's clean-up, weakref finalizers) and the
+  streams are flushed, as a normal exit would; then os._exit skips freeing a sweep's objects and
+  JAX's runtime one by one, which the OS does at once (docs/performance.md has the seconds this
+  saves). An exception or SystemExit from main() (an argparse usage error) takes the normal exit.
+  Python callers use main()."""
+  code = main()
+  atexit._run_exitfuncs()  # noqa: SLF001 (the handlers a normal exit runs; os._exit runs none)
+  for stream in (sys.stdout, sys.stderr):
+    try:
+      stream.flush()
+    except (OSError, ValueError):  # a closed pipe or stream: nothing more can reach it
+      pass
+  os._exit(code or 0)

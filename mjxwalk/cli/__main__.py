@@ -1,0 +1,5 @@
+"""`python -m mjxwalk.cli`: the console script."""
+
+from mjxwalk.cli import run
+
+run()

@@ -1,0 +1,50 @@
+"""argparse value checkers: each error names the option, the value and what is allowed."""
+
+import argparse
+import math
+
+from mjxwalk import spec
+
+
+def number(name: str, positive: bool = False):
+  """argparse type: a finite number (> 0 with positive), the error naming the option."""
+
+  def parse(text):
+    try:
+      v = float(text)
+    except ValueError:
+      raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
+    if not math.isfinite(v) or (positive and not v > 0):
+      raise argparse.ArgumentTypeError(f"{name} must be a finite number{' > 0' if positive else ''}, got {text!r}")
+    return v
+
+  return parse
+
+
+def positive_float(name: str):
+  """argparse type: a finite number > 0."""
+  return number(name, positive=True)
+
+
+def finite_float(name: str):
+  """argparse type: a finite number."""
+  return number(name)
+
+
+def value_range(name: str, text: str, lo: float, hi: float):
+  """(low, high) from "LOW,HIGH" within [lo, hi]; raises ValueError naming the option."""
+  try:
+    a, b = (float(x) for x in text.split(","))
+  except ValueError:
+    raise ValueError(f"{name} must be LOW,HIGH (two numbers), got {text!r}") from None
+  if not (math.isfinite(a) and math.isfinite(b) and lo <= a <= b <= hi):
+    raise ValueError(f"{name} {text!r} must satisfy {lo:g} <= LOW <= HIGH <= {hi:g}")
+  return a, b
+
+
+def opt_level(text: str):
+  """--kernel-opt-level: one of spec.KERNEL_OPT_LEVELS (argparse reports a bad one and exits 2)."""
+  value = int(text) if text.isdigit() else text
+  if not spec.is_kernel_opt_level(value):
+    raise argparse.ArgumentTypeError(f"{text!r} is not allowed; allowed: {', '.join(map(str, spec.KERNEL_OPT_LEVELS))}")
+  return value

@@ -1,0 +1,209 @@
+"""The command line's parser, one function per subcommand."""
+
+import argparse
+import os
+
+import mjxwalk.cli.sweeps as sweeps
+import mjxwalk.cli.walking as walking
+from mjxwalk.cli.args import finite_float, opt_level, positive_float
+from mjxwalk.spec import LINALG as LINALG_CHOICES
+from mjxwalk.spec import LOOP as LOOP_CHOICES
+from mjxwalk.spec import PRESETS
+
+
+def _walk(sub):
+  w = sub.add_parser("walk", help="walk the biped from the default start and report the gait")
+  w.add_argument("--seconds", type=positive_float("--seconds"), default=20.0)
+  w.add_argument("--no-reset", action="store_true", help="disable the phase reset of Eq. (11)")
+  w.add_argument("--both", action="store_true", help="walk twice, with and without the phase reset")
+  w.add_argument("--ground", choices=("flat", "patches", "slope", "seesaw"), default="flat",
+                 help="patches: carpet/cork/metal friction; slope: see --slope-deg; seesaw: paper Fig. 8")
+  w.add_argument("--slope-deg", type=finite_float("--slope-deg"), default=0.0, help="uphill > 0 (ground slope)")
+  w.add_argument("--reset-off-at", type=positive_float("--reset-off-at"), default=None, metavar="T",
+                 help="switch the phase reset off at T seconds")
+  w.add_argument("--generator", choices=("dmp", "pattern"), default="dmp")
+  w.add_argument("--weights", default=None, help="DMP weights JSON (default: the shipped ones)")
+  w.add_argument("--vx", type=finite_float("--vx"), default=0.4, help="start speed, m/s")
+  w.add_argument("--json", default=None, metavar="FILE")
+  w.add_argument("--out", default=None, metavar="DIR", help="write gait.png and strip.png here")
+  w.add_argument("--gif", default=None, metavar="FILE")
+  w.set_defaults(fn=walking.cmd_walk)
+
+
+def _demo(sub):
+  d = sub.add_parser("demo", help="remake the demonstration gait and the DMP weights learned from it")
+  d.add_argument("--seconds", type=positive_float("--seconds"), default=20.0)
+  d.add_argument("--out-dir", default=os.path.join(os.path.dirname(os.path.dirname(__file__)), "data"))
+  d.set_defaults(fn=walking.cmd_demo)
+
+
+def _learn(sub):
+  lr = sub.add_parser("learn", help="learn DMP weights from a demo CSV (time + 4 joint angles)")
+  lr.add_argument("csv")
+  lr.add_argument("--out", required=True, metavar="FILE")
+  lr.add_argument("--period", type=positive_float("--period"), default=None,
+                  help="stride period, s (default: the CSV holds exactly one)")
+  lr.add_argument("--phase0", type=finite_float("--phase0"), default=0.8,
+                  help="phi_ref of the first row, rad (a left heel strike: alpha)")
+  lr.add_argument("--kernels", type=int, default=25)
+  lr.add_argument("--method", choices=("batch", "incremental"), default="batch")
+  lr.set_defaults(fn=walking.cmd_learn)
+
+
+def _sweep(sub):
+  sw = sub.add_parser("sweep", help="run a perturbation sweep config (TOML) into a results folder")
+  sw.add_argument("config")
+  sw.add_argument("--out", required=True, metavar="DIR")
+  sw.add_argument("--resume", action="store_true", help="continue an interrupted sweep in DIR")
+  sw.add_argument("--weights", default=None, help="DMP weights JSON (default: the shipped ones)")
+  sw.add_argument("--quiet", action="store_true", help="no progress line")
+  sw.add_argument("--preset", default=None, choices=sorted(PRESETS),
+                  help="a named set of protocol settings over the config's (fast: the GPU settings, docs/config.md)")
+  sw.add_argument("--protocol", action="append", default=[], metavar="KEY=VALUE",
+                  help="replace a [protocol] setting of the config, e.g. chunk=32768 or solver_iterations=2")
+  sw.add_argument("--num-processes", type=int, default=1, metavar="N",
+                  help="run as one of N processes (one per host), each taking every N-th case")
+  sw.add_argument("--process-id", type=int, default=0, metavar="I", help="this process's share, 0..N-1")
+  sw.add_argument("--coordinator", default=None, metavar="HOST:PORT",
+                  help="jax.distributed coordinator (process 0's address): the processes meet at a barrier "
+                       "and process 0 writes the merged results into the shared --out")
+  sw.set_defaults(fn=sweeps.cmd_sweep)
+
+
+def _study(sub):
+  st = sub.add_parser("study", help="a parameter study (K0, alpha, anneal, omega0 x condition): gait metrics, "
+                      "push robustness and heatmaps")
+  st.add_argument("config")
+  st.add_argument("--out", required=True, metavar="DIR")
+  st.add_argument("--resume", action="store_true", help="continue an interrupted study in DIR")
+  st.add_argument("--weights", default=None)
+  st.add_argument("--quiet", action="store_true")
+  st.add_argument("--no-figures", action="store_true", help="only the CSV/JSON (e.g. where matplotlib is missing)")
+  st.add_argument("--preset", default=None, choices=sorted(PRESETS), help="as for sweep")
+  st.add_argument("--protocol", action="append", default=[], metavar="KEY=VALUE")
+  st.set_defaults(fn=sweeps.cmd_study)
+
+
+def _ground_sweep(sub):
+  gs = sub.add_parser("ground-sweep", help="survival over randomised floor friction and slope, with and without reset")
+  gs.add_argument("--samples", type=int, default=256)
+  gs.add_argument("--friction", default="0.1,1.0", metavar="LOW,HIGH", help="floor sliding friction range")
+  gs.add_argument("--slope-deg", default="-4,4", metavar="LOW,HIGH", help="slope range, uphill > 0")
+  gs.add_argument("--seconds", type=positive_float("--seconds"), default=15.0)
+  gs.add_argument("--seed", type=int, default=0)
+  gs.add_argument("--chunk", type=int, default=64, help="walks per compiled batch (GPU: thousands)")
+  gs.add_argument("--out", required=True, metavar="DIR")
+  gs.add_argument("--no-figures", action="store_true")
+  gs.set_defaults(fn=sweeps.cmd_ground_sweep)
+
+
+def _figure(sub):
+  fg = sub.add_parser("figure", help="draw a figure from a sweep's results folder")
+  fg.add_argument("kind", choices=("fig3", "map", "impulse", "durations", "hwlog", "study"))
+  fg.add_argument("dir", help="a sweep's results folder (hwlog: an `mjxwalk hw --log` file)")
+  fg.add_argument("--out", default=None, metavar="PNG", help="default: DIR/KIND.png")
+  fg.set_defaults(fn=sweeps.cmd_figure)
+
+
+def _compare(sub):
+  cp = sub.add_parser("compare", help="two sweeps of one grid case by case (e.g. solver settings): same outcomes, "
+                      "tolerance-curve gaps")
+  cp.add_argument("a", help="a finished sweep folder (the reference)")
+  cp.add_argument("b", help="another sweep folder of the same grid")
+  cp.add_argument("--rounding", nargs="+", default=[], metavar="DIR",
+                  help="sweeps of the same grid with a's settings but other rounding (e.g. --protocol linalg=inline, "
+                  "another card): the cases whose outcome they change are set apart as rounding-sensitive")
+  cp.add_argument("--json", default=None, metavar="FILE")
+  cp.add_argument("--plot", default=None, metavar="FILE.png",
+                  help="force x phase map of where the two differ, with a's boundary bands")
+  cp.set_defaults(fn=sweeps.cmd_compare)
+
+
+def _response(sub):
+  rp = sub.add_parser("response", help="one push at a phase, with and without reset (paper Figs. 4, 5)")
+  rp.add_argument("--force", type=finite_float("--force"), required=True, help="N, forward > 0")
+  rp.add_argument("--phase", type=finite_float("--phase"), required=True, help="phi_ref at the push, rad")
+  rp.add_argument("--duration", type=positive_float("--duration"), default=0.1)
+  rp.add_argument("--condition", choices=("both", "reset", "no_reset"), default="both")
+  rp.add_argument("--no-reset", action="store_true", help="only the run without reset")
+  rp.add_argument("--settle", type=positive_float("--settle"), default=10.0, help="s of walking before the push")
+  rp.add_argument("--after", type=positive_float("--after"), default=5.0, help="s simulated after the push")
+  rp.add_argument("--out", default=None, metavar="PNG")
+  rp.set_defaults(fn=walking.cmd_response)
+
+
+def _bench(sub):
+  b = sub.add_parser("bench", help="sweep-kernel throughput vs a MuJoCo C + numpy baseline")
+  b.add_argument("--batches", default="256,1024", help="comma-separated batch sizes")
+  b.add_argument("--window-steps", type=int, default=1000)
+  b.add_argument("--windows", type=int, default=3, help="timed windows per batch size (median)")
+  b.add_argument("--baseline-seconds", type=float, default=10.0, help="0: skip the baseline")
+  b.add_argument("--procs", type=int, default=None, help="baseline processes (default: one per core)")
+  b.add_argument("--solver", default="default", metavar="VARIANT",
+                 help="solver settings of the batch scan, e.g. iterations=2,ls_iterations=2,solver=cg,eulerdamp=0")
+  b.add_argument("--variants", default="", metavar="V1;V2",
+                 help="';'-separated solver variants, each measured at --variant-batch")
+  b.add_argument("--variant-batch", type=int, default=None, help="default: the best batch of the scan")
+  b.add_argument("--linalg", default="auto", choices=LINALG_CHOICES,
+                 help="the step's factorizations: MJX's (mjx) or written out (inline); auto, as a sweep: inline on a GPU")
+  b.add_argument("--kernel-opt-level", default="auto", type=opt_level, metavar="LEVEL",
+                 help="LLVM's level for the kernel: 0-3, default (XLA's), auto (as a sweep: 1 on a GPU)")
+  for flag, what in (("--solver-loop", "the solver's iterations"), ("--line-search", "each line search")):
+    b.add_argument(flag, default="unrolled", choices=LOOP_CHOICES,
+                   help=f"{what} written out (unrolled) or kept as a loop (scan), as a sweep's protocol; only "
+                        "where the solver is mjxwalk's, at few iterations (physics.UNROLL_MAX; e.g. --solver "
+                        "iterations=2,ls_iterations=4)")
+  b.add_argument("--json", default=None, metavar="FILE")
+  b.add_argument("--plot", default=None, metavar="PNG")
+  b.set_defaults(fn=sweeps.cmd_bench)
+
+
+def _scaling(sub):
+  sc = sub.add_parser("scaling", help="the same sweep on 1, 2, 4, ... devices: wall time, efficiency, same outcomes")
+  sc.add_argument("config")
+  sc.add_argument("--out", required=True, metavar="DIR", help="one sweep folder per device count")
+  sc.add_argument("--devices", default="1,2,4", metavar="N1,N2", help="device counts (default 1,2,4)")
+  sc.add_argument("--cpu", action="store_true", help="forced host CPU devices even where there are GPUs")
+  sc.add_argument("--protocol", action="append", default=[], metavar="KEY=VALUE")
+  sc.add_argument("--json", default=None, metavar="FILE")
+  sc.add_argument("--plot", default=None, metavar="PNG")
+  sc.set_defaults(fn=sweeps.cmd_scaling)
+
+
+def _hw(sub):
+  hw = sub.add_parser("hw", help="run the controller tick by tick against a robot (1 kHz, CPU jit)")
+  hw.add_argument("--backend", choices=("mujoco", "udp", "idle"), default="mujoco",
+                  help="idle: the pacing loop alone, no controller or robot (is this machine quiet enough?)")
+  hw.add_argument("--rate", type=positive_float("--rate"), default=1000.0, help="Hz")
+  hw.add_argument("--seconds", type=positive_float("--seconds"), default=20.0)
+  hw.add_argument("--host", default="127.0.0.1", help="UDP robot address")
+  hw.add_argument("--port", type=int, default=47010)
+  hw.add_argument("--watchdog-ms", type=positive_float("--watchdog-ms"), default=20.0)
+  hw.add_argument("--safe", choices=("zero", "damping"), default="damping", help="the safe output")
+  hw.add_argument("--on-fault", choices=("stop", "recover"), default="recover")
+  hw.add_argument("--no-reset", action="store_true")
+  hw.add_argument("--weights", default=None)
+  hw.add_argument("--log", default=None, metavar="NPZ", help="every tick's sensors, commands and timing")
+  hw.add_argument("--json", default=None, metavar="FILE")
+  hw.add_argument("--cpu", type=int, default=None, help="core to pin the loop to (default: the last)")
+  hw.set_defaults(fn=walking.cmd_hw)
+
+
+def _robot_sim(sub):
+  rs = sub.add_parser("robot-sim", help="a simulated robot (MuJoCo C, 1 kHz) behind the UDP robot link")
+  rs.add_argument("--port", type=int, default=47010)
+  rs.add_argument("--host", default="127.0.0.1", help="bind address (default: loopback only)")
+  rs.add_argument("--rate", type=positive_float("--rate"), default=1000.0)
+  rs.add_argument("--seconds", type=positive_float("--seconds"), default=None, help="robot time, then exit")
+  rs.add_argument("--watchdog-ms", type=positive_float("--watchdog-ms"), default=50.0)
+  rs.add_argument("--wait", type=positive_float("--wait"), default=60.0, help="s to wait for a client")
+  rs.set_defaults(fn=walking.cmd_robot_sim)
+
+
+def build_parser() -> argparse.ArgumentParser:
+  """The `mjxwalk` parser: one subparser per command, each with its command function as `fn`."""
+  ap = argparse.ArgumentParser(prog="mjxwalk", description="mjxwalk: a DMP-CPG biped with phase resetting, swept in MuJoCo MJX")
+  sub = ap.add_subparsers(dest="cmd", required=True)
+  for add in (_walk, _demo, _learn, _sweep, _study, _ground_sweep, _figure, _compare, _response, _bench, _scaling, _hw, _robot_sim):
+    add(sub)
+  return ap

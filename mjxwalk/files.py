@@ -1,0 +1,45 @@
+"""Writing files atomically: a hidden temporary file in the same folder, renamed into place.
+
+A reader sees the old file or the new one, never half of one; a write that fails (a full disk,
+no permission) leaves no temporary file behind and raises the OSError it met.
+"""
+
+import contextlib
+import json
+import os
+
+import numpy as np
+
+
+@contextlib.contextmanager
+def atomic_path(path: str):
+  """Yields a temporary path beside `path` (same extension); renames it to `path` on success,
+  removes it on failure."""
+  folder, name = os.path.split(os.path.abspath(path))
+  ext = os.path.splitext(name)[1]
+  tmp = os.path.join(folder, f".{name}.{os.getpid()}.tmp{ext}")
+  try:
+    yield tmp
+    os.replace(tmp, path)
+  except BaseException:
+    with contextlib.suppress(OSError):
+      os.remove(tmp)
+    raise
+
+
+def write_text(path: str, text: str):
+  """Writes a text file atomically (UTF-8)."""
+  with atomic_path(path) as tmp, open(tmp, "w", encoding="utf-8") as f:
+    f.write(text)
+
+
+def write_json(path: str, doc):
+  """Writes a JSON document atomically (numpy floats as floats), creating its folder."""
+  os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+  write_text(path, json.dumps(doc, indent=1, default=float))
+
+
+def write_npz(path: str, **arrays):
+  """np.savez atomically: a kill leaves no half-written file."""
+  with atomic_path(path) as tmp:
+    np.savez(tmp, **arrays)

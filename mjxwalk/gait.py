@@ -1,0 +1,138 @@
+"""The gait layer: controller parameters, start states, and walking each gait to its steady state.
+
+What every engine (walk, sweep, study, ground sweep) starts from: `default_params` (the shipped DMP
+weights and the paper's CPG settings), `start` (the same start for every parameter set), and
+`settle`, which walks a gait (or a batch of them, vmapped) past its transient and snapshots the
+full state where phi_ref crosses each target phase: where a push case starts.
+"""
+
+import functools
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from mjxwalk import biped, controller, demo, physics, rollout
+from mjxwalk.constants import TWO_PI
+from mjxwalk.controller import ControllerParams
+
+
+def default_params(generator: str = "dmp", weights=None, **cpg_changes) -> controller.ControllerParams:
+  """Controller parameters: the shipped (or given) DMP weights, default gains and CPG settings."""
+  dmp_params = demo.load_weights(weights) if generator == "dmp" else None
+  return controller.make_params(dmp_params, generator=generator, **cpg_changes)
+
+
+START_PHASE = 0.8  # rad: where phi_ref is just after a left heel strike with the paper's alpha
+
+
+def start(m, p: controller.ControllerParams, vx: float = 0.4, phi_ref: float = START_PHASE):
+  """(ControllerState, qpos, qvel): the generator's posture at phi_ref, on the left sole.
+
+  The same start for every parameter set (alpha included), so that a study compares the gaits
+  the parameters lead to, not how well each one's own first posture happens to balance."""
+  phi = phi_ref
+  cs = controller.init_state(p, phi)
+  qpos, qvel = biped.start_state(m, np.asarray(cs.q_des), vx)
+  return cs, qpos, qvel
+
+
+def tree_index(tree, *idx):
+  """Every leaf of tree indexed by idx (a[idx])."""
+  return jax.tree.map(lambda a: a[idx], tree)
+
+
+def _settle(m, ix, p: ControllerParams, cs, d, phases, settle_steps: int, window_steps: int, linalg: str,
+            loops: physics.Loops, lift):
+  """settle's loop for one gait (lift: the identity) or a batch of them (lift: jax.vmap, each
+  array a (G,) batch): one scan whose body steps the batch (lift(...) inside the loop, so that
+  the loop's trace is one pass: rollout.tick)."""
+  n_p = phases.shape[0]
+  stack = lambda x: jax.tree.map(lambda a: jnp.broadcast_to(a, (n_p,) + a.shape), x)
+
+  def observe(p, cs, cs2, d2, obs):  # in the window: snapshots and the steady strike states
+    snap_cs, snap_d, visited, ref = obs
+    ref = jnp.where(rollout.counted_strike(cs, cs2), ref.at[cs2.cpg.last_leg].set(rollout.strike_state(ix, cs2, d2)), ref)
+    prev, cur = cs.cpg.phi_ref, cs2.cpg.phi_ref
+    delta = jnp.mod(cur - prev, TWO_PI)
+    smooth = jnp.abs(delta - cs.cpg.omega_hat * p.dt) < 1e-3  # no reset jump on this tick
+    hit = ~visited & smooth & (jnp.mod(phases - prev, TWO_PI) < delta) & (jnp.mod(phases - prev, TWO_PI) > 0)
+    take = lambda new, old: jnp.where(hit.reshape((n_p,) + (1,) * (old.ndim - 1)), new, old)
+    snap_cs = jax.tree.map(lambda o, n: take(jnp.broadcast_to(n, o.shape), o), snap_cs, cs2)
+    snap_d = jax.tree.map(lambda o, n: take(jnp.broadcast_to(n, o.shape), o), snap_d, d2)
+    return snap_cs, snap_d, visited | hit, ref
+
+  def walk_on(p, cs, d, sm):
+    (cs2, d2, sm), _ = rollout.tick(m, ix, p, rollout.no_push(), (cs, d, sm), linalg, loops)
+    return cs2, d2, sm
+
+  def tick(carry, k):  # one scan for the walk and the window: the physics is traced once
+    cs, d, obs, sm = carry
+    cs2, d2, sm = lift(walk_on)(p, cs, d, sm)
+    obs = jax.lax.cond(k >= settle_steps, lambda o: lift(observe)(p, cs, cs2, d2, o), lambda o: o, obs)
+    return (cs2, d2, obs, sm), None
+
+  def begin(cs, d):
+    ss = rollout.strike_state(ix, cs, d)
+    return (stack(cs), stack(d), jnp.zeros(n_p, bool), jnp.zeros((2,) + ss.shape, ss.dtype)), rollout.init_summary(8, d.time)
+
+  obs, sm = lift(begin)(cs, d)
+  (_, _, (snap_cs, snap_d, visited, ref), sm), _ = jax.lax.scan(tick, (cs, d, obs, sm), jnp.arange(settle_steps + window_steps))
+  return ~sm.fell, snap_cs, snap_d, visited, ref, sm
+
+
+@functools.partial(jax.jit, static_argnames=("ix", "settle_steps", "window_steps", "linalg", "loops"))
+def settle(m, ix, p: ControllerParams, cs, d, phases, settle_steps: int, window_steps: int, linalg: str = "mjx",
+           loops: physics.Loops = physics.UNROLLED):
+  """Walks one gait to steady state, then snapshots (cs, d) at each target phase (P,).
+
+  Returns (ok, snap_cs, snap_d, visited (P,), ref (2, D), summary of the settling walk). A phase
+  is visited when phi_ref advances continuously across it (not jumped over by a reset) in the
+  window after settle_steps; ok is False when the robot fell before the window ended; ref is the
+  steady gait's rollout.strike_state at the window's last left (0) and right (1) heel strike.
+  """
+  return _settle(m, ix, p, cs, d, phases, settle_steps, window_steps, linalg, loops, lambda f: f)
+
+
+@functools.partial(jax.jit, static_argnames=("ix", "settle_steps", "window_steps", "linalg", "loops"))
+def settle_gaits(m, ix, gp: ControllerParams, cs, d, phases, settle_steps: int, window_steps: int, linalg: str = "mjx",
+                 loops: physics.Loops = physics.UNROLLED):
+  """settle for every gait (G,) of gp, cs, d at once (each output with a leading (G,) axis)."""
+  return _settle(m, ix, gp, cs, d, phases, settle_steps, window_steps, linalg, loops, jax.vmap)
+
+
+def on_host():
+  """Where the setup's small eager computations run: the CPU. On a GPU each eager op is a
+  program of its own to compile (tens of ms each, hundreds of them for a sweep's setup)."""
+  return jax.default_device(jax.local_devices(backend="cpu")[0])
+
+
+def stack(trees):
+  """The trees stacked leaf by leaf along a new leading axis, on the default device."""
+  return jax.tree.map(lambda *a: jax.device_put(np.stack([np.asarray(x) for x in a])), *trees)
+
+
+def gait_params(sp, weights=None):
+  """(stacked ControllerParams (G,), list of per-gait params) for the spec's gaits."""
+  with on_host():
+    ps = [default_params("dmp", weights, reset=1.0 if cond == "reset" else 0.0, **vals)
+          for cond, vals in sp.gaits()]
+    return stack(ps), ps
+
+
+def gait_starts(m, plist):
+  """(mjx.Model, stacked ControllerState (G,), stacked mjx.Data (G,)): each gait's default start."""
+  with on_host():
+    starts = [start(m, p) for p in plist]
+    cs = stack([s[0] for s in starts])
+  return rollout.put_model(m), cs, stack([rollout.put_data(m, q, v) for _, q, v in starts])
+
+
+def gait_shapes(m, plist):
+  """The shapes and dtypes gait_starts(m, plist) gives its stacked (G,) ControllerState and
+  mjx.Data, without computing them (their start needs a few dozen small compiles)."""
+  cs = jax.eval_shape(lambda: controller.init_state(plist[0], START_PHASE))  # as start
+  with on_host():
+    d = rollout.put_data(m, m.qpos0, np.zeros(m.nv))  # MJX's shapes are the model's, not the state's
+  batched = lambda a: jax.ShapeDtypeStruct((len(plist),) + a.shape, a.dtype)
+  return jax.tree.map(batched, cs), jax.tree.map(batched, d)

@@ -21,7 +21,7 @@ TOUCH_SENSORS = ("lfoot", "rfoot")
 LEFT, RIGHT = 0, 1
 LEG_PHASE = (0.0, np.pi)  # phase of the mechanical oscillator at each leg's heel strike
 
-# Fall limits (DESIGN.md): hip below this height, or torso pitch beyond this angle.
+# Fall limits (docs/design.md): hip below this height, or torso pitch beyond this angle.
 FALL_HIP_HEIGHT = 0.25  # m
 FALL_PITCH = 1.0  # rad
 # Fall causes, as stored in rollout summaries. (Only the soles collide with the floor, so a knee or

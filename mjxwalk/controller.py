@@ -3,7 +3,7 @@
 `controller_step(params, state, sensors) -> (state, torque)` is the one implementation used by the
 MJX rollouts, the sweeps and the hardware loop. The trajectory generator is static: "dmp" (the
 learned rhythmic DMPs, the paper's controller) or "pattern" (the analytic phase pattern of
-DESIGN.md that walks the robot to make the demonstration the DMPs learn from).
+docs/design.md that walks the robot to make the demonstration the DMPs learn from).
 """
 
 import jax
@@ -39,7 +39,7 @@ class PatternParams:
 
 
 def default_pattern() -> PatternParams:
-  """The hip/knee pattern of DESIGN.md, found to walk with alpha = 0.8."""
+  """The hip/knee pattern of docs/design.md, found to walk with alpha = 0.8."""
   f = lambda x: jnp.asarray(x, float)
   return PatternParams(A=f(0.31), h0=f(0.16), c=f(-0.5), Ak=f(0.36), k0=f(0.12), ck=f(1.22), w=f(0.45))
 
@@ -82,7 +82,7 @@ class ControllerState:
 
 
 def default_gains():
-  """(kp, kd, tau_max) of DESIGN.md, joint order, joint side (the knee motor's gear included)."""
+  """(kp, kd, tau_max) of docs/design.md, joint order, joint side (the knee motor's gear included)."""
   kp = jnp.array([17.0, 19.0, 17.0, 19.0], float)
   kd = jnp.array([0.29, 0.81, 0.29, 0.81], float)
   tau_max = jnp.array([4.0, 4.0, 4.0, 4.0], float)

@@ -18,7 +18,7 @@ from mjxwalk import biped, physics
 from mjxwalk._pytree import pytree_dataclass
 from mjxwalk.controller import ControllerParams, ControllerState, Sensors, controller_step
 
-NO_STRIKE_LIMIT = 2.0  # s without a heel strike counts as a fall (DESIGN.md)
+NO_STRIKE_LIMIT = 2.0  # s without a heel strike counts as a fall (docs/design.md)
 DIVERGED_SPEED = 1e3  # |qvel| beyond this is blown-up physics
 # The steady gait's band at a heel strike, per component of strike_state: positions (m, rad),
 # velocities (m/s, rad/s), phi_ref (rad). The unperturbed gait repeats within about half of it

@@ -166,8 +166,8 @@ def test_console_script_ends_with_mains_code_and_all_its_output(tmp_path, capsys
   """`mjxwalk` (cli.run) ends the process by os._exit after main(): what main printed into a pipe
   (block-buffered) and wrote to files all arrives, and the exit code is main's, 0 or an error's 2."""
   root = pathlib.Path(__file__).resolve().parents[1]
-  ref = root / "figures" / "fidelity_cpu"
-  args = ["compare", str(ref / "default"), str(ref / "fast"), "--json"]
+  ref = root / "tests" / "data"
+  args = ["compare", str(ref / "fidelity_default"), str(ref / "fidelity_fast"), "--json"]
   script = [sys.executable, "-c", "from mjxwalk.cli import run; run()"]
   env = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}  # the streams buffered, as by default
   ok = subprocess.run(script + args + [str(tmp_path / "script.json")], capture_output=True, text=True, cwd=root, env=env)

@@ -94,7 +94,7 @@ def test_many_iterations_keep_mjx_loop(states3):
 
 
 def test_only_sole_floor_contacts():
-  """DESIGN.md: only the soles collide, and only with the floor (the soles side by side, at the
+  """docs/design.md: only the soles collide, and only with the floor (the soles side by side, at the
   same height and x, would touch each other across the plane)."""
   m = biped.load_model()
   d = mujoco.MjData(m)

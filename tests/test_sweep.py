@@ -107,9 +107,9 @@ def test_gpu_levers_and_layout(full_run, tmp_path, monkeypatch):
   stream's kernel, the tail's, all kept) traces MJX's step once, batched inside its loop, so
   physics.forward runs in Python three times in the whole sweep."""
   from mjxwalk import physics
-  for name in ("quick", "fig3"):
-    with open(os.path.join(ROOT, "figures", name, "manifest.json")) as f:
-      assert sweep.spec_hash(spec.load(os.path.join(ROOT, "sweeps", f"{name}.toml"))) == json.load(f)["spec_hash"]
+  with open(os.path.join(ROOT, "tests", "data", "spec_hashes.json")) as f:  # the committed runs' identities
+    for name, h in json.load(f).items():
+      assert sweep.spec_hash(spec.load(os.path.join(ROOT, "sweeps", f"{name}.toml"))) == h
   loops = dict(solver_loop="scan", line_search="scan")
   sp = spec.load(TINY, dict(linalg="inline", matmul_precision="highest", settle_device="cpu", tail_chunk=4, **loops))
   assert sweep.spec_hash(sp) != sweep.spec_hash(spec.load(TINY))
@@ -120,7 +120,7 @@ def test_gpu_levers_and_layout(full_run, tmp_path, monkeypatch):
   case_sh, _, n_dev = programs.sharding(plain=True)
   assert n_dev == 1 and isinstance(case_sh, jax.sharding.SingleDeviceSharding)
   plain = programs.sharding
-  monkeypatch.setattr(sweep, "_sharding", lambda devs=None, plain_=None: plain(devs, True))
+  monkeypatch.setattr(programs, "sharding", lambda devs=None, plain_=None: plain(devs, True))
   calls = []
   forward = physics.forward
   monkeypatch.setattr(physics, "forward", lambda m, d, *a: calls.append(a) or forward(m, d, *a))

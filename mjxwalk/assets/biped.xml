@@ -3,7 +3,7 @@
 
   From the paper: each leg link 0.2 m; body 2.0 kg, thigh 0.64 kg, shank 0.05 kg (shank + sole);
   hips direct drive, knees through a 2.0 reduction; rounded soles, no ankles; foot switches; 1 kHz.
-  Assumed here (not in the paper), chosen so the DESIGN.md pattern walks in MuJoCo 3.17 at dt = 1 ms:
+  Assumed here (not in the paper), chosen so the docs/design.md pattern walks in MuJoCo 3.17 at dt = 1 ms:
     - planar root: slide x (forward), slide z (up), hinge y (torso pitch); the tether boom is not modelled
     - torso COM on the hip axis; torso inertia of a 0.10 x 0.06 x 0.20 m box of 2.0 kg
     - sole: a sphere of radius 0.04 m centred at the shank tip; only soles collide, with the floor only
@@ -67,7 +67,7 @@
   </worldbody>
 
   <contact>
-    <!-- only sole-floor pairs (DESIGN.md): the soles, 0.08 m apart across the plane, would
+    <!-- only sole-floor pairs (docs/design.md): the soles, 0.08 m apart across the plane, would
          otherwise form a pair whose rows MJX carries (inactive) at every step -->
     <exclude body1="lshank" body2="rshank"/>
   </contact>

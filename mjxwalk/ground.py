@@ -9,10 +9,11 @@ rubber-like sole on carpet 0.9, cork 0.7, a metal plate 0.4; the default floor 1
 (Fig. 8: "a see-saw whose centre is 7 mm high"): a 0.6 x 0.3 m plate, 3 mm thick, 1 kg, hinged
 about y at its top centre 7 mm above the floor; it tips until an end's underside reaches the
 floor (asin(4 mm / 0.3 m) = 0.76 deg). That end stop is a stiff joint limit rather than
-plate-floor contact (a light plate struck by a 3 kg robot sank through the floor contact in a
-first version), so the plate collides with the soles only, and its collision box may extend
-below the floor (4 cm deep, for a robust sphere-box contact) while its top is the plate's. The slope is gravity rotated in the sagittal plane (uphill > 0), so
-the floor stays at z = 0 and the fall test keeps its meaning.
+plate-floor contact (a light plate struck by a 3 kg robot sinks through a soft floor contact), so
+the plate collides with the soles only, and its collision box may extend below the floor (4 cm
+deep, for a robust sphere-box contact) while its top is the plate's. The slope is gravity rotated
+in the sagittal plane (uphill > 0), so the floor stays at z = 0 and the fall test keeps its
+meaning.
 
 For sweeps, friction and slope are model fields (`geom_friction`, `opt.gravity`): `randomised`
 gives a batch of mjx.Models differing only there, vmapped without recompiling.

@@ -23,10 +23,8 @@ MJX's calls.
 
 `step` is a plain function, as `mjx.step` is: the sweep's programs trace it inside their loops,
 already batched (a vmap in the loop's body), in one pass. Jitted on its own and called under
-vmap, its trace would be batched in a second pass: tracing MJX's step is seconds of Python
-(session 15, a 2-core VM: the sweep kernel's trace alone 2.4-3.2 s with a jitted step under a
-vmapped scan, 1.5-1.8 s in one pass; with its lowering, as a sweep exports it, 2.9 s against
-2.5 s).
+vmap, its trace would be batched in a second pass, and tracing MJX's step is seconds of Python
+(docs/performance.md has the measurements).
 
 MJX's private solver pieces are used as they are; mujoco-mjx is pinned (pyproject.toml), and
 tests/test_physics.py checks `step` against `mjx.step` and MuJoCo C.
@@ -71,9 +69,9 @@ UNROLLED = Loops()  # no loop left: the fastest program to run
 
 def resolve_linalg(linalg: str, platform: str = None) -> str:
   """A LINALG value for linalg, "auto" or one of LINALG (kept). "auto" is written out ("inline")
-  on a GPU, where it makes the kernel 1.6x faster (37.3 M against 23.4 M env-steps/s at 65,536
-  slots on an H200; README, Speed), MJX's own elsewhere (on the CPU the two run at the same
-  speed). platform: a JAX platform name, default JAX's default backend."""
+  on a GPU, where the kernel runs faster with it, MJX's own elsewhere (on the CPU the two run at
+  the same speed; docs/performance.md). platform: a JAX platform name, default JAX's default
+  backend."""
   if linalg != "auto":
     return linalg
   return "inline" if (platform or jax.default_backend()) == "gpu" else "mjx"
@@ -188,10 +186,9 @@ def _line_search_unrolled():
 def solve(m: mjx.Model, d: mjx.Data, linalg: str = "mjx", loops: Loops = UNROLLED) -> mjx.Data:
   """mjx_solver.solve with its iteration loop as opt.iterations masked turns, and each line
   search as opt.ls_iterations masked turns, each written out or kept as a loop as `loops` says
-  (Loops). The line search as MJX's scan: on one H100 the sweep's kernel compiled 2.1 s sooner and
-  ran 7 % slower (session 13); both loops kept, on one H200: 2.1 s sooner, 17 % slower, so a cold
-  Fig. 3 broke even (session 17). A masked turn of a case whose loop has ended keeps its context, as
-  the vmapped loops do."""
+  (Loops). A loop kept compiles sooner and runs slower than its turns written out (on a GPU, a
+  cold Fig. 3 breaks even: docs/performance.md). A masked turn of a case whose loop has ended
+  keeps its context, as the vmapped loops do."""
   check_loops(loops)
   iters = int(m.opt.iterations)
   # MJX's own above UNROLL_MAX, and at one iteration (no loop to unroll) unless its Newton step's

@@ -23,7 +23,7 @@ DIVERGED_SPEED = 1e3  # |qvel| beyond this is blown-up physics
 # The steady gait's band at a heel strike, per component of strike_state: positions (m, rad),
 # velocities (m/s, rad/s), phi_ref (rad). The unperturbed gait repeats within about half of it
 # from stride to stride (pitch rate, the noisiest, within 0.15 rad/s); a robot that is falling
-# is outside it by 1-10x at every strike (README, "Converged exit").
+# is outside it by 1-10x at every strike (docs/design.md, the protocol).
 BAND_QPOS, BAND_QVEL, BAND_PHASE = 0.02, 0.25, 0.1
 # A gait that a push shifted (a hard push with reset can leave the adapted frequency higher, and
 # the gait walks on a neighbouring cycle) converges too: a strike within BAND_WIDE bands of the
@@ -195,7 +195,7 @@ def tick(m, ix, p: ControllerParams, push: Push, carry, linalg: str = "mjx", loo
   """One step of a rollout: carry (ControllerState, Data, Summary) a control tick and a physics
   step on, the summary kept. Returns (carry, (torque, force)). The sweep's programs scan it with
   the batch inside (a vmap of tick in the loop's body), so that its trace is one pass; a vmap of
-  a scan traces the body, then batches that trace (1.5x the Python, session 15)."""
+  a scan traces the body, then batches that trace (half as much Python again)."""
   cs, d, sm = carry
   cs_new, d, tau, force = physics_tick(m, ix, p, cs, d, push, linalg, loops)
   return (cs_new, d, bookkeep(ix, sm, cs, cs_new, d)), (tau, force)

@@ -172,7 +172,7 @@ def _mean(rows, key):
 
 
 def findings(rows) -> dict:
-  """Numbers for the README: the paper's choice against the grid, per condition."""
+  """The study's findings: the best grid points and the paper's choice, per condition."""
   out = {}
   for cond in sorted({r["condition"] for r in rows}):
     rs = [r for r in rows if r["condition"] == cond]

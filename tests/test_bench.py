@@ -59,10 +59,10 @@ def test_run_emits_after_each_measurement(monkeypatch):
   import os
   import types
 
-  from mjxwalk import physics, sweep
+  from mjxwalk import physics
   monkeypatch.delenv("JAX_PLATFORMS", raising=False)
   lowered, advance = [], programs.advance
-  monkeypatch.setattr(sweep, "advance", types.SimpleNamespace(lower=lambda *a: lowered.append(a[-1]) or advance.lower(*a)))
+  monkeypatch.setattr(programs, "advance", types.SimpleNamespace(lower=lambda *a: lowered.append(a[-1]) or advance.lower(*a)))
   seen, loops = [], physics.Loops("scan", "scan")
   doc = bench.run([4], window_steps=20, windows=1, baseline_seconds=0.5, procs=1,
                   emit=lambda d: seen.append(json.loads(json.dumps(d, default=float))), loops=loops)

@@ -133,7 +133,7 @@ def test_backends_start_early_unless_distributed(tmp_path, capsys, monkeypatch):
   code, _ = run_cli(["sweep", str(tmp_path / "none.toml"), "--out", str(tmp_path / "out")], capsys)
   assert code == 2 and started == [1]
   monkeypatch.setattr(jax.distributed, "initialize", lambda *a, **k: started.append("initialize"))
-  monkeypatch.setattr(cli, "trace_folder", lambda: (_ for _ in ()).throw(KeyboardInterrupt))  # stop before the sweep
+  monkeypatch.setattr(cli.runtime, "trace_folder", lambda: (_ for _ in ()).throw(KeyboardInterrupt))  # stop before the sweep
   with pytest.raises(KeyboardInterrupt):
     cli.main(["sweep", "sweeps/tiny.toml", "--out", str(tmp_path / "out"), "--coordinator", "localhost:1234"])
   assert started == [1, "initialize"]

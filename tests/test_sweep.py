@@ -64,10 +64,10 @@ def test_same_config_twice_is_identical(full_run, tiny, tmp_path, monkeypatch):
 
 
 def test_queue_order_is_the_hardest_push_first():
-  cases = dict(force=np.array([1.0, -4.0, 2.0, 4.0, 2.0], np.float32),
+  table = dict(force=np.array([1.0, -4.0, 2.0, 4.0, 2.0], np.float32),
                duration=np.array([0.1, 0.1, 0.1, 0.1, 0.3], np.float32))
-  assert cases.queue_order(cases, [0, 1, 2, 3, 4]) == [4, 1, 3, 2, 0]  # N s: 0.6, 0.4, 0.4 (table order), 0.2, 0.1
-  assert cases.queue_order(cases, [4, 0, 2]) == [4, 2, 0] and cases.queue_order(cases, []) == []
+  assert cases.queue_order(table, [0, 1, 2, 3, 4]) == [4, 1, 3, 2, 0]  # N s: 0.6, 0.4, 0.4 (table order), 0.2, 0.1
+  assert cases.queue_order(table, [4, 0, 2]) == [4, 2, 0] and cases.queue_order(table, []) == []
 
 
 def test_tail_on_fewer_slots_is_identical(full_run, tmp_path):
@@ -199,9 +199,9 @@ def test_trace_folder_keys_and_repairs(tmp_path):
   """aot.trace: the same function, static arguments and shapes load the program written before
   (the same numbers as jit); another static value or shape gets a program of its own; a file
   that cannot be read is traced anew and replaced."""
-  f = jax.jit(lambda x, n, scale=1.0: jnp.cumsum(x * scale)[-n:], static_argnums=1, static_argnames="scale")
+  f = jax.jit(lambda x, n, scale=1.0: jnp.cumsum(x * scale)[-n:], static_argnames=("n", "scale"))
   x = jnp.arange(6.0)
-  run = lambda x, n, scale: aot.trace(f, (x,), {1: n, "scale": scale}, str(tmp_path))
+  run = lambda x, n, scale: aot.trace(f, (x,), {"n": n, "scale": scale}, str(tmp_path))
   first = run(x, 2, 3.0)
   np.testing.assert_array_equal(first.compile()(x), f(x, 2, scale=3.0))
   aot._MEMO.clear()

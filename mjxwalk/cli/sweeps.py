@@ -7,7 +7,7 @@ import time
 from mjxwalk import files
 from mjxwalk.cases import case_table
 from mjxwalk.cli.args import value_range
-from mjxwalk.cli.runtime import trace_folder
+import mjxwalk.cli.runtime as runtime
 
 
 def cmd_sweep(a):
@@ -24,7 +24,7 @@ def cmd_sweep(a):
   share = f" (share {a.process_id} of {a.num_processes})" if a.num_processes > 1 else ""
   print(f"mjxwalk sweep {sp.name}: {case_table(sp)['force'].size} cases{share} on {sweep.device_name()} -> {a.out}")
   man = sweep.run(sp, a.out, resume=a.resume, weights=a.weights, progress=not a.quiet,
-                  process=(a.process_id, a.num_processes), traces=trace_folder())
+                  process=(a.process_id, a.num_processes), traces=runtime.trace_folder())
   if man["status"] == "share_done":
     print(f"process {a.process_id}: its {man['share']} cases are in {a.out}/chunks; process 0 writes the results")
     return 0

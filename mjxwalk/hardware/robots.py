@@ -90,7 +90,7 @@ class UdpRobot:
 
   def _recv(self, timeout: float):
     """Polls (spins) for a valid packet until the deadline: a core kept busy answers in
-    microseconds, while one woken from a blocking wait costs ~150 us (see the README)."""
+    microseconds, while one woken from a blocking wait costs ~150 us (docs/hardware.md)."""
     deadline = time.perf_counter() + timeout
     while True:
       try:

@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# Regenerates every figure folder that a CPU can make (figures/README.md lists them and the GPU
+# ones). Usage: bash scripts/cpu_figures.sh [NAME ...]   (default: all; about 45 minutes on 2 cores)
+# Names: quick walk response ground_courses ground_sweep hw study bench
+set -euo pipefail
+cd "$(dirname "$0")/.."
+tmp=$(mktemp -d)
+sweep_folder() {  # DIR: keep results.csv gzipped, drop the part files
+  gzip -f "$1/results.csv"
+  rm -rf "$1/chunks"
+}
+quick() {
+  rm -rf figures/quick
+  mjxwalk sweep sweeps/quick.toml --out figures/quick --quiet
+  mjxwalk figure fig3 figures/quick && mjxwalk figure map figures/quick
+  sweep_folder figures/quick
+}
+walk() {
+  rm -rf figures/walk && mkdir -p figures/walk
+  mjxwalk walk --seconds 30 --out figures/walk/reset --json figures/walk/reset.json --gif figures/walk/walk.gif
+  mjxwalk walk --seconds 30 --no-reset --out figures/walk/no_reset --json figures/walk/no_reset.json
+  mjxwalk walk --seconds 30 --reset-off-at 10 --out figures/walk/reset_off_10s --json figures/walk/reset_off_10s.json
+}
+response() {
+  rm -rf figures/response
+  mjxwalk response --force 12 --phase 1.5 --out figures/response/forward_12N.png
+  mjxwalk response --force -6 --phase 2.5 --out figures/response/backward_6N.png
+}
+ground_courses() {
+  for g in seesaw patches; do
+    rm -rf "figures/$g"
+    mjxwalk walk --ground "$g" --both --seconds 20 --out "figures/$g" --json "figures/$g/walk.json"
+  done
+}
+ground_sweep() {
+  rm -rf figures/ground
+  mjxwalk ground-sweep --samples 64 --seconds 12 --out figures/ground
+}
+hw() {
+  rm -rf figures/hw && mkdir -p figures/hw
+  mjxwalk hw --backend idle --seconds 20 --json figures/hw/idle_20s.json
+  mjxwalk hw --backend mujoco --seconds 20 --json figures/hw/mujoco_20s.json --log "$tmp/hw.npz"
+  mjxwalk figure hwlog "$tmp/hw.npz" --out figures/hw/mujoco_20s.png
+  mjxwalk robot-sim --port 47011 --seconds 25 & sim=$!
+  sleep 2
+  mjxwalk hw --backend udp --port 47011 --seconds 20 --json figures/hw/udp_20s.json
+  wait "$sim" || true
+}
+study() {
+  for s in k0_alpha_quick k0_quick_no_reset; do
+    dest=figures/study_${s#k0_}
+    [ "$s" = k0_alpha_quick ] && dest=figures/study_quick
+    [ "$s" = k0_quick_no_reset ] && dest=figures/study_quick_no_reset
+    mjxwalk study "sweeps/$s.toml" --out "$tmp/$s" --quiet
+    rm -rf "$dest" && mkdir -p "$dest"
+    cp "$tmp/$s"/study.csv "$tmp/$s"/study.json "$tmp/$s"/*.png "$tmp/$s"/*.pdf "$dest/"
+    cp "$tmp/$s/pushes/summary.json" "$dest/pushes_summary.json"
+    cp "$tmp/$s/pushes/tolerance.csv" "$dest/pushes_tolerance.csv"
+  done
+}
+bench() {
+  mjxwalk bench --batches 128,512 --json figures/bench/cpu_2core.json --plot figures/bench/cpu_2core.png
+}
+for job in "${@:-quick walk response ground_courses ground_sweep hw study bench}"; do
+  for j in $job; do echo "== $j"; ( time "$j" ) 2>&1 | tail -3; done
+done

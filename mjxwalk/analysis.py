@@ -51,15 +51,27 @@ def tolerance_table(sp, table):
         sign = 1.0 if dname == "forward" else -1.0
         for pi, ph in enumerate(sp.phases):
           want = ((g * n_d + k) * n_dir + di) * n_p + pi
-          sel = order[np.searchsorted(sorted_key, want, "left"):np.searchsorted(sorted_key, want, "right")]
+          sel = order[np.searchsorted(sorted_key, want, "left") : np.searchsorted(sorted_key, want, "right")]
           st = table["status"][sel]
           mags = np.abs(table["force"][sel])
           run = (st != Status.UNVISITED) & (st != Status.NO_GAIT)
           tol = np.where(run, (st == Status.TOLERATED).astype(float), np.nan)
           mono, mx = tolerance(mags, tol)
           state = "ok" if run.any() else ("no_gait" if (st == Status.NO_GAIT).any() else "unvisited")
-          rows.append(dict(gait=g, condition=cond, params=vals, duration_s=dur, direction=dname, phase_rad=ph,
-                           visited=state == "ok", state=state, monotone_N=sign * mono, max_tolerated_N=sign * mx))
+          rows.append(
+            dict(
+              gait=g,
+              condition=cond,
+              params=vals,
+              duration_s=dur,
+              direction=dname,
+              phase_rad=ph,
+              visited=state == "ok",
+              state=state,
+              monotone_N=sign * mono,
+              max_tolerated_N=sign * mx,
+            )
+          )
   return rows
 
 
@@ -70,14 +82,26 @@ def summarize(sp, rows):
   for g, dur, dname in keys:
     sel = [r for r in rows if (r["gait"], r["duration_s"], r["direction"]) == (g, dur, dname) and r["visited"]]
     cond, vals = sp.gaits()[g]
-    entry = dict(gait=g, condition=cond, params=vals, duration_s=dur, direction=dname, phases_visited=len(sel),
-                 phases_total=len(sp.phases))
+    entry = dict(
+      gait=g,
+      condition=cond,
+      params=vals,
+      duration_s=dur,
+      direction=dname,
+      phases_visited=len(sel),
+      phases_total=len(sp.phases),
+    )
     if sel:
       v = np.array([r["monotone_N"] for r in sel])
       ph = np.array([r["phase_rad"] for r in sel])
       mag = np.abs(v)
-      entry.update(mean_tolerated_N=float(v.mean()), max_N=float(v[mag.argmax()]), max_at_rad=float(ph[mag.argmax()]),
-                   min_N=float(v[mag.argmin()]), min_at_rad=float(ph[mag.argmin()]))
+      entry.update(
+        mean_tolerated_N=float(v.mean()),
+        max_N=float(v[mag.argmax()]),
+        max_at_rad=float(ph[mag.argmax()]),
+        min_N=float(v[mag.argmin()]),
+        min_at_rad=float(ph[mag.argmin()]),
+      )
     else:
       entry.update(mean_tolerated_N=None)
     out.append(entry)
@@ -88,16 +112,25 @@ def write_summary(out_dir, sp, table, manifest):
   """Writes summary.json, summary.md and tolerance.csv into the results folder."""
   rows = tolerance_table(sp, table)
   groups = summarize(sp, rows)
-  doc = dict(name=sp.name, cases=manifest["cases"], cases_run=manifest.get("cases_run"),
-             wall_s=manifest["timings"]["total_s"], device=manifest["device"], paper=PAPER, groups=groups)
+  doc = dict(
+    name=sp.name,
+    cases=manifest["cases"],
+    cases_run=manifest.get("cases_run"),
+    wall_s=manifest["timings"]["total_s"],
+    device=manifest["device"],
+    paper=PAPER,
+    groups=groups,
+  )
   doc.update(headline(groups, sp.conditions, sp.durations))
   files.write_json(os.path.join(out_dir, "summary.json"), doc)
   files.write_text(os.path.join(out_dir, "summary.md"), summary_markdown(doc))
   lines = ["condition,params,duration_s,direction,phase_rad,state,monotone_N,max_tolerated_N"]
   for r in rows:
     params = ";".join(f"{k}={v:g}" for k, v in sorted(r["params"].items()))
-    lines.append(f"{r['condition']},{params},{r['duration_s']:.4f},{r['direction']},{r['phase_rad']:.4f},"
-                 f"{r['state']},{r['monotone_N']:.4f},{r['max_tolerated_N']:.4f}")
+    lines.append(
+      f"{r['condition']},{params},{r['duration_s']:.4f},{r['direction']},{r['phase_rad']:.4f},"
+      f"{r['state']},{r['monotone_N']:.4f},{r['max_tolerated_N']:.4f}"
+    )
   files.write_text(os.path.join(out_dir, "tolerance.csv"), "\n".join(lines) + "\n")
   return doc
 
@@ -110,10 +143,14 @@ def headline(groups, conditions, durations):
   for cond in conditions:
     doc[cond] = {}
     for e in groups:
-      if e["condition"] == cond and e["gait"] == min(x["gait"] for x in groups if x["condition"] == cond) \
-         and e["duration_s"] == dur:
-        doc[cond][e["direction"]] = {k: e.get(k) for k in ("mean_tolerated_N", "max_N", "max_at_rad", "min_N",
-                                                            "min_at_rad", "phases_visited")}
+      if (
+        e["condition"] == cond
+        and e["gait"] == min(x["gait"] for x in groups if x["condition"] == cond)
+        and e["duration_s"] == dur
+      ):
+        doc[cond][e["direction"]] = {
+          k: e.get(k) for k in ("mean_tolerated_N", "max_N", "max_at_rad", "min_N", "min_at_rad", "phases_visited")
+        }
   return doc
 
 
@@ -121,10 +158,15 @@ def summary_markdown(doc):
   """The headline table, ours beside the paper's."""
   durs = sorted({e["duration_s"] for e in doc.get("groups", [])})
   more = f" (of {len(durs)} durations swept; every one is in summary.json and tolerance.csv)" if len(durs) > 1 else ""
-  lines = [f"## {doc['name']}: mean tolerated force over visited phases, pushes of {doc['headline_duration_s']:g} s{more}",
-           "", f"{doc['cases']} cases ({doc['cases_run']} run) in {doc['wall_s']:.1f} s on {doc['device']}", "",
-           "| condition | direction | mjxwalk mean [N] | paper mean [N] | max [N] @ phase | min [N] @ phase | phases visited |",
-           "| --- | --- | --- | --- | --- | --- | --- |"]
+  lines = [
+    f"## {doc['name']}: mean tolerated force over visited phases, pushes of {doc['headline_duration_s']:g} s{more}",
+    "",
+    f"{doc['cases']} cases ({doc['cases_run']} run) in {doc['wall_s']:.1f} s on {doc['device']}",
+    "",
+    "| condition | direction | mjxwalk mean [N] | paper mean [N] | max [N] @ phase | min [N] @ phase "
+    "| phases visited |",
+    "| --- | --- | --- | --- | --- | --- | --- |",
+  ]
   for cond in ("reset", "no_reset"):
     for dname in ("forward", "backward"):
       e = doc.get(cond, {}).get(dname)
@@ -134,13 +176,17 @@ def summary_markdown(doc):
       if e["mean_tolerated_N"] is None:
         lines.append(f"| {cond} | {dname} | no visited phase | {ref:+.2f} | | | 0 |")
         continue
-      lines.append(f"| {cond} | {dname} | {e['mean_tolerated_N']:+.2f} | {ref:+.2f} | {e['max_N']:+.1f} @ "
-                   f"{e['max_at_rad']:.1f} | {e['min_N']:+.1f} @ {e['min_at_rad']:.1f} | {e['phases_visited']} |")
+      lines.append(
+        f"| {cond} | {dname} | {e['mean_tolerated_N']:+.2f} | {ref:+.2f} | {e['max_N']:+.1f} @ "
+        f"{e['max_at_rad']:.1f} | {e['min_N']:+.1f} @ {e['min_at_rad']:.1f} | {e['phases_visited']} |"
+      )
   for dname in ("forward", "backward"):
     a, b = doc.get("reset", {}).get(dname), doc.get("no_reset", {}).get(dname)
     if a and b and a["mean_tolerated_N"] and b["mean_tolerated_N"]:
-      lines.append(f"\nratio with / without reset, {dname}: {a['mean_tolerated_N'] / b['mean_tolerated_N']:.2f} "
-                   f"(paper {PAPER['reset'][dname] / PAPER['no_reset'][dname]:.2f})")
+      lines.append(
+        f"\nratio with / without reset, {dname}: {a['mean_tolerated_N'] / b['mean_tolerated_N']:.2f} "
+        f"(paper {PAPER['reset'][dname] / PAPER['no_reset'][dname]:.2f})"
+      )
   lines.append(f"\npaper extremes: {paper.EXTREMES}")
   return "\n".join(lines) + "\n"
 
@@ -232,14 +278,23 @@ def compare(res_a, res_b, tol_a, tol_b, rounding=()) -> dict:
       _same_grid(res_a, res_r)
       both = ran(res_a) & ran(res_r)
       differ_r = both & (res_a["status"] != res_r["status"])
-      floor.append(dict(cases_run_in_both=int(both.sum()), cases_differing=int(differ_r.sum()),
-                        same_outcome=float(1 - differ_r.sum() / both.sum()) if both.any() else None))
+      floor.append(
+        dict(
+          cases_run_in_both=int(both.sum()),
+          cases_differing=int(differ_r.sum()),
+          same_outcome=float(1 - differ_r.sum() / both.sum()) if both.any() else None,
+        )
+      )
       sensitive |= differ_r
     keep = run & ~sensitive
-    robust = dict(rounding_floor=floor, rounding_sensitive=int((run & sensitive).sum()),
-                  cases_robust=int(keep.sum()), cases_differing_robust=int((keep & ~same).sum()),
-                  same_outcome_robust=float(same[keep].mean()) if keep.any() else None,
-                  differing_robust=[int(i) for i in np.flatnonzero(keep & ~same)[:20]])
+    robust = dict(
+      rounding_floor=floor,
+      rounding_sensitive=int((run & sensitive).sum()),
+      cases_robust=int(keep.sum()),
+      cases_differing_robust=int((keep & ~same).sum()),
+      same_outcome_robust=float(same[keep].mean()) if keep.any() else None,
+      differing_robust=[int(i) for i in np.flatnonzero(keep & ~same)[:20]],
+    )
   groups = {}
   for cond in sorted(set(res_a["condition"])):
     for dname in sorted(set(res_a["direction"])):
@@ -272,16 +327,35 @@ def compare(res_a, res_b, tol_a, tol_b, rounding=()) -> dict:
   outside = []
   for m in (0, 1, 2):
     out = run & ((mag < lo - m * case_step - 1e-6) | (mag > hi + m * case_step + 1e-6))
-    outside.append(dict(margin_steps=m, cases=int(out.sum()), cases_differing=int((out & ~same).sum()),
-                        same_outcome=float(same[out].mean()) if out.any() else None))
+    outside.append(
+      dict(
+        margin_steps=m,
+        cases=int(out.sum()),
+        cases_differing=int((out & ~same).sum()),
+        same_outcome=float(same[out].mean()) if out.any() else None,
+      )
+    )
   width = (hi - lo)[run]
   width = width[np.isfinite(width)]
-  band = dict(cases_inside=int((run & (mag >= lo - 1e-6) & (mag <= hi + 1e-6)).sum()), outside=outside,
-              width_median_N=float(np.median(width)) if width.size else None,
-              width_max_N=float(width.max()) if width.size else None)
+  band = dict(
+    cases_inside=int((run & (mag >= lo - 1e-6) & (mag <= hi + 1e-6)).sum()),
+    outside=outside,
+    width_median_N=float(np.median(width)) if width.size else None,
+    width_max_N=float(width.max()) if width.size else None,
+  )
   differ = np.flatnonzero(run & ~same)
-  return dict(cases=n, cases_run_in_both=int(run.sum()), same_outcome=float(same[run].mean()) if run.any() else None,
-              cases_differing=int(differ.size), first_differing=[int(i) for i in differ[:20]], groups=groups,
-              force_step_N=step, curves=int(gaps.size), curves_within_one_step=int(within),
-              curve_max_gap_N=float(gaps.max()) if gaps.size else None,
-              curve_mean_gap_N=float(gaps.mean()) if gaps.size else None, boundary_band=band, **robust)
+  return dict(
+    cases=n,
+    cases_run_in_both=int(run.sum()),
+    same_outcome=float(same[run].mean()) if run.any() else None,
+    cases_differing=int(differ.size),
+    first_differing=[int(i) for i in differ[:20]],
+    groups=groups,
+    force_step_N=step,
+    curves=int(gaps.size),
+    curves_within_one_step=int(within),
+    curve_max_gap_N=float(gaps.max()) if gaps.size else None,
+    curve_mean_gap_N=float(gaps.mean()) if gaps.size else None,
+    boundary_band=band,
+    **robust,
+  )

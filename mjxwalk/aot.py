@@ -44,8 +44,9 @@ class Program:
 def _source_hash():
   here = os.path.dirname(os.path.abspath(__file__))
   h = hashlib.sha256()
-  for f in sorted(glob.glob(os.path.join(here, "**", "*.py"), recursive=True)
-                  + glob.glob(os.path.join(here, "assets", "*"))):
+  for f in sorted(
+    glob.glob(os.path.join(here, "**", "*.py"), recursive=True) + glob.glob(os.path.join(here, "assets", "*"))
+  ):
     h.update(os.path.relpath(f, here).encode())
     with open(f, "rb") as fh:
       h.update(fh.read())
@@ -55,14 +56,21 @@ def _source_hash():
 def _versions():
   import jaxlib
   import mujoco
+
   return (jax.__version__, jaxlib.__version__, mujoco.__version__)
 
 
 def key(fn, static: dict, in_tree, leaves) -> str:
   """The artifact's name: a hash of everything the trace of fn depends on."""
   h = hashlib.sha256()
-  for part in (fn.__module__, fn.__qualname__, repr(sorted(static.items())), _versions(), _source_hash(),
-               repr((jax.config.jax_enable_x64, jax.config.jax_default_matmul_precision))):
+  for part in (
+    fn.__module__,
+    fn.__qualname__,
+    repr(sorted(static.items())),
+    _versions(),
+    _source_hash(),
+    repr((jax.config.jax_enable_x64, jax.config.jax_default_matmul_precision)),
+  ):
     h.update(repr(part).encode())
   h.update(repr(_tree_signature(in_tree)).encode())
   devices = {d for a in leaves for d in a.sharding.device_set}
@@ -113,7 +121,7 @@ def bind(fn, args: tuple, static: dict):
     else:
       pos.append(next(dyn))
       left -= 1
-  placed = set(names[:len(pos)])
+  placed = set(names[: len(pos)])
   return pos, {k: v for k, v in static.items() if k not in placed}
 
 
@@ -146,7 +154,9 @@ def trace(fn, args: tuple, static: dict, folder: str = None) -> Program:
       return leaves_out
 
     shardings = tuple(a.sharding for a in leaves)  # laid out as the caller's (sharded over cases, or one device)
-    platform = next(iter(devices)).platform  # the default backend's own (its lowering name: "cuda" for "gpu"), or the CPU's
+    platform = next(
+      iter(devices)
+    ).platform  # the default backend's own (its lowering name: "cuda" for "gpu"), or the CPU's
     platforms = None if platform == jax.default_backend() else [platform]
     try:
       exp = jax.export.export(jax.jit(flat, in_shardings=shardings), platforms=platforms)(*leaves)
@@ -173,8 +183,11 @@ def trace(fn, args: tuple, static: dict, folder: str = None) -> Program:
 
 def _jit_program(fn, args, kw):
   traced = fn.trace(*args, **kw)
-  return Program(traced.out_info, functools.cache(lambda options=(): laid_out(traced.lower().compile(dict(options) or None))),
-                 hit=None)
+  return Program(
+    traced.out_info,
+    functools.cache(lambda options=(): laid_out(traced.lower().compile(dict(options) or None))),
+    hit=None,
+  )
 
 
 def laid_out(compiled):
@@ -184,8 +197,12 @@ def laid_out(compiled):
 
   def call(*a):
     leaves, tree = jax.tree.flatten(a)
-    return compiled(*jax.tree.unflatten(tree, [x if w is None or x.sharding == w else jax.device_put(x, w)
-                                               for x, w in zip(leaves, want, strict=True)]))
+    return compiled(
+      *jax.tree.unflatten(
+        tree, [x if w is None or x.sharding == w else jax.device_put(x, w) for x, w in zip(leaves, want, strict=True)]
+      )
+    )
+
   return call
 
 

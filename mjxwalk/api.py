@@ -70,12 +70,18 @@ def load_results(folder) -> Results:
     summary = json.load(f)
   with open(os.path.join(folder, "manifest.json")) as f:
     manifest = json.load(f)
-  return Results(folder=folder, cases=store.read_results_csv(path), tolerance=analysis.read_tolerance(folder),
-                 summary=summary, manifest=manifest)
+  return Results(
+    folder=folder,
+    cases=store.read_results_csv(path),
+    tolerance=analysis.read_tolerance(folder),
+    summary=summary,
+    manifest=manifest,
+  )
 
 
-def run_sweep(config, out, *, preset: str = None, protocol: dict = None, resume: bool = False, weights=None,
-              progress: bool = True) -> Results:
+def run_sweep(
+  config, out, *, preset: str = None, protocol: dict = None, resume: bool = False, weights=None, progress: bool = True
+) -> Results:
   """Runs a sweep into folder `out` (as `mjxwalk sweep`) and returns its Results. protocol:
   [protocol] settings that replace the config's; resume: continue an interrupted sweep in out."""
   sp = _spec(config, preset, protocol)
@@ -85,8 +91,9 @@ def run_sweep(config, out, *, preset: str = None, protocol: dict = None, resume:
   return load_results(out)
 
 
-def run_study(config, out, *, preset: str = None, protocol: dict = None, resume: bool = False, weights=None,
-              progress: bool = True) -> list:
+def run_study(
+  config, out, *, preset: str = None, protocol: dict = None, resume: bool = False, weights=None, progress: bool = True
+) -> list:
   """Runs a parameter study into `out` (as `mjxwalk study`); returns study.csv's rows (dicts)."""
   sp = _spec(config, preset, protocol)
   if not sp.params:

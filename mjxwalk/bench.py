@@ -31,8 +31,9 @@ def kernel_setup(opts: dict = None, settle_s: float = 3.0, model=None):
   p = gait.default_params()
   cs, qpos, qvel = gait.start(m, p)
   mx, dx = rollout.put(m, qpos, qvel)
-  ok, snap_cs, snap_d, visited, ref, _ = gait.settle(mx, ix, p, cs, dx, jnp.array([1.5]),
-                                                 int(settle_s / m.opt.timestep), 1300)
+  ok, snap_cs, snap_d, visited, ref, _ = gait.settle(
+    mx, ix, p, cs, dx, jnp.array([1.5]), int(settle_s / m.opt.timestep), 1300
+  )
   if not (bool(ok) and bool(visited[0])):
     raise RuntimeError("the benchmark gait did not settle")
   add = lambda t: jax.tree.map(lambda a: a[None], t)
@@ -50,14 +51,31 @@ def kernel_inputs(setup, batch: int):
   zeros = np.zeros(batch, np.int32)
   empty = programs.empty_slots(snaps, batch, put)
   forces = np.linspace(-10.0, 30.0, batch).astype(np.float32)  # every slot its own push
-  slots = programs.refill(snaps, empty, put(np.ones(batch, bool)), put(np.arange(batch, dtype=np.int32)),
-                       put(zeros), put(zeros), put(forces), put(np.full(batch, 0.1, np.float32)), jnp.int32(2**30),
-                       jnp.int32(0))  # no case finishes: every window runs the whole batch
+  slots = programs.refill(
+    snaps,
+    empty,
+    put(np.ones(batch, bool)),
+    put(np.arange(batch, dtype=np.int32)),
+    put(zeros),
+    put(zeros),
+    put(forces),
+    put(np.full(batch, 0.1, np.float32)),
+    jnp.int32(2**30),
+    jnp.int32(0),
+  )  # no case finishes: every window runs the whole batch
   return mx, ix, gp, slots
 
 
-def measure_kernel(setup, batch: int, window_steps: int = 1000, windows: int = 3, unroll: int = 1,
-                   linalg: str = "mjx", kernel_opt_level="default", loops: physics.Loops = physics.UNROLLED):
+def measure_kernel(
+  setup,
+  batch: int,
+  window_steps: int = 1000,
+  windows: int = 3,
+  unroll: int = 1,
+  linalg: str = "mjx",
+  kernel_opt_level="default",
+  loops: physics.Loops = physics.UNROLLED,
+):
   """Env-steps/s of `programs.advance` over `windows` windows of a batch, after one compile window
   (unroll: physics steps per turn of the window's loop; linalg: physics.LINALG; kernel_opt_level:
   as a sweep's protocol.kernel_opt_level, programs.kernel_compiler_options; loops: physics.Loops, as
@@ -84,9 +102,16 @@ def measure_kernel(setup, batch: int, window_steps: int = 1000, windows: int = 3
   except Exception:
     pass
   fell = float(np.mean(np.asarray(slots.sm.fell)))
-  return dict(batch=batch, compile_and_first_window_s=first, window_median_s=med,
-              compile_s=max(first - med, 0.0), env_steps_per_s=batch * window_steps / med,
-              peak_bytes=peak, peak_bytes_per_case=(peak / batch) if peak else None, fraction_fallen=fell)
+  return dict(
+    batch=batch,
+    compile_and_first_window_s=first,
+    window_median_s=med,
+    compile_s=max(first - med, 0.0),
+    env_steps_per_s=batch * window_steps / med,
+    peak_bytes=peak,
+    peak_bytes_per_case=(peak / batch) if peak else None,
+    fraction_fallen=fell,
+  )
 
 
 # ----------------------------------------------------------------------------- the baseline
@@ -103,12 +128,24 @@ class NumpyController:
     g = lambda a: np.asarray(a, np.float64)
     c, d = p.cpg, p.dmp
     self.K0, self.anneal, self.alpha, self.reset = float(c.K0), float(c.anneal), float(c.alpha), float(c.reset)
-    self.kappa, self.kref, self.mu, self.r0, self.min_air = float(c.kappa), float(c.kappa_ref), float(c.mu), g(c.r0), float(c.min_air)
+    self.kappa, self.kref, self.mu, self.r0, self.min_air = (
+      float(c.kappa),
+      float(c.kappa_ref),
+      float(c.mu),
+      g(c.r0),
+      float(c.min_air),
+    )
     self.C, self.w, self.c, self.h, self.ym = g(c.C), g(d.w), g(d.c), g(d.h), g(d.y_m)
     self.az, self.bz = float(d.alpha_z), float(d.beta_z)
     self.kp, self.kd, self.tmax, self.dt = g(p.kp), g(p.kd), g(p.tau_max), float(p.dt)
     s = cs.cpg
-    self.phi_ref, self.om_hat, self.phi, self.om, self.r = float(s.phi_ref), float(s.omega_hat), g(s.phi), g(s.omega), g(s.r)
+    self.phi_ref, self.om_hat, self.phi, self.om, self.r = (
+      float(s.phi_ref),
+      float(s.omega_hat),
+      g(s.phi),
+      g(s.omega),
+      g(s.r),
+    )
     self.n, self.t_strike, self.contact, self.t_off = 0, -np.inf, np.asarray(s.contact, bool), g(s.t_off)
     self.y, self.z = g(cs.dmp.y), g(cs.dmp.z)
     self.off = np.asarray(cpg_mod.LIMB_OFFSET, np.float64)
@@ -142,7 +179,9 @@ class NumpyController:
     else:
       self.phi_ref = np.mod(phi_ref_old + om_hat_old * self.dt, two_pi)
     diff = self.phi[None, :] - self.phi[:, None]
-    dphi = om_limb + self.kappa * np.sum(self.C * np.sin(diff), 1) + self.kref * np.sin(phi_ref_old + self.off - self.phi)
+    dphi = (
+      om_limb + self.kappa * np.sum(self.C * np.sin(diff), 1) + self.kref * np.sin(phi_ref_old + self.off - self.phi)
+    )
     self.r = self.r + self.dt * om_limb * self.mu * (self.r0 - self.r)
     self.phi = np.mod(self.phi + self.dt * dphi, two_pi)
     self.t_off = np.where(~contact & self.contact, t, self.t_off)
@@ -153,6 +192,7 @@ class NumpyController:
 def _baseline_worker(args):
   seconds, opts = args
   import mujoco
+
   m = biped.load_model(**opts)
   ix = biped.Index.of(m)
   p = gait.default_params()
@@ -187,9 +227,12 @@ def measure_baseline(procs: int = None, seconds: float = 10.0, opts: dict = None
       del os.environ["JAX_PLATFORMS"]
     else:
       os.environ["JAX_PLATFORMS"] = saved
-  return dict(procs=procs, steps_per_s=float(sum(s / w for s, w, _ in out)),
-              per_proc_steps_per_s=float(np.median([s / w for s, w, _ in out])),
-              walked_m=float(np.median([x for _, _, x in out])))
+  return dict(
+    procs=procs,
+    steps_per_s=float(sum(s / w for s, w, _ in out)),
+    per_proc_steps_per_s=float(np.median([s / w for s, w, _ in out])),
+    walked_m=float(np.median([x for _, _, x in out])),
+  )
 
 
 def parse_variant(text: str) -> dict:
@@ -203,8 +246,9 @@ def parse_variant(text: str) -> dict:
     key, sep, val = item.partition("=")
     key = key.strip()
     if not sep or key not in ("iterations", "ls_iterations", "solver", "eulerdamp"):
-      raise ValueError(f"variant item {item!r}: expected NAME=VALUE with NAME one of iterations, "
-                       f"ls_iterations, solver, eulerdamp")
+      raise ValueError(
+        f"variant item {item!r}: expected NAME=VALUE with NAME one of iterations, ls_iterations, solver, eulerdamp"
+      )
     if key == "solver":
       if val not in biped.SOLVERS:
         raise ValueError(f"variant solver={val!r} is not allowed; allowed: {', '.join(biped.SOLVERS)}")
@@ -225,13 +269,29 @@ def variant_name(opts: dict) -> str:
 
 
 def _print_row(r, label=""):
-  print(f"  {label}batch {r['batch']:>8d}: {r['env_steps_per_s'] / 1e6:8.2f} M env-steps/s  (window "
-        f"{r['window_median_s'] * 1e3:.0f} ms, compile {r['compile_s']:.1f} s"
-        + (f", {r['peak_bytes_per_case'] / 1024:.1f} KiB/case" if r["peak_bytes_per_case"] else "") + ")", flush=True)
+  print(
+    f"  {label}batch {r['batch']:>8d}: {r['env_steps_per_s'] / 1e6:8.2f} M env-steps/s  (window "
+    f"{r['window_median_s'] * 1e3:.0f} ms, compile {r['compile_s']:.1f} s"
+    + (f", {r['peak_bytes_per_case'] / 1024:.1f} KiB/case" if r["peak_bytes_per_case"] else "")
+    + ")",
+    flush=True,
+  )
 
 
-def run(batches, window_steps=1000, windows=3, baseline_seconds=10.0, procs=None, opts=None, variants=(),
-        variant_batch=None, emit=None, linalg="auto", kernel_opt_level="auto", loops: physics.Loops = physics.UNROLLED):
+def run(
+  batches,
+  window_steps=1000,
+  windows=3,
+  baseline_seconds=10.0,
+  procs=None,
+  opts=None,
+  variants=(),
+  variant_batch=None,
+  emit=None,
+  linalg="auto",
+  kernel_opt_level="auto",
+  loops: physics.Loops = physics.UNROLLED,
+):
   """The whole benchmark: the baseline, the kernel at each batch size, the ratio; then each solver
   variant (load_model overrides) at variant_batch (default: the best batch). linalg: the kernel's,
   as a sweep's protocol.linalg ("auto": what a sweep on this platform runs); loops: its solver's
@@ -241,10 +301,22 @@ def run(batches, window_steps=1000, windows=3, baseline_seconds=10.0, procs=None
   opts = opts or {}
   linalg = physics.resolve_linalg(linalg)
   physics.check_loops(loops)
-  doc = dict(device=sweep.device_name(), solver=variant_name(opts), linalg=linalg, loops=physics.Loops(*loops)._asdict(),
-             kernel_compiler_options=dict(programs.kernel_compiler_options(kernel_opt_level)), window_steps=window_steps, rows=[],
-             best_env_steps_per_s=None, best_batch=None, variants=[], baseline=None, baseline_steps_per_s=None,
-             ratio=None, versions=sweep.versions())
+  doc = dict(
+    device=sweep.device_name(),
+    solver=variant_name(opts),
+    linalg=linalg,
+    loops=physics.Loops(*loops)._asdict(),
+    kernel_compiler_options=dict(programs.kernel_compiler_options(kernel_opt_level)),
+    window_steps=window_steps,
+    rows=[],
+    best_env_steps_per_s=None,
+    best_batch=None,
+    variants=[],
+    baseline=None,
+    baseline_steps_per_s=None,
+    ratio=None,
+    versions=sweep.versions(),
+  )
 
   def publish():
     good = [r for r in doc["rows"] if "env_steps_per_s" in r]
@@ -260,14 +332,18 @@ def run(batches, window_steps=1000, windows=3, baseline_seconds=10.0, procs=None
   if baseline_seconds > 0:
     base = measure_baseline(procs, baseline_seconds)
     doc.update(baseline=base, baseline_steps_per_s=base["steps_per_s"])
-    print(f"  baseline: MuJoCo C (default solver) + numpy controller, {base['procs']} processes: "
-          f"{base['steps_per_s'] / 1e6:.3f} M steps/s ({base['per_proc_steps_per_s'] / 1e3:.1f} k/s each)", flush=True)
+    print(
+      f"  baseline: MuJoCo C (default solver) + numpy controller, {base['procs']} processes: "
+      f"{base['steps_per_s'] / 1e6:.3f} M steps/s ({base['per_proc_steps_per_s'] / 1e3:.1f} k/s each)",
+      flush=True,
+    )
     publish()
   setup = kernel_setup(opts)
   for b in batches:
     try:
-      doc["rows"].append(measure_kernel(setup, b, window_steps, windows, linalg=linalg, kernel_opt_level=kernel_opt_level,
-                                        loops=loops))
+      doc["rows"].append(
+        measure_kernel(setup, b, window_steps, windows, linalg=linalg, kernel_opt_level=kernel_opt_level, loops=loops)
+      )
     except Exception as e:  # out of memory at the largest sizes: record and stop
       doc["rows"].append(dict(batch=b, error=f"{type(e).__name__}: {str(e)[:200]}"))
       print(f"  batch {b:>8d}: {doc['rows'][-1]['error']}", flush=True)
@@ -277,8 +353,9 @@ def run(batches, window_steps=1000, windows=3, baseline_seconds=10.0, procs=None
   for v in variants:
     batch = variant_batch or doc["best_batch"]
     try:
-      row = measure_kernel(kernel_setup(v), batch, window_steps, windows, linalg=linalg,
-                           kernel_opt_level=kernel_opt_level, loops=loops)
+      row = measure_kernel(
+        kernel_setup(v), batch, window_steps, windows, linalg=linalg, kernel_opt_level=kernel_opt_level, loops=loops
+      )
     except Exception as e:
       row = dict(batch=batch, error=f"{type(e).__name__}: {str(e)[:200]}")
     row["variant"] = variant_name(v)
@@ -290,8 +367,10 @@ def run(batches, window_steps=1000, windows=3, baseline_seconds=10.0, procs=None
     publish()
   publish()
   if doc["ratio"]:
-    print(f"  best: {doc['best_env_steps_per_s'] / 1e6:.2f} M env-steps/s at batch {doc['best_batch']} = "
-          f"{doc['ratio']:.1f} x the baseline, on {doc['device']}")
+    print(
+      f"  best: {doc['best_env_steps_per_s'] / 1e6:.2f} M env-steps/s at batch {doc['best_batch']} = "
+      f"{doc['ratio']:.1f} x the baseline, on {doc['device']}"
+    )
   return doc
 
 
@@ -300,14 +379,24 @@ def plot(doc, path_png):
   import matplotlib.pyplot as plt
 
   from mjxwalk import plots
+
   good = [r for r in doc["rows"] if "env_steps_per_s" in r]
   fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
-  ax.loglog([r["batch"] for r in good], [r["env_steps_per_s"] for r in good], "o-", label=f"mjxwalk sweep kernel (MJX), solver: {doc.get('solver') or 'default'}, linalg: {doc.get('linalg', 'mjx')}")
+  ax.loglog(
+    [r["batch"] for r in good],
+    [r["env_steps_per_s"] for r in good],
+    "o-",
+    label=f"mjxwalk sweep kernel (MJX), solver: {doc.get('solver') or 'default'}, linalg: {doc.get('linalg', 'mjx')}",
+  )
   for i, v in enumerate(r for r in doc.get("variants", []) if "env_steps_per_s" in r):
     ax.plot([v["batch"]], [v["env_steps_per_s"]], "s", ms=6, color=plt.cm.tab10(i + 2), label=f"solver: {v['variant']}")
   if doc.get("baseline_steps_per_s"):
-    ax.axhline(doc["baseline_steps_per_s"], color="tab:red", ls="--",
-               label=f"MuJoCo C + numpy, {doc['baseline']['procs']} processes")
+    ax.axhline(
+      doc["baseline_steps_per_s"],
+      color="tab:red",
+      ls="--",
+      label=f"MuJoCo C + numpy, {doc['baseline']['procs']} processes",
+    )
   ax.set_xlabel("batch (cases in flight)")
   ax.set_ylabel("closed-loop env-steps / s")
   ax.set_title(f"Throughput on {doc['device']}")

@@ -39,8 +39,9 @@ def model_path(name: str = "biped.xml") -> str:
 SOLVERS = {"newton": mujoco.mjtSolver.mjSOL_NEWTON, "cg": mujoco.mjtSolver.mjSOL_CG}
 
 
-def load_model(name: str = "biped.xml", iterations: int = 0, ls_iterations: int = 0, solver: str = "",
-               eulerdamp: bool = True) -> mujoco.MjModel:
+def load_model(
+  name: str = "biped.xml", iterations: int = 0, ls_iterations: int = 0, solver: str = "", eulerdamp: bool = True
+) -> mujoco.MjModel:
   """Loads a shipped MJCF model with MuJoCo C, with optional solver overrides.
 
   iterations / ls_iterations > 0 override the solver's; solver "newton" or "cg" ("" keeps the
@@ -49,8 +50,9 @@ def load_model(name: str = "biped.xml", iterations: int = 0, ls_iterations: int 
   return apply_options(mujoco.MjModel.from_xml_path(model_path(name)), iterations, ls_iterations, solver, eulerdamp)
 
 
-def apply_options(m: mujoco.MjModel, iterations: int = 0, ls_iterations: int = 0, solver: str = "",
-                  eulerdamp: bool = True) -> mujoco.MjModel:
+def apply_options(
+  m: mujoco.MjModel, iterations: int = 0, ls_iterations: int = 0, solver: str = "", eulerdamp: bool = True
+) -> mujoco.MjModel:
   """Sets load_model's solver overrides on a model in place; returns it."""
   if iterations:
     m.opt.iterations = iterations
@@ -91,18 +93,18 @@ class Index:
       if m.actuator_trnid[a.id, 0] != jnt(n):
         raise ValueError(f"actuator {n!r} must drive joint {n!r}")
     return cls(
-        root_x=int(m.jnt_qposadr[jnt("rootx")]),
-        root_z=int(m.jnt_qposadr[jnt("rootz")]),
-        pitch=int(m.jnt_qposadr[jnt("rooty")]),
-        hip_z0=float(m.body("torso").pos[2]),
-        q=tuple(int(m.jnt_qposadr[jnt(n)]) for n in JOINTS),
-        dq=tuple(int(m.jnt_dofadr[jnt(n)]) for n in JOINTS),
-        touch=tuple(int(m.sensor(n).adr[0]) for n in TOUCH_SENSORS),
-        sole_geoms=tuple(int(m.geom(n).id) for n in SOLES),
-        sole_radius=float(m.geom(SOLES[0]).size[0]),
-        torso_body=int(m.body("torso").id),
-        gear=tuple(float(m.actuator_gear[a.id, 0]) for a in act),
-        tau_max=tuple(float(m.actuator_ctrlrange[a.id, 1] * m.actuator_gear[a.id, 0]) for a in act),
+      root_x=int(m.jnt_qposadr[jnt("rootx")]),
+      root_z=int(m.jnt_qposadr[jnt("rootz")]),
+      pitch=int(m.jnt_qposadr[jnt("rooty")]),
+      hip_z0=float(m.body("torso").pos[2]),
+      q=tuple(int(m.jnt_qposadr[jnt(n)]) for n in JOINTS),
+      dq=tuple(int(m.jnt_dofadr[jnt(n)]) for n in JOINTS),
+      touch=tuple(int(m.sensor(n).adr[0]) for n in TOUCH_SENSORS),
+      sole_geoms=tuple(int(m.geom(n).id) for n in SOLES),
+      sole_radius=float(m.geom(SOLES[0]).size[0]),
+      torso_body=int(m.body("torso").id),
+      gear=tuple(float(m.actuator_gear[a.id, 0]) for a in act),
+      tau_max=tuple(float(m.actuator_ctrlrange[a.id, 1] * m.actuator_gear[a.id, 0]) for a in act),
     )
 
 

@@ -18,9 +18,13 @@ def case_table(sp):
             rows["duration"].append(dur)
             rows["direction"].append(di)
             rows["force"].append(sign * f)
-  return dict(gait=np.array(rows["gait"], np.int32), phase=np.array(rows["phase"], np.int32),
-              duration=np.array(rows["duration"], np.float32), direction=np.array(rows["direction"], np.int32),
-              force=np.array(rows["force"], np.float32))
+  return dict(
+    gait=np.array(rows["gait"], np.int32),
+    phase=np.array(rows["phase"], np.int32),
+    duration=np.array(rows["duration"], np.float32),
+    direction=np.array(rows["direction"], np.int32),
+    force=np.array(rows["force"], np.float32),
+  )
 
 
 def queue_order(cases, pending):

@@ -136,8 +136,22 @@ def make_params(dmp_params=None, generator: str = "dmp", dt: float = 0.001, **cp
       raise ValueError("generator 'dmp' needs dmp_params (e.g. mjxwalk.demo.load_weights())")
     else:
       c, h = dmp.kernel_grid(25)
-      dmp_params = dmp.DMPParams(w=jnp.zeros((4, 25, 2)), c=c, h=h, y_m=jnp.zeros(4),
-                                 alpha_z=jnp.asarray(25.0, float), beta_z=jnp.asarray(6.25, float))
+      dmp_params = dmp.DMPParams(
+        w=jnp.zeros((4, 25, 2)),
+        c=c,
+        h=h,
+        y_m=jnp.zeros(4),
+        alpha_z=jnp.asarray(25.0, float),
+        beta_z=jnp.asarray(6.25, float),
+      )
   kp, kd, tau_max = default_gains()
-  return ControllerParams(cpg=cpg.default_params(**cpg_changes), dmp=dmp_params, pattern=default_pattern(),
-                          kp=kp, kd=kd, tau_max=tau_max, dt=jnp.asarray(dt, float), generator=generator)
+  return ControllerParams(
+    cpg=cpg.default_params(**cpg_changes),
+    dmp=dmp_params,
+    pattern=default_pattern(),
+    kp=kp,
+    kd=kd,
+    tau_max=tau_max,
+    dt=jnp.asarray(dt, float),
+    generator=generator,
+  )

@@ -48,9 +48,20 @@ class CPGParams:
 def default_params(**changes) -> CPGParams:
   """The paper's experimental setting (Sec. V): omega0 = 5.71 rad/s, K0 = 0.05, alpha = 0.8 rad."""
   f = lambda x: jnp.asarray(x, float)
-  p = CPGParams(omega0=f(5.71), K0=f(0.05), anneal=f(1.0), alpha=f(0.8), reset=f(1.0),
-                reset_until=f(jnp.inf), kappa=f(2.0), kappa_ref=f(20.0), mu=f(1.0),
-                r0=jnp.ones(4, float), min_air=f(0.1), C=jnp.asarray(COUPLING, float))
+  p = CPGParams(
+    omega0=f(5.71),
+    K0=f(0.05),
+    anneal=f(1.0),
+    alpha=f(0.8),
+    reset=f(1.0),
+    reset_until=f(jnp.inf),
+    kappa=f(2.0),
+    kappa_ref=f(20.0),
+    mu=f(1.0),
+    r0=jnp.ones(4, float),
+    min_air=f(0.1),
+    C=jnp.asarray(COUPLING, float),
+  )
   return p.replace(**{k: jnp.asarray(v, float) for k, v in changes.items()})
 
 
@@ -79,10 +90,18 @@ def init_state(p: CPGParams, phi_ref, contact=(True, False)) -> CPGState:
   f = float
   phi_ref = jnp.asarray(phi_ref, f)
   return CPGState(
-      phi_ref=phi_ref, omega_hat=p.omega0, phi=jnp.mod(phi_ref + LIMB_OFFSET, TWO_PI),
-      omega=jnp.full((4,), p.omega0, f), r=p.r0, n=jnp.int32(0), t_strike=jnp.asarray(-jnp.inf, f),
-      last_leg=jnp.int32(-1), contact=jnp.asarray(contact, bool), t_off=jnp.zeros(2, f),
-      strike=jnp.zeros(2, bool))
+    phi_ref=phi_ref,
+    omega_hat=p.omega0,
+    phi=jnp.mod(phi_ref + LIMB_OFFSET, TWO_PI),
+    omega=jnp.full((4,), p.omega0, f),
+    r=p.r0,
+    n=jnp.int32(0),
+    t_strike=jnp.asarray(-jnp.inf, f),
+    last_leg=jnp.int32(-1),
+    contact=jnp.asarray(contact, bool),
+    t_off=jnp.zeros(2, f),
+    strike=jnp.zeros(2, bool),
+  )
 
 
 def heel_strikes(p: CPGParams, s: CPGState, contact, t):
@@ -116,11 +135,19 @@ def cpg_step(p: CPGParams, s: CPGState, contact, t, dt) -> CPGState:
   # Limb oscillators: Eq. (9) plus continuous coupling to phi_ref; Eq. (2) for the amplitudes.
   omega = jnp.where(any_strike, omega_hat, s.omega)
   diff = s.phi[None, :] - s.phi[:, None]  # [i, j] = phi_j - phi_i
-  dphi = (omega + p.kappa * jnp.sum(p.C * jnp.sin(diff), axis=1)
-          + p.kappa_ref * jnp.sin(s.phi_ref + LIMB_OFFSET - s.phi))
+  dphi = omega + p.kappa * jnp.sum(p.C * jnp.sin(diff), axis=1) + p.kappa_ref * jnp.sin(s.phi_ref + LIMB_OFFSET - s.phi)
   dr = omega * p.mu * (p.r0 - s.r)
   t_off = jnp.where(~contact & s.contact, t, s.t_off)
   return CPGState(
-      phi_ref=phi_ref, omega_hat=omega_hat, phi=jnp.mod(s.phi + dt * dphi, TWO_PI), omega=omega,
-      r=s.r + dt * dr, n=n, t_strike=jnp.where(any_strike, t, s.t_strike),
-      last_leg=jnp.where(any_strike, leg, s.last_leg), contact=contact, t_off=t_off, strike=strike)
+    phi_ref=phi_ref,
+    omega_hat=omega_hat,
+    phi=jnp.mod(s.phi + dt * dphi, TWO_PI),
+    omega=omega,
+    r=s.r + dt * dr,
+    n=n,
+    t_strike=jnp.where(any_strike, t, s.t_strike),
+    last_leg=jnp.where(any_strike, leg, s.last_leg),
+    contact=contact,
+    t_off=t_off,
+    strike=strike,
+  )

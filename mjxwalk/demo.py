@@ -48,8 +48,9 @@ def validate_demo(t, q, source: str = "demo"):
   if np.any(dt <= 0):
     raise DemoError(f"{source}: time must increase strictly; row {int(np.argmax(dt <= 0)) + 2} does not")
   if np.max(np.abs(dt - np.median(dt))) > 0.01 * np.median(dt) + 1e-9:
-    raise DemoError(f"{source}: samples must be evenly spaced in time (spacing varies "
-                    f"from {dt.min():.6g} to {dt.max():.6g} s)")
+    raise DemoError(
+      f"{source}: samples must be evenly spaced in time (spacing varies from {dt.min():.6g} to {dt.max():.6g} s)"
+    )
   return t, q
 
 
@@ -69,8 +70,10 @@ def read_csv(path: str):
           continue
         raise DemoError(f"{path}: line {k} is not numeric: {line[:60]!r}") from None
       if len(cells) != 1 + len(biped.JOINTS):
-        raise DemoError(f"{path}: line {k} has {len(cells)} columns; expected {1 + len(biped.JOINTS)} "
-                        f"(time, {', '.join(biped.JOINTS)})")
+        raise DemoError(
+          f"{path}: line {k} has {len(cells)} columns; expected {1 + len(biped.JOINTS)} "
+          f"(time, {', '.join(biped.JOINTS)})"
+        )
   if not rows:
     raise DemoError(f"{path}: no data rows")
   a = np.array(rows)
@@ -84,8 +87,9 @@ def write_csv(path: str, t, q, comment: str = ""):
   files.write_text(path, "\n".join(lines) + "\n")
 
 
-def learn(t, q, dt: float = 0.001, period=None, phase0: float = 0.8, n_kernels: int = 25,
-          method: str = "batch") -> dmp.DMPParams:
+def learn(
+  t, q, dt: float = 0.001, period=None, phase0: float = 0.8, n_kernels: int = 25, method: str = "batch"
+) -> dmp.DMPParams:
   """Learns DMPs from a demonstration: rows from a left heel strike over whole periods.
 
   period: s (default: the span of t plus one sample, i.e. t holds exactly one period); phase0:
@@ -103,8 +107,13 @@ def learn(t, q, dt: float = 0.001, period=None, phase0: float = 0.8, n_kernels: 
   periods = max(1, int(span / period + 1e-6))
   grid = (np.arange(n) + 0.5) * (period / n)
   rel = t - t[0]
-  y = np.mean([np.stack([np.interp(grid + k * period, rel, q[:, j], period=None) for j in range(q.shape[1])], 1)
-               for k in range(periods)], axis=0)
+  y = np.mean(
+    [
+      np.stack([np.interp(grid + k * period, rel, q[:, j], period=None) for j in range(q.shape[1])], 1)
+      for k in range(periods)
+    ],
+    axis=0,
+  )
   omega = 2 * np.pi / (n * dt)
   joint_phase0 = phase0 + 0.5 * omega * dt + cpg.LIMB_OFFSET  # each joint's own oscillator
   return dmp.fit(y, omega, dt, n_kernels=n_kernels, phase0=joint_phase0, method=method)
@@ -112,9 +121,16 @@ def learn(t, q, dt: float = 0.001, period=None, phase0: float = 0.8, n_kernels: 
 
 def save_weights(path: str, p: dmp.DMPParams, meta: dict):
   """Writes DMP parameters as JSON (atomically)."""
-  doc = dict(meta=meta, joints=list(biped.JOINTS), w=np.asarray(p.w).tolist(), c=np.asarray(p.c).tolist(),
-             h=np.asarray(p.h).tolist(), y_m=np.asarray(p.y_m).tolist(), alpha_z=float(p.alpha_z),
-             beta_z=float(p.beta_z))
+  doc = dict(
+    meta=meta,
+    joints=list(biped.JOINTS),
+    w=np.asarray(p.w).tolist(),
+    c=np.asarray(p.c).tolist(),
+    h=np.asarray(p.h).tolist(),
+    y_m=np.asarray(p.y_m).tolist(),
+    alpha_z=float(p.alpha_z),
+    beta_z=float(p.beta_z),
+  )
   files.write_json(path, doc)
 
 

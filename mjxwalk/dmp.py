@@ -151,8 +151,17 @@ def learn_incremental(phi, f_target, c, h, r=1.0, lam: float = 1.0, p0: float = 
   return w
 
 
-def fit(y_demo, omega, dt, n_kernels: int = 25, alpha_z: float = 25.0, beta_z: float = 6.25,
-        phase0=0.0, method: str = "batch", lam: float = 1.0) -> DMPParams:
+def fit(
+  y_demo,
+  omega,
+  dt,
+  n_kernels: int = 25,
+  alpha_z: float = 25.0,
+  beta_z: float = 6.25,
+  phase0=0.0,
+  method: str = "batch",
+  lam: float = 1.0,
+) -> DMPParams:
   """Learns DMPParams from one period of a demonstration y_demo (T, J) sampled every dt.
 
   Row k of joint j is taken at phase phase0[j] + omega k dt (phase0: scalar or (J,), the phase

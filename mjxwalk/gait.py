@@ -42,8 +42,19 @@ def tree_index(tree, *idx):
   return jax.tree.map(lambda a: a[idx], tree)
 
 
-def _settle(m, ix, p: ControllerParams, cs, d, phases, settle_steps: int, window_steps: int, linalg: str,
-            loops: physics.Loops, lift):
+def _settle(
+  m,
+  ix,
+  p: ControllerParams,
+  cs,
+  d,
+  phases,
+  settle_steps: int,
+  window_steps: int,
+  linalg: str,
+  loops: physics.Loops,
+  lift,
+):
   """settle's loop for one gait (lift: the identity) or a batch of them (lift: jax.vmap, each
   array a (G,) batch): one scan whose body steps the batch (lift(...) inside the loop, so that
   the loop's trace is one pass: rollout.tick)."""
@@ -52,7 +63,9 @@ def _settle(m, ix, p: ControllerParams, cs, d, phases, settle_steps: int, window
 
   def observe(p, cs, cs2, d2, obs):  # in the window: snapshots and the steady strike states
     snap_cs, snap_d, visited, ref = obs
-    ref = jnp.where(rollout.counted_strike(cs, cs2), ref.at[cs2.cpg.last_leg].set(rollout.strike_state(ix, cs2, d2)), ref)
+    ref = jnp.where(
+      rollout.counted_strike(cs, cs2), ref.at[cs2.cpg.last_leg].set(rollout.strike_state(ix, cs2, d2)), ref
+    )
     prev, cur = cs.cpg.phi_ref, cs2.cpg.phi_ref
     delta = jnp.mod(cur - prev, TWO_PI)
     smooth = jnp.abs(delta - cs.cpg.omega_hat * p.dt) < 1e-3  # no reset jump on this tick
@@ -74,16 +87,30 @@ def _settle(m, ix, p: ControllerParams, cs, d, phases, settle_steps: int, window
 
   def begin(cs, d):
     ss = rollout.strike_state(ix, cs, d)
-    return (stack(cs), stack(d), jnp.zeros(n_p, bool), jnp.zeros((2,) + ss.shape, ss.dtype)), rollout.init_summary(8, d.time)
+    return (stack(cs), stack(d), jnp.zeros(n_p, bool), jnp.zeros((2,) + ss.shape, ss.dtype)), rollout.init_summary(
+      8, d.time
+    )
 
   obs, sm = lift(begin)(cs, d)
-  (_, _, (snap_cs, snap_d, visited, ref), sm), _ = jax.lax.scan(tick, (cs, d, obs, sm), jnp.arange(settle_steps + window_steps))
+  (_, _, (snap_cs, snap_d, visited, ref), sm), _ = jax.lax.scan(
+    tick, (cs, d, obs, sm), jnp.arange(settle_steps + window_steps)
+  )
   return ~sm.fell, snap_cs, snap_d, visited, ref, sm
 
 
 @functools.partial(jax.jit, static_argnames=("ix", "settle_steps", "window_steps", "linalg", "loops"))
-def settle(m, ix, p: ControllerParams, cs, d, phases, settle_steps: int, window_steps: int, linalg: str = "mjx",
-           loops: physics.Loops = physics.UNROLLED):
+def settle(
+  m,
+  ix,
+  p: ControllerParams,
+  cs,
+  d,
+  phases,
+  settle_steps: int,
+  window_steps: int,
+  linalg: str = "mjx",
+  loops: physics.Loops = physics.UNROLLED,
+):
   """Walks one gait to steady state, then snapshots (cs, d) at each target phase (P,).
 
   Returns (ok, snap_cs, snap_d, visited (P,), ref (2, D), summary of the settling walk). A phase
@@ -95,8 +122,18 @@ def settle(m, ix, p: ControllerParams, cs, d, phases, settle_steps: int, window_
 
 
 @functools.partial(jax.jit, static_argnames=("ix", "settle_steps", "window_steps", "linalg", "loops"))
-def settle_gaits(m, ix, gp: ControllerParams, cs, d, phases, settle_steps: int, window_steps: int, linalg: str = "mjx",
-                 loops: physics.Loops = physics.UNROLLED):
+def settle_gaits(
+  m,
+  ix,
+  gp: ControllerParams,
+  cs,
+  d,
+  phases,
+  settle_steps: int,
+  window_steps: int,
+  linalg: str = "mjx",
+  loops: physics.Loops = physics.UNROLLED,
+):
   """settle for every gait (G,) of gp, cs, d at once (each output with a leading (G,) axis)."""
   return _settle(m, ix, gp, cs, d, phases, settle_steps, window_steps, linalg, loops, jax.vmap)
 
@@ -115,8 +152,7 @@ def stack(trees):
 def gait_params(sp, weights=None):
   """(stacked ControllerParams (G,), list of per-gait params) for the spec's gaits."""
   with on_host():
-    ps = [default_params("dmp", weights, reset=1.0 if cond == "reset" else 0.0, **vals)
-          for cond, vals in sp.gaits()]
+    ps = [default_params("dmp", weights, reset=1.0 if cond == "reset" else 0.0, **vals) for cond, vals in sp.gaits()]
     return stack(ps), ps
 
 

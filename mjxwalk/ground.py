@@ -32,8 +32,17 @@ from mjxwalk import biped
 GROUNDS = ("flat", "patches", "slope", "seesaw")
 FRICTION = dict(floor=1.0, carpet=0.9, cork=0.7, metal=0.4)  # ASSUMED, see above
 PATCHES = (("carpet", 1.5, 3.0), ("cork", 3.0, 4.5), ("metal", 4.5, 6.0))  # surface, x from, x to (m)
-SEESAW = dict(x=2.5, half_length=0.3, half_width=0.15, thickness=0.003, top_z=0.007, mass=1.0, damping=0.05,
-              armature=0.01, box_depth=0.04)
+SEESAW = dict(
+  x=2.5,
+  half_length=0.3,
+  half_width=0.15,
+  thickness=0.003,
+  top_z=0.007,
+  mass=1.0,
+  damping=0.05,
+  armature=0.01,
+  box_depth=0.04,
+)
 
 
 def seesaw_tilt_limit() -> float:
@@ -74,29 +83,65 @@ def model_xml(ground: str = "flat", slope_deg: float = 0.0, name: str = "biped.x
     segs = [("floor", -x_end, PATCHES[0][1])] + list(PATCHES) + [("floor", PATCHES[-1][2], x_end)]
     colours = dict(floor=".75 .75 .75 1", carpet=".55 .25 .25 1", cork=".75 .6 .4 1", metal=".6 .65 .7 1")
     for i, (surface, x0, x1) in enumerate(segs):
-      ET.SubElement(world, "geom", name=f"ground{i}_{surface}", type="box",
-                    size=f"{(x1 - x0) / 2:.6g} 1 0.05", pos=f"{(x0 + x1) / 2:.6g} 0 -0.05",
-                    friction=f"{FRICTION[surface]} 0.005 0.0001", priority="1", contype="1", conaffinity="1",
-                    condim="3", rgba=colours[surface])
+      ET.SubElement(
+        world,
+        "geom",
+        name=f"ground{i}_{surface}",
+        type="box",
+        size=f"{(x1 - x0) / 2:.6g} 1 0.05",
+        pos=f"{(x0 + x1) / 2:.6g} 0 -0.05",
+        friction=f"{FRICTION[surface]} 0.005 0.0001",
+        priority="1",
+        contype="1",
+        conaffinity="1",
+        condim="3",
+        rgba=colours[surface],
+      )
   elif ground == "seesaw":
     s = SEESAW
     lim = seesaw_tilt_limit()
     body = ET.SubElement(world, "body", name="seesaw", pos=f"{s['x']} 0 {s['top_z']}")
-    ET.SubElement(body, "joint", name="seesaw", type="hinge", axis="0 1 0", damping=str(s["damping"]),
-                  armature=str(s["armature"]), limited="true", range=f"{-lim:.9g} {lim:.9g}",
-                  solreflimit="0.005 1")
+    ET.SubElement(
+      body,
+      "joint",
+      name="seesaw",
+      type="hinge",
+      axis="0 1 0",
+      damping=str(s["damping"]),
+      armature=str(s["armature"]),
+      limited="true",
+      range=f"{-lim:.9g} {lim:.9g}",
+      solreflimit="0.005 1",
+    )
     # contype 2 / conaffinity 2 meets the soles (conaffinity 3 below), not the floor (1 / 1).
-    ET.SubElement(body, "geom", name="seesaw", type="box", pos=f"0 0 {-s['box_depth'] / 2}",
-                  size=f"{s['half_length']} {s['half_width']} {s['box_depth'] / 2}", mass=str(s["mass"]),
-                  friction=f"{FRICTION['floor']} 0.005 0.0001", priority="1", contype="2", conaffinity="2",
-                  condim="3", rgba=".5 .45 .35 1")
+    ET.SubElement(
+      body,
+      "geom",
+      name="seesaw",
+      type="box",
+      pos=f"0 0 {-s['box_depth'] / 2}",
+      size=f"{s['half_length']} {s['half_width']} {s['box_depth'] / 2}",
+      mass=str(s["mass"]),
+      friction=f"{FRICTION['floor']} 0.005 0.0001",
+      priority="1",
+      contype="2",
+      conaffinity="2",
+      condim="3",
+      rgba=".5 .45 .35 1",
+    )
     for sole in ("lsole", "rsole"):
       root.find(f".//geom[@name='{sole}']").set("conaffinity", "3")
   return ET.tostring(root, encoding="unicode")
 
 
-def load(ground: str = "flat", slope_deg: float = 0.0, iterations: int = 0, ls_iterations: int = 0,
-         solver: str = "", eulerdamp: bool = True) -> mujoco.MjModel:
+def load(
+  ground: str = "flat",
+  slope_deg: float = 0.0,
+  iterations: int = 0,
+  ls_iterations: int = 0,
+  solver: str = "",
+  eulerdamp: bool = True,
+) -> mujoco.MjModel:
   """The biped on `ground` as a MuJoCo C model (solver overrides as in biped.load_model)."""
   if ground == "flat" and slope_deg == 0.0:
     return biped.load_model(iterations=iterations, ls_iterations=ls_iterations, solver=solver, eulerdamp=eulerdamp)

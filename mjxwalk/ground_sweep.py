@@ -14,13 +14,15 @@ from mjxwalk.constants import strike_capacity
 @functools.partial(jax.jit, static_argnames=("ix", "n_steps", "max_strikes"))
 def _walk_batch(mx_b, ix, gp, cs0, d0, n_steps: int, max_strikes: int):
   axes = ground.batch_axes(mx_b)
-  run = lambda m, p, cs, d: rollout.rollout(m, ix, p, cs, d, rollout.no_push(), n_steps=n_steps,
-                                            max_strikes=max_strikes)[0]
+  run = lambda m, p, cs, d: rollout.rollout(
+    m, ix, p, cs, d, rollout.no_push(), n_steps=n_steps, max_strikes=max_strikes
+  )[0]
   return jax.vmap(run, in_axes=(axes, 0, 0, 0))(mx_b, gp, cs0, d0)
 
 
-def survival(friction, slope_deg, seconds: float = 20.0, conditions=("reset", "no_reset"), weights=None,
-             chunk: int = 64) -> dict:
+def survival(
+  friction, slope_deg, seconds: float = 20.0, conditions=("reset", "no_reset"), weights=None, chunk: int = 64
+) -> dict:
   """Walks the flat-floor biped from the default start for `seconds` on each (friction, slope)
   sample under each condition, all vmapped in one program (model fields batched).
 
@@ -31,7 +33,9 @@ def survival(friction, slope_deg, seconds: float = 20.0, conditions=("reset", "n
   friction = np.asarray(friction, np.float32)
   slope_deg = np.asarray(slope_deg, np.float32)
   if friction.shape != slope_deg.shape or friction.ndim != 1:
-    raise ground.GroundError(f"friction {friction.shape} and slope_deg {slope_deg.shape} must be equal-length 1-d arrays")
+    raise ground.GroundError(
+      f"friction {friction.shape} and slope_deg {slope_deg.shape} must be equal-length 1-d arrays"
+    )
   if not (np.all(friction > 0) and np.all(np.isfinite(friction))):
     raise ground.GroundError("friction values must be finite and > 0")
   if not np.all(np.abs(slope_deg) <= 15.0):
@@ -53,10 +57,17 @@ def survival(friction, slope_deg, seconds: float = 20.0, conditions=("reset", "n
     mx_b = ground.randomised(mx, m, fr_all[idx], sl_all[idx])
     sm = _walk_batch(mx_b, ix, pick(gp), pick(cs0), pick(d0), n_steps, max_strikes)
     parts.append(jax.device_get(sm))
-  sm = jax.tree.map(lambda *a: np.concatenate(a)[:n_b * n_c], *parts)
+  sm = jax.tree.map(lambda *a: np.concatenate(a)[: n_b * n_c], *parts)
   shape = lambda a: np.asarray(a).reshape(n_c, n_b)
-  return dict(conditions=tuple(conditions), friction=friction, slope_deg=slope_deg, fell=shape(sm.fell),
-              steps=shape(sm.steps), fall_time=shape(sm.fall_time), fall_cause=shape(sm.fall_cause))
+  return dict(
+    conditions=tuple(conditions),
+    friction=friction,
+    slope_deg=slope_deg,
+    fell=shape(sm.fell),
+    steps=shape(sm.steps),
+    fall_time=shape(sm.fall_time),
+    fall_cause=shape(sm.fall_cause),
+  )
 
 
 def write_survival_csv(path: str, r: dict):
@@ -66,6 +77,8 @@ def write_survival_csv(path: str, r: dict):
   for ci, cond in enumerate(r["conditions"]):
     for k in range(fr.size):
       ft = r["fall_time"][ci, k]
-      lines.append(f"{k},{fr[k]:.4f},{sl[k]:.4f},{cond},{not r['fell'][ci, k]},{r['steps'][ci, k]},"
-                   f"{'' if not np.isfinite(ft) else f'{ft:.3f}'},{biped.FALL_CAUSES[r['fall_cause'][ci, k]]}")
+      lines.append(
+        f"{k},{fr[k]:.4f},{sl[k]:.4f},{cond},{not r['fell'][ci, k]},{r['steps'][ci, k]},"
+        f"{'' if not np.isfinite(ft) else f'{ft:.3f}'},{biped.FALL_CAUSES[r['fall_cause'][ci, k]]}"
+      )
   files.write_text(path, "\n".join(lines) + "\n")

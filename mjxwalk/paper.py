@@ -1,10 +1,12 @@
 """The paper's numbers that mjxwalk's results are set beside (Nakanishi et al., Secs. III-V)."""
 
 TOLERANCE = {  # Sec. IV: mean over phases of the largest tolerated force, N (backward < 0)
-    "reset": {"forward": 4.83, "backward": -1.58},
-    "no_reset": {"forward": 1.79, "backward": -0.88},
+  "reset": {"forward": 4.83, "backward": -1.58},
+  "no_reset": {"forward": 1.79, "backward": -0.88},
 }
 PUSH_DURATION_S = 0.1  # Fig. 3's push duration
-EXTREMES = "forward max 9.1 N at 1.1 rad, min 2.2 N at 2.7 rad; backward max -2.4 N at 4.9 rad, min -1.0 N at 0.4-0.5 rad"
+EXTREMES = (
+  "forward max 9.1 N at 1.1 rad, min 2.2 N at 2.7 rad; backward max -2.4 N at 4.9 rad, min -1.0 N at 0.4-0.5 rad"
+)
 GAIT = dict(period_s=0.37, speed_mps=0.51)  # Sec. V, the robot's steady step period and speed
 CHOICE = dict(K0=0.05, alpha=0.8, anneal=1.0, omega0=5.71)  # Secs. III-IV, the controller's settings

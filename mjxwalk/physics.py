@@ -144,8 +144,9 @@ def _update_gradient(m: mjx.Model, d: mjx.Data, ctx, linalg: str):
 def check_loops(loops):
   """Raises ValueError unless loops is a Loops (or a pair) of LOOP values, naming the field."""
   if not (isinstance(loops, tuple) and len(loops) == len(Loops._fields)):
-    raise ValueError(f"physics loops={loops!r} is not allowed; allowed: Loops(iterations, line_search), each one of "
-                     f"{', '.join(LOOP)}")
+    raise ValueError(
+      f"physics loops={loops!r} is not allowed; allowed: Loops(iterations, line_search), each one of {', '.join(LOOP)}"
+    )
   for name, how in zip(Loops._fields, loops):
     if how not in LOOP:
       raise ValueError(f"physics loops.{name}={how!r} is not allowed; allowed: {', '.join(LOOP)}")

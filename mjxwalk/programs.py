@@ -49,8 +49,9 @@ class Snapshots:
 
 
 @jax.jit
-def refill(snaps: Snapshots, slots: Slots, take, case, gait, phase, force, duration, steps_after,
-           converge_after) -> Slots:
+def refill(
+  snaps: Snapshots, slots: Slots, take, case, gait, phase, force, duration, steps_after, converge_after
+) -> Slots:
   """Starts new cases in the slots where take (C,) is set, each from its (gait, phase) snapshot.
 
   The push of force (N, signed) for duration (s) starts at the snapshot's time. A case is done
@@ -60,21 +61,43 @@ def refill(snaps: Snapshots, slots: Slots, take, case, gait, phase, force, durat
   cs = tree_index(snaps.cs, gait, phase)
   d = tree_index(snaps.d, gait, phase)
   sm = jax.vmap(lambda t0, ref: rollout.init_summary(1, t0, steps_after, ref, converge_after))(d.time, snaps.ref[gait])
-  fresh = Slots(case=case, gait=gait, cs=cs, d=d, push=rollout.Push(force=force, t_start=d.time, duration=duration),
-                sm=sm, windows=jnp.zeros_like(case))
+  fresh = Slots(
+    case=case,
+    gait=gait,
+    cs=cs,
+    d=d,
+    push=rollout.Push(force=force, t_start=d.time, duration=duration),
+    sm=sm,
+    windows=jnp.zeros_like(case),
+  )
   pick = lambda new, old: jnp.where(take.reshape(take.shape + (1,) * (old.ndim - 1)), new, old)
   return jax.tree.map(pick, fresh, slots)
 
 
 @functools.partial(jax.jit, static_argnames=("ix", "window_steps", "unroll", "linalg", "loops"))
-def advance(m, ix, gait_p: ControllerParams, slots: Slots, window_steps: int, unroll: int = 1,
-            linalg: str = "mjx", loops: physics.Loops = physics.UNROLLED) -> Slots:
+def advance(
+  m,
+  ix,
+  gait_p: ControllerParams,
+  slots: Slots,
+  window_steps: int,
+  unroll: int = 1,
+  linalg: str = "mjx",
+  loops: physics.Loops = physics.UNROLLED,
+) -> Slots:
   """Runs every slot window_steps physics steps (a finished case's summary no longer changes);
   linalg: physics.LINALG; loops: physics.Loops."""
   p = tree_index(gait_p, slots.gait)
-  step = jax.vmap(lambda p, push, carry: rollout.tick(m, ix, p, push, carry, linalg, loops)[0])  # the batch inside the loop
-  (cs, d, sm), _ = jax.lax.scan(lambda carry, _: (step(p, slots.push, carry), None), (slots.cs, slots.d, slots.sm),
-                                None, length=window_steps, unroll=unroll)
+  step = jax.vmap(
+    lambda p, push, carry: rollout.tick(m, ix, p, push, carry, linalg, loops)[0]
+  )  # the batch inside the loop
+  (cs, d, sm), _ = jax.lax.scan(
+    lambda carry, _: (step(p, slots.push, carry), None),
+    (slots.cs, slots.d, slots.sm),
+    None,
+    length=window_steps,
+    unroll=unroll,
+  )
   return slots.replace(cs=cs, d=d, sm=sm, windows=slots.windows + 1)
 
 
@@ -86,9 +109,15 @@ def harvest(slots: Slots, max_windows):
 
 def outcome(sm: rollout.Summary):
   """(status, steps, fall time since the push, fall cause) of finished summaries."""
-  status = jnp.where((sm.steps >= sm.stop_after) | sm.converged(), int(Status.TOLERATED),
-           jnp.where(sm.fall_cause == biped.FALL_DIVERGED, int(Status.DIVERGED),
-                     jnp.where(sm.fell, int(Status.FELL), int(Status.TIMEOUT))))
+  status = jnp.where(
+    (sm.steps >= sm.stop_after) | sm.converged(),
+    int(Status.TOLERATED),
+    jnp.where(
+      sm.fall_cause == biped.FALL_DIVERGED,
+      int(Status.DIVERGED),
+      jnp.where(sm.fell, int(Status.FELL), int(Status.TIMEOUT)),
+    ),
+  )
   return status, sm.steps, sm.fall_time - sm.t0, sm.fall_cause
 
 
@@ -199,8 +228,11 @@ def snapshot_shapes(ix, cs, d, n_phases: int) -> Snapshots:
   its cs and d (G,) and the number of phases, without tracing it: cs and d (G, P), ref (G, 2, D)."""
   grow = lambda a: jax.ShapeDtypeStruct(a.shape[:1] + (n_phases,) + a.shape[1:], a.dtype)
   ref = jax.eval_shape(jax.vmap(lambda c, x: rollout.strike_state(ix, c, x)), cs, d)
-  return Snapshots(cs=jax.tree.map(grow, cs), d=jax.tree.map(grow, d),
-                   ref=jax.ShapeDtypeStruct(ref.shape[:1] + (2,) + ref.shape[1:], ref.dtype))
+  return Snapshots(
+    cs=jax.tree.map(grow, cs),
+    d=jax.tree.map(grow, d),
+    ref=jax.ShapeDtypeStruct(ref.shape[:1] + (2,) + ref.shape[1:], ref.dtype),
+  )
 
 
 def _signature(tree):
@@ -226,12 +258,18 @@ def settle_job(sp, m, ix, gp, plist, snaps_shape, traces=None, traced_then=None)
   compiled = prog.compile()
   t3 = time.perf_counter()
   out = jax.block_until_ready(compiled(*args))
-  return out, dict(settle_inputs_s=t1 - t0, settle_trace_s=t2 - t1, settle_compile_s=t3 - t2,
-                   settle_run_s=time.perf_counter() - t3, settle_loaded=prog.hit)
+  return out, dict(
+    settle_inputs_s=t1 - t0,
+    settle_trace_s=t2 - t1,
+    settle_compile_s=t3 - t2,
+    settle_run_s=time.perf_counter() - t3,
+    settle_loaded=prog.hit,
+  )
 
 
-def precompile(mx, ix, gp, snaps_shape: Snapshots, n_slots, win, repl, case_sh, sp, traces=None, traced_then=None,
-                compile_after=None):
+def precompile(
+  mx, ix, gp, snaps_shape: Snapshots, n_slots, win, repl, case_sh, sp, traces=None, traced_then=None, compile_after=None
+):
   """Compiles refill and advance for the stream's shapes and layouts, so that the stream's calls
   find them compiled: advance traced on the slots' shapes (refill's, laid out over case_sh),
   from the folder traces when it is there (aot.trace), then compiled while refill compiles and
@@ -242,18 +280,30 @@ def precompile(mx, ix, gp, snaps_shape: Snapshots, n_slots, win, repl, case_sh, 
   snaps = jax.device_put(jax.tree.map(lambda a: np.zeros(a.shape, a.dtype), snaps_shape), repl)
   put = lambda a: jax.device_put(jnp.asarray(a), case_sh)
   col = lambda dt: put(np.zeros(n_slots, dt))
-  fill = lambda: refill(snaps, empty_slots(snaps, n_slots, put), col(bool), col(np.int32), col(np.int32),
-                        col(np.int32), col(np.float32), col(np.float32), jnp.int32(sp.steps_after),
-                        jnp.int32(sp.converge_strikes))
+  fill = lambda: refill(
+    snaps,
+    empty_slots(snaps, n_slots, put),
+    col(bool),
+    col(np.int32),
+    col(np.int32),
+    col(np.int32),
+    col(np.float32),
+    col(np.float32),
+    jnp.int32(sp.steps_after),
+    jnp.int32(sp.converge_strikes),
+  )
   # laid out as refill lays them out (an empty leaf, such as a Data field of size 0, replicated)
-  slots = jax.tree.map(lambda a: jax.ShapeDtypeStruct(a.shape, a.dtype, sharding=case_sh if a.size else repl),
-                       jax.eval_shape(fill))
+  slots = jax.tree.map(
+    lambda a: jax.ShapeDtypeStruct(a.shape, a.dtype, sharding=case_sh if a.size else repl), jax.eval_shape(fill)
+  )
   t1 = time.perf_counter()
-  prog = aot.trace(advance, (mx, gp, slots), dict(ix=ix, window_steps=win, linalg=sp.linalg, loops=solver_loops(sp)),
-                   traces)
+  prog = aot.trace(
+    advance, (mx, gp, slots), dict(ix=ix, window_steps=win, linalg=sp.linalg, loops=solver_loops(sp)), traces
+  )
   t2 = time.perf_counter()
   if traced_then is not None:
     traced_then()
+
   def fill_once():  # refill's compile and one run; returns when it ended
     jax.block_until_ready(fill())
     return time.perf_counter()
@@ -265,8 +315,15 @@ def precompile(mx, ix, gp, snaps_shape: Snapshots, n_slots, win, repl, case_sh, 
   compiled = prog.compile(kernel_compiler_options(sp.kernel_opt_level))
   t3 = time.perf_counter()
   t_fill = filled.result()
-  times = dict(slots_trace_s=t1 - t0, advance_trace_s=t2 - t1, advance_compile_s=t3 - t_c, compile_wait_s=t_c - t2,
-               refill_compile_s=t_fill - t2, refill_wait_s=time.perf_counter() - t3, advance_loaded=prog.hit)
+  times = dict(
+    slots_trace_s=t1 - t0,
+    advance_trace_s=t2 - t1,
+    advance_compile_s=t3 - t_c,
+    compile_wait_s=t_c - t2,
+    refill_compile_s=t_fill - t2,
+    refill_wait_s=time.perf_counter() - t3,
+    advance_loaded=prog.hit,
+  )
   return times, compiled
 
 
@@ -287,6 +344,12 @@ def _empty(snaps: Snapshots, n):  # one program (eager, its ops would each compi
   z = jnp.zeros(n, jnp.int32)
   cs = tree_index(snaps.cs, z, z)
   d = tree_index(snaps.d, z, z)
-  return Slots(case=jnp.full(n, -1, jnp.int32), gait=z, cs=cs, d=d,
-               push=rollout.Push(force=jnp.zeros(n), t_start=d.time, duration=jnp.zeros(n)),
-               sm=jax.vmap(lambda t0, ref: rollout.init_summary(1, t0, 1, ref, 0))(d.time, snaps.ref[z]), windows=z)
+  return Slots(
+    case=jnp.full(n, -1, jnp.int32),
+    gait=z,
+    cs=cs,
+    d=d,
+    push=rollout.Push(force=jnp.zeros(n), t_start=d.time, duration=jnp.zeros(n)),
+    sm=jax.vmap(lambda t0, ref: rollout.init_summary(1, t0, 1, ref, 0))(d.time, snaps.ref[z]),
+    windows=z,
+  )

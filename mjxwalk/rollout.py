@@ -86,8 +86,12 @@ class Summary:
 
 def read_sensors(ix: biped.Index, d) -> Sensors:
   """The robot's sensors from MJX (or MuJoCo C) data."""
-  return Sensors(time=d.time, q=biped.joint_angles(ix, d.qpos), dq=biped.joint_rates(ix, d.qvel),
-                 contact=biped.foot_contact(ix, d.sensordata))
+  return Sensors(
+    time=d.time,
+    q=biped.joint_angles(ix, d.qpos),
+    dq=biped.joint_rates(ix, d.qvel),
+    contact=biped.foot_contact(ix, d.sensordata),
+  )
 
 
 def push_wrench(ix: biped.Index, push: Push, t, nbody: int):
@@ -100,12 +104,24 @@ def init_summary(max_strikes: int, t0, stop_after=2**30, ref=None, converge_afte
   """An empty summary for a rollout starting at time t0 (ref, converge_after: see Summary)."""
   f = float
   ref = jnp.zeros((2, 0), f) if ref is None else jnp.asarray(ref, f)
-  return Summary(steps=jnp.int32(0), fell=jnp.bool_(False), fall_time=jnp.asarray(jnp.inf, f), fall_cause=jnp.int32(0),
-                 strike_t=jnp.full(max_strikes, jnp.nan, f), strike_x=jnp.full(max_strikes, jnp.nan, f),
-                 strike_leg=jnp.full(max_strikes, -1, jnp.int32), x=jnp.asarray(0.0, f), t=jnp.asarray(t0, f),
-                 omega_hat=jnp.asarray(0.0, f), t0=jnp.asarray(t0, f), stop_after=jnp.asarray(stop_after, jnp.int32),
-                 ref=ref, last=jnp.full_like(ref, jnp.nan), band=jnp.int32(0),
-                 converge_after=jnp.asarray(converge_after, jnp.int32))
+  return Summary(
+    steps=jnp.int32(0),
+    fell=jnp.bool_(False),
+    fall_time=jnp.asarray(jnp.inf, f),
+    fall_cause=jnp.int32(0),
+    strike_t=jnp.full(max_strikes, jnp.nan, f),
+    strike_x=jnp.full(max_strikes, jnp.nan, f),
+    strike_leg=jnp.full(max_strikes, -1, jnp.int32),
+    x=jnp.asarray(0.0, f),
+    t=jnp.asarray(t0, f),
+    omega_hat=jnp.asarray(0.0, f),
+    t0=jnp.asarray(t0, f),
+    stop_after=jnp.asarray(stop_after, jnp.int32),
+    ref=ref,
+    last=jnp.full_like(ref, jnp.nan),
+    band=jnp.int32(0),
+    converge_after=jnp.asarray(converge_after, jnp.int32),
+  )
 
 
 def strike_state(ix: biped.Index, cs: ControllerState, d):
@@ -151,8 +167,11 @@ def bookkeep(ix, sm: Summary, cs_old: ControllerState, cs: ControllerState, d) -
   t = d.time
   finite = jnp.all(jnp.isfinite(d.qpos)) & jnp.all(jnp.abs(d.qvel) < DIVERGED_SPEED)
   last = jnp.maximum(c.t_strike, sm.t0)
-  cause = jnp.where(~finite, biped.FALL_DIVERGED,
-          jnp.where(t - last > NO_STRIKE_LIMIT, biped.FALL_NO_STRIKE, biped.fall_cause(ix, d.qpos)))
+  cause = jnp.where(
+    ~finite,
+    biped.FALL_DIVERGED,
+    jnp.where(t - last > NO_STRIKE_LIMIT, biped.FALL_NO_STRIKE, biped.fall_cause(ix, d.qpos)),
+  )
   alive = ~sm.done()
   falls = alive & (cause != biped.FALL_NONE)
   counts = alive & counted_strike(cs_old, cs)
@@ -164,25 +183,56 @@ def bookkeep(ix, sm: Summary, cs_old: ControllerState, cs: ControllerState, d) -
     band = jnp.where(counts, jnp.where(near & ~falls, band + 1, 0), band)
     last = jnp.where(counts, sm.last.at[leg].set(state), sm.last)
   return Summary(
-      steps=k + counts.astype(jnp.int32), fell=sm.fell | falls,
-      fall_time=jnp.where(falls, t, sm.fall_time), fall_cause=jnp.where(falls, cause, sm.fall_cause),
-      strike_t=jnp.where(counts, sm.strike_t.at[k].set(t, mode="drop"), sm.strike_t),
-      strike_x=jnp.where(counts, sm.strike_x.at[k].set(x, mode="drop"), sm.strike_x),
-      strike_leg=jnp.where(counts, sm.strike_leg.at[k].set(leg, mode="drop"), sm.strike_leg),
-      x=jnp.where(alive, x, sm.x), t=jnp.where(alive, t, sm.t), omega_hat=jnp.where(alive, c.omega_hat, sm.omega_hat),
-      t0=sm.t0, stop_after=sm.stop_after, ref=sm.ref, last=last, band=band, converge_after=sm.converge_after)
+    steps=k + counts.astype(jnp.int32),
+    fell=sm.fell | falls,
+    fall_time=jnp.where(falls, t, sm.fall_time),
+    fall_cause=jnp.where(falls, cause, sm.fall_cause),
+    strike_t=jnp.where(counts, sm.strike_t.at[k].set(t, mode="drop"), sm.strike_t),
+    strike_x=jnp.where(counts, sm.strike_x.at[k].set(x, mode="drop"), sm.strike_x),
+    strike_leg=jnp.where(counts, sm.strike_leg.at[k].set(leg, mode="drop"), sm.strike_leg),
+    x=jnp.where(alive, x, sm.x),
+    t=jnp.where(alive, t, sm.t),
+    omega_hat=jnp.where(alive, c.omega_hat, sm.omega_hat),
+    t0=sm.t0,
+    stop_after=sm.stop_after,
+    ref=sm.ref,
+    last=last,
+    band=band,
+    converge_after=sm.converge_after,
+  )
 
 
 def _trace_row(ix, d, cs: ControllerState, tau, force):
   c = cs.cpg
-  return dict(t=d.time, q=biped.joint_angles(ix, d.qpos), q_des=cs.q_des, tau=tau, phi_ref=c.phi_ref,
-              phi=c.phi, omega_hat=c.omega_hat, hip_z=biped.hip_height(ix, d.qpos),
-              pitch=biped.torso_pitch(ix, d.qpos), x=d.qpos[ix.root_x], contact=c.contact,
-              strike=c.strike, force=force, qpos=d.qpos, qvel=d.qvel)
+  return dict(
+    t=d.time,
+    q=biped.joint_angles(ix, d.qpos),
+    q_des=cs.q_des,
+    tau=tau,
+    phi_ref=c.phi_ref,
+    phi=c.phi,
+    omega_hat=c.omega_hat,
+    hip_z=biped.hip_height(ix, d.qpos),
+    pitch=biped.torso_pitch(ix, d.qpos),
+    x=d.qpos[ix.root_x],
+    contact=c.contact,
+    strike=c.strike,
+    force=force,
+    qpos=d.qpos,
+    qvel=d.qvel,
+  )
 
 
-def physics_tick(m, ix, p: ControllerParams, cs: ControllerState, d, push: Push, linalg: str = "mjx",
-                 loops: physics.Loops = physics.UNROLLED):
+def physics_tick(
+  m,
+  ix,
+  p: ControllerParams,
+  cs: ControllerState,
+  d,
+  push: Push,
+  linalg: str = "mjx",
+  loops: physics.Loops = physics.UNROLLED,
+):
   """One control tick and one physics step (linalg: physics.LINALG, loops: physics.Loops).
   Returns (ControllerState, Data, torque, force)."""
   cs, tau = controller_step(p, cs, read_sensors(ix, d))
@@ -202,9 +252,20 @@ def tick(m, ix, p: ControllerParams, push: Push, carry, linalg: str = "mjx", loo
 
 
 @functools.partial(jax.jit, static_argnames=("ix", "n_steps", "max_strikes", "trace_every", "unroll", "linalg"))
-def rollout(m: mjx.Model, ix: biped.Index, p: ControllerParams, cs: ControllerState, d: mjx.Data,
-            push: Push, n_steps: int, max_strikes: int = 128, trace_every: int = 0, sm: Summary = None,
-            unroll: int = 1, linalg: str = "mjx"):
+def rollout(
+  m: mjx.Model,
+  ix: biped.Index,
+  p: ControllerParams,
+  cs: ControllerState,
+  d: mjx.Data,
+  push: Push,
+  n_steps: int,
+  max_strikes: int = 128,
+  trace_every: int = 0,
+  sm: Summary = None,
+  unroll: int = 1,
+  linalg: str = "mjx",
+):
   """Runs n_steps physics steps from (cs, d). Returns (Summary, ControllerState, Data, trace).
 
   trace_every > 0 records a row every trace_every steps (n_steps must be a multiple), else trace

@@ -55,11 +55,23 @@ def run(config: str, counts, out: str, gpus: bool, protocol=(), timeout_s: float
       ref = table
     differ = int(((table["status"] != ref["status"]) | (table["steps_after"] != ref["steps_after"])).sum())
     t = man["timings"]
-    runs.append(dict(gpus=n, devices=man["device"], cases=man["cases"], wall_s=t["total_s"],
-                     stream_s=t["stream_s"], env_steps_per_s=t["slot_steps"] / t["stream_s"],
-                     cases_differing=differ, same_outcomes=differ == 0))
-    print(f"  {n} device(s): {runs[-1]['wall_s']:.1f} s, {runs[-1]['env_steps_per_s']:,.0f} env-steps/s, "
-          f"{runs[-1]['cases_differing']} cases differ from 1 device", flush=True)
+    runs.append(
+      dict(
+        gpus=n,
+        devices=man["device"],
+        cases=man["cases"],
+        wall_s=t["total_s"],
+        stream_s=t["stream_s"],
+        env_steps_per_s=t["slot_steps"] / t["stream_s"],
+        cases_differing=differ,
+        same_outcomes=differ == 0,
+      )
+    )
+    print(
+      f"  {n} device(s): {runs[-1]['wall_s']:.1f} s, {runs[-1]['env_steps_per_s']:,.0f} env-steps/s, "
+      f"{runs[-1]['cases_differing']} cases differ from 1 device",
+      flush=True,
+    )
   one = next((r for r in runs if r["gpus"] == 1), runs[0])
   for r in runs:  # speed-up over the one-device run (the first count if 1 is not among them)
     r["speedup"] = one["wall_s"] / r["wall_s"] * one["gpus"]
@@ -72,13 +84,19 @@ def plot(doc, path_png):
   import matplotlib.pyplot as plt
 
   from mjxwalk import plots
+
   n = [r["gpus"] for r in doc["runs"]]
   fig, ax = plt.subplots(figsize=(6, 4.5), constrained_layout=True)
   ax.plot(n, n, "--", color="0.6", label="ideal")
   ax.plot(n, [r["speedup"] for r in doc["runs"]], "o-", label="sweep wall time")
   for r in doc["runs"]:
-    ax.annotate(f"{100 * r['efficiency']:.0f} %", (r["gpus"], r["speedup"]), textcoords="offset points",
-                xytext=(6, -12), fontsize=8)
+    ax.annotate(
+      f"{100 * r['efficiency']:.0f} %",
+      (r["gpus"], r["speedup"]),
+      textcoords="offset points",
+      xytext=(6, -12),
+      fontsize=8,
+    )
   ax.set_xlabel("devices")
   ax.set_ylabel("speed-up over 1 device")
   ax.set_xticks(n)

@@ -16,22 +16,34 @@ DIRECTIONS = ("forward", "backward")
 CONDITIONS = ("reset", "no_reset")
 # Controller parameters a sweep may vary (cpg.CPGParams leaves), with their allowed ranges.
 PARAMS = {
-    "K0": (0.0, 10.0), "alpha": (-2 * math.pi, 2 * math.pi), "omega0": (0.5, 50.0),
-    "anneal": (0.0, 1.0), "kappa": (0.0, 1000.0), "kappa_ref": (0.0, 1000.0),
+  "K0": (0.0, 10.0),
+  "alpha": (-2 * math.pi, 2 * math.pi),
+  "omega0": (0.5, 50.0),
+  "anneal": (0.0, 1.0),
+  "kappa": (0.0, 1000.0),
+  "kappa_ref": (0.0, 1000.0),
 }
-PROTOCOL_DEFAULTS = dict(settle_s=10.0, steps_after=30, horizon_s=22.0, chunk=256, window_s=1.0,
-                         tail_chunk=0,  # > 0: once no case is pending and at most this many run, the stream runs on this many slots
-                         solver_iterations=0, ls_iterations=0,  # 0: the MJCF's solver settings
-                         solver="", eulerdamp=True,  # "": the MJCF's solver; "newton" or "cg"
-                         converge_strikes=0,  # > 0: tolerated once this many heel strikes in a row are back on the steady gait
-                         settle_device="default",  # "cpu": walk the gaits to steady state on the CPU (the GPU compiles meanwhile)
-                         linalg="auto",  # "inline": the step's small factorizations written out; "mjx": MJX's; "auto": inline on a GPU
-                         matmul_precision="default",  # "highest": float32 dots on GPUs (JAX's default there is TF32)
-                         kernel_opt_level="auto",  # LLVM's level for the stream's kernel: 0-3, "default" (XLA's), "auto" (1 on a GPU)
-                         solver_loop="unrolled",  # "scan": the solver's iterations kept as a loop (compiles sooner, runs slower)
-                         line_search="unrolled",  # "scan": MJX's line-search loop (compiles sooner, runs slower)
-                         dtype="float32",  # "float64": the whole loop in double precision (jax.enable_x64), for fidelity checks
-                         preset="")  # a name from PRESETS: its settings under the file's own (docs/config.md)
+PROTOCOL_DEFAULTS = dict(
+  settle_s=10.0,
+  steps_after=30,
+  horizon_s=22.0,
+  chunk=256,
+  window_s=1.0,
+  tail_chunk=0,  # > 0: once no case is pending and at most this many run, the stream runs on this many slots
+  solver_iterations=0,
+  ls_iterations=0,  # 0: the MJCF's solver settings
+  solver="",
+  eulerdamp=True,  # "": the MJCF's solver; "newton" or "cg"
+  converge_strikes=0,  # > 0: tolerated once this many heel strikes in a row are back on the steady gait
+  settle_device="default",  # "cpu": walk the gaits to steady state on the CPU (the GPU compiles meanwhile)
+  linalg="auto",  # "inline": the step's small factorizations written out; "mjx": MJX's; "auto": inline on a GPU
+  matmul_precision="default",  # "highest": float32 dots on GPUs (JAX's default there is TF32)
+  kernel_opt_level="auto",  # LLVM's level for the stream's kernel: 0-3, "default" (XLA's), "auto" (1 on a GPU)
+  solver_loop="unrolled",  # "scan": the solver's iterations kept as a loop (compiles sooner, runs slower)
+  line_search="unrolled",  # "scan": MJX's line-search loop (compiles sooner, runs slower)
+  dtype="float32",  # "float64": the whole loop in double precision (jax.enable_x64), for fidelity checks
+  preset="",
+)  # a name from PRESETS: its settings under the file's own (docs/config.md)
 # Named sets of protocol settings. "fast": the GPU settings whose outcomes match MuJoCo's default
 # solver to the rounding floor (docs/performance.md): 2 solver and 4 line-search iterations, a case
 # tolerated after 4 heel strikes back on its gait, the settle on the CPU, GPU-sized batches.
@@ -90,8 +102,9 @@ class SweepSpec:
 
   def solver_options(self):
     """The keyword arguments of biped.load_model that this sweep's protocol sets."""
-    return dict(iterations=self.solver_iterations, ls_iterations=self.ls_iterations, solver=self.solver,
-                eulerdamp=self.eulerdamp)
+    return dict(
+      iterations=self.solver_iterations, ls_iterations=self.ls_iterations, solver=self.solver, eulerdamp=self.eulerdamp
+    )
 
   def to_dict(self):
     return dataclasses.asdict(self)
@@ -142,7 +155,7 @@ def _axis(path, key, v, lo=None, hi=None, lo_open=False, hi_open=False):
   else:
     _number(path, key, v)
     values = [v]
-  for i, x in enumerate(values):
+  for x in values:
     bad = (lo is not None and (x <= lo if lo_open else x < lo)) or (hi is not None and (x >= hi if hi_open else x > hi))
     if bad:
       lo_s = "" if lo is None else f"{'>' if lo_open else '>='} {lo:g}"
@@ -208,14 +221,23 @@ def parse(doc: dict, path: str = "<config>") -> SweepSpec:
     raise SpecError(f"{path}: protocol.solver value {prot['solver']!r} is not allowed; allowed: newton, cg")
   _number(path, "protocol.converge_strikes", prot["converge_strikes"], lo=0, hi=prot["steps_after"], integer=True)
   if prot["settle_device"] not in ("default", "cpu"):
-    raise SpecError(f"{path}: protocol.settle_device value {prot['settle_device']!r} is not allowed; allowed: default, cpu")
-  for key, allowed in (("linalg", LINALG), ("matmul_precision", MATMUL_PRECISION), ("dtype", DTYPES),
-                       ("solver_loop", LOOP), ("line_search", LOOP)):
+    raise SpecError(
+      f"{path}: protocol.settle_device value {prot['settle_device']!r} is not allowed; allowed: default, cpu"
+    )
+  for key, allowed in (
+    ("linalg", LINALG),
+    ("matmul_precision", MATMUL_PRECISION),
+    ("dtype", DTYPES),
+    ("solver_loop", LOOP),
+    ("line_search", LOOP),
+  ):
     if prot[key] not in allowed:
       raise SpecError(f"{path}: protocol.{key} value {prot[key]!r} is not allowed; allowed: {', '.join(allowed)}")
   if not is_kernel_opt_level(prot["kernel_opt_level"]):
-    raise SpecError(f"{path}: protocol.kernel_opt_level value {prot['kernel_opt_level']!r} is not allowed; "
-                    f"allowed: {', '.join(map(str, KERNEL_OPT_LEVELS))}")
+    raise SpecError(
+      f"{path}: protocol.kernel_opt_level value {prot['kernel_opt_level']!r} is not allowed; "
+      f"allowed: {', '.join(map(str, KERNEL_OPT_LEVELS))}"
+    )
   if not isinstance(prot["eulerdamp"], bool):
     raise SpecError(f"{path}: protocol.eulerdamp must be true or false, got {prot['eulerdamp']!r}")
 
@@ -241,8 +263,9 @@ def parse(doc: dict, path: str = "<config>") -> SweepSpec:
   phases = _axis(path, "grid.phase_rad", grid["phase_rad"], lo=0.0, hi=2 * math.pi, hi_open=True)
   durations = _axis(path, "grid.duration_s", grid.get("duration_s", [0.1]), lo=0.0, lo_open=True)
   if max(durations) >= prot["horizon_s"]:
-    raise SpecError(f"{path}: grid.duration_s value {max(durations)!r} must be < protocol.horizon_s "
-                    f"{prot['horizon_s']!r}")
+    raise SpecError(
+      f"{path}: grid.duration_s value {max(durations)!r} must be < protocol.horizon_s {prot['horizon_s']!r}"
+    )
 
   ptable = doc.get("params", {})
   _check_keys(path, "params", ptable, set(PARAMS))
@@ -254,9 +277,18 @@ def parse(doc: dict, path: str = "<config>") -> SweepSpec:
   _number(path, "study.walk_s", study["walk_s"], lo=2.0, hi=600.0)
   _number(path, "study.steady_tol", study["steady_tol"], lo=0.0, hi=1.0, lo_open=True)
   _number(path, "study.converge_tol", study["converge_tol"], lo=0.0, hi=1.0, lo_open=True)
-  return SweepSpec(name=name, description=desc, forces=forces, phases=phases, durations=durations,
-                   directions=directions, conditions=conditions, params=params, study=study,
-                   **{k: prot[k] for k in PROTOCOL_DEFAULTS})
+  return SweepSpec(
+    name=name,
+    description=desc,
+    forces=forces,
+    phases=phases,
+    durations=durations,
+    directions=directions,
+    conditions=conditions,
+    params=params,
+    study=study,
+    **{k: prot[k] for k in PROTOCOL_DEFAULTS},
+  )
 
 
 def protocol_override(text: str):

@@ -54,8 +54,19 @@ def assemble(cases, ok, visited, chunks_dir):
   return dict(cases, status=status, steps=steps, fall_time=fall_time, fall_cause=fall_cause)
 
 
-RESULT_COLUMNS = ("case", "condition", "params", "phase_rad", "duration_s", "direction", "force_N", "status",
-                  "steps_after", "fall_time_s", "fall_cause")
+RESULT_COLUMNS = (
+  "case",
+  "condition",
+  "params",
+  "phase_rad",
+  "duration_s",
+  "direction",
+  "force_N",
+  "status",
+  "steps_after",
+  "fall_time_s",
+  "fall_cause",
+)
 
 
 def write_results_csv(path, sp, table):
@@ -67,21 +78,25 @@ def write_results_csv(path, sp, table):
       cond, vals = gaits[table["gait"][i]]
       params = ";".join(f"{k}={v:g}" for k, v in sorted(vals.items()))
       ft = table["fall_time"][i]
-      f.write(f"{i},{cond},{params},{sp.phases[table['phase'][i]]:.4f},{table['duration'][i]:.4f},"
-              f"{sp.directions[table['direction'][i]]},{table['force'][i]:.4f},{LABELS[table['status'][i]]},"
-              f"{table['steps'][i]},{'' if np.isnan(ft) else f'{ft:.4f}'},"
-              f"{biped.FALL_CAUSES[table['fall_cause'][i]]}\n")
+      f.write(
+        f"{i},{cond},{params},{sp.phases[table['phase'][i]]:.4f},{table['duration'][i]:.4f},"
+        f"{sp.directions[table['direction'][i]]},{table['force'][i]:.4f},{LABELS[table['status'][i]]},"
+        f"{table['steps'][i]},{'' if np.isnan(ft) else f'{ft:.4f}'},"
+        f"{biped.FALL_CAUSES[table['fall_cause'][i]]}\n"
+      )
 
 
 def results_path(folder):
   """A finished sweep folder's results.csv, or its gzipped copy (figures/ keeps those); None if neither."""
-  return next((p for p in (os.path.join(folder, f) for f in ("results.csv", "results.csv.gz")) if os.path.isfile(p)), None)
+  return next(
+    (p for p in (os.path.join(folder, f) for f in ("results.csv", "results.csv.gz")) if os.path.isfile(p)), None
+  )
 
 
 def read_results_csv(path):
   """The results table of write_results_csv as a dict of numpy arrays (strings kept as str); a
   path ending in .gz is read through gzip (figures/ keeps its results that way)."""
-  with (gzip.open(path, "rt") if path.endswith(".gz") else open(path)) as f:
+  with gzip.open(path, "rt") if path.endswith(".gz") else open(path) as f:
     header = f.readline().strip().split(",")
     rows = [line.rstrip("\n").split(",") for line in f]
   cols = {h: [r[i] for r in rows] for i, h in enumerate(header)}

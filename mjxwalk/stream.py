@@ -57,7 +57,7 @@ class _Queue:
     the case whose snapshot each slot starts from."""
     new = [self.left.popleft() for _ in range(min(int(free.sum()), len(self.left)))]
     idx = np.full(free.size, -1, np.int64)
-    idx[np.flatnonzero(free)[:len(new)]] = new
+    idx[np.flatnonzero(free)[: len(new)]] = new
     take = idx >= 0
     return take, idx, np.where(take, idx, self.rest)
 
@@ -66,9 +66,18 @@ def _refill(st: Stream, slots, retire, take, idx, src):
   """refill: the slots where retire is set restart from their case's snapshot (src), pushed when
   take is set, empty (no case) otherwise."""
   c = st.cases
-  return programs.refill(st.snaps, slots, st.put(retire), st.put(idx.astype(np.int32)), st.put(c["gait"][src]),
-                         st.put(c["phase"][src]), st.put(np.where(take, c["force"][src], 0.0).astype(np.float32)),
-                         st.put(c["duration"][src]), jnp.int32(st.steps_after), jnp.int32(st.converge_strikes))
+  return programs.refill(
+    st.snaps,
+    slots,
+    st.put(retire),
+    st.put(idx.astype(np.int32)),
+    st.put(c["gait"][src]),
+    st.put(c["phase"][src]),
+    st.put(np.where(take, c["force"][src], 0.0).astype(np.float32)),
+    st.put(c["duration"][src]),
+    jnp.int32(st.steps_after),
+    jnp.int32(st.converge_strikes),
+  )
 
 
 def _to_tail(st: Stream, slots, idx, active):
@@ -149,8 +158,16 @@ def run(st: Stream, pending, part0: int = 0, stop_after_parts: int = None, bar=N
       slots = _refill(st, slots.replace(case=st.put(keep_idx.astype(np.int32))), retire, take, idx, src)
   wall = time.perf_counter() - t_start
   tail_pre = st.tail_job.result()[0] if st.tail_job is not None else None  # none left compiling behind our back
-  return dict(stream_s=wall, first_window_s=t_first, windows=len(log), slot_steps=int(slot_steps),
-              busy_steps=int(busy_steps), env_steps_per_s=slot_steps / wall if wall > 0 else None,
-              slot_utilisation=busy_steps / slot_steps if slot_steps else None,
-              tail_slots=st.tail or None, tail_switch_s=t_tail, tail_precompile=tail_pre,
-              window_log=dict(columns=["slots", "cases", "seconds"], rows=log))
+  return dict(
+    stream_s=wall,
+    first_window_s=t_first,
+    windows=len(log),
+    slot_steps=int(slot_steps),
+    busy_steps=int(busy_steps),
+    env_steps_per_s=slot_steps / wall if wall > 0 else None,
+    slot_utilisation=busy_steps / slot_steps if slot_steps else None,
+    tail_slots=st.tail or None,
+    tail_switch_s=t_tail,
+    tail_precompile=tail_pre,
+    window_log=dict(columns=["slots", "cases", "seconds"], rows=log),
+  )

@@ -24,8 +24,7 @@ import numpy as np
 from mjxwalk import biped, files, gait, paper, programs, rollout, sweep
 from mjxwalk.constants import strike_capacity
 
-METRICS = ("steady", "period_s", "speed_mps", "omega_hat", "steps_to_converge", "mean_forward_N",
-           "mean_backward_N")
+METRICS = ("steady", "period_s", "speed_mps", "omega_hat", "steps_to_converge", "mean_forward_N", "mean_backward_N")
 PAPER_CHOICE = paper.CHOICE
 
 
@@ -34,8 +33,9 @@ def _walk_window(m, ix, gp, cs, d, sm, cs0, d0, n_steps: int):
   """n_steps more of every gait; then a fallen robot is put back at its start (its summary is
   final already), so no time goes into simulating a robot thrashing on the floor: under vmap the
   constraint solver iterates until every member converges, and a fallen one converges slowly."""
-  sm, cs, d = jax.vmap(lambda p, cs, d, sm: rollout.rollout(m, ix, p, cs, d, rollout.no_push(), n_steps=n_steps,
-                                                            sm=sm)[:3])(gp, cs, d, sm)
+  sm, cs, d = jax.vmap(
+    lambda p, cs, d, sm: rollout.rollout(m, ix, p, cs, d, rollout.no_push(), n_steps=n_steps, sm=sm)[:3]
+  )(gp, cs, d, sm)
   back = lambda new, old: jnp.where(sm.fell.reshape(sm.fell.shape + (1,) * (old.ndim - 1)), new, old)
   return sm, jax.tree.map(back, cs0, cs), jax.tree.map(back, d0, d)
 
@@ -67,8 +67,15 @@ def gait_metrics(strike_t, strike_x, fell, omega_hat, steady_tol=0.05, converge_
   ok = np.isfinite(strike_t)
   t, x = np.asarray(strike_t)[ok], np.asarray(strike_x)[ok]
   nan = float("nan")
-  out = dict(steady=False, period_s=nan, speed_mps=nan, omega_hat=float(omega_hat), steps_to_converge=nan,
-             steps=int(t.size), fell=bool(fell))
+  out = dict(
+    steady=False,
+    period_s=nan,
+    speed_mps=nan,
+    omega_hat=float(omega_hat),
+    steps_to_converge=nan,
+    steps=int(t.size),
+    fell=bool(fell),
+  )
   if t.size < 13:
     return out
   steps = np.diff(t)
@@ -94,8 +101,12 @@ def gait_walks(sp, weights=None, model: str = "biped.xml"):
   mx, cs0, d0 = gait.gait_starts(m, plist)
   n_steps = int(round(sp.study["walk_s"] / m.opt.timestep))
   sm = jax.device_get(walk_gaits(mx, ix, gp, cs0, d0, n_steps, strike_capacity(sp.study["walk_s"])))
-  return [gait_metrics(sm.strike_t[g], sm.strike_x[g], sm.fell[g], sm.omega_hat[g], sp.study["steady_tol"],
-                       sp.study["converge_tol"]) for g in range(len(plist))]
+  return [
+    gait_metrics(
+      sm.strike_t[g], sm.strike_x[g], sm.fell[g], sm.omega_hat[g], sp.study["steady_tol"], sp.study["converge_tol"]
+    )
+    for g in range(len(plist))
+  ]
 
 
 def combine(sp, walks, push_summary) -> list:
@@ -104,8 +115,11 @@ def combine(sp, walks, push_summary) -> list:
   for g, (cond, vals) in enumerate(sp.gaits()):
     row = dict(gait=g, condition=cond, **{k: float(v) for k, v in vals.items()}, **walks[g])
     for dname in ("forward", "backward"):
-      got = [e for e in push_summary["groups"] if e["gait"] == g and e["direction"] == dname
-             and e["duration_s"] == sp.durations[0]]
+      got = [
+        e
+        for e in push_summary["groups"]
+        if e["gait"] == g and e["direction"] == dname and e["duration_s"] == sp.durations[0]
+      ]
       v = got[0].get("mean_tolerated_N") if got else None
       row[f"mean_{dname}_N"] = float("nan") if v is None else float(v)
     rows.append(row)
@@ -157,10 +171,19 @@ def run(sp, out, resume=False, weights=None, progress=True, model: str = "biped.
     walks = gait_walks(sp, weights, model)
   rows = combine(sp, walks, push_summary)
   write_rows(os.path.join(out, "study.csv"), rows)
-  doc = dict(name=sp.name, status="done", device=man["device"], gaits=len(rows), push_cases=man["cases"],
-             timings=dict(pushes_s=t1 - t0, walks_s=time.perf_counter() - t1, total_s=time.perf_counter() - t0),
-             study=sp.study, params={k: list(v) for k, v in sp.params.items()}, conditions=list(sp.conditions),
-             paper_choice=PAPER_CHOICE, findings=findings(rows))
+  doc = dict(
+    name=sp.name,
+    status="done",
+    device=man["device"],
+    gaits=len(rows),
+    push_cases=man["cases"],
+    timings=dict(pushes_s=t1 - t0, walks_s=time.perf_counter() - t1, total_s=time.perf_counter() - t0),
+    study=sp.study,
+    params={k: list(v) for k, v in sp.params.items()},
+    conditions=list(sp.conditions),
+    paper_choice=PAPER_CHOICE,
+    findings=findings(rows),
+  )
   files.write_json(os.path.join(out, "study.json"), doc)
   return doc
 

@@ -34,8 +34,17 @@ class SweepError(RuntimeError):
   """A sweep that cannot start (e.g. an output folder holding other results)."""
 
 
-def run(sp, out: str, resume: bool = False, weights=None, progress: bool = True,
-        model: str = "biped.xml", stop_after_parts: int = None, process: tuple = None, traces: str = None) -> dict:
+def run(
+  sp,
+  out: str,
+  resume: bool = False,
+  weights=None,
+  progress: bool = True,
+  model: str = "biped.xml",
+  stop_after_parts: int = None,
+  process: tuple = None,
+  traces: str = None,
+) -> dict:
   """Runs a sweep into folder `out` (results.csv, chunks/, manifest.json, summary.json/.md).
 
   resume: continue a sweep of the same config in `out`, skipping the cases already written.
@@ -66,11 +75,13 @@ def _open_folder(sp, out, h, resume, lead):
     with open(man_path) as f:
       old = json.load(f)
     if old.get("spec_hash") != h:
-      raise SweepError(f"{out} holds results of another config ({old.get('spec', {}).get('name')!r}); "
-                       f"choose another --out")
+      raise SweepError(
+        f"{out} holds results of another config ({old.get('spec', {}).get('name')!r}); choose another --out"
+      )
     if not resume and lead:
-      raise SweepError(f"{out} already holds results of this sweep; pass --resume to continue it, "
-                       f"or choose another --out")
+      raise SweepError(
+        f"{out} already holds results of this sweep; pass --resume to continue it, or choose another --out"
+      )
   elif resume and lead and os.path.isdir(out) and os.listdir(out):
     raise SweepError(f"{out} has no manifest.json: not a sweep folder to resume")
   os.makedirs(os.path.join(out, "chunks"), exist_ok=True)
@@ -95,12 +106,16 @@ def _setup(sp, m, ix, gp, plist, chunk, layout, traces, timings):
   jobs, kernel_compiled = {}, threading.Event()
 
   def start_tail():
-    jobs.setdefault("tail", programs.Job(programs.precompile, *pre_args, tail, win_steps, repl, case_sh, sp, traces,
-                                         None, kernel_compiled))
+    jobs.setdefault(
+      "tail",
+      programs.Job(programs.precompile, *pre_args, tail, win_steps, repl, case_sh, sp, traces, None, kernel_compiled),
+    )
 
   def start_settle():
-    jobs.setdefault("settle", programs.Job(programs.settle_job, sp, m, ix, gp, plist, snaps_shape, traces,
-                                           start_tail if tail else None))
+    jobs.setdefault(
+      "settle",
+      programs.Job(programs.settle_job, sp, m, ix, gp, plist, snaps_shape, traces, start_tail if tail else None),
+    )
 
   t_tr = time.perf_counter()
   try:
@@ -122,12 +137,23 @@ def _stream_for(sp, m, chunks_dir, cases, chunk, layout, setup, snaps, part_name
   """The stream of this sweep: its compiled kernel and inputs (from _setup), the case table and
   the protocol's counts."""
   kernel, pre_args, _, tail, tail_job = setup
-  return stream.Stream(kernel=kernel, mx=pre_args[0], gp=pre_args[2], snaps=jax.device_put(snaps, layout[1]),
-                       cases=cases, chunk=chunk, case_sh=layout[0],
-                       window_steps=int(round(sp.window_s / m.opt.timestep)),
-                       max_windows=int(np.ceil(sp.horizon_s / sp.window_s)), steps_after=sp.steps_after,
-                       converge_strikes=sp.converge_strikes, chunks_dir=chunks_dir, part_name=part_name,
-                       tail=tail, tail_job=tail_job)
+  return stream.Stream(
+    kernel=kernel,
+    mx=pre_args[0],
+    gp=pre_args[2],
+    snaps=jax.device_put(snaps, layout[1]),
+    cases=cases,
+    chunk=chunk,
+    case_sh=layout[0],
+    window_steps=int(round(sp.window_s / m.opt.timestep)),
+    max_windows=int(np.ceil(sp.horizon_s / sp.window_s)),
+    steps_after=sp.steps_after,
+    converge_strikes=sp.converge_strikes,
+    chunks_dir=chunks_dir,
+    part_name=part_name,
+    tail=tail,
+    tail_job=tail_job,
+  )
 
 
 def _finish(sp, m, out, man_path, manifest, cases, ok, visited, run_idx, t_all):
@@ -166,18 +192,30 @@ def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, t
   cases = case_table(sp)
   layout = programs.sharding()
   chunk = int(np.ceil(sp.chunk / layout[2]) * layout[2])
-  manifest = dict(spec=sp.to_dict(), spec_hash=h, versions=versions(), device=device_name(), devices=layout[2],
-                  git_revision=_git_revision(), cases=int(cases["force"].size), chunk=chunk, processes=p_count,
-                  kernel_compiler_options=dict(programs.kernel_compiler_options(sp.kernel_opt_level)),
-                  status="running", timings=dict(before_run_s=age))
+  manifest = dict(
+    spec=sp.to_dict(),
+    spec_hash=h,
+    versions=versions(),
+    device=device_name(),
+    devices=layout[2],
+    git_revision=_git_revision(),
+    cases=int(cases["force"].size),
+    chunk=chunk,
+    processes=p_count,
+    kernel_compiler_options=dict(programs.kernel_compiler_options(sp.kernel_opt_level)),
+    status="running",
+    timings=dict(before_run_s=age),
+  )
   if lead:
     files.write_json(man_path, manifest)
   manifest["timings"]["before_setup_s"] = time.perf_counter() - t_all
   setup = _setup(sp, m, ix, gp, plist, chunk, layout, traces, manifest["timings"])
   ok, snap_cs, snap_d, visited, ref, _ = setup[2]
   ok, visited = np.asarray(ok), np.asarray(visited)
-  manifest["gaits"] = [dict(condition=c, params=v, steady=bool(ok[g]), phases_visited=int(visited[g].sum()))
-                       for g, (c, v) in enumerate(sp.gaits())]
+  manifest["gaits"] = [
+    dict(condition=c, params=v, steady=bool(ok[g]), phases_visited=int(visited[g].sum()))
+    for g, (c, v) in enumerate(sp.gaits())
+  ]
   run_idx = np.flatnonzero(ok[cases["gait"]] & visited[cases["gait"], cases["phase"]])
   chunks_dir = os.path.join(out, "chunks")
   finished = store.finished_cases(chunks_dir)
@@ -185,10 +223,18 @@ def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, t
   pending = queue_order(cases, [int(c) for c in share if int(c) not in finished])
   part_name = store.PART.format if p_count == 1 else functools.partial(store.PART_OF.format, p_index)
   own = [f for f in store.part_files(chunks_dir) if f == part_name(int(f[-10:-4]))]  # this process's parts
-  st = _stream_for(sp, m, chunks_dir, cases, chunk, layout, setup, programs.Snapshots(cs=snap_cs, d=snap_d, ref=ref),
-                   part_name)
-  with tqdm(total=int(share.size), initial=int(share.size) - len(pending), disable=not progress, unit="case",
-            file=sys.stderr, dynamic_ncols=True, mininterval=1.0) as bar:
+  st = _stream_for(
+    sp, m, chunks_dir, cases, chunk, layout, setup, programs.Snapshots(cs=snap_cs, d=snap_d, ref=ref), part_name
+  )
+  with tqdm(
+    total=int(share.size),
+    initial=int(share.size) - len(pending),
+    disable=not progress,
+    unit="case",
+    file=sys.stderr,
+    dynamic_ncols=True,
+    mininterval=1.0,
+  ) as bar:
     stats = stream.run(st, pending, len(own), stop_after_parts, bar)
   manifest["timings"].update(stats, total_s=time.perf_counter() - t_all)
   manifest["cases_run"] = int(run_idx.size)
@@ -216,16 +262,23 @@ def spec_hash(sp) -> str:
 def _git_revision():
   try:
     here = os.path.dirname(os.path.abspath(__file__))
-    return subprocess.run(["git", "-C", here, "rev-parse", "HEAD"], capture_output=True, text=True,
-                          timeout=5).stdout.strip() or None
+    return (
+      subprocess.run(["git", "-C", here, "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5).stdout.strip()
+      or None
+    )
   except Exception:
     return None
 
 
 def versions():
-  return dict(mjxwalk=VERSION, jax=jax.__version__, jaxlib=getattr(jax.lib, "__version__", None) or
-              __import__("jaxlib").__version__, mujoco=mujoco.__version__, numpy=np.__version__,
-              python=sys.version.split()[0])
+  return dict(
+    mjxwalk=VERSION,
+    jax=jax.__version__,
+    jaxlib=getattr(jax.lib, "__version__", None) or __import__("jaxlib").__version__,
+    mujoco=mujoco.__version__,
+    numpy=np.__version__,
+    python=sys.version.split()[0],
+  )
 
 
 def process_age():
@@ -246,18 +299,19 @@ def device_name():
   return f"{len(d)} x {d[0].device_kind} ({d[0].platform})"
 
 
-
 def _barrier(name, timeout_s=7 * 24 * 3600):
   """Waits until every jax.distributed process gets here. The coordination service's barrier, since
   a collective (multihost_utils.sync_global_devices) gives up after 30 s on the CPU (gloo), and
   processes finish their shares minutes apart."""
   try:
     from jax._src import distributed
+
     client = distributed.global_state.client
   except (ImportError, AttributeError):
     client = None
   if client is None:
     from jax.experimental import multihost_utils
+
     multihost_utils.sync_global_devices(name)
   else:
     client.wait_at_barrier(name, timeout_in_ms=int(timeout_s * 1000))

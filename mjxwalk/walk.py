@@ -30,9 +30,16 @@ class WalkResult:
 
   def metrics(self) -> dict:
     """The JSON-able numbers."""
-    return dict(steps=self.steps, fell=self.fell, fall_time_s=self.fall_time if self.fell else None,
-                fall_cause=self.fall_cause, period_s=self.period_s, speed_mps=self.speed_mps,
-                omega_hat=self.omega_hat, distance_m=self.distance_m)
+    return dict(
+      steps=self.steps,
+      fell=self.fell,
+      fall_time_s=self.fall_time if self.fell else None,
+      fall_cause=self.fall_cause,
+      period_s=self.period_s,
+      speed_mps=self.speed_mps,
+      omega_hat=self.omega_hat,
+      distance_m=self.distance_m,
+    )
 
 
 def gait_metrics(strike_t, strike_x):
@@ -52,16 +59,32 @@ def summarize(sm: rollout.Summary, trace=None) -> WalkResult:
   sm = jax.device_get(sm)
   period, speed = gait_metrics(np.asarray(sm.strike_t), np.asarray(sm.strike_x))
   n = int(sm.steps)
-  return WalkResult(steps=n, fell=bool(sm.fell), fall_time=float(sm.fall_time),
-                    fall_cause=biped.FALL_CAUSES[int(sm.fall_cause)], period_s=period, speed_mps=speed,
-                    omega_hat=float(sm.omega_hat), distance_m=float(sm.x),
-                    strike_t=np.asarray(sm.strike_t)[:n], strike_leg=np.asarray(sm.strike_leg)[:n],
-                    trace=None if trace is None else {k: np.asarray(v) for k, v in jax.device_get(trace).items()})
+  return WalkResult(
+    steps=n,
+    fell=bool(sm.fell),
+    fall_time=float(sm.fall_time),
+    fall_cause=biped.FALL_CAUSES[int(sm.fall_cause)],
+    period_s=period,
+    speed_mps=speed,
+    omega_hat=float(sm.omega_hat),
+    distance_m=float(sm.x),
+    strike_t=np.asarray(sm.strike_t)[:n],
+    strike_leg=np.asarray(sm.strike_leg)[:n],
+    trace=None if trace is None else {k: np.asarray(v) for k, v in jax.device_get(trace).items()},
+  )
 
 
-def walk(seconds: float = 20.0, generator: str = "dmp", weights=None, vx: float = 0.4,
-         push: rollout.Push = None, trace_every: int = 10, ground: str = "flat", slope_deg: float = 0.0,
-         **cpg_changes) -> WalkResult:
+def walk(
+  seconds: float = 20.0,
+  generator: str = "dmp",
+  weights=None,
+  vx: float = 0.4,
+  push: rollout.Push = None,
+  trace_every: int = 10,
+  ground: str = "flat",
+  slope_deg: float = 0.0,
+  **cpg_changes,
+) -> WalkResult:
   """Walks from the default start for `seconds` in MJX (on `ground`, see mjxwalk.ground) and returns
   the metrics and trace."""
   m = ground_mod.load(ground, slope_deg)
@@ -71,8 +94,17 @@ def walk(seconds: float = 20.0, generator: str = "dmp", weights=None, vx: float 
   mx, dx = rollout.put(m, qpos, qvel)
   every = max(1, trace_every)
   n = int(round(seconds / m.opt.timestep / every)) * every
-  sm, _, _, tr = rollout.rollout(mx, ix, p, cs, dx, push or rollout.no_push(), n_steps=n,
-                                 max_strikes=strike_capacity(seconds), trace_every=trace_every)
+  sm, _, _, tr = rollout.rollout(
+    mx,
+    ix,
+    p,
+    cs,
+    dx,
+    push or rollout.no_push(),
+    n_steps=n,
+    max_strikes=strike_capacity(seconds),
+    trace_every=trace_every,
+  )
   return summarize(sm, tr)
 
 
@@ -87,8 +119,9 @@ def push_time(phase: float, settle_s: float = 10.0, **cpg_changes) -> float:
   p = default_params(**cpg_changes)
   cs, qpos, qvel = start(m, p)
   mx, dx = rollout.put(m, qpos, qvel)
-  ok, _, snap_d, visited, _, sm = gait.settle(mx, ix, p, cs, dx, jnp.array([phase], float),
-                                            int(round(settle_s / m.opt.timestep)), 1300)
+  ok, _, snap_d, visited, _, sm = gait.settle(
+    mx, ix, p, cs, dx, jnp.array([phase], float), int(round(settle_s / m.opt.timestep)), 1300
+  )
   if not bool(ok):
     raise ValueError(f"the robot fell at {float(sm.fall_time):.2f} s before settling")
   if not bool(visited[0]):
@@ -96,7 +129,9 @@ def push_time(phase: float, settle_s: float = 10.0, **cpg_changes) -> float:
   return float(snap_d.time[0])
 
 
-def record_demo(seconds: float = 20.0, settle: float = 8.0, dt: float = 0.001, source: str = "q_des", phase0: float = 0.8):
+def record_demo(
+  seconds: float = 20.0, settle: float = 8.0, dt: float = 0.001, source: str = "q_des", phase0: float = 0.8
+):
   """Walks the pattern controller in MJX and returns one steady stride against the CPG's phase.
 
   From `settle` s on, the recorded joint angles (source "q": measured; "q_des": commanded) are
@@ -121,9 +156,17 @@ def record_demo(seconds: float = 20.0, settle: float = 8.0, dt: float = 0.001, s
   grid = phase0 + np.arange(n) * (TWO_PI / n)
   k0 = np.ceil((phi[0] - phase0) / (TWO_PI))
   k1 = np.floor((phi[-1] - phase0) / (TWO_PI)) - 1
-  cycles = [np.stack([np.interp(grid + TWO_PI * k, phis[:, j], qq[:, j]) for j in range(qq.shape[1])], 1)
-            for k in np.arange(k0, k1 + 1)]
+  cycles = [
+    np.stack([np.interp(grid + TWO_PI * k, phis[:, j], qq[:, j]) for j in range(qq.shape[1])], 1)
+    for k in np.arange(k0, k1 + 1)
+  ]
   q = np.mean(cycles, axis=0)
-  info = dict(cycles=len(cycles), stride_s=stride, step_s=float(r.period_s), speed_mps=float(r.speed_mps),
-              source=source, phase0=phase0)
+  info = dict(
+    cycles=len(cycles),
+    stride_s=stride,
+    step_s=float(r.period_s),
+    speed_mps=float(r.speed_mps),
+    source=source,
+    phase0=phase0,
+  )
   return np.arange(n) * dt, q, info

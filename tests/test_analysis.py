@@ -27,8 +27,17 @@ def test_smallest_fails_and_nothing_run():
 
 def test_table_with_unvisited_phase():
   """Per phase and direction, unvisited phases are reported as such and left out of the mean."""
-  sp = spec.parse({"name": "t", "grid": {"force_N": [1.0, 2.0, 3.0], "phase_rad": [0.5, 1.5, 2.5],
-                                         "direction": ["forward", "backward"], "condition": ["reset"]}})
+  sp = spec.parse(
+    {
+      "name": "t",
+      "grid": {
+        "force_N": [1.0, 2.0, 3.0],
+        "phase_rad": [0.5, 1.5, 2.5],
+        "direction": ["forward", "backward"],
+        "condition": ["reset"],
+      },
+    }
+  )
   t = cases.case_table(sp)
   status = np.full(t["force"].size, Status.TOLERATED)
   mag = np.abs(t["force"])
@@ -50,9 +59,21 @@ def test_table_with_unvisited_phase():
 
 def test_headline_is_at_the_duration_nearest_the_papers():
   """Several push durations swept: the headline means are the ones at the duration nearest 0.1 s."""
-  groups = [dict(gait=0, condition="reset", direction="forward", duration_s=d, mean_tolerated_N=m, max_N=m,
-                 max_at_rad=0.0, min_N=m, min_at_rad=0.0, phases_visited=3)
-            for d, m in ((0.02, 40.0), (0.1, 27.5), (0.38, 8.1))]
+  groups = [
+    dict(
+      gait=0,
+      condition="reset",
+      direction="forward",
+      duration_s=d,
+      mean_tolerated_N=m,
+      max_N=m,
+      max_at_rad=0.0,
+      min_N=m,
+      min_at_rad=0.0,
+      phases_visited=3,
+    )
+    for d, m in ((0.02, 40.0), (0.1, 27.5), (0.38, 8.1))
+  ]
   doc = analysis.headline(groups, ["reset"], [0.02, 0.1, 0.38])
   assert doc["headline_duration_s"] == 0.1 and doc["reset"]["forward"]["mean_tolerated_N"] == 27.5
   assert analysis.headline(groups, ["reset"], [0.02, 0.38])["reset"]["forward"]["mean_tolerated_N"] == 40.0
@@ -64,25 +85,37 @@ def _results(curves):
   """A results table (as store.read_results_csv gives it) from {(direction, phase): [(force, status)]}."""
   rows = [(d, ph, f, st) for (d, ph), cases in curves.items() for f, st in cases]
   col = lambda k: np.array([r[k] for r in rows])
-  return dict(condition=np.array(["reset"] * len(rows)), params=np.array([""] * len(rows)),
-              duration_s=np.full(len(rows), 0.1), direction=col(0), phase_rad=col(1).astype(float),
-              force_N=col(2).astype(float), status=col(3))
+  return dict(
+    condition=np.array(["reset"] * len(rows)),
+    params=np.array([""] * len(rows)),
+    duration_s=np.full(len(rows), 0.1),
+    direction=col(0),
+    phase_rad=col(1).astype(float),
+    force_N=col(2).astype(float),
+    status=col(3),
+  )
 
 
 def test_boundary_band_of_alternating_monotone_and_edge_curves():
   """The band runs from the monotone tolerance to the first fall above the last tolerated force;
   a curve that never alternates has the two cases either side of its boundary."""
   T, F = "tolerated", "fell"
-  res = _results({
+  res = _results(
+    {
       ("forward", 0.5): [(f, s) for f, s in zip(range(1, 11), [T, T, T, T, F, T, F, T, F, F])],  # band 4-9
       ("forward", 1.5): [(f, s) for f, s in zip(range(1, 6), [T, T, F, F, F])],  # band 2-3
       ("backward", 0.5): [(-f, s) for f, s in zip(range(1, 4), [T, T, T])],  # all tolerated: 3 to inf
       ("backward", 1.5): [(-f, s) for f, s in zip(range(1, 4), [F, T, F])] + [(-4.0, "unvisited")],  # 0-3
-  })
+    }
+  )
   lo, hi = analysis.boundary_band(res)
   curve = lambda d, ph: (res["direction"] == d) & (res["phase_rad"] == ph)
-  for (d, ph), (l, h) in {("forward", 0.5): (4, 9), ("forward", 1.5): (2, 3), ("backward", 0.5): (3, np.inf),
-                          ("backward", 1.5): (0, 3)}.items():
+  for (d, ph), (l, h) in {
+    ("forward", 0.5): (4, 9),
+    ("forward", 1.5): (2, 3),
+    ("backward", 0.5): (3, np.inf),
+    ("backward", 1.5): (0, 3),
+  }.items():
     run = curve(d, ph) & (res["status"] != "unvisited")
     assert (lo[run] == l).all() and (hi[run] == h).all(), (d, ph)
   assert np.isnan(lo[res["status"] == "unvisited"]).all()
@@ -98,5 +131,9 @@ def test_compare_counts_agreement_outside_the_boundary_bands():
   doc = analysis.compare(a, b, [], [])
   bb = doc["boundary_band"]
   assert doc["cases_differing"] == 2 and bb["cases_inside"] == 4 and bb["width_median_N"] == 3.0
-  assert [(o["margin_steps"], o["cases"], o["cases_differing"]) for o in bb["outside"]] == [(0, 6, 1), (1, 4, 1), (2, 2, 1)]
+  assert [(o["margin_steps"], o["cases"], o["cases_differing"]) for o in bb["outside"]] == [
+    (0, 6, 1),
+    (1, 4, 1),
+    (2, 2, 1),
+  ]
   assert bb["outside"][0]["same_outcome"] == 5 / 6

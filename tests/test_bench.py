@@ -60,12 +60,22 @@ def test_run_emits_after_each_measurement(monkeypatch):
   import types
 
   from mjxwalk import physics
+
   monkeypatch.delenv("JAX_PLATFORMS", raising=False)
   lowered, advance = [], programs.advance
-  monkeypatch.setattr(programs, "advance", types.SimpleNamespace(lower=lambda *a: lowered.append(a[-1]) or advance.lower(*a)))
+  monkeypatch.setattr(
+    programs, "advance", types.SimpleNamespace(lower=lambda *a: lowered.append(a[-1]) or advance.lower(*a))
+  )
   seen, loops = [], physics.Loops("scan", "scan")
-  doc = bench.run([4], window_steps=20, windows=1, baseline_seconds=0.5, procs=1,
-                  emit=lambda d: seen.append(json.loads(json.dumps(d, default=float))), loops=loops)
+  doc = bench.run(
+    [4],
+    window_steps=20,
+    windows=1,
+    baseline_seconds=0.5,
+    procs=1,
+    emit=lambda d: seen.append(json.loads(json.dumps(d, default=float))),
+    loops=loops,
+  )
   assert lowered == [loops] and doc["loops"] == dict(iterations="scan", line_search="scan")
   assert "JAX_PLATFORMS" not in os.environ  # the workers' CPU-only setting is not left behind
   assert seen[0]["baseline"]["procs"] == 1 and seen[0]["rows"] == [] and seen[0]["ratio"] is None

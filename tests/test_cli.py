@@ -82,11 +82,11 @@ def test_learn_user_demo(tmp_path, capsys):
   """A user's CSV (two periods of a smooth gait-like pattern) is learned to < 5 mrad RMS."""
   t = np.arange(1600) * 0.001
   ph = 2 * np.pi * t / 0.8
-  q = np.stack([0.2 + 0.3 * np.cos(ph), 0.2 + 0.1 * np.sin(ph) ** 2,
-                0.2 - 0.3 * np.cos(ph), 0.2 + 0.1 * np.cos(ph) ** 2], 1)
+  q = np.stack(
+    [0.2 + 0.3 * np.cos(ph), 0.2 + 0.1 * np.sin(ph) ** 2, 0.2 - 0.3 * np.cos(ph), 0.2 + 0.1 * np.cos(ph) ** 2], 1
+  )
   demo.write_csv(str(tmp_path / "d.csv"), t, q)
-  code, text = run_cli(["learn", str(tmp_path / "d.csv"), "--out", str(tmp_path / "w.json"), "--period", "0.8"],
-                       capsys)
+  code, text = run_cli(["learn", str(tmp_path / "d.csv"), "--out", str(tmp_path / "w.json"), "--period", "0.8"], capsys)
   assert code == 0, text
   doc = json.loads((tmp_path / "w.json").read_text())
   assert max(doc["meta"]["rms_rad"]) < 0.005
@@ -107,15 +107,20 @@ def test_walk_json_and_figures(tmp_path, capsys):
 
 
 def test_sweep_bad_config_names_field(tmp_path, capsys):
-  cfg = write(tmp_path / "bad.toml", 'name = "x"\n[grid]\nforce_N = {start = 0.0, stop = 2.0, step = -1.0}\n'
-              'phase_rad = [1.0]\n')
+  cfg = write(
+    tmp_path / "bad.toml", 'name = "x"\n[grid]\nforce_N = {start = 0.0, stop = 2.0, step = -1.0}\nphase_rad = [1.0]\n'
+  )
   code, text = run_cli(["sweep", cfg, "--out", str(tmp_path / "out")], capsys)
   assert code == 2 and "grid.force_N.step must be > 0, got -1.0" in text
 
 
-@pytest.mark.parametrize("args, message", [
+@pytest.mark.parametrize(
+  "args, message",
+  [
     (["--num-processes", "0"], "--num-processes must be at least 1, got 0"),
-    (["--num-processes", "2", "--process-id", "2"], "--process-id 2 is not allowed: 0..1 for --num-processes 2")])
+    (["--num-processes", "2", "--process-id", "2"], "--process-id 2 is not allowed: 0..1 for --num-processes 2"),
+  ],
+)
 def test_sweep_bad_process_share_is_named(tmp_path, capsys, args, message):
   code, text = run_cli(["sweep", "sweeps/tiny.toml", "--out", str(tmp_path / "out")] + args, capsys)
   assert code == 2 and message in text and not (tmp_path / "out").exists()
@@ -125,6 +130,7 @@ def test_backends_start_early_unless_distributed(tmp_path, capsys, monkeypatch):
   """sweep and study start JAX's backends in a thread before their imports (cli.start_backends);
   a sweep with --coordinator does not, as jax.distributed.initialize must come before them."""
   import jax
+
   thread = cli.start_backends()
   thread.join(timeout=60)
   assert not thread.is_alive() and jax.devices()
@@ -133,7 +139,9 @@ def test_backends_start_early_unless_distributed(tmp_path, capsys, monkeypatch):
   code, _ = run_cli(["sweep", str(tmp_path / "none.toml"), "--out", str(tmp_path / "out")], capsys)
   assert code == 2 and started == [1]
   monkeypatch.setattr(jax.distributed, "initialize", lambda *a, **k: started.append("initialize"))
-  monkeypatch.setattr(cli.runtime, "trace_folder", lambda: (_ for _ in ()).throw(KeyboardInterrupt))  # stop before the sweep
+  monkeypatch.setattr(
+    cli.runtime, "trace_folder", lambda: (_ for _ in ()).throw(KeyboardInterrupt)
+  )  # stop before the sweep
   with pytest.raises(KeyboardInterrupt):
     cli.main(["sweep", "sweeps/tiny.toml", "--out", str(tmp_path / "out"), "--coordinator", "localhost:1234"])
   assert started == [1, "initialize"]
@@ -141,8 +149,9 @@ def test_backends_start_early_unless_distributed(tmp_path, capsys, monkeypatch):
 
 @pytest.mark.parametrize("devices", ["0,1", "two", ""])
 def test_scaling_bad_device_counts_are_named(tmp_path, capsys, devices):
-  code, text = run_cli(["scaling", "sweeps/tiny.toml", "--out", str(tmp_path / "s"), "--devices", devices, "--cpu"],
-                       capsys)
+  code, text = run_cli(
+    ["scaling", "sweeps/tiny.toml", "--out", str(tmp_path / "s"), "--devices", devices, "--cpu"], capsys
+  )
   assert code == 2 and f"--devices {devices!r} must be a comma-separated list of counts >= 1" in text
   assert not (tmp_path / "s").exists()
 
@@ -156,8 +165,11 @@ def test_bench_bad_kernel_opt_level_is_named(tmp_path, capsys, level):
 
 def test_scaling_environment_sets_the_device_count():
   from mjxwalk import scaling
+
   env = scaling.device_env(3, gpus=False)
-  assert env["JAX_PLATFORMS"] == "cpu" and env["XLA_FLAGS"].split().count("--xla_force_host_platform_device_count=3") == 1
+  assert (
+    env["JAX_PLATFORMS"] == "cpu" and env["XLA_FLAGS"].split().count("--xla_force_host_platform_device_count=3") == 1
+  )
   assert "device_count" not in env["XLA_FLAGS"].replace("device_count=3", "")
   assert scaling.device_env(2, gpus=True)["CUDA_VISIBLE_DEVICES"] == "0,1"
 
@@ -170,14 +182,17 @@ def test_console_script_ends_with_mains_code_and_all_its_output(tmp_path, capsys
   args = ["compare", str(ref / "fidelity_default"), str(ref / "fidelity_fast"), "--json"]
   script = [sys.executable, "-c", "from mjxwalk.cli import run; run()"]
   env = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}  # the streams buffered, as by default
-  ok = subprocess.run(script + args + [str(tmp_path / "script.json")], capture_output=True, text=True, cwd=root, env=env)
+  ok = subprocess.run(
+    script + args + [str(tmp_path / "script.json")], capture_output=True, text=True, cwd=root, env=env
+  )
   assert ok.returncode == 0, ok.stderr
   code, printed = run_cli(args + [str(tmp_path / "main.json")], capsys)
   assert code == 0
   assert ok.stdout == printed and "3240 cases run in both" in printed
   assert json.loads((tmp_path / "script.json").read_text()) == json.loads((tmp_path / "main.json").read_text())
-  bad = subprocess.run(script + ["figure", "fig3", str(tmp_path / "none")], capture_output=True, text=True, cwd=root,
-                       env=env)
+  bad = subprocess.run(
+    script + ["figure", "fig3", str(tmp_path / "none")], capture_output=True, text=True, cwd=root, env=env
+  )
   assert bad.returncode == 2 and "is not a results folder" in bad.stderr
 
 

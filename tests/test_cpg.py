@@ -15,6 +15,7 @@ def wrap(a):
 
 def run(p, s, contacts):
   """Steps the CPG over a (T, 2) contact sequence; returns the states stacked."""
+
   def body(s, k):
     s = cpg.cpg_step(p, s, contacts[k], k * DT, DT)
     return s, s
@@ -28,7 +29,7 @@ def gait_contacts(strikes, n):
   c = np.zeros((n, 2), bool)
   for t, leg in strikes:
     k = int(round(t / DT))
-    c[k:k + 250, leg] = True
+    c[k : k + 250, leg] = True
   return jnp.asarray(c)
 
 

@@ -25,16 +25,18 @@ def run(p, phi0, r, omega, n, s=None):
 def synthetic_demo(omega):
   n = int(round(2 * np.pi / omega / DT))
   ph = omega * DT * np.arange(n)
-  y = np.stack([0.2 + 0.3 * np.cos(ph + 0.5), 0.1 + 0.3 * np.sin(ph / 2) ** 4,
-                -0.1 + 0.2 * np.sin(ph), 0.3 * np.cos(2 * ph)], 1)
+  y = np.stack(
+    [0.2 + 0.3 * np.cos(ph + 0.5), 0.1 + 0.3 * np.sin(ph / 2) ** 4, -0.1 + 0.2 * np.sin(ph), 0.3 * np.cos(2 * ph)], 1
+  )
   return y, n
 
 
 def test_zero_forcing_is_critically_damped_to_offset():
   """f = 0: y - y_m = (e0 + (de0 + lam e0) t) exp(-lam t), lam = omega alpha_z / 2 (beta_z = alpha_z / 4)."""
   c, h = dmp.kernel_grid(10)
-  p = dmp.DMPParams(w=jnp.zeros((1, 10, 2)), c=c, h=h, y_m=jnp.array([0.3]), alpha_z=jnp.float32(25.0),
-                    beta_z=jnp.float32(6.25))
+  p = dmp.DMPParams(
+    w=jnp.zeros((1, 10, 2)), c=c, h=h, y_m=jnp.array([0.3]), alpha_z=jnp.float32(25.0), beta_z=jnp.float32(6.25)
+  )
   omega = 2.0
   s = dmp.DMPState(y=jnp.array([1.3]), z=jnp.array([0.0]))
   ys = run(p, jnp.zeros(1), jnp.ones(1), omega, 2000, s)[:, 0]

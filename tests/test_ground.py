@@ -37,7 +37,7 @@ def test_seesaw_loads_and_mjx_matches_c():
     d.ctrl[:] = tr["tau"][k] / gear
     mujoco.mj_step(m, d)
     qs.append(d.qpos.copy())
-    plate_contacts += sum(plate in (c.geom1, c.geom2) for c in d.contact[:d.ncon])
+    plate_contacts += sum(plate in (c.geom1, c.geom2) for c in d.contact[: d.ncon])
   tilt = m.jnt_qposadr[m.joint("seesaw").id]
   assert plate_contacts > 100  # the soles stood on the plate, not on the floor
   assert np.ptp(tr["qpos"][:, tilt]) > 1e-3  # and the plate tipped
@@ -58,7 +58,7 @@ def test_patch_friction_is_the_contacts():
     d.qpos[:] = qpos
     mujoco.mj_forward(m, d)
     assert d.ncon >= 1
-    for c in d.contact[:d.ncon]:
+    for c in d.contact[: d.ncon]:
       assert c.friction[0] == pytest.approx(ground.FRICTION[surface])
 
 
@@ -68,11 +68,14 @@ def test_slope_is_rotated_gravity():
   assert np.degrees(np.arctan2(-g[0], -g[2])) == pytest.approx(3.0)
 
 
-@pytest.mark.parametrize("kw, msg", [
+@pytest.mark.parametrize(
+  "kw, msg",
+  [
     (dict(ground="ice"), "ground 'ice' is not allowed; allowed: flat, patches, slope, seesaw"),
     (dict(ground="slope", slope_deg=40.0), "slope_deg 40.0 is out of range"),
     (dict(ground="seesaw", slope_deg=2.0), "slope_deg 2.0 needs ground 'slope'"),
-])
+  ],
+)
 def test_bad_ground_is_named(kw, msg):
   with pytest.raises(ground.GroundError, match=msg.replace("(", r"\(")):
     ground.model_xml(**kw)
@@ -91,23 +94,28 @@ def test_randomised_grounds_equal_one_by_one():
     m.geom_friction[m.geom("floor").id, 0] = fr[k]
     m.opt.gravity[:] = ground.gravity(sl[k])
     mx, dx = rollout.put(m, qpos, qvel)
-    sm = jax.device_get(rollout.rollout(mx, ix, p, cs, dx, rollout.no_push(), n_steps=2000,
-                                        max_strikes=int(2.0 / 0.15) + 8)[0])
+    sm = jax.device_get(
+      rollout.rollout(mx, ix, p, cs, dx, rollout.no_push(), n_steps=2000, max_strikes=int(2.0 / 0.15) + 8)[0]
+    )
     assert got["steps"][0, k] == sm.steps and got["fell"][0, k] == sm.fell
     if sm.fell:
       assert got["fall_time"][0, k] == pytest.approx(float(sm.fall_time), abs=2e-3)
   assert len(set(got["steps"][0].tolist()) | set(got["fell"][0].tolist())) > 1  # the grounds differ
 
 
-@pytest.mark.parametrize("argv, msg", [
+@pytest.mark.parametrize(
+  "argv, msg",
+  [
     (["walk", "--ground", "seesaw", "--slope-deg", "2"], "slope_deg 2.0 needs ground 'slope'"),
     (["walk", "--ground", "slope", "--slope-deg", "30"], "slope_deg 30.0 is out of range"),
     (["ground-sweep", "--friction", "1.0,0.1", "--out", "X"], "--friction '1.0,0.1' must satisfy"),
     (["ground-sweep", "--slope-deg", "-4", "--out", "X"], "--slope-deg must be LOW,HIGH"),
     (["ground-sweep", "--samples", "0", "--out", "X"], "--samples 0 and --chunk 64 must be >= 1"),
-])
+  ],
+)
 def test_ground_cli_errors_are_named(tmp_path, capsys, argv, msg):
   from mjxwalk import cli
+
   argv = [str(tmp_path / a) if a == "X" else a for a in argv]
   assert cli.main(argv) == 2
   assert msg in capsys.readouterr().err
@@ -118,10 +126,16 @@ def test_survival_csv_rows_and_figure(tmp_path):
   """survival()'s result as CSV: one row per (condition, sample), falls with their time and cause,
   and the ground-sweep figure reads it back."""
   from mjxwalk import biped, plots
-  r = dict(conditions=("reset", "no_reset"), friction=np.array([0.2, 0.9], np.float32),
-           slope_deg=np.array([-1.5, 2.0], np.float32), fell=np.array([[False, True], [True, False]]),
-           steps=np.array([[40, 7], [3, 38]]), fall_time=np.array([[np.inf, 3.25], [1.5, np.inf]]),
-           fall_cause=np.array([[0, 1], [2, 0]]))
+
+  r = dict(
+    conditions=("reset", "no_reset"),
+    friction=np.array([0.2, 0.9], np.float32),
+    slope_deg=np.array([-1.5, 2.0], np.float32),
+    fell=np.array([[False, True], [True, False]]),
+    steps=np.array([[40, 7], [3, 38]]),
+    fall_time=np.array([[np.inf, 3.25], [1.5, np.inf]]),
+    fall_cause=np.array([[0, 1], [2, 0]]),
+  )
   path = tmp_path / "g.csv"
   ground_sweep.write_survival_csv(str(path), r)
   lines = path.read_text().splitlines()

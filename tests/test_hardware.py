@@ -65,16 +65,29 @@ def test_in_process_loop_matches_mjx(controller_and_start, short_trace, walk_wit
   strikes_hw = log["t"][np.flatnonzero(log["strike"].any(axis=1))] + 0.001
   strikes_mjx = walk_with_reset.strike_t[walk_with_reset.strike_t < 2.3]
   assert len(strikes_hw) >= len(strikes_mjx) >= 5
-  np.testing.assert_allclose(strikes_hw[:len(strikes_mjx)], strikes_mjx, atol=STRIKE_TOL)
+  np.testing.assert_allclose(strikes_hw[: len(strikes_mjx)], strikes_mjx, atol=STRIKE_TOL)
 
 
-def run_udp(p, cs, qpos, qvel, seconds, faults=None, safety=loop.Safety(), realtime=False):
+def run_udp(p, cs, qpos, qvel, seconds, faults=None, safety=loop.Safety(), realtime=False):  # noqa: B008 (frozen)
   port = free_port()
   out = {}
   bound = threading.Event()
-  th = threading.Thread(target=lambda: out.update(sim_server.serve(
-      port, "127.0.0.1", seconds=seconds + 0.5, qpos=qpos, qvel=qvel, realtime=realtime, faults=faults,
-      wait_s=30, on_bind=lambda addr: (out.update(addr=addr), bound.set()))), daemon=True)
+  th = threading.Thread(
+    target=lambda: out.update(
+      sim_server.serve(
+        port,
+        "127.0.0.1",
+        seconds=seconds + 0.5,
+        qpos=qpos,
+        qvel=qvel,
+        realtime=realtime,
+        faults=faults,
+        wait_s=30,
+        on_bind=lambda addr: (out.update(addr=addr), bound.set()),
+      )
+    ),
+    daemon=True,
+  )
   th.start()
   bound.wait(10)
   robot = robots.UdpRobot("127.0.0.1", port)
@@ -110,6 +123,7 @@ def test_udp_faults_never_crash_and_are_counted(controller_and_start):
       return [pkt]
     late = [x for s, x in held.get("late", []) if s == seq]
     return [pkt] + late  # delayed copies arrive 30 ticks late
+
   rep, sim, log = run_udp(p, cs, qpos, qvel, 8.0, faults)
   link = rep["link"]
   assert link["corrupt"] >= 5 and link["stale"] >= 10  # duplicates, reordered and late packets
@@ -127,21 +141,30 @@ def test_watchdog_trips_and_recovers(controller_and_start):
       time.sleep(0.001)  # lockstep: hold the robot's clock to the wall clock through the gap
       return []
     return [pkt]
-  rep, _, log = run_udp(p, cs, qpos, qvel, 3.0, faults,
-                        safety=loop.Safety(watchdog_s=0.03, safe="zero", on_fault="recover"))
+
+  rep, _, log = run_udp(
+    p, cs, qpos, qvel, 3.0, faults, safety=loop.Safety(watchdog_s=0.03, safe="zero", on_fault="recover")
+  )
   assert rep["watchdog_trips"] >= 1
   before = int(np.flatnonzero(np.abs(log["t"] - 1.499) < 5e-4)[0])  # the tick of the last reading before the gap
   after = int(np.flatnonzero(np.abs(log["t"] - 1.600) < 5e-4)[0])  # the first reading after it
-  assert log["safe"][before + 1:after].all()  # every tick in between got the safe command ...
-  assert np.all(log["tau"][before + 1:after] == 0.0)  # ... zero torque
+  assert log["safe"][before + 1 : after].all()  # every tick in between got the safe command ...
+  assert np.all(log["tau"][before + 1 : after] == 0.0)  # ... zero torque
   assert not log["safe"][after]  # control resumed with the data
   assert rep["stop_reason"] is None and rep["ticks"] == 3000
 
 
 def test_watchdog_stop_policy(controller_and_start):
   p, cs, qpos, qvel = controller_and_start
-  rep, _, _ = run_udp(p, cs, qpos, qvel, 3.0, lambda seq, pkt: [] if seq >= 1000 else [pkt],
-                      safety=loop.Safety(watchdog_s=0.02, on_fault="stop"))
+  rep, _, _ = run_udp(
+    p,
+    cs,
+    qpos,
+    qvel,
+    3.0,
+    lambda seq, pkt: [] if seq >= 1000 else [pkt],
+    safety=loop.Safety(watchdog_s=0.02, on_fault="stop"),
+  )
   assert rep["stop_reason"] == "watchdog" and rep["ticks"] < 1100
 
 
@@ -172,10 +195,15 @@ def test_idle_loop_reports_the_machine_jitter(tmp_path):
   """mjxwalk hw --backend idle: the pacing loop alone, its ticks and jitter in the JSON (in a
   process of its own: `hw` pins itself to one core)."""
   out = tmp_path / "idle.json"
-  r = subprocess.run([sys.executable, "-m", "mjxwalk.cli", "hw", "--backend", "idle", "--seconds", "0.2",
-                      "--json", str(out)], capture_output=True, text=True, timeout=120)
+  r = subprocess.run(
+    [sys.executable, "-m", "mjxwalk.cli", "hw", "--backend", "idle", "--seconds", "0.2", "--json", str(out)],
+    capture_output=True,
+    text=True,
+    timeout=120,
+  )
   assert r.returncode == 0, r.stderr[-2000:]
   import json
+
   rep = json.loads(out.read_text())
   assert rep["ticks"] == 200 and rep["missed_ticks"] >= 0 and rep["jitter_p50_us"] <= rep["jitter_max_us"]
   assert "the pacing loop alone" in r.stdout

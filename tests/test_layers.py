@@ -8,13 +8,13 @@ PKG = pathlib.Path(__file__).resolve().parent.parent / "mjxwalk"
 
 # Bottom to top. A module may import its own layer's modules (without a cycle) and lower ones.
 LAYERS = (
-    ("facts", {"_pytree", "constants", "status", "files", "paper", "spec"}),
-    ("core", {"biped", "dmp", "cpg", "controller", "physics", "rollout"}),
-    ("gait", {"demo", "gait", "ground", "aot"}),
-    ("results", {"cases", "store", "analysis"}),
-    ("engines", {"walk", "programs", "stream", "sweep", "study", "ground_sweep", "hardware"}),
-    ("shells", {"plots", "bench", "scaling", "api"}),
-    ("cli", {"cli"}),
+  ("facts", {"_pytree", "constants", "status", "files", "paper", "spec"}),
+  ("core", {"biped", "dmp", "cpg", "controller", "physics", "rollout"}),
+  ("gait", {"demo", "gait", "ground", "aot"}),
+  ("results", {"cases", "store", "analysis"}),
+  ("engines", {"walk", "programs", "stream", "sweep", "study", "ground_sweep", "hardware"}),
+  ("shells", {"plots", "bench", "scaling", "api"}),
+  ("cli", {"cli"}),
 )
 
 
@@ -73,7 +73,7 @@ def find_cycle(edges):
     stack.append(v)
     for w in sorted(edges[v]):
       if state.get(w) == 1:
-        return stack[stack.index(w):] + [w]
+        return stack[stack.index(w) :] + [w]
       if w not in state:
         found = visit(w)
         if found:
@@ -99,8 +99,12 @@ def test_the_import_graph_has_no_cycle():
 
 def test_imports_run_from_the_core_up():
   edges = import_graph(modules())
-  upward = [f"{m} ({LAYERS[layer_of(m)][0]}) imports {t} ({LAYERS[layer_of(t)][0]})"
-            for m, ts in edges.items() for t in ts if layer_of(t) > layer_of(m)]
+  upward = [
+    f"{m} ({LAYERS[layer_of(m)][0]}) imports {t} ({LAYERS[layer_of(t)][0]})"
+    for m, ts in edges.items()
+    for t in ts
+    if layer_of(t) > layer_of(m)
+  ]
   assert not upward, "\n".join(upward)
 
 

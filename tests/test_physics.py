@@ -40,8 +40,10 @@ def states3():
 
 def _run(mx, d0, step):
   """STEPS steps of step from the batch d0, vmapped, in one scan: (the states, the program's text)."""
+
   def body(d, _):
     return jax.vmap(step, in_axes=(None, 0))(mx, d), None
+
   compiled = jax.jit(lambda d: jax.lax.scan(body, d, None, length=STEPS)[0]).lower(d0).compile()
   return compiled(d0), compiled.as_text()
 
@@ -56,15 +58,19 @@ def mjx_runs(states3):
       mx = rollout.put_model(biped.load_model(iterations=iterations, ls_iterations=4))
       runs[iterations] = _run(mx, states3, mjx.step)[0]
     return runs[iterations]
+
   return get
 
 
 U, S = "unrolled", "scan"
 
 
-@pytest.mark.parametrize("linalg, iterations, loops", [(linalg, 3, physics.UNROLLED) for linalg in physics.LINALG] +
-                         [("inline", 1, physics.UNROLLED), ("inline", 3, physics.Loops(S, S))],
-                         ids=lambda v: "-".join(v) if isinstance(v, tuple) else None)
+@pytest.mark.parametrize(
+  "linalg, iterations, loops",
+  [(linalg, 3, physics.UNROLLED) for linalg in physics.LINALG]
+  + [("inline", 1, physics.UNROLLED), ("inline", 3, physics.Loops(S, S))],
+  ids=lambda v: "-".join(v) if isinstance(v, tuple) else None,
+)
 def test_unrolled_solver_matches_mjx_loop(linalg, iterations, loops, states3, mjx_runs):
   """mjx.step against physics.step, with MJX's factorizations and with them written out (at one
   iteration too, where there is no loop to unroll but the Newton step's factorization), and with
@@ -101,7 +107,7 @@ def test_only_sole_floor_contacts():
   ix = biped.Index.of(m)
   d.qpos[ix.root_z] = -0.002  # legs straight down (sole bottoms at the root's height): 2 mm into the floor
   mujoco.mj_forward(m, d)
-  names = {frozenset((m.geom(c.geom1).name, m.geom(c.geom2).name)) for c in d.contact[:d.ncon]}
+  names = {frozenset((m.geom(c.geom1).name, m.geom(c.geom2).name)) for c in d.contact[: d.ncon]}
   assert names == {frozenset(("floor", "lsole")), frozenset(("floor", "rsole"))}
   mx = mjx.put_model(m)
   pairs = {tuple(sorted(g)) for g in np.asarray(jax.jit(mjx.forward)(mx, mjx.put_data(m, d))._impl.contact.geom)}
@@ -121,8 +127,9 @@ def test_cho_factor_and_solve_known_solutions():
       u = np.asarray(physics.cho_factor(jnp.asarray(a)))
       np.testing.assert_allclose(u, np.linalg.cholesky(a).T, rtol=0, atol=1e-12)
       assert np.all(np.tril(u, -1) == 0)
-      np.testing.assert_allclose(np.asarray(physics.cho_solve(jnp.asarray(u), jnp.asarray(b))), np.linalg.solve(a, b),
-                                 rtol=0, atol=1e-12)
+      np.testing.assert_allclose(
+        np.asarray(physics.cho_solve(jnp.asarray(u), jnp.asarray(b))), np.linalg.solve(a, b), rtol=0, atol=1e-12
+      )
     g = rng.normal(size=(5, 7, 7))
     a = np.einsum("bij,bkj->bik", g, g) + 7 * np.eye(7)
     b = rng.normal(size=(5, 7))

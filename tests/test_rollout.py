@@ -37,6 +37,7 @@ def test_mjx_matches_mujoco_c_step_by_step(model, ix, short_trace):
 
 def _start_state(model, ix):
   from mjxwalk import walk
+
   _, qpos, qvel = walk.start(model, walk.default_params())
   return qpos, qvel
 

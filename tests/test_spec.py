@@ -38,7 +38,9 @@ def test_fig3_is_paper_protocol():
   assert set(sp.conditions) == {"reset", "no_reset"} and set(sp.directions) == {"forward", "backward"}
 
 
-@pytest.mark.parametrize("doc, needle", [
+@pytest.mark.parametrize(
+  "doc, needle",
+  [
     ({**base(), "colour": 1}, "unknown key 'colour'"),
     (with_grid(wind=[1]), "unknown key 'grid.wind'"),
     ({**base(), "protocol": {"chunks": 4}}, "unknown key 'protocol.chunks'"),
@@ -46,16 +48,26 @@ def test_fig3_is_paper_protocol():
     ({**base(), "protocol": {"steps_after": 2.5}}, "protocol.steps_after must be an integer"),
     ({**base(), "protocol": {"tail_chunk": -8}}, "protocol.tail_chunk must be >= 0, got -8"),
     ({**base(), "protocol": {"linalg": "lu"}}, "protocol.linalg value 'lu' is not allowed; allowed: auto, mjx, inline"),
-    ({**base(), "protocol": {"matmul_precision": "tf32"}},
-     "protocol.matmul_precision value 'tf32' is not allowed; allowed: default, highest"),
-    ({**base(), "protocol": {"dtype": "float16"}},
-     "protocol.dtype value 'float16' is not allowed; allowed: float32, float64"),
-    ({**base(), "protocol": {"line_search": "while"}},
-     "protocol.line_search value 'while' is not allowed; allowed: unrolled, scan"),
-    ({**base(), "protocol": {"solver_loop": "fori"}},
-     "protocol.solver_loop value 'fori' is not allowed; allowed: unrolled, scan"),
-    ({**base(), "protocol": {"kernel_opt_level": 4}},
-     "protocol.kernel_opt_level value 4 is not allowed; allowed: auto, default, 0, 1, 2, 3"),
+    (
+      {**base(), "protocol": {"matmul_precision": "tf32"}},
+      "protocol.matmul_precision value 'tf32' is not allowed; allowed: default, highest",
+    ),
+    (
+      {**base(), "protocol": {"dtype": "float16"}},
+      "protocol.dtype value 'float16' is not allowed; allowed: float32, float64",
+    ),
+    (
+      {**base(), "protocol": {"line_search": "while"}},
+      "protocol.line_search value 'while' is not allowed; allowed: unrolled, scan",
+    ),
+    (
+      {**base(), "protocol": {"solver_loop": "fori"}},
+      "protocol.solver_loop value 'fori' is not allowed; allowed: unrolled, scan",
+    ),
+    (
+      {**base(), "protocol": {"kernel_opt_level": 4}},
+      "protocol.kernel_opt_level value 4 is not allowed; allowed: auto, default, 0, 1, 2, 3",
+    ),
     ({**base(), "protocol": {"kernel_opt_level": True}}, "protocol.kernel_opt_level value True is not allowed"),
     (with_grid(force_N={"start": 0.0, "stop": 5.0, "step": -0.5}), "grid.force_N.step must be > 0, got -0.5"),
     (with_grid(force_N=[-1.0]), "grid.force_N value -1.0 is out of range"),
@@ -72,7 +84,8 @@ def test_fig3_is_paper_protocol():
     ({"name": "t"}, "[grid] is missing"),
     ({**base(), "protocol": {"horizon_s": 0.05}}, "must be < protocol.horizon_s"),
     ({**base(), "name": "a b"}, "name must be"),
-])
+  ],
+)
 def test_bad_field_is_named(doc, needle):
   with pytest.raises(SpecError) as e:
     spec.parse(doc, "cfg.toml")

@@ -92,12 +92,15 @@ def test_study_writes_figures_and_json(tiny_study, capsys):
   assert os.path.getsize(out / "res" / "study_heatmaps.png") > 10_000
 
 
-@pytest.mark.parametrize("edit, msg", [
+@pytest.mark.parametrize(
+  "edit, msg",
+  [
     (lambda s: s.replace("walk_s = 6.0", "walk_s = -1.0"), "study.walk_s must be >= 2.0, got -1.0"),
     (lambda s: s.replace("walk_s = 6.0", "walk_s = 6.0\nsteps = 3"), "unknown key 'study.steps'"),
     (lambda s: s.replace("K0 = [0.0, 0.05]", "K0 = [0.0, 20.0]"), "params.K0 value 20.0 is out of range"),
     (lambda s: s.replace("K0 = [0.0, 0.05]", "gain = [1.0]"), "unknown key 'params.gain'"),
-])
+  ],
+)
 def test_bad_study_configs_are_named(tmp_path, capsys, edit, msg):
   cfg = tmp_path / "bad.toml"
   cfg.write_text(edit(TINY_STUDY))

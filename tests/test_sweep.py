@@ -46,7 +46,9 @@ def test_results_have_every_case_and_outcomes(full_run, tiny):
   for key in ("spec", "versions", "device", "git_revision", "timings", "cases"):
     assert key in man
   # the process's age when the sweep started: this test process's, a while before now
-  assert 0 < man["timings"]["before_run_s"] < sweep.process_age() - man["timings"]["total_s"] + 0.05  # /proc: 10 ms ticks
+  assert (
+    0 < man["timings"]["before_run_s"] < sweep.process_age() - man["timings"]["total_s"] + 0.05
+  )  # /proc: 10 ms ticks
   with open(os.path.join(full_run, "summary.json")) as f:
     summ = json.load(f)
   for cond in ("reset", "no_reset"):
@@ -64,8 +66,9 @@ def test_same_config_twice_is_identical(full_run, tiny, tmp_path, monkeypatch):
 
 
 def test_queue_order_is_the_hardest_push_first():
-  table = dict(force=np.array([1.0, -4.0, 2.0, 4.0, 2.0], np.float32),
-               duration=np.array([0.1, 0.1, 0.1, 0.1, 0.3], np.float32))
+  table = dict(
+    force=np.array([1.0, -4.0, 2.0, 4.0, 2.0], np.float32), duration=np.array([0.1, 0.1, 0.1, 0.1, 0.3], np.float32)
+  )
   assert cases.queue_order(table, [0, 1, 2, 3, 4]) == [4, 1, 3, 2, 0]  # N s: 0.6, 0.4, 0.4 (table order), 0.2, 0.1
   assert cases.queue_order(table, [4, 0, 2]) == [4, 2, 0] and cases.queue_order(table, []) == []
 
@@ -103,10 +106,12 @@ def test_gpu_levers_and_layout(full_run, tmp_path, monkeypatch):
   traced in the sweep's threads; solver_loop and line_search = "scan" (the solver's loops kept,
   the same arithmetic) reach every program and are left out of the results' identity. None
   changes the identity of results run without them (the committed runs' spec_hash). The layout a
-  single GPU gets (programs.sharding plain: that device's, no mesh; the CPU keeps its mesh), with the settle on the CPU: each program (the settle, the
-  stream's kernel, the tail's, all kept) traces MJX's step once, batched inside its loop, so
-  physics.forward runs in Python three times in the whole sweep."""
+  single GPU gets (programs.sharding plain: that device's, no mesh; the CPU keeps its mesh), with
+  the settle on the CPU: each program (the settle, the stream's kernel, the tail's, all kept)
+  traces MJX's step once, batched inside its loop, so physics.forward runs in Python three times
+  in the whole sweep."""
   from mjxwalk import physics
+
   with open(os.path.join(ROOT, "tests", "data", "spec_hashes.json")) as f:  # the committed runs' identities
     for name, h in json.load(f).items():
       assert sweep.spec_hash(spec.load(os.path.join(ROOT, "sweeps", f"{name}.toml"))) == h
@@ -244,10 +249,15 @@ def test_refuses_to_overwrite(full_run, tiny):
 
 def test_diverged_case_is_recorded_and_isolated(full_run, tmp_path):
   """A 1e9 N push blows the physics up: 'diverged', and its neighbours' outcomes do not change."""
-  doc = {"name": "tiny", "protocol": {"settle_s": 3.0, "steps_after": 4, "horizon_s": 4.0, "chunk": 8,
-                                      "window_s": 0.5},
-         "grid": {"force_N": {"forward": [0.0, 4.0, 30.0, 1e9], "backward": [2.0]},
-                  "phase_rad": [0.5, 1.5, 3.5, 5.0], "duration_s": [0.1]}}
+  doc = {
+    "name": "tiny",
+    "protocol": {"settle_s": 3.0, "steps_after": 4, "horizon_s": 4.0, "chunk": 8, "window_s": 0.5},
+    "grid": {
+      "force_N": {"forward": [0.0, 4.0, 30.0, 1e9], "backward": [2.0]},
+      "phase_rad": [0.5, 1.5, 3.5, 5.0],
+      "duration_s": [0.1],
+    },
+  }
   sp = spec.parse(doc)
   sweep.run(sp, str(tmp_path), progress=False)
   new = store.read_results_csv(os.path.join(tmp_path, "results.csv"))
@@ -267,17 +277,19 @@ def test_four_devices_give_the_same_results(full_run, tmp_path):
   tail gathered into fewer slots (tail_chunk; the second such run finds the tail compiled). The
   kernel was compiled for the slots' layout: no call copies a slot array to another layout."""
   env = dict(os.environ, XLA_FLAGS="--xla_force_host_platform_device_count=4", JAX_PLATFORMS="cpu")
-  code = ("import json, sys; from mjxwalk import aot, spec, sweep; import jax; assert len(jax.devices()) == 4\n"
-          "moved, laid = [], aot.laid_out\n"
-          "def counted(c):\n"
-          "  want, call = jax.tree.leaves(c.input_shardings[0], is_leaf=lambda w: w is None), laid(c)\n"
-          "  return lambda *a: moved.extend(x.shape for x, w in zip(jax.tree.leaves(a), want)\n"
-          "                                 if w is not None and x.size and x.sharding != w) or call(*a)\n"
-          "aot.laid_out = counted\n"
-          f"m = sweep.run(spec.load({TINY!r}), {str(tmp_path / 'all')!r}, progress=False); print(m['devices'])\n"
-          "for k in range(2):\n"
-          f"  m = sweep.run(spec.load({TINY!r}, dict(tail_chunk=4)), {str(tmp_path)!r} + f'/tail{{k}}', progress=False)\n"
-          "print([row[0] for row in m['timings']['window_log']['rows']][-1]); print(moved)")
+  code = (
+    "import json, sys; from mjxwalk import aot, spec, sweep; import jax; assert len(jax.devices()) == 4\n"
+    "moved, laid = [], aot.laid_out\n"
+    "def counted(c):\n"
+    "  want, call = jax.tree.leaves(c.input_shardings[0], is_leaf=lambda w: w is None), laid(c)\n"
+    "  return lambda *a: moved.extend(x.shape for x, w in zip(jax.tree.leaves(a), want)\n"
+    "                                 if w is not None and x.size and x.sharding != w) or call(*a)\n"
+    "aot.laid_out = counted\n"
+    f"m = sweep.run(spec.load({TINY!r}), {str(tmp_path / 'all')!r}, progress=False); print(m['devices'])\n"
+    "for k in range(2):\n"
+    f"  m = sweep.run(spec.load({TINY!r}, dict(tail_chunk=4)), {str(tmp_path)!r} + f'/tail{{k}}', progress=False)\n"
+    "print([row[0] for row in m['timings']['window_log']['rows']][-1]); print(moved)"
+  )
   r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=900)
   assert r.returncode == 0, r.stderr[-3000:]
   assert r.stdout.strip().splitlines()[-3:] == ["4", "4", "[]"]  # devices; the tail's slots; no copies
@@ -289,6 +301,7 @@ def test_killed_then_resumed_is_identical(full_run, tmp_path):
   """`mjxwalk sweep` killed (SIGKILL) once its first part is on disk, then resumed: same results."""
   import signal
   import time
+
   out = tmp_path / "killed"
   cmd = [sys.executable, "-m", "mjxwalk.cli", "sweep", TINY, "--out", str(out), "--quiet"]
   proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=dict(os.environ, XLA_FLAGS=""))
@@ -308,6 +321,7 @@ def test_killed_then_resumed_is_identical(full_run, tmp_path):
 
 def _free_port():
   import socket
+
   with socket.socket() as s:
     s.bind(("127.0.0.1", 0))
     return s.getsockname()[1]
@@ -319,12 +333,25 @@ def test_two_processes_merge_to_the_single_process_result(full_run, tmp_path):
   out = tmp_path / "two"
   env = dict(os.environ, XLA_FLAGS="--xla_force_host_platform_device_count=1", JAX_PLATFORMS="cpu")
   port = _free_port()
-  cmd = lambda i: [sys.executable, "-m", "mjxwalk.cli", "sweep", TINY, "--out", str(out), "--quiet",
-                   "--coordinator", f"127.0.0.1:{port}", "--num-processes", "2", "--process-id", str(i)]
-  procs = [subprocess.Popen(cmd(i), env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-           for i in (0, 1)]
+  cmd = lambda i: [
+    sys.executable,
+    "-m",
+    "mjxwalk.cli",
+    "sweep",
+    TINY,
+    "--out",
+    str(out),
+    "--quiet",
+    "--coordinator",
+    f"127.0.0.1:{port}",
+    "--num-processes",
+    "2",
+    "--process-id",
+    str(i),
+  ]
+  procs = [subprocess.Popen(cmd(i), env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for i in (0, 1)]
   logs = [p.communicate(timeout=900) for p in procs]
-  for p, (o, e) in zip(procs, logs):
+  for p, (_, e) in zip(procs, logs):
     assert p.returncode == 0, e[-3000:]
   assert "process 1: its" in logs[1][0]
   parts = os.listdir(out / "chunks")
@@ -337,6 +364,7 @@ def test_shares_without_a_shared_folder_merge_by_resume(full_run, tiny, tmp_path
   """Hosts without a shared folder: each runs its share (--num-processes, no coordinator), the
   chunks are copied together, and a resume merges them into the single-process result."""
   import shutil
+
   a, b = tmp_path / "a", tmp_path / "b"
   man_a = sweep.run(tiny, str(a), progress=False, process=(0, 2))
   man_b = sweep.run(tiny, str(b), progress=False, process=(1, 2))
@@ -355,6 +383,7 @@ def test_compare_counts_differing_cases_and_refuses_other_grids(full_run, tmp_pa
   import shutil
 
   from mjxwalk import cli
+
   code = cli.main(["compare", full_run, full_run, "--json", str(tmp_path / "self.json")])
   doc = json.load(open(tmp_path / "self.json"))
   assert code == 0 and doc["same_outcome"] == 1.0 and doc["cases_differing"] == 0
@@ -376,7 +405,9 @@ def test_compare_counts_differing_cases_and_refuses_other_grids(full_run, tmp_pa
   assert sum(counts.values()) == a["case"].size and os.path.getsize(tmp_path / "flip.png") > 0
   assert cli.main(["compare", full_run, str(flip), "--plot", str(tmp_path / "cli.png")]) == 0
   assert os.path.isfile(tmp_path / "cli.png")
-  lines[k] = lines[k].replace(",4.0000,", ",5.0000,") if ",4.0000," in lines[k] else lines[k].replace(",0.0000,", ",1.0000,", 1)
+  lines[k] = (
+    lines[k].replace(",4.0000,", ",5.0000,") if ",4.0000," in lines[k] else lines[k].replace(",0.0000,", ",1.0000,", 1)
+  )
   (flip / "results.csv").write_text("\n".join(lines) + "\n")
   capsys.readouterr()
   assert cli.main(["compare", full_run, str(flip)]) == 2
@@ -391,6 +422,7 @@ def test_compare_sets_apart_the_cases_rounding_moves(full_run, tmp_path, capsys)
   import shutil
 
   from mjxwalk import cli
+
   lines = (pathlib.Path(full_run) / "results.csv").read_text().splitlines()
   tol = [i for i, line in enumerate(lines) if ",tolerated," in line]
   assert len(tol) >= 2
@@ -427,14 +459,18 @@ def test_no_recompile_across_windows_chunks_or_parameter_values(tmp_path):
   cfgs = []
   for k, (k0, alpha) in enumerate([(0.05, 0.8), (0.1, 0.9)]):
     cfgs.append(tmp_path / f"p{k}.toml")
-    cfgs[-1].write_text(text.replace('condition = ["reset", "no_reset"]', 'condition = ["reset"]') +
-                        f"\n[params]\nK0 = [{k0}]\nalpha = [{alpha}]\n")
-  code = ("import jax, sys; jax.config.update('jax_log_compiles', True)\n"
-          "from mjxwalk import spec, sweep\n"
-          f"for k, c in enumerate({[str(c) for c in cfgs]!r}):\n"
-          "  print(f'== sweep {k}', file=sys.stderr, flush=True)\n"
-          f"  m = sweep.run(spec.load(c), {str(tmp_path)!r} + f'/out{{k}}', progress=False)\n"
-          "  print(f'windows {m[\"timings\"][\"windows\"]}', file=sys.stderr, flush=True)\n")
+    cfgs[-1].write_text(
+      text.replace('condition = ["reset", "no_reset"]', 'condition = ["reset"]')
+      + f"\n[params]\nK0 = [{k0}]\nalpha = [{alpha}]\n"
+    )
+  code = (
+    "import jax, sys; jax.config.update('jax_log_compiles', True)\n"
+    "from mjxwalk import spec, sweep\n"
+    f"for k, c in enumerate({[str(c) for c in cfgs]!r}):\n"
+    "  print(f'== sweep {k}', file=sys.stderr, flush=True)\n"
+    f"  m = sweep.run(spec.load(c), {str(tmp_path)!r} + f'/out{{k}}', progress=False)\n"
+    '  print(f\'windows {m["timings"]["windows"]}\', file=sys.stderr, flush=True)\n'
+  )
   env = dict(os.environ, XLA_FLAGS="--xla_force_host_platform_device_count=2", JAX_PLATFORMS="cpu")
   r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=900)
   assert r.returncode == 0, r.stderr[-3000:]
@@ -453,8 +489,12 @@ def test_converged_exit_gives_the_outcomes_of_the_full_count(tmp_path):
   own band at every strike), and fewer steps run. The settle on the CPU thread changes nothing
   on a CPU machine."""
   text = open(TINY).read().replace("steps_after = 4", "steps_after = 12").replace("horizon_s = 4.0", "horizon_s = 8.0")
-  full, conv = spec.parse(spec.tomllib.loads(text)), spec.parse(spec.tomllib.loads(
-      text.replace("[protocol]", '[protocol]\nconverge_strikes = 4\nsettle_device = "cpu"')))
+  full, conv = (
+    spec.parse(spec.tomllib.loads(text)),
+    spec.parse(
+      spec.tomllib.loads(text.replace("[protocol]", '[protocol]\nconverge_strikes = 4\nsettle_device = "cpu"'))
+    ),
+  )
   assert sweep.spec_hash(full) != sweep.spec_hash(conv)
   man_f = sweep.run(full, str(tmp_path / "full"), progress=False)
   man_c = sweep.run(conv, str(tmp_path / "conv"), progress=False)
@@ -477,6 +517,7 @@ def test_figures_from_a_sweep_folder_and_its_gzipped_copy(full_run, tmp_path):
   import shutil
 
   from mjxwalk import cli
+
   gz = tmp_path / "gz"
   gz.mkdir()
   shutil.copy(os.path.join(full_run, "tolerance.csv"), gz)

@@ -15,6 +15,7 @@ def main(argv=None) -> int:
   if args.cmd == "hw":
     pin_to_one_core(args.cpu)
     import jax
+
     jax.config.update("jax_cpu_enable_async_dispatch", False)  # run each tick on this thread
   elif args.cmd != "robot-sim":
     use_all_cpu_cores()
@@ -24,6 +25,7 @@ def main(argv=None) -> int:
   from mjxwalk.demo import DemoError
   from mjxwalk.spec import SpecError
   from mjxwalk.sweep import SweepError
+
   try:
     return args.fn(args)
   except (DemoError, SpecError, SweepError) as e:

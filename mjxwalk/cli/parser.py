@@ -16,11 +16,20 @@ def _walk(sub):
   w.add_argument("--seconds", type=positive_float("--seconds"), default=20.0)
   w.add_argument("--no-reset", action="store_true", help="disable the phase reset of Eq. (11)")
   w.add_argument("--both", action="store_true", help="walk twice, with and without the phase reset")
-  w.add_argument("--ground", choices=("flat", "patches", "slope", "seesaw"), default="flat",
-                 help="patches: carpet/cork/metal friction; slope: see --slope-deg; seesaw: paper Fig. 8")
+  w.add_argument(
+    "--ground",
+    choices=("flat", "patches", "slope", "seesaw"),
+    default="flat",
+    help="patches: carpet/cork/metal friction; slope: see --slope-deg; seesaw: paper Fig. 8",
+  )
   w.add_argument("--slope-deg", type=finite_float("--slope-deg"), default=0.0, help="uphill > 0 (ground slope)")
-  w.add_argument("--reset-off-at", type=positive_float("--reset-off-at"), default=None, metavar="T",
-                 help="switch the phase reset off at T seconds")
+  w.add_argument(
+    "--reset-off-at",
+    type=positive_float("--reset-off-at"),
+    default=None,
+    metavar="T",
+    help="switch the phase reset off at T seconds",
+  )
   w.add_argument("--generator", choices=("dmp", "pattern"), default="dmp")
   w.add_argument("--weights", default=None, help="DMP weights JSON (default: the shipped ones)")
   w.add_argument("--vx", type=finite_float("--vx"), default=0.4, help="start speed, m/s")
@@ -41,10 +50,18 @@ def _learn(sub):
   lr = sub.add_parser("learn", help="learn DMP weights from a demo CSV (time + 4 joint angles)")
   lr.add_argument("csv")
   lr.add_argument("--out", required=True, metavar="FILE")
-  lr.add_argument("--period", type=positive_float("--period"), default=None,
-                  help="stride period, s (default: the CSV holds exactly one)")
-  lr.add_argument("--phase0", type=finite_float("--phase0"), default=0.8,
-                  help="phi_ref of the first row, rad (a left heel strike: alpha)")
+  lr.add_argument(
+    "--period",
+    type=positive_float("--period"),
+    default=None,
+    help="stride period, s (default: the CSV holds exactly one)",
+  )
+  lr.add_argument(
+    "--phase0",
+    type=finite_float("--phase0"),
+    default=0.8,
+    help="phi_ref of the first row, rad (a left heel strike: alpha)",
+  )
   lr.add_argument("--kernels", type=int, default=25)
   lr.add_argument("--method", choices=("batch", "incremental"), default="batch")
   lr.set_defaults(fn=walking.cmd_learn)
@@ -57,22 +74,42 @@ def _sweep(sub):
   sw.add_argument("--resume", action="store_true", help="continue an interrupted sweep in DIR")
   sw.add_argument("--weights", default=None, help="DMP weights JSON (default: the shipped ones)")
   sw.add_argument("--quiet", action="store_true", help="no progress line")
-  sw.add_argument("--preset", default=None, choices=sorted(PRESETS),
-                  help="a named set of protocol settings over the config's (fast: the GPU settings, docs/config.md)")
-  sw.add_argument("--protocol", action="append", default=[], metavar="KEY=VALUE",
-                  help="replace a [protocol] setting of the config, e.g. chunk=32768 or solver_iterations=2")
-  sw.add_argument("--num-processes", type=int, default=1, metavar="N",
-                  help="run as one of N processes (one per host), each taking every N-th case")
+  sw.add_argument(
+    "--preset",
+    default=None,
+    choices=sorted(PRESETS),
+    help="a named set of protocol settings over the config's (fast: the GPU settings, docs/config.md)",
+  )
+  sw.add_argument(
+    "--protocol",
+    action="append",
+    default=[],
+    metavar="KEY=VALUE",
+    help="replace a [protocol] setting of the config, e.g. chunk=32768 or solver_iterations=2",
+  )
+  sw.add_argument(
+    "--num-processes",
+    type=int,
+    default=1,
+    metavar="N",
+    help="run as one of N processes (one per host), each taking every N-th case",
+  )
   sw.add_argument("--process-id", type=int, default=0, metavar="I", help="this process's share, 0..N-1")
-  sw.add_argument("--coordinator", default=None, metavar="HOST:PORT",
-                  help="jax.distributed coordinator (process 0's address): the processes meet at a barrier "
-                       "and process 0 writes the merged results into the shared --out")
+  sw.add_argument(
+    "--coordinator",
+    default=None,
+    metavar="HOST:PORT",
+    help="jax.distributed coordinator (process 0's address): the processes meet at a barrier "
+    "and process 0 writes the merged results into the shared --out",
+  )
   sw.set_defaults(fn=sweeps.cmd_sweep)
 
 
 def _study(sub):
-  st = sub.add_parser("study", help="a parameter study (K0, alpha, anneal, omega0 x condition): gait metrics, "
-                      "push robustness and heatmaps")
+  st = sub.add_parser(
+    "study",
+    help="a parameter study (K0, alpha, anneal, omega0 x condition): gait metrics, push robustness and heatmaps",
+  )
   st.add_argument("config")
   st.add_argument("--out", required=True, metavar="DIR")
   st.add_argument("--resume", action="store_true", help="continue an interrupted study in DIR")
@@ -106,16 +143,26 @@ def _figure(sub):
 
 
 def _compare(sub):
-  cp = sub.add_parser("compare", help="two sweeps of one grid case by case (e.g. solver settings): same outcomes, "
-                      "tolerance-curve gaps")
+  cp = sub.add_parser(
+    "compare", help="two sweeps of one grid case by case (e.g. solver settings): same outcomes, tolerance-curve gaps"
+  )
   cp.add_argument("a", help="a finished sweep folder (the reference)")
   cp.add_argument("b", help="another sweep folder of the same grid")
-  cp.add_argument("--rounding", nargs="+", default=[], metavar="DIR",
-                  help="sweeps of the same grid with a's settings but other rounding (e.g. --protocol linalg=inline, "
-                  "another card): the cases whose outcome they change are set apart as rounding-sensitive")
+  cp.add_argument(
+    "--rounding",
+    nargs="+",
+    default=[],
+    metavar="DIR",
+    help="sweeps of the same grid with a's settings but other rounding (e.g. --protocol linalg=inline, "
+    "another card): the cases whose outcome they change are set apart as rounding-sensitive",
+  )
   cp.add_argument("--json", default=None, metavar="FILE")
-  cp.add_argument("--plot", default=None, metavar="FILE.png",
-                  help="force x phase map of where the two differ, with a's boundary bands")
+  cp.add_argument(
+    "--plot",
+    default=None,
+    metavar="FILE.png",
+    help="force x phase map of where the two differ, with a's boundary bands",
+  )
   cp.set_defaults(fn=sweeps.cmd_compare)
 
 
@@ -139,20 +186,38 @@ def _bench(sub):
   b.add_argument("--windows", type=int, default=3, help="timed windows per batch size (median)")
   b.add_argument("--baseline-seconds", type=float, default=10.0, help="0: skip the baseline")
   b.add_argument("--procs", type=int, default=None, help="baseline processes (default: one per core)")
-  b.add_argument("--solver", default="default", metavar="VARIANT",
-                 help="solver settings of the batch scan, e.g. iterations=2,ls_iterations=2,solver=cg,eulerdamp=0")
-  b.add_argument("--variants", default="", metavar="V1;V2",
-                 help="';'-separated solver variants, each measured at --variant-batch")
+  b.add_argument(
+    "--solver",
+    default="default",
+    metavar="VARIANT",
+    help="solver settings of the batch scan, e.g. iterations=2,ls_iterations=2,solver=cg,eulerdamp=0",
+  )
+  b.add_argument(
+    "--variants", default="", metavar="V1;V2", help="';'-separated solver variants, each measured at --variant-batch"
+  )
   b.add_argument("--variant-batch", type=int, default=None, help="default: the best batch of the scan")
-  b.add_argument("--linalg", default="auto", choices=LINALG_CHOICES,
-                 help="the step's factorizations: MJX's (mjx) or written out (inline); auto, as a sweep: inline on a GPU")
-  b.add_argument("--kernel-opt-level", default="auto", type=opt_level, metavar="LEVEL",
-                 help="LLVM's level for the kernel: 0-3, default (XLA's), auto (as a sweep: 1 on a GPU)")
+  b.add_argument(
+    "--linalg",
+    default="auto",
+    choices=LINALG_CHOICES,
+    help="the step's factorizations: MJX's (mjx) or written out (inline); auto, as a sweep: inline on a GPU",
+  )
+  b.add_argument(
+    "--kernel-opt-level",
+    default="auto",
+    type=opt_level,
+    metavar="LEVEL",
+    help="LLVM's level for the kernel: 0-3, default (XLA's), auto (as a sweep: 1 on a GPU)",
+  )
   for flag, what in (("--solver-loop", "the solver's iterations"), ("--line-search", "each line search")):
-    b.add_argument(flag, default="unrolled", choices=LOOP_CHOICES,
-                   help=f"{what} written out (unrolled) or kept as a loop (scan), as a sweep's protocol; only "
-                        "where the solver is mjxwalk's, at few iterations (physics.UNROLL_MAX; e.g. --solver "
-                        "iterations=2,ls_iterations=4)")
+    b.add_argument(
+      flag,
+      default="unrolled",
+      choices=LOOP_CHOICES,
+      help=f"{what} written out (unrolled) or kept as a loop (scan), as a sweep's protocol; only "
+      "where the solver is mjxwalk's, at few iterations (physics.UNROLL_MAX; e.g. --solver "
+      "iterations=2,ls_iterations=4)",
+    )
   b.add_argument("--json", default=None, metavar="FILE")
   b.add_argument("--plot", default=None, metavar="PNG")
   b.set_defaults(fn=sweeps.cmd_bench)
@@ -172,8 +237,12 @@ def _scaling(sub):
 
 def _hw(sub):
   hw = sub.add_parser("hw", help="run the controller tick by tick against a robot (1 kHz, CPU jit)")
-  hw.add_argument("--backend", choices=("mujoco", "udp", "idle"), default="mujoco",
-                  help="idle: the pacing loop alone, no controller or robot (is this machine quiet enough?)")
+  hw.add_argument(
+    "--backend",
+    choices=("mujoco", "udp", "idle"),
+    default="mujoco",
+    help="idle: the pacing loop alone, no controller or robot (is this machine quiet enough?)",
+  )
   hw.add_argument("--rate", type=positive_float("--rate"), default=1000.0, help="Hz")
   hw.add_argument("--seconds", type=positive_float("--seconds"), default=20.0)
   hw.add_argument("--host", default="127.0.0.1", help="UDP robot address")
@@ -202,8 +271,24 @@ def _robot_sim(sub):
 
 def build_parser() -> argparse.ArgumentParser:
   """The `mjxwalk` parser: one subparser per command, each with its command function as `fn`."""
-  ap = argparse.ArgumentParser(prog="mjxwalk", description="mjxwalk: a DMP-CPG biped with phase resetting, swept in MuJoCo MJX")
+  ap = argparse.ArgumentParser(
+    prog="mjxwalk", description="mjxwalk: a DMP-CPG biped with phase resetting, swept in MuJoCo MJX"
+  )
   sub = ap.add_subparsers(dest="cmd", required=True)
-  for add in (_walk, _demo, _learn, _sweep, _study, _ground_sweep, _figure, _compare, _response, _bench, _scaling, _hw, _robot_sim):
+  for add in (
+    _walk,
+    _demo,
+    _learn,
+    _sweep,
+    _study,
+    _ground_sweep,
+    _figure,
+    _compare,
+    _response,
+    _bench,
+    _scaling,
+    _hw,
+    _robot_sim,
+  ):
     add(sub)
   return ap

@@ -33,6 +33,7 @@ def use_compilation_cache():
   if where is None:
     return
   import jax
+
   jax.config.update("jax_compilation_cache_dir", where)
   jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.0)  # the small programs too (setup, refill)
 
@@ -49,6 +50,7 @@ def start_backends():
       jax.devices()
     except Exception:  # noqa: BLE001 (raised again, in the main thread, by the call that needs a device)
       pass
+
   t = threading.Thread(target=start, name="mjxwalk-backends", daemon=True)
   t.start()
   return t

@@ -4,27 +4,37 @@ import os
 import sys
 import time
 
+import mjxwalk.cli.runtime as runtime
 from mjxwalk import files
 from mjxwalk.cases import case_table
 from mjxwalk.cli.args import value_range
-import mjxwalk.cli.runtime as runtime
 
 
 def cmd_sweep(a):
   from mjxwalk import spec, sweep
+
   if a.num_processes < 1:
     raise sweep.SweepError(f"--num-processes must be at least 1, got {a.num_processes}")
   if not 0 <= a.process_id < a.num_processes:
-    raise sweep.SweepError(f"--process-id {a.process_id} is not allowed: 0..{a.num_processes - 1} "
-                           f"for --num-processes {a.num_processes}")
+    raise sweep.SweepError(
+      f"--process-id {a.process_id} is not allowed: 0..{a.num_processes - 1} for --num-processes {a.num_processes}"
+    )
   sp = spec.load(a.config, dict(spec.protocol_override(t) for t in a.protocol), preset=a.preset)
   if a.coordinator:  # one process per host, each taking its share of the cases
     import jax
+
     jax.distributed.initialize(a.coordinator, num_processes=a.num_processes, process_id=a.process_id)
   share = f" (share {a.process_id} of {a.num_processes})" if a.num_processes > 1 else ""
   print(f"mjxwalk sweep {sp.name}: {case_table(sp)['force'].size} cases{share} on {sweep.device_name()} -> {a.out}")
-  man = sweep.run(sp, a.out, resume=a.resume, weights=a.weights, progress=not a.quiet,
-                  process=(a.process_id, a.num_processes), traces=runtime.trace_folder())
+  man = sweep.run(
+    sp,
+    a.out,
+    resume=a.resume,
+    weights=a.weights,
+    progress=not a.quiet,
+    process=(a.process_id, a.num_processes),
+    traces=runtime.trace_folder(),
+  )
   if man["status"] == "share_done":
     print(f"process {a.process_id}: its {man['share']} cases are in {a.out}/chunks; process 0 writes the results")
     return 0
@@ -38,24 +48,33 @@ def cmd_sweep(a):
 
 def cmd_study(a):
   from mjxwalk import spec, study, sweep
+
   sp = spec.load(a.config, dict(spec.protocol_override(t) for t in a.protocol), preset=a.preset)
   if not sp.params:
     raise spec.SpecError(f"{a.config}: a study needs a [params] grid (e.g. K0, alpha, anneal, omega0)")
   n_g = len(sp.gaits())
-  print(f"mjxwalk study {sp.name}: {n_g} grid points x {case_table(sp)['force'].size // n_g} push cases "
-        f"on {sweep.device_name()} -> {a.out}")
+  print(
+    f"mjxwalk study {sp.name}: {n_g} grid points x {case_table(sp)['force'].size // n_g} push cases "
+    f"on {sweep.device_name()} -> {a.out}"
+  )
   doc = study.run(sp, a.out, resume=a.resume, weights=a.weights, progress=not a.quiet)
   if doc["status"] != "done":
     print(f"study {doc['status']}: rerun with --resume to continue", file=sys.stderr)
     return 1
   rows = study.read_rows(os.path.join(a.out, "study.csv"))
   names = sorted(sp.params)
-  print(f"  {'condition':10s}" + "".join(f"{n:>8s}" for n in names) +
-        f"{'steady':>8s}{'period':>8s}{'speed':>8s}{'w_hat':>8s}{'conv':>6s}{'fwd N':>8s}{'bwd N':>8s}")
+  print(
+    f"  {'condition':10s}"
+    + "".join(f"{n:>8s}" for n in names)
+    + f"{'steady':>8s}{'period':>8s}{'speed':>8s}{'w_hat':>8s}{'conv':>6s}{'fwd N':>8s}{'bwd N':>8s}"
+  )
   for r in rows:
-    print(f"  {r['condition']:10s}" + "".join(f"{r[n]:8.3g}" for n in names) +
-          f"{str(r['steady']):>8s}{r['period_s']:8.3f}{r['speed_mps']:8.3f}{r['omega_hat']:8.3f}"
-          f"{r['steps_to_converge']:6.0f}{r['mean_forward_N']:8.2f}{r['mean_backward_N']:8.2f}")
+    print(
+      f"  {r['condition']:10s}"
+      + "".join(f"{r[n]:8.3g}" for n in names)
+      + f"{str(r['steady']):>8s}{r['period_s']:8.3f}{r['speed_mps']:8.3f}{r['omega_hat']:8.3f}"
+      f"{r['steps_to_converge']:6.0f}{r['mean_forward_N']:8.2f}{r['mean_backward_N']:8.2f}"
+    )
   if not a.no_figures:
     _study_figures(a.out, rows)
   print(f"  {doc['timings']['total_s']:.0f} s; wrote {a.out}/study.csv, study.json")
@@ -64,6 +83,7 @@ def cmd_study(a):
 
 def _study_figures(out, rows):
   from mjxwalk import plots
+
   plots.study_heatmaps(rows, os.path.join(out, "study_heatmaps.png"))
   plots.period_vs_alpha(rows, os.path.join(out, "period_vs_alpha.png"))
   print(f"wrote {out}/study_heatmaps.png, period_vs_alpha.png (+ .pdf)")
@@ -73,6 +93,7 @@ def cmd_ground_sweep(a):
   import numpy as np
 
   from mjxwalk import ground, ground_sweep, plots, sweep
+
   try:
     f_lo, f_hi = value_range("--friction", a.friction, 0.01, 5.0)
     s_lo, s_hi = value_range("--slope-deg", a.slope_deg, -15.0, 15.0)
@@ -88,16 +109,27 @@ def cmd_ground_sweep(a):
   if a.samples < 1 or a.chunk < 1:
     print(f"mjxwalk ground-sweep: error: --samples {a.samples} and --chunk {a.chunk} must be >= 1", file=sys.stderr)
     return 2
-  print(f"mjxwalk ground-sweep: {a.samples} grounds (friction {f_lo:g}-{f_hi:g}, slope {s_lo:+g}..{s_hi:+g} deg) "
-        f"x reset/no_reset, {a.seconds:g} s each, on {sweep.device_name()}")
+  print(
+    f"mjxwalk ground-sweep: {a.samples} grounds (friction {f_lo:g}-{f_hi:g}, slope {s_lo:+g}..{s_hi:+g} deg) "
+    f"x reset/no_reset, {a.seconds:g} s each, on {sweep.device_name()}"
+  )
   t0 = time.perf_counter()
   r = ground_sweep.survival(fr, sl, a.seconds, chunk=a.chunk)
   wall = time.perf_counter() - t0
   os.makedirs(a.out, exist_ok=True)
   ground_sweep.write_survival_csv(os.path.join(a.out, "ground_sweep.csv"), r)
   surv = {c: float(1.0 - r["fell"][ci].mean()) for ci, c in enumerate(r["conditions"])}
-  doc = dict(samples=a.samples, seed=a.seed, seconds=a.seconds, friction=[f_lo, f_hi], slope_deg=[s_lo, s_hi],
-             survival=surv, wall_s=wall, device=sweep.device_name(), friction_assumed=ground.FRICTION)
+  doc = dict(
+    samples=a.samples,
+    seed=a.seed,
+    seconds=a.seconds,
+    friction=[f_lo, f_hi],
+    slope_deg=[s_lo, s_hi],
+    survival=surv,
+    wall_s=wall,
+    device=sweep.device_name(),
+    friction_assumed=ground.FRICTION,
+  )
   files.write_json(os.path.join(a.out, "ground_sweep.json"), doc)
   for c, v in surv.items():
     print(f"  {c:9s} survival {100 * v:5.1f} % of {a.samples}")
@@ -110,6 +142,7 @@ def cmd_ground_sweep(a):
 
 def cmd_figure(a):
   from mjxwalk import plots, store
+
   if a.kind == "hwlog":
     if not os.path.isfile(a.dir):
       print(f"mjxwalk figure: error: {a.dir} is not a hardware log (mjxwalk hw --log FILE)", file=sys.stderr)
@@ -123,6 +156,7 @@ def cmd_figure(a):
     return 2
   if a.kind == "study":
     from mjxwalk import study
+
     if not os.path.exists(os.path.join(a.dir, "study.csv")):
       print(f"mjxwalk figure: error: {a.dir} has no study.csv (run `mjxwalk study` to the end first)", file=sys.stderr)
       return 2
@@ -134,20 +168,24 @@ def cmd_figure(a):
     print(f"mjxwalk figure: error: {a.dir} has no {need} (run `mjxwalk sweep` to the end first)", file=sys.stderr)
     return 2
   out = a.out or os.path.join(a.dir, f"{a.kind}.png")
-  {"fig3": plots.fig3, "map": plots.survival_map, "impulse": plots.impulse_map,
-   "durations": plots.durations_map}[a.kind](a.dir, out)
+  {"fig3": plots.fig3, "map": plots.survival_map, "impulse": plots.impulse_map, "durations": plots.durations_map}[
+    a.kind
+  ](a.dir, out)
   print(f"wrote {out} (+ .pdf)")
   return 0
 
 
 def cmd_compare(a):
   from mjxwalk import analysis, store
+
   loaded = []
   for d in (a.a, a.b, *a.rounding):
     res = store.results_path(d)
     for need, have in (("results.csv", res), ("tolerance.csv", os.path.isfile(os.path.join(d, "tolerance.csv")))):
       if not have:
-        print(f"mjxwalk compare: error: {d} has no {need} (a finished `mjxwalk sweep` folder is needed)", file=sys.stderr)
+        print(
+          f"mjxwalk compare: error: {d} has no {need} (a finished `mjxwalk sweep` folder is needed)", file=sys.stderr
+        )
         return 2
     loaded.append((store.read_results_csv(res), analysis.read_tolerance(d)))
   try:
@@ -156,30 +194,39 @@ def cmd_compare(a):
     print(f"mjxwalk compare: error: {e}", file=sys.stderr)
     return 2
   doc.update(a=a.a, b=a.b, **(dict(rounding=a.rounding) if a.rounding else {}))
-  print(f"mjxwalk compare {a.a} vs {a.b}: {doc['cases_run_in_both']} cases run in both, "
-        f"{100 * doc['same_outcome']:.2f} % same outcome ({doc['cases_differing']} differ)")
+  print(
+    f"mjxwalk compare {a.a} vs {a.b}: {doc['cases_run_in_both']} cases run in both, "
+    f"{100 * doc['same_outcome']:.2f} % same outcome ({doc['cases_differing']} differ)"
+  )
   for g, e in doc["groups"].items():
     print(f"  {g:20s} {100 * e['same_outcome']:6.2f} % of {e['cases']}")
   if doc["curves"]:
-    print(f"  tolerance curves: {doc['curves_within_one_step']} of {doc['curves']} within one force step; "
-          f"largest gap {doc['curve_max_gap_N']:.2f} N, mean {doc['curve_mean_gap_N']:.3f} N")
+    print(
+      f"  tolerance curves: {doc['curves_within_one_step']} of {doc['curves']} within one force step; "
+      f"largest gap {doc['curve_max_gap_N']:.2f} N, mean {doc['curve_mean_gap_N']:.3f} N"
+    )
   pct = lambda x: "no case" if x is None else f"{100 * x:.2f} %"
   bb = doc["boundary_band"]
   if bb["width_median_N"] is not None:
-    print(f"  {a.a}'s boundary bands (below: every case tolerated, above: every case fell; width median "
-          f"{bb['width_median_N']:.2f} N, largest {bb['width_max_N']:.2f} N) hold {bb['cases_inside']} cases")
+    print(
+      f"  {a.a}'s boundary bands (below: every case tolerated, above: every case fell; width median "
+      f"{bb['width_median_N']:.2f} N, largest {bb['width_max_N']:.2f} N) hold {bb['cases_inside']} cases"
+    )
   for o in bb["outside"]:
     where = "outside them" if o["margin_steps"] == 0 else f"{o['margin_steps']} force step(s) further out"
     print(f"    {where}: {pct(o['same_outcome'])} same outcome ({o['cases_differing']} of {o['cases']} differ)")
   for d, f in zip(a.rounding, doc.get("rounding_floor", ())):
     print(f"  rounding floor: {a.a} vs {d}: {pct(f['same_outcome'])} same outcome ({f['cases_differing']} differ)")
   if a.rounding:
-    print(f"  outside the {doc['rounding_sensitive']} rounding-sensitive cases: {pct(doc['same_outcome_robust'])} "
-          f"same outcome ({doc['cases_differing_robust']} of {doc['cases_robust']} differ)")
+    print(
+      f"  outside the {doc['rounding_sensitive']} rounding-sensitive cases: {pct(doc['same_outcome_robust'])} "
+      f"same outcome ({doc['cases_differing_robust']} of {doc['cases_robust']} differ)"
+    )
   if a.json:
     files.write_json(a.json, doc)
   if a.plot:
     from mjxwalk import plots
+
     names = tuple(os.path.basename(os.path.normpath(d)) for d in (a.a, a.b))
     plots.compare_map(loaded[0][0], loaded[1][0], a.plot, names if names[0] != names[1] else ("a", "b"))
     print(f"wrote {a.plot} (+ .pdf)")
@@ -188,6 +235,7 @@ def cmd_compare(a):
 
 def cmd_bench(a):
   from mjxwalk import bench, physics
+
   batches = [int(x) for x in a.batches.split(",")]
   try:
     opts = bench.parse_variant(a.solver)
@@ -196,8 +244,20 @@ def cmd_bench(a):
     print(f"mjxwalk bench: error: {e}", file=sys.stderr)
     return 2
   emit = (lambda doc: files.write_json(a.json, doc)) if a.json else None  # after every measurement
-  doc = bench.run(batches, a.window_steps, a.windows, a.baseline_seconds, a.procs, opts, variants, a.variant_batch,
-                  emit, a.linalg, a.kernel_opt_level, physics.Loops(a.solver_loop, a.line_search))
+  doc = bench.run(
+    batches,
+    a.window_steps,
+    a.windows,
+    a.baseline_seconds,
+    a.procs,
+    opts,
+    variants,
+    a.variant_batch,
+    emit,
+    a.linalg,
+    a.kernel_opt_level,
+    physics.Loops(a.solver_loop, a.line_search),
+  )
   if a.plot:
     bench.plot(doc, a.plot)
   return 0
@@ -205,14 +265,16 @@ def cmd_bench(a):
 
 def cmd_scaling(a):
   from mjxwalk import scaling, spec
+
   spec.load(a.config)  # a bad config is named here, before any sweep starts
   try:
     counts = [int(x) for x in a.devices.split(",")]
   except ValueError:
     counts = []
   if not counts or min(counts) < 1:
-    print(f"mjxwalk scaling: error: --devices {a.devices!r} must be a comma-separated list of counts >= 1",
-          file=sys.stderr)
+    print(
+      f"mjxwalk scaling: error: --devices {a.devices!r} must be a comma-separated list of counts >= 1", file=sys.stderr
+    )
     return 2
   have = 0 if a.cpu else scaling.gpu_count()
   if have and max(counts) > have:

@@ -7,8 +7,11 @@ from mjxwalk import files, paper
 
 
 def _print_walk(label, res, a):
-  print(f"mjxwalk walk: {a.seconds:g} s, generator {a.generator}, ground {a.ground}"
-        + (f" {a.slope_deg:+g} deg" if a.ground == "slope" else "") + f", {label}")
+  print(
+    f"mjxwalk walk: {a.seconds:g} s, generator {a.generator}, ground {a.ground}"
+    + (f" {a.slope_deg:+g} deg" if a.ground == "slope" else "")
+    + f", {label}"
+  )
   print(f"  {'':24s}{'mjxwalk':>10s}{'paper':>10s}")
   print(f"  {'steps':24s}{res.steps:>10d}{'':>10s}")
   print(f"  {'fell':24s}{str(res.fell) + (f' @ {res.fall_time:.2f}s ({res.fall_cause})' if res.fell else ''):>10s}")
@@ -19,6 +22,7 @@ def _print_walk(label, res, a):
 
 def cmd_walk(a):
   from mjxwalk import ground, plots, walk
+
   try:
     m = ground.load(a.ground, a.slope_deg)
   except ground.GroundError as e:
@@ -30,18 +34,35 @@ def cmd_walk(a):
   if a.both:
     runs = [("with reset", dict(base, reset=1.0)), ("no reset", dict(base, reset=0.0))]
   else:
-    cond = "no reset" if a.no_reset else ("reset off at %.1f s" % a.reset_off_at if a.reset_off_at else "with reset")
+    cond = "no reset" if a.no_reset else (f"reset off at {a.reset_off_at:.1f} s" if a.reset_off_at else "with reset")
     runs = [(cond, dict(base, reset=0.0 if a.no_reset else 1.0))]
   results = {}
   for label, changes in runs:
-    res = walk.walk(a.seconds, generator=a.generator, weights=a.weights, vx=a.vx, trace_every=10, ground=a.ground,
-                    slope_deg=a.slope_deg, **changes)
+    res = walk.walk(
+      a.seconds,
+      generator=a.generator,
+      weights=a.weights,
+      vx=a.vx,
+      trace_every=10,
+      ground=a.ground,
+      slope_deg=a.slope_deg,
+      **changes,
+    )
     results[label] = res
     _print_walk(label, res, a)
   if a.json:
-    docs = {label: dict(res.metrics(), seconds=a.seconds, generator=a.generator, condition=label, ground=a.ground,
-                        slope_deg=a.slope_deg, strike_t=res.strike_t.tolist())
-            for label, res in results.items()}
+    docs = {
+      label: dict(
+        res.metrics(),
+        seconds=a.seconds,
+        generator=a.generator,
+        condition=label,
+        ground=a.ground,
+        slope_deg=a.slope_deg,
+        strike_t=res.strike_t.tolist(),
+      )
+      for label, res in results.items()
+    }
     files.write_json(a.json, docs if a.both else next(iter(docs.values())))
   if a.out:
     where = "" if a.ground == "flat" else f" on {a.ground}"
@@ -62,28 +83,41 @@ def cmd_walk(a):
 
 def cmd_demo(a):
   from mjxwalk import demo, walk
+
   t, q, info = walk.record_demo(seconds=a.seconds)
   os.makedirs(a.out_dir, exist_ok=True)
   csv = os.path.join(a.out_dir, demo.DEMO_CSV)
-  demo.write_csv(csv, t, q, comment=(
+  demo.write_csv(
+    csv,
+    t,
+    q,
+    comment=(
       "mjxwalk demonstration gait: one stride of the pattern controller's commanded joint angles,\n"
       f"averaged over {info['cycles']} steady strides, row k at phi_ref = {info['phase0']} + omega k dt.\n"
-      "Made by `mjxwalk demo`. Columns: time, then joint angles in rad (biped.JOINTS order)."))
+      "Made by `mjxwalk demo`. Columns: time, then joint angles in rad (biped.JOINTS order)."
+    ),
+  )
   p = demo.learn(t, q, phase0=info["phase0"])
   demo.save_weights(os.path.join(a.out_dir, demo.WEIGHTS_JSON), p, dict(info, source_csv=demo.DEMO_CSV))
-  print(f"demo: {info['cycles']} strides of {info['stride_s']:.3f} s, step {info['step_s']:.3f} s, "
-        f"{info['speed_mps']:.3f} m/s -> {csv}")
+  print(
+    f"demo: {info['cycles']} strides of {info['stride_s']:.3f} s, step {info['step_s']:.3f} s, "
+    f"{info['speed_mps']:.3f} m/s -> {csv}"
+  )
   return 0
 
 
 def cmd_learn(a):
   from mjxwalk import demo
+
   t, q = demo.read_csv(a.csv)
   p = demo.learn(t, q, period=a.period, phase0=a.phase0, n_kernels=a.kernels, method=a.method)
   rms = demo_rms(p, t, q, a.period, a.phase0)
   demo.save_weights(a.out, p, dict(source_csv=os.path.abspath(a.csv), method=a.method, rms_rad=rms.tolist()))
-  print(f"learned {a.kernels} kernels x 4 joints from {a.csv}: RMS error per joint "
-        + ", ".join(f"{v:.4f}" for v in rms) + f" rad -> {a.out}")
+  print(
+    f"learned {a.kernels} kernels x 4 joints from {a.csv}: RMS error per joint "
+    + ", ".join(f"{v:.4f}" for v in rms)
+    + f" rad -> {a.out}"
+  )
   return 0
 
 
@@ -92,6 +126,7 @@ def demo_rms(p, t, q, period, phase0):
   import numpy as np
 
   from mjxwalk import demo
+
   return np.asarray(demo.reproduction_error(p, t, q, period, phase0))
 
 
@@ -99,8 +134,10 @@ def cmd_response(a):
   import jax.numpy as jnp
 
   from mjxwalk import biped, plots, rollout, walk
+
   conds = {"both": ("reset", "no_reset"), "reset": ("reset",), "no_reset": ("no_reset",)}[
-      "no_reset" if a.no_reset else a.condition]
+    "no_reset" if a.no_reset else a.condition
+  ]
   results = {}
   for cond in conds:
     reset = 1.0 if cond == "reset" else 0.0
@@ -109,27 +146,38 @@ def cmd_response(a):
     except ValueError as e:
       print(f"mjxwalk response: {cond}: {e}", file=sys.stderr)
       return 1
-    push = rollout.Push(force=jnp.asarray(a.force, float), t_start=jnp.asarray(t0, float), duration=jnp.asarray(a.duration, float))
+    push = rollout.Push(
+      force=jnp.asarray(a.force, float), t_start=jnp.asarray(t0, float), duration=jnp.asarray(a.duration, float)
+    )
     res = walk.walk(t0 + a.after, push=push, trace_every=5, reset=reset)
     label = "with phase reset" if cond == "reset" else "without phase reset"
     results[label] = (res, t0, a.duration)
-    print(f"{label}: push {a.force:+g} N for {a.duration:g} s at phi_ref = {a.phase:g} rad (t = {t0:.3f} s): "
-          + (f"fell at {res.fall_time:.2f} s ({res.fall_cause})" if res.fell else f"walks on ({res.steps} steps)"))
+    print(
+      f"{label}: push {a.force:+g} N for {a.duration:g} s at phi_ref = {a.phase:g} rad (t = {t0:.3f} s): "
+      + (f"fell at {res.fall_time:.2f} s ({res.fall_cause})" if res.fell else f"walks on ({res.steps} steps)")
+    )
   out = a.out or f"response_{a.force:+g}N_{a.phase:g}rad.png"
-  plots.response_figure(biped.load_model(), results, out,
-                        f"Push of {a.force:+g} N for {a.duration:g} s at phi_ref = {a.phase:g} rad (cf. paper Figs. 4, 5)")
+  plots.response_figure(
+    biped.load_model(),
+    results,
+    out,
+    f"Push of {a.force:+g} N for {a.duration:g} s at phi_ref = {a.phase:g} rad (cf. paper Figs. 4, 5)",
+  )
   print(f"wrote {out} (+ .pdf)")
   return 0
 
 
 def _jitter_line(rep, extra):
-  return (f"  loop jitter: p50 {rep['jitter_p50_us']:.1f} us, p99 {rep['jitter_p99_us']:.1f} us, "
-          f"max {rep['jitter_max_us']:.1f} us; missed ticks {rep['missed_ticks']}; {extra}")
+  return (
+    f"  loop jitter: p50 {rep['jitter_p50_us']:.1f} us, p99 {rep['jitter_p99_us']:.1f} us, "
+    f"max {rep['jitter_max_us']:.1f} us; missed ticks {rep['missed_ticks']}; {extra}"
+  )
 
 
 def cmd_hw(a):
   from mjxwalk import biped, walk
   from mjxwalk.hardware import loop, robots
+
   if a.backend == "idle":
     rep = loop.idle(a.rate, a.seconds)
     print(f"mjxwalk hw --backend idle: the pacing loop alone, {rep['ticks']} ticks at {a.rate:g} Hz")
@@ -149,10 +197,14 @@ def cmd_hw(a):
     rep = loop.run(robot, p, cs, rate=a.rate, seconds=a.seconds, safety=safety, log_path=a.log)
   finally:
     robot.close()
-  print(f"mjxwalk hw --backend {a.backend}: {rep['ticks']} ticks at {a.rate:g} Hz, {rep['steps']} heel strikes, "
-        f"stop: {rep['stop_reason'] or 'time'}")
-  print(f"  controller tick (CPU jit): p50 {rep['tick_p50_us']:.1f} us, p99 {rep['tick_p99_us']:.1f} us, "
-        f"max {rep['tick_max_us']:.1f} us")
+  print(
+    f"mjxwalk hw --backend {a.backend}: {rep['ticks']} ticks at {a.rate:g} Hz, {rep['steps']} heel strikes, "
+    f"stop: {rep['stop_reason'] or 'time'}"
+  )
+  print(
+    f"  controller tick (CPU jit): p50 {rep['tick_p50_us']:.1f} us, p99 {rep['tick_p99_us']:.1f} us, "
+    f"max {rep['tick_max_us']:.1f} us"
+  )
   print(_jitter_line(rep, f"watchdog trips {rep['watchdog_trips']}"))
   if rep["link"]:
     print(f"  link: {rep['link']}")
@@ -164,6 +216,7 @@ def cmd_hw(a):
 def cmd_robot_sim(a):
   from mjxwalk import biped, walk
   from mjxwalk.hardware import sim_server
+
   m = biped.load_model()
   _, qpos, qvel = walk.start(m, walk.default_params())
   print(f"robot-sim: MuJoCo C biped at {a.rate:g} Hz on udp://{a.host}:{a.port}, waiting for a client", flush=True)

@@ -97,13 +97,28 @@ def idle(rate: float = 1000.0, seconds: float = 20.0) -> dict:
   finally:
     gc.enable()
   us = late * 1e6
-  return dict(rate_hz=rate, seconds=seconds, ticks=n, missed_ticks=int(pacer.missed),
-              jitter_p50_us=float(np.percentile(us, 50)), jitter_p99_us=float(np.percentile(us, 99)),
-              jitter_max_us=float(us.max()), ticks_late_100us=int((us > 100).sum()))
+  return dict(
+    rate_hz=rate,
+    seconds=seconds,
+    ticks=n,
+    missed_ticks=int(pacer.missed),
+    jitter_p50_us=float(np.percentile(us, 50)),
+    jitter_p99_us=float(np.percentile(us, 99)),
+    jitter_max_us=float(us.max()),
+    ticks_late_100us=int((us > 100).sum()),
+  )
 
 
-def run(robot, p: controller.ControllerParams, cs: controller.ControllerState, rate: float = 1000.0,
-        seconds: float = 20.0, safety: Safety = Safety(), log_path: str = None, realtime: bool = True) -> dict:
+def run(
+  robot,
+  p: controller.ControllerParams,
+  cs: controller.ControllerState,
+  rate: float = 1000.0,
+  seconds: float = 20.0,
+  safety: Safety = Safety(),
+  log_path: str = None,
+  realtime: bool = True,
+) -> dict:
   """Runs the loop for `seconds` (ticks = rate * seconds) and returns its report.
 
   Each tick: read the sensors (waiting at most the watchdog for a self-paced robot), call the
@@ -116,16 +131,32 @@ def run(robot, p: controller.ControllerParams, cs: controller.ControllerState, r
   period = 1.0 / rate
   n = int(round(seconds * rate))
   x = np.zeros(11, np.float32)
-  pack = lambda t, q, dq, c: (x.__setitem__(0, t), x.__setitem__(slice(1, 5), q), x.__setitem__(slice(5, 9), dq),
-                              x.__setitem__(slice(9, 11), c), x)[-1]
+  pack = lambda t, q, dq, c: (
+    x.__setitem__(0, t),
+    x.__setitem__(slice(1, 5), q),
+    x.__setitem__(slice(5, 9), dq),
+    x.__setitem__(slice(9, 11), c),
+    x,
+  )[-1]
   for _ in range(3):  # compile and warm up before the robot is contacted: no compile in the loop
     jax.block_until_ready(step(flat, x))
   out = np.zeros(12)
-  log = {k: np.zeros((n,) + sh, dt) for k, sh, dt in (
-      ("t", (), np.float64), ("q", (4,), np.float32), ("dq", (4,), np.float32), ("contact", (2,), bool),
-      ("tau", (4,), np.float32), ("q_des", (4,), np.float32), ("phi_ref", (), np.float32),
-      ("safe", (), bool), ("compute_us", (), np.float32), ("jitter_us", (), np.float32),
-      ("strike", (2,), bool))}
+  log = {
+    k: np.zeros((n,) + sh, dt)
+    for k, sh, dt in (
+      ("t", (), np.float64),
+      ("q", (4,), np.float32),
+      ("dq", (4,), np.float32),
+      ("contact", (2,), bool),
+      ("tau", (4,), np.float32),
+      ("q_des", (4,), np.float32),
+      ("phi_ref", (), np.float32),
+      ("safe", (), bool),
+      ("compute_us", (), np.float32),
+      ("jitter_us", (), np.float32),
+      ("strike", (2,), bool),
+    )
+  }
   compute, jitter, trips, stop_reason = [], [], 0, None
   tripped = False
   gc.collect()
@@ -196,11 +227,24 @@ def run(robot, p: controller.ControllerParams, cs: controller.ControllerState, r
   j_us = np.array(jitter) * 1e6
   pct = lambda a, q: float(np.percentile(a, q)) if a.size else float("nan")
   report = dict(
-      backend=type(robot).__name__, rate_hz=rate, seconds=seconds, ticks=ticks, steps=int(np.asarray(cs.cpg.n)),
-      fell=stop_reason == "fall", stop_reason=stop_reason, watchdog_trips=trips, safe_ticks=int(log["safe"].sum()),
-      tick_p50_us=pct(c_us, 50), tick_p99_us=pct(c_us, 99), tick_max_us=pct(c_us, 100),
-      jitter_p50_us=float(np.percentile(j_us, 50)), jitter_p99_us=float(np.percentile(j_us, 99)),
-      jitter_max_us=float(j_us.max()), missed_ticks=int(pacer.missed), link=dict(getattr(robot, "stats", {})))
+    backend=type(robot).__name__,
+    rate_hz=rate,
+    seconds=seconds,
+    ticks=ticks,
+    steps=int(np.asarray(cs.cpg.n)),
+    fell=stop_reason == "fall",
+    stop_reason=stop_reason,
+    watchdog_trips=trips,
+    safe_ticks=int(log["safe"].sum()),
+    tick_p50_us=pct(c_us, 50),
+    tick_p99_us=pct(c_us, 99),
+    tick_max_us=pct(c_us, 100),
+    jitter_p50_us=float(np.percentile(j_us, 50)),
+    jitter_p99_us=float(np.percentile(j_us, 99)),
+    jitter_max_us=float(j_us.max()),
+    missed_ticks=int(pacer.missed),
+    link=dict(getattr(robot, "stats", {})),
+  )
   if log_path:
     os.makedirs(os.path.dirname(os.path.abspath(log_path)) or ".", exist_ok=True)
     tmp = os.path.join(os.path.dirname(os.path.abspath(log_path)), "." + os.path.basename(log_path) + ".tmp.npz")

@@ -50,7 +50,9 @@ def _open(data: bytes, size: int, magic: bytes, what: str) -> bytes:
 
 def pack_sensors(seq: int, t: float, q, dq, contact, flags: int = 0) -> bytes:
   bits = int(bool(contact[0])) | (int(bool(contact[1])) << 1)
-  return _seal(_SENSOR.pack(SENSOR_MAGIC, VERSION, flags, 0, seq & 0xFFFFFFFF, t, *map(float, q), *map(float, dq), bits))
+  return _seal(
+    _SENSOR.pack(SENSOR_MAGIC, VERSION, flags, 0, seq & 0xFFFFFFFF, t, *map(float, q), *map(float, dq), bits)
+  )
 
 
 def unpack_sensors(data: bytes):
@@ -64,7 +66,9 @@ def unpack_sensors(data: bytes):
 
 
 def pack_command(seq: int, t: float, tau, safe: bool = False) -> bytes:
-  return _seal(_COMMAND.pack(COMMAND_MAGIC, VERSION, FLAG_SAFE if safe else 0, 0, seq & 0xFFFFFFFF, t, *map(float, tau)))
+  return _seal(
+    _COMMAND.pack(COMMAND_MAGIC, VERSION, FLAG_SAFE if safe else 0, 0, seq & 0xFFFFFFFF, t, *map(float, tau))
+  )
 
 
 def unpack_command(data: bytes):

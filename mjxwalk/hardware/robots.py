@@ -41,7 +41,9 @@ class MujocoRobot:
   @property
   def fallen(self):
     q = self.d.qpos
-    return bool(biped.hip_height(self.ix, q) < biped.FALL_HIP_HEIGHT or abs(biped.torso_pitch(self.ix, q)) > biped.FALL_PITCH)
+    return bool(
+      biped.hip_height(self.ix, q) < biped.FALL_HIP_HEIGHT or abs(biped.torso_pitch(self.ix, q)) > biped.FALL_PITCH
+    )
 
   def pose(self):
     """(hip height, pitch, x) for logs (a real robot reports none: None)."""

@@ -15,9 +15,20 @@ from mjxwalk import biped
 from mjxwalk.hardware import protocol
 
 
-def serve(port: int = 47010, host: str = "127.0.0.1", rate: float = 1000.0, seconds: float = None,
-          watchdog_s: float = 0.05, qpos=None, qvel=None, model: str = "biped.xml", realtime: bool = True,
-          wait_s: float = 30.0, faults=None, on_bind=None):
+def serve(
+  port: int = 47010,
+  host: str = "127.0.0.1",
+  rate: float = 1000.0,
+  seconds: float = None,
+  watchdog_s: float = 0.05,
+  qpos=None,
+  qvel=None,
+  model: str = "biped.xml",
+  realtime: bool = True,
+  wait_s: float = 30.0,
+  faults=None,
+  on_bind=None,
+):
   """Serves until `seconds` of robot time pass (None: forever) or Ctrl-C. Returns its stats.
 
   faults: optional callable(seq, packet bytes) -> list of datagrams to send instead (tests use it
@@ -53,8 +64,9 @@ def serve(port: int = 47010, host: str = "127.0.0.1", rate: float = 1000.0, seco
     while seconds is None or d.time < seconds:
       fallen = bool(biped.hip_height(ix, d.qpos) < biped.FALL_HIP_HEIGHT or abs(d.qpos[ix.pitch]) > biped.FALL_PITCH)
       stats["fell"] |= fallen
-      pkt = protocol.pack_sensors(seq, d.time, d.qpos[q_i], d.qvel[dq_i], d.sensordata[touch] > 0,
-                                  protocol.FLAG_FALLEN if fallen else 0)
+      pkt = protocol.pack_sensors(
+        seq, d.time, d.qpos[q_i], d.qvel[dq_i], d.sensordata[touch] > 0, protocol.FLAG_FALLEN if fallen else 0
+      )
       outs = faults(seq, pkt) if faults else [pkt]
       for out in outs:
         sock.sendto(out, client)

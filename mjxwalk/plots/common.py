@@ -18,5 +18,7 @@ def save(fig, path_png: str):
   plt.close(fig)
 
 
-COND_STYLE = {"reset": dict(color="tab:blue", marker="o", label="with phase reset"),
-              "no_reset": dict(color="tab:orange", marker="s", label="without phase reset")}
+COND_STYLE = {
+  "reset": dict(color="tab:blue", marker="o", label="with phase reset"),
+  "no_reset": dict(color="tab:orange", marker="s", label="without phase reset"),
+}

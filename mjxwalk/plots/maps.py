@@ -23,12 +23,25 @@ def fig3(results_dir: str, path_png: str, duration: float = None, params: str = 
         continue
       ph = np.array([float(r["phase_rad"]) for r in sel])
       v = np.array([float(r["monotone_N"]) if r["state"] == "ok" else np.nan for r in sel])
-      ax.plot(ph, v, lw=1.3, ms=4, color=style["color"], marker=style["marker"],
-              label=f"{style['label']}" if dname == "forward" else None)
+      ax.plot(
+        ph,
+        v,
+        lw=1.3,
+        ms=4,
+        color=style["color"],
+        marker=style["marker"],
+        label=f"{style['label']}" if dname == "forward" else None,
+      )
       un = np.array([r["state"] != "ok" for r in sel])
       if un.any():
-        ax.plot(ph[un], np.zeros(un.sum()) + (0.15 if dname == "forward" else -0.15) * (1 if cond == "reset" else 2),
-                "x", color=style["color"], ms=5, label=f"not visited ({cond})" if dname == "forward" else None)
+        ax.plot(
+          ph[un],
+          np.zeros(un.sum()) + (0.15 if dname == "forward" else -0.15) * (1 if cond == "reset" else 2),
+          "x",
+          color=style["color"],
+          ms=5,
+          label=f"not visited ({cond})" if dname == "forward" else None,
+        )
   ax.axhline(0, color="k", lw=0.8)
   ax.set_xlim(0, 2 * np.pi)
   ax.set_xlabel(r"phase of the reference oscillator $\phi_{ref}$ at the push [rad]")
@@ -66,12 +79,16 @@ def survival_map(results_dir: str, path_png: str, duration: float = None):
       grid[np.searchsorted(fo, f), np.searchsorted(ph, p)] = codes[s]
     ax.pcolormesh(_edges(ph), _edges(fo), grid, cmap=cmap, vmin=0, vmax=2, shading="flat")
     ax.axhline(0, color="k", lw=0.6)
-    ax.set_title(f"{COND_STYLE[cond]['label']}: {int((grid == 2).sum())} tolerated / "
-                 f"{int(np.isfinite(grid).sum() - (grid == 1).sum())} run")
+    ax.set_title(
+      f"{COND_STYLE[cond]['label']}: {int((grid == 2).sum())} tolerated / "
+      f"{int(np.isfinite(grid).sum() - (grid == 1).sum())} run"
+    )
     ax.set_xlabel(r"$\phi_{ref}$ at the push [rad]")
     ax.set_ylabel(f"force [N] for {dur:g} s (forward > 0)")
-  handles = [matplotlib.patches.Patch(color=c, label=l) for c, l in
-             (("tab:green", "tolerated"), ("tab:red", "fell"), ("0.85", "phase not visited"))]
+  handles = [
+    matplotlib.patches.Patch(color=c, label=l)
+    for c, l in (("tab:green", "tolerated"), ("tab:red", "fell"), ("0.85", "phase not visited"))
+  ]
   axes[0][-1].legend(handles=handles, fontsize=8, loc="upper right")
   save(fig, path_png)
 
@@ -86,9 +103,14 @@ def compare_map(res_a, res_b, path_png: str, names=("a", "b")) -> dict:
   run = analysis.ran(res_a) & analysis.ran(res_b)
   ta, tb = res_a["status"] == "tolerated", res_b["status"] == "tolerated"
   same = res_a["status"] == res_b["status"]
-  kinds = (("both fell", "tab:red"), ("not run in both", "0.85"), ("both tolerated", "tab:green"),
-           (f"{names[0]} tolerated, {names[1]} fell", "tab:blue"),
-           (f"{names[1]} tolerated, {names[0]} fell", "tab:orange"), ("fell differently", "tab:purple"))
+  kinds = (
+    ("both fell", "tab:red"),
+    ("not run in both", "0.85"),
+    ("both tolerated", "tab:green"),
+    (f"{names[0]} tolerated, {names[1]} fell", "tab:blue"),
+    (f"{names[1]} tolerated, {names[0]} fell", "tab:orange"),
+    ("fell differently", "tab:purple"),
+  )
   code = np.select([~run, same & ta, same, ta, tb], [1, 2, 0, 3, 4], 5)
   dur = np.unique(res_a["duration_s"])[0]
   keep = np.isclose(res_a["duration_s"], dur) & (res_a["params"] == np.unique(res_a["params"])[0])
@@ -103,8 +125,16 @@ def compare_map(res_a, res_b, path_png: str, names=("a", "b")) -> dict:
     ax.pcolormesh(_edges(ph), _edges(fo), grid, cmap=cmap, vmin=-0.5, vmax=len(kinds) - 0.5, shading="flat")
     for k in (3, 4, 5):
       at = sel & (code == k)
-      ax.scatter(res_a["phase_rad"][at], res_a["force_N"][at], s=14, marker="o", color=kinds[k][1],
-                 edgecolors="k", linewidths=0.4, zorder=3)
+      ax.scatter(
+        res_a["phase_rad"][at],
+        res_a["force_N"][at],
+        s=14,
+        marker="o",
+        color=kinds[k][1],
+        edgecolors="k",
+        linewidths=0.4,
+        zorder=3,
+      )
     half = 0.4 * (np.min(np.diff(ph)) if ph.size > 1 else 1.0)
     for direction, sign in (("forward", 1.0), ("backward", -1.0)):
       for p in ph:
@@ -134,13 +164,16 @@ def durations_map(results_dir: str, path_png: str, params: str = None):
   phases = sorted({float(r["phase_rad"]) for r in rows})
   conds = [c for c in COND_STYLE if any(r["condition"] == c for r in rows)]
   dirs = [d for d in ("forward", "backward") if any(r["direction"] == d for r in rows)]
-  fig, axes = plt.subplots(len(dirs), len(conds), figsize=(6.5 * len(conds), 3.6 * len(dirs)),
-                           constrained_layout=True, squeeze=False)
+  fig, axes = plt.subplots(
+    len(dirs), len(conds), figsize=(6.5 * len(conds), 3.6 * len(dirs)), constrained_layout=True, squeeze=False
+  )
   for i, dname in enumerate(dirs):
     grid = {c: np.full((len(durs), len(phases)), np.nan) for c in conds}
     for r in rows:
       if r["direction"] == dname and r["state"] == "ok" and r["condition"] in grid:
-        grid[r["condition"]][durs.index(float(r["duration_s"])), phases.index(float(r["phase_rad"]))] = abs(float(r["monotone_N"]))
+        grid[r["condition"]][durs.index(float(r["duration_s"])), phases.index(float(r["phase_rad"]))] = abs(
+          float(r["monotone_N"])
+        )
     top = max(np.nanmax(g) for g in grid.values() if np.isfinite(g).any())
     for j, cond in enumerate(conds):
       ax = axes[i][j]
@@ -159,8 +192,15 @@ def impulse_map(results_dir: str, path_png: str):
   res = store.read_results_csv(store.results_path(results_dir))
   conds = [c for c in ("reset", "no_reset") if (res["condition"] == c).any()]
   phases = np.unique(res["phase_rad"])
-  fig, axes = plt.subplots(len(conds), len(phases), figsize=(3.2 * len(phases), 3.2 * len(conds)),
-                           constrained_layout=True, squeeze=False, sharex=True, sharey=True)
+  fig, axes = plt.subplots(
+    len(conds),
+    len(phases),
+    figsize=(3.2 * len(phases), 3.2 * len(conds)),
+    constrained_layout=True,
+    squeeze=False,
+    sharex=True,
+    sharey=True,
+  )
   for r, cond in enumerate(conds):
     for c, ph in enumerate(phases):
       ax = axes[r][c]

@@ -6,11 +6,14 @@ import numpy as np
 from mjxwalk.paper import CHOICE as PAPER_CHOICE
 from mjxwalk.plots.common import plt, save
 
-STUDY_PANELS = (("period_s", "step period [s]", "viridis"), ("speed_mps", "speed [m/s]", "viridis"),
-                ("omega_hat", "omega_hat at the end [rad/s]", "viridis"),
-                ("steps_to_converge", "steps to converge", "magma_r"),
-                ("mean_forward_N", "mean tolerated forward [N]", "plasma"),
-                ("mean_backward_N", "mean tolerated backward [N]", "plasma_r"))
+STUDY_PANELS = (
+  ("period_s", "step period [s]", "viridis"),
+  ("speed_mps", "speed [m/s]", "viridis"),
+  ("omega_hat", "omega_hat at the end [rad/s]", "viridis"),
+  ("steps_to_converge", "steps to converge", "magma_r"),
+  ("mean_forward_N", "mean tolerated forward [N]", "plasma"),
+  ("mean_backward_N", "mean tolerated backward [N]", "plasma_r"),
+)
 
 
 def _study_facets(rows):
@@ -25,8 +28,13 @@ def study_heatmaps(rows, path_png: str, title: str = ""):
   facets, key = _study_facets(rows)
   k0s = sorted({r.get("K0", PAPER_CHOICE["K0"]) for r in rows})
   alphas = sorted({r.get("alpha", PAPER_CHOICE["alpha"]) for r in rows})
-  fig, axes = plt.subplots(len(STUDY_PANELS), len(facets), figsize=(2.9 * len(facets) + 1.2, 2.3 * len(STUDY_PANELS)),
-                           squeeze=False, constrained_layout=True)
+  fig, axes = plt.subplots(
+    len(STUDY_PANELS),
+    len(facets),
+    figsize=(2.9 * len(facets) + 1.2, 2.3 * len(STUDY_PANELS)),
+    squeeze=False,
+    constrained_layout=True,
+  )
   for i, (metric, label, cmap) in enumerate(STUDY_PANELS):
     grids = []
     for f in facets:
@@ -51,37 +59,72 @@ def study_heatmaps(rows, path_png: str, title: str = ""):
             ax.add_patch(plt.Rectangle((b - 0.5, a - 0.5), 1, 1, fill=False, hatch="xx", color="0.6", lw=0))
           elif np.isfinite(g[a, b]):
             rgb = im.cmap(im.norm(g[a, b]))[:3]
-            ax.text(b, a, f"{g[a, b]:.2f}" if abs(g[a, b]) < 10 else f"{g[a, b]:.0f}", ha="center", va="center",
-                    fontsize=6, color="k" if 0.3 * rgb[0] + 0.59 * rgb[1] + 0.11 * rgb[2] > 0.5 else "w")
-      if f[0] == "reset" and abs(f[1] - PAPER_CHOICE["anneal"]) < 1e-9 and PAPER_CHOICE["K0"] in k0s \
-         and PAPER_CHOICE["alpha"] in alphas:
-        ax.add_patch(plt.Rectangle((alphas.index(PAPER_CHOICE["alpha"]) - 0.5, k0s.index(PAPER_CHOICE["K0"]) - 0.5),
-                                   1, 1, fill=False, ec="red", lw=2))
+            ax.text(
+              b,
+              a,
+              f"{g[a, b]:.2f}" if abs(g[a, b]) < 10 else f"{g[a, b]:.0f}",
+              ha="center",
+              va="center",
+              fontsize=6,
+              color="k" if 0.3 * rgb[0] + 0.59 * rgb[1] + 0.11 * rgb[2] > 0.5 else "w",
+            )
+      if (
+        f[0] == "reset"
+        and abs(f[1] - PAPER_CHOICE["anneal"]) < 1e-9
+        and PAPER_CHOICE["K0"] in k0s
+        and PAPER_CHOICE["alpha"] in alphas
+      ):
+        ax.add_patch(
+          plt.Rectangle(
+            (alphas.index(PAPER_CHOICE["alpha"]) - 0.5, k0s.index(PAPER_CHOICE["K0"]) - 0.5),
+            1,
+            1,
+            fill=False,
+            ec="red",
+            lw=2,
+          )
+        )
       ax.set_xticks(range(len(alphas)), [f"{a:g}" for a in alphas], fontsize=7)
       ax.set_yticks(range(len(k0s)), [f"{k:g}" for k in k0s], fontsize=7)
       if i == 0:
-        ax.set_title(f"{f[0]}, {'K = K0/n' if f[1] == 1 else ('K = K0 (constant)' if f[1] == 0 else f'K = K0/n^{f[1]:g}')}"
-                     + (f", omega0 {f[2]:g}" if len({x[2] for x in facets}) > 1 else ""), fontsize=8)
+        ax.set_title(
+          f"{f[0]}, {'K = K0/n' if f[1] == 1 else ('K = K0 (constant)' if f[1] == 0 else f'K = K0/n^{f[1]:g}')}"
+          + (f", omega0 {f[2]:g}" if len({x[2] for x in facets}) > 1 else ""),
+          fontsize=8,
+        )
       if i == len(STUDY_PANELS) - 1:
         ax.set_xlabel("alpha [rad]")
       if j == 0:
         ax.set_ylabel("K0")
     fig.colorbar(im, ax=axes[i, :], shrink=0.9, label=label)
-  fig.suptitle(title or "Parameter study (red: the paper's K0 = 0.05, alpha = 0.8; hatched: no steady gait)", fontsize=10)
+  fig.suptitle(
+    title or "Parameter study (red: the paper's K0 = 0.05, alpha = 0.8; hatched: no steady gait)", fontsize=10
+  )
   save(fig, path_png)
 
 
 def period_vs_alpha(rows, path_png: str, title: str = ""):
   """Step period (and mean tolerated forces) against alpha, one line per K0 (reset, anneal 1)."""
-  sel = [r for r in rows if r["condition"] == "reset" and abs(r.get("anneal", 1.0) - 1.0) < 1e-9
-         and abs(r.get("omega0", 5.71) - 5.71) < 1e-6]
-  noreset = [r for r in rows if r["condition"] == "no_reset" and abs(r.get("anneal", 1.0) - 1.0) < 1e-9
-             and abs(r.get("omega0", 5.71) - 5.71) < 1e-6]
+  sel = [
+    r
+    for r in rows
+    if r["condition"] == "reset" and abs(r.get("anneal", 1.0) - 1.0) < 1e-9 and abs(r.get("omega0", 5.71) - 5.71) < 1e-6
+  ]
+  noreset = [
+    r
+    for r in rows
+    if r["condition"] == "no_reset"
+    and abs(r.get("anneal", 1.0) - 1.0) < 1e-9
+    and abs(r.get("omega0", 5.71) - 5.71) < 1e-6
+  ]
   k0s = sorted({r.get("K0", PAPER_CHOICE["K0"]) for r in sel})
   fig, axes = plt.subplots(1, 3, figsize=(13, 3.8), constrained_layout=True)
   colors = plt.cm.viridis(np.linspace(0, 0.9, max(len(k0s), 1)))
-  for metric, ax, label in zip(("period_s", "mean_forward_N", "mean_backward_N"), axes,
-                               ("step period [s]", "mean tolerated forward [N]", "mean tolerated backward [N]")):
+  for metric, ax, label in zip(
+    ("period_s", "mean_forward_N", "mean_backward_N"),
+    axes,
+    ("step period [s]", "mean tolerated forward [N]", "mean tolerated backward [N]"),
+  ):
     for k0, c in zip(k0s, colors):
       rs = sorted([r for r in sel if r.get("K0", PAPER_CHOICE["K0"]) == k0], key=lambda r: r.get("alpha", 0.8))
       a = np.array([r.get("alpha", PAPER_CHOICE["alpha"]) for r in rs])
@@ -95,6 +138,7 @@ def period_vs_alpha(rows, path_png: str, title: str = ""):
     ax.set_ylabel(label)
     ax.grid(alpha=0.3)
   axes[0].legend(fontsize=7)
-  fig.suptitle(title or "Reset offset alpha: period and robustness (reset, K = K0/n; red line: the paper's alpha)",
-               fontsize=10)
+  fig.suptitle(
+    title or "Reset offset alpha: period and robustness (reset, K = K0/n; red line: the paper's alpha)", fontsize=10
+  )
   save(fig, path_png)

@@ -67,8 +67,9 @@ def gait_figure(res, path_png: str, title: str, window: float = 5.0):
   save(fig, path_png)
 
 
-def strip_figure(m, res, path_png: str, title: str, t_from: float = None, frames: int = 12, span: float = 0.9,
-                 spread: float = 0.3):
+def strip_figure(
+  m, res, path_png: str, title: str, t_from: float = None, frames: int = 12, span: float = 0.9, spread: float = 0.3
+):
   """A strip of stick figures over `span` s of the walk, from t_from (default: the last span).
 
   Frame i is drawn `spread` * i m further along x than it stood, so the frames do not overlap.
@@ -102,12 +103,14 @@ def gif(m, res, path: str, fps: int = 20, seconds: float = None):
   try:
     frames = _render_mujoco(m, tr["qpos"][ks])
     from PIL import Image
+
     imgs = [Image.fromarray(f) for f in frames]
     imgs[0].save(path, save_all=True, append_images=imgs[1:], duration=int(1000 / fps), loop=0)
     return "mujoco"
   except Exception:  # no OpenGL context here: fall back to a stick figure
     pass
   from matplotlib.animation import FuncAnimation, PillowWriter
+
   pts = stick_points(m, tr["qpos"][ks])
   fig, ax = plt.subplots(figsize=(5, 2.6), dpi=80)
 
@@ -209,8 +212,10 @@ def hw_figure(log_path: str, path_png: str):
         ax.axvline(ts, color="0.6", lw=0.6, zorder=0)
     ax.set_ylabel(f"{name} [rad]")
     ax.legend(fontsize=8, loc="upper right")
-  axes[0].set_title(f"{rep['backend']} at {rep['rate_hz']:g} Hz: tick p50 {rep['tick_p50_us']:.0f} us, "
-                    f"p99 {rep['tick_p99_us']:.0f} us (grey: left heel strikes)")
+  axes[0].set_title(
+    f"{rep['backend']} at {rep['rate_hz']:g} Hz: tick p50 {rep['tick_p50_us']:.0f} us, "
+    f"p99 {rep['tick_p99_us']:.0f} us (grey: left heel strikes)"
+  )
   ax = axes[2]
   ax.plot(t[keep], z["tau"][keep, 0], lw=1, label="L-HIP")
   ax.plot(t[keep], z["tau"][keep, 1], lw=1, label="L-KNEE")
@@ -232,7 +237,9 @@ def _ground_regions(ground: str):
     return [(s["x"] - s["half_length"], s["x"] + s["half_length"], "see-saw", "tab:brown")]
   if ground == "patches":
     colours = dict(carpet="tab:red", cork="tab:orange", metal="tab:blue")
-    return [(x0, x1, f"{name} (mu {ground_mod.FRICTION[name]:g})", colours[name]) for name, x0, x1 in ground_mod.PATCHES]
+    return [
+      (x0, x1, f"{name} (mu {ground_mod.FRICTION[name]:g})", colours[name]) for name, x0, x1 in ground_mod.PATCHES
+    ]
   return []
 
 
@@ -258,7 +265,7 @@ def course_figure(m, results: dict, path_png: str, ground: str):
     ts = t[sel]
 
     def shade(ax):
-      for x0, x1, name, c in regions:
+      for x0, x1, _, c in regions:
         on = sel & (x >= x0) & (x <= x1)
         if on.any():
           ax.axvspan(t[on][0], t[on][-1], color=c, alpha=0.12, lw=0)
@@ -273,8 +280,11 @@ def course_figure(m, results: dict, path_png: str, ground: str):
       shade(ax)
       ax.set_ylabel(f"{name} [rad]")
       ax.legend(loc="upper right", fontsize=7)
-    axes[0, col].set_title(f"{label}: {'fell at %.2f s' % res.fall_time if res.fell else 'walked'}, "
-                           f"{res.steps} steps (grey: left heel strikes)", fontsize=9)
+    axes[0, col].set_title(
+      f"{label}: {f'fell at {res.fall_time:.2f} s' if res.fell else 'walked'}, "
+      f"{res.steps} steps (grey: left heel strikes)",
+      fontsize=9,
+    )
     ax = axes[2, col]
     for j, name in enumerate(biped.JOINTS):
       ax.plot(ts, tr["tau"][sel, j], lw=0.8, label=name)

@@ -271,41 +271,71 @@ def compare(res_a, res_b, tol_a, tol_b, rounding=()) -> dict:
   _same_grid(res_a, res_b)
   run = ran(res_a) & ran(res_b)
   same = res_a["status"] == res_b["status"]
-  robust = {}
-  if rounding:
-    sensitive, floor = np.zeros(n, bool), []
-    for res_r in rounding:
-      _same_grid(res_a, res_r)
-      both = ran(res_a) & ran(res_r)
-      differ_r = both & (res_a["status"] != res_r["status"])
-      floor.append(
-        dict(
-          cases_run_in_both=int(both.sum()),
-          cases_differing=int(differ_r.sum()),
-          same_outcome=float(1 - differ_r.sum() / both.sum()) if both.any() else None,
-        )
-      )
-      sensitive |= differ_r
-    keep = run & ~sensitive
-    robust = dict(
-      rounding_floor=floor,
-      rounding_sensitive=int((run & sensitive).sum()),
-      cases_robust=int(keep.sum()),
-      cases_differing_robust=int((keep & ~same).sum()),
-      same_outcome_robust=float(same[keep].mean()) if keep.any() else None,
-      differing_robust=[int(i) for i in np.flatnonzero(keep & ~same)[:20]],
-    )
+  robust = _rounding(res_a, rounding, run, same) if rounding else {}
   groups = {}
   for cond in sorted(set(res_a["condition"])):
     for dname in sorted(set(res_a["direction"])):
       sel = run & (res_a["condition"] == cond) & (res_a["direction"] == dname)
       if sel.any():
         groups[f"{cond}/{dname}"] = dict(cases=int(sel.sum()), same_outcome=float(same[sel].mean()))
-  # Tolerance curves: the grid's force step per direction, the largest gap between its magnitudes.
+  step = _force_steps(res_a)
+  gaps, within = _curve_gaps(tol_a, tol_b, step)
+  differ = np.flatnonzero(run & ~same)
+  return dict(
+    cases=n,
+    cases_run_in_both=int(run.sum()),
+    same_outcome=float(same[run].mean()) if run.any() else None,
+    cases_differing=int(differ.size),
+    first_differing=[int(i) for i in differ[:20]],
+    groups=groups,
+    force_step_N=step,
+    curves=int(gaps.size),
+    curves_within_one_step=int(within),
+    curve_max_gap_N=float(gaps.max()) if gaps.size else None,
+    curve_mean_gap_N=float(gaps.mean()) if gaps.size else None,
+    boundary_band=_band_agreement(res_a, run, same, step),
+    **robust,
+  )
+
+
+def _rounding(res_a, rounding, run, same) -> dict:
+  """compare's rounding part: each rounding run's agreement with a, and b's on the cases no
+  rounding run moves."""
+  sensitive, floor = np.zeros(res_a["status"].size, bool), []
+  for res_r in rounding:
+    _same_grid(res_a, res_r)
+    both = ran(res_a) & ran(res_r)
+    differ_r = both & (res_a["status"] != res_r["status"])
+    floor.append(
+      dict(
+        cases_run_in_both=int(both.sum()),
+        cases_differing=int(differ_r.sum()),
+        same_outcome=float(1 - differ_r.sum() / both.sum()) if both.any() else None,
+      )
+    )
+    sensitive |= differ_r
+  keep = run & ~sensitive
+  return dict(
+    rounding_floor=floor,
+    rounding_sensitive=int((run & sensitive).sum()),
+    cases_robust=int(keep.sum()),
+    cases_differing_robust=int((keep & ~same).sum()),
+    same_outcome_robust=float(same[keep].mean()) if keep.any() else None,
+    differing_robust=[int(i) for i in np.flatnonzero(keep & ~same)[:20]],
+  )
+
+
+def _force_steps(res) -> dict:
+  """The grid's force step per direction: the smallest gap between its magnitudes."""
   step = {}
-  for dname in sorted(set(res_a["direction"])):
-    mags = np.unique(np.round(np.abs(res_a["force_N"][res_a["direction"] == dname]), 6))
+  for dname in sorted(set(res["direction"])):
+    mags = np.unique(np.round(np.abs(res["force_N"][res["direction"] == dname]), 6))
     step[dname] = float(np.diff(mags).min()) if mags.size > 1 else float("nan")
+  return step
+
+
+def _curve_gaps(tol_a, tol_b, step):
+  """(|monotone_a - monotone_b| (K,) over the curves visited in both, how many within one step)."""
   key = lambda r: (r["condition"], r["params"], r["duration_s"], r["direction"], r["phase_rad"])
   tb = {key(r): r for r in tol_b}
   gaps, within = [], 0
@@ -317,11 +347,15 @@ def compare(res_a, res_b, tol_a, tol_b, rounding=()) -> dict:
     gaps.append(gap)
     st = step[r["direction"]]
     within += gap <= (st * (1 + 1e-6) if np.isfinite(st) else 1e-9)  # one force on the grid: equal or not
-  gaps = np.array(gaps)
-  # a's boundary bands: the agreement on the cases outside them, and a margin of force steps on.
+  return np.array(gaps), within
+
+
+def _band_agreement(res_a, run, same, step) -> dict:
+  """a's boundary bands: the cases inside them, and the agreement outside them and a margin of
+  one and two force steps further out."""
   lo, hi = boundary_band(res_a)
   mag = np.abs(res_a["force_N"])
-  case_step = np.zeros(n)
+  case_step = np.zeros(mag.size)
   for dname, st in step.items():
     case_step[res_a["direction"] == dname] = st
   outside = []
@@ -337,25 +371,9 @@ def compare(res_a, res_b, tol_a, tol_b, rounding=()) -> dict:
     )
   width = (hi - lo)[run]
   width = width[np.isfinite(width)]
-  band = dict(
+  return dict(
     cases_inside=int((run & (mag >= lo - 1e-6) & (mag <= hi + 1e-6)).sum()),
     outside=outside,
     width_median_N=float(np.median(width)) if width.size else None,
     width_max_N=float(width.max()) if width.size else None,
-  )
-  differ = np.flatnonzero(run & ~same)
-  return dict(
-    cases=n,
-    cases_run_in_both=int(run.sum()),
-    same_outcome=float(same[run].mean()) if run.any() else None,
-    cases_differing=int(differ.size),
-    first_differing=[int(i) for i in differ[:20]],
-    groups=groups,
-    force_step_N=step,
-    curves=int(gaps.size),
-    curves_within_one_step=int(within),
-    curve_max_gap_N=float(gaps.max()) if gaps.size else None,
-    curve_mean_gap_N=float(gaps.mean()) if gaps.size else None,
-    boundary_band=band,
-    **robust,
   )

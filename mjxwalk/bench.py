@@ -7,18 +7,13 @@ stepping the same model with the same controller maths in numpy, one process per
 (c) the ratio; (d) peak device memory per case where the device reports it.
 """
 
-import multiprocessing as mp
-import os
 import time
 
 import jax
 import jax.numpy as jnp
 import numpy as np
 
-from mjxwalk import biped, gait, physics, programs, rollout, sweep
-from mjxwalk import cpg as cpg_mod
-
-# ----------------------------------------------------------------------------- the JAX kernel
+from mjxwalk import baseline, biped, gait, physics, programs, rollout, sweep
 
 
 def kernel_setup(opts: dict = None, settle_s: float = 3.0, model=None):
@@ -114,127 +109,6 @@ def measure_kernel(
   )
 
 
-# ----------------------------------------------------------------------------- the baseline
-
-
-class NumpyController:
-  """The controller maths of mjxwalk.controller (CPG, DMP, PD) in plain numpy, for the baseline.
-
-  What a user without MJX would write for MuJoCo C. tests/test_bench.py pins it to the JAX
-  controller_step, so the two cannot drift apart.
-  """
-
-  def __init__(self, p, cs):
-    g = lambda a: np.asarray(a, np.float64)
-    c, d = p.cpg, p.dmp
-    self.K0, self.anneal, self.alpha, self.reset = float(c.K0), float(c.anneal), float(c.alpha), float(c.reset)
-    self.kappa, self.kref, self.mu, self.r0, self.min_air = (
-      float(c.kappa),
-      float(c.kappa_ref),
-      float(c.mu),
-      g(c.r0),
-      float(c.min_air),
-    )
-    self.C, self.w, self.c, self.h, self.ym = g(c.C), g(d.w), g(d.c), g(d.h), g(d.y_m)
-    self.az, self.bz = float(d.alpha_z), float(d.beta_z)
-    self.kp, self.kd, self.tmax, self.dt = g(p.kp), g(p.kd), g(p.tau_max), float(p.dt)
-    s = cs.cpg
-    self.phi_ref, self.om_hat, self.phi, self.om, self.r = (
-      float(s.phi_ref),
-      float(s.omega_hat),
-      g(s.phi),
-      g(s.omega),
-      g(s.r),
-    )
-    self.n, self.t_strike, self.contact, self.t_off = 0, -np.inf, np.asarray(s.contact, bool), g(s.t_off)
-    self.y, self.z = g(cs.dmp.y), g(cs.dmp.z)
-    self.off = np.asarray(cpg_mod.LIMB_OFFSET, np.float64)
-    self.strike_phase = np.asarray(cpg_mod.STRIKE_PHASE, np.float64)
-
-  def step(self, t, q, dq, contact):
-    """One tick: returns joint torques (4,)."""
-    two_pi = 2 * np.pi
-    psi = np.exp(-self.h * (np.mod(self.phi, two_pi)[:, None] - self.c) ** 2)
-    v = np.stack([self.r * np.cos(self.phi), self.r * np.sin(self.phi)], 1)
-    f = np.sum(psi * np.einsum("jnk,jk->jn", self.w, v), 1) / np.sum(psi, 1)
-    dy = self.om * (self.z + f)
-    q_des = self.y
-    tau = np.clip(self.kp * (q_des - q) + self.kd * (dy - dq), -self.tmax, self.tmax)
-    self.z = self.z + self.dt * self.om * self.az * (self.bz * (self.ym - self.y) - self.z)
-    self.y = self.y + self.dt * dy
-    strike = contact & ~self.contact & (t - self.t_off >= self.min_air)
-    phi_ref_old = self.phi_ref
-    om_hat_old = self.om_hat
-    if strike.any():
-      leg = 0 if strike[0] else 1
-      self.n += 1
-      if self.n > 1:
-        gain = self.K0 / max(self.n - 1, 1) ** self.anneal
-        self.om_hat = om_hat_old + gain * (np.pi / (t - self.t_strike) - om_hat_old)
-      self.t_strike = t
-      self.om = np.full(4, self.om_hat)
-    om_limb = self.om
-    if strike.any() and self.reset > 0.5:
-      self.phi_ref = np.mod(self.strike_phase[leg] + self.alpha, two_pi)
-    else:
-      self.phi_ref = np.mod(phi_ref_old + om_hat_old * self.dt, two_pi)
-    diff = self.phi[None, :] - self.phi[:, None]
-    dphi = (
-      om_limb + self.kappa * np.sum(self.C * np.sin(diff), 1) + self.kref * np.sin(phi_ref_old + self.off - self.phi)
-    )
-    self.r = self.r + self.dt * om_limb * self.mu * (self.r0 - self.r)
-    self.phi = np.mod(self.phi + self.dt * dphi, two_pi)
-    self.t_off = np.where(~contact & self.contact, t, self.t_off)
-    self.contact = contact
-    return tau
-
-
-def _baseline_worker(args):
-  seconds, opts = args
-  import mujoco
-
-  m = biped.load_model(**opts)
-  ix = biped.Index.of(m)
-  p = gait.default_params()
-  cs, qpos, qvel = gait.start(m, p)
-  d = mujoco.MjData(m)
-  d.qpos[:], d.qvel[:] = qpos, qvel
-  ctl = NumpyController(p, cs)
-  q_i, dq_i, touch, gear = list(ix.q), list(ix.dq), list(ix.touch), np.array(ix.gear)
-  steps, t0 = 0, time.perf_counter()
-  while time.perf_counter() - t0 < seconds:
-    for _ in range(1000):
-      tau = ctl.step(d.time, d.qpos[q_i], d.qvel[dq_i], d.sensordata[touch] > 0)
-      d.ctrl[:] = tau / gear
-      mujoco.mj_step(m, d)
-    steps += 1000
-  return steps, time.perf_counter() - t0, float(d.qpos[ix.root_x])
-
-
-def measure_baseline(procs: int = None, seconds: float = 10.0, opts: dict = None):
-  """Total MuJoCo C + numpy steps/s over `procs` processes (default: one per CPU core)."""
-  procs = procs or len(os.sched_getaffinity(0))
-  ctx = mp.get_context("spawn")
-  # The workers' JAX (the controller's parameters are jnp arrays) stays on the CPU: on a GPU host
-  # each worker would otherwise try to take the GPU that this process holds (out of memory).
-  saved = os.environ.get("JAX_PLATFORMS")
-  os.environ["JAX_PLATFORMS"] = "cpu"
-  try:
-    with ctx.Pool(procs) as pool:
-      out = pool.map(_baseline_worker, [(seconds, opts or {})] * procs)
-  finally:
-    if saved is None:
-      del os.environ["JAX_PLATFORMS"]
-    else:
-      os.environ["JAX_PLATFORMS"] = saved
-  return dict(
-    procs=procs,
-    steps_per_s=float(sum(s / w for s, w, _ in out)),
-    per_proc_steps_per_s=float(np.median([s / w for s, w, _ in out])),
-    walked_m=float(np.median([x for _, _, x in out])),
-  )
-
-
 def parse_variant(text: str) -> dict:
   """A solver variant "iterations=2,ls_iterations=2,solver=cg,eulerdamp=0" ("default": none) as
   load_model keyword arguments; unknown names or bad values raise ValueError naming them."""
@@ -278,6 +152,26 @@ def _print_row(r, label=""):
   )
 
 
+def _publish(doc, emit):
+  """The best batch and the ratio from the rows so far; then emit(doc), if given."""
+  good = [r for r in doc["rows"] if "env_steps_per_s" in r]
+  if good:
+    best = max(good, key=lambda r: r["env_steps_per_s"])
+    doc.update(best_env_steps_per_s=best["env_steps_per_s"], best_batch=best["batch"])
+  if doc["baseline"] and doc["best_env_steps_per_s"]:
+    doc["ratio"] = doc["best_env_steps_per_s"] / doc["baseline_steps_per_s"]
+  if emit:
+    emit(doc)
+
+
+def _measured(setup, batch, window_steps, windows, **kernel) -> dict:
+  """measure_kernel's row, or the error that stopped it (out of memory at the largest sizes)."""
+  try:
+    return measure_kernel(setup, batch, window_steps, windows, **kernel)
+  except Exception as e:  # noqa: BLE001 (recorded in the row and printed)
+    return dict(batch=batch, error=f"{type(e).__name__}: {str(e)[:200]}")
+
+
 def run(
   batches,
   window_steps=1000,
@@ -318,19 +212,11 @@ def run(
     versions=sweep.versions(),
   )
 
-  def publish():
-    good = [r for r in doc["rows"] if "env_steps_per_s" in r]
-    if good:
-      best = max(good, key=lambda r: r["env_steps_per_s"])
-      doc.update(best_env_steps_per_s=best["env_steps_per_s"], best_batch=best["batch"])
-    if doc["baseline"] and doc["best_env_steps_per_s"]:
-      doc["ratio"] = doc["best_env_steps_per_s"] / doc["baseline_steps_per_s"]
-    if emit:
-      emit(doc)
+  publish = lambda: _publish(doc, emit)
 
   # The baseline first, on the CPU cores alone: nothing of the device's is held yet.
   if baseline_seconds > 0:
-    base = measure_baseline(procs, baseline_seconds)
+    base = baseline.measure_baseline(procs, baseline_seconds)
     doc.update(baseline=base, baseline_steps_per_s=base["steps_per_s"])
     print(
       f"  baseline: MuJoCo C (default solver) + numpy controller, {base['procs']} processes: "
@@ -339,25 +225,16 @@ def run(
     )
     publish()
   setup = kernel_setup(opts)
+  kernel = dict(linalg=linalg, kernel_opt_level=kernel_opt_level, loops=loops)
   for b in batches:
-    try:
-      doc["rows"].append(
-        measure_kernel(setup, b, window_steps, windows, linalg=linalg, kernel_opt_level=kernel_opt_level, loops=loops)
-      )
-    except Exception as e:  # out of memory at the largest sizes: record and stop
-      doc["rows"].append(dict(batch=b, error=f"{type(e).__name__}: {str(e)[:200]}"))
+    doc["rows"].append(_measured(setup, b, window_steps, windows, **kernel))
+    if "error" in doc["rows"][-1]:
       print(f"  batch {b:>8d}: {doc['rows'][-1]['error']}", flush=True)
       break
     _print_row(doc["rows"][-1])
     publish()
   for v in variants:
-    batch = variant_batch or doc["best_batch"]
-    try:
-      row = measure_kernel(
-        kernel_setup(v), batch, window_steps, windows, linalg=linalg, kernel_opt_level=kernel_opt_level, loops=loops
-      )
-    except Exception as e:
-      row = dict(batch=batch, error=f"{type(e).__name__}: {str(e)[:200]}")
+    row = dict(_measured(kernel_setup(v), variant_batch or doc["best_batch"], window_steps, windows, **kernel))
     row["variant"] = variant_name(v)
     doc["variants"].append(row)
     if "error" in row:

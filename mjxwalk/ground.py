@@ -77,61 +77,72 @@ def model_xml(ground: str = "flat", slope_deg: float = 0.0, name: str = "biped.x
     g = gravity(slope_deg)
     root.find("option").set("gravity", f"{g[0]:.9g} {g[1]:.9g} {g[2]:.9g}")
   elif ground == "patches":
-    floor.set("contype", "0")  # drawn only; the boxes below are the ground
-    floor.set("conaffinity", "0")
-    x_end = float(floor.get("size").split()[0])
-    segs = [("floor", -x_end, PATCHES[0][1])] + list(PATCHES) + [("floor", PATCHES[-1][2], x_end)]
-    colours = dict(floor=".75 .75 .75 1", carpet=".55 .25 .25 1", cork=".75 .6 .4 1", metal=".6 .65 .7 1")
-    for i, (surface, x0, x1) in enumerate(segs):
-      ET.SubElement(
-        world,
-        "geom",
-        name=f"ground{i}_{surface}",
-        type="box",
-        size=f"{(x1 - x0) / 2:.6g} 1 0.05",
-        pos=f"{(x0 + x1) / 2:.6g} 0 -0.05",
-        friction=f"{FRICTION[surface]} 0.005 0.0001",
-        priority="1",
-        contype="1",
-        conaffinity="1",
-        condim="3",
-        rgba=colours[surface],
-      )
+    _add_patches(world, floor)
   elif ground == "seesaw":
-    s = SEESAW
-    lim = seesaw_tilt_limit()
-    body = ET.SubElement(world, "body", name="seesaw", pos=f"{s['x']} 0 {s['top_z']}")
-    ET.SubElement(
-      body,
-      "joint",
-      name="seesaw",
-      type="hinge",
-      axis="0 1 0",
-      damping=str(s["damping"]),
-      armature=str(s["armature"]),
-      limited="true",
-      range=f"{-lim:.9g} {lim:.9g}",
-      solreflimit="0.005 1",
-    )
-    # contype 2 / conaffinity 2 meets the soles (conaffinity 3 below), not the floor (1 / 1).
-    ET.SubElement(
-      body,
-      "geom",
-      name="seesaw",
-      type="box",
-      pos=f"0 0 {-s['box_depth'] / 2}",
-      size=f"{s['half_length']} {s['half_width']} {s['box_depth'] / 2}",
-      mass=str(s["mass"]),
-      friction=f"{FRICTION['floor']} 0.005 0.0001",
-      priority="1",
-      contype="2",
-      conaffinity="2",
-      condim="3",
-      rgba=".5 .45 .35 1",
-    )
-    for sole in ("lsole", "rsole"):
-      root.find(f".//geom[@name='{sole}']").set("conaffinity", "3")
+    _add_seesaw(root, world)
   return ET.tostring(root, encoding="unicode")
+
+
+def _add_patches(world, floor):
+  """The floor as boxes of FRICTION's surfaces along x (PATCHES), the plain floor drawn only."""
+  floor.set("contype", "0")  # drawn only; the boxes below are the ground
+  floor.set("conaffinity", "0")
+  x_end = float(floor.get("size").split()[0])
+  segs = [("floor", -x_end, PATCHES[0][1])] + list(PATCHES) + [("floor", PATCHES[-1][2], x_end)]
+  colours = dict(floor=".75 .75 .75 1", carpet=".55 .25 .25 1", cork=".75 .6 .4 1", metal=".6 .65 .7 1")
+  for i, (surface, x0, x1) in enumerate(segs):
+    ET.SubElement(
+      world,
+      "geom",
+      name=f"ground{i}_{surface}",
+      type="box",
+      size=f"{(x1 - x0) / 2:.6g} 1 0.05",
+      pos=f"{(x0 + x1) / 2:.6g} 0 -0.05",
+      friction=f"{FRICTION[surface]} 0.005 0.0001",
+      priority="1",
+      contype="1",
+      conaffinity="1",
+      condim="3",
+      rgba=colours[surface],
+    )
+
+
+def _add_seesaw(root, world):
+  """The see-saw (SEESAW): a plate hinged at its top centre, tipping to its end stops, that
+  collides with the soles only."""
+  s = SEESAW
+  lim = seesaw_tilt_limit()
+  body = ET.SubElement(world, "body", name="seesaw", pos=f"{s['x']} 0 {s['top_z']}")
+  ET.SubElement(
+    body,
+    "joint",
+    name="seesaw",
+    type="hinge",
+    axis="0 1 0",
+    damping=str(s["damping"]),
+    armature=str(s["armature"]),
+    limited="true",
+    range=f"{-lim:.9g} {lim:.9g}",
+    solreflimit="0.005 1",
+  )
+  # contype 2 / conaffinity 2 meets the soles (conaffinity 3 below), not the floor (1 / 1).
+  ET.SubElement(
+    body,
+    "geom",
+    name="seesaw",
+    type="box",
+    pos=f"0 0 {-s['box_depth'] / 2}",
+    size=f"{s['half_length']} {s['half_width']} {s['box_depth'] / 2}",
+    mass=str(s["mass"]),
+    friction=f"{FRICTION['floor']} 0.005 0.0001",
+    priority="1",
+    contype="2",
+    conaffinity="2",
+    condim="3",
+    rgba=".5 .45 .35 1",
+  )
+  for sole in ("lsole", "rsole"):
+    root.find(f".//geom[@name='{sole}']").set("conaffinity", "3")
 
 
 def load(

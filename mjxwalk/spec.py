@@ -189,50 +189,46 @@ def _check_keys(path, section, table, allowed):
       raise SpecError(f"{path}: unknown key {where!r}; allowed: {', '.join(sorted(allowed))}")
 
 
-def parse(doc: dict, path: str = "<config>") -> SweepSpec:
-  """Validates a parsed TOML document into a SweepSpec."""
-  _check_keys(path, "", doc, {"name", "description", "protocol", "grid", "params", "study"})
-  name = doc.get("name", "sweep")
-  if not isinstance(name, str) or not name or not all(ch.isalnum() or ch in "-_" for ch in name):
-    raise SpecError(f"{path}: name must be a non-empty string of letters, digits, '-' and '_', got {name!r}")
-  desc = doc.get("description", "")
-  if not isinstance(desc, str):
-    raise SpecError(f"{path}: description must be a string, got {desc!r}")
+# [protocol]'s numbers: (lower bound, upper bound, lower bound open, integer); choices: the allowed values.
+_NUMBERS = dict(
+  settle_s=(0.0, None, True, False),
+  steps_after=(1, None, False, True),
+  horizon_s=(0.0, None, True, False),
+  chunk=(1, None, False, True),
+  tail_chunk=(0, None, False, True),
+  window_s=(0.0, None, True, False),
+  solver_iterations=(0, 1000, False, True),
+  ls_iterations=(0, 1000, False, True),
+)
+_CHOICES = dict(
+  solver=("", "newton", "cg"),
+  settle_device=("default", "cpu"),
+  linalg=LINALG,
+  matmul_precision=MATMUL_PRECISION,
+  dtype=DTYPES,
+  solver_loop=LOOP,
+  line_search=LOOP,
+)
 
-  prot = dict(PROTOCOL_DEFAULTS)
-  table = doc.get("protocol", {})
-  if not isinstance(table, dict):
-    raise SpecError(f"{path}: [protocol] must be a table, got {table!r}")
+
+def _choice(path, key, value, allowed):
+  if isinstance(value, (list, dict)) or value not in allowed:
+    shown = ", ".join(str(a) for a in allowed if a != "") or "none"
+    raise SpecError(f"{path}: {key} value {value!r} is not allowed; allowed: {shown}")
+
+
+def _protocol(path, table) -> dict:
+  """[protocol] over the defaults and its preset's settings, every value checked."""
   _check_keys(path, "protocol", table, set(PROTOCOL_DEFAULTS))
   preset = table.get("preset", "")
-  if preset not in ("", *PRESETS):
-    raise SpecError(f"{path}: protocol.preset value {preset!r} is not allowed; allowed: {', '.join(PRESETS)}")
-  prot.update(PRESETS.get(preset, {}))
+  _choice(path, "protocol.preset", preset, ("", *PRESETS))
+  prot = dict(PROTOCOL_DEFAULTS, **PRESETS.get(preset, {}))
   prot.update(table)
-  _number(path, "protocol.settle_s", prot["settle_s"], lo=0.0, lo_open=True)
-  _number(path, "protocol.steps_after", prot["steps_after"], lo=1, integer=True)
-  _number(path, "protocol.horizon_s", prot["horizon_s"], lo=0.0, lo_open=True)
-  _number(path, "protocol.chunk", prot["chunk"], lo=1, integer=True)
-  _number(path, "protocol.tail_chunk", prot["tail_chunk"], lo=0, integer=True)
-  _number(path, "protocol.window_s", prot["window_s"], lo=0.0, lo_open=True)
-  _number(path, "protocol.solver_iterations", prot["solver_iterations"], lo=0, hi=1000, integer=True)
-  _number(path, "protocol.ls_iterations", prot["ls_iterations"], lo=0, hi=1000, integer=True)
-  if prot["solver"] not in ("", "newton", "cg"):
-    raise SpecError(f"{path}: protocol.solver value {prot['solver']!r} is not allowed; allowed: newton, cg")
+  for key, (lo, hi, lo_open, integer) in _NUMBERS.items():
+    _number(path, f"protocol.{key}", prot[key], lo=lo, hi=hi, lo_open=lo_open, integer=integer)
   _number(path, "protocol.converge_strikes", prot["converge_strikes"], lo=0, hi=prot["steps_after"], integer=True)
-  if prot["settle_device"] not in ("default", "cpu"):
-    raise SpecError(
-      f"{path}: protocol.settle_device value {prot['settle_device']!r} is not allowed; allowed: default, cpu"
-    )
-  for key, allowed in (
-    ("linalg", LINALG),
-    ("matmul_precision", MATMUL_PRECISION),
-    ("dtype", DTYPES),
-    ("solver_loop", LOOP),
-    ("line_search", LOOP),
-  ):
-    if prot[key] not in allowed:
-      raise SpecError(f"{path}: protocol.{key} value {prot[key]!r} is not allowed; allowed: {', '.join(allowed)}")
+  for key, allowed in _CHOICES.items():
+    _choice(path, f"protocol.{key}", prot[key], allowed)
   if not is_kernel_opt_level(prot["kernel_opt_level"]):
     raise SpecError(
       f"{path}: protocol.kernel_opt_level value {prot['kernel_opt_level']!r} is not allowed; "
@@ -240,8 +236,11 @@ def parse(doc: dict, path: str = "<config>") -> SweepSpec:
     )
   if not isinstance(prot["eulerdamp"], bool):
     raise SpecError(f"{path}: protocol.eulerdamp must be true or false, got {prot['eulerdamp']!r}")
+  return prot
 
-  grid = doc.get("grid")
+
+def _grid(path, grid, horizon_s) -> dict:
+  """[grid] as SweepSpec's forces, phases, durations, directions and conditions."""
   if grid is None:
     raise SpecError(f"{path}: [grid] is missing (force_N, phase_rad, duration_s, direction, condition)")
   _check_keys(path, "grid", grid, {"force_N", "phase_rad", "duration_s", "direction", "condition"})
@@ -262,31 +261,41 @@ def parse(doc: dict, path: str = "<config>") -> SweepSpec:
     forces = {d: axis for d in directions}
   phases = _axis(path, "grid.phase_rad", grid["phase_rad"], lo=0.0, hi=2 * math.pi, hi_open=True)
   durations = _axis(path, "grid.duration_s", grid.get("duration_s", [0.1]), lo=0.0, lo_open=True)
-  if max(durations) >= prot["horizon_s"]:
-    raise SpecError(
-      f"{path}: grid.duration_s value {max(durations)!r} must be < protocol.horizon_s {prot['horizon_s']!r}"
-    )
+  if max(durations) >= horizon_s:
+    raise SpecError(f"{path}: grid.duration_s value {max(durations)!r} must be < protocol.horizon_s {horizon_s!r}")
+  return dict(forces=forces, phases=phases, durations=durations, directions=directions, conditions=conditions)
 
-  ptable = doc.get("params", {})
-  _check_keys(path, "params", ptable, set(PARAMS))
-  params = {k: _axis(path, f"params.{k}", v, lo=PARAMS[k][0], hi=PARAMS[k][1]) for k, v in ptable.items()}
-  study = dict(STUDY_DEFAULTS)
-  stable = doc.get("study", {})
-  _check_keys(path, "study", stable, set(STUDY_DEFAULTS))
-  study.update(stable)
+
+def _study(path, table) -> dict:
+  """[study] over its defaults, checked."""
+  _check_keys(path, "study", table, set(STUDY_DEFAULTS))
+  study = dict(STUDY_DEFAULTS, **table)
   _number(path, "study.walk_s", study["walk_s"], lo=2.0, hi=600.0)
   _number(path, "study.steady_tol", study["steady_tol"], lo=0.0, hi=1.0, lo_open=True)
   _number(path, "study.converge_tol", study["converge_tol"], lo=0.0, hi=1.0, lo_open=True)
+  return study
+
+
+def parse(doc: dict, path: str = "<config>") -> SweepSpec:
+  """Validates a parsed TOML document into a SweepSpec; SpecError names the first bad field."""
+  _check_keys(path, "", doc, {"name", "description", "protocol", "grid", "params", "study"})
+  name = doc.get("name", "sweep")
+  if not isinstance(name, str) or not name or not all(ch.isalnum() or ch in "-_" for ch in name):
+    raise SpecError(f"{path}: name must be a non-empty string of letters, digits, '-' and '_', got {name!r}")
+  desc = doc.get("description", "")
+  if not isinstance(desc, str):
+    raise SpecError(f"{path}: description must be a string, got {desc!r}")
+  prot = _protocol(path, doc.get("protocol", {}))
+  grid = _grid(path, doc.get("grid"), prot["horizon_s"])
+  ptable = doc.get("params", {})
+  _check_keys(path, "params", ptable, set(PARAMS))
+  params = {k: _axis(path, f"params.{k}", v, lo=PARAMS[k][0], hi=PARAMS[k][1]) for k, v in ptable.items()}
   return SweepSpec(
     name=name,
     description=desc,
-    forces=forces,
-    phases=phases,
-    durations=durations,
-    directions=directions,
-    conditions=conditions,
     params=params,
-    study=study,
+    study=_study(path, doc.get("study", {})),
+    **grid,
     **{k: prot[k] for k in PROTOCOL_DEFAULTS},
   )
 

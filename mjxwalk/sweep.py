@@ -178,6 +178,24 @@ def _finish(sp, m, out, man_path, manifest, cases, ok, visited, run_idx, t_all):
   return manifest
 
 
+def _new_manifest(sp, h, cases, chunk, layout, p_count, age) -> dict:
+  """manifest.json as a sweep starts: the config as it runs, versions, device, layout."""
+  return dict(
+    spec=sp.to_dict(),
+    spec_hash=h,
+    versions=versions(),
+    device=device_name(),
+    devices=layout[2],
+    git_revision=_git_revision(),
+    cases=int(cases["force"].size),
+    chunk=chunk,
+    processes=p_count,
+    kernel_compiler_options=dict(programs.kernel_compiler_options(sp.kernel_opt_level)),
+    status="running",
+    timings=dict(before_run_s=age),
+  )
+
+
 def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, traces):
   t_all, age = time.perf_counter(), process_age()
   h = spec_hash(sp)
@@ -192,20 +210,7 @@ def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, t
   cases = case_table(sp)
   layout = programs.sharding()
   chunk = int(np.ceil(sp.chunk / layout[2]) * layout[2])
-  manifest = dict(
-    spec=sp.to_dict(),
-    spec_hash=h,
-    versions=versions(),
-    device=device_name(),
-    devices=layout[2],
-    git_revision=_git_revision(),
-    cases=int(cases["force"].size),
-    chunk=chunk,
-    processes=p_count,
-    kernel_compiler_options=dict(programs.kernel_compiler_options(sp.kernel_opt_level)),
-    status="running",
-    timings=dict(before_run_s=age),
-  )
+  manifest = _new_manifest(sp, h, cases, chunk, layout, p_count, age)
   if lead:
     files.write_json(man_path, manifest)
   manifest["timings"]["before_setup_s"] = time.perf_counter() - t_all

@@ -1,10 +1,25 @@
 """Shared fixtures: the model, the default controller and one MJX walk, built once per session."""
 
+import os
+
 import jax
 import numpy as np
 import pytest
 
 from mjxwalk import biped, rollout, walk
+
+
+@pytest.fixture(scope="session", autouse=True)
+def own_cache(tmp_path_factory):
+  """The run's commands and subprocesses keep their XLA cache and traced programs in one fresh
+  folder: a run neither reads the user's cache nor depends on what an earlier run left there."""
+  old = os.environ.get("MJXWALK_CACHE")
+  os.environ["MJXWALK_CACHE"] = str(tmp_path_factory.mktemp("mjxwalk_cache"))
+  yield
+  if old is None:
+    os.environ.pop("MJXWALK_CACHE", None)
+  else:
+    os.environ["MJXWALK_CACHE"] = old
 
 
 @pytest.fixture(scope="session")

@@ -6,7 +6,7 @@ import jax
 import mujoco
 import numpy as np
 
-from mjxwalk import bench, programs, rollout, walk
+from mjxwalk import baseline, bench, programs, rollout, walk
 from mjxwalk.controller import controller_step
 
 
@@ -14,7 +14,7 @@ def _side_by_side(model, ix, params, ticks=3000):
   """The JAX controller_step and the numpy one on one MuJoCo C walk (the JAX torques drive it):
   (largest torque difference, N m, heel strikes, JAX's last state, the numpy controller)."""
   cs, qpos, qvel = walk.start(model, params)
-  ref = bench.NumpyController(params, cs)
+  ref = baseline.NumpyController(params, cs)
   step = jax.jit(controller_step)
   d = mujoco.MjData(model)
   d.qpos[:], d.qvel[:] = qpos, qvel

@@ -12,7 +12,7 @@ LAYERS = (
   ("core", {"biped", "dmp", "cpg", "controller", "physics", "rollout"}),
   ("gait", {"demo", "gait", "ground", "aot"}),
   ("results", {"cases", "store", "analysis"}),
-  ("engines", {"walk", "programs", "stream", "sweep", "study", "ground_sweep", "hardware"}),
+  ("engines", {"walk", "programs", "stream", "sweep", "study", "ground_sweep", "baseline", "hardware"}),
   ("shells", {"plots", "bench", "scaling", "api"}),
   ("cli", {"cli"}),
 )

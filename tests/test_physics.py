@@ -68,7 +68,10 @@ U, S = "unrolled", "scan"
 @pytest.mark.parametrize(
   "linalg, iterations, loops",
   [(linalg, 3, physics.UNROLLED) for linalg in physics.LINALG]
-  + [("inline", 1, physics.UNROLLED), ("inline", 3, physics.Loops(S, S))],
+  + [
+    pytest.param(*case, marks=pytest.mark.slow)
+    for case in (("inline", 1, physics.UNROLLED), ("inline", 3, physics.Loops(S, S)))
+  ],
   ids=lambda v: "-".join(v) if isinstance(v, tuple) else None,
 )
 def test_unrolled_solver_matches_mjx_loop(linalg, iterations, loops, states3, mjx_runs):
@@ -89,6 +92,7 @@ def test_unrolled_solver_matches_mjx_loop(linalg, iterations, loops, states3, mj
   np.testing.assert_allclose(b.qfrc_constraint, a.qfrc_constraint, atol=1e-2)
 
 
+@pytest.mark.slow
 def test_many_iterations_keep_mjx_loop(states3):
   """Above UNROLL_MAX iterations physics.solve is MJX's own (the same program)."""
   m = biped.load_model()

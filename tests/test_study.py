@@ -58,6 +58,7 @@ def tiny_study(tmp_path_factory):
   return sp, doc, study.read_rows(str(out / "res" / "study.csv")), out
 
 
+@pytest.mark.slow
 def test_grid_point_equals_the_point_alone(tiny_study, tmp_path):
   """K0 = 0.05 inside the K0 grid: the same walk metrics as walk.walk alone, and the same push
   outcomes as a sweep of that one point."""

@@ -73,6 +73,7 @@ def test_queue_order_is_the_hardest_push_first():
   assert cases.queue_order(table, [4, 0, 2]) == [4, 2, 0] and cases.queue_order(table, []) == []
 
 
+@pytest.mark.slow
 def test_tail_on_fewer_slots_is_identical(full_run, tmp_path):
   """tail_chunk: once nothing is pending and few cases run, the stream goes on with fewer slots
   (the cases in flight gathered into them): the same results, in fewer slot-steps. The stream
@@ -99,6 +100,7 @@ def assert_same_outcomes_other_rounding(ref_dir, run_dir):
   assert dt.max() < 0.05 and dt.max() > 0
 
 
+@pytest.mark.slow
 def test_gpu_levers_and_layout(full_run, tmp_path, monkeypatch):
   """What a single-GPU sweep runs, on the CPU: protocol.linalg = "inline" reaches the settle and
   the kernel (the step's factorizations written out: another rounding, so fall times move by a
@@ -142,6 +144,7 @@ def test_gpu_levers_and_layout(full_run, tmp_path, monkeypatch):
   assert "HIGHEST" not in programs.Job(dot).result()
 
 
+@pytest.mark.slow
 def test_float64_sweep(full_run, tmp_path):
   """protocol.dtype = "float64": the whole loop in double precision, in the sweep's threads too
   (programs.numerics), whatever the caller's x64 setting; on this grid the same outcomes as float32,
@@ -184,6 +187,7 @@ def test_kernel_opt_level_reaches_xla():
   assert sweep.spec_hash(spec.load(TINY)) == sweep.spec_hash(spec.load(TINY, dict(kernel_opt_level=2)))
 
 
+@pytest.mark.slow
 def test_traced_programs_from_the_folder_give_the_same_results(full_run, tmp_path):
   """traces: the first run traces the settle and the kernels (the tail's too) and writes them;
   the next (as a new process) loads them, with no tracing, and gives the same results."""
@@ -327,6 +331,7 @@ def _free_port():
     return s.getsockname()[1]
 
 
+@pytest.mark.slow
 def test_two_processes_merge_to_the_single_process_result(full_run, tmp_path):
   """Two jax.distributed processes (CPU, one device each), each running its share into one folder:
   process 0 merges them into the results of the single-process run."""
@@ -360,6 +365,7 @@ def test_two_processes_merge_to_the_single_process_result(full_run, tmp_path):
   assert json.load(open(out / "manifest.json"))["processes"] == 2
 
 
+@pytest.mark.slow
 def test_shares_without_a_shared_folder_merge_by_resume(full_run, tiny, tmp_path):
   """Hosts without a shared folder: each runs its share (--num-processes, no coordinator), the
   chunks are copied together, and a resume merges them into the single-process result."""
@@ -451,6 +457,7 @@ def test_compare_sets_apart_the_cases_rounding_moves(full_run, tmp_path, capsys)
   assert "not the same grid" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_no_recompile_across_windows_chunks_or_parameter_values(tmp_path):
   """One XLA compile of each sweep kernel (settle_gaits, refill, advance) for a whole sweep of many
   windows and refills over 2 devices, and none for a second sweep of the same shapes with other
@@ -482,6 +489,7 @@ def test_no_recompile_across_windows_chunks_or_parameter_values(tmp_path):
   assert min(windows) > 3  # several windows, and refills between them
 
 
+@pytest.mark.slow
 def test_converged_exit_gives_the_outcomes_of_the_full_count(tmp_path):
   """converge_strikes: a case back on its steady gait for that many heel strikes in a row is
   tolerated without walking all steps_after: the same status for every case as the full count,

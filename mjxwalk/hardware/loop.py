@@ -11,7 +11,7 @@ import jax.numpy as jnp
 import numpy as np
 from jax.flatten_util import ravel_pytree
 
-from mjxwalk import controller
+from mjxwalk import controller, files
 from mjxwalk.controller import Sensors
 
 
@@ -109,6 +109,87 @@ def idle(rate: float = 1000.0, seconds: float = 20.0) -> dict:
   )
 
 
+_LOG_FIELDS = (  # every tick's log: name, shape, dtype
+  ("t", (), np.float64),
+  ("q", (4,), np.float32),
+  ("dq", (4,), np.float32),
+  ("contact", (2,), bool),
+  ("tau", (4,), np.float32),
+  ("q_des", (4,), np.float32),
+  ("phi_ref", (), np.float32),
+  ("safe", (), bool),
+  ("compute_us", (), np.float32),
+  ("jitter_us", (), np.float32),
+  ("strike", (2,), bool),
+)
+
+
+class _Guard:
+  """The safety checks of one tick: the watchdog (no valid reading for safety.watchdog_s), the
+  joint limits and a fall the robot reports. check() -> (safe, stop_reason or None)."""
+
+  def __init__(self, safety: Safety, t0: float):
+    self.safety, self.lim = safety, np.asarray(safety.joint_limits, np.float64)
+    self.last_good, self.tripped, self.trips = t0, False, 0
+
+  def check(self, reading, now, robot):
+    if reading is None:
+      if now - self.last_good <= self.safety.watchdog_s:
+        return False, None
+      self.trips += not self.tripped
+      self.tripped = True
+      return True, "watchdog" if self.safety.on_fault == "stop" else None
+    self.last_good, self.tripped = now, False
+    q = reading[1]
+    if np.any(q < self.lim[:, 0]) or np.any(q > self.lim[:, 1]):
+      return True, "joint_limit"
+    if robot.fallen:
+      return True, "fall"
+    return False, None
+
+
+def _log_tick(log, k, reading, tau, safe, out, compute_s, late_s):
+  """Tick k's row of the log: the reading (if any), the torques, the controller's outputs, timing."""
+  if reading is not None:
+    log["t"][k], log["q"][k], log["dq"][k], log["contact"][k] = reading
+  log["tau"][k], log["safe"][k] = tau, safe
+  log["q_des"][k], log["phi_ref"][k], log["strike"][k] = out[4:8], out[8], out[9:11] > 0.5
+  log["compute_us"][k] = compute_s * 1e6
+  log["jitter_us"][k] = late_s * 1e6
+
+
+def _safe_torque(safety: Safety, reading, tau_max):
+  """The safe output: zero torque, or damping against the last joint rates read."""
+  if safety.safe == "zero":
+    return np.zeros(4)
+  dq = reading[2] if reading is not None else np.zeros(4)
+  return np.clip(-safety.damping * np.asarray(dq), -tau_max, tau_max)
+
+
+def _report(robot, rate, seconds, ticks, steps, stop_reason, trips, log, compute, jitter, missed) -> dict:
+  c_us, j_us = np.array(compute) * 1e6, np.array(jitter) * 1e6
+  pct = lambda a, q: float(np.percentile(a, q)) if a.size else float("nan")
+  return dict(
+    backend=type(robot).__name__,
+    rate_hz=rate,
+    seconds=seconds,
+    ticks=ticks,
+    steps=steps,
+    fell=stop_reason == "fall",
+    stop_reason=stop_reason,
+    watchdog_trips=trips,
+    safe_ticks=int(log["safe"].sum()),
+    tick_p50_us=pct(c_us, 50),
+    tick_p99_us=pct(c_us, 99),
+    tick_max_us=pct(c_us, 100),
+    jitter_p50_us=float(np.percentile(j_us, 50)),
+    jitter_p99_us=float(np.percentile(j_us, 99)),
+    jitter_max_us=float(j_us.max()),
+    missed_ticks=int(missed),
+    link=dict(getattr(robot, "stats", {})),
+  )
+
+
 def run(
   robot,
   p: controller.ControllerParams,
@@ -127,48 +208,20 @@ def run(
   """
   step, flat, unravel = make_step(p, cs)
   tau_max = np.asarray(p.tau_max, np.float64)
-  lim = np.asarray(safety.joint_limits, np.float64)
-  period = 1.0 / rate
-  n = int(round(seconds * rate))
-  x = np.zeros(11, np.float32)
-  pack = lambda t, q, dq, c: (
-    x.__setitem__(0, t),
-    x.__setitem__(slice(1, 5), q),
-    x.__setitem__(slice(5, 9), dq),
-    x.__setitem__(slice(9, 11), c),
-    x,
-  )[-1]
+  period, n = 1.0 / rate, int(round(seconds * rate))
+  x = np.zeros(11, np.float32)  # the controller's input: t, q (4), dq (4), contact (2)
   for _ in range(3):  # compile and warm up before the robot is contacted: no compile in the loop
     jax.block_until_ready(step(flat, x))
-  out = np.zeros(12)
-  log = {
-    k: np.zeros((n,) + sh, dt)
-    for k, sh, dt in (
-      ("t", (), np.float64),
-      ("q", (4,), np.float32),
-      ("dq", (4,), np.float32),
-      ("contact", (2,), bool),
-      ("tau", (4,), np.float32),
-      ("q_des", (4,), np.float32),
-      ("phi_ref", (), np.float32),
-      ("safe", (), bool),
-      ("compute_us", (), np.float32),
-      ("jitter_us", (), np.float32),
-      ("strike", (2,), bool),
-    )
-  }
-  compute, jitter, trips, stop_reason = [], [], 0, None
-  tripped = False
+  out, compute, jitter, stop_reason = np.zeros(12), [], [], None
+  log = {k: np.zeros((n,) + sh, dt) for k, sh, dt in _LOG_FIELDS}
   gc.collect()
   gc.disable()  # no collector pauses inside the loop
-  first = robot.read(timeout=1.0)
-  if first is None:
+  reading = robot.read(timeout=1.0)
+  if reading is None:
     gc.enable()
     raise RuntimeError("no sensor data from the robot within 1 s")
-  reading = first
   pacer = Pacer(period)
-  prev_start = last_good = pacer.t0
-  k = 0
+  guard, prev_start, k = _Guard(safety, pacer.t0), pacer.t0, 0
   try:
     for k in range(n):
       if robot.self_paced:  # paced by the robot's packets: jitter is the arrival interval's error
@@ -180,40 +233,18 @@ def run(
       jitter.append(late)
       if k > 0:
         reading = robot.read(timeout=safety.watchdog_s if robot.self_paced else 0.0)
-      now = time.perf_counter()
-      safe = False
-      if reading is None:
-        if now - last_good > safety.watchdog_s:
-          safe = True
-          if not tripped:
-            trips += 1
-            tripped = True
-          if safety.on_fault == "stop":
-            stop_reason = "watchdog"
-      else:
-        t, q, dq, c = reading
-        last_good = now
-        tripped = False
-        if np.any(q < lim[:, 0]) or np.any(q > lim[:, 1]):
-          safe, stop_reason = True, "joint_limit"
-        elif robot.fallen:
-          safe, stop_reason = True, "fall"
+      safe, stop_reason = guard.check(reading, time.perf_counter(), robot)
       if not safe:
         tc = time.perf_counter()
-        flat, out_j = step(flat, pack(t, q, dq, c))
+        x[0], x[1:5], x[5:9], x[9:11] = reading
+        flat, out_j = step(flat, x)
         out = np.asarray(out_j)
         tau = np.clip(out[:4].astype(np.float64), -tau_max, tau_max)
         compute.append(time.perf_counter() - tc)
       else:
-        dq_now = reading[2] if reading is not None else np.zeros(4)
-        tau = np.zeros(4) if safety.safe == "zero" else np.clip(-safety.damping * np.asarray(dq_now), -tau_max, tau_max)
+        tau = _safe_torque(safety, reading, tau_max)
       robot.write(tau, safe=safe)
-      if reading is not None:
-        log["t"][k], log["q"][k], log["dq"][k], log["contact"][k] = reading[0], reading[1], reading[2], reading[3]
-      log["tau"][k], log["safe"][k] = tau, safe
-      log["q_des"][k], log["phi_ref"][k], log["strike"][k] = out[4:8], out[8], out[9:11] > 0.5
-      log["compute_us"][k] = compute[-1] * 1e6 if not safe and compute else np.nan
-      log["jitter_us"][k] = late * 1e6
+      _log_tick(log, k, reading, tau, safe, out, compute[-1] if not safe and compute else np.nan, late)
       if stop_reason:
         break
   except KeyboardInterrupt:
@@ -221,33 +252,11 @@ def run(
     robot.write(np.zeros(4), safe=True)
   gc.enable()
   ticks = k + 1
-  cs = unravel(flat)
   log = {key: v[:ticks] for key, v in log.items()}
-  c_us = np.array(compute) * 1e6
-  j_us = np.array(jitter) * 1e6
-  pct = lambda a, q: float(np.percentile(a, q)) if a.size else float("nan")
-  report = dict(
-    backend=type(robot).__name__,
-    rate_hz=rate,
-    seconds=seconds,
-    ticks=ticks,
-    steps=int(np.asarray(cs.cpg.n)),
-    fell=stop_reason == "fall",
-    stop_reason=stop_reason,
-    watchdog_trips=trips,
-    safe_ticks=int(log["safe"].sum()),
-    tick_p50_us=pct(c_us, 50),
-    tick_p99_us=pct(c_us, 99),
-    tick_max_us=pct(c_us, 100),
-    jitter_p50_us=float(np.percentile(j_us, 50)),
-    jitter_p99_us=float(np.percentile(j_us, 99)),
-    jitter_max_us=float(j_us.max()),
-    missed_ticks=int(pacer.missed),
-    link=dict(getattr(robot, "stats", {})),
-  )
+  steps = int(np.asarray(unravel(flat).cpg.n))
+  report = _report(robot, rate, seconds, ticks, steps, stop_reason, guard.trips, log, compute, jitter, pacer.missed)
   if log_path:
     os.makedirs(os.path.dirname(os.path.abspath(log_path)) or ".", exist_ok=True)
-    tmp = os.path.join(os.path.dirname(os.path.abspath(log_path)), "." + os.path.basename(log_path) + ".tmp.npz")
-    np.savez(tmp, report=np.array(json.dumps(report)), **log)
-    os.replace(tmp, log_path)
+    with files.atomic_path(log_path) as tmp:
+      np.savez(tmp, report=np.array(json.dumps(report)), **log)
   return report

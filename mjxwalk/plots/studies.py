@@ -22,6 +22,28 @@ def _study_facets(rows):
   return sorted({key(r) for r in rows}, key=lambda k: (k[0] != "reset", -k[1], k[2])), key
 
 
+def _heatmap_cells(ax, g, steady, cmap, vmin, vmax):
+  """g (K0, alpha) drawn with its values written in; cells without a steady gait hatched."""
+  im = ax.imshow(np.where(steady, g, np.nan), origin="lower", aspect="auto", cmap=cmap, vmin=vmin, vmax=vmax)
+  for a in range(g.shape[0]):
+    for b in range(g.shape[1]):
+      if not steady[a, b]:
+        ax.add_patch(plt.Rectangle((b - 0.5, a - 0.5), 1, 1, fill=False, hatch="xx", color="0.6", lw=0))
+      elif np.isfinite(g[a, b]):
+        rgb = im.cmap(im.norm(g[a, b]))[:3]
+        dark = 0.3 * rgb[0] + 0.59 * rgb[1] + 0.11 * rgb[2] <= 0.5
+        text = f"{g[a, b]:.2f}" if abs(g[a, b]) < 10 else f"{g[a, b]:.0f}"
+        ax.text(b, a, text, ha="center", va="center", fontsize=6, color="w" if dark else "k")
+  return im
+
+
+def _ring_paper_choice(ax, k0s, alphas):
+  """The paper's K0 and alpha ringed in red, where the grid holds them."""
+  if PAPER_CHOICE["K0"] in k0s and PAPER_CHOICE["alpha"] in alphas:
+    at = (alphas.index(PAPER_CHOICE["alpha"]) - 0.5, k0s.index(PAPER_CHOICE["K0"]) - 0.5)
+    ax.add_patch(plt.Rectangle(at, 1, 1, fill=False, ec="red", lw=2))
+
+
 def study_heatmaps(rows, path_png: str, title: str = ""):
   """One heatmap per metric (rows) and facet (columns: condition, anneal, omega0), K0 against
   alpha; hatched cells: no steady gait; the paper's choice (K0 0.05, alpha 0.8) ringed."""
@@ -51,39 +73,9 @@ def study_heatmaps(rows, path_png: str, title: str = ""):
       vmin, vmax = vmin - 0.5, vmax + 0.5
     for j, (f, (g, steady)) in enumerate(zip(facets, grids)):
       ax = axes[i, j]
-      shown = np.where(steady, g, np.nan)
-      im = ax.imshow(shown, origin="lower", aspect="auto", cmap=cmap, vmin=vmin, vmax=vmax)
-      for a in range(len(k0s)):
-        for b in range(len(alphas)):
-          if not steady[a, b]:
-            ax.add_patch(plt.Rectangle((b - 0.5, a - 0.5), 1, 1, fill=False, hatch="xx", color="0.6", lw=0))
-          elif np.isfinite(g[a, b]):
-            rgb = im.cmap(im.norm(g[a, b]))[:3]
-            ax.text(
-              b,
-              a,
-              f"{g[a, b]:.2f}" if abs(g[a, b]) < 10 else f"{g[a, b]:.0f}",
-              ha="center",
-              va="center",
-              fontsize=6,
-              color="k" if 0.3 * rgb[0] + 0.59 * rgb[1] + 0.11 * rgb[2] > 0.5 else "w",
-            )
-      if (
-        f[0] == "reset"
-        and abs(f[1] - PAPER_CHOICE["anneal"]) < 1e-9
-        and PAPER_CHOICE["K0"] in k0s
-        and PAPER_CHOICE["alpha"] in alphas
-      ):
-        ax.add_patch(
-          plt.Rectangle(
-            (alphas.index(PAPER_CHOICE["alpha"]) - 0.5, k0s.index(PAPER_CHOICE["K0"]) - 0.5),
-            1,
-            1,
-            fill=False,
-            ec="red",
-            lw=2,
-          )
-        )
+      im = _heatmap_cells(ax, g, steady, cmap, vmin, vmax)
+      if f[0] == "reset" and abs(f[1] - PAPER_CHOICE["anneal"]) < 1e-9:
+        _ring_paper_choice(ax, k0s, alphas)
       ax.set_xticks(range(len(alphas)), [f"{a:g}" for a in alphas], fontsize=7)
       ax.set_yticks(range(len(k0s)), [f"{k:g}" for k in k0s], fontsize=7)
       if i == 0:

@@ -13,7 +13,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from mjxwalk import baseline, biped, gait, physics, programs, rollout, sweep
+from mjxwalk import baseline, biped, gait, host, physics, programs, rollout
 
 
 def kernel_setup(opts: dict = None, settle_s: float = 3.0, model=None):
@@ -196,7 +196,7 @@ def run(
   linalg = physics.resolve_linalg(linalg)
   physics.check_loops(loops)
   doc = dict(
-    device=sweep.device_name(),
+    device=host.device_name(),
     solver=variant_name(opts),
     linalg=linalg,
     loops=physics.Loops(*loops)._asdict(),
@@ -209,7 +209,7 @@ def run(
     baseline=None,
     baseline_steps_per_s=None,
     ratio=None,
-    versions=sweep.versions(),
+    versions=host.versions(),
   )
 
   publish = lambda: _publish(doc, emit)

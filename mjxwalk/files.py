@@ -14,13 +14,17 @@ import numpy as np
 @contextlib.contextmanager
 def atomic_path(path: str):
   """Yields a temporary path beside `path` (same extension); renames it to `path` on success,
-  removes it on failure."""
+  removes it on failure. An OSError is raised again naming `path` (errno and cause kept)."""
   folder, name = os.path.split(os.path.abspath(path))
   ext = os.path.splitext(name)[1]
   tmp = os.path.join(folder, f".{name}.{os.getpid()}.tmp{ext}")
   try:
     yield tmp
     os.replace(tmp, path)
+  except OSError as e:  # named by the file it was to be, not by its hidden temporary
+    with contextlib.suppress(OSError):
+      os.remove(tmp)
+    raise OSError(e.errno, e.strerror or str(e), path) from e
   except BaseException:
     with contextlib.suppress(OSError):
       os.remove(tmp)

@@ -322,8 +322,12 @@ def load(path: str, protocol: dict = None, preset: str = None) -> SweepSpec:
       doc = tomllib.load(f)
   except FileNotFoundError:
     raise SpecError(f"{path}: no such file") from None
+  except UnicodeDecodeError as e:
+    raise SpecError(f"{path}: not UTF-8 text (byte {e.start}: {e.reason}); a config is a TOML text file") from None
   except tomllib.TOMLDecodeError as e:
     raise SpecError(f"{path}: not valid TOML: {e}") from None
+  except OSError as e:
+    raise SpecError(f"{path}: cannot be read ({e.strerror or e})") from None
   if preset:
     if preset not in PRESETS:
       raise SpecError(f"--preset {preset!r} is not allowed; allowed: {', '.join(PRESETS)}")

@@ -8,6 +8,7 @@ do not change results.
 """
 
 import collections
+import contextlib
 import dataclasses
 import os
 import time
@@ -37,6 +38,7 @@ class Stream:
   converge_strikes: int
   chunks_dir: str
   part_name: object  # part number -> file name
+  spec_hash: str  # the sweep's identity, carried by every part file
   tail: int = 0  # > 0: with nothing pending and at most this many cases in flight, go on with this many slots
   tail_job: object = None  # programs.Job compiling the tail's kernel: (times, kernel)
 
@@ -108,7 +110,7 @@ class _Parts:
   def flush(self):
     arrays = {k: np.concatenate(v) for k, v in self.buf.items()}
     arrays["fall_time"] = arrays["fall_time"].astype(np.float32)
-    store.write_part(os.path.join(self.st.chunks_dir, self.st.part_name(self.part)), arrays)
+    store.write_part(os.path.join(self.st.chunks_dir, self.st.part_name(self.part)), arrays, self.st.spec_hash)
     self.part += 1
     self.written += 1
     self.buf = {k: [] for k in self.buf}
@@ -124,38 +126,44 @@ def run(st: Stream, pending, part0: int = 0, stop_after_parts: int = None, bar=N
   parts = _Parts(st, part0)
   log, t_tail, t_first, slot_steps, busy_steps = [], 0.0, None, 0, 0
   t_start = time.perf_counter()
-  while True:
-    active = idx >= 0  # the slots' cases as last set on the host (refill), not read back
-    if not active.any():
-      break
-    if st.tail_job is not None and active.sum() <= st.tail < n_slots and not queue.left and st.tail_job.done():
-      t0, n_slots = time.perf_counter(), st.tail
-      slots, idx, kernel = _to_tail(st, slots, idx, active)
-      active = idx >= 0
-      t_tail += time.perf_counter() - t0
-    tw = time.perf_counter()
-    slots = kernel(st.mx, st.gp, slots)
-    res = jax.device_get(programs.harvest(slots, st.max_windows))
-    slot_steps += n_slots * st.window_steps
-    busy_steps += int(active.sum()) * st.window_steps
-    log.append((n_slots, int(active.sum()), round(time.perf_counter() - tw, 4)))
-    t_first = time.perf_counter() - tw if t_first is None else t_first
-    case_np, done_np = res[0], res[1] & (res[0] >= 0)
-    parts.add(res, done_np)
-    if bar is not None:
-      bar.update(int(done_np.sum()))
-    if parts.size() and (parts.size() >= st.chunk or (not queue.left and not (active & ~done_np).any())):
-      parts.flush()
-      if stop_after_parts is not None and parts.written >= stop_after_parts:
+  try:
+    while True:
+      active = idx >= 0  # the slots' cases as last set on the host (refill), not read back
+      if not active.any():
         break
-    if done_np.any() or not queue.left:
-      # Every retired slot restarts from a snapshot, an empty one unpushed: a fallen robot left to
-      # thrash would hold the vmapped constraint solver at its iteration limit for the whole batch.
-      retire = done_np | (case_np < 0)
-      take, new_idx, src = queue.take(retire)
-      keep_idx = np.where(retire & ~take, -1, case_np)  # retired slots with nothing new go empty
-      idx = np.where(take, new_idx, keep_idx)
-      slots = _refill(st, slots.replace(case=st.put(keep_idx.astype(np.int32))), retire, take, idx, src)
+      if st.tail_job is not None and active.sum() <= st.tail < n_slots and not queue.left and st.tail_job.done():
+        t0, n_slots = time.perf_counter(), st.tail
+        slots, idx, kernel = _to_tail(st, slots, idx, active)
+        active = idx >= 0
+        t_tail += time.perf_counter() - t0
+      tw = time.perf_counter()
+      slots = kernel(st.mx, st.gp, slots)
+      res = jax.device_get(programs.harvest(slots, st.max_windows))
+      slot_steps += n_slots * st.window_steps
+      busy_steps += int(active.sum()) * st.window_steps
+      log.append((n_slots, int(active.sum()), round(time.perf_counter() - tw, 4)))
+      t_first = time.perf_counter() - tw if t_first is None else t_first
+      case_np, done_np = res[0], res[1] & (res[0] >= 0)
+      parts.add(res, done_np)
+      if bar is not None:
+        bar.update(int(done_np.sum()))
+      if parts.size() and (parts.size() >= st.chunk or (not queue.left and not (active & ~done_np).any())):
+        parts.flush()
+        if stop_after_parts is not None and parts.written >= stop_after_parts:
+          break
+      if done_np.any() or not queue.left:
+        # Every retired slot restarts from a snapshot, an empty one unpushed: a fallen robot left to
+        # thrash would hold the vmapped constraint solver at its iteration limit for the whole batch.
+        retire = done_np | (case_np < 0)
+        take, new_idx, src = queue.take(retire)
+        keep_idx = np.where(retire & ~take, -1, case_np)  # retired slots with nothing new go empty
+        idx = np.where(take, new_idx, keep_idx)
+        slots = _refill(st, slots.replace(case=st.put(keep_idx.astype(np.int32))), retire, take, idx, src)
+  except BaseException:  # a signal, Ctrl-C or a failed write: keep the cases finished so far
+    if parts.size():
+      with contextlib.suppress(OSError):
+        parts.flush()
+    raise
   wall = time.perf_counter() - t_start
   tail_pre = st.tail_job.result()[0] if st.tail_job is not None else None  # none left compiling behind our back
   return dict(

@@ -130,12 +130,8 @@ def write_rows(path, rows):
   """study.csv: one line per gait, NaN written empty; written atomically."""
   cols = list(rows[0])
   fmt = lambda v: "" if isinstance(v, float) and math.isnan(v) else (f"{v:.6g}" if isinstance(v, float) else str(v))
-  tmp = path + ".tmp"
-  with open(tmp, "w") as f:
-    f.write(",".join(cols) + "\n")
-    for r in rows:
-      f.write(",".join(fmt(r[c]) for c in cols) + "\n")
-  os.replace(tmp, path)
+  lines = [",".join(cols)] + [",".join(fmt(r[c]) for c in cols) for r in rows]
+  files.write_text(path, "\n".join(lines) + "\n")
 
 
 def read_rows(path):

@@ -10,28 +10,55 @@ do not change results. `run` is the shell: part files written atomically, resuma
 bar, a manifest, and the results and their summaries once every case is in.
 """
 
+import contextlib
+import dataclasses
 import functools
 import hashlib
 import json
 import os
-import subprocess
+import signal
 import sys
 import threading
 import time
 
 import jax
-import mujoco
 import numpy as np
 from tqdm import tqdm
 
-from mjxwalk import analysis, biped, files, gait, programs, rollout, store, stream
+from mjxwalk import analysis, biped, files, gait, host, programs, rollout, store, stream
 from mjxwalk.cases import case_table, queue_order
-from mjxwalk.constants import VERSION
 from mjxwalk.status import Status
 
 
 class SweepError(RuntimeError):
   """A sweep that cannot start (e.g. an output folder holding other results)."""
+
+
+class Interrupted(KeyboardInterrupt):
+  """A sweep stopped by a signal (SIGINT, SIGTERM): the finished cases are on disk and the
+  manifest says interrupted; a --resume continues to the same results."""
+
+  def __init__(self, signum: int):
+    super().__init__(signum)
+    self.signum = signum
+
+
+@contextlib.contextmanager
+def _signals_interrupt():
+  """SIGINT and SIGTERM raise Interrupted in the main thread while the sweep runs."""
+  if threading.current_thread() is not threading.main_thread():
+    yield
+    return
+
+  def handler(signum, frame):
+    raise Interrupted(signum)
+
+  old = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
+  try:
+    yield
+  finally:
+    for s, h in old.items():
+      signal.signal(s, h)
 
 
 def run(
@@ -64,16 +91,15 @@ def run(
   else, so the manifest, the results' hash and the kept traces record what ran.
   """
   sp = programs.resolve_linalg(sp)
-  with programs.numerics(sp.matmul_precision, sp.dtype):
+  with programs.numerics(sp.matmul_precision, sp.dtype), _signals_interrupt():
     return _run(sp, out, resume, weights, progress, model, stop_after_parts, process, traces)
 
 
 def _open_folder(sp, out, h, resume, lead):
   """Checks that out may take this sweep (new, or resumed with the same config) and makes chunks/."""
   man_path = os.path.join(out, "manifest.json")
-  if os.path.exists(man_path):
-    with open(man_path) as f:
-      old = json.load(f)
+  old = _read_manifest(man_path, out, resume, lead) if os.path.exists(man_path) else None
+  if old is not None:
     if old.get("spec_hash") != h:
       raise SweepError(
         f"{out} holds results of another config ({old.get('spec', {}).get('name')!r}); choose another --out"
@@ -86,6 +112,32 @@ def _open_folder(sp, out, h, resume, lead):
     raise SweepError(f"{out} has no manifest.json: not a sweep folder to resume")
   os.makedirs(os.path.join(out, "chunks"), exist_ok=True)
   return man_path
+
+
+def _read_manifest(man_path, out, resume, lead):
+  """The manifest's document; a damaged one, on --resume, is moved aside and None returned (it is
+  rebuilt from the config and the part files, which carry the sweep's identity), else refused."""
+  try:
+    with open(man_path, encoding="utf-8") as f:
+      doc = json.load(f)
+    if isinstance(doc, dict):
+      return doc
+    why = f"not a JSON object but {type(doc).__name__}"
+  except (ValueError, UnicodeDecodeError) as e:
+    why = f"not valid JSON ({str(e)[:60]})"
+  if not resume:
+    raise SweepError(
+      f"{man_path} is damaged ({why}); pass --resume to rebuild it from this config and the part files "
+      f"(parts of another config are set aside), or choose another --out"
+    )
+  if lead:
+    os.replace(man_path, man_path + ".damaged")
+    _warn(f"{man_path} is damaged ({why}); kept as manifest.json.damaged and rebuilt from the config and the parts")
+  return None
+
+
+def _warn(message):
+  print(f"mjxwalk sweep: warning: {message}", file=sys.stderr, flush=True)
 
 
 def _setup(sp, m, ix, gp, plist, chunk, layout, traces, timings):
@@ -153,18 +205,19 @@ def _stream_for(sp, m, chunks_dir, cases, chunk, layout, setup, snaps, part_name
     part_name=part_name,
     tail=tail,
     tail_job=tail_job,
+    spec_hash=spec_hash(sp),
   )
 
 
 def _finish(sp, m, out, man_path, manifest, cases, ok, visited, run_idx, t_all):
   """Once every run case is on disk: results.csv, the summaries and the manifest marked done;
   else the manifest marked interrupted."""
-  chunks_dir = os.path.join(out, "chunks")
-  if not {int(c) for c in run_idx} <= store.finished_cases(chunks_dir):
+  parts = store.load_parts(os.path.join(out, "chunks"), manifest["spec_hash"], int(cases["force"].size), _warn)
+  if not {int(c) for c in run_idx} <= store.finished_cases(parts):
     manifest["status"] = "interrupted"
     files.write_json(man_path, manifest)
     return manifest
-  table = store.assemble(cases, ok, visited, chunks_dir)
+  table = store.assemble(cases, ok, visited, parts)
   tolerated = (table["status"] == Status.TOLERATED) & (table["steps"] < sp.steps_after)
   manifest["cases_converged"] = int(tolerated.sum())
   store.write_results_csv(os.path.join(out, "results.csv"), sp, table)
@@ -183,10 +236,10 @@ def _new_manifest(sp, h, cases, chunk, layout, p_count, age) -> dict:
   return dict(
     spec=sp.to_dict(),
     spec_hash=h,
-    versions=versions(),
-    device=device_name(),
+    versions=host.versions(),
+    device=host.device_name(),
     devices=layout[2],
-    git_revision=_git_revision(),
+    git_revision=host.git_revision(),
     cases=int(cases["force"].size),
     chunk=chunk,
     processes=p_count,
@@ -197,7 +250,7 @@ def _new_manifest(sp, h, cases, chunk, layout, p_count, age) -> dict:
 
 
 def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, traces):
-  t_all, age = time.perf_counter(), process_age()
+  t_all, age = time.perf_counter(), host.process_age()
   h = spec_hash(sp)
   p_index, p_count = process or (jax.process_index(), jax.process_count())
   if not 0 <= p_index < p_count:
@@ -213,8 +266,39 @@ def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, t
   manifest = _new_manifest(sp, h, cases, chunk, layout, p_count, age)
   if lead:
     files.write_json(man_path, manifest)
-  manifest["timings"]["before_setup_s"] = time.perf_counter() - t_all
-  setup = _setup(sp, m, ix, gp, plist, chunk, layout, traces, manifest["timings"])
+  w = _Sweep(sp, out, man_path, m, ix, gp, plist, cases, layout, chunk, (p_index, p_count), t_all)
+  try:
+    return _sweep_cases(w, manifest, progress, stop_after_parts, traces)
+  except BaseException:  # interrupted (a signal, Ctrl-C) or a failed write: what is on disk stays
+    if lead and os.path.isdir(out):
+      _mark_interrupted(man_path, manifest)
+    raise
+
+
+@dataclasses.dataclass(frozen=True)
+class _Sweep:
+  """What a sweep works on once its folder is open."""
+
+  sp: object  # spec.SweepSpec
+  out: str
+  man_path: str
+  m: object  # mujoco.MjModel
+  ix: object  # biped.Index
+  gp: object  # ControllerParams (G,)
+  plist: list  # ControllerParams per gait
+  cases: dict  # cases.case_table
+  layout: tuple  # programs.sharding: (cases' sharding, replicated, device count)
+  chunk: int
+  process: tuple  # (index, count)
+  t_all: float  # perf_counter at the start
+
+
+def _sweep_cases(w: _Sweep, manifest, progress, stop_after_parts, traces):
+  """The settle, the stream of this process's pending cases, and (process 0) the results."""
+  sp, m, cases, layout, chunk, out = w.sp, w.m, w.cases, w.layout, w.chunk, w.out
+  (p_index, p_count), h, lead = w.process, manifest["spec_hash"], w.process[0] == 0
+  manifest["timings"]["before_setup_s"] = time.perf_counter() - w.t_all
+  setup = _setup(sp, m, w.ix, w.gp, w.plist, chunk, layout, traces, manifest["timings"])
   ok, snap_cs, snap_d, visited, ref, _ = setup[2]
   ok, visited = np.asarray(ok), np.asarray(visited)
   manifest["gaits"] = [
@@ -223,31 +307,30 @@ def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, t
   ]
   run_idx = np.flatnonzero(ok[cases["gait"]] & visited[cases["gait"], cases["phase"]])
   chunks_dir = os.path.join(out, "chunks")
-  finished = store.finished_cases(chunks_dir)
+  finished = store.finished_cases(store.load_parts(chunks_dir, h, int(cases["force"].size), _warn))
   share = run_idx[p_index::p_count]
   pending = queue_order(cases, [int(c) for c in share if int(c) not in finished])
   part_name = store.PART.format if p_count == 1 else functools.partial(store.PART_OF.format, p_index)
-  own = [f for f in store.part_files(chunks_dir) if f == part_name(int(f[-10:-4]))]  # this process's parts
-  st = _stream_for(
-    sp, m, chunks_dir, cases, chunk, layout, setup, programs.Snapshots(cs=snap_cs, d=snap_d, ref=ref), part_name
-  )
-  with tqdm(
-    total=int(share.size),
-    initial=int(share.size) - len(pending),
-    disable=not progress,
-    unit="case",
-    file=sys.stderr,
-    dynamic_ncols=True,
-    mininterval=1.0,
-  ) as bar:
-    stats = stream.run(st, pending, len(own), stop_after_parts, bar)
-  manifest["timings"].update(stats, total_s=time.perf_counter() - t_all)
+  snaps = programs.Snapshots(cs=snap_cs, d=snap_d, ref=ref)
+  st = _stream_for(sp, m, chunks_dir, cases, chunk, layout, setup, snaps, part_name)
+  bar = dict(unit="case", file=sys.stderr, dynamic_ncols=True, mininterval=1.0, disable=not progress)
+  with tqdm(total=int(share.size), initial=int(share.size) - len(pending), **bar) as bar:
+    stats = stream.run(st, pending, store.next_part(chunks_dir, part_name), stop_after_parts, bar)
+  manifest["timings"].update(stats, total_s=time.perf_counter() - w.t_all)
   manifest["cases_run"] = int(run_idx.size)
   if p_count > 1 and jax.process_count() > 1:
     _barrier(f"mjxwalk-sweep-{h}")  # every process has written its share
   if not lead:
     return dict(manifest, status="share_done", share=int(share.size))
-  return _finish(sp, m, out, man_path, manifest, cases, ok, visited, run_idx, t_all)
+  return _finish(sp, m, out, w.man_path, manifest, cases, ok, visited, run_idx, w.t_all)
+
+
+def _mark_interrupted(man_path, manifest):
+  """The manifest marked interrupted, if it can still be written (a full disk may refuse it)."""
+  try:
+    files.write_json(man_path, dict(manifest, status="interrupted"))
+  except OSError:
+    pass
 
 
 def spec_hash(sp) -> str:
@@ -262,46 +345,6 @@ def spec_hash(sp) -> str:
   layout = ("chunk", "tail_chunk", "kernel_opt_level", "solver_loop", "line_search", "preset")
   doc = {k: v for k, v in sp.to_dict().items() if k not in layout and not (k in later and v == later[k])}
   return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:16]
-
-
-def _git_revision():
-  try:
-    here = os.path.dirname(os.path.abspath(__file__))
-    return (
-      subprocess.run(["git", "-C", here, "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5).stdout.strip()
-      or None
-    )
-  except Exception:
-    return None
-
-
-def versions():
-  return dict(
-    mjxwalk=VERSION,
-    jax=jax.__version__,
-    jaxlib=getattr(jax.lib, "__version__", None) or __import__("jaxlib").__version__,
-    mujoco=mujoco.__version__,
-    numpy=np.__version__,
-    python=sys.version.split()[0],
-  )
-
-
-def process_age():
-  """Seconds since this process started (Linux: /proc), or None where that is not known: what a
-  command spent before the sweep (Python's start, the imports, the backends' start)."""
-  try:
-    with open("/proc/self/stat") as f:
-      start_ticks = int(f.read().rsplit(")", 1)[1].split()[19])  # field 22, starttime
-    with open("/proc/uptime") as f:
-      uptime = float(f.read().split()[0])
-    return uptime - start_ticks / os.sysconf("SC_CLK_TCK")
-  except (OSError, ValueError, IndexError):
-    return None
-
-
-def device_name():
-  d = jax.local_devices()
-  return f"{len(d)} x {d[0].device_kind} ({d[0].platform})"
 
 
 def _barrier(name, timeout_s=7 * 24 * 3600):

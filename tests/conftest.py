@@ -2,11 +2,16 @@
 
 import os
 
-import jax
-import numpy as np
-import pytest
+# Two XLA host devices, as `mjxwalk` itself gives a 2-core machine (cli.use_all_cpu_cores), so the
+# tests' sweeps run the programs the commands run: one compile serves both (the shared cache).
+if "xla_force_host_platform_device_count" not in os.environ.get("XLA_FLAGS", ""):
+  os.environ["XLA_FLAGS"] = (os.environ.get("XLA_FLAGS", "") + " --xla_force_host_platform_device_count=2").strip()
 
-from mjxwalk import biped, rollout, walk
+import jax  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+from mjxwalk import biped, cli, rollout, walk  # noqa: E402
 
 
 @pytest.fixture(scope="session", autouse=True)
@@ -15,6 +20,7 @@ def own_cache(tmp_path_factory):
   folder: a run neither reads the user's cache nor depends on what an earlier run left there."""
   old = os.environ.get("MJXWALK_CACHE")
   os.environ["MJXWALK_CACHE"] = str(tmp_path_factory.mktemp("mjxwalk_cache"))
+  cli.use_compilation_cache()  # in this process too, as every command does: a program compiles once a run
   yield
   if old is None:
     os.environ.pop("MJXWALK_CACHE", None)

@@ -5,6 +5,7 @@ import json
 import jax
 import mujoco
 import numpy as np
+import pytest
 
 from mjxwalk import baseline, bench, programs, rollout, walk
 from mjxwalk.controller import controller_step
@@ -52,6 +53,7 @@ def test_controller_in_float64_matches_numpy_to_rounding(model, ix):
   assert abs(ref.om_hat - float(cs.cpg.omega_hat)) < 1e-12
 
 
+@pytest.mark.slow
 def test_run_emits_after_each_measurement(monkeypatch):
   """The baseline comes first and each measurement is published as it lands, so a run stopped by a
   time limit keeps its numbers; the ratio is best kernel rate / baseline rate. The solver's loops

@@ -10,7 +10,7 @@ PKG = pathlib.Path(__file__).resolve().parent.parent / "mjxwalk"
 LAYERS = (
   ("facts", {"_pytree", "constants", "status", "files", "paper", "spec"}),
   ("core", {"biped", "dmp", "cpg", "controller", "physics", "rollout"}),
-  ("gait", {"demo", "gait", "ground", "aot"}),
+  ("gait", {"demo", "gait", "ground", "aot", "host"}),
   ("results", {"cases", "store", "analysis"}),
   ("engines", {"walk", "programs", "stream", "sweep", "study", "ground_sweep", "baseline", "hardware"}),
   ("shells", {"plots", "bench", "scaling", "api"}),

@@ -75,7 +75,9 @@ def test_vmap_equals_loop(model, ix, params, start):
 
 def test_large_push_topples(model, ix, params, start):
   cs, _, _, mx, dx = start
-  push = rollout.Push(force=jnp.float32(60.0), t_start=jnp.float32(0.3), duration=jnp.float32(0.1))
+  # built as test_vmap_equals_loop's single runs are (the same dtypes), so the two share one compile
+  pushes = rollout.Push(force=jnp.array([60.0], jnp.float32), t_start=jnp.full(1, 0.3), duration=jnp.full(1, 0.1))
+  push = jax.tree.map(lambda a: a[0], pushes)
   sm = jax.device_get(rollout.rollout(mx, ix, params, cs, dx, push, n_steps=1500)[0])
   assert bool(sm.fell) and 0.3 < float(sm.fall_time) < 1.5
 

@@ -84,6 +84,25 @@ def test_grid_point_equals_the_point_alone(tiny_study, tmp_path):
   assert set(b["status"]) >= {"tolerated", "fell"}  # 4 N walks on, 40 N topples: the test can fail
 
 
+def test_study_figures_and_findings_from_its_rows(tmp_path, capsys):
+  """`mjxwalk figure study` draws a study folder's rows; findings name the paper's choice and the
+  best points as the rows hold them (a study of K0 x anneal x alpha, tests/data/study.csv)."""
+  data = os.path.join(os.path.dirname(__file__), "data", "study.csv")
+  rows = study.read_rows(data)
+  assert len(rows) == 24 and all(r["condition"] == "reset" for r in rows)
+  found = study.findings(rows)["reset"]
+  paper = [r for r in rows if (r["K0"], r["alpha"], r["anneal"]) == (0.05, 0.8, 1.0)][0]
+  assert found["paper_choice"]["period_s"] == paper["period_s"]
+  best = max((r for r in rows if r["steady"]), key=lambda r: abs(r["mean_forward_N"]))
+  assert found["best_mean_forward_N"]["mean_forward_N"] == best["mean_forward_N"]
+  assert found["steady_points"] == sum(r["steady"] for r in rows) < 24  # alpha = 0 does not walk
+  (tmp_path / "study.csv").write_bytes(open(data, "rb").read())
+  assert cli.main(["figure", "study", str(tmp_path)]) == 0
+  assert os.path.getsize(tmp_path / "study_heatmaps.png") > 10_000
+  assert os.path.getsize(tmp_path / "period_vs_alpha.png") > 10_000
+
+
+@pytest.mark.slow
 def test_study_writes_figures_and_json(tiny_study, capsys):
   _, doc, rows, out = tiny_study
   with open(out / "res" / "study.json") as f:

@@ -11,7 +11,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from mjxwalk import aot, cases, plots, programs, spec, store, sweep
+from mjxwalk import aot, cases, host, plots, programs, spec, store, sweep
 
 ROOT = os.path.join(os.path.dirname(__file__), "..")
 TINY = os.path.join(ROOT, "sweeps", "tiny.toml")
@@ -47,7 +47,7 @@ def test_results_have_every_case_and_outcomes(full_run, tiny):
     assert key in man
   # the process's age when the sweep started: this test process's, a while before now
   assert (
-    0 < man["timings"]["before_run_s"] < sweep.process_age() - man["timings"]["total_s"] + 0.05
+    0 < man["timings"]["before_run_s"] < host.process_age() - man["timings"]["total_s"] + 0.05
   )  # /proc: 10 ms ticks
   with open(os.path.join(full_run, "summary.json")) as f:
     summ = json.load(f)
@@ -277,9 +277,9 @@ def test_diverged_case_is_recorded_and_isolated(full_run, tmp_path):
 
 
 def test_four_devices_give_the_same_results(full_run, tmp_path):
-  """The batch sharded over 4 forced CPU devices gives the results of 1 device, and so does its
-  tail gathered into fewer slots (tail_chunk; the second such run finds the tail compiled). The
-  kernel was compiled for the slots' layout: no call copies a slot array to another layout."""
+  """The batch sharded over 4 forced CPU devices gives the results of the run on the tests' devices.
+  The kernel was compiled for the slots' layout: no call copies a slot array to another layout.
+  (The stream's tail on fewer slots: test_tail_on_fewer_slots_is_identical, in the slow set.)"""
   env = dict(os.environ, XLA_FLAGS="--xla_force_host_platform_device_count=4", JAX_PLATFORMS="cpu")
   code = (
     "import json, sys; from mjxwalk import aot, spec, sweep; import jax; assert len(jax.devices()) == 4\n"
@@ -290,15 +290,12 @@ def test_four_devices_give_the_same_results(full_run, tmp_path):
     "                                 if w is not None and x.size and x.sharding != w) or call(*a)\n"
     "aot.laid_out = counted\n"
     f"m = sweep.run(spec.load({TINY!r}), {str(tmp_path / 'all')!r}, progress=False); print(m['devices'])\n"
-    "for k in range(2):\n"
-    f"  m = sweep.run(spec.load({TINY!r}, dict(tail_chunk=4)), {str(tmp_path)!r} + f'/tail{{k}}', progress=False)\n"
-    "print([row[0] for row in m['timings']['window_log']['rows']][-1]); print(moved)"
+    "print(moved)"
   )
   r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=900)
   assert r.returncode == 0, r.stderr[-3000:]
-  assert r.stdout.strip().splitlines()[-3:] == ["4", "4", "[]"]  # devices; the tail's slots; no copies
-  for run in ("all", "tail0", "tail1"):
-    assert outcomes(tmp_path / run) == outcomes(full_run)
+  assert r.stdout.strip().splitlines()[-2:] == ["4", "[]"]  # devices; no copies
+  assert outcomes(tmp_path / "all") == outcomes(full_run)
 
 
 def test_killed_then_resumed_is_identical(full_run, tmp_path):
@@ -535,3 +532,94 @@ def test_figures_from_a_sweep_folder_and_its_gzipped_copy(full_run, tmp_path):
     out = tmp_path / f"{kind}_{os.path.basename(folder)}.png"
     assert cli.main(["figure", kind, folder, "--out", str(out)]) == 0
     assert out.stat().st_size > 10_000 and out.with_suffix(".pdf").exists()
+
+
+def test_a_damaged_folder_resumes_to_identical_results(full_run, tmp_path, capsys):
+  """Part files cut short, emptied, of another sweep, and a stray file of noise, and a manifest that
+  is not JSON: --resume names each, moves it aside, runs its cases again and gives the results of
+  an undamaged run."""
+  import shutil
+
+  out = tmp_path / "damaged"
+  shutil.copytree(os.path.join(full_run, "chunks"), out / "chunks")
+  parts = sorted(os.listdir(out / "chunks"))
+  assert len(parts) >= 3
+  raw = (out / "chunks" / parts[0]).read_bytes()
+  (out / "chunks" / parts[0]).write_bytes(raw[:100])
+  (out / "chunks" / parts[1]).write_bytes(b"")
+  with np.load(out / "chunks" / parts[2]) as z:
+    foreign = {k: z[k] for k in z.files if k != "meta"}
+  store.write_part(str(out / "chunks" / parts[2]), foreign, "another-sweep")
+  (out / "chunks" / "part_000099.npz").write_bytes(os.urandom(300))
+  (out / "manifest.json").write_text("{not json")
+  man = sweep.run(spec.load(TINY), str(out), progress=False, resume=True)
+  assert man["status"] == "done"
+  assert outcomes(out) == outcomes(full_run)
+  err = capsys.readouterr().err
+  assert "manifest.json is damaged" in err and (out / "manifest.json.damaged").read_text() == "{not json"
+  for name, why in (
+    (parts[0], "unreadable"),
+    (parts[1], "unreadable"),
+    (parts[2], "another sweep"),
+    ("part_000099.npz", "unreadable"),
+  ):
+    assert f"{out / 'chunks' / name}: {why}" in err
+  assert sorted(os.listdir(out / "chunks" / store.DAMAGED)) == sorted([parts[0], parts[1], parts[2], "part_000099.npz"])
+
+
+def test_a_full_disk_ends_in_one_line_and_resumes_identically(full_run, tmp_path, capsys, monkeypatch):
+  """The second part file's write fails (ENOSPC): one line naming it and the cause, exit 1, the
+  first part intact, no temporary file left; once there is space, --resume completes the same."""
+  import errno
+
+  from mjxwalk import cli, files
+
+  out, calls, savez = tmp_path / "full", [], np.savez
+
+  def full_disk(path, **arrays):
+    calls.append(path)
+    if len(calls) == 2:
+      with open(path, "wb") as f:
+        f.write(b"PK\x03\x04 half a part")
+      raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), path)
+    return savez(path, **arrays)
+
+  monkeypatch.setattr(files.np, "savez", full_disk)
+  assert cli.main(["sweep", TINY, "--out", str(out), "--quiet"]) == 1
+  line = capsys.readouterr().err.strip().splitlines()[-1]
+  assert line.startswith(f"mjxwalk sweep: error: {out / 'chunks' / 'part_000001.npz'}: No space left on device")
+  assert "rerun with --resume" in line
+  left = [os.path.join(d, f) for d, _, fs in os.walk(out) for f in fs]
+  assert not [f for f in left if ".tmp" in f], left
+  assert store.finished_cases(store.load_parts(str(out / "chunks"), sweep.spec_hash(spec.load(TINY)), 32))
+  with open(out / "manifest.json") as f:
+    assert json.load(f)["status"] == "interrupted"
+  monkeypatch.setattr(files.np, "savez", savez)
+  assert cli.main(["sweep", TINY, "--out", str(out), "--quiet", "--resume"]) == 0
+  assert outcomes(out) == outcomes(full_run)
+
+
+def test_sigterm_flushes_marks_interrupted_and_resumes_identically(full_run, tmp_path):
+  """`mjxwalk sweep` sent SIGTERM once its first part is on disk: exit 143, one line, the
+  manifest marked interrupted; a --resume gives the results of an uninterrupted run."""
+  import signal
+  import time
+
+  out = tmp_path / "term"
+  cmd = [sys.executable, "-m", "mjxwalk.cli", "sweep", TINY, "--out", str(out), "--quiet"]
+  proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+  deadline = time.time() + 600
+  while time.time() < deadline and proc.poll() is None:
+    if (out / "chunks").is_dir() and any(f.startswith("part_") for f in os.listdir(out / "chunks")):
+      break
+    time.sleep(0.02)
+  assert proc.poll() is None, "the sweep finished before it could be stopped"
+  proc.send_signal(signal.SIGTERM)
+  err = proc.communicate(timeout=120)[1]
+  assert proc.returncode == 143, err
+  assert err.strip().splitlines()[-1].startswith("mjxwalk sweep: interrupted by SIGTERM; the finished cases are kept")
+  with open(out / "manifest.json") as f:
+    assert json.load(f)["status"] == "interrupted"
+  man = sweep.run(spec.load(TINY), str(out), progress=False, resume=True)
+  assert man["status"] == "done"
+  assert outcomes(out) == outcomes(full_run)

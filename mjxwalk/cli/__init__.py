@@ -4,13 +4,16 @@ import atexit
 import os
 import sys
 
+import mjxwalk.cli.errors as errors
 from mjxwalk.cli.parser import build_parser  # noqa: F401  (re-exported)
 from mjxwalk.cli.runtime import pin_to_one_core, start_backends, use_all_cpu_cores, use_compilation_cache  # noqa: F401
 
 
 def main(argv=None) -> int:
   """Parses argv (default: sys.argv[1:]), sets JAX up for the command and runs it; returns the
-  exit code (2 for a usage or input error, with a one-line message on stderr)."""
+  exit code: 0, 2 for a usage or input error, 1 for a failed write or an internal error (its
+  traceback in a log file), 128 + the signal for an interrupted sweep; a one-line message on
+  stderr says which (cli.errors)."""
   args = build_parser().parse_args(argv)
   if args.cmd == "hw":
     pin_to_one_core(args.cpu)
@@ -22,15 +25,10 @@ def main(argv=None) -> int:
     use_compilation_cache()
     if args.cmd in ("sweep", "study") and not getattr(args, "coordinator", None):  # distributed: initialize first
       start_backends()
-  from mjxwalk.demo import DemoError
-  from mjxwalk.spec import SpecError
-  from mjxwalk.sweep import SweepError
-
   try:
     return args.fn(args)
-  except (DemoError, SpecError, SweepError) as e:
-    print(f"mjxwalk {args.cmd}: error: {e}", file=sys.stderr)
-    return 2
+  except BaseException as e:  # noqa: BLE001 (every error ends in a line and an exit code, never an abort)
+    return errors.exit_code(args, e)
 
 
 def run():

@@ -5,7 +5,7 @@ import sys
 import time
 
 import mjxwalk.cli.runtime as runtime
-from mjxwalk import files
+from mjxwalk import files, host
 from mjxwalk.cases import case_table
 from mjxwalk.cli.args import value_range
 
@@ -25,7 +25,7 @@ def cmd_sweep(a):
 
     jax.distributed.initialize(a.coordinator, num_processes=a.num_processes, process_id=a.process_id)
   share = f" (share {a.process_id} of {a.num_processes})" if a.num_processes > 1 else ""
-  print(f"mjxwalk sweep {sp.name}: {case_table(sp)['force'].size} cases{share} on {sweep.device_name()} -> {a.out}")
+  print(f"mjxwalk sweep {sp.name}: {case_table(sp)['force'].size} cases{share} on {host.device_name()} -> {a.out}")
   man = sweep.run(
     sp,
     a.out,
@@ -47,7 +47,7 @@ def cmd_sweep(a):
 
 
 def cmd_study(a):
-  from mjxwalk import spec, study, sweep
+  from mjxwalk import spec, study
 
   sp = spec.load(a.config, dict(spec.protocol_override(t) for t in a.protocol), preset=a.preset)
   if not sp.params:
@@ -55,7 +55,7 @@ def cmd_study(a):
   n_g = len(sp.gaits())
   print(
     f"mjxwalk study {sp.name}: {n_g} grid points x {case_table(sp)['force'].size // n_g} push cases "
-    f"on {sweep.device_name()} -> {a.out}"
+    f"on {host.device_name()} -> {a.out}"
   )
   doc = study.run(sp, a.out, resume=a.resume, weights=a.weights, progress=not a.quiet)
   if doc["status"] != "done":
@@ -92,7 +92,7 @@ def _study_figures(out, rows):
 def cmd_ground_sweep(a):
   import numpy as np
 
-  from mjxwalk import ground, ground_sweep, plots, sweep
+  from mjxwalk import ground, ground_sweep, plots
 
   try:
     f_lo, f_hi = value_range("--friction", a.friction, 0.01, 5.0)
@@ -111,7 +111,7 @@ def cmd_ground_sweep(a):
     return 2
   print(
     f"mjxwalk ground-sweep: {a.samples} grounds (friction {f_lo:g}-{f_hi:g}, slope {s_lo:+g}..{s_hi:+g} deg) "
-    f"x reset/no_reset, {a.seconds:g} s each, on {sweep.device_name()}"
+    f"x reset/no_reset, {a.seconds:g} s each, on {host.device_name()}"
   )
   t0 = time.perf_counter()
   r = ground_sweep.survival(fr, sl, a.seconds, chunk=a.chunk)
@@ -127,7 +127,7 @@ def cmd_ground_sweep(a):
     slope_deg=[s_lo, s_hi],
     survival=surv,
     wall_s=wall,
-    device=sweep.device_name(),
+    device=host.device_name(),
     friction_assumed=ground.FRICTION,
   )
   files.write_json(os.path.join(a.out, "ground_sweep.json"), doc)

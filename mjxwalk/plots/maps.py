@@ -5,6 +5,9 @@ import numpy as np
 
 from mjxwalk import analysis, store
 from mjxwalk.plots.common import COND_STYLE, matplotlib, plt, save
+from mjxwalk.status import NOT_RUN, Status
+
+TOLERATED = Status.TOLERATED.label
 
 
 def fig3(results_dir: str, path_png: str, duration: float = None, params: str = None):
@@ -69,7 +72,7 @@ def survival_map(results_dir: str, path_png: str, duration: float = None):
   keep = np.isclose(res["duration_s"], dur) & (res["params"] == np.unique(res["params"])[0])
   conds = [c for c in ("reset", "no_reset") if (res["condition"][keep] == c).any()]
   fig, axes = plt.subplots(1, len(conds), figsize=(6 * len(conds), 5), constrained_layout=True, squeeze=False)
-  codes = {"tolerated": 2, "fell": 0, "diverged": 0, "timeout": 0, "unvisited": 1, "no_gait": 1}
+  codes = {s.label: 2 if s == Status.TOLERATED else (1 if s.label in NOT_RUN else 0) for s in Status}
   cmap = matplotlib.colors.ListedColormap(["tab:red", "0.85", "tab:green"])
   for ax, cond in zip(axes[0], conds):
     sel = keep & (res["condition"] == cond)
@@ -101,7 +104,7 @@ def compare_map(res_a, res_b, path_png: str, names=("a", "b")) -> dict:
   each colour (the differing ones are those of analysis.compare)."""
   lo, hi = analysis.boundary_band(res_a)
   run = analysis.ran(res_a) & analysis.ran(res_b)
-  ta, tb = res_a["status"] == "tolerated", res_b["status"] == "tolerated"
+  ta, tb = res_a["status"] == TOLERATED, res_b["status"] == TOLERATED
   same = res_a["status"] == res_b["status"]
   kinds = (
     ("both fell", "tab:red"),
@@ -206,10 +209,10 @@ def impulse_map(results_dir: str, path_png: str):
       ax = axes[r][c]
       sel = (res["condition"] == cond) & np.isclose(res["phase_rad"], ph)
       st = res["status"][sel]
-      if (st == "unvisited").all():
+      if (st == Status.UNVISITED.label).all():
         ax.text(0.5, 0.5, "phase not visited", transform=ax.transAxes, ha="center", color="0.5")
       else:
-        ok = st == "tolerated"
+        ok = st == TOLERATED
         ax.scatter(res["duration_s"][sel][ok], res["force_N"][sel][ok], s=9, color="tab:green", label="tolerated")
         ax.scatter(res["duration_s"][sel][~ok], res["force_N"][sel][~ok], s=9, color="tab:red", label="fell")
       ds = np.linspace(max(0.01, res["duration_s"].min()), res["duration_s"].max(), 100)

@@ -1,0 +1,56 @@
+"""The Python API: run_sweep and load_results give back what the sweep wrote; configs as files,
+dicts or specs, with presets and protocol overrides; run_walk is walk.walk."""
+
+import json
+import os
+
+import numpy as np
+import pytest
+
+import mjxwalk
+from mjxwalk import api, spec, store, sweep, walk
+
+TINY = os.path.join(os.path.dirname(__file__), "..", "sweeps", "tiny.toml")
+
+
+def test_run_sweep_returns_what_it_wrote(tmp_path):
+  res = mjxwalk.run_sweep(TINY, out=tmp_path / "run", progress=False)
+  table = store.read_results_csv(str(tmp_path / "run" / "results.csv"))
+  assert set(res.cases) == set(table) and res.cases["status"].size == 32
+  for k in table:
+    np.testing.assert_array_equal(res.cases[k], table[k])
+  with open(tmp_path / "run" / "summary.json") as f:
+    assert res.summary == json.load(f)
+  assert res.manifest["status"] == "done" and res.manifest["spec"]["name"] == "tiny"
+  sp = spec.load(TINY)
+  assert len(res.tolerance) == len(sp.conditions) * len(sp.directions) * len(sp.phases) == 16
+  again = mjxwalk.load_results(tmp_path / "run")
+  np.testing.assert_array_equal(again.cases["status"], res.cases["status"])
+  pandas = pytest.importorskip("pandas")
+  df = res.to_pandas()
+  assert isinstance(df, pandas.DataFrame) and len(df) == 32 and list(df["status"]) == list(table["status"])
+
+
+def test_configs_as_files_dicts_and_specs_with_presets():
+  with open(TINY, "rb") as f:
+    doc = spec.tomllib.load(f)
+  assert api._spec(doc) == spec.load(TINY)
+  fast = api._spec(doc, preset="fast", protocol=dict(chunk=8))
+  assert fast == spec.load(TINY, dict(chunk=8), preset="fast")
+  assert (fast.solver_iterations, fast.ls_iterations, fast.converge_strikes, fast.chunk) == (2, 4, 4, 8)
+  assert fast.preset == "fast" and sweep.spec_hash(fast) != sweep.spec_hash(spec.load(TINY))
+  sp = spec.load(TINY)
+  assert api._spec(sp) is sp
+  with pytest.raises(spec.SpecError, match="preset 'faster' is not allowed; allowed: fast"):
+    api._spec(TINY, preset="faster")
+
+
+def test_load_results_of_an_unfinished_folder_says_so(tmp_path):
+  with pytest.raises(sweep.SweepError, match="holds no results.csv"):
+    mjxwalk.load_results(tmp_path)
+
+
+def test_run_walk_is_the_walk():
+  a, b = mjxwalk.run_walk(1.5, reset=0.0), walk.walk(1.5, reset=0.0)
+  assert (a.steps, a.fell) == (b.steps, b.fell)
+  np.testing.assert_array_equal(a.strike_t, b.strike_t)

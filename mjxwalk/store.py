@@ -178,12 +178,28 @@ def results_path(folder):
   )
 
 
+class StoreError(ValueError):
+  """A results file that cannot be read as one; the message names it and says why."""
+
+
 def read_results_csv(path):
   """The results table of write_results_csv as a dict of numpy arrays (strings kept as str); a
-  path ending in .gz is read through gzip (figures/ keeps its results that way)."""
-  with gzip.open(path, "rt") if path.endswith(".gz") else open(path) as f:
+  path ending in .gz is read through gzip (figures/ keeps its results that way). StoreError if
+  the file is not such a table."""
+  try:
+    return _read_results(path)
+  except (ValueError, IndexError, KeyError, EOFError, UnicodeDecodeError, gzip.BadGzipFile) as e:
+    raise StoreError(f"{path}: not a results table of mjxwalk ({type(e).__name__}: {str(e)[:80]})") from None
+
+
+def _read_results(path):
+  with gzip.open(path, "rt", encoding="utf-8") if path.endswith(".gz") else open(path, encoding="utf-8") as f:
     header = f.readline().strip().split(",")
+    if header != list(RESULT_COLUMNS):
+      raise ValueError(f"its header is {','.join(header)[:60]!r}")
     rows = [line.rstrip("\n").split(",") for line in f]
+    if any(len(r) != len(header) for r in rows):
+      raise ValueError("a row has the wrong number of columns")
   cols = {h: [r[i] for r in rows] for i, h in enumerate(header)}
   num = ("phase_rad", "duration_s", "force_N")
   out = {h: (np.array([float(x) for x in v]) if h in num else np.array(v)) for h, v in cols.items()}

@@ -99,6 +99,7 @@ def _open_folder(sp, out, h, resume, lead):
   """Checks that out may take this sweep (new, or resumed with the same config) and makes chunks/."""
   man_path = os.path.join(out, "manifest.json")
   old = _read_manifest(man_path, out, resume, lead) if os.path.exists(man_path) else None
+  rebuilt = old is None and os.path.exists(man_path + ".damaged")
   if old is not None:
     if old.get("spec_hash") != h:
       raise SweepError(
@@ -108,7 +109,7 @@ def _open_folder(sp, out, h, resume, lead):
       raise SweepError(
         f"{out} already holds results of this sweep; pass --resume to continue it, or choose another --out"
       )
-  elif resume and lead and os.path.isdir(out) and os.listdir(out):
+  elif resume and lead and not rebuilt and os.path.isdir(out) and os.listdir(out):
     raise SweepError(f"{out} has no manifest.json: not a sweep folder to resume")
   os.makedirs(os.path.join(out, "chunks"), exist_ok=True)
   return man_path

@@ -38,12 +38,13 @@ ground_sweep() {
 }
 hw() {
   rm -rf figures/hw && mkdir -p figures/hw
-  mjxwalk hw --backend idle --seconds 20 --json figures/hw/idle_20s.json
-  mjxwalk hw --backend mujoco --seconds 20 --json figures/hw/mujoco_20s.json --log "$tmp/hw.npz"
+  # A fall or a missed deadline is a result to record, not an error of the script: `|| true`.
+  mjxwalk hw --backend idle --seconds 20 --json figures/hw/idle_20s.json || true
+  mjxwalk hw --backend mujoco --seconds 20 --json figures/hw/mujoco_20s.json --log "$tmp/hw.npz" || true
   mjxwalk figure hwlog "$tmp/hw.npz" --out figures/hw/mujoco_20s.png
   mjxwalk robot-sim --port 47011 --seconds 25 & sim=$!
   sleep 2
-  mjxwalk hw --backend udp --port 47011 --seconds 20 --json figures/hw/udp_20s.json
+  mjxwalk hw --backend udp --port 47011 --seconds 20 --json figures/hw/udp_20s.json || true
   wait "$sim" || true
 }
 study() {

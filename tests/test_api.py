@@ -50,7 +50,10 @@ def test_load_results_of_an_unfinished_folder_says_so(tmp_path):
     mjxwalk.load_results(tmp_path)
 
 
-def test_run_walk_is_the_walk():
-  a, b = mjxwalk.run_walk(1.5, reset=0.0), walk.walk(1.5, reset=0.0)
-  assert (a.steps, a.fell) == (b.steps, b.fell)
-  np.testing.assert_array_equal(a.strike_t, b.strike_t)
+def test_run_walk_is_the_walk(monkeypatch):
+  """run_walk hands its arguments to walk.walk and returns its WalkResult (the walk itself is
+  tested against MuJoCo C in test_rollout and test_hardware)."""
+  calls = []
+  monkeypatch.setattr(walk, "walk", lambda *a, **k: calls.append((a, k)) or "the walk's result")
+  assert mjxwalk.run_walk(3.0, reset=0.0, ground="slope", slope_deg=2.0) == "the walk's result"
+  assert calls == [((3.0,), dict(reset=0.0, ground="slope", slope_deg=2.0))]

@@ -139,11 +139,14 @@ def test_backends_start_early_unless_distributed(tmp_path, capsys, monkeypatch):
   code, _ = run_cli(["sweep", str(tmp_path / "none.toml"), "--out", str(tmp_path / "out")], capsys)
   assert code == 2 and started == [1]
   monkeypatch.setattr(jax.distributed, "initialize", lambda *a, **k: started.append("initialize"))
-  monkeypatch.setattr(
-    cli.runtime, "trace_folder", lambda: (_ for _ in ()).throw(KeyboardInterrupt)
-  )  # stop before the sweep
-  with pytest.raises(KeyboardInterrupt):
-    cli.main(["sweep", "sweeps/tiny.toml", "--out", str(tmp_path / "out"), "--coordinator", "localhost:1234"])
+
+  def stop():  # before the sweep starts
+    raise KeyboardInterrupt
+
+  monkeypatch.setattr(cli.runtime, "trace_folder", stop)
+  assert (
+    cli.main(["sweep", "sweeps/tiny.toml", "--out", str(tmp_path / "out"), "--coordinator", "localhost:1234"]) == 130
+  )
   assert started == [1, "initialize"]
 
 
@@ -205,6 +208,7 @@ def test_figure_needs_results(tmp_path, capsys):
   assert code == 2 and "invalid choice: 'fig9'" in text
 
 
+@pytest.mark.slow
 def test_response_at_unvisited_phase_is_refused(capsys):
   """With reset, phi_ref jumps over 0.5 rad: `response` says so instead of pushing elsewhere."""
   code, text = run_cli(["response", "--force", "5", "--phase", "0.5", "--condition", "reset", "--settle", "3"], capsys)

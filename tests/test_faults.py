@@ -243,3 +243,17 @@ def test_replays_and_floods_are_dropped_and_the_newest_packet_wins():
   finally:
     robot.close()
     link.close()
+
+
+def test_a_damaged_results_table_is_named(tmp_path, capsys):
+  bad = tmp_path / "bad"
+  bad.mkdir()
+  (bad / "results.csv").write_text("case,condition\n0,reset\n")
+  (bad / "tolerance.csv").write_text("condition\n")
+  good = os.path.join(ROOT, "tests", "data", "fidelity_default")
+  assert cli.main(["compare", good, str(bad)]) == 2
+  err = capsys.readouterr().err.strip().splitlines()
+  assert err == [
+    f"mjxwalk compare: error: {bad / 'results.csv'}: not a results table of mjxwalk "
+    "(ValueError: its header is 'case,condition')"
+  ]

@@ -84,7 +84,7 @@ def test_bad_ground_is_named(kw, msg):
 def test_randomised_grounds_equal_one_by_one():
   """The vmapped friction/slope batch gives what each ground gives when built and run alone."""
   fr, sl = np.array([1.0, 0.15, 0.6]), np.array([0.0, -2.0, 3.0])
-  got = ground_sweep.survival(fr, sl, seconds=2.0, conditions=("reset",))
+  got = ground_sweep.survival(fr, sl, seconds=2.0, conditions=("reset",), chunk=3)
   m0 = biped.load_model()
   ix = biped.Index.of(m0)
   p = walk.default_params()

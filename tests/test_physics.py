@@ -67,7 +67,7 @@ U, S = "unrolled", "scan"
 
 @pytest.mark.parametrize(
   "linalg, iterations, loops",
-  [("inline", 3, physics.UNROLLED), pytest.param("mjx", 3, physics.UNROLLED, marks=pytest.mark.slow)]
+  [pytest.param(linalg, 3, physics.UNROLLED, marks=pytest.mark.slow) for linalg in ("inline", "mjx")]
   + [
     pytest.param(*case, marks=pytest.mark.slow)
     for case in (("inline", 1, physics.UNROLLED), ("inline", 3, physics.Loops(S, S)))

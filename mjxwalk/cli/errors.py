@@ -14,9 +14,10 @@ from mjxwalk.analysis import CompareError
 from mjxwalk.demo import DemoError
 from mjxwalk.ground import GroundError
 from mjxwalk.spec import SpecError
+from mjxwalk.store import StoreError
 from mjxwalk.sweep import Interrupted, SweepError
 
-INPUT_ERRORS = (DemoError, SpecError, SweepError, GroundError, CompareError)
+INPUT_ERRORS = (DemoError, SpecError, SweepError, GroundError, CompareError, StoreError)
 RESUMABLE = ("sweep", "study")  # commands whose finished work a --resume keeps
 
 

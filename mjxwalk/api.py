@@ -80,12 +80,22 @@ def load_results(folder) -> Results:
 
 
 def run_sweep(
-  config, out, *, preset: str = None, protocol: dict = None, resume: bool = False, weights=None, progress: bool = True
+  config,
+  out,
+  *,
+  preset: str = None,
+  protocol: dict = None,
+  resume: bool = False,
+  weights=None,
+  progress: bool = True,
+  traces=None,
 ) -> Results:
   """Runs a sweep into folder `out` (as `mjxwalk sweep`) and returns its Results. protocol:
-  [protocol] settings that replace the config's; resume: continue an interrupted sweep in out."""
+  [protocol] settings that replace the config's; resume: continue an interrupted sweep in out;
+  traces: a folder of traced programs kept between runs (the command line's is
+  MJXWALK_CACHE/traces), so that a second run of the same shapes skips tracing."""
   sp = _spec(config, preset, protocol)
-  man = sweep.run(sp, os.fspath(out), resume=resume, weights=weights, progress=progress)
+  man = sweep.run(sp, os.fspath(out), resume=resume, weights=weights, progress=progress, traces=traces)
   if man["status"] != "done":
     raise sweep.SweepError(f"sweep {man['status']}: run again with resume=True to continue")
   return load_results(out)

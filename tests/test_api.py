@@ -8,13 +8,14 @@ import numpy as np
 import pytest
 
 import mjxwalk
-from mjxwalk import api, spec, store, sweep, walk
+from mjxwalk import api, cli, spec, store, sweep, walk
 
 TINY = os.path.join(os.path.dirname(__file__), "..", "sweeps", "tiny.toml")
 
 
 def test_run_sweep_returns_what_it_wrote(tmp_path):
-  res = mjxwalk.run_sweep(TINY, out=tmp_path / "run", progress=False)
+  # the traces the commands keep (the run's own cache): this sweep's programs serve the others'
+  res = mjxwalk.run_sweep(TINY, out=tmp_path / "run", progress=False, traces=cli.runtime.trace_folder())
   table = store.read_results_csv(str(tmp_path / "run" / "results.csv"))
   assert set(res.cases) == set(table) and res.cases["status"].size == 32
   for k in table:

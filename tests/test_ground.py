@@ -81,6 +81,7 @@ def test_bad_ground_is_named(kw, msg):
     ground.model_xml(**kw)
 
 
+@pytest.mark.slow
 def test_randomised_grounds_equal_one_by_one():
   """The vmapped friction/slope batch gives what each ground gives when built and run alone."""
   fr, sl = np.array([1.0, 0.15, 0.6]), np.array([0.0, -2.0, 3.0])

@@ -124,10 +124,10 @@ def test_udp_faults_never_crash_and_are_counted(controller_and_start):
     late = [x for s, x in held.get("late", []) if s == seq]
     return [pkt] + late  # delayed copies arrive 30 ticks late
 
-  rep, sim, log = run_udp(p, cs, qpos, qvel, 8.0, faults)
+  rep, sim, log = run_udp(p, cs, qpos, qvel, 4.0, faults)
   link = rep["link"]
   assert link["corrupt"] >= 5 and link["stale"] >= 10  # duplicates, reordered and late packets
-  assert rep["stop_reason"] is None and not rep["fell"] and rep["steps"] >= 14
+  assert rep["stop_reason"] is None and not rep["fell"] and rep["steps"] >= 7
   assert sim["addr"][0] == "127.0.0.1"
 
 

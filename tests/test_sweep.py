@@ -11,7 +11,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from mjxwalk import aot, cases, host, plots, programs, spec, store, sweep
+from mjxwalk import aot, cases, cli, host, plots, programs, spec, store, sweep
 
 ROOT = os.path.join(os.path.dirname(__file__), "..")
 TINY = os.path.join(ROOT, "sweeps", "tiny.toml")
@@ -30,7 +30,8 @@ def tiny():
 @pytest.fixture(scope="module")
 def full_run(tiny, tmp_path_factory):
   out = str(tmp_path_factory.mktemp("full"))
-  man = sweep.run(tiny, out, progress=False)
+  # the traces the commands keep: one trace and compile serves every tiny sweep of the run
+  man = sweep.run(tiny, out, progress=False, traces=cli.runtime.trace_folder())
   assert man["status"] == "done"
   return out
 
@@ -61,7 +62,7 @@ def test_same_config_twice_is_identical(full_run, tiny, tmp_path, monkeypatch):
   """The same config again, its cases entering in the table's order instead of the hardest push
   first: the same results."""
   monkeypatch.setattr(sweep, "queue_order", lambda cases, pending: list(pending))
-  sweep.run(tiny, str(tmp_path), progress=False)
+  sweep.run(tiny, str(tmp_path), progress=False, traces=cli.runtime.trace_folder())
   assert outcomes(tmp_path) == outcomes(full_run)
 
 
@@ -230,13 +231,13 @@ def test_trace_folder_keys_and_repairs(tmp_path):
 
 
 def test_interrupted_then_resumed_is_identical(full_run, tiny, tmp_path):
-  man = sweep.run(tiny, str(tmp_path), progress=False, stop_after_parts=1)
+  man = sweep.run(tiny, str(tmp_path), progress=False, traces=cli.runtime.trace_folder(), stop_after_parts=1)
   assert man["status"] == "interrupted"
   parts = os.listdir(tmp_path / "chunks")
   assert len(parts) == 1 and not (tmp_path / "results.csv").exists()
   # a half-written file left by a kill is not a part
   (tmp_path / "chunks" / ".part_000001.npz.tmp.npz").write_bytes(b"garbage")
-  man = sweep.run(tiny, str(tmp_path), progress=False, resume=True)
+  man = sweep.run(tiny, str(tmp_path), progress=False, traces=cli.runtime.trace_folder(), resume=True)
   assert man["status"] == "done"
   assert outcomes(tmp_path) == outcomes(full_run)
 
@@ -315,7 +316,7 @@ def test_killed_then_resumed_is_identical(full_run, tmp_path):
   proc.send_signal(signal.SIGKILL)
   proc.wait()
   assert not (out / "results.csv").exists()
-  man = sweep.run(spec.load(TINY), str(out), progress=False, resume=True)
+  man = sweep.run(spec.load(TINY), str(out), progress=False, traces=cli.runtime.trace_folder(), resume=True)
   assert man["status"] == "done"
   assert outcomes(out) == outcomes(full_run)
 
@@ -552,7 +553,7 @@ def test_a_damaged_folder_resumes_to_identical_results(full_run, tmp_path, capsy
   store.write_part(str(out / "chunks" / parts[2]), foreign, "another-sweep")
   (out / "chunks" / "part_000099.npz").write_bytes(os.urandom(300))
   (out / "manifest.json").write_text("{not json")
-  man = sweep.run(spec.load(TINY), str(out), progress=False, resume=True)
+  man = sweep.run(spec.load(TINY), str(out), progress=False, resume=True, traces=cli.runtime.trace_folder())
   assert man["status"] == "done"
   assert outcomes(out) == outcomes(full_run)
   err = capsys.readouterr().err
@@ -560,7 +561,7 @@ def test_a_damaged_folder_resumes_to_identical_results(full_run, tmp_path, capsy
   for name, why in (
     (parts[0], "unreadable"),
     (parts[1], "unreadable"),
-    (parts[2], "another sweep"),
+    (parts[2], "it belongs to another sweep"),
     ("part_000099.npz", "unreadable"),
   ):
     assert f"{out / 'chunks' / name}: {why}" in err
@@ -620,6 +621,6 @@ def test_sigterm_flushes_marks_interrupted_and_resumes_identically(full_run, tmp
   assert err.strip().splitlines()[-1].startswith("mjxwalk sweep: interrupted by SIGTERM; the finished cases are kept")
   with open(out / "manifest.json") as f:
     assert json.load(f)["status"] == "interrupted"
-  man = sweep.run(spec.load(TINY), str(out), progress=False, resume=True)
+  man = sweep.run(spec.load(TINY), str(out), progress=False, traces=cli.runtime.trace_folder(), resume=True)
   assert man["status"] == "done"
   assert outcomes(out) == outcomes(full_run)

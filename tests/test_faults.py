@@ -5,9 +5,11 @@ import errno
 import json
 import os
 import socket
+import struct
 import subprocess
 import sys
 import time
+import zlib
 
 import numpy as np
 import pytest
@@ -193,17 +195,20 @@ def _udp_pair():
   return robot, link
 
 
+def _sealed(body: bytes) -> bytes:
+  """body with its crc32 after it, as a valid packet carries one."""
+  return body + struct.pack("<I", zlib.crc32(body))
+
+
+_SENSOR_PKT = protocol.pack_sensors(1, 0.0, np.zeros(4), np.zeros(4), [0, 0])
 _PACKETS = st.one_of(
   st.binary(max_size=120),  # noise
   st.binary(min_size=protocol.SENSOR_SIZE, max_size=protocol.SENSOR_SIZE),  # the right length, noise
+  st.builds(lambda v: _sealed(_SENSOR_PKT[:4] + bytes([v]) + _SENSOR_PKT[5:-4]), st.integers(2, 255)),  # version
   st.builds(
-    lambda v: (
-      protocol.pack_sensors(1, 0.0, np.zeros(4), np.zeros(4), [0, 0])[:4]
-      + bytes([v])
-      + protocol.pack_sensors(1, 0.0, np.zeros(4), np.zeros(4), [0, 0])[5:]
-    ),
-    st.integers(2, 255),
-  ),  # version
+    lambda q: _sealed(_SENSOR_PKT[:20] + np.full(4, q, "<f4").tobytes() + _SENSOR_PKT[36:-4]),
+    st.sampled_from([np.nan, np.inf, -np.inf]),
+  ),  # non-finite angles
 )
 
 
@@ -257,3 +262,41 @@ def test_a_damaged_results_table_is_named(tmp_path, capsys):
     f"mjxwalk compare: error: {bad / 'results.csv'}: not a results table of mjxwalk "
     "(ValueError: its header is 'case,condition')"
   ]
+
+
+def test_robot_sim_counts_bad_commands_and_its_watchdog_holds():
+  """Noise, wrong lengths, a wrong version and non-finite torques sent to robot-sim: every one
+  rejected, none applied; with no valid command the robot gets zero torque after its watchdog."""
+  import threading
+
+  from mjxwalk.hardware import sim_server
+
+  rng, out, bound = np.random.default_rng(0), {}, threading.Event()
+
+  def on_bind(addr):
+    out.update(a=addr)
+    bound.set()
+
+  def serve():
+    out.update(sim_server.serve(0, seconds=0.4, watchdog_s=0.05, wait_s=10, on_bind=on_bind))
+
+  th = threading.Thread(target=serve, daemon=True)
+  th.start()
+  assert bound.wait(10)
+  client = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+  good = protocol.pack_command(0, 0.0, np.ones(4))
+  bad = [rng.bytes(int(n)) for n in rng.integers(0, 100, 40)] + [good[:-1], good + b"x"]
+  bad += [_sealed(good[:4] + bytes([9]) + good[5:-4])]  # version 9, its checksum right
+  bad += [_sealed(good[:20] + np.full(4, np.nan, "<f4").tobytes())]  # non-finite torques, checksum right
+  try:
+    client.sendto(b"hello", out["a"])  # any datagram is the hello
+    for _ in range(3):
+      for b in bad:
+        client.sendto(b, out["a"])
+      time.sleep(0.05)
+    th.join(30)
+  finally:
+    client.close()
+  assert not th.is_alive() and out["ticks"] == 400
+  assert out["commands"] == 0 and out["rejected"] > 0  # none applied
+  assert out["watchdog_ticks"] >= 400 - 60  # zero torque from the watchdog's 50 ms on

@@ -96,7 +96,8 @@ def test_learn_user_demo(tmp_path, capsys):
 def test_walk_json_and_figures(tmp_path, capsys):
   """`mjxwalk walk` writes its JSON keys and figures; the numbers are the walk's."""
   out = tmp_path / "walk"
-  code, text = run_cli(["walk", "--seconds", "4", "--json", str(tmp_path / "w.json"), "--out", str(out)], capsys)
+  # 16 s, as the conftest's acceptance walk: one compile serves both
+  code, text = run_cli(["walk", "--seconds", "16", "--json", str(tmp_path / "w.json"), "--out", str(out)], capsys)
   assert code == 0, text
   doc = json.loads((tmp_path / "w.json").read_text())
   for key in ("steps", "fell", "period_s", "speed_mps", "omega_hat"):

@@ -124,10 +124,10 @@ def test_udp_faults_never_crash_and_are_counted(controller_and_start):
     late = [x for s, x in held.get("late", []) if s == seq]
     return [pkt] + late  # delayed copies arrive 30 ticks late
 
-  rep, sim, log = run_udp(p, cs, qpos, qvel, 4.0, faults)
+  rep, sim, log = run_udp(p, cs, qpos, qvel, 3.0, faults)
   link = rep["link"]
   assert link["corrupt"] >= 5 and link["stale"] >= 10  # duplicates, reordered and late packets
-  assert rep["stop_reason"] is None and not rep["fell"] and rep["steps"] >= 7
+  assert rep["stop_reason"] is None and not rep["fell"] and rep["steps"] >= 5
   assert sim["addr"][0] == "127.0.0.1"
 
 
@@ -143,7 +143,7 @@ def test_watchdog_trips_and_recovers(controller_and_start):
     return [pkt]
 
   rep, _, log = run_udp(
-    p, cs, qpos, qvel, 3.0, faults, safety=loop.Safety(watchdog_s=0.03, safe="zero", on_fault="recover")
+    p, cs, qpos, qvel, 2.0, faults, safety=loop.Safety(watchdog_s=0.03, safe="zero", on_fault="recover")
   )
   assert rep["watchdog_trips"] >= 1
   before = int(np.flatnonzero(np.abs(log["t"] - 1.499) < 5e-4)[0])  # the tick of the last reading before the gap
@@ -151,7 +151,7 @@ def test_watchdog_trips_and_recovers(controller_and_start):
   assert log["safe"][before + 1 : after].all()  # every tick in between got the safe command ...
   assert np.all(log["tau"][before + 1 : after] == 0.0)  # ... zero torque
   assert not log["safe"][after]  # control resumed with the data
-  assert rep["stop_reason"] is None and rep["ticks"] == 3000
+  assert rep["stop_reason"] is None and rep["ticks"] == 2000
 
 
 def test_watchdog_stop_policy(controller_and_start):

@@ -264,7 +264,7 @@ def test_diverged_case_is_recorded_and_isolated(full_run, tmp_path):
     },
   }
   sp = spec.parse(doc)
-  sweep.run(sp, str(tmp_path), progress=False)
+  sweep.run(sp, str(tmp_path), progress=False, traces=cli.runtime.trace_folder())  # the tiny sweep's programs
   new = store.read_results_csv(os.path.join(tmp_path, "results.csv"))
   old = store.read_results_csv(os.path.join(full_run, "results.csv"))
   big = new["force_N"] == 1e9

@@ -58,3 +58,9 @@ def test_run_walk_is_the_walk(monkeypatch):
   monkeypatch.setattr(walk, "walk", lambda *a, **k: calls.append((a, k)) or "the walk's result")
   assert mjxwalk.run_walk(3.0, reset=0.0, ground="slope", slope_deg=2.0) == "the walk's result"
   assert calls == [((3.0,), dict(reset=0.0, ground="slope", slope_deg=2.0))]
+
+
+def test_run_study_needs_a_params_grid(tmp_path):
+  with pytest.raises(spec.SpecError, match="a study needs a \\[params\\] grid"):
+    mjxwalk.run_study(TINY, out=tmp_path / "study")
+  assert not (tmp_path / "study").exists()  # nothing started

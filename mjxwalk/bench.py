@@ -27,7 +27,14 @@ def kernel_setup(opts: dict = None, settle_s: float = 3.0, model=None):
   cs, qpos, qvel = gait.start(m, p)
   mx, dx = rollout.put(m, qpos, qvel)
   ok, snap_cs, snap_d, visited, ref, _ = gait.settle(
-    mx, ix, p, cs, dx, jnp.array([1.5]), int(settle_s / m.opt.timestep), 1300
+    mx,
+    ix,
+    p,
+    cs,
+    dx,
+    jnp.array([1.5]),
+    int(settle_s / m.opt.timestep),
+    int(round(gait.SNAPSHOT_WINDOW_S / m.opt.timestep)),
   )
   if not (bool(ok) and bool(visited[0])):
     raise RuntimeError("the benchmark gait did not settle")

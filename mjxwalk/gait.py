@@ -23,6 +23,8 @@ def default_params(generator: str = "dmp", weights=None, **cpg_changes) -> contr
   return controller.make_params(dmp_params, generator=generator, **cpg_changes)
 
 
+# s after settle_s in which the snapshots are taken: one stride of the slowest gait and a margin
+SNAPSHOT_WINDOW_S = 1.3
 START_PHASE = 0.8  # rad: where phi_ref is just after a left heel strike with the paper's alpha
 
 

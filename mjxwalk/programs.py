@@ -19,7 +19,7 @@ from mujoco import mjx
 from mjxwalk import aot, biped, physics, rollout
 from mjxwalk._pytree import pytree_dataclass
 from mjxwalk.controller import ControllerParams, ControllerState
-from mjxwalk.gait import gait_starts, settle_gaits, tree_index
+from mjxwalk.gait import SNAPSHOT_WINDOW_S, gait_starts, settle_gaits, tree_index
 from mjxwalk.status import Status
 
 
@@ -129,7 +129,7 @@ def settle_inputs(sp, m, gp, plist):
   args = (mx, gp, cs0, d0, jnp.asarray(sp.phases, float))
   if sp.settle_device == "cpu":
     args = jax.device_put(args, jax.local_devices(backend="cpu")[0])
-  window_steps = int(round(1.3 / m.opt.timestep))  # one stride of the slowest gait and a margin
+  window_steps = int(round(SNAPSHOT_WINDOW_S / m.opt.timestep))
   return mx, args, (int(round(sp.settle_s / m.opt.timestep)), window_steps, sp.linalg, solver_loops(sp))
 
 

@@ -95,10 +95,10 @@ def run(
     return _run(sp, out, resume, weights, progress, model, stop_after_parts, process, traces)
 
 
-def _open_folder(sp, out, h, resume, lead):
+def _open_folder(out, h, resume, lead):
   """Checks that out may take this sweep (new, or resumed with the same config) and makes chunks/."""
   man_path = os.path.join(out, "manifest.json")
-  old = _read_manifest(man_path, out, resume, lead) if os.path.exists(man_path) else None
+  old = _read_manifest(man_path, resume, lead) if os.path.exists(man_path) else None
   rebuilt = old is None and os.path.exists(man_path + ".damaged")
   if old is not None:
     if old.get("spec_hash") != h:
@@ -115,7 +115,7 @@ def _open_folder(sp, out, h, resume, lead):
   return man_path
 
 
-def _read_manifest(man_path, out, resume, lead):
+def _read_manifest(man_path, resume, lead):
   """The manifest's document; a damaged one, on --resume, is moved aside and None returned (it is
   rebuilt from the config and the part files, which carry the sweep's identity), else refused."""
   try:
@@ -257,7 +257,7 @@ def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, t
   if not 0 <= p_index < p_count:
     raise SweepError(f"process index {p_index} is not in 0..{p_count - 1}")
   lead = p_index == 0
-  man_path = _open_folder(sp, out, h, resume, lead)
+  man_path = _open_folder(out, h, resume, lead)
   m = biped.load_model(model, **sp.solver_options())
   ix = biped.Index.of(m)
   gp, plist = gait.gait_params(sp, weights)

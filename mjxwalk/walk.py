@@ -120,7 +120,14 @@ def push_time(phase: float, settle_s: float = 10.0, **cpg_changes) -> float:
   cs, qpos, qvel = start(m, p)
   mx, dx = rollout.put(m, qpos, qvel)
   ok, _, snap_d, visited, _, sm = gait.settle(
-    mx, ix, p, cs, dx, jnp.array([phase], float), int(round(settle_s / m.opt.timestep)), 1300
+    mx,
+    ix,
+    p,
+    cs,
+    dx,
+    jnp.array([phase], float),
+    int(round(settle_s / m.opt.timestep)),
+    int(round(gait.SNAPSHOT_WINDOW_S / m.opt.timestep)),
   )
   if not bool(ok):
     raise ValueError(f"the robot fell at {float(sm.fall_time):.2f} s before settling")

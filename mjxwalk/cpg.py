@@ -17,6 +17,7 @@ from mjxwalk.constants import TWO_PI
 COUPLING = np.array([[0, 1, -1, -1], [1, 0, -1, -1], [-1, -1, 0, 1], [-1, -1, 1, 0]], np.float32)
 LIMB_OFFSET = np.array([0.0, 0.0, np.pi, np.pi], np.float32)  # desired phi_i - phi_ref
 STRIKE_PHASE = np.array([0.0, np.pi], np.float32)  # phi_robot at left / right heel strike
+PRC_KNOTS = 8  # knots of the designed phase-resetting curve g, evenly over the phase error [-pi, pi)
 
 
 @pytree_dataclass
@@ -28,7 +29,9 @@ class CPGParams:
   reset: 1 = phase reset on, 0 = off; reset_until: s, reset disabled from this time on;
   kappa: inter-limb coupling gain of Eq. (9), 1/s; kappa_ref: limb-to-reference gain, 1/s;
   mu: amplitude gain of Eq. (2); r0: (4,) amplitudes; min_air: s a sole must be off the ground
-  before its touchdown counts as a heel strike; C: (4, 4) coupling matrix of Eq. (10).
+  before its touchdown counts as a heel strike; C: (4, 4) coupling matrix of Eq. (10);
+  prc_gain, prc_curve: (PRC_KNOTS,) the phase-resetting curve g of `reset_curve` (both 0: the
+  paper's reset; gain 1 and curve 0: no reset).
   """
 
   omega0: jax.Array
@@ -43,10 +46,14 @@ class CPGParams:
   r0: jax.Array
   min_air: jax.Array
   C: jax.Array
+  prc_gain: jax.Array
+  prc_curve: jax.Array
 
 
 def default_params(**changes) -> CPGParams:
-  """The paper's experimental setting (Sec. V): omega0 = 5.71 rad/s, K0 = 0.05, alpha = 0.8 rad."""
+  """The paper's experimental setting (Sec. V): omega0 = 5.71 rad/s, K0 = 0.05, alpha = 0.8 rad.
+
+  A change `prc_c<k>` sets knot k of prc_curve (so that a sweep's scalar axes can name it)."""
   f = lambda x: jnp.asarray(x, float)
   p = CPGParams(
     omega0=f(5.71),
@@ -61,8 +68,18 @@ def default_params(**changes) -> CPGParams:
     r0=jnp.ones(4, float),
     min_air=f(0.1),
     C=jnp.asarray(COUPLING, float),
+    prc_gain=f(0.0),
+    prc_curve=jnp.zeros(PRC_KNOTS, float),
   )
-  return p.replace(**{k: jnp.asarray(v, float) for k, v in changes.items()})
+  knots = {k: v for k, v in changes.items() if k.startswith("prc_c")}
+  curve = p.prc_curve
+  for k, v in knots.items():
+    i = int(k[len("prc_c") :])
+    if not 0 <= i < PRC_KNOTS:
+      raise ValueError(f"{k}: the curve has knots prc_c0..prc_c{PRC_KNOTS - 1}")
+    curve = curve.at[i].set(float(v))
+  rest = {k: jnp.asarray(v, float) for k, v in changes.items() if k not in knots}
+  return p.replace(prc_curve=curve, **rest)
 
 
 @pytree_dataclass
@@ -104,6 +121,17 @@ def init_state(p: CPGParams, phi_ref, contact=(True, False)) -> CPGState:
   )
 
 
+def reset_curve(p: CPGParams, e):
+  """g(e) = prc_gain e + the periodic piecewise-linear curve through prc_curve at the knots
+  -pi + 2 pi k / PRC_KNOTS, for the phase error e in [-pi, pi) at a heel strike."""
+  n = p.prc_curve.shape[-1]
+  u = (e + jnp.pi) * (n / TWO_PI)
+  i = jnp.floor(u)
+  f = u - i
+  i = i.astype(jnp.int32) % n
+  return p.prc_gain * e + (1.0 - f) * p.prc_curve[i] + f * p.prc_curve[(i + 1) % n]
+
+
 def heel_strikes(p: CPGParams, s: CPGState, contact, t):
   """(2,) bool: rising edge of each foot switch after at least min_air off the ground."""
   return contact & ~s.contact & (t - s.t_off >= p.min_air)
@@ -112,8 +140,10 @@ def heel_strikes(p: CPGParams, s: CPGState, contact, t):
 def cpg_step(p: CPGParams, s: CPGState, contact, t, dt) -> CPGState:
   """Advances the CPG by dt given the foot switches (2,) bool at time t.
 
-  At a heel strike of leg l (left wins a tie): phi_ref := phi_robot(l) + alpha (Eq. 14, if reset
-  is on), omega_hat += K (pi / T - omega_hat) with T the time since the previous strike and
+  At a heel strike of leg l (left wins a tie): phi_ref := phi_robot(l) + alpha + g(e) (Eq. 14 for
+  g = 0, if reset is on), e the phase error phi_ref - (phi_robot(l) + alpha) wrapped to [-pi, pi)
+  and g the designed curve (`reset_curve`), omega_hat += K (pi / T - omega_hat) with T the time
+  since the previous strike and
   K = K0 / n**anneal (Eqs. 12-13), and the limb frequencies take the new omega_hat.
   """
   strike = heel_strikes(p, s, contact, t)
@@ -130,7 +160,9 @@ def cpg_step(p: CPGParams, s: CPGState, contact, t, dt) -> CPGState:
   # Eq. (14): the reset is a jump of phi_ref, as a mask.
   do_reset = any_strike & (p.reset > 0.5) & (t < p.reset_until)
   phi_reset = jnp.asarray(STRIKE_PHASE)[leg] + p.alpha
-  phi_ref = jnp.where(do_reset, jnp.mod(phi_reset, TWO_PI), jnp.mod(s.phi_ref + s.omega_hat * dt, TWO_PI))
+  phi_on = jnp.mod(s.phi_ref + s.omega_hat * dt, TWO_PI)
+  error = jnp.mod(phi_on - phi_reset + jnp.pi, TWO_PI) - jnp.pi
+  phi_ref = jnp.where(do_reset, jnp.mod(phi_reset + reset_curve(p, error), TWO_PI), phi_on)
 
   # Limb oscillators: Eq. (9) plus continuous coupling to phi_ref; Eq. (2) for the amplitudes.
   omega = jnp.where(any_strike, omega_hat, s.omega)

@@ -22,6 +22,8 @@ PARAMS = {
   "anneal": (0.0, 1.0),
   "kappa": (0.0, 1000.0),
   "kappa_ref": (0.0, 1000.0),
+  "prc_gain": (-2.0, 2.0),  # the designed phase-resetting curve (cpg.reset_curve): 0 the paper's reset, 1 none
+  **{f"prc_c{k}": (-math.pi, math.pi) for k in range(8)},  # its knots (cpg.PRC_KNOTS)
 }
 PROTOCOL_DEFAULTS = dict(
   settle_s=10.0,

@@ -112,3 +112,33 @@ def test_bounce_is_not_a_strike():
   c[330:500, 0] = True  # 30 ms in the air: a bounce
   ss = run(p, cpg.init_state(p, 0.0, contact=(False, False)), jnp.asarray(c))
   assert int(ss.n[-1]) == 1
+
+
+def test_designed_curve_spans_reset_and_no_reset():
+  """phi_ref <- phi_strike + alpha + g(e): g = e (gain 1) runs as no reset does, a constant curve
+  c resets to phi_strike + alpha + c, and a half gain lands halfway along the error."""
+  strikes = [(0.5, 0), (0.87, 1), (1.26, 0)]
+  contacts = gait_contacts(strikes, 1500)
+  start = lambda p: cpg.init_state(p, 0.3, contact=(False, False))
+  free = run(cpg.default_params(reset=0.0), start(cpg.default_params(reset=0.0)), contacts)
+  p_one = cpg.default_params(prc_gain=1.0)
+  np.testing.assert_allclose(wrap(run(p_one, start(p_one), contacts).phi_ref - free.phi_ref), 0.0, atol=2e-5)
+  p_c = cpg.default_params(**{f"prc_c{k}": 0.25 for k in range(cpg.PRC_KNOTS)})
+  ss = run(p_c, start(p_c), contacts)
+  half = cpg.default_params(prc_gain=0.5)
+  sh = run(half, start(half), contacts)
+  for t, leg in strikes:
+    k = int(round(t / DT))
+    target = (0.0 if leg == 0 else np.pi) + 0.8
+    np.testing.assert_allclose(wrap(ss.phi_ref[k] - target), 0.25, atol=1e-5)
+    before = free.phi_ref[k] if k < 870 else sh.phi_ref[k - 1] + sh.omega_hat[k - 1] * DT
+    np.testing.assert_allclose(wrap(sh.phi_ref[k] - target), 0.5 * wrap(before - target), atol=1e-4)
+
+
+def test_reset_curve_interpolates_its_knots_periodically():
+  knots = np.linspace(-np.pi, np.pi, cpg.PRC_KNOTS, endpoint=False)
+  vals = np.arange(cpg.PRC_KNOTS, dtype=float) / 10
+  p = cpg.default_params(**{f"prc_c{k}": v for k, v in enumerate(vals)})
+  np.testing.assert_allclose(cpg.reset_curve(p, jnp.asarray(knots)), vals, atol=1e-6)
+  mid = knots + np.pi / cpg.PRC_KNOTS
+  np.testing.assert_allclose(cpg.reset_curve(p, jnp.asarray(mid)), (vals + np.roll(vals, -1)) / 2, atol=1e-6)

@@ -9,10 +9,25 @@ PKG = pathlib.Path(__file__).resolve().parent.parent / "mjxwalk"
 # Bottom to top. A module may import its own layer's modules (without a cycle) and lower ones.
 LAYERS = (
   ("facts", {"_pytree", "constants", "status", "files", "paper", "spec"}),
-  ("core", {"biped", "dmp", "cpg", "controller", "physics", "rollout"}),
+  ("core", {"biped", "dmp", "cpg", "controller", "physics", "rollout", "poincare"}),
   ("gait", {"demo", "gait", "ground", "aot", "host"}),
   ("results", {"cases", "store", "analysis"}),
-  ("engines", {"walk", "programs", "stream", "sweep", "study", "ground_sweep", "baseline", "hardware"}),
+  (
+    "engines",
+    {
+      "walk",
+      "programs",
+      "stream",
+      "sweep",
+      "study",
+      "ground_sweep",
+      "baseline",
+      "hardware",
+      "stability",
+      "phase_response",
+      "reset_design",
+    },
+  ),
   ("shells", {"plots", "bench", "scaling", "api"}),
   ("cli", {"cli"}),
 )

@@ -48,3 +48,42 @@ def opt_level(text: str):
   if not spec.is_kernel_opt_level(value):
     raise argparse.ArgumentTypeError(f"{text!r} is not allowed; allowed: {', '.join(map(str, spec.KERNEL_OPT_LEVELS))}")
   return value
+
+
+def param_pair(text: str):
+  """--param K=V: a CPG parameter a sweep may vary (spec.PARAMS) and a value within its range."""
+  name, sep, value = text.partition("=")
+  if not sep or name not in spec.PARAMS:
+    raise argparse.ArgumentTypeError(
+      f"--param must be NAME=VALUE with NAME one of {', '.join(spec.PARAMS)}; got {text!r}"
+    )
+  v = number(f"--param {name}")(value)
+  lo, hi = spec.PARAMS[name]
+  if not lo <= v <= hi:
+    raise argparse.ArgumentTypeError(f"--param {name}={value} must lie in [{lo:g}, {hi:g}]")
+  return name, v
+
+
+def number_list(name: str, positive: bool = False):
+  """argparse type: comma-separated finite numbers (> 0 with positive)."""
+
+  def parse(text):
+    item = number(name, positive)
+    return [item(t) for t in text.split(",")]
+
+  return parse
+
+
+def count(name: str, lo: int = 1, hi: int = 1 << 20):
+  """argparse type: an integer in [lo, hi]."""
+
+  def parse(text):
+    try:
+      v = int(text)
+    except ValueError:
+      raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
+    if not lo <= v <= hi:
+      raise argparse.ArgumentTypeError(f"{name} must lie in {lo}..{hi}, got {v}")
+    return v
+
+  return parse

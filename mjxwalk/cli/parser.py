@@ -3,9 +3,11 @@
 import argparse
 import os
 
+import mjxwalk.cli.limit_cycle as limit_cycle
 import mjxwalk.cli.sweeps as sweeps
 import mjxwalk.cli.walking as walking
-from mjxwalk.cli.args import finite_float, opt_level, positive_float
+from mjxwalk.cli.args import count, finite_float, number_list, opt_level, param_pair, positive_float
+from mjxwalk.phase_response import BASIN_AXES
 from mjxwalk.spec import LINALG as LINALG_CHOICES
 from mjxwalk.spec import LOOP as LOOP_CHOICES
 from mjxwalk.spec import PRESETS
@@ -269,6 +271,87 @@ def _robot_sim(sub):
   rs.set_defaults(fn=walking.cmd_robot_sim)
 
 
+def _limit_cycle_common(p, settle: float):
+  p.add_argument("--condition", choices=tuple(limit_cycle.CONDITIONS), default="both")
+  p.add_argument(
+    "--param", type=param_pair, action="append", default=[], metavar="K=V", help="a CPG parameter (repeatable)"
+  )
+  p.add_argument("--settle", type=positive_float("--settle"), default=settle, help="s of walking before the analysis")
+  p.add_argument("--out", required=True, metavar="DIR")
+
+
+def _stability(sub):
+  s = sub.add_parser("stability", help="the limit cycle's return map at heel strike: fixed point, multipliers, decay")
+  _limit_cycle_common(s, 20.0)
+  s.add_argument("--pairs", type=count("--pairs", 40), default=256, help="random difference pairs per size")
+  s.add_argument("--repeats", type=count("--repeats", 2), default=16, help="starts averaged per measured transient")
+  s.add_argument("--strides", type=count("--strides", 4, 200), default=16, help="strides of each measured transient")
+  s.add_argument("--seed", type=count("--seed", 0), default=0)
+  s.add_argument("--no-jacfwd", action="store_true", help="skip the jax.jacfwd cross-check")
+  s.set_defaults(fn=limit_cycle.cmd_stability)
+
+
+def _prc(sub):
+  s = sub.add_parser("prc", help="phase response curves and the gait sensitivity norm over push phase and force")
+  _limit_cycle_common(s, 10.0)
+  s.add_argument("--phases", type=count("--phases", 1, 720), default=16, help="push phases, evenly over 2 pi")
+  s.add_argument("--forces", type=number_list("--forces"), default=[-4.0, -2.0, -1.0, 1.0, 2.0, 4.0, 8.0], help="N")
+  s.add_argument("--duration", type=positive_float("--duration"), default=0.1, help="s")
+  s.add_argument("--after", type=positive_float("--after"), default=12.0, help="s walked after the push")
+  s.add_argument("--chunk", type=count("--chunk"), default=64, help="rollouts per batch")
+  s.set_defaults(fn=limit_cycle.cmd_prc)
+
+
+def _basin_axes(text):
+  axes = text.split(",")
+  if len(axes) != 2 or not all(a in BASIN_AXES for a in axes):
+    raise argparse.ArgumentTypeError(f"--axes must be two of {', '.join(BASIN_AXES)}, comma-separated; got {text!r}")
+  return axes
+
+
+def _basins(sub):
+  s = sub.add_parser("basins", help="survival over a 2-D slice of state perturbations at a heel strike")
+  _limit_cycle_common(s, 20.0)
+  s.add_argument("--axes", type=_basin_axes, default=["vx", "pitch_rate"], help="two of: " + ", ".join(BASIN_AXES))
+  s.add_argument("--spans", type=number_list("--spans", positive=True), default=[0.4, 4.0], help="+- range per axis")
+  s.add_argument("--n", type=count("--n", 2, 401), default=21, help="grid points per axis")
+  s.add_argument("--seconds", type=positive_float("--seconds"), default=8.0, help="s each start is walked")
+  s.add_argument("--chunk", type=count("--chunk"), default=64, help="rollouts per batch")
+  s.set_defaults(fn=limit_cycle.cmd_basins)
+
+
+def _design_reset(sub):
+  s = sub.add_parser("design-reset", help="search a phase-resetting curve g (CMA-ES) for the largest Fig. 3 robustness")
+  s.add_argument("--out", required=True, metavar="DIR")
+  s.add_argument("--generations", type=count("--generations", 1, 10000), default=8)
+  s.add_argument("--population", type=count("--population", 4, 4096), default=8)
+  s.add_argument("--sigma", type=positive_float("--sigma"), default=0.3, help="CMA-ES's initial step size, rad")
+  s.add_argument("--seed", type=count("--seed", 0), default=0)
+  s.add_argument("--phases", type=count("--phases", 1, 720), default=8, help="push phases per candidate")
+  s.add_argument("--settle", type=positive_float("--settle"), default=10.0, help="s of walking before the pushes")
+  s.add_argument("--after", type=positive_float("--after"), default=6.0, help="s a pushed case must walk on")
+  s.add_argument("--chunk", type=count("--chunk"), default=256, help="rollouts per batch")
+  s.add_argument("--resume", action="store_true", help="continue the search in DIR from its candidates.csv")
+  s.add_argument("--quiet", action="store_true", help="no progress bar")
+  s.set_defaults(fn=limit_cycle.cmd_design_reset)
+
+
+def _stability_map(sub):
+  s = sub.add_parser(
+    "stability-map", help="the spectral radius (reset on) over K0 x alpha, beside a study's robustness"
+  )
+  s.add_argument("--K0", type=number_list("--K0"), default=[0.0, 0.05, 0.2])
+  s.add_argument("--alpha", type=number_list("--alpha"), default=[0.0, 0.4, 0.8, 1.2])
+  s.add_argument("--anneal", type=finite_float("--anneal"), default=1.0, help="1: K = K0 / n; 0: constant K = K0")
+  s.add_argument("--study", default=None, metavar="DIR", help="a study folder whose study.csv gives the tolerances")
+  s.add_argument("--settle", type=positive_float("--settle"), default=20.0)
+  s.add_argument("--pairs", type=count("--pairs", 40), default=256)
+  s.add_argument("--repeats", type=count("--repeats", 2), default=16)
+  s.add_argument("--strides", type=count("--strides", 4, 200), default=16)
+  s.add_argument("--out", required=True, metavar="DIR")
+  s.set_defaults(fn=limit_cycle.cmd_stability_map)
+
+
 def build_parser() -> argparse.ArgumentParser:
   """The `mjxwalk` parser: one subparser per command, each with its command function as `fn`."""
   ap = argparse.ArgumentParser(
@@ -285,6 +368,11 @@ def build_parser() -> argparse.ArgumentParser:
     _figure,
     _compare,
     _response,
+    _stability,
+    _prc,
+    _basins,
+    _design_reset,
+    _stability_map,
     _bench,
     _scaling,
     _hw,

@@ -1,0 +1,271 @@
+"""The limit-cycle commands: stability (multipliers), prc (phase response curves and the gait
+sensitivity norm), basins, design-reset (a searched phase-resetting curve) and stability-map."""
+
+import dataclasses
+import os
+import time
+
+import numpy as np
+
+CONDITIONS = {"both": ("reset", "no_reset"), "reset": ("reset",), "no_reset": ("no_reset",)}
+
+
+def _jsonable(x):
+  """numpy arrays and scalars as lists and floats (NaN kept as null-free floats: JSON NaN)."""
+  if isinstance(x, dict):
+    return {k: _jsonable(v) for k, v in x.items()}
+  if isinstance(x, (list, tuple)):
+    return [_jsonable(v) for v in x]
+  if isinstance(x, np.ndarray):
+    return _jsonable(x.tolist())
+  if isinstance(x, (np.floating, np.integer, np.bool_)):
+    return x.item()
+  return x
+
+
+def _header(t0):
+  from mjxwalk import host
+
+  return dict(device=host.device_name(), versions=host.versions(), commit=host.git_revision(), seconds=time.time() - t0)
+
+
+def _write(out, name, doc):
+  from mjxwalk import files
+
+  os.makedirs(out, exist_ok=True)
+  path = os.path.join(out, name)
+  files.write_json(path, _jsonable(doc))
+  print(f"wrote {path}")
+
+
+def cmd_stability(a):
+  from mjxwalk import plots, stability
+
+  t0 = time.time()
+  res = {}
+  for cond in CONDITIONS[a.condition]:
+    r = stability.analyse(
+      reset=cond == "reset",
+      settle_s=a.settle,
+      pairs=a.pairs,
+      repeats=a.repeats,
+      strides=a.strides,
+      seed=a.seed,
+      jacfwd=not a.no_jacfwd,
+      **dict(a.param),
+    )
+    res[cond] = r
+    if not r["steady"]:
+      print(f"{cond}: no steady gait (the robot fell while settling)")
+      continue
+    jf = r.get("jacfwd", {}).get("spectral_radius_off_orbit", float("nan"))
+    print(
+      f"{cond}: spectral radius {r['spectral_radius']:.3f} (difference size {r['difference_size']:g}), measured decay "
+      f"{r['measured_decay_per_stride']:.3f} per stride, jacfwd {jf:.3f}; stride {r['stride_s']:.3f} s"
+    )
+  _write(a.out, "stability.json", dict(res, **_header(t0)))
+  plots.stability.multipliers_figure(res, os.path.join(a.out, "multipliers.png"))
+  print(f"wrote {os.path.join(a.out, 'multipliers.png')} (+ .pdf)")
+  return 0
+
+
+def cmd_prc(a):
+  from mjxwalk import phase_response, plots
+
+  t0 = time.time()
+  phases = tuple(np.arange(a.phases) * (2 * np.pi / a.phases))
+  res = {}
+  for cond in CONDITIONS[a.condition]:
+    r = phase_response.prc(
+      reset=cond == "reset",
+      phases=phases,
+      forces=tuple(a.forces),
+      duration_s=a.duration,
+      settle_s=a.settle,
+      after_s=a.after,
+      chunk=a.chunk,
+      **dict(a.param),
+    )
+    res[cond] = r
+    if r["steady"]:
+      print(
+        f"{cond}: max |shift| {np.nanmax(np.abs(r['shift_rad'])):.3f} rad; "
+        f"median GSN {np.nanmedian(r['gsn']):.2f} / (N s)"
+      )
+  _write(a.out, "prc.json", dict(res, **_header(t0)))
+  plots.stability.prc_figure(res, os.path.join(a.out, "prc.png"))
+  plots.stability.gsn_figure(res, os.path.join(a.out, "gsn.png"))
+  print(f"wrote {a.out}/prc.png, gsn.png (+ .pdf)")
+  return 0
+
+
+def cmd_basins(a):
+  from mjxwalk import phase_response, plots
+
+  t0 = time.time()
+  res = {}
+  for cond in CONDITIONS[a.condition]:
+    r = phase_response.basins(
+      reset=cond == "reset",
+      axes=tuple(a.axes),
+      spans=tuple(a.spans),
+      n=a.n,
+      seconds=a.seconds,
+      settle_s=a.settle,
+      chunk=a.chunk,
+      **dict(a.param),
+    )
+    res[cond] = r
+    if r["steady"]:
+      print(f"{cond}: {np.mean(r['survived']):.0%} of {a.n}x{a.n} starts walk on for {a.seconds:g} s")
+  _write(a.out, "basins.json", dict(res, **_header(t0)))
+  plots.stability.basins_figure(res, os.path.join(a.out, "basins.png"))
+  print(f"wrote {os.path.join(a.out, 'basins.png')} (+ .pdf)")
+  return 0
+
+
+def _rows_csv(path, rows):
+  from mjxwalk import cpg, files
+
+  genes = ["prc_gain"] + [f"prc_c{k}" for k in range(cpg.PRC_KNOTS)]
+  lines = [",".join(["gen", "index", *genes, "mean_forward_N", "mean_backward_N", "score"])]
+  for r in sorted(rows, key=lambda r: (r["gen"], r["index"])):
+    vals = [r["gen"], r["index"], *r["genes"], r["mean_forward_N"], r["mean_backward_N"], r["score"]]
+    lines.append(",".join(repr(float(v)) if isinstance(v, float) else str(v) for v in vals))
+  files.write_text(path, "\n".join(lines) + "\n")
+
+
+def read_rows(path):
+  """The rows of a candidates.csv (for a resumed search); raises ValueError naming the line."""
+  rows = []
+  with open(path, encoding="utf-8") as f:
+    head = f.readline().strip().split(",")
+    for n, line in enumerate(f, 2):
+      vals = line.strip().split(",")
+      if len(vals) != len(head):
+        raise ValueError(f"{path}:{n}: {len(vals)} fields, expected {len(head)}")
+      try:
+        v = [float(x) for x in vals]
+      except ValueError:
+        raise ValueError(f"{path}:{n}: not a number in {line.strip()!r}") from None
+      rows.append(
+        dict(gen=int(v[0]), index=int(v[1]), genes=v[2:-3], mean_forward_N=v[-3], mean_backward_N=v[-2], score=v[-1])
+      )
+  return rows
+
+
+def cmd_design_reset(a):
+  from tqdm import tqdm
+
+  from mjxwalk import plots, reset_design
+
+  t0 = time.time()
+  os.makedirs(a.out, exist_ok=True)
+  table = os.path.join(a.out, "candidates.csv")
+  done = []
+  if a.resume and os.path.exists(table):
+    try:
+      done = read_rows(table)
+    except (ValueError, UnicodeDecodeError) as e:
+      print(f"mjxwalk design-reset: error: cannot resume from {table}: {e}", file=os.sys.stderr)
+      return 2
+  proto = reset_design.Protocol(
+    phases=tuple(np.arange(a.phases) * (2 * np.pi / a.phases) + 0.2), settle_s=a.settle, after_s=a.after
+  )
+  bar = tqdm(total=a.generations, desc="design-reset", unit="gen", disable=a.quiet)
+  bar.update(len({r["gen"] for r in done}))
+
+  def save(rows):
+    _rows_csv(table, rows)
+    best = max(rows, key=lambda r: r["score"])
+    bar.set_postfix(best=f"{best['score']:.3f}")
+    bar.update(1)
+
+  rows = reset_design.search(a.generations, a.population, proto, a.seed, a.sigma, done, save, a.chunk)
+  bar.close()
+  best = max(rows, key=lambda r: r["score"])
+  names = ("designed", "paper_reset", "no_reset")
+  genes = np.stack([best["genes"], reset_design.PAPER_GENES, reset_design.NO_RESET_GENES])
+  searched = reset_design.evaluate(genes, proto, a.chunk)
+  check = reset_design.evaluate(genes, reset_design.held_out(proto), a.chunk)
+  doc = dict(
+    best=dict(best, params=reset_design.curve_params(best["genes"])),
+    protocol=dataclasses.asdict(proto),
+    held_out_protocol={k: getattr(reset_design.held_out(proto), k) for k in ("phases", "forward", "backward")},
+    generations=a.generations,
+    population=a.population,
+    seed=a.seed,
+    sigma0=a.sigma,
+    candidates=len(rows),
+    searched={
+      n: {k: searched[k][i] for k in ("mean_forward", "mean_backward", "score", "forward", "backward")}
+      for i, n in enumerate(names)
+    },
+    held_out={
+      n: {k: check[k][i] for k in ("mean_forward", "mean_backward", "score", "forward", "backward")}
+      for i, n in enumerate(names)
+    },
+  )
+  _write(a.out, "design.json", dict(doc, **_header(t0)))
+  plots.stability.design_figure(rows, doc, proto, reset_design.held_out(proto), os.path.join(a.out, "design.png"))
+  for n in names:
+    s, c = doc["searched"][n], doc["held_out"][n]
+    print(
+      f"{n}: searched {s['mean_forward']:+.2f} / -{s['mean_backward']:.2f} N, "
+      f"held out {c['mean_forward']:+.2f} / -{c['mean_backward']:.2f} N"
+    )
+  print(f"wrote {table}, {a.out}/design.png (+ .pdf)")
+  return 0
+
+
+def spearman(x, y):
+  """Spearman's rank correlation of two equal-length sequences (NaN pairs dropped; NaN if < 3)."""
+  x, y = np.asarray(x, float), np.asarray(y, float)
+  ok = np.isfinite(x) & np.isfinite(y)
+  if ok.sum() < 3:
+    return float("nan")
+  rank = lambda v: np.argsort(np.argsort(v)).astype(float)
+  return float(np.corrcoef(rank(x[ok]), rank(y[ok]))[0, 1])
+
+
+def cmd_stability_map(a):
+  import csv
+
+  from mjxwalk import files, plots, stability
+
+  t0 = time.time()
+  study = []
+  if a.study:
+    path = os.path.join(a.study, "study.csv")
+    with open(path, encoding="utf-8") as f:
+      for r in csv.DictReader(f):
+        if r.get("condition") == "reset" and float(r.get("anneal", 1.0)) == a.anneal:
+          study.append(dict(r, K0=float(r["K0"]), alpha=float(r["alpha"])))
+  rows = stability.radius_map(
+    a.K0, a.alpha, a.anneal, settle_s=a.settle, pairs=a.pairs, repeats=a.repeats, strides=a.strides
+  )
+  for r in rows:
+    s = next((x for x in study if x["K0"] == r["K0"] and x["alpha"] == r["alpha"]), {})
+    for key in ("mean_forward_N", "mean_backward_N"):
+      r[key] = float(s[key]) if s.get(key) not in (None, "") else float("nan")
+    print(
+      f"K0={r['K0']:g} alpha={r['alpha']:g}: radius {r['spectral_radius']:.3f}, "
+      f"decay {r['measured_decay_per_stride']:.3f}"
+    )
+  corr = {
+    k: spearman([r["spectral_radius"] for r in rows], [abs(r[k]) for r in rows])
+    for k in ("mean_forward_N", "mean_backward_N")
+  }
+  os.makedirs(a.out, exist_ok=True)
+  keys = list(rows[0])
+  files.write_text(
+    os.path.join(a.out, "stability_map.csv"),
+    "\n".join([",".join(keys)] + [",".join(str(r[k]) for k in keys) for r in rows]) + "\n",
+  )
+  _write(a.out, "stability_map.json", dict(rows=rows, spearman_radius_vs_tolerance=corr, study=a.study, **_header(t0)))
+  plots.stability.radius_map_figure(rows, study, os.path.join(a.out, "stability_map.png"))
+  print(
+    "Spearman rank correlation, radius vs tolerance: "
+    f"forward {corr['mean_forward_N']:+.2f}, backward {corr['mean_backward_N']:+.2f}"
+  )
+  return 0

@@ -1,0 +1,198 @@
+"""Figures of the limit cycle's stability: multipliers, transients, phase response curves, basins,
+the gait sensitivity norm, designed resetting curves and the multiplier over K0 x alpha."""
+
+import numpy as np
+
+from mjxwalk.plots.common import COND_STYLE, plt, save
+
+
+def multipliers_figure(results: dict, path: str):
+  """Left: each condition's multipliers in the complex plane with the unit circle; right: the push
+  transients' deviations per stride (log scale) beside the spectral radius's geometric rate."""
+  fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4.2))
+  t = np.linspace(0, 2 * np.pi, 200)
+  ax.plot(np.cos(t), np.sin(t), color="0.6", lw=0.8)
+  for cond, r in results.items():
+    if not r.get("steady"):
+      continue
+    st = COND_STYLE[cond]
+    z = np.array(r["multipliers"])
+    ax.scatter(
+      z[:, 0],
+      z[:, 1],
+      s=18,
+      color=st["color"],
+      marker=st["marker"],
+      label=f"{st['label']}: rho = {r['spectral_radius']:.2f}",
+    )
+    for k, pu in enumerate(r["decay_pushes"]):
+      dev = np.array(pu["deviation"])
+      bx.semilogy(
+        np.arange(dev.size), dev, color=st["color"], alpha=0.35, lw=0.8, label=st["label"] if k == 0 else None
+      )
+    rho = r["spectral_radius"]
+    k = np.arange(len(r["decay_pushes"][0]["deviation"]))
+    bx.semilogy(k[1:], 5.0 * rho ** (k[1:] - 1), color=st["color"], ls="--", lw=1.5, label=f"rho^k, rho = {rho:.2f}")
+    bx.axhline(3 * r["jitter"], color=st["color"], ls=":", lw=1)
+  ax.set_aspect("equal")
+  ax.set_xlim(-1.1, 1.1)
+  ax.set_ylim(-1.1, 1.1)
+  ax.set_xlabel("Re")
+  ax.set_ylabel("Im")
+  ax.set_title("multipliers of the return map at left heel strike")
+  ax.legend(fontsize=7, loc="lower left")
+  bx.set_xlabel("stride after the push")
+  bx.set_ylabel("deviation from the unpushed run [band units]")
+  bx.set_title("push transients (dotted: 3x the gait's own jitter)")
+  bx.legend(fontsize=7)
+  save(fig, path)
+
+
+def prc_figure(results: dict, path: str):
+  """The phase response curves in the paper's style: shift against push phase, one panel per
+  condition, one line per force (forward solid, backward dashed); crosses where the robot fell."""
+  conds = [c for c in results if results[c].get("steady")]
+  fig, axes = plt.subplots(1, len(conds), figsize=(5.2 * len(conds), 4), sharey=True, squeeze=False)
+  cmap = plt.get_cmap("coolwarm")
+  for ax, cond in zip(axes[0], conds):
+    r = results[cond]
+    ph, fs = np.asarray(r["phases"]), np.asarray(r["forces"])
+    top = np.abs(fs).max()
+    for j, f in enumerate(fs):
+      col = cmap(0.5 + 0.5 * f / top)
+      ax.plot(ph, r["shift_rad"][:, j], color=col, ls="-" if f > 0 else "--", marker=".", label=f"{f:+g} N")
+      fell = r["fell"][:, j] & np.asarray(r["visited"])
+      ax.plot(ph[fell], np.zeros(fell.sum()), "x", color=col, ms=6)
+    ax.axhline(0, color="0.5", lw=0.6)
+    ax.set_title(COND_STYLE[cond]["label"])
+    ax.set_xlabel("push phase phi_ref [rad]")
+    ax.set_xlim(0, 2 * np.pi)
+  axes[0][0].set_ylabel("asymptotic phase shift [rad of the stride] (> 0: advanced)")
+  axes[0][-1].legend(fontsize=7, title=f"{r['duration_s']:g} s push", ncol=2)
+  save(fig, path)
+
+
+def gsn_figure(results: dict, path: str):
+  """The gait sensitivity norm against push force (median over the phases; the band: quartiles)."""
+  fig, ax = plt.subplots(figsize=(5.5, 4))
+  for cond, r in results.items():
+    if not r.get("steady"):
+      continue
+    fs, g = np.asarray(r["forces"]), np.asarray(r["gsn"])
+    med = np.array([np.nanmedian(c) if np.isfinite(c).any() else np.nan for c in g.T])
+    q1 = np.array([np.nanpercentile(c, 25) if np.isfinite(c).any() else np.nan for c in g.T])
+    q3 = np.array([np.nanpercentile(c, 75) if np.isfinite(c).any() else np.nan for c in g.T])
+    st = COND_STYLE[cond]
+    ax.plot(fs, med, color=st["color"], marker=st["marker"], label=st["label"])
+    ax.fill_between(fs, q1, q3, color=st["color"], alpha=0.2)
+  ax.set_xlabel("push force [N] (0.1 s)")
+  ax.set_ylabel("gait sensitivity norm [1 / (N s)]")
+  ax.set_yscale("log")
+  ax.legend(fontsize=8)
+  save(fig, path)
+
+
+def basins_figure(results: dict, path: str):
+  """Survival over the 2-D slice of start perturbations, one panel per condition."""
+  conds = [c for c in results if results[c].get("steady")]
+  fig, axes = plt.subplots(1, len(conds), figsize=(5 * len(conds), 4.3), squeeze=False)
+  for ax, cond in zip(axes[0], conds):
+    r = results[cond]
+    va, vb = (np.asarray(v) for v in r["values"])
+    surv = np.asarray(r["survived"], float)
+    ax.pcolormesh(vb, va, surv, cmap="Greens", vmin=-0.2, vmax=1.2, shading="nearest")
+    ax.plot(0, 0, "k+", ms=10)
+    ax.set_xlabel(f"change of {r['axes'][1]} at a left heel strike [{r['units'][1]}]")
+    ax.set_ylabel(f"change of {r['axes'][0]} [{r['units'][0]}]")
+    ax.set_title(f"{COND_STYLE[cond]['label']}: {surv.mean():.0%} walk on for {r['seconds']:g} s")
+  save(fig, path)
+
+
+def design_figure(rows, doc, proto, check, path: str):
+  """The resetting-curve search: (a) every candidate's score by generation and the best so far;
+  (b) the found curve g(e) beside the paper's reset (g = 0) and no reset (g = e); (c) Fig. 3 of the
+  three, tolerance against push phase, on the searched phases (filled) and the held-out ones (open)."""
+  from mjxwalk import cpg
+  from mjxwalk.reset_design import curve_params
+
+  fig, (ax, bx, cx) = plt.subplots(1, 3, figsize=(15, 4.2))
+  gens = np.array([r["gen"] for r in rows])
+  scores = np.array([r["score"] for r in rows])
+  ok = np.isfinite(scores)
+  ax.scatter(gens[ok], scores[ok], s=8, color="0.5", label="candidate")
+  best = [np.max(scores[(gens <= g) & ok]) if ((gens <= g) & ok).any() else np.nan for g in range(gens.max() + 1)]
+  ax.plot(np.arange(gens.max() + 1), best, color="k", label="best so far")
+  ref = doc["searched"]["paper_reset"]["score"]
+  ax.axhline(ref, color=COND_STYLE["reset"]["color"], ls="--", label="paper's reset")
+  ax.set_xlabel("generation")
+  ax.set_ylabel("score: log(mean fwd) + log(mean bwd)")
+  ax.legend(fontsize=7)
+  e = np.linspace(-np.pi, np.pi, 400, endpoint=False)
+  p = cpg.default_params(**curve_params(doc["best"]["genes"]))
+  bx.plot(e, np.asarray(cpg.reset_curve(p, e)), color="k", label="designed g(e)")
+  bx.plot(e, 0 * e, color=COND_STYLE["reset"]["color"], ls="--", label="paper's reset: g = 0")
+  bx.plot(e, e, color=COND_STYLE["no_reset"]["color"], ls=":", label="no reset: g = e")
+  bx.set_xlabel("phase error at the heel strike e [rad]")
+  bx.set_ylabel("g(e) [rad]")
+  bx.legend(fontsize=7)
+  styles = dict(
+    designed=dict(color="k", marker="D", label="designed"),
+    paper_reset=COND_STYLE["reset"],
+    no_reset=COND_STYLE["no_reset"],
+  )
+  for name, st in styles.items():
+    for key, phases, fill in (("searched", proto.phases, True), ("held_out", check.phases, False)):
+      r = doc[key][name]
+      kw = dict(color=st["color"], marker=st["marker"], ls="none", mfc=st["color"] if fill else "none", ms=5)
+      cx.plot(phases, r["forward"], **kw, label=f"{st['label']} ({'searched' if fill else 'held out'})")
+      cx.plot(phases, -np.asarray(r["backward"]), **kw)
+  cx.axhline(0, color="0.5", lw=0.6)
+  cx.set_xlabel("push phase phi_ref [rad]")
+  cx.set_ylabel("tolerated push [N] (0.1 s; forward > 0)")
+  cx.legend(fontsize=6, ncol=1)
+  save(fig, path)
+
+
+def radius_map_figure(rows, study_rows, path: str):
+  """The spectral radius over K0 x alpha beside the study's mean tolerated pushes (study_rows: the
+  same grid's rows of a study.csv, reset on), and radius against tolerance."""
+  k0s = sorted({r["K0"] for r in rows})
+  alphas = sorted({r["alpha"] for r in rows})
+  grid = lambda rs, key: np.array(
+    [
+      [
+        next((float(r[key]) for r in rs if r["K0"] == k and r["alpha"] == a and r.get(key) not in ("", None)), np.nan)
+        for a in alphas
+      ]
+      for k in k0s
+    ]
+  )
+  rad = grid(rows, "spectral_radius")
+  panels = [("spectral_radius", rad, "spectral radius (reset)", "viridis_r")]
+  for key, label in (
+    ("mean_forward_N", "mean tolerated forward [N]"),
+    ("mean_backward_N", "mean tolerated backward [N]"),
+  ):
+    panels.append((key, np.abs(grid(study_rows, key)), label, "plasma"))
+  fig, axes = plt.subplots(1, len(panels) + 1, figsize=(4.2 * (len(panels) + 1), 3.8))
+  for ax, (_, g, label, cmap) in zip(axes, panels):
+    im = ax.imshow(g, origin="lower", aspect="auto", cmap=cmap)
+    for i in range(g.shape[0]):
+      for j in range(g.shape[1]):
+        if np.isfinite(g[i, j]):
+          ax.text(j, i, f"{g[i, j]:.2f}", ha="center", va="center", fontsize=7, color="w")
+    ax.set_xticks(range(len(alphas)), [f"{a:g}" for a in alphas])
+    ax.set_yticks(range(len(k0s)), [f"{k:g}" for k in k0s])
+    ax.set_xlabel("alpha [rad]")
+    ax.set_ylabel("K0")
+    ax.set_title(label, fontsize=9)
+    fig.colorbar(im, ax=ax, shrink=0.8)
+  ax = axes[-1]
+  for (_, g, label, _), col in zip(panels[1:], ("tab:red", "tab:purple")):
+    ok = np.isfinite(rad) & np.isfinite(g)
+    ax.scatter(rad[ok], g[ok], color=col, label=label.replace("mean tolerated ", ""))
+  ax.set_xlabel("spectral radius")
+  ax.set_ylabel("mean tolerated push [N]")
+  ax.set_title("smaller multiplier, larger push?", fontsize=9)
+  ax.legend(fontsize=7)
+  save(fig, path)

@@ -1,0 +1,120 @@
+"""Return maps of discrete-time systems: the first event, fixed points, Jacobians and multipliers.
+
+Generic over the system: a `step(carry) -> carry` advancing it one tick, an `event(old, new) -> bool`
+marking the section, and a flat state x (D,) that `set_state(template, x)` writes into a carry and
+`get_state(carry)` reads back. The biped's instance is `mjxwalk.stability`; the tests check these
+functions on systems whose multipliers are known in closed form.
+
+Phases wrap: `periodic` (D,) bool marks the components compared modulo 2 pi.
+"""
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from mjxwalk.constants import TWO_PI
+
+
+def first_event(step, event, carry, max_ticks: int):
+  """Steps carry until event(old, new) first holds. Returns (carry just after the event, ticks
+  taken, found). Vmappable (a batch runs until its last member's event) and forward-differentiable."""
+
+  def cond(c):
+    k, found, _ = c
+    return (~found) & (k < max_ticks)
+
+  def body(c):
+    k, _, cur = c
+    new = step(cur)
+    return k + 1, event(cur, new), new
+
+  k, found, out = jax.lax.while_loop(cond, body, (jnp.int32(0), jnp.bool_(False), carry))
+  return out, k, found
+
+
+def wrap(dx, periodic):
+  """dx with its periodic components wrapped into [-pi, pi)."""
+  return jnp.where(periodic, jnp.mod(dx + jnp.pi, TWO_PI) - jnp.pi, dx)
+
+
+def return_map(step, event, get_state, set_state, template, max_ticks: int):
+  """P(x) -> (x', ticks, found): the state at the next event, starting from state x at the section."""
+
+  def P(x):
+    out, k, found = first_event(step, event, set_state(template, x), max_ticks)
+    return get_state(out), k, found
+
+  return P
+
+
+def fd_jacobian(P, x, h, periodic):
+  """Central differences of P at x, every column at once (vmapped): step h (D,) per component.
+
+  Returns (J (D, D), found (2D,) whether every perturbed run reached the section)."""
+  d = x.shape[0]
+  e = jnp.diag(h)
+  xs = jnp.concatenate([x + e, x - e])
+  ys, _, found = jax.vmap(P)(xs)
+  J = wrap(ys[:d] - ys[d:], periodic) / (2.0 * h[:, None])  # row i: the change from x_i
+  return J.T, found
+
+
+def multipliers(J):
+  """Eigenvalues of J, largest modulus first (numpy, complex)."""
+  ev = np.linalg.eigvals(np.asarray(J, np.float64))
+  return ev[np.argsort(-np.abs(ev), kind="stable")]
+
+
+def iterate(P, x, n: int, periodic):
+  """x, P(x), ..., P^n(x) (n + 1, D) with the phases kept continuous; and every step's found."""
+  xs, oks = [x], []
+  for _ in range(n):
+    y, _, ok = P(xs[-1])
+    xs.append(xs[-1] + wrap(y - xs[-1], periodic))
+    oks.append(bool(ok))
+  return jnp.stack(xs), np.array(oks, bool)
+
+
+def decay_per_stride(dev, floor, skip: int = 1):
+  """The geometric decay rate of a transient: exp of the least-squares slope of log dev[k] over
+  the iterates k >= skip whose deviation is above `floor` (a number or one per iterate: the
+  noise the transient sinks into). NaN if fewer
+  than three such iterates. Returns (rate, indices used)."""
+  dev = np.asarray(dev, float)
+  k = np.arange(dev.size)
+  use = (k >= skip) & (dev > floor)
+  # Only the leading run above the floor: once the transient reaches the jitter it stays there.
+  first_below = np.flatnonzero((k >= skip) & ~use)
+  if first_below.size:
+    use &= k < first_below[0]
+  if use.sum() < 3:
+    return float("nan"), k[use]
+  slope = np.polyfit(k[use], np.log(dev[use]), 1)[0]
+  return float(np.exp(slope)), k[use]
+
+
+def random_differences(P, x, scale, sigma: float, n_pairs: int, key, periodic):
+  """Central differences along n_pairs random directions: for each u (standard normal per
+  component), d = sigma * scale * u and the half-difference (P(x + d) - P(x - d)) / 2, both in
+  units of scale. Unlike coordinate differences, a least-squares fit over many of them
+  (fit_jacobian) averages over where each run's events fall between ticks: a sampled system's map
+  jumps wherever an event moves by a tick. Returns (A (n, D), B (n, D), found (n,) both runs
+  reached the section)."""
+  u = jax.random.normal(key, (n_pairs, x.shape[0]))
+  dx = sigma * u * scale
+  ys, _, found = jax.vmap(P)(jnp.concatenate([x + dx, x - dx]))
+  dy = wrap(ys[:n_pairs] - ys[n_pairs:], periodic) / 2.0
+  return (
+    np.asarray(dx / scale, np.float64),
+    np.asarray(dy / scale, np.float64),
+    np.asarray(found[:n_pairs] & found[n_pairs:]),
+  )
+
+
+def fit_jacobian(A, B, scale):
+  """The least-squares J with B = A J^T (scaled units), back in the state's units; and the fit's RMS
+  residual in units of scale."""
+  Js, *_ = np.linalg.lstsq(A, B, rcond=None)
+  res = float(np.sqrt(np.mean((A @ Js - B) ** 2)))
+  s = np.asarray(scale, np.float64)
+  return (Js.T * s[:, None]) / s[None, :], res

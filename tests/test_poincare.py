@@ -1,0 +1,79 @@
+"""The return-map tools against systems whose multipliers are known in closed form."""
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from mjxwalk import poincare
+
+DT, OMEGA, LAM = 0.001, 2 * np.pi, 3.0
+N = 1000  # ticks per revolution: OMEGA * DT * N = 2 pi
+
+
+def hopf_step(s):
+  """A Hopf oscillator (r' = r (1 - r^2), exact Euler ticks in r) with a decaying coordinate
+  z' = -LAM z and a phase that advances by OMEGA DT a tick (a revolution in N ticks): per
+  revolution r's multiplier is (1 - 2 DT)^N, z's (1 - LAM DT)^N."""
+  k, r, z = s  # the phase OMEGA DT k, counted in ticks
+  return k + 1, r + DT * r * (1 - r**2), z * (1 - LAM * DT)
+
+
+def crossing(old, new):
+  return new[0] % N == 0
+
+
+def get(s):
+  return jnp.stack([s[1], s[2]])
+
+
+def put(s, x):
+  return (jnp.int32(0), x[0], x[1])
+
+
+def test_multipliers_of_a_known_oscillator():
+  with jax.enable_x64(True):  # float32's rounding over N ticks would be 0.5 % of the multiplier
+    _check_known_multipliers()
+
+
+def _check_known_multipliers():
+  P = poincare.return_map(hopf_step, crossing, get, put, (jnp.int32(0), jnp.asarray(1.0), jnp.asarray(0.0)), 5 * N)
+  x_star = jnp.array([1.0, 0.0])
+  y, ticks, found = P(x_star)
+  assert bool(found) and int(ticks) == N
+  np.testing.assert_allclose(np.asarray(y), [1.0, 0.0], atol=1e-6)
+  J, ok = poincare.fd_jacobian(P, x_star, jnp.array([1e-3, 1e-3]), np.array([False, False]))
+  assert bool(ok.all())
+  ev = poincare.multipliers(J)
+  known = sorted([(1 - 2 * DT) ** N, (1 - LAM * DT) ** N], reverse=True)
+  np.testing.assert_allclose(np.abs(ev), known, rtol=1e-5)
+
+
+def test_fd_jacobian_batch_equals_a_loop():
+  """The vmapped central differences give what one perturbation at a time gives."""
+  A = jnp.array([[0.5, 0.2, 0.0], [-0.1, 0.3, 0.4], [0.0, 0.0, -0.7]])
+
+  def P(x):
+    return A @ x + 0.1 * jnp.sin(x), jnp.int32(1), jnp.bool_(True)
+
+  x, h = jnp.array([0.1, -0.2, 0.3]), jnp.array([1e-2, 2e-2, 5e-3])
+  J, _ = poincare.fd_jacobian(P, x, h, np.zeros(3, bool))
+  for i in range(3):
+    e = jnp.zeros(3).at[i].set(h[i])
+    col = (P(x + e)[0] - P(x - e)[0]) / (2 * h[i])
+    np.testing.assert_allclose(np.asarray(J[:, i]), np.asarray(col), rtol=1e-5, atol=1e-6)
+  np.testing.assert_allclose(np.asarray(J), np.asarray(jax.jacfwd(lambda x: P(x)[0])(x)), atol=2e-4)
+
+
+def test_wrap_keeps_phases_continuous():
+  d = poincare.wrap(jnp.array([2 * np.pi - 0.1, 2 * np.pi - 0.1]), np.array([True, False]))
+  np.testing.assert_allclose(np.asarray(d), [-0.1, 2 * np.pi - 0.1], atol=1e-6)
+
+
+@pytest.mark.parametrize("rate", [0.3, 0.8])
+def test_decay_per_stride_recovers_a_geometric_rate(rate):
+  rng = np.random.default_rng(0)
+  dev = 5.0 * rate ** np.arange(30) * (1 + 0.01 * rng.standard_normal(30)) + 1e-4
+  got, used = poincare.decay_per_stride(dev, floor=1e-2)
+  assert abs(got - rate) < 0.01 * rate and used.size >= 3
+  assert np.isnan(poincare.decay_per_stride(np.full(10, 1e-3), floor=1e-2)[0])

@@ -79,7 +79,7 @@ def decay_per_stride(dev, floor, skip: int = 1):
   """The geometric decay rate of a transient: exp of the least-squares slope of log dev[k] over
   the iterates k >= skip whose deviation is above `floor` (a number or one per iterate: the
   noise the transient sinks into). NaN if fewer
-  than three such iterates. Returns (rate, indices used)."""
+  than two such iterates. Returns (rate, indices used)."""
   dev = np.asarray(dev, float)
   k = np.arange(dev.size)
   use = (k >= skip) & (dev > floor)
@@ -87,28 +87,29 @@ def decay_per_stride(dev, floor, skip: int = 1):
   first_below = np.flatnonzero((k >= skip) & ~use)
   if first_below.size:
     use &= k < first_below[0]
-  if use.sum() < 3:
+  if use.sum() < 2:
     return float("nan"), k[use]
   slope = np.polyfit(k[use], np.log(dev[use]), 1)[0]
   return float(np.exp(slope)), k[use]
 
 
-def random_differences(P, x, scale, sigma: float, n_pairs: int, key, periodic):
+def random_differences(P, x, scale, sigma: float, n_pairs: int, key, periodic, ticks=None, tick_tol: float = 0.2):
   """Central differences along n_pairs random directions: for each u (standard normal per
   component), d = sigma * scale * u and the half-difference (P(x + d) - P(x - d)) / 2, both in
   units of scale. Unlike coordinate differences, a least-squares fit over many of them
   (fit_jacobian) averages over where each run's events fall between ticks: a sampled system's map
-  jumps wherever an event moves by a tick. Returns (A (n, D), B (n, D), found (n,) both runs
-  reached the section)."""
+  jumps wherever an event moves by a tick. Returns (A (n, D), B (n, D), ok (n,)): ok where both
+  runs reached the section and, given the unperturbed return's `ticks`, both returned within
+  tick_tol of it (a return a whole event late, a skipped or an extra one, is another branch of the
+  map, not its linear part)."""
   u = jax.random.normal(key, (n_pairs, x.shape[0]))
   dx = sigma * u * scale
-  ys, _, found = jax.vmap(P)(jnp.concatenate([x + dx, x - dx]))
+  ys, k, found = jax.vmap(P)(jnp.concatenate([x + dx, x - dx]))
   dy = wrap(ys[:n_pairs] - ys[n_pairs:], periodic) / 2.0
-  return (
-    np.asarray(dx / scale, np.float64),
-    np.asarray(dy / scale, np.float64),
-    np.asarray(found[:n_pairs] & found[n_pairs:]),
-  )
+  ok = np.array(found)
+  if ticks is not None:
+    ok = ok & (np.abs(np.asarray(k) - ticks) <= tick_tol * ticks)
+  return np.asarray(dx / scale, np.float64), np.asarray(dy / scale, np.float64), ok[:n_pairs] & ok[n_pairs:]
 
 
 def fit_jacobian(A, B, scale):

@@ -9,6 +9,7 @@ settled gain K0 / n, whose multiplier is the adaptation's (it tends to 1 as n gr
 """
 
 import dataclasses
+import functools
 
 import jax
 import jax.numpy as jnp
@@ -23,6 +24,7 @@ SIGMAS = (0.1, 0.2, 0.4)  # sizes of the random differences tried, in units of S
 JITTER_STRIDES = 8  # unpushed strides that give the fixed point (their mean) and the jitter about it
 DECAY_PUSHES = ((6.0, 0.25), (-3.0, 0.4))  # (force N, s after the section's heel strike): the measured decay's
 NO_STRIDE_S = 2.0  # s without the next left heel strike: no return (a fall)
+TICK_TOL = 0.2  # a return more than this fraction off the unperturbed stride's ticks is another branch
 
 
 @dataclasses.dataclass(frozen=True)
@@ -102,22 +104,28 @@ def frozen(p: ControllerParams) -> ControllerParams:
   return p.replace(cpg=p.cpg.replace(K0=jnp.zeros_like(p.cpg.K0)))
 
 
+@functools.partial(jax.jit, static_argnames=("ix", "lay", "max_ticks"))
+def _return(mx, ix, lay: Layout, max_ticks: int, p: ControllerParams, template, x, push):
+  """The return map's one evaluation (every array an argument: one program for every gait)."""
+  return poincare.return_map(
+    stepper(mx, ix, p, push),
+    left_strike,
+    lambda c: get_state(lay, c),
+    lambda c, x: set_state(lay, c, x),
+    template,
+    max_ticks,
+  )(x)
+
+
 def section_map(mx, ix, p: ControllerParams, lay: Layout, template, timestep: float):
   """The jitted return map P(x, push) -> (x', ticks, found) of gait p from the section carry
   `template` (push: a rollout.Push, its t_start in the template's clock)."""
-  max_ticks = int(round(NO_STRIDE_S / timestep))
+  return functools.partial(_return, mx, ix, lay, int(round(NO_STRIDE_S / timestep)), p, template)
 
-  def P(x, push):
-    return poincare.return_map(
-      stepper(mx, ix, p, push),
-      left_strike,
-      lambda c: get_state(lay, c),
-      lambda c, x: set_state(lay, c, x),
-      template,
-      max_ticks,
-    )(x)
 
-  return jax.jit(P)
+@functools.partial(jax.jit, static_argnames=("ix", "max_ticks"))
+def _first_strike(mx, ix, p, carry, max_ticks: int):
+  return poincare.first_event(stepper(mx, ix, p), left_strike, carry, max_ticks)
 
 
 def settled_section(m, mx, ix, p: ControllerParams, settle_s: float):
@@ -127,58 +135,83 @@ def settled_section(m, mx, ix, p: ControllerParams, settle_s: float):
   d = rollout.put_data(m, qpos, qvel)
   n = int(round(settle_s / m.opt.timestep))
   sm, cs, d, _ = rollout.rollout(mx, ix, p, cs, d, rollout.no_push(), n_steps=n, max_strikes=8)
-  first = jax.jit(lambda c: poincare.first_event(stepper(mx, ix, p), left_strike, c, int(NO_STRIDE_S / m.opt.timestep)))
-  carry, _, found = first((cs, d))
+  carry, _, found = _first_strike(mx, ix, p, (cs, d), int(NO_STRIDE_S / m.opt.timestep))
   return carry, bool(sm.fell) or not bool(found)
 
 
 def stride_iterates(P, x, push, n: int, periodic):
   """(n + 1, D) section states: x, the state after the stride with `push`, then n - 1 unpushed
-  strides (phases continuous), and (n,) found. Vmappable over x and push."""
+  strides (phases continuous); (n,) found; (n,) ticks of each stride. Vmappable over x and push."""
 
   def one(carry, k):
     x = carry
-    y, _, found = P(x, push.replace(force=jnp.where(k == 0, push.force, 0.0)))
+    y, ticks, found = P(x, push.replace(force=jnp.where(k == 0, push.force, 0.0)))
     y = x + poincare.wrap(y - x, periodic)
-    return y, (y, found)
+    return y, (y, found, ticks)
 
-  _, (ys, found) = jax.lax.scan(one, x, jnp.arange(n))
-  return jnp.concatenate([x[None], ys]), found
+  _, (ys, found, ticks) = jax.lax.scan(one, x, jnp.arange(n))
+  return jnp.concatenate([x[None], ys]), found, ticks
 
 
-def measured_decay(P, lay: Layout, x, push: rollout.Push, strides: int, repeats: int, key, spread: float = 0.05):
-  """The per-stride decay of one push's transient, measured directly and averaged over `repeats`
-  starts a little apart (x plus spread * SCALE noise): each pushed run is compared with the
-  unpushed run from its own start, the (D,) deviations (in SCALE units) are averaged over the
-  starts, and the geometric rate of the mean's norm is fitted while it stays above three standard
-  errors (the gait's own jitter, which the average shrinks by sqrt(repeats)). Returns (rate,
-  mean deviation norm (strides + 1,), its floor (strides + 1,))."""
+def _transients(P, starts, push: rollout.Push, strides: int):
+  """stride_iterates from each start with each push (both batched alike; P: a section_map)."""
+  mx, ix, lay, max_ticks, p, template = P.args
+  return _transients_jit(mx, ix, lay, max_ticks, p, template, starts, push, strides)
+
+
+@functools.partial(jax.jit, static_argnames=("ix", "lay", "max_ticks", "strides"))
+def _transients_jit(mx, ix, lay, max_ticks, p, template, starts, push, strides):
+  P = lambda x, pu: _return(mx, ix, lay, max_ticks, p, template, x, pu)
+  return jax.vmap(lambda x0, pu: stride_iterates(P, x0, pu, strides, lay.periodic))(starts, push)
+
+
+def measured_decay(P, lay: Layout, x, pushes, strides: int, repeats: int, key, ticks: float, spread: float = 0.05):
+  """The per-stride decay of each push's transient (pushes: a list of rollout.Push), measured
+  directly and averaged over `repeats` starts a little apart (x plus spread * SCALE noise): each
+  pushed run is compared with the unpushed run from its own start, the (D,) deviations (in SCALE
+  units) are averaged over the starts, and the geometric rate of the mean's norm is fitted while
+  it stays above three standard errors (the gait's own jitter, which the average shrinks by
+  sqrt(repeats)). A run with a stride more than TICK_TOL off the unperturbed one's `ticks` (a
+  skipped or an extra heel strike: another branch of the map) is left out, with its pair. Every
+  run goes in one batch. Returns a list, per push, of (rate, mean deviation norm (strides + 1,),
+  its floor (strides + 1,), runs used)."""
   scale = jnp.asarray(lay.scale)
   starts = x + spread * scale * jax.random.normal(key, (repeats, x.shape[0]))
-  run = jax.jit(jax.vmap(lambda x0, f: stride_iterates(P, x0, push.replace(force=f), strides, lay.periodic)))
-  pushed, ok_p = run(starts, jnp.full(repeats, push.force))
-  plain, ok_u = run(starts, jnp.zeros(repeats))
-  ok = np.asarray(ok_p.all(axis=1) & ok_u.all(axis=1))
-  dev = np.asarray(poincare.wrap(pushed - plain, lay.periodic) / scale)[ok]  # (R, K + 1, D)
-  if dev.shape[0] < 2:
-    return float("nan"), np.full(strides + 1, np.nan), np.full(strides + 1, np.nan)
-  mean = np.linalg.norm(dev.mean(axis=0), axis=-1)
-  floor = 3.0 * np.sqrt(np.sum(dev.var(axis=0, ddof=1), axis=-1) / dev.shape[0])
-  rate, _ = poincare.decay_per_stride(mean, floor, skip=1)
-  return rate, mean, floor
+  k = len(pushes)
+  batch = jax.tree.map(lambda *a: jnp.repeat(jnp.stack(a), repeats, 0), *pushes, pushes[0].replace(force=jnp.zeros(())))
+  xs, found, n_ticks = _transients(P, jnp.tile(starts, (k + 1, 1)), batch, strides)
+  xs = np.asarray(xs).reshape((k + 1, repeats) + xs.shape[1:])
+  regular = np.abs(np.asarray(n_ticks) - ticks) <= TICK_TOL * ticks
+  ok = (np.asarray(found) & regular).all(axis=1).reshape(k + 1, repeats)
+  out = []
+  for i in range(k):
+    use = ok[i] & ok[k]
+    dev = np.asarray(poincare.wrap(xs[i] - xs[k], lay.periodic) / scale)[use]  # (R, K + 1, D)
+    if dev.shape[0] < 2:
+      out.append((float("nan"), np.full(strides + 1, np.nan), np.full(strides + 1, np.nan), int(use.sum())))
+      continue
+    mean = np.linalg.norm(dev.mean(axis=0), axis=-1)
+    floor = 3.0 * np.sqrt(np.sum(dev.var(axis=0, ddof=1), axis=-1) / dev.shape[0])
+    out.append((poincare.decay_per_stride(mean, floor, skip=1)[0], mean, floor, int(use.sum())))
+  return out
 
 
 def strobe_jacobian(mx, ix, p: ControllerParams, lay: Layout, template, x, ticks: int):
   """jax.jacfwd of the map that steps `ticks` control ticks from state x (no event): the derivative
   through MJX with every event held at its tick. Its multipliers are the return map's where that
   map is smooth, plus one near 1 (the orbit's own direction)."""
+  return _strobe_jacobian(mx, ix, p, lay, template, x, ticks)
+
+
+@functools.partial(jax.jit, static_argnames=("ix", "lay", "ticks"))
+def _strobe_jacobian(mx, ix, p, lay, template, x, ticks):
   step = stepper(mx, ix, p)
 
   def strobe(x):
     carry = jax.lax.fori_loop(0, ticks, lambda _, c: step(c), set_state(lay, template, x))
     return get_state(lay, carry)
 
-  return jax.jit(jax.jacfwd(strobe))(x)
+  return jax.jacfwd(strobe)(x)
 
 
 def spectrum(J):
@@ -201,12 +234,12 @@ def bootstrap_radius(A, B, draws: int, seed: int):
   return float(radii.std()), float(np.percentile(radii, 5)), float(np.percentile(radii, 95))
 
 
-def _fits(Pn, lay: Layout, x, sigmas, pairs: int, seed: int):
+def _fits(Pn, lay: Layout, x, sigmas, pairs: int, seed: int, ticks: float):
   """The least-squares Jacobian at each difference size: a list of dicts, J included."""
   out = []
   for i, sigma in enumerate(sigmas):
     A, B, found = poincare.random_differences(
-      Pn, x, lay.scale, sigma, pairs, jax.random.PRNGKey(seed + i), lay.periodic
+      Pn, x, lay.scale, sigma, pairs, jax.random.PRNGKey(seed + i), lay.periodic, ticks, TICK_TOL
     )
     J, res = poincare.fit_jacobian(A[found], B[found], lay.scale)
     mult, rad = spectrum(J)
@@ -262,23 +295,23 @@ def analyse(
   lay = layout(m, ix, with_frequency=adaptation == "live")
   p_map = frozen(p) if adaptation == "frozen" else p
   P = section_map(mx, ix, p_map, lay, carry, m.opt.timestep)
-  Pn = jax.jit(lambda x: P(x, rollout.no_push()))
+  Pn = lambda x: P(x, rollout.no_push())
   xs, _ = poincare.iterate(Pn, get_state(lay, carry), JITTER_STRIDES, lay.periodic)
   x_star = xs[1:].mean(axis=0)
   jitter = float(np.sqrt(np.mean(np.sum(((np.asarray(xs[1:]) - np.asarray(x_star)) / lay.scale) ** 2, axis=1))))
   ticks = np.asarray(jax.vmap(Pn)(xs[1:])[1])
-  fits = _fits(Pn, lay, x_star, sigmas, pairs, seed)
+  fits = _fits(Pn, lay, x_star, sigmas, pairs, seed, float(ticks.mean()))
   head = fits[len(fits) // 2]
   t0 = float(carry[1].time)
-  decays = []
-  for k, (force, offset) in enumerate(decay_pushes):
-    push = rollout.Push(
-      force=jnp.asarray(force, float), t_start=jnp.asarray(t0 + offset, float), duration=jnp.asarray(duration_s, float)
-    )
-    rate, mean, floor = measured_decay(P, lay, x_star, push, strides, repeats, jax.random.PRNGKey(seed + 100 + k))
-    decays.append(
-      dict(force_N=float(force), offset_s=float(offset), rate=rate, deviation=mean.tolist(), floor=floor.tolist())
-    )
+  f = lambda v: jnp.asarray(v, jnp.float32)
+  pushes = [rollout.Push(force=f(force), t_start=f(t0 + off), duration=f(duration_s)) for force, off in decay_pushes]
+  measured = measured_decay(
+    P, lay, x_star, pushes, strides, repeats, jax.random.PRNGKey(seed + 100), float(ticks.mean())
+  )
+  decays = [
+    dict(force_N=float(f_), offset_s=float(o_), rate=rate, deviation=mean.tolist(), floor=floor.tolist(), runs=n)
+    for (f_, o_), (rate, mean, floor, n) in zip(decay_pushes, measured)
+  ]
   rates = [d["rate"] for d in decays if np.isfinite(d["rate"])]
   out.update(
     steady=True,

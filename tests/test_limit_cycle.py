@@ -100,3 +100,31 @@ def test_usage_errors_exit_2(argv, capsys):
     main(argv)
   assert e.value.code == 2
   assert "error" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_biped_return_map_batch_equals_loop_and_reset_contracts():
+  """The biped's return map vmapped gives what it gives one start at a time, and with reset its
+  multipliers lie inside the unit circle and match the measured decay of push transients."""
+  import jax
+
+  from mjxwalk import rollout
+
+  m = biped.load_model()
+  ix = biped.Index.of(m)
+  mx = rollout.put_model(m)
+  p = gait.default_params()
+  carry, fell = stability.settled_section(m, mx, ix, p, 12.0)
+  assert not fell
+  lay = stability.layout(m, ix)
+  P = stability.section_map(mx, ix, stability.frozen(p), lay, carry, m.opt.timestep)
+  x = stability.get_state(lay, carry)
+  xs = np.stack([np.asarray(x), np.asarray(x) + 0.2 * lay.scale])
+  batch = jax.vmap(lambda y: P(y, rollout.no_push()))(xs)
+  for k in range(2):
+    one = P(xs[k], rollout.no_push())
+    np.testing.assert_allclose(np.asarray(batch[0][k]), np.asarray(one[0]), rtol=1e-4, atol=1e-5)
+    assert int(batch[1][k]) == int(one[1])
+  r = stability.analyse(reset=True, settle_s=12.0, pairs=192, repeats=16, strides=10, sigmas=(0.2,), jacfwd=False)
+  assert r["spectral_radius"] < 1.0
+  assert abs(r["spectral_radius"] - r["measured_decay_per_stride"]) < 0.25

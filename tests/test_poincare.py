@@ -77,3 +77,20 @@ def test_decay_per_stride_recovers_a_geometric_rate(rate):
   got, used = poincare.decay_per_stride(dev, floor=1e-2)
   assert abs(got - rate) < 0.01 * rate and used.size >= 3
   assert np.isnan(poincare.decay_per_stride(np.full(10, 1e-3), floor=1e-2)[0])
+
+
+def test_random_differences_fit_the_known_multipliers():
+  """Least squares over random central differences recovers the oscillator's multipliers; a
+  return off the nominal tick count is left out of the fit."""
+  with jax.enable_x64(True):
+    P = poincare.return_map(hopf_step, crossing, get, put, (jnp.int32(0), jnp.asarray(1.0), jnp.asarray(0.0)), 5 * N)
+    x_star = jnp.array([1.0, 0.0])
+    scale = np.array([0.01, 0.01])
+    A, B, ok = poincare.random_differences(P, x_star, scale, 0.1, 24, jax.random.PRNGKey(0), np.zeros(2, bool), N)
+    assert ok.all() and A.shape == (24, 2)
+    J, res = poincare.fit_jacobian(A[ok], B[ok], scale)
+    known = sorted([(1 - 2 * DT) ** N, (1 - LAM * DT) ** N], reverse=True)
+    np.testing.assert_allclose(np.abs(poincare.multipliers(J)), known, rtol=1e-4)
+    assert res < 1e-4
+    _, _, off = poincare.random_differences(P, x_star, scale, 0.1, 4, jax.random.PRNGKey(0), np.zeros(2, bool), 2 * N)
+    assert not off.any()

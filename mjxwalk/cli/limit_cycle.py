@@ -38,8 +38,59 @@ def _write(out, name, doc):
   print(f"wrote {path}")
 
 
+# What `draw` redraws: the kind, the results file it reads and the figures it writes.
+FIGURES = {
+  "stability": ("stability.json", ("multipliers",)),
+  "prc": ("prc.json", ("prc", "gsn")),
+  "basins": ("basins.json", ("basins",)),
+  "design": ("design.json", ("design",)),
+  "map": ("stability_map.json", ("stability_map",)),
+}
+
+
+def draw(folder, kinds) -> int:
+  """Draws the figures of each kind in `kinds` (FIGURES) from its results file in folder; a kind
+  whose file is missing is skipped when several are asked for, an error (2) when one is."""
+  import json
+
+  from mjxwalk.plots import stability as figs
+
+  drawn = 0
+  for kind in kinds:
+    name, outs = FIGURES[kind]
+    path = os.path.join(folder, name)
+    if not os.path.exists(path):
+      if len(kinds) == 1:
+        print(f"mjxwalk figure: error: {folder} has no {name}", file=os.sys.stderr)
+        return 2
+      continue
+    with open(path, encoding="utf-8") as f:
+      doc = json.load(f)
+    res = {c: doc[c] for c in CONDITIONS["both"] if c in doc}
+    png = lambda n: os.path.join(folder, f"{n}.png")
+    if kind == "stability":
+      figs.multipliers_figure(res, png("multipliers"))
+    elif kind == "prc":
+      figs.prc_figure(res, png("prc"))
+      figs.gsn_figure(res, png("gsn"))
+    elif kind == "basins":
+      figs.basins_figure(res, png("basins"))
+    elif kind == "design":
+      figs.design_figure(read_rows(os.path.join(folder, "candidates.csv")), doc, png("design"))
+    else:
+      figs.radius_map_figure(doc["rows"], png("stability_map"))
+    print("wrote " + ", ".join(png(n) for n in outs) + " (+ .pdf)")
+    drawn += 1
+  if not drawn:
+    print(
+      f"mjxwalk figure: error: {folder} has none of " + ", ".join(v[0] for v in FIGURES.values()), file=os.sys.stderr
+    )
+    return 2
+  return 0
+
+
 def cmd_stability(a):
-  from mjxwalk import plots, stability
+  from mjxwalk import stability
 
   t0 = time.time()
   res = {}
@@ -64,13 +115,11 @@ def cmd_stability(a):
       f"{r['measured_decay_per_stride']:.3f} per stride, jacfwd {jf:.3f}; stride {r['stride_s']:.3f} s"
     )
   _write(a.out, "stability.json", dict(res, **_header(t0)))
-  plots.stability.multipliers_figure(res, os.path.join(a.out, "multipliers.png"))
-  print(f"wrote {os.path.join(a.out, 'multipliers.png')} (+ .pdf)")
-  return 0
+  return draw(a.out, ("stability",))
 
 
 def cmd_prc(a):
-  from mjxwalk import phase_response, plots
+  from mjxwalk import phase_response
 
   t0 = time.time()
   phases = tuple(np.arange(a.phases) * (2 * np.pi / a.phases))
@@ -93,14 +142,11 @@ def cmd_prc(a):
         f"median GSN {np.nanmedian(r['gsn']):.2f} / (N s)"
       )
   _write(a.out, "prc.json", dict(res, **_header(t0)))
-  plots.stability.prc_figure(res, os.path.join(a.out, "prc.png"))
-  plots.stability.gsn_figure(res, os.path.join(a.out, "gsn.png"))
-  print(f"wrote {a.out}/prc.png, gsn.png (+ .pdf)")
-  return 0
+  return draw(a.out, ("prc",))
 
 
 def cmd_basins(a):
-  from mjxwalk import phase_response, plots
+  from mjxwalk import phase_response
 
   t0 = time.time()
   res = {}
@@ -119,9 +165,7 @@ def cmd_basins(a):
     if r["steady"]:
       print(f"{cond}: {np.mean(r['survived']):.0%} of {a.n}x{a.n} starts walk on for {a.seconds:g} s")
   _write(a.out, "basins.json", dict(res, **_header(t0)))
-  plots.stability.basins_figure(res, os.path.join(a.out, "basins.png"))
-  print(f"wrote {os.path.join(a.out, 'basins.png')} (+ .pdf)")
-  return 0
+  return draw(a.out, ("basins",))
 
 
 def _rows_csv(path, rows):
@@ -157,7 +201,7 @@ def read_rows(path):
 def cmd_design_reset(a):
   from tqdm import tqdm
 
-  from mjxwalk import plots, reset_design
+  from mjxwalk import reset_design
 
   t0 = time.time()
   os.makedirs(a.out, exist_ok=True)
@@ -207,14 +251,13 @@ def cmd_design_reset(a):
     },
   )
   _write(a.out, "design.json", dict(doc, **_header(t0)))
-  plots.stability.design_figure(rows, doc, proto, reset_design.held_out(proto), os.path.join(a.out, "design.png"))
+  draw(a.out, ("design",))
   for n in names:
     s, c = doc["searched"][n], doc["held_out"][n]
     print(
       f"{n}: searched {s['mean_forward']:+.2f} / -{s['mean_backward']:.2f} N, "
       f"held out {c['mean_forward']:+.2f} / -{c['mean_backward']:.2f} N"
     )
-  print(f"wrote {table}, {a.out}/design.png (+ .pdf)")
   return 0
 
 
@@ -231,7 +274,7 @@ def spearman(x, y):
 def cmd_stability_map(a):
   import csv
 
-  from mjxwalk import files, plots, stability
+  from mjxwalk import files, stability
 
   t0 = time.time()
   study = []
@@ -263,7 +306,7 @@ def cmd_stability_map(a):
     "\n".join([",".join(keys)] + [",".join(str(r[k]) for k in keys) for r in rows]) + "\n",
   )
   _write(a.out, "stability_map.json", dict(rows=rows, spearman_radius_vs_tolerance=corr, study=a.study, **_header(t0)))
-  plots.stability.radius_map_figure(rows, study, os.path.join(a.out, "stability_map.png"))
+  draw(a.out, ("map",))
   print(
     "Spearman rank correlation, radius vs tolerance: "
     f"forward {corr['mean_forward_N']:+.2f}, backward {corr['mean_backward_N']:+.2f}"

@@ -154,6 +154,10 @@ def cmd_figure(a):
   if not os.path.isdir(a.dir):
     print(f"mjxwalk figure: error: {a.dir} is not a results folder", file=sys.stderr)
     return 2
+  if a.kind == "limit-cycle":
+    from mjxwalk.cli import limit_cycle
+
+    return limit_cycle.draw(a.dir, tuple(limit_cycle.FIGURES))
   if a.kind == "study":
     from mjxwalk import study
 

@@ -32,8 +32,10 @@ def multipliers_figure(results: dict, path: str):
       )
     rho = r["spectral_radius"]
     k = np.arange(len(r["decay_pushes"][0]["deviation"]))
-    bx.semilogy(k[1:], 5.0 * rho ** (k[1:] - 1), color=st["color"], ls="--", lw=1.5, label=f"rho^k, rho = {rho:.2f}")
-    bx.axhline(3 * r["jitter"], color=st["color"], ls=":", lw=1)
+    d1 = np.nanmean([pu["deviation"][1] for pu in r["decay_pushes"]])
+    bx.semilogy(k[1:], d1 * rho ** (k[1:] - 1), color=st["color"], ls="--", lw=1.5, label=f"rho^k, rho = {rho:.2f}")
+    floor = np.nanmean([pu["floor"] for pu in r["decay_pushes"]], axis=0)
+    bx.semilogy(k[1:], floor[1:], color=st["color"], ls=":", lw=1)
   ax.set_aspect("equal")
   ax.set_xlim(-1.1, 1.1)
   ax.set_ylim(-1.1, 1.1)
@@ -43,7 +45,7 @@ def multipliers_figure(results: dict, path: str):
   ax.legend(fontsize=7, loc="lower left")
   bx.set_xlabel("stride after the push")
   bx.set_ylabel("deviation from the unpushed run [band units]")
-  bx.set_title("push transients (dotted: 3x the gait's own jitter)")
+  bx.set_title("mean push transients (dotted: their noise floor)")
   bx.legend(fontsize=7)
   save(fig, path)
 
@@ -57,11 +59,12 @@ def prc_figure(results: dict, path: str):
   for ax, cond in zip(axes[0], conds):
     r = results[cond]
     ph, fs = np.asarray(r["phases"]), np.asarray(r["forces"])
+    shift, fell_all = np.asarray(r["shift_rad"], float), np.asarray(r["fell"], bool)
     top = np.abs(fs).max()
     for j, f in enumerate(fs):
       col = cmap(0.5 + 0.5 * f / top)
-      ax.plot(ph, r["shift_rad"][:, j], color=col, ls="-" if f > 0 else "--", marker=".", label=f"{f:+g} N")
-      fell = r["fell"][:, j] & np.asarray(r["visited"])
+      ax.plot(ph, shift[:, j], color=col, ls="-" if f > 0 else "--", marker=".", label=f"{f:+g} N")
+      fell = fell_all[:, j] & np.asarray(r["visited"], bool)
       ax.plot(ph[fell], np.zeros(fell.sum()), "x", color=col, ms=6)
     ax.axhline(0, color="0.5", lw=0.6)
     ax.set_title(COND_STYLE[cond]["label"])
@@ -102,13 +105,14 @@ def basins_figure(results: dict, path: str):
     surv = np.asarray(r["survived"], float)
     ax.pcolormesh(vb, va, surv, cmap="Greens", vmin=-0.2, vmax=1.2, shading="nearest")
     ax.plot(0, 0, "k+", ms=10)
-    ax.set_xlabel(f"change of {r['axes'][1]} at a left heel strike [{r['units'][1]}]")
-    ax.set_ylabel(f"change of {r['axes'][0]} [{r['units'][0]}]")
+    units = r.get("units", ("", ""))
+    ax.set_xlabel(f"change of {r['axes'][1]} at a left heel strike [{units[1]}]")
+    ax.set_ylabel(f"change of {r['axes'][0]} [{units[0]}]")
     ax.set_title(f"{COND_STYLE[cond]['label']}: {surv.mean():.0%} walk on for {r['seconds']:g} s")
   save(fig, path)
 
 
-def design_figure(rows, doc, proto, check, path: str):
+def design_figure(rows, doc, path: str):
   """The resetting-curve search: (a) every candidate's score by generation and the best so far;
   (b) the found curve g(e) beside the paper's reset (g = 0) and no reset (g = e); (c) Fig. 3 of the
   three, tolerance against push phase, on the searched phases (filled) and the held-out ones (open)."""
@@ -141,11 +145,16 @@ def design_figure(rows, doc, proto, check, path: str):
     no_reset=COND_STYLE["no_reset"],
   )
   for name, st in styles.items():
-    for key, phases, fill in (("searched", proto.phases, True), ("held_out", check.phases, False)):
+    for key, phases, fill in (
+      ("searched", doc["protocol"]["phases"], True),
+      ("held_out", doc["held_out_protocol"]["phases"], False),
+    ):
       r = doc[key][name]
       kw = dict(color=st["color"], marker=st["marker"], ls="none", mfc=st["color"] if fill else "none", ms=5)
-      cx.plot(phases, r["forward"], **kw, label=f"{st['label']} ({'searched' if fill else 'held out'})")
-      cx.plot(phases, -np.asarray(r["backward"]), **kw)
+      cx.plot(
+        phases, np.asarray(r["forward"], float), **kw, label=f"{st['label']} ({'searched' if fill else 'held out'})"
+      )
+      cx.plot(phases, -np.asarray(r["backward"], float), **kw)
   cx.axhline(0, color="0.5", lw=0.6)
   cx.set_xlabel("push phase phi_ref [rad]")
   cx.set_ylabel("tolerated push [N] (0.1 s; forward > 0)")
@@ -153,9 +162,9 @@ def design_figure(rows, doc, proto, check, path: str):
   save(fig, path)
 
 
-def radius_map_figure(rows, study_rows, path: str):
-  """The spectral radius over K0 x alpha beside the study's mean tolerated pushes (study_rows: the
-  same grid's rows of a study.csv, reset on), and radius against tolerance."""
+def radius_map_figure(rows, path: str):
+  """The spectral radius over K0 x alpha beside the study's mean tolerated pushes (each row's
+  mean_forward_N and mean_backward_N), and radius against tolerance."""
   k0s = sorted({r["K0"] for r in rows})
   alphas = sorted({r["alpha"] for r in rows})
   grid = lambda rs, key: np.array(
@@ -173,7 +182,7 @@ def radius_map_figure(rows, study_rows, path: str):
     ("mean_forward_N", "mean tolerated forward [N]"),
     ("mean_backward_N", "mean tolerated backward [N]"),
   ):
-    panels.append((key, np.abs(grid(study_rows, key)), label, "plasma"))
+    panels.append((key, np.abs(grid(rows, key)), label, "plasma"))
   fig, axes = plt.subplots(1, len(panels) + 1, figsize=(4.2 * (len(panels) + 1), 3.8))
   for ax, (_, g, label, cmap) in zip(axes, panels):
     im = ax.imshow(g, origin="lower", aspect="auto", cmap=cmap)

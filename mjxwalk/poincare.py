@@ -93,7 +93,9 @@ def decay_per_stride(dev, floor, skip: int = 1):
   return float(np.exp(slope)), k[use]
 
 
-def random_differences(P, x, scale, sigma: float, n_pairs: int, key, periodic, ticks=None, tick_tol: float = 0.2):
+def random_differences(
+  P, x, scale, sigma: float, n_pairs: int, key, periodic, ticks=None, tick_tol: float = 0.2, mask=None
+):
   """Central differences along n_pairs random directions: for each u (standard normal per
   component), d = sigma * scale * u and the half-difference (P(x + d) - P(x - d)) / 2, both in
   units of scale. Unlike coordinate differences, a least-squares fit over many of them
@@ -101,15 +103,18 @@ def random_differences(P, x, scale, sigma: float, n_pairs: int, key, periodic, t
   jumps wherever an event moves by a tick. Returns (A (n, D), B (n, D), ok (n,)): ok where both
   runs reached the section and, given the unperturbed return's `ticks`, both returned within
   tick_tol of it (a return a whole event late, a skipped or an extra one, is another branch of the
-  map, not its linear part)."""
-  u = jax.random.normal(key, (n_pairs, x.shape[0]))
+  map, not its linear part). mask (D,) bool: only these components are perturbed, and A and B
+  keep only them (the map restricted to a subspace)."""
+  mask = np.ones(x.shape[0], bool) if mask is None else np.asarray(mask, bool)
+  u = jax.random.normal(key, (n_pairs, x.shape[0])) * jnp.asarray(mask, float)
   dx = sigma * u * scale
   ys, k, found = jax.vmap(P)(jnp.concatenate([x + dx, x - dx]))
   dy = wrap(ys[:n_pairs] - ys[n_pairs:], periodic) / 2.0
   ok = np.array(found)
   if ticks is not None:
     ok = ok & (np.abs(np.asarray(k) - ticks) <= tick_tol * ticks)
-  return np.asarray(dx / scale, np.float64), np.asarray(dy / scale, np.float64), ok[:n_pairs] & ok[n_pairs:]
+  A, B = np.asarray(dx / scale, np.float64)[:, mask], np.asarray(dy / scale, np.float64)[:, mask]
+  return A, B, ok[:n_pairs] & ok[n_pairs:]
 
 
 def fit_jacobian(A, B, scale):

@@ -25,6 +25,7 @@ JITTER_STRIDES = 8  # unpushed strides that give the fixed point (their mean) an
 DECAY_PUSHES = ((6.0, 0.25), (-3.0, 0.4))  # (force N, s after the section's heel strike): the measured decay's
 NO_STRIDE_S = 2.0  # s without the next left heel strike: no return (a fall)
 TICK_TOL = 0.2  # a return more than this fraction off the unperturbed stride's ticks is another branch
+REGULAR_SHARE = 0.9  # the headline fit: the largest difference size with this share of pairs on one branch
 
 
 @dataclasses.dataclass(frozen=True)
@@ -43,6 +44,14 @@ class Layout:
   @property
   def scale(self):
     return np.array([SCALE[k] for k in self.kinds], np.float32)
+
+  @property
+  def slow(self):
+    """The mechanical state, phi_ref and omega_hat: what a stride carries over. The controller's
+    other states relax within a stride by their own equations (limb phases at kappa_ref = 20 /s,
+    the DMPs at alpha_z = 25 /s, the amplitudes at mu omega = 5.7 /s: by 1e-7, 1e-9 and 1e-2 over
+    a 0.84 s stride), so their columns of the Jacobian are about 0."""
+    return np.array([n.startswith(("qpos[", "qvel[")) or n in ("phi_ref", "omega_hat") for n in self.names])
 
 
 def layout(m, ix: biped.Index, with_frequency: bool = False) -> Layout:
@@ -234,14 +243,15 @@ def bootstrap_radius(A, B, draws: int, seed: int):
   return float(radii.std()), float(np.percentile(radii, 5)), float(np.percentile(radii, 95))
 
 
-def _fits(Pn, lay: Layout, x, sigmas, pairs: int, seed: int, ticks: float):
-  """The least-squares Jacobian at each difference size: a list of dicts, J included."""
+def _fits(Pn, lay: Layout, x, sigmas, pairs: int, seed: int, ticks: float, mask):
+  """The least-squares Jacobian at each difference size on the components `mask`: a list of
+  dicts, J included."""
   out = []
   for i, sigma in enumerate(sigmas):
     A, B, found = poincare.random_differences(
-      Pn, x, lay.scale, sigma, pairs, jax.random.PRNGKey(seed + i), lay.periodic, ticks, TICK_TOL
+      Pn, x, lay.scale, sigma, pairs, jax.random.PRNGKey(seed + i), lay.periodic, ticks, TICK_TOL, mask
     )
-    J, res = poincare.fit_jacobian(A[found], B[found], lay.scale)
+    J, res = poincare.fit_jacobian(A[found], B[found], lay.scale[mask])
     mult, rad = spectrum(J)
     std, p5, p95 = bootstrap_radius(A[found], B[found], 200, seed + i)
     out.append(
@@ -271,15 +281,21 @@ def analyse(
   duration_s: float = 0.1,
   jacfwd: bool = True,
   adaptation: str = "auto",
+  subspace: str = "slow",
   **params,
 ) -> dict:
   """The limit cycle of one gait (condition reset or no_reset, CPG params): its fixed point at left
   heel strike, the multipliers of the least-squares Jacobian at each difference size in `sigmas`
-  (`pairs` random directions each; the headline: the middle size), the decay of push transients
+  (`pairs` random directions each; the headline: the largest size at which REGULAR_SHARE of the
+  pairs return on the unperturbed branch, else the smallest), the decay of push transients
   measured directly (`repeats` starts per push, `strides` strides), and the multipliers of
   jax.jacfwd through MJX over one stride. adaptation: "frozen" (K0 = 0 after the settle, the
   annealed gain's limit), "live" (omega_hat in the state, the gain K0 / n**anneal running on) or
-  "auto" (live for a constant gain, anneal = 0 and K0 > 0; else frozen). A JSON-able dict."""
+  "auto" (live for a constant gain, anneal = 0 and K0 > 0; else frozen). subspace: "slow" fits
+  the Jacobian on Layout.slow (fewer unknowns, less noise), "full" on the whole state. A JSON-able
+  dict."""
+  if subspace not in ("slow", "full"):
+    raise ValueError(f"subspace {subspace!r} is not allowed; allowed: slow, full")
   m = biped.load_model()
   ix = biped.Index.of(m)
   mx = rollout.put_model(m)
@@ -300,8 +316,10 @@ def analyse(
   x_star = xs[1:].mean(axis=0)
   jitter = float(np.sqrt(np.mean(np.sum(((np.asarray(xs[1:]) - np.asarray(x_star)) / lay.scale) ** 2, axis=1))))
   ticks = np.asarray(jax.vmap(Pn)(xs[1:])[1])
-  fits = _fits(Pn, lay, x_star, sigmas, pairs, seed, float(ticks.mean()))
-  head = fits[len(fits) // 2]
+  mask = lay.slow if subspace == "slow" else np.ones(len(lay.names), bool)
+  fits = _fits(Pn, lay, x_star, sigmas, pairs, seed, float(ticks.mean()), mask)
+  regular = [f for f in fits if f["pairs"] >= REGULAR_SHARE * pairs]
+  head = max(regular, key=lambda f: f["sigma"]) if regular else min(fits, key=lambda f: f["sigma"])
   t0 = float(carry[1].time)
   f = lambda v: jnp.asarray(v, jnp.float32)
   pushes = [rollout.Push(force=f(force), t_start=f(t0 + off), duration=f(duration_s)) for force, off in decay_pushes]
@@ -323,6 +341,9 @@ def analyse(
     multipliers=head["multipliers"],
     spectral_radius=head["spectral_radius"],
     difference_size=head["sigma"],
+    subspace=subspace,
+    fitted=[n for n, k in zip(lay.names, mask) if k],
+    jacobian=head["J"].tolist(),
     differences=[{k: v for k, v in f.items() if k != "J"} for f in fits],
     measured_decay_per_stride=float(np.median(rates)) if rates else float("nan"),
     decay_pushes=decays,

@@ -62,6 +62,10 @@ study() {
 bench() {
   mjxwalk bench --batches 128,512 --json figures/bench/cpu_2core.json --plot figures/bench/cpu_2core.png
 }
-for job in "${@:-quick walk response ground_courses ground_sweep hw study bench}"; do
+limit_cycle() {  # after study: the radius map reads figures/study_quick
+  rm -rf figures/stability figures/reset_design figures/stability_map
+  bash scripts/stability_figures.sh figures cpu
+}
+for job in "${@:-quick walk response ground_courses ground_sweep hw study limit_cycle bench}"; do
   for j in $job; do echo "== $j"; ( time "$j" ) 2>&1 | tail -3; done
 done

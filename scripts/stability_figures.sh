@@ -1,36 +1,34 @@
 #!/usr/bin/env bash
-# The limit-cycle results at their committed size (docs/stability.md), on one GPU:
-#   bash scripts/stability_figures.sh OUTDIR [PART ...]
-# PART: stability (return map, multipliers, measured decay), prc (phase response curves, GSN),
-# basins, design (the searched resetting curve and its Fig. 3 sweep), map (the spectral radius
-# over K0 x alpha beside figures/study_quick). No PART: all of them, in that order.
-set -uo pipefail
-out=${1:?usage: bash scripts/stability_figures.sh OUTDIR [PART ...]}
-shift
+# The limit-cycle results (docs/stability.md):
+#   bash scripts/stability_figures.sh OUTDIR [cpu|gpu] [PART ...]
+# cpu: the committed sizes, run on 2 CPU cores (about 70 minutes); gpu: the sizes planned for one
+# GPU (more difference pairs, repeats, phases and a longer search). PART: stability (return map,
+# multipliers, measured decay), prc (phase response curves, GSN), basins, design (the searched
+# resetting curve), map (the spectral radius over K0 x alpha beside figures/study_quick). No PART:
+# all of them, in that order. OUTDIR/stability, OUTDIR/reset_design, OUTDIR/stability_map.
+set -euo pipefail
+out=${1:?usage: bash scripts/stability_figures.sh OUTDIR [cpu|gpu] [PART ...]}
+size=${2:-cpu}
+shift $(( $# >= 2 ? 2 : 1 ))
 parts=${*:-stability prc basins design map}
 mkdir -p "$out"
 export PYTHONUNBUFFERED=1
+if [ "$size" = gpu ]; then
+  stab="--pairs 4096 --repeats 256 --strides 20"; prc="--phases 32 --forces=-6,-4,-3,-2,-1,1,2,4,8,12,16 --chunk 1024"
+  basins="--n 41 --seconds 8 --chunk 2048"; design="--generations 24 --population 16 --chunk 4096"
+  map="--K0 0,0.05,0.2 --alpha 0,0.4,0.8,1.2 --pairs 1024 --repeats 64 --strides 16"
+else
+  stab="--pairs 1024 --sigmas 0.1,0.2 --repeats 32 --strides 12"; prc="--phases 16 --forces=-4,-2,-1,1,2,4,8,12"
+  basins="--n 17 --seconds 6"; design="--generations 5 --population 8 --phases 4 --settle 8 --after 4"
+  map="--K0 0,0.05,0.2 --alpha 0.4,0.8,1.2 --pairs 128 --repeats 16 --strides 10 --settle 15"
+fi
 for part in $parts; do
   case $part in
-    stability) mjxwalk stability --pairs 4096 --repeats 256 --strides 20 --out "$out/stability" ;;
-    prc) mjxwalk prc --phases 32 --forces=-6,-4,-3,-2,-1,1,2,4,8,12,16 --chunk 1024 --out "$out/stability" ;;
-    basins) mjxwalk basins --n 41 --seconds 8 --spans 0.5,5 --chunk 2048 --out "$out/stability" ;;
-    design)
-      mjxwalk design-reset --generations 24 --population 16 --chunk 4096 --quiet --out "$out/reset_design"
-      python3 - "$out/reset_design/design.json" "$out/reset_design/quick_designed.toml" <<'PY'
-import json, sys, tomllib
-best = json.load(open(sys.argv[1]))["best"]["params"]
-base = open("sweeps/quick.toml").read()
-doc = tomllib.loads(base)
-lines = [l for l in base.splitlines() if not l.startswith("condition")]
-lines = [l.replace('name = "quick"', 'name = "quick_designed"') for l in lines]
-text = "\n".join(lines).replace("[grid]", '[grid]\ncondition = ["reset"]', 1)
-text += "\n[params]\n" + "\n".join(f"{k} = [{v!r}]" for k, v in best.items()) + "\n"
-open(sys.argv[2], "w").write(text)
-PY
-      mjxwalk sweep "$out/reset_design/quick_designed.toml" --out "$out/reset_design/quick" --quiet \
-        && mjxwalk figure fig3 "$out/reset_design/quick" ;;
-    map) mjxwalk stability-map --pairs 1024 --repeats 64 --strides 16 --study figures/study_quick --out "$out/stability_map" ;;
+    stability) mjxwalk stability $stab --out "$out/stability" ;;
+    prc) mjxwalk prc $prc --out "$out/stability" ;;
+    basins) mjxwalk basins $basins --spans 0.5,5 --out "$out/stability" ;;
+    design) mjxwalk design-reset $design --quiet --out "$out/reset_design" ;;
+    map) mjxwalk stability-map $map --study figures/study_quick --out "$out/stability_map" ;;
     *) echo "unknown part $part" >&2; exit 2 ;;
   esac
 done

@@ -103,6 +103,8 @@ def cmd_stability(a):
       strides=a.strides,
       seed=a.seed,
       jacfwd=not a.no_jacfwd,
+      subspace=a.subspace,
+      sigmas=tuple(a.sigmas),
       **dict(a.param),
     )
     res[cond] = r

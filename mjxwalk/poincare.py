@@ -94,7 +94,7 @@ def decay_per_stride(dev, floor, skip: int = 1):
 
 
 def random_differences(
-  P, x, scale, sigma: float, n_pairs: int, key, periodic, ticks=None, tick_tol: float = 0.2, mask=None
+  P, x, scale, sigma: float, n_pairs: int, key, periodic, ticks=None, tick_tol: float = 0.2, mask=None, chunk=256
 ):
   """Central differences along n_pairs random directions: for each u (standard normal per
   component), d = sigma * scale * u and the half-difference (P(x + d) - P(x - d)) / 2, both in
@@ -104,11 +104,18 @@ def random_differences(
   runs reached the section and, given the unperturbed return's `ticks`, both returned within
   tick_tol of it (a return a whole event late, a skipped or an extra one, is another branch of the
   map, not its linear part). mask (D,) bool: only these components are perturbed, and A and B
-  keep only them (the map restricted to a subspace)."""
+  keep only them (the map restricted to a subspace). The pairs run `chunk` at a time (one program,
+  the last chunk padded)."""
   mask = np.ones(x.shape[0], bool) if mask is None else np.asarray(mask, bool)
   u = jax.random.normal(key, (n_pairs, x.shape[0])) * jnp.asarray(mask, float)
   dx = sigma * u * scale
-  ys, k, found = jax.vmap(P)(jnp.concatenate([x + dx, x - dx]))
+  parts = []
+  for lo in range(0, n_pairs, chunk):
+    idx = np.arange(lo, lo + chunk) % n_pairs
+    parts.append(jax.device_get(jax.vmap(P)(jnp.concatenate([x + dx[idx], x - dx[idx]]))))
+  ys_p, k_p, f_p = (np.concatenate([p[i][:chunk] for p in parts])[:n_pairs] for i in range(3))
+  ys_m, k_m, f_m = (np.concatenate([p[i][chunk:] for p in parts])[:n_pairs] for i in range(3))
+  ys, k, found = np.concatenate([ys_p, ys_m]), np.concatenate([k_p, k_m]), np.concatenate([f_p, f_m])
   dy = wrap(ys[:n_pairs] - ys[n_pairs:], periodic) / 2.0
   ok = np.array(found)
   if ticks is not None:

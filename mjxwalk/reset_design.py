@@ -5,7 +5,8 @@ cpg.PRC_KNOTS knots; g = 0 is the paper's reset, gain 1 with a zero curve is no 
 is scored by a reduced Fig. 3: every candidate's gait is settled, pushed at each phase with each
 force of an ascending grid per direction, and each (phase, direction)'s tolerance is the largest
 force before the first fall; the score is log(mean forward) + log(mean backward), so that both
-directions count. Candidates run as a batch of gaits in one vmapped program.
+directions count. Candidates run as a batch of gaits in one vmapped program, with the fast
+preset's solver (SOLVER).
 """
 
 import dataclasses
@@ -19,6 +20,10 @@ from mjxwalk import biped, cpg, gait, rollout
 from mjxwalk.constants import TWO_PI, strike_capacity
 
 N_GENES = 1 + cpg.PRC_KNOTS  # gain, then the knots
+# The search's solver: the fast preset's (spec.PRESETS["fast"]), whose outcomes match MuJoCo's
+# default solver for 98.8 % of Fig. 3's cases (docs/performance.md). With the default one a batch
+# runs as many solver iterations as its slowest member, and a falling robot takes all 100.
+SOLVER = dict(iterations=2, ls_iterations=4)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -68,7 +73,7 @@ def evaluate(genes, proto: Protocol = Protocol(), chunk: int = 256, weights=None
   score (G,) (-inf where no steady gait or no visited phase)."""
   genes = np.atleast_2d(np.asarray(genes, float))
   n_g, phases = genes.shape[0], jnp.asarray(proto.phases, float)
-  m = biped.load_model()
+  m = biped.load_model(**SOLVER)
   ix = biped.Index.of(m)
   gp = _candidate_params(genes, weights)
   plist = [jax.tree.map(lambda a, i=i: a[i], gp) for i in range(n_g)]

@@ -20,7 +20,7 @@ if [ "$size" = gpu ]; then
 else
   stab="--pairs 1024 --sigmas 0.1,0.2 --repeats 32 --strides 12"; prc="--phases 16 --forces=-4,-2,-1,1,2,4,8,12"
   basins="--n 17 --seconds 6"; design="--generations 5 --population 8 --phases 4 --settle 8 --after 4"
-  map="--K0 0,0.05,0.2 --alpha 0.4,0.8,1.2 --pairs 128 --repeats 16 --strides 10 --settle 15"
+  map="--K0 0,0.05,0.2 --alpha 0.4,0.8,1.2 --pairs 128 --repeats 16 --strides 8 --settle 12"
 fi
 for part in $parts; do
   case $part in

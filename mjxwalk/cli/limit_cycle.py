@@ -287,7 +287,14 @@ def cmd_stability_map(a):
         if r.get("condition") == "reset" and float(r.get("anneal", 1.0)) == a.anneal:
           study.append(dict(r, K0=float(r["K0"]), alpha=float(r["alpha"])))
   rows = stability.radius_map(
-    a.K0, a.alpha, a.anneal, settle_s=a.settle, pairs=a.pairs, repeats=a.repeats, strides=a.strides
+    a.K0,
+    a.alpha,
+    a.anneal,
+    settle_s=a.settle,
+    pairs=a.pairs,
+    repeats=a.repeats,
+    strides=a.strides,
+    sigmas=tuple(a.sigmas),
   )
   for r in rows:
     s = next((x for x in study if x["K0"] == r["K0"] and x["alpha"] == r["alpha"]), {})

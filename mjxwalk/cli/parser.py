@@ -355,6 +355,9 @@ def _stability_map(sub):
   s.add_argument("--alpha", type=number_list("--alpha"), default=[0.0, 0.4, 0.8, 1.2])
   s.add_argument("--anneal", type=finite_float("--anneal"), default=1.0, help="1: K = K0 / n; 0: constant K = K0")
   s.add_argument("--study", default=None, metavar="DIR", help="a study folder whose study.csv gives the tolerances")
+  s.add_argument(
+    "--sigmas", type=number_list("--sigmas", positive=True), default=[0.2], help="difference sizes, band units"
+  )
   s.add_argument("--settle", type=positive_float("--settle"), default=20.0)
   s.add_argument("--pairs", type=count("--pairs", 40), default=256)
   s.add_argument("--repeats", type=count("--repeats", 2), default=16)

@@ -26,10 +26,9 @@ def multipliers_figure(results: dict, path: str):
       label=f"{st['label']}: rho = {r['spectral_radius']:.2f}",
     )
     for k, pu in enumerate(r["decay_pushes"]):
-      dev = np.array(pu["deviation"])
-      bx.semilogy(
-        np.arange(dev.size), dev, color=st["color"], alpha=0.35, lw=0.8, label=st["label"] if k == 0 else None
-      )
+      dev = np.array(pu["deviation"], float)
+      lab = f"{st['label']}: {pu['force_N']:+g} N, decay {pu['rate']:.2f} / stride"
+      bx.semilogy(np.arange(1, dev.size), dev[1:], color=st["color"], alpha=1.0 - 0.45 * k, lw=1, marker=".", label=lab)
     rho = r["spectral_radius"]
     k = np.arange(len(r["decay_pushes"][0]["deviation"]))
     d1 = np.nanmean([pu["deviation"][1] for pu in r["decay_pushes"]])

@@ -188,7 +188,9 @@ def radius_map_figure(rows, path: str):
     for i in range(g.shape[0]):
       for j in range(g.shape[1]):
         if np.isfinite(g[i, j]):
-          ax.text(j, i, f"{g[i, j]:.2f}", ha="center", va="center", fontsize=7, color="w")
+          rgb = im.cmap(im.norm(g[i, j]))[:3]
+          dark = 0.3 * rgb[0] + 0.59 * rgb[1] + 0.11 * rgb[2] <= 0.5
+          ax.text(j, i, f"{g[i, j]:.2f}", ha="center", va="center", fontsize=7, color="w" if dark else "k")
     ax.set_xticks(range(len(alphas)), [f"{a:g}" for a in alphas])
     ax.set_yticks(range(len(k0s)), [f"{k:g}" for k in k0s])
     ax.set_xlabel("alpha [rad]")

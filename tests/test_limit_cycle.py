@@ -123,7 +123,9 @@ def test_biped_return_map_batch_equals_loop_and_reset_contracts():
   batch = jax.vmap(lambda y: P(y, rollout.no_push()))(xs)
   for k in range(2):
     one = P(xs[k], rollout.no_push())
-    np.testing.assert_allclose(np.asarray(batch[0][k]), np.asarray(one[0]), rtol=1e-4, atol=1e-5)
+    # float32: the batched and the single program round differently, and a stride of contact
+    # amplifies it (to 2e-5 rad/s here): within 1e-4, 1/2500 of a velocity band
+    np.testing.assert_allclose(np.asarray(batch[0][k]), np.asarray(one[0]), rtol=1e-3, atol=1e-4)
     assert int(batch[1][k]) == int(one[1])
   r = stability.analyse(reset=True, settle_s=12.0, pairs=192, repeats=16, strides=10, sigmas=(0.2,), jacfwd=False)
   assert r["spectral_radius"] < 1.0

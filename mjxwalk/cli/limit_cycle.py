@@ -2,6 +2,7 @@
 sensitivity norm), basins, design-reset (a searched phase-resetting curve) and stability-map."""
 
 import dataclasses
+import functools
 import os
 import time
 
@@ -89,85 +90,74 @@ def draw(folder, kinds) -> int:
   return 0
 
 
-def cmd_stability(a):
-  from mjxwalk import stability
-
+def _each_condition(a, analyse, report, name: str) -> int:
+  """analyse(reset=..., **--param) for each of --condition's conditions, a line of report(result)
+  each; the results (and where they ran) written to OUT/name and their figures drawn."""
   t0 = time.time()
   res = {}
   for cond in CONDITIONS[a.condition]:
-    r = stability.analyse(
-      reset=cond == "reset",
-      settle_s=a.settle,
-      pairs=a.pairs,
-      repeats=a.repeats,
-      strides=a.strides,
-      seed=a.seed,
-      jacfwd=not a.no_jacfwd,
-      subspace=a.subspace,
-      sigmas=tuple(a.sigmas),
-      **dict(a.param),
-    )
-    res[cond] = r
-    if not r["steady"]:
-      print(f"{cond}: no steady gait (the robot fell while settling)")
-      continue
+    res[cond] = r = analyse(reset=cond == "reset", **dict(a.param))
+    print(f"{cond}: {report(r)}" if r["steady"] else f"{cond}: no steady gait (the robot fell while settling)")
+  _write(a.out, name, dict(res, **_header(t0)))
+  return draw(a.out, (next(k for k, v in FIGURES.items() if v[0] == name),))
+
+
+def cmd_stability(a):
+  from mjxwalk import stability
+
+  def report(r):
     jf = r.get("jacfwd", {}).get("spectral_radius_off_orbit", float("nan"))
-    print(
-      f"{cond}: spectral radius {r['spectral_radius']:.3f} (difference size {r['difference_size']:g}), measured decay "
+    return (
+      f"spectral radius {r['spectral_radius']:.3f} (difference size {r['difference_size']:g}), measured decay "
       f"{r['measured_decay_per_stride']:.3f} per stride, jacfwd {jf:.3f}; stride {r['stride_s']:.3f} s"
     )
-  _write(a.out, "stability.json", dict(res, **_header(t0)))
-  return draw(a.out, ("stability",))
+
+  run = functools.partial(
+    stability.analyse,
+    settle_s=a.settle,
+    pairs=a.pairs,
+    repeats=a.repeats,
+    strides=a.strides,
+    seed=a.seed,
+    jacfwd=not a.no_jacfwd,
+    subspace=a.subspace,
+    sigmas=tuple(a.sigmas),
+  )
+  return _each_condition(a, run, report, "stability.json")
 
 
 def cmd_prc(a):
   from mjxwalk import phase_response
 
-  t0 = time.time()
-  phases = tuple(np.arange(a.phases) * (2 * np.pi / a.phases))
-  res = {}
-  for cond in CONDITIONS[a.condition]:
-    r = phase_response.prc(
-      reset=cond == "reset",
-      phases=phases,
-      forces=tuple(a.forces),
-      duration_s=a.duration,
-      settle_s=a.settle,
-      after_s=a.after,
-      chunk=a.chunk,
-      **dict(a.param),
-    )
-    res[cond] = r
-    if r["steady"]:
-      print(
-        f"{cond}: max |shift| {np.nanmax(np.abs(r['shift_rad'])):.3f} rad; "
-        f"median GSN {np.nanmedian(r['gsn']):.2f} / (N s)"
-      )
-  _write(a.out, "prc.json", dict(res, **_header(t0)))
-  return draw(a.out, ("prc",))
+  run = functools.partial(
+    phase_response.prc,
+    phases=tuple(np.arange(a.phases) * (2 * np.pi / a.phases)),
+    forces=tuple(a.forces),
+    duration_s=a.duration,
+    settle_s=a.settle,
+    after_s=a.after,
+    chunk=a.chunk,
+  )
+  report = lambda r: (
+    f"max |shift| {np.nanmax(np.abs(r['shift_rad'])):.3f} rad; median GSN {np.nanmedian(r['gsn']):.2f} / (N s)"
+  )
+  return _each_condition(a, run, report, "prc.json")
 
 
 def cmd_basins(a):
   from mjxwalk import phase_response
 
-  t0 = time.time()
-  res = {}
-  for cond in CONDITIONS[a.condition]:
-    r = phase_response.basins(
-      reset=cond == "reset",
-      axes=tuple(a.axes),
-      spans=tuple(a.spans),
-      n=a.n,
-      seconds=a.seconds,
-      settle_s=a.settle,
-      chunk=a.chunk,
-      **dict(a.param),
-    )
-    res[cond] = r
-    if r["steady"]:
-      print(f"{cond}: {np.mean(r['survived']):.0%} of {a.n}x{a.n} starts walk on for {a.seconds:g} s")
-  _write(a.out, "basins.json", dict(res, **_header(t0)))
-  return draw(a.out, ("basins",))
+  run = functools.partial(
+    phase_response.basins,
+    axes=tuple(a.axes),
+    spans=tuple(a.spans),
+    n=a.n,
+    seconds=a.seconds,
+    settle_s=a.settle,
+    chunk=a.chunk,
+  )
+  report = lambda r: f"{np.mean(r['survived']):.0%} of {a.n}x{a.n} starts walk on for {a.seconds:g} s"
+  return _each_condition(a, run, report, "basins.json")
 
 
 def _rows_csv(path, rows):

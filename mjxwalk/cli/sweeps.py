@@ -4,6 +4,7 @@ import os
 import sys
 import time
 
+import mjxwalk.cli.limit_cycle as limit_cycle
 import mjxwalk.cli.runtime as runtime
 from mjxwalk import files, host
 from mjxwalk.cases import case_table
@@ -155,8 +156,6 @@ def cmd_figure(a):
     print(f"mjxwalk figure: error: {a.dir} is not a results folder", file=sys.stderr)
     return 2
   if a.kind == "limit-cycle":
-    from mjxwalk.cli import limit_cycle
-
     return limit_cycle.draw(a.dir, tuple(limit_cycle.FIGURES))
   if a.kind == "study":
     from mjxwalk import study

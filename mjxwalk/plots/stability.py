@@ -81,9 +81,9 @@ def gsn_figure(results: dict, path: str):
     if not r.get("steady"):
       continue
     fs, g = np.asarray(r["forces"]), np.asarray(r["gsn"])
-    med = np.array([np.nanmedian(c) if np.isfinite(c).any() else np.nan for c in g.T])
-    q1 = np.array([np.nanpercentile(c, 25) if np.isfinite(c).any() else np.nan for c in g.T])
-    q3 = np.array([np.nanpercentile(c, 75) if np.isfinite(c).any() else np.nan for c in g.T])
+    q1, med, q3 = (
+      np.array([np.nanpercentile(c, q) if np.isfinite(c).any() else np.nan for c in g.T]) for q in (25, 50, 75)
+    )
     st = COND_STYLE[cond]
     ax.plot(fs, med, color=st["color"], marker=st["marker"], label=st["label"])
     ax.fill_between(fs, q1, q3, color=st["color"], alpha=0.2)

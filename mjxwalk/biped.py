@@ -81,6 +81,7 @@ class Index:
   sole_geoms: tuple  # (2,) geom ids of the soles
   sole_radius: float
   torso_body: int
+  push_site: int  # where a push acts (rollout.push_wrench)
   gear: tuple  # (4,) actuator gear per joint, actuators in JOINTS order
   tau_max: tuple  # (4,) joint torque limit = ctrlrange * gear
 
@@ -103,6 +104,7 @@ class Index:
       sole_geoms=tuple(int(m.geom(n).id) for n in SOLES),
       sole_radius=float(m.geom(SOLES[0]).size[0]),
       torso_body=int(m.body("torso").id),
+      push_site=int(m.site("push").id),
       gear=tuple(float(m.actuator_gear[a.id, 0]) for a in act),
       tau_max=tuple(float(m.actuator_ctrlrange[a.id, 1] * m.actuator_gear[a.id, 0]) for a in act),
     )

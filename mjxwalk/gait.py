@@ -12,7 +12,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from mjxwalk import biped, controller, demo, physics, rollout
+from mjxwalk import biped, controller, demo, physics, rollout, variants
 from mjxwalk.constants import TWO_PI
 from mjxwalk.controller import ControllerParams
 
@@ -77,13 +77,15 @@ def _settle(
     snap_d = jax.tree.map(lambda o, n: take(jnp.broadcast_to(n, o.shape), o), snap_d, d2)
     return snap_cs, snap_d, visited | hit, ref
 
-  def walk_on(p, cs, d, sm):
-    (cs2, d2, sm), _ = rollout.tick(m, ix, p, rollout.no_push(), (cs, d, sm), linalg, loops)
+  def walk_on(p, v, cs, d, sm):  # v: the gait's model values (variants.values_at)
+    (cs2, d2, sm), _ = rollout.tick(variants.model_of(m, v), ix, p, rollout.no_push(), (cs, d, sm), linalg, loops)
     return cs2, d2, sm
+
+  mv = m.values if isinstance(m, variants.Batched) else ()  # (G, ...) each: one per gait
 
   def tick(carry, k):  # one scan for the walk and the window: the physics is traced once
     cs, d, obs, sm = carry
-    cs2, d2, sm = lift(walk_on)(p, cs, d, sm)
+    cs2, d2, sm = lift(walk_on)(p, mv, cs, d, sm)
     obs = jax.lax.cond(k >= settle_steps, lambda o: lift(observe)(p, cs, cs2, d2, o), lambda o: o, obs)
     return (cs2, d2, obs, sm), None
 
@@ -136,7 +138,8 @@ def settle_gaits(
   linalg: str = "mjx",
   loops: physics.Loops = physics.UNROLLED,
 ):
-  """settle for every gait (G,) of gp, cs, d at once (each output with a leading (G,) axis)."""
+  """settle for every gait (G,) of gp, cs, d at once (each output with a leading (G,) axis); m
+  may be a variants.Batched model of G variants, gait g walking variant g."""
   return _settle(m, ix, gp, cs, d, phases, settle_steps, window_steps, linalg, loops, jax.vmap)
 
 
@@ -154,16 +157,40 @@ def stack(trees):
 def gait_params(sp, weights=None):
   """(stacked ControllerParams (G,), list of per-gait params) for the spec's gaits."""
   with on_host():
-    ps = [default_params("dmp", weights, reset=1.0 if cond == "reset" else 0.0, **vals) for cond, vals in sp.gaits()]
+    ps = [
+      default_params("dmp", weights, reset=1.0 if cond == "reset" else 0.0, **sp.split(vals)[0])
+      for cond, vals in sp.gaits()
+    ]
     return stack(ps), ps
 
 
-def gait_starts(m, plist):
-  """(mjx.Model, stacked ControllerState (G,), stacked mjx.Data (G,)): each gait's default start."""
+def gait_models(sp, name: str = "", **solver):
+  """(the base MuJoCo model, a list of each gait's model variant, or None when the spec has no
+  [model] axes) for a spec; name: the MJCF the variants start from (default the spec's
+  model.file, else biped.xml); solver: biped.load_model's overrides."""
+  name = name or sp.model_file or "biped.xml"
+  m = biped.load_model(name, **solver)
+  if not sp.model:
+    return m, None
+  cache = {}
+  for _, vals in sp.gaits():  # conditions share their variants: each is compiled once
+    key = tuple(sorted(sp.split(vals)[1].items()))
+    if key not in cache:
+      cache[key] = variants.load(dict(key), name, **solver)
+  return m, [cache[tuple(sorted(sp.split(vals)[1].items()))] for _, vals in sp.gaits()]
+
+
+def gait_starts(m, plist, models=None):
+  """(mjx.Model, stacked ControllerState (G,), stacked mjx.Data (G,)): each gait's default start.
+  models: each gait's MuJoCo model variant (G,), or None for m for all; with them the model is
+  a variants.Batched of them."""
+  models = models or [m] * len(plist)
   with on_host():
-    starts = [start(m, p) for p in plist]
+    starts = [start(mi, p) for mi, p in zip(models, plist)]
     cs = stack([s[0] for s in starts])
-  return rollout.put_model(m), cs, stack([rollout.put_data(m, q, v) for _, q, v in starts])
+    d = stack([rollout.put_data(mi, q, v) for mi, (_, q, v) in zip(models, starts)])
+  mx = rollout.put_model(m) if models[0] is m and all(mi is m for mi in models) else variants.batch(models)
+  return mx, cs, d
 
 
 def gait_shapes(m, plist):

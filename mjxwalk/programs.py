@@ -16,7 +16,7 @@ import numpy as np
 from jax.sharding import Mesh, NamedSharding, PartitionSpec, SingleDeviceSharding
 from mujoco import mjx
 
-from mjxwalk import aot, biped, physics, rollout
+from mjxwalk import aot, biped, physics, rollout, variants
 from mjxwalk._pytree import pytree_dataclass
 from mjxwalk.controller import ControllerParams, ControllerState
 from mjxwalk.gait import SNAPSHOT_WINDOW_S, gait_starts, settle_gaits, tree_index
@@ -86,13 +86,15 @@ def advance(
   loops: physics.Loops = physics.UNROLLED,
 ) -> Slots:
   """Runs every slot window_steps physics steps (a finished case's summary no longer changes);
-  linalg: physics.LINALG; loops: physics.Loops."""
+  m: an mjx.Model, or a variants.Batched one of a variant per gait; linalg: physics.LINALG;
+  loops: physics.Loops."""
   p = tree_index(gait_p, slots.gait)
+  v = variants.values_at(m, slots.gait)  # each slot's model variant (none for a plain model)
   step = jax.vmap(
-    lambda p, push, carry: rollout.tick(m, ix, p, push, carry, linalg, loops)[0]
+    lambda p, v, push, carry: rollout.tick(variants.model_of(m, v), ix, p, push, carry, linalg, loops)[0]
   )  # the batch inside the loop
   (cs, d, sm), _ = jax.lax.scan(
-    lambda carry, _: (step(p, slots.push, carry), None),
+    lambda carry, _: (step(p, v, slots.push, carry), None),
     (slots.cs, slots.d, slots.sm),
     None,
     length=window_steps,
@@ -121,11 +123,11 @@ def outcome(sm: rollout.Summary):
   return status, sm.steps, sm.fall_time - sm.t0, sm.fall_cause
 
 
-def settle_inputs(sp, m, gp, plist):
+def settle_inputs(sp, m, gp, plist, models=None):
   """What settle_gaits takes for a sweep: (mjx.Model, its array arguments (mx, gp, cs, d, phases)
   on the device protocol.settle_device names, its static (settle_steps, window_steps, linalg,
-  loops))."""
-  mx, cs0, d0 = gait_starts(m, plist)
+  loops)). models: each gait's model variant (gait.gait_models), or None."""
+  mx, cs0, d0 = gait_starts(m, plist, models)
   args = (mx, gp, cs0, d0, jnp.asarray(sp.phases, float))
   if sp.settle_device == "cpu":
     args = jax.device_put(args, jax.local_devices(backend="cpu")[0])
@@ -239,13 +241,13 @@ def _signature(tree):
   return jax.tree.structure(tree).num_leaves, [(tuple(a.shape), str(a.dtype)) for a in jax.tree.leaves(tree)]
 
 
-def settle_job(sp, m, ix, gp, plist, snaps_shape, traces=None, traced_then=None):
+def settle_job(sp, m, ix, gp, plist, snaps_shape, traces=None, traced_then=None, models=None):
   """settle_gaits for the sweep sp (its inputs from settle_inputs), traced (from the folder traces
   when it is there), compiled and run; calls traced_then() once it is traced. Returns (its
   outputs, the seconds each part took). Its snapshots must have snaps_shape, which the stream's
   kernels were compiled for."""
   t0 = time.perf_counter()
-  _, args, steps = settle_inputs(sp, m, gp, plist)
+  _, args, steps = settle_inputs(sp, m, gp, plist, models)
   t1 = time.perf_counter()
   static = dict(ix=ix, settle_steps=steps[0], window_steps=steps[1], linalg=steps[2], loops=steps[3])
   prog = aot.trace(settle_gaits, args, static, traces)

@@ -94,10 +94,14 @@ def read_sensors(ix: biped.Index, d) -> Sensors:
   )
 
 
-def push_wrench(ix: biped.Index, push: Push, t, nbody: int):
-  """xfrc_applied (nbody, 6) with the push's force on the torso while it lasts."""
-  on = (t >= push.t_start) & (t < push.t_start + push.duration)
-  return jnp.zeros((nbody, 6)).at[ix.torso_body, 0].set(jnp.where(on, push.force, 0.0))
+def push_wrench(ix: biped.Index, push: Push, d):
+  """xfrc_applied (nbody, 6) with the push on the torso while it lasts: the force along x at the
+  model's "push" site, as a force at the torso's centre of mass and its moment about y (the arm
+  from the step's kinematics; zero for the shipped model, whose push site is at the centre)."""
+  on = (d.time >= push.t_start) & (d.time < push.t_start + push.duration)
+  f = jnp.where(on, push.force, 0.0)
+  arm_z = d.site_xpos[ix.push_site, 2] - d.xipos[ix.torso_body, 2]
+  return jnp.zeros_like(d.xfrc_applied).at[ix.torso_body, 0].set(f).at[ix.torso_body, 4].set(arm_z * f)
 
 
 def init_summary(max_strikes: int, t0, stop_after=2**30, ref=None, converge_after=0) -> Summary:
@@ -236,7 +240,7 @@ def physics_tick(
   """One control tick and one physics step (linalg: physics.LINALG, loops: physics.Loops).
   Returns (ControllerState, Data, torque, force)."""
   cs, tau = controller_step(p, cs, read_sensors(ix, d))
-  xfrc = push_wrench(ix, push, d.time, d.xfrc_applied.shape[0])
+  xfrc = push_wrench(ix, push, d)
   d = d.replace(ctrl=biped.ctrl_from_torque(ix, tau), xfrc_applied=xfrc)
   return cs, physics.step(m, d, linalg, loops), tau, xfrc[ix.torso_body, 0]
 

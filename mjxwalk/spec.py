@@ -25,6 +25,24 @@ PARAMS = {
   "prc_gain": (-2.0, 2.0),  # the designed phase-resetting curve (cpg.reset_curve): 0 the paper's reset, 1 none
   **{f"prc_c{k}": (-math.pi, math.pi) for k in range(8)},  # its knots (cpg.PRC_KNOTS)
 }
+# Physical parameters of the model a sweep may vary ([model]; variants.py builds each variant),
+# with their allowed ranges: m, kg m^2, N m s/rad, s, N m (variants.py names each one's meaning).
+MODEL = {
+  "torso_com_z": (-0.2, 0.4),
+  "torso_iyy": (0.002, 0.1),
+  "push_z": (-0.3, 0.5),
+  "sole_radius": (0.01, 0.1),
+  "hip_armature": (0.0, 0.05),
+  "knee_armature": (0.0, 0.05),
+  "joint_damping": (0.0, 0.5),
+  "contact_timeconst": (0.002, 0.1),
+  "contact_dampratio": (0.1, 5.0),
+  "contact_dmin": (0.1, 0.9999),
+  "contact_dmax": (0.1, 0.9999),
+  "friction": (0.05, 3.0),
+  "hip_torque": (0.2, 4.0),  # at most the controller's clamp (controller.default_gains)
+  "knee_torque": (0.2, 4.0),
+}
 PROTOCOL_DEFAULTS = dict(
   settle_s=10.0,
   steps_after=30,
@@ -94,13 +112,22 @@ class SweepSpec:
   directions: tuple
   conditions: tuple
   params: dict  # name -> tuple of values (each a grid axis); empty: the defaults
+  model: dict = dataclasses.field(default_factory=dict)  # [model]: name -> tuple of values (MODEL), grid axes too
+  model_file: str = ""  # [model] file: a shipped MJCF the variants start from ("": biped.xml)
   study: dict = dataclasses.field(default_factory=lambda: dict(STUDY_DEFAULTS))  # see STUDY_DEFAULTS
 
   def gaits(self):
-    """The (condition, params dict) pairs, each walked to its own steady gait, in order."""
-    names = sorted(self.params)
-    combos = list(itertools.product(*(self.params[n] for n in names))) or [()]
+    """The (condition, values dict) pairs, each walked to its own steady gait, in order: the
+    controller's [params] and the model's [model] axes in one dict (their names are distinct)."""
+    axes = {**self.params, **self.model}
+    names = sorted(axes)
+    combos = list(itertools.product(*(axes[n] for n in names))) or [()]
     return [(c, dict(zip(names, vals))) for c in self.conditions for vals in combos]
+
+  @staticmethod
+  def split(values: dict):
+    """A gait's values dict as (controller params, model values)."""
+    return {k: v for k, v in values.items() if k not in MODEL}, {k: v for k, v in values.items() if k in MODEL}
 
   def solver_options(self):
     """The keyword arguments of biped.load_model that this sweep's protocol sets."""
@@ -278,9 +305,22 @@ def _study(path, table) -> dict:
   return study
 
 
+MODEL_FILES = ("biped.xml", "biped_calibrated.xml")  # the shipped MJCFs (mjxwalk/assets)
+
+
+def _model(path, table):
+  """[model] as (axes: name -> tuple of values, the MJCF file the variants start from)."""
+  _check_keys(path, "model", table, set(MODEL) | {"file"})
+  model_file = table.get("file", "")
+  if model_file:
+    _choice(path, "model.file", model_file, MODEL_FILES)
+  axes = {k: _axis(path, f"model.{k}", v, lo=MODEL[k][0], hi=MODEL[k][1]) for k, v in table.items() if k != "file"}
+  return axes, model_file
+
+
 def parse(doc: dict, path: str = "<config>") -> SweepSpec:
   """Validates a parsed TOML document into a SweepSpec; SpecError names the first bad field."""
-  _check_keys(path, "", doc, {"name", "description", "protocol", "grid", "params", "study"})
+  _check_keys(path, "", doc, {"name", "description", "protocol", "grid", "params", "model", "study"})
   name = doc.get("name", "sweep")
   if not isinstance(name, str) or not name or not all(ch.isalnum() or ch in "-_" for ch in name):
     raise SpecError(f"{path}: name must be a non-empty string of letters, digits, '-' and '_', got {name!r}")
@@ -292,10 +332,13 @@ def parse(doc: dict, path: str = "<config>") -> SweepSpec:
   ptable = doc.get("params", {})
   _check_keys(path, "params", ptable, set(PARAMS))
   params = {k: _axis(path, f"params.{k}", v, lo=PARAMS[k][0], hi=PARAMS[k][1]) for k, v in ptable.items()}
+  model, model_file = _model(path, doc.get("model", {}))
   return SweepSpec(
     name=name,
     description=desc,
     params=params,
+    model=model,
+    model_file=model_file,
     study=_study(path, doc.get("study", {})),
     **grid,
     **{k: prot[k] for k in PROTOCOL_DEFAULTS},

@@ -21,7 +21,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from mjxwalk import biped, files, gait, paper, programs, rollout, sweep
+from mjxwalk import biped, files, gait, paper, programs, rollout, sweep, variants
 from mjxwalk.constants import strike_capacity
 
 METRICS = ("steady", "period_s", "speed_mps", "omega_hat", "steps_to_converge", "mean_forward_N", "mean_backward_N")
@@ -33,9 +33,12 @@ def _walk_window(m, ix, gp, cs, d, sm, cs0, d0, n_steps: int):
   """n_steps more of every gait; then a fallen robot is put back at its start (its summary is
   final already), so no time goes into simulating a robot thrashing on the floor: under vmap the
   constraint solver iterates until every member converges, and a fallen one converges slowly."""
+  mv = m.values if isinstance(m, variants.Batched) else ()  # each gait's model variant
   sm, cs, d = jax.vmap(
-    lambda p, cs, d, sm: rollout.rollout(m, ix, p, cs, d, rollout.no_push(), n_steps=n_steps, sm=sm)[:3]
-  )(gp, cs, d, sm)
+    lambda p, v, cs, d, sm: rollout.rollout(
+      variants.model_of(m, v), ix, p, cs, d, rollout.no_push(), n_steps=n_steps, sm=sm
+    )[:3]
+  )(gp, mv, cs, d, sm)
   back = lambda new, old: jnp.where(sm.fell.reshape(sm.fell.shape + (1,) * (old.ndim - 1)), new, old)
   return sm, jax.tree.map(back, cs0, cs), jax.tree.map(back, d0, d)
 
@@ -93,12 +96,12 @@ def gait_metrics(strike_t, strike_x, fell, omega_hat, steady_tol=0.05, converge_
   return out
 
 
-def gait_walks(sp, weights=None, model: str = "biped.xml"):
+def gait_walks(sp, weights=None, model: str = ""):
   """Walks every gait of the spec (unpushed, study.walk_s, vmapped); list of gait_metrics dicts."""
-  m = biped.load_model(model, **sp.solver_options())
+  m, models = gait.gait_models(sp, model, **sp.solver_options())
   ix = biped.Index.of(m)
   gp, plist = gait.gait_params(sp, weights)
-  mx, cs0, d0 = gait.gait_starts(m, plist)
+  mx, cs0, d0 = gait.gait_starts(m, plist, models)
   n_steps = int(round(sp.study["walk_s"] / m.opt.timestep))
   sm = jax.device_get(walk_gaits(mx, ix, gp, cs0, d0, n_steps, strike_capacity(sp.study["walk_s"])))
   return [
@@ -153,7 +156,7 @@ def read_rows(path):
   return rows
 
 
-def run(sp, out, resume=False, weights=None, progress=True, model: str = "biped.xml") -> dict:
+def run(sp, out, resume=False, weights=None, progress=True, model: str = "") -> dict:
   """Runs a study into `out`: pushes/ (the nested sweep), study.csv, study.json. Returns study.json's doc."""
   t0 = time.perf_counter()
   push_dir = os.path.join(out, "pushes")

@@ -25,7 +25,7 @@ import jax
 import numpy as np
 from tqdm import tqdm
 
-from mjxwalk import analysis, biped, files, gait, host, programs, rollout, store, stream
+from mjxwalk import analysis, biped, files, gait, host, programs, rollout, store, stream, variants
 from mjxwalk.cases import case_table, queue_order
 from mjxwalk.status import Status
 
@@ -67,7 +67,7 @@ def run(
   resume: bool = False,
   weights=None,
   progress: bool = True,
-  model: str = "biped.xml",
+  model: str = "",
   stop_after_parts: int = None,
   process: tuple = None,
   traces: str = None,
@@ -90,7 +90,7 @@ def run(
   protocol.linalg "auto" becomes what it means on this platform (resolve_linalg) before anything
   else, so the manifest, the results' hash and the kept traces record what ran.
   """
-  sp = programs.resolve_linalg(sp)
+  sp = programs.resolve_linalg(sp if not model else dataclasses.replace(sp, model_file=model))
   with programs.numerics(sp.matmul_precision, sp.dtype), _signals_interrupt():
     return _run(sp, out, resume, weights, progress, model, stop_after_parts, process, traces)
 
@@ -141,7 +141,7 @@ def _warn(message):
   print(f"mjxwalk sweep: warning: {message}", file=sys.stderr, flush=True)
 
 
-def _setup(sp, m, ix, gp, plist, chunk, layout, traces, timings):
+def _setup(sp, m, ix, gp, plist, chunk, layout, traces, timings, models=None):
   """Compiles the stream's kernel and, in threads, walks the gaits to their snapshots (the settle)
   and compiles the tail's kernel. Returns (kernel, replicated inputs, settle outputs, tail, tail job).
 
@@ -153,7 +153,8 @@ def _setup(sp, m, ix, gp, plist, chunk, layout, traces, timings):
   t0 = time.perf_counter()
   snaps_shape = programs.snapshot_shapes(ix, *gait.gait_shapes(m, plist), len(sp.phases))
   t_sh = time.perf_counter()
-  pre_args = (jax.device_put(rollout.put_model(m), repl), ix, jax.device_put(gp, repl), snaps_shape)
+  mx = rollout.put_model(m) if models is None else variants.batch(models)
+  pre_args = (jax.device_put(mx, repl), ix, jax.device_put(gp, repl), snaps_shape)
   win_steps = int(round(sp.window_s / m.opt.timestep))
   tail = programs.tail_size(chunk, sp.tail_chunk, n_dev)
   jobs, kernel_compiled = {}, threading.Event()
@@ -167,7 +168,9 @@ def _setup(sp, m, ix, gp, plist, chunk, layout, traces, timings):
   def start_settle():
     jobs.setdefault(
       "settle",
-      programs.Job(programs.settle_job, sp, m, ix, gp, plist, snaps_shape, traces, start_tail if tail else None),
+      programs.Job(
+        programs.settle_job, sp, m, ix, gp, plist, snaps_shape, traces, start_tail if tail else None, models
+      ),
     )
 
   t_tr = time.perf_counter()
@@ -258,7 +261,7 @@ def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, t
     raise SweepError(f"process index {p_index} is not in 0..{p_count - 1}")
   lead = p_index == 0
   man_path = _open_folder(out, h, resume, lead)
-  m = biped.load_model(model, **sp.solver_options())
+  m, models = gait.gait_models(sp, model, **sp.solver_options())
   ix = biped.Index.of(m)
   gp, plist = gait.gait_params(sp, weights)
   cases = case_table(sp)
@@ -267,7 +270,7 @@ def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, t
   manifest = _new_manifest(sp, h, cases, chunk, layout, p_count, age)
   if lead:
     files.write_json(man_path, manifest)
-  w = _Sweep(sp, out, man_path, m, ix, gp, plist, cases, layout, chunk, (p_index, p_count), t_all)
+  w = _Sweep(sp, out, man_path, m, ix, gp, plist, cases, layout, chunk, (p_index, p_count), t_all, models)
   try:
     return _sweep_cases(w, manifest, progress, stop_after_parts, traces)
   except BaseException:  # interrupted (a signal, Ctrl-C) or a failed write: what is on disk stays
@@ -292,6 +295,7 @@ class _Sweep:
   chunk: int
   process: tuple  # (index, count)
   t_all: float  # perf_counter at the start
+  models: list = None  # each gait's MuJoCo model variant (gait.gait_models), or None: m for all
 
 
 def _sweep_cases(w: _Sweep, manifest, progress, stop_after_parts, traces):
@@ -299,7 +303,7 @@ def _sweep_cases(w: _Sweep, manifest, progress, stop_after_parts, traces):
   sp, m, cases, layout, chunk, out = w.sp, w.m, w.cases, w.layout, w.chunk, w.out
   (p_index, p_count), h, lead = w.process, manifest["spec_hash"], w.process[0] == 0
   manifest["timings"]["before_setup_s"] = time.perf_counter() - w.t_all
-  setup = _setup(sp, m, w.ix, w.gp, w.plist, chunk, layout, traces, manifest["timings"])
+  setup = _setup(sp, m, w.ix, w.gp, w.plist, chunk, layout, traces, manifest["timings"], w.models)
   ok, snap_cs, snap_d, visited, ref, _ = setup[2]
   ok, visited = np.asarray(ok), np.asarray(visited)
   manifest["gaits"] = [
@@ -342,7 +346,15 @@ def spec_hash(sp) -> str:
   defaults, so a sweep that leaves them there keeps the hash it had before they existed. linalg
   "auto" counts as what it means here (resolve_linalg)."""
   sp = programs.resolve_linalg(sp)
-  later = dict(converge_strikes=0, settle_device="default", linalg="mjx", matmul_precision="default", dtype="float32")
+  later = dict(
+    converge_strikes=0,
+    settle_device="default",
+    linalg="mjx",
+    matmul_precision="default",
+    dtype="float32",
+    model={},
+    model_file="",
+  )
   layout = ("chunk", "tail_chunk", "kernel_opt_level", "solver_loop", "line_search", "preset")
   doc = {k: v for k, v in sp.to_dict().items() if k not in layout and not (k in later and v == later[k])}
   return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:16]

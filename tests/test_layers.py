@@ -10,7 +10,7 @@ PKG = pathlib.Path(__file__).resolve().parent.parent / "mjxwalk"
 LAYERS = (
   ("facts", {"_pytree", "constants", "status", "files", "paper", "spec"}),
   ("core", {"biped", "dmp", "cpg", "controller", "physics", "rollout", "poincare"}),
-  ("gait", {"demo", "gait", "ground", "aot", "host"}),
+  ("gait", {"demo", "gait", "ground", "aot", "host", "variants"}),
   ("results", {"cases", "store", "analysis"}),
   (
     "engines",

@@ -6,7 +6,8 @@
   Assumed here (not in the paper), chosen so the docs/design.md pattern walks in MuJoCo 3.17 at dt = 1 ms:
     - planar root: slide x (forward), slide z (up), hinge y (torso pitch); the tether boom is not modelled
     - torso COM on the hip axis; torso inertia of a 0.10 x 0.06 x 0.20 m box of 2.0 kg
-    - sole: a sphere of radius 0.04 m centred at the shank tip; only soles collide, with the floor only
+    - sole: a sphere of radius 0.04 m centred at the shank tip; only soles collide, with the floor only;
+      its foot switch (touch site) a sphere of 0.105 m, enclosing the largest sole a variant may have
     - armature 0.002 (hip) / 0.004 (knee) kg m^2, joint damping 0.01 N m s/rad, friction 1.0
     - hip torque limit 4 N m; knee motor limit 2 N m (gear 2, so 4 N m at the joint)
     - knee range -0.1 .. 2.2 rad (a mechanical stop against hyperextension)
@@ -41,6 +42,8 @@
       <inertial pos="0 0 0" mass="2.0" diaginertia="0.00827 0.00827 0.00227"/>
       <geom name="torso" type="box" size="0.05 0.03 0.1" pos="0 0 0.1" mass="0" rgba="0.3 0.4 0.7 1"/>
       <site name="hip" pos="0 0 0" size="0.01"/>
+      <!-- where a push acts: at the torso's centre of mass (variants.py moves it: push_z) -->
+      <site name="push" pos="0 0 0" size="0.012"/>
 
       <body name="lthigh" pos="0 0.04 0">
         <joint name="lhip" type="hinge" axis="0 -1 0" armature="0.002"/>
@@ -49,7 +52,7 @@
           <joint name="lknee" type="hinge" axis="0 1 0" armature="0.004" range="-0.1 2.2"/>
           <geom name="lshank" type="capsule" fromto="0 0 0 0 0 -0.2" size="0.01" mass="0.04" rgba="0.8 0.3 0.3 1"/>
           <geom name="lsole" class="sole" pos="0 0 -0.2" mass="0.01"/>
-          <site name="lsole" pos="0 0 -0.2" size="0.045"/>
+          <site name="lsole" pos="0 0 -0.2" size="0.105"/>
         </body>
       </body>
 
@@ -60,7 +63,7 @@
           <joint name="rknee" type="hinge" axis="0 1 0" armature="0.004" range="-0.1 2.2"/>
           <geom name="rshank" type="capsule" fromto="0 0 0 0 0 -0.2" size="0.01" mass="0.04" rgba="0.3 0.6 0.3 1"/>
           <geom name="rsole" class="sole" pos="0 0 -0.2" mass="0.01"/>
-          <site name="rsole" pos="0 0 -0.2" size="0.045"/>
+          <site name="rsole" pos="0 0 -0.2" size="0.105"/>
         </body>
       </body>
     </body>

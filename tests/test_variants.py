@@ -1,0 +1,138 @@
+"""Model variants (variants.py): each value lands in the model MuJoCo C compiles, a batched variant
+steps as the same variant alone, MJX on a variant matches MuJoCo C, and the push's moment arm."""
+
+import jax
+import jax.numpy as jnp
+import mujoco
+import numpy as np
+import pytest
+
+from mjxwalk import biped, gait, rollout, spec, sweep, variants
+
+VALUES = dict(
+  torso_com_z=0.06,
+  torso_iyy=0.02,
+  push_z=0.12,
+  sole_radius=0.05,
+  hip_armature=0.006,
+  knee_armature=0.001,
+  joint_damping=0.05,
+  contact_timeconst=0.01,
+  contact_dampratio=0.7,
+  contact_dmin=0.8,
+  contact_dmax=0.97,
+  friction=0.6,
+  hip_torque=3.0,
+  knee_torque=2.5,
+)
+
+
+def test_every_value_lands_in_the_compiled_model():
+  m = variants.load(VALUES)
+  base = variants.load({})
+  floor, sole = m.geom("floor").id, m.geom("lsole").id
+  dof = lambda j: m.jnt_dofadr[m.joint(j).id]
+  assert m.body("torso").ipos[2] == pytest.approx(0.06)
+  assert m.body("torso").inertia[1] == pytest.approx(0.02)
+  assert m.site("push").pos[2] == pytest.approx(0.12)
+  assert m.geom_size[sole, 0] == pytest.approx(0.05) and m.geom_size[m.geom("rsole").id, 0] == pytest.approx(0.05)
+  assert m.dof_armature[dof("rhip")] == pytest.approx(0.006) and m.dof_armature[dof("lknee")] == pytest.approx(0.001)
+  assert m.dof_damping[dof("rknee")] == pytest.approx(0.05) and m.dof_damping[dof("rootx")] == 0.0
+  for g in (floor, sole):
+    assert np.allclose(m.geom_solref[g], [0.01, 0.7]) and np.allclose(m.geom_solimp[g, :2], [0.8, 0.97])
+  assert m.geom_friction[floor, 0] == pytest.approx(0.6)
+  assert m.actuator_ctrlrange[m.actuator("lknee").id, 1] == pytest.approx(1.25)  # gear 2
+  assert m.actuator_ctrlrange[m.actuator("rhip").id, 1] == pytest.approx(3.0)
+  # derived by MuJoCo C, consistent with the change: a lighter knee rotor, a larger sole
+  assert m.dof_invweight0[dof("lknee")] != base.dof_invweight0[dof("lknee")]
+  assert m.geom_rbound[sole] == pytest.approx(0.05)
+  assert variants.shipped()["sole_radius"] == pytest.approx(0.04)
+
+
+@pytest.mark.parametrize(
+  "values, word",
+  [
+    ({"torso_mass": 1.0}, "not a model axis"),
+    ({"friction": 9.0}, "out of range"),
+    ({"contact_dmin": 0.99, "contact_dmax": 0.9}, "must be <="),
+    ({"torso_iyy": 0.001}, "allowed: 0.002 .. 0.1"),
+  ],
+)
+def test_bad_values_name_the_field(values, word):
+  with pytest.raises(variants.VariantError, match=word):
+    variants.model_xml(values)
+
+
+def test_model_table_in_a_config():
+  doc = dict(grid=dict(force_N=[1.0], phase_rad=[1.0]), model=dict(torso_com_z=[0.0, 0.05], file="biped.xml"))
+  sp = spec.parse(doc, "c.toml")
+  assert [v for _, v in sp.gaits()][:2] == [{"torso_com_z": 0.0}, {"torso_com_z": 0.05}]
+  assert sp.split({"K0": 0.1, "torso_com_z": 0.05}) == ({"K0": 0.1}, {"torso_com_z": 0.05})
+  with pytest.raises(spec.SpecError, match=r"c.toml: unknown key 'model.mass'"):
+    spec.parse(dict(doc, model=dict(mass=[1.0])), "c.toml")
+  with pytest.raises(spec.SpecError, match=r"model.sole_radius value 0.5 is out of range"):
+    spec.parse(dict(doc, model=dict(sole_radius=[0.5])), "c.toml")
+  with pytest.raises(spec.SpecError, match=r"model.file value 'x.xml' is not allowed"):
+    spec.parse(dict(doc, model=dict(file="x.xml")), "c.toml")
+  assert sweep.spec_hash(sp) != sweep.spec_hash(spec.parse(dict(doc, model={}), "c.toml"))
+
+
+def _walk_variants(values_list, n_steps=400):
+  """(qpos after n_steps of each variant batched in one vmap, and each alone), walking from each
+  variant's own default start with a 6 N push at 0.1 s."""
+  models = [variants.load(v) for v in values_list]
+  p = gait.default_params()
+  mb, cs, d = gait.gait_starts(models[0], [p] * len(models), models)
+  ix = biped.Index.of(models[0])
+  push = rollout.Push(force=jnp.asarray(6.0), t_start=jnp.asarray(0.1), duration=jnp.asarray(0.1))
+  run = lambda mx, cs, d: rollout.rollout(mx, ix, p, cs, d, push, n_steps=n_steps)[2].qpos
+  batched = jax.vmap(lambda v, cs, d: run(variants.model_of(mb, v), cs, d))(mb.values, cs, d)
+  alone = [run(rollout.put_model(m), gait.tree_index(cs, g), gait.tree_index(d, g)) for g, m in enumerate(models)]
+  return np.asarray(batched), np.stack([np.asarray(a) for a in alone])
+
+
+def test_batched_variants_step_as_each_alone():
+  vals = [{}, {"torso_com_z": 0.05, "push_z": 0.1}, {"sole_radius": 0.05, "knee_armature": 0.001, "friction": 0.7}]
+  batched, alone = _walk_variants(vals)
+  assert np.max(np.abs(batched - alone)) < 1e-4  # float32 rounding over 0.4 s of walking
+  assert np.max(np.abs(alone[1] - alone[0])) > 1e-3  # and the variants do differ
+
+
+def test_variant_push_matches_mujoco_c():
+  """MJX on a variant (centre of mass above the hip, push point higher still) against MuJoCo C
+  given the same torques and the push as a force at the push site (mj_applyFT)."""
+  m = variants.load({"torso_com_z": 0.05, "push_z": 0.15, "hip_armature": 0.004})
+  ix = biped.Index.of(m)
+  p = gait.default_params()
+  cs, qpos, qvel = gait.start(m, p)
+  mx, dx = rollout.put(m, qpos, qvel)
+  push = rollout.Push(force=jnp.asarray(8.0), t_start=jnp.asarray(0.0), duration=jnp.asarray(1.0))
+  sm, _, _, tr = rollout.rollout(mx, ix, p, cs, dx, push, n_steps=150, trace_every=1)
+  tr = jax.device_get(tr)
+  d = mujoco.MjData(m)
+  d.qpos[:], d.qvel[:] = qpos, qvel
+  for k in range(150):
+    d.ctrl[:] = np.asarray(tr["tau"][k]) / np.asarray(ix.gear)
+    d.qfrc_applied[:] = 0
+    mujoco.mj_kinematics(m, d)
+    mujoco.mj_comPos(m, d)  # mj_applyFT's Jacobian needs the subtree centres of mass
+    mujoco.mj_applyFT(m, d, np.array([8.0, 0, 0]), np.zeros(3), d.site_xpos[ix.push_site], ix.torso_body, d.qfrc_applied)
+    mujoco.mj_step(m, d)
+    assert np.allclose(d.qpos, tr["qpos"][k], atol=2e-4), k
+  assert abs(float(tr['pitch'][-1]) - float(tr['pitch'][0])) > 1e-2  # the push's moment pitches the torso
+
+
+@pytest.mark.slow
+def test_a_batched_variant_sweeps_as_it_does_alone(tmp_path):
+  """The sweep engine's variants (settle and kernel): two variants batched give, for the second,
+  the outcomes it gives swept alone."""
+  doc = dict(
+    protocol=dict(settle_s=3.0, steps_after=4, horizon_s=4.0, chunk=8, window_s=0.5),
+    grid=dict(force_N=dict(forward=[4.0, 30.0], backward=[2.0, 8.0]), phase_rad=[1.5, 5.0], condition=["reset"]),
+  )
+  both = sweep.run(spec.parse(dict(doc, model=dict(torso_com_z=[0.0, 0.05])), "b"), str(tmp_path / "b"), progress=False)
+  one = sweep.run(spec.parse(dict(doc, model=dict(torso_com_z=[0.05])), "o"), str(tmp_path / "o"), progress=False)
+  assert both["status"] == one["status"] == "done"
+  tol_b = [line for line in open(tmp_path / "b" / "tolerance.csv").read().splitlines() if "torso_com_z=0.05" in line]
+  tol_o = [line for line in open(tmp_path / "o" / "tolerance.csv").read().splitlines()[1:]]
+  assert len(tol_b) == 8 and tol_b == tol_o

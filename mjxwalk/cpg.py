@@ -51,7 +51,9 @@ class CPGParams:
 
 
 def default_params(**changes) -> CPGParams:
-  """The paper's experimental setting (Sec. V): omega0 = 5.71 rad/s, K0 = 0.05, alpha = 0.8 rad.
+  """The paper's settings: omega0 = 5.71 rad/s and K0 = 0.05 of its experiment (Sec. V), alpha = 0
+  of its simulation (Eq. 11: phi_ref reset to the demonstration's heel-strike phase; the robot's
+  alpha = 0.8 of Eq. 14 is paper.CHOICE).
 
   A change `prc_c<k>` sets knot k of prc_curve (so that a sweep's scalar axes can name it)."""
   f = lambda x: jnp.asarray(x, float)
@@ -59,7 +61,7 @@ def default_params(**changes) -> CPGParams:
     omega0=f(5.71),
     K0=f(0.05),
     anneal=f(1.0),
-    alpha=f(0.8),
+    alpha=f(0.0),
     reset=f(1.0),
     reset_until=f(jnp.inf),
     kappa=f(2.0),

@@ -88,13 +88,13 @@ def write_csv(path: str, t, q, comment: str = ""):
 
 
 def learn(
-  t, q, dt: float = 0.001, period=None, phase0: float = 0.8, n_kernels: int = 25, method: str = "batch"
+  t, q, dt: float = 0.001, period=None, phase0: float = 0.0, n_kernels: int = 25, method: str = "batch"
 ) -> dmp.DMPParams:
   """Learns DMPs from a demonstration: rows from a left heel strike over whole periods.
 
   period: s (default: the span of t plus one sample, i.e. t holds exactly one period); phase0:
-  the CPG phase the first row stands for (a left heel strike happens at phi_ref = alpha, so the
-  default is the controller's alpha = 0.8). Resamples one period at dt, averaging over periods.
+  the CPG phase the first row stands for (default 0: the first row is a left heel strike, the
+  phase frame's 0, so that alpha = 0 resets to the demonstration's own strike, Eq. 11). Resamples one period at dt, averaging over periods.
   """
   t, q = validate_demo(t, q)
   step = float(np.median(np.diff(t)))
@@ -145,7 +145,7 @@ def load_weights(path=None) -> dmp.DMPParams:
   return dmp.DMPParams(w=w, c=a("c"), h=a("h"), y_m=a("y_m"), alpha_z=a("alpha_z"), beta_z=a("beta_z"))
 
 
-def reproduction_error(p: dmp.DMPParams, t, q, period=None, phase0: float = 0.8, dt: float = 0.001):
+def reproduction_error(p: dmp.DMPParams, t, q, period=None, phase0: float = 0.0, dt: float = 0.001):
   """RMS error (4,) rad of the primitives run open loop (on their limit cycle) against the demo.
 
   The demo is taken as `learn` takes it (rows from phi_ref = phase0, one period averaged).

@@ -25,7 +25,7 @@ def default_params(generator: str = "dmp", weights=None, **cpg_changes) -> contr
 
 # s after settle_s in which the snapshots are taken: one stride of the slowest gait and a margin
 SNAPSHOT_WINDOW_S = 1.3
-START_PHASE = 0.8  # rad: where phi_ref is just after a left heel strike with the paper's alpha
+START_PHASE = 0.0  # rad: phi_ref at the demonstration's left heel strike (the phase frame's 0)
 
 
 def start(m, p: controller.ControllerParams, vx: float = 0.4, phi_ref: float = START_PHASE):

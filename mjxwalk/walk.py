@@ -137,7 +137,7 @@ def push_time(phase: float, settle_s: float = 10.0, **cpg_changes) -> float:
 
 
 def record_demo(
-  seconds: float = 20.0, settle: float = 8.0, dt: float = 0.001, source: str = "q_des", phase0: float = 0.8
+  seconds: float = 20.0, settle: float = 8.0, dt: float = 0.001, source: str = "q_des", phase0: float = 0.0
 ):
   """Walks the pattern controller in MJX and returns one steady stride against the CPG's phase.
 

@@ -97,7 +97,7 @@ def test_no_reset_means_no_jump_but_still_adapts():
 
 
 def test_reset_until_switches_reset_off():
-  p = cpg.default_params(reset_until=1.0)
+  p = cpg.default_params(reset_until=1.0, alpha=0.8)
   strikes = [(0.5, 0), (0.9, 1), (1.3, 0)]
   ss = run(p, cpg.init_state(p, 0.0, contact=(False, False)), gait_contacts(strikes, 1500))
   assert ss.phi_ref[900] == np.float32(np.pi + 0.8)
@@ -129,7 +129,7 @@ def test_designed_curve_spans_reset_and_no_reset():
   sh = run(half, start(half), contacts)
   for t, leg in strikes:
     k = int(round(t / DT))
-    target = (0.0 if leg == 0 else np.pi) + 0.8
+    target = (0.0 if leg == 0 else np.pi) + float(p_c.alpha)
     np.testing.assert_allclose(wrap(ss.phi_ref[k] - target), 0.25, atol=1e-5)
     before = free.phi_ref[k] if k < 870 else sh.phi_ref[k - 1] + sh.omega_hat[k - 1] * DT
     np.testing.assert_allclose(wrap(sh.phi_ref[k] - target), 0.5 * wrap(before - target), atol=1e-4)

@@ -61,8 +61,8 @@ def _learn(sub):
   lr.add_argument(
     "--phase0",
     type=finite_float("--phase0"),
-    default=0.8,
-    help="phi_ref of the first row, rad (a left heel strike: alpha)",
+    default=0.0,
+    help="phi_ref of the first row, rad (default 0: the row is a left heel strike)",
   )
   lr.add_argument("--kernels", type=int, default=25)
   lr.add_argument("--method", choices=("batch", "incremental"), default="batch")

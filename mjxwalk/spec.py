@@ -73,6 +73,9 @@ MATMUL_PRECISION = ("default", "highest")
 DTYPES = ("float32", "float64")
 LOOP = ("unrolled", "scan")  # physics.LOOP: solver_loop's and line_search's values
 KERNEL_OPT_LEVELS = ("auto", "default", 0, 1, 2, 3)  # sweep.kernel_compiler_options
+# `mjxwalk calibrate` only: the CMA-ES search over [search.axes] (name = [lo, hi], spec.MODEL's
+# names within their ranges), scored on the config's [grid] (calibration.py).
+SEARCH_DEFAULTS = dict(population=16, generations=4, seed=0, sigma=0.25, axes={})
 # `mjxwalk study` only: the unpushed walk each grid point's gait metrics come from.
 STUDY_DEFAULTS = dict(walk_s=20.0, steady_tol=0.05, converge_tol=0.02)
 
@@ -114,6 +117,7 @@ class SweepSpec:
   params: dict  # name -> tuple of values (each a grid axis); empty: the defaults
   model: dict = dataclasses.field(default_factory=dict)  # [model]: name -> tuple of values (MODEL), grid axes too
   model_file: str = ""  # [model] file: a shipped MJCF the variants start from ("": biped.xml)
+  search: dict = dataclasses.field(default_factory=dict)  # [search] (SEARCH_DEFAULTS), for `mjxwalk calibrate`
   study: dict = dataclasses.field(default_factory=lambda: dict(STUDY_DEFAULTS))  # see STUDY_DEFAULTS
 
   def gaits(self):
@@ -305,7 +309,10 @@ def _study(path, table) -> dict:
   return study
 
 
-MODEL_FILES = ("biped.xml", "biped_calibrated.xml")  # the shipped MJCFs (mjxwalk/assets)
+# The shipped MJCFs (mjxwalk/assets) by the name commands take (--model): the model as first
+# built, and the one `mjxwalk calibrate` found (docs/calibration.md).
+MODELS = {"shipped": "biped.xml", "calibrated": "biped_calibrated.xml"}
+MODEL_FILES = tuple(MODELS.values())
 
 
 def _model(path, table):
@@ -318,9 +325,31 @@ def _model(path, table):
   return axes, model_file
 
 
+def _search(path, table) -> dict:
+  """[search] over its defaults, checked: integer sizes, sigma in (0, 1], axes name = [lo, hi]."""
+  _check_keys(path, "search", table, set(SEARCH_DEFAULTS))
+  out = dict(SEARCH_DEFAULTS, **table)
+  _number(path, "search.population", out["population"], lo=2, hi=100000, integer=True)
+  _number(path, "search.generations", out["generations"], lo=1, hi=100000, integer=True)
+  _number(path, "search.seed", out["seed"], lo=0, integer=True)
+  _number(path, "search.sigma", out["sigma"], lo=0.0, hi=1.0, lo_open=True)
+  axes = out["axes"]
+  _check_keys(path, "search.axes", axes, set(MODEL))
+  if not axes:
+    raise SpecError(f"{path}: search.axes is empty; give at least one, e.g. torso_com_z = [0.0, 0.2]")
+  for k, v in axes.items():
+    if not (isinstance(v, list) and len(v) == 2):
+      raise SpecError(f"{path}: search.axes.{k} must be [lo, hi], got {v!r}")
+    lo, hi = (_number(path, f"search.axes.{k}[{i}]", x, lo=MODEL[k][0], hi=MODEL[k][1]) for i, x in enumerate(v))
+    if not lo < hi:
+      raise SpecError(f"{path}: search.axes.{k} must have lo < hi, got {v!r}")
+  out["axes"] = {k: (float(v[0]), float(v[1])) for k, v in sorted(axes.items())}
+  return out
+
+
 def parse(doc: dict, path: str = "<config>") -> SweepSpec:
   """Validates a parsed TOML document into a SweepSpec; SpecError names the first bad field."""
-  _check_keys(path, "", doc, {"name", "description", "protocol", "grid", "params", "model", "study"})
+  _check_keys(path, "", doc, {"name", "description", "protocol", "grid", "params", "model", "study", "search"})
   name = doc.get("name", "sweep")
   if not isinstance(name, str) or not name or not all(ch.isalnum() or ch in "-_" for ch in name):
     raise SpecError(f"{path}: name must be a non-empty string of letters, digits, '-' and '_', got {name!r}")
@@ -339,6 +368,7 @@ def parse(doc: dict, path: str = "<config>") -> SweepSpec:
     params=params,
     model=model,
     model_file=model_file,
+    search=_search(path, doc["search"]) if "search" in doc else {},
     study=_study(path, doc.get("study", {})),
     **grid,
     **{k: prot[k] for k in PROTOCOL_DEFAULTS},

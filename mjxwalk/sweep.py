@@ -354,6 +354,7 @@ def spec_hash(sp) -> str:
     dtype="float32",
     model={},
     model_file="",
+    search={},
   )
   layout = ("chunk", "tail_chunk", "kernel_opt_level", "solver_loop", "line_search", "preset")
   doc = {k: v for k, v in sp.to_dict().items() if k not in layout and not (k in later and v == later[k])}

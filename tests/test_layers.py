@@ -26,6 +26,8 @@ LAYERS = (
       "stability",
       "phase_response",
       "reset_design",
+      "scoring",
+      "calibration",
     },
   ),
   ("shells", {"plots", "bench", "scaling", "api"}),

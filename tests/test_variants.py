@@ -116,10 +116,12 @@ def test_variant_push_matches_mujoco_c():
     d.qfrc_applied[:] = 0
     mujoco.mj_kinematics(m, d)
     mujoco.mj_comPos(m, d)  # mj_applyFT's Jacobian needs the subtree centres of mass
-    mujoco.mj_applyFT(m, d, np.array([8.0, 0, 0]), np.zeros(3), d.site_xpos[ix.push_site], ix.torso_body, d.qfrc_applied)
+    mujoco.mj_applyFT(
+      m, d, np.array([8.0, 0, 0]), np.zeros(3), d.site_xpos[ix.push_site], ix.torso_body, d.qfrc_applied
+    )
     mujoco.mj_step(m, d)
     assert np.allclose(d.qpos, tr["qpos"][k], atol=2e-4), k
-  assert abs(float(tr['pitch'][-1]) - float(tr['pitch'][0])) > 1e-2  # the push's moment pitches the torso
+  assert abs(float(tr["pitch"][-1]) - float(tr["pitch"][0])) > 1e-2  # the push's moment pitches the torso
 
 
 @pytest.mark.slow

@@ -16,9 +16,10 @@ from mjxwalk.ground import GroundError
 from mjxwalk.spec import SpecError
 from mjxwalk.store import StoreError
 from mjxwalk.sweep import Interrupted, SweepError
+from mjxwalk.variants import VariantError
 
-INPUT_ERRORS = (DemoError, SpecError, SweepError, GroundError, CompareError, StoreError)
-RESUMABLE = ("sweep", "study")  # commands whose finished work a --resume keeps
+INPUT_ERRORS = (DemoError, SpecError, SweepError, GroundError, CompareError, StoreError, VariantError)
+RESUMABLE = ("sweep", "study", "calibrate")  # commands whose finished work a --resume keeps
 
 
 def _say(args, text):

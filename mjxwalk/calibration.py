@@ -1,0 +1,170 @@
+"""Calibration: the model variant whose reduced Fig. 3 is the paper's, found by CMA-ES (evosax).
+
+A candidate is a set of model values (variants.py) over a config's [search.axes], each axis
+searched on [lo, hi] mapped to [0, 1]. It is scored on the config's reduced Fig. 3 (its [grid]'s
+phases and ascending forces, scoring.evaluate_gaits) with and without phase reset, plus the
+paper's two showcase pushes and an unpushed walk. The loss (minimised):
+
+  sum over (reset, no_reset) x (forward, backward) of ln(mean / paper's mean)^2   (means >= 0.05 N)
+  + ln(forward max/min with reset / the paper's 9.1 / 2.2)^2
+  + 0.25 ((d(forward argmax, 1.1 rad) / pi)^2 + (d(forward argmin, 2.7 rad) / pi)^2)
+  + 0.5 per showcase outcome unlike the paper's: Fig. 4 (+6 N at 0.5 rad) and Fig. 5 (-2 N at
+    2.0 rad) fall without reset and are tolerated with it (4 outcomes)
+  + ln(step period with reset / 0.37 s)^2
+
+and scoring.FAILED_FITNESS for a candidate without a steady gait in either condition. `search`
+is the pure-ish part (a function of the config and an evaluate function); the command is the shell.
+"""
+
+import math
+
+import numpy as np
+
+from mjxwalk import gait, paper, scoring, variants
+from mjxwalk.constants import TWO_PI
+
+SHOWCASES = (("fig4", 0.5, 6.0), ("fig5", 2.0, -2.0))  # paper Figs. 4 and 5: (name, phase rad, force N)
+PAPER_RATIO = 9.1 / 2.2  # Fig. 3: forward max / min with reset
+PAPER_PEAK, PAPER_TROUGH = 1.1, 2.7  # rad: Fig. 3's forward max and min with reset
+FLOOR_N = 0.05  # means below this count as this in the loss (a log of 0 has no gradient)
+METRICS = (
+  "reset_forward",
+  "reset_backward",
+  "no_reset_forward",
+  "no_reset_backward",
+  "forward_ratio",
+  "peak_rad",
+  "trough_rad",
+  "fig4_reset_fell",
+  "fig4_no_reset_fell",
+  "fig5_reset_fell",
+  "fig5_no_reset_fell",
+  "period_s",
+  "steady",
+)
+
+
+def protocol(sp) -> scoring.Protocol:
+  """The reduced Fig. 3 of a config: its [grid] phases and forces, its first duration, its
+  settle_s, and horizon_s as the walk after the push; the showcases as extra cases."""
+  return scoring.Protocol(
+    phases=tuple(sp.phases),
+    forward=tuple(sp.forces["forward"]),
+    backward=tuple(sp.forces["backward"]),
+    duration_s=float(sp.durations[0]),
+    settle_s=float(sp.settle_s),
+    after_s=float(sp.horizon_s),
+    extra=tuple((ph, f) for _, ph, f in SHOWCASES),
+  )
+
+
+def decode(x, axes: dict) -> list:
+  """Model values dicts of unit-box points x (N, K) over axes {name: (lo, hi)} (sorted names)."""
+  names = sorted(axes)
+  x = np.clip(np.atleast_2d(np.asarray(x, float)), 0.0, 1.0)
+  return [{n: float(axes[n][0] + xi[k] * (axes[n][1] - axes[n][0])) for k, n in enumerate(names)} for xi in x]
+
+
+def encode(values: dict, axes: dict):
+  """The unit-box point (K,) of model values (clipped into the box)."""
+  return np.array([np.clip((values[n] - axes[n][0]) / (axes[n][1] - axes[n][0]), 0.0, 1.0) for n in sorted(axes)])
+
+
+def _circ(a, b):
+  """|a - b| on the circle, rad."""
+  return abs(math.remainder(a - b, TWO_PI))
+
+
+def evaluate(values_list, proto: scoring.Protocol, base: dict = None, chunk: int = 256, name: str = "biped.xml"):
+  """The metrics (dict of (N,) arrays, METRICS) of each candidate's model values over base."""
+  models = [variants.load({**(base or {}), **v}, name, **scoring.SOLVER) for v in values_list]
+  n = len(models)
+  with gait.on_host():
+    plist = [gait.default_params(reset=r) for r in (1.0, 0.0) for _ in range(n)]
+  ev = scoring.evaluate_gaits(plist, proto, models + models, chunk)
+  out = {k: np.full(n, np.nan) for k in METRICS}
+  mean = lambda key: scoring.phase_mean(ev[key], ev["visited"])
+  fwd, bwd = mean("forward"), mean("backward")
+  for c, cond in enumerate(("reset", "no_reset")):
+    sl = slice(c * n, (c + 1) * n)
+    out[f"{cond}_forward"], out[f"{cond}_backward"] = fwd[sl], -bwd[sl]
+    for e, (tag, _, _) in enumerate(SHOWCASES):
+      out[f"{tag}_{cond}_fell"] = ev["extra_fell"][sl, e].astype(float)
+  ph = np.asarray(proto.phases)
+  for i in range(n):
+    t, v = ev["forward"][i], ev["visited"][i]
+    if v.any():
+      tv = np.where(v, t, np.nan)
+      lo = max(np.nanmin(tv), FLOOR_N)
+      out["forward_ratio"][i] = np.nanmax(tv) / lo
+      out["peak_rad"][i], out["trough_rad"][i] = ph[np.nanargmax(tv)], ph[np.nanargmin(tv)]
+  out["period_s"] = ev["period_s"][:n]
+  out["steady"] = (ev["steady"][:n] & ev["steady"][n:]).astype(float)
+  return out
+
+
+def loss_terms(mt: dict) -> dict:
+  """The loss's terms (module docstring), each (N,), and "loss" their sum (FAILED_FITNESS where
+  the gait is not steady)."""
+  lg = lambda a, ref: np.log(np.maximum(np.nan_to_num(np.abs(a), nan=0.0), FLOOR_N) / abs(ref)) ** 2
+  t = {}
+  for cond in ("reset", "no_reset"):
+    for d in ("forward", "backward"):
+      t[f"{cond}_{d}"] = lg(mt[f"{cond}_{d}"], paper.TOLERANCE[cond][d])
+  t["ratio"] = np.log(np.maximum(np.nan_to_num(mt["forward_ratio"], nan=1.0), 1e-3) / PAPER_RATIO) ** 2
+  d = lambda a, ref: np.array([_circ(x, ref) / math.pi if np.isfinite(x) else 1.0 for x in a]) ** 2
+  t["phases"] = 0.25 * (d(mt["peak_rad"], PAPER_PEAK) + d(mt["trough_rad"], PAPER_TROUGH))
+  wrong = sum(mt[f"{tag}_reset_fell"] + (1.0 - mt[f"{tag}_no_reset_fell"]) for tag, _, _ in SHOWCASES)
+  t["showcases"] = 0.5 * wrong
+  t["period"] = np.log(np.nan_to_num(mt["period_s"], nan=1e3) / paper.GAIT["period_s"]) ** 2
+  total = sum(t.values())
+  t["loss"] = np.where(mt["steady"] > 0, np.minimum(total, scoring.FAILED_FITNESS), scoring.FAILED_FITNESS)
+  return t
+
+
+def search(sp, done=(), on_generation=None, evaluate_fn=None, chunk: int = 256, name: str = ""):
+  """CMA-ES over sp.search's axes from the shipped model's values (clipped into the box),
+  minimising the loss of each candidate's reduced Fig. 3 (evaluate on protocol(sp), over the
+  config's fixed [model] values). evaluate_fn(values_list) -> metrics dict replaces evaluate.
+  Rows: gen, index, genes, the values, the metrics, the loss terms (loss_<term>, loss_loss the
+  sum), fitness. Resumes from done."""
+  axes, s = sp.search["axes"], sp.search
+  name = name or sp.model_file or "biped.xml"
+  base = {k: v[0] for k, v in sp.model.items()}
+  x0 = encode({**variants.shipped(name), **base}, axes)
+  proto = protocol(sp)
+
+  def fitness_of(pop):
+    vals = decode(pop, axes)
+    mt = evaluate_fn(vals) if evaluate_fn is not None else evaluate(vals, proto, base, chunk, name)
+    terms = loss_terms(mt)
+    rows = [
+      dict(values=vals[i], **{k: float(mt[k][i]) for k in METRICS}, **{f"loss_{k}": float(terms[k][i]) for k in terms})
+      for i in range(len(vals))
+    ]
+    return terms["loss"], rows
+
+  return scoring.cma_search(
+    x0, s["generations"], s["population"], fitness_of, s["seed"], s["sigma"], done, on_generation
+  )
+
+
+def sensitivity(best: dict, axes: dict, proto, base=None, step=0.1, chunk=256, name="", pad_to: int = 1):
+  """One-at-a-time sensitivity around best (model values): each axis moved by -step and +step of
+  its range (clipped). Returns (rows: axis, value, each metric and the loss, the best's row). The
+  batch is padded with copies of best to a multiple of pad_to (the search's population: its
+  programs are compiled for that many candidates already)."""
+  cands, labels = [dict(best)], [("best", best[sorted(axes)[0]])]
+  for n in sorted(axes):
+    for sgn in (-1.0, 1.0):
+      v = float(np.clip(best[n] + sgn * step * (axes[n][1] - axes[n][0]), *axes[n]))
+      cands.append(dict(best, **{n: v}))
+      labels.append((n, v))
+  n = len(cands)
+  mt = evaluate(cands + [dict(best)] * (-n % pad_to), proto, base, chunk, name or "biped.xml")
+  terms = loss_terms(mt)
+  rows = [
+    dict(axis=a, value=v, **{k: float(mt[k][i]) for k in METRICS}, loss=float(terms["loss"][i]))
+    for i, (a, v) in enumerate(labels)
+  ]
+  return rows[1:], rows[0]

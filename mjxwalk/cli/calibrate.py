@@ -1,0 +1,169 @@
+"""`mjxwalk calibrate CONFIG --out DIR`: the CMA-ES search for the model whose reduced Fig. 3 is
+the paper's (calibration.py), resumable from its candidates.csv, and what it found: search.json,
+the best model as an MJCF, a sensitivity table and a plot of the search."""
+
+import hashlib
+import json
+import math
+import os
+import sys
+import time
+
+from mjxwalk import files, paper
+
+TABLE = "candidates.csv"
+
+
+def _config_hash(sp) -> str:
+  """Identifies a search: its config as it runs (the search, the grid, the protocol, the model)."""
+  return hashlib.sha256(json.dumps(sp.to_dict(), sort_keys=True).encode()).hexdigest()[:16]
+
+
+def _write_rows(path, rows, axes):
+  """Every candidate, one line each (gen, index, genes, values, metrics, loss terms, fitness)."""
+  from mjxwalk import calibration
+
+  names = sorted(axes)
+  terms = sorted(k for k in rows[0] if k.startswith("loss_"))
+  head = ["gen", "index", *(f"x_{n}" for n in names), *names, *calibration.METRICS, *terms, "fitness"]
+  lines = [",".join(head)]
+  for r in sorted(rows, key=lambda r: (r["gen"], r["index"])):
+    vals = [r["gen"], r["index"], *r["genes"], *(r["values"][n] for n in names)]
+    vals += [r[k] for k in calibration.METRICS] + [r[k] for k in terms] + [r["fitness"]]
+    lines.append(",".join(repr(float(v)) if isinstance(v, float) else str(v) for v in vals))
+  files.write_text(path, "\n".join(lines) + "\n")
+
+
+def read_rows(path, axes):
+  """The rows of a candidates.csv, as search() gives them; ValueError names the line at fault."""
+  names = sorted(axes)
+  rows = []
+  with open(path, encoding="utf-8") as f:
+    head = f.readline().strip().split(",")
+    want = ["gen", "index", *(f"x_{n}" for n in names), *names]
+    if head[: len(want)] != want or head[-1] != "fitness":
+      raise ValueError(f"{path}: its columns are not this search's ({', '.join(want)}, ..., fitness)")
+    for n, line in enumerate(f, 2):
+      cells = line.strip().split(",")
+      if len(cells) != len(head):
+        raise ValueError(f"{path}:{n}: {len(cells)} fields, expected {len(head)}")
+      try:
+        v = [float(x) for x in cells]
+      except ValueError:
+        raise ValueError(f"{path}:{n}: not a number in {line.strip()[:80]!r}") from None
+      r = dict(zip(head, v))
+      k = len(names)
+      row = dict(gen=int(v[0]), index=int(v[1]), genes=v[2 : 2 + k], values=dict(zip(names, v[2 + k : 2 + 2 * k])))
+      row.update({h: r[h] for h in head[2 + 2 * k :]})
+      rows.append(row)
+  return rows
+
+
+def _open(a, sp):
+  """The rows done so far in --out (with --resume), after checking the folder may take this search."""
+  os.makedirs(a.out, exist_ok=True)
+  meta, table = os.path.join(a.out, "search.json"), os.path.join(a.out, TABLE)
+  h = _config_hash(sp)
+  if os.path.exists(meta):
+    try:
+      with open(meta, encoding="utf-8") as f:
+        old = json.load(f).get("config_hash")
+    except (ValueError, UnicodeDecodeError, AttributeError):
+      old = None
+    if old is not None and old != h:
+      raise ValueError(f"{a.out} holds a search of another config; choose another --out")
+  if os.path.exists(table) and not a.resume:
+    raise ValueError(f"{a.out} already holds a search ({TABLE}); pass --resume to continue it, or choose another --out")
+  done = read_rows(table, sp.search["axes"]) if a.resume and os.path.exists(table) else []
+  files.write_json(meta, dict(config_hash=h, config=sp.to_dict(), status="running"))
+  return done
+
+
+def _best(rows):
+  return min(rows, key=lambda r: r["fitness"])
+
+
+def cmd_calibrate(a):
+  import dataclasses
+
+  from tqdm import tqdm
+
+  from mjxwalk import calibration, host, spec, variants
+  from mjxwalk.plots import calibration as plot
+
+  sp = spec.load(a.config)
+  if not sp.search:
+    raise spec.SpecError(f"{a.config}: [search] is missing (population, generations, axes)")
+  if a.generations or a.population:
+    s = dict(sp.search, generations=a.generations or sp.search["generations"])
+    sp = dataclasses.replace(sp, search=dict(s, population=a.population or s["population"]))
+  if a.model:
+    sp = dataclasses.replace(sp, model_file=spec.MODELS[a.model])
+  try:
+    done = _open(a, sp)
+  except (ValueError, UnicodeDecodeError) as e:
+    print(f"mjxwalk calibrate: error: {e}", file=sys.stderr)
+    return 2
+  t0 = time.time()
+  s, axes = sp.search, sp.search["axes"]
+  total = s["population"] * s["generations"]
+  bar = tqdm(total=total, initial=len(done), desc="calibrate", unit="candidate", disable=a.quiet, file=sys.stderr)
+
+  def save(rows):
+    _write_rows(os.path.join(a.out, TABLE), rows, axes)
+    bar.update(len(rows) - bar.n)
+    bar.set_postfix(best=f"{_best(rows)['fitness']:.3f}")
+
+  rows = calibration.search(sp, done, save, chunk=a.chunk)
+  bar.close()
+  t_search = time.time() - t0
+  best = _best(rows)
+  base = {k: v[0] for k, v in sp.model.items()}
+  name = sp.model_file or "biped.xml"
+  values = {**base, **best["values"]}
+  doc = dict(
+    config_hash=_config_hash(sp),
+    config=sp.to_dict(),
+    status="done",
+    candidates=len(rows),
+    best=best,
+    model_values=values,
+    shipped=variants.shipped(name),
+    paper=dict(tolerance=paper.TOLERANCE, ratio=calibration.PAPER_RATIO, period_s=paper.GAIT["period_s"]),
+    cost=dict(device=host.device_name(), search_s=t_search, cases_per_candidate=_cases(sp)),
+  )
+  if not a.no_sensitivity:
+    sens, centre = calibration.sensitivity(
+      best["values"], axes, calibration.protocol(sp), base, chunk=a.chunk, name=name, pad_to=s["population"]
+    )
+    _write_sensitivity(os.path.join(a.out, "sensitivity.csv"), sens, centre)
+    doc["sensitivity_centre"] = centre
+  doc["cost"]["total_s"] = time.time() - t0
+  header = f"mjxwalk calibrate {a.config}: best of {len(rows)} candidates, loss {best['fitness']:.4f}"
+  xml = variants.model_xml(values, name)
+  files.write_text(os.path.join(a.out, "biped_calibrated.xml"), f"<!-- {header}\n  {json.dumps(values)} -->\n{xml}\n")
+  files.write_json(os.path.join(a.out, "search.json"), doc)
+  plot.search(rows, os.path.join(a.out, "search.png"))
+  print(header)
+  for k in calibration.METRICS[:4]:
+    print(f"  {k}: {best[k]:+.2f} N")
+  print(f"  forward max/min {best['forward_ratio']:.2f}, period {best['period_s']:.3f} s -> {a.out}")
+  return 0
+
+
+def _cases(sp) -> int:
+  """Rollouts per candidate: 2 conditions x (phases x forces, the showcases, one unpushed walk)."""
+  n_f = len(sp.forces["forward"]) + len(sp.forces["backward"])
+  return 2 * (len(sp.phases) * n_f + 2 + 1)
+
+
+def _write_sensitivity(path, rows, centre):
+  """sensitivity.csv: per axis and direction, each metric's change from the best's."""
+  from mjxwalk import calibration
+
+  keys = [*calibration.METRICS[:7], "loss"]
+  lines = ["axis,value," + ",".join(f"d_{k}" for k in keys)]
+  for r in rows:
+    d = [r[k] - centre[k] if math.isfinite(r[k]) and math.isfinite(centre[k]) else float("nan") for k in keys]
+    lines.append(f"{r['axis']},{r['value']:.6g}," + ",".join(f"{x:.4g}" for x in d))
+  files.write_text(path, "\n".join(lines) + "\n")

@@ -1,0 +1,174 @@
+"""Reduced Fig. 3 scoring for searches: many candidate gaits settled and pushed in one vmapped
+program, and the CMA-ES loop (evosax) the searches share (reset_design, calibration).
+
+A candidate gait is a controller parameter set and, optionally, a model variant (variants.py).
+Every gait is settled (gait.settle_gaits), then pushed from its snapshot at each phase with each
+force of an ascending grid per direction; each (phase, direction)'s tolerance is the largest force
+before the first fall. Named extra cases (a phase and a signed force, e.g. the paper's Fig. 4
+push) and one unpushed walk per gait (its step period) run in the same batches. Searches run
+with the fast preset's solver (SOLVER).
+"""
+
+import dataclasses
+import functools
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from mjxwalk import biped, gait, rollout, variants
+from mjxwalk.constants import TWO_PI, strike_capacity
+
+# The searches' solver: the fast preset's (spec.PRESETS["fast"]), whose outcomes match MuJoCo's
+# default solver for 98.8 % of Fig. 3's cases (docs/performance.md). With the default one a batch
+# runs as many solver iterations as its slowest member, and a falling robot takes all 100.
+SOLVER = dict(iterations=2, ls_iterations=4)
+FAILED_FITNESS = 10.0  # the fitness (minimised) of a candidate that cannot be scored
+
+
+@dataclasses.dataclass(frozen=True)
+class Protocol:
+  """The reduced Fig. 3 a candidate is scored on: phi_ref phases, ascending forward and backward
+  force magnitudes (N), push duration (s), settle (s), walk after the push (s), and extra cases
+  ((phase rad, signed force N), ...)."""
+
+  phases: tuple = tuple(np.arange(8) * (TWO_PI / 8) + 0.2)
+  forward: tuple = (4.0, 8.0, 12.0, 16.0, 20.0, 25.0, 30.0, 36.0)
+  backward: tuple = (1.0, 2.0, 3.0, 4.0, 6.0, 8.0, 10.0, 12.0)
+  duration_s: float = 0.1
+  settle_s: float = 10.0
+  after_s: float = 6.0
+  extra: tuple = ()
+
+
+@functools.partial(jax.jit, static_argnames=("ix", "n_steps", "max_strikes"))
+def _pushed(mx, ix, gp, v, cs, d, push, n_steps: int, max_strikes: int):
+  """(fell, strike times (S,)) of each pushed case, everything batched (model values v included)."""
+
+  def run(p, v, cs, d, pu):
+    sm = rollout.rollout(variants.model_of(mx, v), ix, p, cs, d, pu, n_steps=n_steps, max_strikes=max_strikes)[0]
+    return sm.fell, sm.strike_t
+
+  return jax.vmap(run)(gp, v, cs, d, push)
+
+
+def tolerances(fell, forces):
+  """The monotone tolerance per row of fell (..., F) over ascending forces (F,): the largest force
+  before the first fall (0 if the smallest falls)."""
+  fell = np.asarray(fell, bool)
+  first = np.where(fell.any(axis=-1), fell.argmax(axis=-1), fell.shape[-1])
+  top = np.concatenate([[0.0], np.asarray(forces, float)])
+  return top[first]
+
+
+def step_period(strike_t) -> float:
+  """Median time between heel strikes (s) of a record (NaN past the last), its first strike left
+  out; NaN for fewer than 3 strikes."""
+  t = np.asarray(strike_t, float)
+  t = t[np.isfinite(t)]
+  return float(np.median(np.diff(t[1:]))) if t.size >= 3 else float("nan")
+
+
+def evaluate_gaits(plist, proto: Protocol, models=None, chunk: int = 256, name: str = "biped.xml") -> dict:
+  """The reduced Fig. 3 of each gait (G,): plist its ControllerParams, models its MuJoCo model
+  variants (or None: the shipped `name` with SOLVER for all). Returns forward and backward
+  tolerances (G, P) (NaN where unvisited), visited (G, P), steady (G,), extra_fell (G, E) and
+  period_s (G,) of the unpushed walk."""
+  m = biped.load_model(name, **SOLVER) if models is None else models[0]
+  ix = biped.Index.of(m)
+  n_g = len(plist)
+  phases = tuple(proto.phases) + tuple(p for p, _ in proto.extra)
+  with gait.on_host():
+    gp = gait.stack(plist)
+  mx, cs0, d0 = gait.gait_starts(m, plist, models)
+  steps = lambda s: int(round(s / m.opt.timestep))
+  ok, snap_cs, snap_d, visited, _, _ = gait.settle_gaits(
+    mx, ix, gp, cs0, d0, jnp.asarray(phases, float), steps(proto.settle_s), steps(gait.SNAPSHOT_WINDOW_S)
+  )
+  forces = np.concatenate([np.asarray(proto.forward, float), -np.asarray(proto.backward, float)])
+  n_p, n_f = len(proto.phases), forces.size
+  gi, pi, fi = (a.ravel() for a in np.meshgrid(np.arange(n_g), np.arange(n_p), np.arange(n_f), indexing="ij"))
+  force = forces[fi]
+  for e, (_, f) in enumerate(proto.extra):  # extra cases, then one unpushed walk per gait
+    gi, pi, force = np.r_[gi, np.arange(n_g)], np.r_[pi, np.full(n_g, n_p + e)], np.r_[force, np.full(n_g, f)]
+  gi, pi, force = np.r_[gi, np.arange(n_g)], np.r_[pi, np.zeros(n_g, int)], np.r_[force, np.zeros(n_g)]
+  t0 = np.asarray(snap_d.time)[gi, pi]
+  mv = variants.values_at(mx, slice(None))
+  fell, strikes = [], []
+  for lo in range(0, gi.size, chunk):
+    k = np.arange(lo, lo + chunk) % gi.size
+    g_, p_ = jnp.asarray(gi[k]), jnp.asarray(pi[k])
+    cases = lambda tree: jax.tree.map(lambda a: a[g_, p_], tree)
+    push = rollout.Push(
+      force=jnp.asarray(force[k]), t_start=jnp.asarray(t0[k]), duration=jnp.full(k.size, proto.duration_s)
+    )
+    per_gait = lambda tree: jax.tree.map(lambda a: a[g_], tree)
+    f_, s_ = _pushed(
+      mx,
+      ix,
+      per_gait(gp),
+      per_gait(mv),
+      cases(snap_cs),
+      cases(snap_d),
+      push,
+      steps(proto.after_s),
+      strike_capacity(proto.after_s),
+    )
+    fell.append(np.asarray(f_))
+    strikes.append(np.asarray(s_))
+  fell, strikes = np.concatenate(fell)[: gi.size], np.concatenate(strikes)[: gi.size]
+  grid = fell[: n_g * n_p * n_f].reshape(n_g, n_p, n_f)
+  n_e = len(proto.extra)
+  extra = fell[n_g * n_p * n_f : n_g * (n_p * n_f + n_e)].reshape(n_e, n_g).T
+  walk_fell, walk_strikes = fell[-n_g:], strikes[-n_g:]
+  nf = len(proto.forward)
+  vis = np.asarray(visited)[:, :n_p] & np.asarray(ok)[:, None]
+  fwd, bwd = tolerances(grid[..., :nf], proto.forward), tolerances(grid[..., nf:], proto.backward)
+  return dict(
+    forward=np.where(vis, fwd, np.nan),
+    backward=np.where(vis, bwd, np.nan),
+    visited=vis,
+    steady=np.asarray(ok) & ~walk_fell,
+    extra_fell=np.where(np.asarray(visited)[:, n_p:], extra, True),  # an unvisited phase: no such push
+    period_s=np.array([step_period(s) for s in walk_strikes]),
+  )
+
+
+def phase_mean(tol, visited):
+  """Mean of each row of tol (G, P) over its visited phases (NaN where none)."""
+  return np.array([t[v].mean() if v.any() else np.nan for t, v in zip(tol, visited)])
+
+
+def cma_search(
+  x0, generations: int, population: int, evaluate_fn, seed: int = 0, sigma0: float = 0.3, done=(), on_generation=None
+):
+  """CMA-ES (evosax) minimising evaluate_fn(pop (N, D)) -> (fitness (N,), rows: a dict per member)
+  from x0 (D,). `done`: rows of an earlier run (each with "gen", "index" and "fitness") replayed
+  without evaluating, so that a resumed search continues where it stopped (ask and tell are
+  deterministic in the seed). on_generation(rows) is called after each evaluated generation with
+  every row so far. Returns every row, each with gen, index, genes and fitness added."""
+  from evosax.algorithms import CMA_ES
+
+  x0 = jnp.asarray(x0, jnp.float32)
+  es = CMA_ES(population_size=population, solution=x0)
+  params = es.default_params.replace(std_init=jnp.asarray(sigma0))
+  key = jax.random.PRNGKey(seed)
+  key, k0 = jax.random.split(key)
+  state = es.init(k0, x0, params)
+  rows = list(done)
+  for gen in range(generations):
+    key, ka, kt = jax.random.split(key, 3)
+    pop, state = es.ask(ka, state, params)
+    pop_np = np.asarray(pop, float)
+    old = sorted((r for r in rows if r["gen"] == gen), key=lambda r: r["index"])
+    if len(old) == population:
+      fitness = np.array([r["fitness"] for r in old], float)
+    else:
+      fitness, new = evaluate_fn(pop_np)
+      fitness = np.where(np.isfinite(fitness), fitness, FAILED_FITNESS)
+      new = [dict(r, gen=gen, index=i, genes=pop_np[i].tolist(), fitness=float(fitness[i])) for i, r in enumerate(new)]
+      rows = [r for r in rows if r["gen"] != gen] + new
+      if on_generation is not None:
+        on_generation(rows)
+    state, _ = es.tell(kt, pop, jnp.asarray(fitness, jnp.float32), state, params)
+  return rows

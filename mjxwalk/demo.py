@@ -94,7 +94,8 @@ def learn(
 
   period: s (default: the span of t plus one sample, i.e. t holds exactly one period); phase0:
   the CPG phase the first row stands for (default 0: the first row is a left heel strike, the
-  phase frame's 0, so that alpha = 0 resets to the demonstration's own strike, Eq. 11). Resamples one period at dt, averaging over periods.
+  phase frame's 0, so that alpha = 0 resets to the demonstration's own strike, Eq. 11).
+  Resamples one period at dt, averaging over periods.
   """
   t, q = validate_demo(t, q)
   step = float(np.median(np.diff(t)))

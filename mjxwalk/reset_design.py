@@ -26,12 +26,12 @@ def curve_params(genes) -> dict:
   return dict(prc_gain=float(g[0]), **{f"prc_c{k}": float(v) for k, v in enumerate(g[1:])})
 
 
-def evaluate(genes, proto: Protocol = Protocol(), chunk: int = 256, weights=None) -> dict:
+def evaluate(genes, proto: Protocol = None, chunk: int = 256, weights=None) -> dict:
   """The reduced Fig. 3 of each candidate curve (G, N_GENES) with reset on (scoring.evaluate_gaits):
   mean forward and backward tolerance over the visited phases (N), their per-phase values (G, P),
   visited (G, P), steady (G,) and the score log(mean forward) + log(mean backward) (G,) (-inf
   where no steady gait or no visited phase)."""
-  genes = np.atleast_2d(np.asarray(genes, float))
+  genes, proto = np.atleast_2d(np.asarray(genes, float)), proto or Protocol()
   with gait.on_host():
     plist = [gait.default_params("dmp", weights, reset=1.0, **curve_params(g)) for g in genes]
   ev = scoring.evaluate_gaits(plist, proto, chunk=chunk)
@@ -51,7 +51,6 @@ def evaluate(genes, proto: Protocol = Protocol(), chunk: int = 256, weights=None
 
 NO_RESET_GENES = np.concatenate([[1.0], np.zeros(cpg.PRC_KNOTS)])  # g(e) = e: no reset
 PAPER_GENES = np.zeros(N_GENES)  # g = 0: the paper's reset
-FAILED_FITNESS = 10.0  # the fitness (minimised) of a candidate without a steady gait
 
 
 def held_out(proto: Protocol) -> Protocol:
@@ -70,7 +69,7 @@ def held_out(proto: Protocol) -> Protocol:
 def search(
   generations: int,
   population: int,
-  proto: Protocol = Protocol(),
+  proto: Protocol = None,
   seed: int = 0,
   sigma0: float = 0.3,
   done=(),
@@ -82,6 +81,8 @@ def search(
   `done`: rows of an earlier run (dicts with gen, index, genes, score...) replayed without
   evaluating; on_generation(rows) is called after each generation; evaluate_fn(genes (G, N_GENES))
   -> dict like evaluate's (default: evaluate on proto). Returns every row."""
+
+  proto = proto or Protocol()
 
   def fitness_of(pop):
     ev = evaluate(pop, proto, chunk) if evaluate_fn is None else evaluate_fn(pop)

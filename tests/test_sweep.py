@@ -259,7 +259,7 @@ def test_diverged_case_is_recorded_and_isolated(full_run, tmp_path):
     "protocol": {"settle_s": 3.0, "steps_after": 4, "horizon_s": 4.0, "chunk": 8, "window_s": 0.5},
     "grid": {
       "force_N": {"forward": [0.0, 4.0, 30.0, 1e9], "backward": [2.0]},
-      "phase_rad": [0.5, 1.5, 3.5, 5.0],
+      "phase_rad": [0.7, 2.7, 4.2, 6.0],
       "duration_s": [0.1],
     },
   }

@@ -1,0 +1,99 @@
+"""The calibration search: its loss on known numbers, the unit box, and a tiny search through the
+command (a few candidates on a few cases), resumed without evaluating again."""
+
+import json
+import math
+import os
+
+import mujoco
+import numpy as np
+import pytest
+
+from mjxwalk import calibration, cli, paper, spec
+from mjxwalk.cli import calibrate
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+TINY = os.path.join(ROOT, "sweeps", "calibrate_tiny.toml")
+
+
+def _paper_metrics(n=1):
+  one = lambda v: np.full(n, float(v))
+  t = paper.TOLERANCE
+  return dict(
+    reset_forward=one(t["reset"]["forward"]),
+    reset_backward=one(t["reset"]["backward"]),
+    no_reset_forward=one(t["no_reset"]["forward"]),
+    no_reset_backward=one(t["no_reset"]["backward"]),
+    forward_ratio=one(9.1 / 2.2),
+    peak_rad=one(1.1),
+    trough_rad=one(2.7),
+    fig4_reset_fell=one(0),
+    fig4_no_reset_fell=one(1),
+    fig5_reset_fell=one(0),
+    fig5_no_reset_fell=one(1),
+    period_s=one(0.37),
+    steady=one(1),
+  )
+
+
+def test_loss_is_zero_at_the_papers_numbers_and_grows_as_stated():
+  mt = _paper_metrics()
+  assert calibration.loss_terms(mt)["loss"][0] == pytest.approx(0.0, abs=1e-12)
+  off = dict(mt, reset_forward=mt["reset_forward"] * 1.3)  # 30 % over the paper's mean
+  assert calibration.loss_terms(off)["loss"][0] == pytest.approx(math.log(1.3) ** 2, rel=1e-9)
+  wrong = dict(mt, fig4_no_reset_fell=np.zeros(1))  # Fig. 4's push survived without reset
+  assert calibration.loss_terms(wrong)["loss"][0] == pytest.approx(0.5)
+  late = dict(mt, peak_rad=np.array([1.1 + math.pi]))  # the peak half a cycle away
+  assert calibration.loss_terms(late)["phases"][0] == pytest.approx(0.25)
+  fallen = dict(mt, steady=np.zeros(1))
+  assert calibration.loss_terms(fallen)["loss"][0] == calibration.scoring.FAILED_FITNESS
+
+
+def test_unit_box_round_trip():
+  axes = {"torso_com_z": (-0.05, 0.25), "friction": (0.3, 1.5)}
+  vals = calibration.decode([[0.5, 0.25], [2.0, -1.0]], axes)
+  assert vals[0] == pytest.approx({"friction": 0.9, "torso_com_z": 0.025})
+  assert vals[1] == pytest.approx({"friction": 1.5, "torso_com_z": -0.05})  # clipped into the box
+  np.testing.assert_allclose(calibration.encode(vals[0], axes), [0.5, 0.25])
+
+
+def test_search_config_errors_name_the_field(tmp_path):
+  base = open(TINY, encoding="utf-8").read()
+  bad = tmp_path / "bad.toml"
+  bad.write_text(base.replace("push_z = [-0.05, 0.3]", "push_z = [0.3, -0.05]"))
+  with pytest.raises(spec.SpecError, match=r"search.axes.push_z must have lo < hi"):
+    spec.load(str(bad))
+  bad.write_text(base.replace("push_z = [-0.05, 0.3]", "mass = [1, 2]"))
+  with pytest.raises(spec.SpecError, match=r"unknown key 'search.axes.mass'"):
+    spec.load(str(bad))
+  bad.write_text(base.replace("population = 2", "population = 1"))
+  with pytest.raises(spec.SpecError, match=r"search.population must be >= 2"):
+    spec.load(str(bad))
+
+
+def test_tiny_calibration_through_the_command(tmp_path, capsys, monkeypatch):
+  out = str(tmp_path / "cal")
+  assert cli.main(["calibrate", TINY, "--out", out, "--quiet", "--no-sensitivity"]) == 0
+  rows = calibrate.read_rows(os.path.join(out, "candidates.csv"), spec.load(TINY).search["axes"])
+  assert len(rows) == 2 and {r["index"] for r in rows} == {0, 1}
+  doc = json.load(open(os.path.join(out, "search.json")))
+  assert doc["status"] == "done" and doc["candidates"] == 2
+  assert doc["best"]["fitness"] == min(r["fitness"] for r in rows)
+  for r in rows:  # each row's loss is its terms' sum, recomputed from its metrics
+    mt = {k: np.array([r[k]]) for k in calibration.METRICS}
+    assert r["fitness"] == pytest.approx(float(calibration.loss_terms(mt)["loss"][0]), rel=1e-9)
+    assert -0.05 <= r["values"]["torso_com_z"] <= 0.25
+  m = mujoco.MjModel.from_xml_path(os.path.join(out, "biped_calibrated.xml"))  # the best, as an MJCF
+  assert m.body("torso").ipos[2] == pytest.approx(doc["best"]["values"]["torso_com_z"], abs=1e-8)
+  assert m.site("push").pos[2] == pytest.approx(doc["best"]["values"]["push_z"], abs=1e-8)
+  assert os.path.getsize(os.path.join(out, "search.png")) > 10000
+  # a second run refuses the folder; a resumed one replays the table without evaluating
+  assert cli.main(["calibrate", TINY, "--out", out, "--quiet", "--no-sensitivity"]) == 2
+  assert "pass --resume" in capsys.readouterr().err
+
+  def no_evaluate(*a, **k):
+    raise AssertionError("a resumed, finished search evaluated a candidate")
+
+  monkeypatch.setattr(calibration, "evaluate", no_evaluate)
+  assert cli.main(["calibrate", TINY, "--out", out, "--quiet", "--no-sensitivity", "--resume"]) == 0
+  assert json.load(open(os.path.join(out, "search.json")))["best"]["fitness"] == doc["best"]["fitness"]

@@ -152,11 +152,15 @@ def load(
   ls_iterations: int = 0,
   solver: str = "",
   eulerdamp: bool = True,
+  name: str = "biped.xml",
 ) -> mujoco.MjModel:
-  """The biped on `ground` as a MuJoCo C model (solver overrides as in biped.load_model)."""
+  """The biped (the shipped MJCF `name`) on `ground` as a MuJoCo C model (solver overrides as in
+  biped.load_model)."""
   if ground == "flat" and slope_deg == 0.0:
-    return biped.load_model(iterations=iterations, ls_iterations=ls_iterations, solver=solver, eulerdamp=eulerdamp)
-  m = mujoco.MjModel.from_xml_string(model_xml(ground, slope_deg))
+    return biped.load_model(
+      name, iterations=iterations, ls_iterations=ls_iterations, solver=solver, eulerdamp=eulerdamp
+    )
+  m = mujoco.MjModel.from_xml_string(model_xml(ground, slope_deg, name))
   return biped.apply_options(m, iterations, ls_iterations, solver, eulerdamp)
 
 

@@ -83,11 +83,12 @@ def walk(
   trace_every: int = 10,
   ground: str = "flat",
   slope_deg: float = 0.0,
+  model: str = "biped.xml",
   **cpg_changes,
 ) -> WalkResult:
-  """Walks from the default start for `seconds` in MJX (on `ground`, see mjxwalk.ground) and returns
-  the metrics and trace."""
-  m = ground_mod.load(ground, slope_deg)
+  """Walks from the default start for `seconds` in MJX (on `ground`, see mjxwalk.ground; model: a
+  shipped MJCF, spec.MODELS) and returns the metrics and trace."""
+  m = ground_mod.load(ground, slope_deg, name=model)
   ix = biped.Index.of(m)
   p = default_params(generator, weights, **cpg_changes)
   cs, qpos, qvel = start(m, p, vx)
@@ -108,13 +109,13 @@ def walk(
   return summarize(sm, tr)
 
 
-def push_time(phase: float, settle_s: float = 10.0, **cpg_changes) -> float:
+def push_time(phase: float, settle_s: float = 10.0, model: str = "biped.xml", **cpg_changes) -> float:
   """When phi_ref first advances across `phase` (not jumped over) after settle_s of walking, s.
 
   The sweep's own snapshot rule (`gait.settle`), so a response push starts where the sweep's
   case at that phase starts; raises ValueError if the robot fell or the phase is not visited.
   """
-  m = biped.load_model()
+  m = biped.load_model(model)
   ix = biped.Index.of(m)
   p = default_params(**cpg_changes)
   cs, qpos, qvel = start(m, p)

@@ -22,10 +22,13 @@ def with_grid(**changes):
 
 
 def test_shipped_configs_parse():
-  for name, n_cases in (("quick", 624), ("fig3", None), ("impulse", None), ("tiny", 32)):
+  for name, n_cases in (("quick", 624), ("fig3", None), ("impulse", None), ("tiny", 32), ("fig3_cpu", 2700)):
     sp = spec.load(os.path.join(SWEEPS, f"{name}.toml"))
     if n_cases:
       assert cases.case_table(sp)["force"].size == n_cases
+  for name, axes, candidates in (("calibrate", 12, 1024), ("calibrate_quick", 8, 84), ("calibrate_tiny", 2, 2)):
+    s = spec.load(os.path.join(SWEEPS, f"{name}.toml")).search
+    assert (len(s["axes"]), s["population"] * s["generations"]) == (axes, candidates)
 
 
 def test_fig3_is_paper_protocol():

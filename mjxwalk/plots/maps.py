@@ -3,7 +3,7 @@ every push duration, and the randomised-ground survival map."""
 
 import numpy as np
 
-from mjxwalk import analysis, store
+from mjxwalk import analysis, paper, store
 from mjxwalk.plots.common import COND_STYLE, matplotlib, plt, save
 from mjxwalk.status import NOT_RUN, Status
 
@@ -45,6 +45,7 @@ def fig3(results_dir: str, path_png: str, duration: float = None, params: str = 
           ms=5,
           label=f"not visited ({cond})" if dname == "forward" else None,
         )
+  _paper_marks(ax)
   ax.axhline(0, color="k", lw=0.8)
   ax.set_xlim(0, 2 * np.pi)
   ax.set_xlabel(r"phase of the reference oscillator $\phi_{ref}$ at the push [rad]")
@@ -54,6 +55,18 @@ def fig3(results_dir: str, path_png: str, duration: float = None, params: str = 
   ax.legend(fontsize=8, loc="upper right")
   ax.grid(alpha=0.3)
   save(fig, path_png)
+
+
+def _paper_marks(ax):
+  """The paper's numbers on a Fig. 3: each mean as a dotted line, the extremes Sec. IV names as
+  stars (with reset) and its one number without reset as a square."""
+  for cond, style in COND_STYLE.items():
+    for mean in paper.TOLERANCE[cond].values():
+      ax.axhline(mean, color=style["color"], ls=":", lw=1.0, alpha=0.8)
+  ph, f = zip(*paper.FIG3_EXTREMES)
+  ax.plot(ph, f, "*", color="k", ms=9, mfc="none", label="paper: extremes with reset, Sec. IV")
+  ax.plot([1.1], [paper.NO_RESET_AT_1_1], "s", color="k", ms=6, mfc="none", label="paper: without reset at 1.1 rad")
+  ax.plot([], [], "k:", lw=1.0, label="paper: means (colour: condition)")
 
 
 def _edges(v):

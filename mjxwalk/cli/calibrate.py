@@ -10,8 +10,27 @@ import sys
 import time
 
 from mjxwalk import files, paper
+from mjxwalk.cli.args import count
+from mjxwalk.spec import MODELS
 
 TABLE = "candidates.csv"
+
+
+def add_parser(sub):
+  """The `calibrate` subcommand on the parser's subparsers."""
+  s = sub.add_parser(
+    "calibrate", help="search the model's physical parameters (CMA-ES) for the paper's Fig. 3 (a config's [search])"
+  )
+  s.add_argument("config", help="a sweep config with a [search] table (sweeps/calibrate*.toml)")
+  s.add_argument("--out", required=True, metavar="DIR")
+  s.add_argument("--generations", type=count("--generations", 1, 100000), default=None, help="default: the config's")
+  s.add_argument("--population", type=count("--population", 2, 100000), default=None, help="default: the config's")
+  s.add_argument("--model", choices=tuple(MODELS), default=None, help="the shipped MJCF the search starts from")
+  s.add_argument("--chunk", type=count("--chunk"), default=256, help="rollouts per batch")
+  s.add_argument("--resume", action="store_true", help="continue the search in DIR from its candidates.csv")
+  s.add_argument("--no-sensitivity", action="store_true", help="skip the sensitivity table around the best")
+  s.add_argument("--quiet", action="store_true", help="no progress bar")
+  s.set_defaults(fn=cmd_calibrate)
 
 
 def _config_hash(sp) -> str:

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates every figure folder that a CPU can make (figures/README.md lists them and the GPU
 # ones). Usage: bash scripts/cpu_figures.sh [NAME ...]   (default: all; about 45 minutes on 2 cores)
-# Names: quick walk response ground_courses ground_sweep hw study bench
+# Names: quick walk response ground_courses ground_sweep hw study limit_cycle calibration bench
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tmp=$(mktemp -d)
@@ -62,10 +62,23 @@ study() {
 bench() {
   mjxwalk bench --batches 128,512 --json figures/bench/cpu_2core.json --plot figures/bench/cpu_2core.png
 }
+calibration() {  # the search (about 45 min), the calibrated robot shipped, its Fig. 3 and study
+  rm -rf figures/calibration figures/fig3_calibrated figures/study_calibrated
+  mjxwalk calibrate sweeps/calibrate_quick.toml --out figures/calibration --quiet
+  cp figures/calibration/biped_calibrated.xml mjxwalk/assets/biped_calibrated.xml
+  mjxwalk sweep sweeps/fig3_cpu.toml --model calibrated --out figures/fig3_calibrated --quiet
+  mjxwalk figure fig3 figures/fig3_calibrated && mjxwalk figure map figures/fig3_calibrated
+  sweep_folder figures/fig3_calibrated
+  mjxwalk study sweeps/k0_alpha_calibrated_quick.toml --out "$tmp/study_cal" --quiet
+  mkdir -p figures/study_calibrated
+  cp "$tmp/study_cal"/study.csv "$tmp/study_cal"/study.json "$tmp/study_cal"/*.png "$tmp/study_cal"/*.pdf figures/study_calibrated/
+  cp "$tmp/study_cal/pushes/summary.json" figures/study_calibrated/pushes_summary.json
+  cp "$tmp/study_cal/pushes/tolerance.csv" figures/study_calibrated/pushes_tolerance.csv
+}
 limit_cycle() {  # after study: the radius map reads figures/study_quick
   rm -rf figures/stability figures/reset_design figures/stability_map
   bash scripts/stability_figures.sh figures cpu
 }
-for job in "${@:-quick walk response ground_courses ground_sweep hw study limit_cycle bench}"; do
+for job in "${@:-quick walk response ground_courses ground_sweep hw study limit_cycle calibration bench}"; do
   for j in $job; do echo "== $j"; ( time "$j" ) 2>&1 | tail -3; done
 done

@@ -87,6 +87,8 @@ def test_tiny_calibration_through_the_command(tmp_path, capsys, monkeypatch):
   assert m.body("torso").ipos[2] == pytest.approx(doc["best"]["values"]["torso_com_z"], abs=1e-8)
   assert m.site("push").pos[2] == pytest.approx(doc["best"]["values"]["push_z"], abs=1e-8)
   assert os.path.getsize(os.path.join(out, "search.png")) > 10000
+  redrawn = str(tmp_path / "again.png")
+  assert cli.main(["figure", "calibration", out, "--out", redrawn]) == 0 and os.path.getsize(redrawn) > 10000
   # a second run refuses the folder; a resumed one replays the table without evaluating
   assert cli.main(["calibrate", TINY, "--out", out, "--quiet", "--no-sensitivity"]) == 2
   assert "pass --resume" in capsys.readouterr().err

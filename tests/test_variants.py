@@ -85,7 +85,7 @@ def _walk_variants(values_list, n_steps=400):
   mb, cs, d = gait.gait_starts(models[0], [p] * len(models), models)
   ix = biped.Index.of(models[0])
   push = rollout.Push(force=jnp.asarray(6.0), t_start=jnp.asarray(0.1), duration=jnp.asarray(0.1))
-  run = lambda mx, cs, d: rollout.rollout(mx, ix, p, cs, d, push, n_steps=n_steps)[2].qpos
+  run = lambda mx, cs, d: rollout.rollout(mx, ix, p, cs, d, push, n_steps=n_steps, trace_every=1)[2].qpos
   batched = jax.vmap(lambda v, cs, d: run(variants.model_of(mb, v), cs, d))(mb.values, cs, d)
   alone = [run(rollout.put_model(m), gait.tree_index(cs, g), gait.tree_index(d, g)) for g, m in enumerate(models)]
   return np.asarray(batched), np.stack([np.asarray(a) for a in alone])
@@ -107,7 +107,8 @@ def test_variant_push_matches_mujoco_c():
   cs, qpos, qvel = gait.start(m, p)
   mx, dx = rollout.put(m, qpos, qvel)
   push = rollout.Push(force=jnp.asarray(8.0), t_start=jnp.asarray(0.0), duration=jnp.asarray(1.0))
-  sm, _, _, tr = rollout.rollout(mx, ix, p, cs, dx, push, n_steps=150, trace_every=1)
+  # 400 traced steps: the program test_batched_variants_step_as_each_alone compiles for one variant
+  sm, _, _, tr = rollout.rollout(mx, ix, p, cs, dx, push, n_steps=400, trace_every=1)
   tr = jax.device_get(tr)
   d = mujoco.MjData(m)
   d.qpos[:], d.qvel[:] = qpos, qvel

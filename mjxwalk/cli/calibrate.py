@@ -170,6 +170,23 @@ def cmd_calibrate(a):
   return 0
 
 
+def draw(folder, out=None) -> int:
+  """`mjxwalk figure calibration DIR`: search.png redrawn from DIR's search.json and candidates.csv."""
+  from mjxwalk.plots import calibration as plot
+
+  try:
+    with open(os.path.join(folder, "search.json"), encoding="utf-8") as f:
+      axes = json.load(f)["config"]["search"]["axes"]
+    rows = read_rows(os.path.join(folder, TABLE), axes)
+  except (OSError, ValueError, KeyError, TypeError, UnicodeDecodeError) as e:
+    print(f"mjxwalk figure: error: {folder} is not a finished calibrate folder ({str(e)[:120]})", file=sys.stderr)
+    return 2
+  out = out or os.path.join(folder, "search.png")
+  plot.search(rows, out)
+  print(f"wrote {out} (+ .pdf)")
+  return 0
+
+
 def _cases(sp) -> int:
   """Rollouts per candidate: 2 conditions x (phases x forces, the showcases, one unpushed walk)."""
   n_f = len(sp.forces["forward"]) + len(sp.forces["backward"])

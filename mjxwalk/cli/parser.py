@@ -144,11 +144,13 @@ def _ground_sweep(sub):
 
 def _figure(sub):
   fg = sub.add_parser("figure", help="draw a figure from a sweep's results folder")
-  fg.add_argument("kind", choices=("fig3", "map", "impulse", "durations", "hwlog", "study", "limit-cycle"))
+  fg.add_argument(
+    "kind", choices=("fig3", "map", "impulse", "durations", "hwlog", "study", "limit-cycle", "calibration")
+  )
   fg.add_argument(
     "dir",
     help="a sweep's results folder (hwlog: an `mjxwalk hw --log` file; limit-cycle: the folder of "
-    "stability / prc / basins / design-reset / stability-map results)",
+    "stability / prc / basins / design-reset / stability-map results; calibration: a calibrate folder)",
   )
   fg.add_argument("--out", default=None, metavar="PNG", help="default: DIR/KIND.png")
   fg.set_defaults(fn=sweeps.cmd_figure)

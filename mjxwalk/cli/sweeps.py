@@ -4,6 +4,7 @@ import os
 import sys
 import time
 
+import mjxwalk.cli.calibrate as calibrate
 import mjxwalk.cli.limit_cycle as limit_cycle
 import mjxwalk.cli.runtime as runtime
 from mjxwalk import files, host
@@ -159,6 +160,8 @@ def cmd_figure(a):
     return 2
   if a.kind == "limit-cycle":
     return limit_cycle.draw(a.dir, tuple(limit_cycle.FIGURES))
+  if a.kind == "calibration":
+    return calibrate.draw(a.dir, a.out)
   if a.kind == "study":
     from mjxwalk import study
 

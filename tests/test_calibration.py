@@ -73,7 +73,7 @@ def test_search_config_errors_name_the_field(tmp_path):
 
 def test_tiny_calibration_through_the_command(tmp_path, capsys, monkeypatch):
   out = str(tmp_path / "cal")
-  assert cli.main(["calibrate", TINY, "--out", out, "--quiet", "--no-sensitivity"]) == 0
+  assert cli.main(["calibrate", TINY, "--out", out, "--quiet", "--no-sensitivity", "--chunk", "48"]) == 0
   rows = calibrate.read_rows(os.path.join(out, "candidates.csv"), spec.load(TINY).search["axes"])
   assert len(rows) == 2 and {r["index"] for r in rows} == {0, 1}
   doc = json.load(open(os.path.join(out, "search.json")))

@@ -99,6 +99,7 @@ def run_udp(p, cs, qpos, qvel, seconds, faults=None, safety=loop.Safety(), realt
   return rep, out, np.load("/tmp/_mjxwalk_udp_test.npz", allow_pickle=False)
 
 
+@pytest.mark.slow
 def test_udp_faults_never_crash_and_are_counted(controller_and_start):
   """Dropped, delayed, duplicated, reordered and corrupted sensor packets: rejected, counted, walking on."""
   p, cs, qpos, qvel = controller_and_start

@@ -277,6 +277,7 @@ def test_diverged_case_is_recorded_and_isolated(full_run, tmp_path):
     assert old_by[key(new, i)] == (new["status"][i], new["steps_after"][i])
 
 
+@pytest.mark.slow
 def test_four_devices_give_the_same_results(full_run, tmp_path):
   """The batch sharded over 4 forced CPU devices gives the results of the run on the tests' devices.
   The kernel was compiled for the slots' layout: no call copies a slot array to another layout.
@@ -535,6 +536,7 @@ def test_figures_from_a_sweep_folder_and_its_gzipped_copy(full_run, tmp_path):
     assert out.stat().st_size > 10_000 and out.with_suffix(".pdf").exists()
 
 
+@pytest.mark.slow
 def test_a_damaged_folder_resumes_to_identical_results(full_run, tmp_path, capsys):
   """Part files cut short, emptied, of another sweep, and a stray file of noise, and a manifest that
   is not JSON: --resume names each, moves it aside, runs its cases again and gives the results of
@@ -568,6 +570,7 @@ def test_a_damaged_folder_resumes_to_identical_results(full_run, tmp_path, capsy
   assert sorted(os.listdir(out / "chunks" / store.DAMAGED)) == sorted([parts[0], parts[1], parts[2], "part_000099.npz"])
 
 
+@pytest.mark.slow
 def test_a_full_disk_ends_in_one_line_and_resumes_identically(full_run, tmp_path, capsys, monkeypatch):
   """The second part file's write fails (ENOSPC): one line naming it and the cause, exit 1, the
   first part intact, no temporary file left; once there is space, --resume completes the same."""
@@ -600,6 +603,7 @@ def test_a_full_disk_ends_in_one_line_and_resumes_identically(full_run, tmp_path
   assert outcomes(out) == outcomes(full_run)
 
 
+@pytest.mark.slow
 def test_sigterm_flushes_marks_interrupted_and_resumes_identically(full_run, tmp_path):
   """`mjxwalk sweep` sent SIGTERM once its first part is on disk: exit 143, one line, the
   manifest marked interrupted; a --resume gives the results of an uninterrupted run."""

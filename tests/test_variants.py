@@ -85,9 +85,11 @@ def _walk_variants(values_list, n_steps=400):
   mb, cs, d = gait.gait_starts(models[0], [p] * len(models), models)
   ix = biped.Index.of(models[0])
   push = rollout.Push(force=jnp.asarray(6.0), t_start=jnp.asarray(0.1), duration=jnp.asarray(0.1))
-  run = lambda mx, cs, d: rollout.rollout(mx, ix, p, cs, d, push, n_steps=n_steps, trace_every=1)[2].qpos
+  run = lambda mx, cs, d, **k: rollout.rollout(mx, ix, p, cs, d, push, n_steps=n_steps, **k)[2].qpos
   batched = jax.vmap(lambda v, cs, d: run(variants.model_of(mb, v), cs, d))(mb.values, cs, d)
-  alone = [run(rollout.put_model(m), gait.tree_index(cs, g), gait.tree_index(d, g)) for g, m in enumerate(models)]
+  # alone: the program test_variant_push_matches_mujoco_c compiles (400 traced steps)
+  one = lambda g, m: run(rollout.put_model(m), gait.tree_index(cs, g), gait.tree_index(d, g), trace_every=1)
+  alone = [one(g, m) for g, m in enumerate(models)]
   return np.asarray(batched), np.stack([np.asarray(a) for a in alone])
 
 

@@ -89,13 +89,16 @@ def run_sweep(
   weights=None,
   progress: bool = True,
   traces=None,
+  model: str = "",
 ) -> Results:
   """Runs a sweep into folder `out` (as `mjxwalk sweep`) and returns its Results. protocol:
   [protocol] settings that replace the config's; resume: continue an interrupted sweep in out;
+  model: "shipped" or "calibrated" (spec.MODELS; default the config's model.file);
   traces: a folder of traced programs kept between runs (the command line's is
   MJXWALK_CACHE/traces), so that a second run of the same shapes skips tracing."""
   sp = _spec(config, preset, protocol)
-  man = sweep.run(sp, os.fspath(out), resume=resume, weights=weights, progress=progress, traces=traces)
+  name = _model_file(model) if model else ""
+  man = sweep.run(sp, os.fspath(out), resume=resume, weights=weights, progress=progress, traces=traces, model=name)
   if man["status"] != "done":
     raise sweep.SweepError(f"sweep {man['status']}: run again with resume=True to continue")
   return load_results(out)
@@ -114,6 +117,13 @@ def run_study(
   return study.read_rows(os.path.join(os.fspath(out), "study.csv"))
 
 
-def run_walk(seconds: float = 20.0, **options) -> walk.WalkResult:
-  """One MJX walk from the default start (walk.walk's options: push, ground, reset, K0, ...)."""
-  return walk.walk(seconds, **options)
+def run_walk(seconds: float = 20.0, model: str = "shipped", **options) -> walk.WalkResult:
+  """One MJX walk from the default start on the shipped or calibrated robot (walk.walk's options:
+  push, ground, reset, K0, ...)."""
+  return walk.walk(seconds, model=_model_file(model), **options)
+
+
+def _model_file(model: str) -> str:
+  if model not in spec.MODELS:
+    raise spec.SpecError(f"model {model!r} is not allowed; allowed: {', '.join(spec.MODELS)}")
+  return spec.MODELS[model]

@@ -64,3 +64,8 @@ def test_run_study_needs_a_params_grid(tmp_path):
   with pytest.raises(spec.SpecError, match="a study needs a \\[params\\] grid"):
     mjxwalk.run_study(TINY, out=tmp_path / "study")
   assert not (tmp_path / "study").exists()  # nothing started
+
+
+def test_an_unknown_model_is_named():
+  with pytest.raises(spec.SpecError, match=r"model 'bogus' is not allowed; allowed: shipped, calibrated"):
+    mjxwalk.run_walk(1.0, model="bogus")

@@ -13,6 +13,7 @@ from mjxwalk import api, cli, spec, store, sweep, walk
 TINY = os.path.join(os.path.dirname(__file__), "..", "sweeps", "tiny.toml")
 
 
+@pytest.mark.slow
 def test_run_sweep_returns_what_it_wrote(tmp_path):
   # the traces the commands keep (the run's own cache): this sweep's programs serve the others'
   res = mjxwalk.run_sweep(TINY, out=tmp_path / "run", progress=False, traces=cli.runtime.trace_folder())
@@ -57,7 +58,11 @@ def test_run_walk_is_the_walk(monkeypatch):
   calls = []
   monkeypatch.setattr(walk, "walk", lambda *a, **k: calls.append((a, k)) or "the walk's result")
   assert mjxwalk.run_walk(3.0, reset=0.0, ground="slope", slope_deg=2.0) == "the walk's result"
-  assert calls == [((3.0,), dict(reset=0.0, ground="slope", slope_deg=2.0))]
+  assert mjxwalk.run_walk(3.0, model="calibrated") == "the walk's result"
+  assert calls == [
+    ((3.0,), dict(model="biped.xml", reset=0.0, ground="slope", slope_deg=2.0)),
+    ((3.0,), dict(model="biped_calibrated.xml")),
+  ]
 
 
 def test_run_study_needs_a_params_grid(tmp_path):

@@ -132,6 +132,7 @@ def test_udp_faults_never_crash_and_are_counted(controller_and_start):
   assert sim["addr"][0] == "127.0.0.1"
 
 
+@pytest.mark.slow
 def test_watchdog_trips_and_recovers(controller_and_start):
   """100 ms without sensor data: the safe command within the watchdog bound, then control resumes."""
   p, cs, qpos, qvel = controller_and_start

@@ -140,4 +140,4 @@ def test_a_batched_variant_sweeps_as_it_does_alone(tmp_path):
   assert both["status"] == one["status"] == "done"
   tol_b = [line for line in open(tmp_path / "b" / "tolerance.csv").read().splitlines() if "torso_com_z=0.05" in line]
   tol_o = [line for line in open(tmp_path / "o" / "tolerance.csv").read().splitlines()[1:]]
-  assert len(tol_b) == 8 and tol_b == tol_o
+  assert len(tol_b) == 4 and tol_b == tol_o  # 2 phases x 2 directions

@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from mjxwalk import gait, paper, scoring, variants
+from mjxwalk import cpg, gait, paper, scoring, spec, variants
 from mjxwalk.constants import TWO_PI
 
 SHOWCASES = (("fig4", 0.5, 6.0), ("fig5", 2.0, -2.0))  # paper Figs. 4 and 5: (name, phase rad, force N)
@@ -76,11 +76,13 @@ def _circ(a, b):
 
 
 def evaluate(values_list, proto: scoring.Protocol, base: dict = None, chunk: int = 256, name: str = "biped.xml"):
-  """The metrics (dict of (N,) arrays, METRICS) of each candidate's model values over base."""
-  models = [variants.load({**(base or {}), **v}, name, **scoring.SOLVER) for v in values_list]
+  """The metrics (dict of (N,) arrays, METRICS) of each candidate's values over base: model
+  values (spec.MODEL) build its variant, controller values (spec.PARAMS) its gaits."""
+  split = [spec.SweepSpec.split({**(base or {}), **v}) for v in values_list]
+  models = [variants.load(model, name, **scoring.SOLVER) for _, model in split]
   n = len(models)
   with gait.on_host():
-    plist = [gait.default_params(reset=r) for r in (1.0, 0.0) for _ in range(n)]
+    plist = [gait.default_params(reset=r, **ctrl) for r in (1.0, 0.0) for ctrl, _ in split]
   ev = scoring.evaluate_gaits(plist, proto, models + models, chunk)
   out = {k: np.full(n, np.nan) for k in METRICS}
   mean = lambda key: scoring.phase_mean(ev[key], ev["visited"])
@@ -130,8 +132,8 @@ def search(sp, done=(), on_generation=None, evaluate_fn=None, chunk: int = 256, 
   sum), fitness. Resumes from done."""
   axes, s = sp.search["axes"], sp.search
   name = name or sp.model_file or "biped.xml"
-  base = {k: v[0] for k, v in sp.model.items()}
-  x0 = encode({**variants.shipped(name), **base}, axes)
+  base = fixed_values(sp)
+  x0 = encode({**variants.shipped(name), **controller_defaults(), **base}, axes)
   proto = protocol(sp)
 
   def fitness_of(pop):
@@ -147,6 +149,17 @@ def search(sp, done=(), on_generation=None, evaluate_fn=None, chunk: int = 256, 
   return scoring.cma_search(
     x0, s["generations"], s["population"], fitness_of, s["seed"], s["sigma"], done, on_generation
   )
+
+
+def fixed_values(sp) -> dict:
+  """The config's fixed [model] and [params] values (each axis's first), under the searched ones."""
+  return {k: v[0] for k, v in {**sp.params, **sp.model}.items()}
+
+
+def controller_defaults() -> dict:
+  """The default value of each controller axis a search may take (spec.PARAMS)."""
+  p = cpg.default_params()
+  return {k: float(p.prc_curve[int(k[5:])]) if k.startswith("prc_c") else float(getattr(p, k)) for k in spec.PARAMS}
 
 
 def sensitivity(best: dict, axes: dict, proto, base=None, step=0.1, chunk=256, name="", pad_to: int = 1):

@@ -334,13 +334,14 @@ def _search(path, table) -> dict:
   _number(path, "search.seed", out["seed"], lo=0, integer=True)
   _number(path, "search.sigma", out["sigma"], lo=0.0, hi=1.0, lo_open=True)
   axes = out["axes"]
-  _check_keys(path, "search.axes", axes, set(MODEL))
+  _check_keys(path, "search.axes", axes, set(MODEL) | set(PARAMS))
   if not axes:
     raise SpecError(f"{path}: search.axes is empty; give at least one, e.g. torso_com_z = [0.0, 0.2]")
   for k, v in axes.items():
     if not (isinstance(v, list) and len(v) == 2):
       raise SpecError(f"{path}: search.axes.{k} must be [lo, hi], got {v!r}")
-    lo, hi = (_number(path, f"search.axes.{k}[{i}]", x, lo=MODEL[k][0], hi=MODEL[k][1]) for i, x in enumerate(v))
+    r = MODEL.get(k) or PARAMS[k]
+    lo, hi = (_number(path, f"search.axes.{k}[{i}]", x, lo=r[0], hi=r[1]) for i, x in enumerate(v))
     if not lo < hi:
       raise SpecError(f"{path}: search.axes.{k} must have lo < hi, got {v!r}")
   out["axes"] = {k: (float(v[0]), float(v[1])) for k, v in sorted(axes.items())}

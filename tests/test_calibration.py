@@ -83,6 +83,8 @@ def test_tiny_calibration_through_the_command(tmp_path, capsys, monkeypatch):
     mt = {k: np.array([r[k]]) for k in calibration.METRICS}
     assert r["fitness"] == pytest.approx(float(calibration.loss_terms(mt)["loss"][0]), rel=1e-9)
     assert -0.05 <= r["values"]["torso_com_z"] <= 0.25
+  assert doc["controller_values"] == {"omega0": doc["best"]["values"]["omega0"]}  # not in the MJCF
+  assert 5.0 <= doc["controller_values"]["omega0"] <= 6.5 and "omega0" not in doc["model_values"]
   m = mujoco.MjModel.from_xml_path(os.path.join(out, "biped_calibrated.xml"))  # the best, as an MJCF
   assert m.body("torso").ipos[2] == pytest.approx(doc["best"]["values"]["torso_com_z"], abs=1e-8)
   assert m.site("push").pos[2] == pytest.approx(doc["best"]["values"]["push_z"], abs=1e-8)

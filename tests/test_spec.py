@@ -26,7 +26,7 @@ def test_shipped_configs_parse():
     sp = spec.load(os.path.join(SWEEPS, f"{name}.toml"))
     if n_cases:
       assert cases.case_table(sp)["force"].size == n_cases
-  for name, axes, candidates in (("calibrate", 12, 1024), ("calibrate_quick", 8, 84), ("calibrate_tiny", 2, 2)):
+  for name, axes, candidates in (("calibrate", 12, 1024), ("calibrate_quick", 8, 84), ("calibrate_tiny", 3, 2)):
     s = spec.load(os.path.join(SWEEPS, f"{name}.toml")).search
     assert (len(s["axes"]), s["population"] * s["generations"]) == (axes, candidates)
 

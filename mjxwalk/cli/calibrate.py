@@ -137,9 +137,9 @@ def cmd_calibrate(a):
   bar.close()
   t_search = time.time() - t0
   best = _best(rows)
-  base = {k: v[0] for k, v in sp.model.items()}
+  base = calibration.fixed_values(sp)
   name = sp.model_file or "biped.xml"
-  values = {**base, **best["values"]}
+  controller, values = spec.SweepSpec.split({**base, **best["values"]})
   doc = dict(
     config_hash=_config_hash(sp),
     config=sp.to_dict(),
@@ -147,6 +147,7 @@ def cmd_calibrate(a):
     candidates=len(rows),
     best=best,
     model_values=values,
+    controller_values=controller,  # [params] to walk the calibrated robot with (none if only [model] was searched)
     shipped=variants.shipped(name),
     paper=dict(tolerance=paper.TOLERANCE, ratio=calibration.PAPER_RATIO, period_s=paper.GAIT["period_s"]),
     cost=dict(device=host.device_name(), search_s=t_search, cases_per_candidate=_cases(sp)),
@@ -160,7 +161,9 @@ def cmd_calibrate(a):
   doc["cost"]["total_s"] = time.time() - t0
   header = f"mjxwalk calibrate {a.config}: best of {len(rows)} candidates, loss {best['fitness']:.4f}"
   xml = variants.model_xml(values, name)
-  files.write_text(os.path.join(a.out, "biped_calibrated.xml"), f"<!-- {header}\n  {json.dumps(values)} -->\n{xml}\n")
+  extra = f"\n  with the controller's [params] {json.dumps(controller)}" if controller else ""
+  text = f"<!-- {header}\n  {json.dumps(values)}{extra} -->\n{xml}\n"
+  files.write_text(os.path.join(a.out, "biped_calibrated.xml"), text)
   files.write_json(os.path.join(a.out, "search.json"), doc)
   plot.search(rows, os.path.join(a.out, "search.png"))
   print(header)

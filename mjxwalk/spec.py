@@ -376,20 +376,6 @@ def parse(doc: dict, path: str = "<config>") -> SweepSpec:
   )
 
 
-def protocol_override(text: str):
-  """A command-line `KEY=VALUE` for [protocol] as (key, value); the value is read as TOML (a bare
-  word is a string). The key and value are checked by `parse`, like the file's own."""
-  key, sep, val = text.partition("=")
-  key = key.strip()
-  if not sep or not key:
-    raise SpecError(f"--protocol {text!r}: expected KEY=VALUE, KEY one of {', '.join(PROTOCOL_DEFAULTS)}")
-  try:
-    value = tomllib.loads(f"v = {val.strip()}")["v"]
-  except tomllib.TOMLDecodeError:
-    value = val.strip()
-  return key, value
-
-
 def load(path: str, protocol: dict = None, preset: str = None) -> SweepSpec:
   """Reads and validates a sweep config file. preset: a name from PRESETS whose settings replace
   the file's [protocol] ones; `protocol` entries replace both."""

@@ -21,6 +21,7 @@ The axes (spec.MODEL gives their ranges):
   hip_torque, knee_torque   N m at the joint, the motors' limits (ctrlrange x gear)
 """
 
+import functools
 import math
 import xml.etree.ElementTree as ET
 
@@ -41,11 +42,16 @@ class VariantError(ValueError):
 
 
 def shipped(name: str = "biped.xml") -> dict:
-  """The axes' values in a shipped MJCF (what a variant leaves alone)."""
+  """The axes' values in a shipped MJCF (what a variant leaves alone); read once per file."""
+  return dict(_shipped(name))
+
+
+@functools.cache
+def _shipped(name: str) -> tuple:
   m = biped.load_model(name)
   floor, sole = m.geom("floor").id, m.geom("lsole").id
   dof = lambda j: m.jnt_dofadr[m.joint(j).id]
-  return dict(
+  values = dict(
     torso_com_z=float(m.body("torso").ipos[2]),
     torso_iyy=float(m.body("torso").inertia[1]),
     push_z=float(m.site("push").pos[2]),
@@ -60,7 +66,8 @@ def shipped(name: str = "biped.xml") -> dict:
     friction=float(m.geom_friction[floor, 0]),
     hip_torque=float(m.actuator_ctrlrange[m.actuator("lhip").id, 1] * m.actuator_gear[m.actuator("lhip").id, 0]),
     knee_torque=float(m.actuator_ctrlrange[m.actuator("lknee").id, 1] * m.actuator_gear[m.actuator("lknee").id, 0]),
-  )
+  ).items()
+  return tuple(values)
 
 
 def check(values: dict, where: str = "model") -> dict:

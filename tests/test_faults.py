@@ -170,7 +170,7 @@ def test_random_configs_give_a_spec_or_a_named_error(doc):
 @given(st.text(max_size=40))
 def test_random_protocol_overrides_give_a_spec_or_a_named_error(text):
   try:
-    sp = spec.load(TINY, dict([spec.protocol_override(text)]))
+    sp = spec.load(TINY, dict([cli.args.protocol_override(text)]))
   except spec.SpecError as e:
     assert "--protocol" in str(e)
   else:

@@ -87,3 +87,17 @@ def count(name: str, lo: int = 1, hi: int = 1 << 20):
     return v
 
   return parse
+
+
+def protocol_override(text: str):
+  """A command-line `KEY=VALUE` for [protocol] as (key, value); the value is read as TOML (a bare
+  word is a string). The key and value are checked by spec.parse, like the file's own."""
+  key, sep, val = text.partition("=")
+  key = key.strip()
+  if not sep or not key:
+    raise spec.SpecError(f"--protocol {text!r}: expected KEY=VALUE, KEY one of {', '.join(spec.PROTOCOL_DEFAULTS)}")
+  try:
+    value = spec.tomllib.loads(f"v = {val.strip()}")["v"]
+  except spec.tomllib.TOMLDecodeError:
+    value = val.strip()
+  return key, value

@@ -8,6 +8,8 @@ import time
 
 import numpy as np
 
+from mjxwalk.cli.args import count, positive_float
+
 CONDITIONS = {"both": ("reset", "no_reset"), "reset": ("reset",), "no_reset": ("no_reset",)}
 
 
@@ -188,6 +190,23 @@ def read_rows(path):
         dict(gen=int(v[0]), index=int(v[1]), genes=v[2:-3], mean_forward_N=v[-3], mean_backward_N=v[-2], score=v[-1])
       )
   return rows
+
+
+def add_design_reset(sub):
+  """The `design-reset` subcommand on the parser's subparsers."""
+  s = sub.add_parser("design-reset", help="search a phase-resetting curve g (CMA-ES) for the largest Fig. 3 robustness")
+  s.add_argument("--out", required=True, metavar="DIR")
+  s.add_argument("--generations", type=count("--generations", 1, 10000), default=8)
+  s.add_argument("--population", type=count("--population", 4, 4096), default=8)
+  s.add_argument("--sigma", type=positive_float("--sigma"), default=0.3, help="CMA-ES's initial step size, rad")
+  s.add_argument("--seed", type=count("--seed", 0), default=0)
+  s.add_argument("--phases", type=count("--phases", 1, 720), default=8, help="push phases per candidate")
+  s.add_argument("--settle", type=positive_float("--settle"), default=10.0, help="s of walking before the pushes")
+  s.add_argument("--after", type=positive_float("--after"), default=6.0, help="s a pushed case must walk on")
+  s.add_argument("--chunk", type=count("--chunk"), default=256, help="rollouts per batch")
+  s.add_argument("--resume", action="store_true", help="continue the search in DIR from its candidates.csv")
+  s.add_argument("--quiet", action="store_true", help="no progress bar")
+  s.set_defaults(fn=cmd_design_reset)
 
 
 def cmd_design_reset(a):

@@ -341,22 +341,6 @@ def _basins(sub):
   s.set_defaults(fn=limit_cycle.cmd_basins)
 
 
-def _design_reset(sub):
-  s = sub.add_parser("design-reset", help="search a phase-resetting curve g (CMA-ES) for the largest Fig. 3 robustness")
-  s.add_argument("--out", required=True, metavar="DIR")
-  s.add_argument("--generations", type=count("--generations", 1, 10000), default=8)
-  s.add_argument("--population", type=count("--population", 4, 4096), default=8)
-  s.add_argument("--sigma", type=positive_float("--sigma"), default=0.3, help="CMA-ES's initial step size, rad")
-  s.add_argument("--seed", type=count("--seed", 0), default=0)
-  s.add_argument("--phases", type=count("--phases", 1, 720), default=8, help="push phases per candidate")
-  s.add_argument("--settle", type=positive_float("--settle"), default=10.0, help="s of walking before the pushes")
-  s.add_argument("--after", type=positive_float("--after"), default=6.0, help="s a pushed case must walk on")
-  s.add_argument("--chunk", type=count("--chunk"), default=256, help="rollouts per batch")
-  s.add_argument("--resume", action="store_true", help="continue the search in DIR from its candidates.csv")
-  s.add_argument("--quiet", action="store_true", help="no progress bar")
-  s.set_defaults(fn=limit_cycle.cmd_design_reset)
-
-
 def _stability_map(sub):
   s = sub.add_parser(
     "stability-map", help="the spectral radius (reset on) over K0 x alpha, beside a study's robustness"
@@ -395,7 +379,7 @@ def build_parser() -> argparse.ArgumentParser:
     _stability,
     _prc,
     _basins,
-    _design_reset,
+    limit_cycle.add_design_reset,
     _stability_map,
     calibrate.add_parser,
     _bench,

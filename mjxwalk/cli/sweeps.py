@@ -9,7 +9,7 @@ import mjxwalk.cli.limit_cycle as limit_cycle
 import mjxwalk.cli.runtime as runtime
 from mjxwalk import files, host
 from mjxwalk.cases import case_table
-from mjxwalk.cli.args import value_range
+from mjxwalk.cli.args import protocol_override, value_range
 
 
 def cmd_sweep(a):
@@ -21,7 +21,7 @@ def cmd_sweep(a):
     raise sweep.SweepError(
       f"--process-id {a.process_id} is not allowed: 0..{a.num_processes - 1} for --num-processes {a.num_processes}"
     )
-  sp = spec.load(a.config, dict(spec.protocol_override(t) for t in a.protocol), preset=a.preset)
+  sp = spec.load(a.config, dict(protocol_override(t) for t in a.protocol), preset=a.preset)
   if a.coordinator:  # one process per host, each taking its share of the cases
     import jax
 
@@ -52,7 +52,7 @@ def cmd_sweep(a):
 def cmd_study(a):
   from mjxwalk import spec, study
 
-  sp = spec.load(a.config, dict(spec.protocol_override(t) for t in a.protocol), preset=a.preset)
+  sp = spec.load(a.config, dict(protocol_override(t) for t in a.protocol), preset=a.preset)
   if not sp.params:
     raise spec.SpecError(f"{a.config}: a study needs a [params] grid (e.g. K0, alpha, anneal, omega0)")
   n_g = len(sp.gaits())

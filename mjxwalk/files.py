@@ -47,3 +47,20 @@ def write_npz(path: str, **arrays):
   """np.savez atomically: a kill leaves no half-written file."""
   with atomic_path(path) as tmp:
     np.savez(tmp, **arrays)
+
+
+def read_numbers(path: str):
+  """(header names, rows of floats) of a CSV whose cells are all numbers (a search's
+  candidates.csv); ValueError names the file and line at fault."""
+  rows = []
+  with open(path, encoding="utf-8") as f:
+    head = f.readline().strip().split(",")
+    for n, line in enumerate(f, 2):
+      cells = line.strip().split(",")
+      if len(cells) != len(head):
+        raise ValueError(f"{path}:{n}: {len(cells)} fields, expected {len(head)}")
+      try:
+        rows.append([float(x) for x in cells])
+      except ValueError:
+        raise ValueError(f"{path}:{n}: not a number in {line.strip()[:80]!r}") from None
+  return head, rows

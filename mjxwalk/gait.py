@@ -180,16 +180,17 @@ def gait_models(sp, name: str = "", **solver):
   return m, [cache[tuple(sorted(sp.split(vals)[1].items()))] for _, vals in sp.gaits()]
 
 
-def gait_starts(m, plist, models=None):
+def gait_starts(m, plist, models=None, mx=None):
   """(mjx.Model, stacked ControllerState (G,), stacked mjx.Data (G,)): each gait's default start.
   models: each gait's MuJoCo model variant (G,), or None for m for all; with them the model is
-  a variants.Batched of them."""
+  a variants.Batched of them. mx: that model when the caller has built it already."""
   models = models or [m] * len(plist)
   with on_host():
     starts = [start(mi, p) for mi, p in zip(models, plist)]
     cs = stack([s[0] for s in starts])
     d = stack([rollout.put_data(mi, q, v) for mi, (_, q, v) in zip(models, starts)])
-  mx = rollout.put_model(m) if models[0] is m and all(mi is m for mi in models) else variants.batch(models)
+  if mx is None:
+    mx = rollout.put_model(m) if all(mi is m for mi in models) else variants.batch(models)
   return mx, cs, d
 
 

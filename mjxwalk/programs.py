@@ -123,11 +123,12 @@ def outcome(sm: rollout.Summary):
   return status, sm.steps, sm.fall_time - sm.t0, sm.fall_cause
 
 
-def settle_inputs(sp, m, gp, plist, models=None):
+def settle_inputs(sp, m, gp, plist, models=None, mx=None):
   """What settle_gaits takes for a sweep: (mjx.Model, its array arguments (mx, gp, cs, d, phases)
   on the device protocol.settle_device names, its static (settle_steps, window_steps, linalg,
-  loops)). models: each gait's model variant (gait.gait_models), or None."""
-  mx, cs0, d0 = gait_starts(m, plist, models)
+  loops)). models: each gait's model variant (gait.gait_models), or None; mx: their model when it
+  is built already (the kernel's)."""
+  mx, cs0, d0 = gait_starts(m, plist, models, mx)
   args = (mx, gp, cs0, d0, jnp.asarray(sp.phases, float))
   if sp.settle_device == "cpu":
     args = jax.device_put(args, jax.local_devices(backend="cpu")[0])
@@ -241,13 +242,13 @@ def _signature(tree):
   return jax.tree.structure(tree).num_leaves, [(tuple(a.shape), str(a.dtype)) for a in jax.tree.leaves(tree)]
 
 
-def settle_job(sp, m, ix, gp, plist, snaps_shape, traces=None, traced_then=None, models=None):
+def settle_job(sp, m, ix, gp, plist, snaps_shape, traces=None, traced_then=None, models=None, mx=None):
   """settle_gaits for the sweep sp (its inputs from settle_inputs), traced (from the folder traces
   when it is there), compiled and run; calls traced_then() once it is traced. Returns (its
   outputs, the seconds each part took). Its snapshots must have snaps_shape, which the stream's
   kernels were compiled for."""
   t0 = time.perf_counter()
-  _, args, steps = settle_inputs(sp, m, gp, plist, models)
+  _, args, steps = settle_inputs(sp, m, gp, plist, models, mx)
   t1 = time.perf_counter()
   static = dict(ix=ix, settle_steps=steps[0], window_steps=steps[1], linalg=steps[2], loops=steps[3])
   prog = aot.trace(settle_gaits, args, static, traces)

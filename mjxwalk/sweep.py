@@ -169,7 +169,7 @@ def _setup(sp, m, ix, gp, plist, chunk, layout, traces, timings, models=None):
     jobs.setdefault(
       "settle",
       programs.Job(
-        programs.settle_job, sp, m, ix, gp, plist, snaps_shape, traces, start_tail if tail else None, models
+        programs.settle_job, sp, m, ix, gp, plist, snaps_shape, traces, start_tail if tail else None, models, mx
       ),
     )
 

@@ -176,8 +176,12 @@ def _general_frames(mxs):
 
 
 def batch(models) -> Batched:
-  """The MuJoCo models (G,) of one topology as one Batched model (leaves that differ stacked)."""
-  mxs = _general_frames([rollout.put_model(m) for m in models])
+  """The MuJoCo models (G,) of one topology as one Batched model (leaves that differ stacked). A
+  model listed more than once (a variant walked with and without reset) is put on the device once."""
+  put = {}
+  for m in models:
+    put.setdefault(id(m), (m, rollout.put_model(m)))
+  mxs = _general_frames([put[id(m)][1] for m in models])
   leaves0, tdef = jax.tree.flatten(mxs[0])
   rest = []
   for k, mx in enumerate(mxs[1:], 1):

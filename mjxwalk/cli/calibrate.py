@@ -55,26 +55,16 @@ def _write_rows(path, rows, axes):
 
 def read_rows(path, axes):
   """The rows of a candidates.csv, as search() gives them; ValueError names the line at fault."""
-  names = sorted(axes)
+  names, k = sorted(axes), len(axes)
+  head, table = files.read_numbers(path)
+  want = ["gen", "index", *(f"x_{n}" for n in names), *names]
+  if head[: len(want)] != want or head[-1] != "fitness":
+    raise ValueError(f"{path}: its columns are not this search's ({', '.join(want)}, ..., fitness)")
   rows = []
-  with open(path, encoding="utf-8") as f:
-    head = f.readline().strip().split(",")
-    want = ["gen", "index", *(f"x_{n}" for n in names), *names]
-    if head[: len(want)] != want or head[-1] != "fitness":
-      raise ValueError(f"{path}: its columns are not this search's ({', '.join(want)}, ..., fitness)")
-    for n, line in enumerate(f, 2):
-      cells = line.strip().split(",")
-      if len(cells) != len(head):
-        raise ValueError(f"{path}:{n}: {len(cells)} fields, expected {len(head)}")
-      try:
-        v = [float(x) for x in cells]
-      except ValueError:
-        raise ValueError(f"{path}:{n}: not a number in {line.strip()[:80]!r}") from None
-      r = dict(zip(head, v))
-      k = len(names)
-      row = dict(gen=int(v[0]), index=int(v[1]), genes=v[2 : 2 + k], values=dict(zip(names, v[2 + k : 2 + 2 * k])))
-      row.update({h: r[h] for h in head[2 + 2 * k :]})
-      rows.append(row)
+  for v in table:
+    row = dict(gen=int(v[0]), index=int(v[1]), genes=v[2 : 2 + k], values=dict(zip(names, v[2 + k : 2 + 2 * k])))
+    row.update(zip(head[2 + 2 * k :], v[2 + 2 * k :]))
+    rows.append(row)
   return rows
 
 

@@ -8,6 +8,7 @@ import time
 
 import numpy as np
 
+from mjxwalk import files
 from mjxwalk.cli.args import count, positive_float
 
 CONDITIONS = {"both": ("reset", "no_reset"), "reset": ("reset",), "no_reset": ("no_reset",)}
@@ -33,8 +34,6 @@ def _header(t0):
 
 
 def _write(out, name, doc):
-  from mjxwalk import files
-
   os.makedirs(out, exist_ok=True)
   path = os.path.join(out, name)
   files.write_json(path, _jsonable(doc))
@@ -175,21 +174,10 @@ def _rows_csv(path, rows):
 
 def read_rows(path):
   """The rows of a candidates.csv (for a resumed search); raises ValueError naming the line."""
-  rows = []
-  with open(path, encoding="utf-8") as f:
-    head = f.readline().strip().split(",")
-    for n, line in enumerate(f, 2):
-      vals = line.strip().split(",")
-      if len(vals) != len(head):
-        raise ValueError(f"{path}:{n}: {len(vals)} fields, expected {len(head)}")
-      try:
-        v = [float(x) for x in vals]
-      except ValueError:
-        raise ValueError(f"{path}:{n}: not a number in {line.strip()!r}") from None
-      rows.append(
-        dict(gen=int(v[0]), index=int(v[1]), genes=v[2:-3], mean_forward_N=v[-3], mean_backward_N=v[-2], score=v[-1])
-      )
-  return rows
+  return [
+    dict(gen=int(v[0]), index=int(v[1]), genes=v[2:-3], mean_forward_N=v[-3], mean_backward_N=v[-2], score=v[-1])
+    for v in files.read_numbers(path)[1]
+  ]
 
 
 def add_design_reset(sub):

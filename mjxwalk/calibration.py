@@ -3,16 +3,19 @@
 A candidate is a set of model values (variants.py) over a config's [search.axes], each axis
 searched on [lo, hi] mapped to [0, 1]. It is scored on the config's reduced Fig. 3 (its [grid]'s
 phases and ascending forces, scoring.evaluate_gaits) with and without phase reset, plus the
-paper's two showcase pushes and an unpushed walk. The loss (minimised):
+paper's two showcase pushes and an unpushed walk; and walked unpushed at the robot's settings
+(paper.CHOICE: alpha = 0.8, whose steps the paper measured). The loss (minimised):
 
   sum over (reset, no_reset) x (forward, backward) of ln(mean / paper's mean)^2   (means >= 0.05 N)
   + ln(forward max/min with reset / the paper's 9.1 / 2.2)^2
   + 0.25 ((d(forward argmax, 1.1 rad) / pi)^2 + (d(forward argmin, 2.7 rad) / pi)^2)
   + 0.5 per showcase outcome unlike the paper's: Fig. 4 (+6 N at 0.5 rad) and Fig. 5 (-2 N at
     2.0 rad) fall without reset and are tolerated with it (4 outcomes)
-  + ln(step period with reset / 0.37 s)^2
+  + ln(step period at the robot's settings / 0.37 s)^2
 
-and scoring.FAILED_FITNESS for a candidate without a steady gait in either condition. `search`
+and scoring.FAILED_FITNESS for a candidate without a steady gait in either condition (or at the
+robot's settings: its period term is then that large). The paper's 0.37 s is its robot's,
+measured with alpha = 0.8; the alpha = 0 gait's period is reported (period_s) but not scored. `search`
 is the pure-ish part (a function of the config and an evaluate function); the command is the shell.
 """
 
@@ -27,6 +30,8 @@ SHOWCASES = (("fig4", 0.5, 6.0), ("fig5", 2.0, -2.0))  # paper Figs. 4 and 5: (n
 PAPER_RATIO = 9.1 / 2.2  # Fig. 3: forward max / min with reset
 PAPER_PEAK, PAPER_TROUGH = 1.1, 2.7  # rad: Fig. 3's forward max and min with reset
 FLOOR_N = 0.05  # means below this count as this in the loss (a log of 0 has no gradient)
+LOSS_VERSION = 2  # part of a search's identity: a folder scored by another loss is not resumed
+ROBOT = {k: paper.CHOICE[k] for k in ("K0", "alpha", "anneal", "omega0")}  # the settings of the paper's 0.37 s
 METRICS = (
   "reset_forward",
   "reset_backward",
@@ -40,6 +45,7 @@ METRICS = (
   "fig5_reset_fell",
   "fig5_no_reset_fell",
   "period_s",
+  "robot_period_s",
   "steady",
 )
 
@@ -83,7 +89,8 @@ def evaluate(values_list, proto: scoring.Protocol, base: dict = None, chunk: int
   n = len(models)
   with gait.on_host():
     plist = [gait.default_params(reset=r, **ctrl) for r in (1.0, 0.0) for ctrl, _ in split]
-  ev = scoring.evaluate_gaits(plist, proto, models + models, chunk)
+    plist += [gait.default_params(**{**ctrl, **ROBOT}) for ctrl, _ in split]  # walked unpushed only
+  ev = scoring.evaluate_gaits(plist, proto, models * 3, chunk, pushed=2 * n)
   out = {k: np.full(n, np.nan) for k in METRICS}
   mean = lambda key: scoring.phase_mean(ev[key], ev["visited"])
   fwd, bwd = mean("forward"), mean("backward")
@@ -101,7 +108,8 @@ def evaluate(values_list, proto: scoring.Protocol, base: dict = None, chunk: int
       out["forward_ratio"][i] = np.nanmax(tv) / lo
       out["peak_rad"][i], out["trough_rad"][i] = ph[np.nanargmax(tv)], ph[np.nanargmin(tv)]
   out["period_s"] = ev["period_s"][:n]
-  out["steady"] = (ev["steady"][:n] & ev["steady"][n:]).astype(float)
+  out["robot_period_s"] = np.where(ev["steady"][2 * n :], ev["period_s"][2 * n :], np.nan)
+  out["steady"] = (ev["steady"][:n] & ev["steady"][n : 2 * n]).astype(float)
   return out
 
 
@@ -118,7 +126,7 @@ def loss_terms(mt: dict) -> dict:
   t["phases"] = 0.25 * (d(mt["peak_rad"], PAPER_PEAK) + d(mt["trough_rad"], PAPER_TROUGH))
   wrong = sum(mt[f"{tag}_reset_fell"] + (1.0 - mt[f"{tag}_no_reset_fell"]) for tag, _, _ in SHOWCASES)
   t["showcases"] = 0.5 * wrong
-  t["period"] = np.log(np.nan_to_num(mt["period_s"], nan=1e3) / paper.GAIT["period_s"]) ** 2
+  t["period"] = np.log(np.nan_to_num(mt["robot_period_s"], nan=1e3) / paper.GAIT["period_s"]) ** 2
   total = sum(t.values())
   t["loss"] = np.where(mt["steady"] > 0, np.minimum(total, scoring.FAILED_FITNESS), scoring.FAILED_FITNESS)
   return t

@@ -5,8 +5,8 @@ A candidate gait is a controller parameter set and, optionally, a model variant 
 Every gait is settled (gait.settle_gaits), then pushed from its snapshot at each phase with each
 force of an ascending grid per direction; each (phase, direction)'s tolerance is the largest force
 before the first fall. Named extra cases (a phase and a signed force, e.g. the paper's Fig. 4
-push) and one unpushed walk per gait (its step period) run in the same batches. Searches run
-with the fast preset's solver (SOLVER).
+push) and one unpushed walk per gait (its step period, from the first phase it visits) run in
+the same batches. Searches run with the fast preset's solver (SOLVER).
 """
 
 import dataclasses
@@ -69,11 +69,14 @@ def step_period(strike_t) -> float:
   return float(np.median(np.diff(t[1:]))) if t.size >= 3 else float("nan")
 
 
-def evaluate_gaits(plist, proto: Protocol, models=None, chunk: int = 256, name: str = "biped.xml") -> dict:
+def evaluate_gaits(
+  plist, proto: Protocol, models=None, chunk: int = 256, name: str = "biped.xml", pushed: int = None
+) -> dict:
   """The reduced Fig. 3 of each gait (G,): plist its ControllerParams, models its MuJoCo model
   variants (or None: the shipped `name` with SOLVER for all). Returns forward and backward
   tolerances (G, P) (NaN where unvisited), visited (G, P), steady (G,), extra_fell (G, E) and
-  period_s (G,) of the unpushed walk."""
+  period_s (G,) of the unpushed walk. pushed: only the first `pushed` gaits are pushed (the
+  others are settled and walked unpushed only: their tolerances NaN, their extra cases True)."""
   m = biped.load_model(name, **SOLVER) if models is None else models[0]
   ix = biped.Index.of(m)
   n_g = len(plist)
@@ -87,11 +90,13 @@ def evaluate_gaits(plist, proto: Protocol, models=None, chunk: int = 256, name: 
   )
   forces = np.concatenate([np.asarray(proto.forward, float), -np.asarray(proto.backward, float)])
   n_p, n_f = len(proto.phases), forces.size
-  gi, pi, fi = (a.ravel() for a in np.meshgrid(np.arange(n_g), np.arange(n_p), np.arange(n_f), indexing="ij"))
+  n_u = n_g if pushed is None else int(pushed)  # the pushed gaits: the first n_u
+  gi, pi, fi = (a.ravel() for a in np.meshgrid(np.arange(n_u), np.arange(n_p), np.arange(n_f), indexing="ij"))
   force = forces[fi]
   for e, (_, f) in enumerate(proto.extra):  # extra cases, then one unpushed walk per gait
-    gi, pi, force = np.r_[gi, np.arange(n_g)], np.r_[pi, np.full(n_g, n_p + e)], np.r_[force, np.full(n_g, f)]
-  gi, pi, force = np.r_[gi, np.arange(n_g)], np.r_[pi, np.zeros(n_g, int)], np.r_[force, np.zeros(n_g)]
+    gi, pi, force = np.r_[gi, np.arange(n_u)], np.r_[pi, np.full(n_u, n_p + e)], np.r_[force, np.full(n_u, f)]
+  walk_from = np.asarray(visited).argmax(axis=1)  # the first phase each gait visits (0 if none)
+  gi, pi, force = np.r_[gi, np.arange(n_g)], np.r_[pi, walk_from], np.r_[force, np.zeros(n_g)]
   t0 = np.asarray(snap_d.time)[gi, pi]
   mv = variants.values_at(mx, slice(None))
   fell, strikes = [], []
@@ -117,12 +122,15 @@ def evaluate_gaits(plist, proto: Protocol, models=None, chunk: int = 256, name: 
     fell.append(np.asarray(f_))
     strikes.append(np.asarray(s_))
   fell, strikes = np.concatenate(fell)[: gi.size], np.concatenate(strikes)[: gi.size]
-  grid = fell[: n_g * n_p * n_f].reshape(n_g, n_p, n_f)
+  grid = np.ones((n_g, n_p, n_f), bool)
+  grid[:n_u] = fell[: n_u * n_p * n_f].reshape(n_u, n_p, n_f)
   n_e = len(proto.extra)
-  extra = fell[n_g * n_p * n_f : n_g * (n_p * n_f + n_e)].reshape(n_e, n_g).T
+  extra = np.ones((n_g, n_e), bool)
+  extra[:n_u] = fell[n_u * n_p * n_f : n_u * (n_p * n_f + n_e)].reshape(n_e, n_u).T
   walk_fell, walk_strikes = fell[-n_g:], strikes[-n_g:]
   nf = len(proto.forward)
   vis = np.asarray(visited)[:, :n_p] & np.asarray(ok)[:, None]
+  vis[n_u:] = False
   fwd, bwd = tolerances(grid[..., :nf], proto.forward), tolerances(grid[..., nf:], proto.backward)
   return dict(
     forward=np.where(vis, fwd, np.nan),

@@ -31,7 +31,8 @@ def _paper_metrics(n=1):
     fig4_no_reset_fell=one(1),
     fig5_reset_fell=one(0),
     fig5_no_reset_fell=one(1),
-    period_s=one(0.37),
+    period_s=one(0.5),  # alpha = 0's period: reported, not scored
+    robot_period_s=one(0.37),
     steady=one(1),
   )
 
@@ -45,8 +46,12 @@ def test_loss_is_zero_at_the_papers_numbers_and_grows_as_stated():
   assert calibration.loss_terms(wrong)["loss"][0] == pytest.approx(0.5)
   late = dict(mt, peak_rad=np.array([1.1 + math.pi]))  # the peak half a cycle away
   assert calibration.loss_terms(late)["phases"][0] == pytest.approx(0.25)
+  slow = dict(mt, robot_period_s=np.array([0.37 * 1.2]))  # the robot's setting steps 20 % slower
+  assert calibration.loss_terms(slow)["loss"][0] == pytest.approx(math.log(1.2) ** 2, rel=1e-9)
   fallen = dict(mt, steady=np.zeros(1))
   assert calibration.loss_terms(fallen)["loss"][0] == calibration.scoring.FAILED_FITNESS
+  no_robot_gait = dict(mt, robot_period_s=np.full(1, np.nan))  # falls at the robot's alpha = 0.8
+  assert calibration.loss_terms(no_robot_gait)["loss"][0] == calibration.scoring.FAILED_FITNESS
 
 
 def test_unit_box_round_trip():
@@ -101,3 +106,25 @@ def test_tiny_calibration_through_the_command(tmp_path, capsys, monkeypatch):
   monkeypatch.setattr(calibration, "evaluate", no_evaluate)
   assert cli.main(["calibrate", TINY, "--out", out, "--quiet", "--no-sensitivity", "--resume"]) == 0
   assert json.load(open(os.path.join(out, "search.json")))["best"]["fitness"] == doc["best"]["fitness"]
+
+
+@pytest.mark.slow  # 1 min; the tiny search in the default set runs this path
+def test_walk_only_gaits_are_not_pushed_and_leave_the_pushed_ones_unchanged():
+  """evaluate_gaits(pushed=1): the first gait scored as when both are pushed, the second only walked
+  (its period as when pushed too, no tolerances), here the robot's alpha = 0.8 beside alpha = 0."""
+  from mjxwalk import gait, scoring
+
+  proto = scoring.Protocol(
+    phases=(1.1, 3.9), forward=(2.0, 30.0), backward=(1.0, 14.0), settle_s=3.0, after_s=1.5, extra=((2.0, -2.0),)
+  )
+  with gait.on_host():
+    plist = [gait.default_params(), gait.default_params(**calibration.ROBOT)]
+  both = scoring.evaluate_gaits(plist, proto, chunk=16)
+  one = scoring.evaluate_gaits(plist, proto, chunk=16, pushed=1)
+  for k in ("forward", "backward", "visited", "extra_fell"):
+    np.testing.assert_array_equal(one[k][0], both[k][0])
+  assert both["visited"][0].all() and both["forward"][0, 0] >= 2.0  # a real push was tolerated
+  assert not one["visited"][1].any() and np.isnan(one["forward"][1]).all() and one["extra_fell"][1].all()
+  np.testing.assert_array_equal(one["steady"], both["steady"])
+  np.testing.assert_allclose(one["period_s"], both["period_s"], rtol=0, atol=0)
+  assert 0.2 < one["period_s"][1] < one["period_s"][0] < 0.6  # alpha = 0.8 steps faster (docs/calibration.md)

@@ -34,8 +34,12 @@ def add_parser(sub):
 
 
 def _config_hash(sp) -> str:
-  """Identifies a search: its config as it runs (the search, the grid, the protocol, the model)."""
-  return hashlib.sha256(json.dumps(sp.to_dict(), sort_keys=True).encode()).hexdigest()[:16]
+  """Identifies a search: its config as it runs (the search, the grid, the protocol, the model)
+  and the loss's version."""
+  from mjxwalk import calibration
+
+  doc = dict(sp.to_dict(), loss_version=calibration.LOSS_VERSION)
+  return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:16]
 
 
 def _write_rows(path, rows, axes):
@@ -80,7 +84,7 @@ def _open(a, sp):
     except (ValueError, UnicodeDecodeError, AttributeError):
       old = None
     if old is not None and old != h:
-      raise ValueError(f"{a.out} holds a search of another config; choose another --out")
+      raise ValueError(f"{a.out} holds a search of another config or loss; choose another --out")
   if os.path.exists(table) and not a.resume:
     raise ValueError(f"{a.out} already holds a search ({TABLE}); pass --resume to continue it, or choose another --out")
   done = read_rows(table, sp.search["axes"]) if a.resume and os.path.exists(table) else []
@@ -159,7 +163,10 @@ def cmd_calibrate(a):
   print(header)
   for k in calibration.METRICS[:4]:
     print(f"  {k}: {best[k]:+.2f} N")
-  print(f"  forward max/min {best['forward_ratio']:.2f}, period {best['period_s']:.3f} s -> {a.out}")
+  print(
+    f"  forward max/min {best['forward_ratio']:.2f}, step period {best['period_s']:.3f} s"
+    f" ({best['robot_period_s']:.3f} s at alpha {calibration.ROBOT['alpha']}) -> {a.out}"
+  )
   return 0
 
 

@@ -13,9 +13,10 @@ paper's two showcase pushes and an unpushed walk; and walked unpushed at the rob
     2.0 rad) fall without reset and are tolerated with it (4 outcomes)
   + ln(step period at the robot's settings / 0.37 s)^2
 
-and scoring.FAILED_FITNESS for a candidate without a steady gait in either condition (or at the
-robot's settings: its period term is then that large). The paper's 0.37 s is its robot's,
-measured with alpha = 0.8; the alpha = 0 gait's period is reported (period_s) but not scored. `search`
+where a candidate that does not walk at the robot's settings scores NO_ROBOT_GAIT for the period,
+and one without a steady gait with or without reset (alpha = 0) scores NO_GAIT, above any walking
+candidate's loss. The paper's 0.37 s is its robot's, measured with alpha = 0.8; the alpha = 0
+gait's period is reported (period_s) but not scored. `search`
 is the pure-ish part (a function of the config and an evaluate function); the command is the shell.
 """
 
@@ -30,7 +31,9 @@ SHOWCASES = (("fig4", 0.5, 6.0), ("fig5", 2.0, -2.0))  # paper Figs. 4 and 5: (n
 PAPER_RATIO = 9.1 / 2.2  # Fig. 3: forward max / min with reset
 PAPER_PEAK, PAPER_TROUGH = 1.1, 2.7  # rad: Fig. 3's forward max and min with reset
 FLOOR_N = 0.05  # means below this count as this in the loss (a log of 0 has no gradient)
-LOSS_VERSION = 2  # part of a search's identity: a folder scored by another loss is not resumed
+LOSS_VERSION = 3  # part of a search's identity: a folder scored by another loss is not resumed
+NO_GAIT = 100.0  # the loss of a candidate without a steady gait (walking ones stay below it)
+NO_ROBOT_GAIT = 2.0  # the period term of one that falls at the robot's settings (a period e^1.4 off)
 ROBOT = {k: paper.CHOICE[k] for k in ("K0", "alpha", "anneal", "omega0")}  # the settings of the paper's 0.37 s
 METRICS = (
   "reset_forward",
@@ -114,8 +117,8 @@ def evaluate(values_list, proto: scoring.Protocol, base: dict = None, chunk: int
 
 
 def loss_terms(mt: dict) -> dict:
-  """The loss's terms (module docstring), each (N,), and "loss" their sum (FAILED_FITNESS where
-  the gait is not steady)."""
+  """The loss's terms (module docstring), each (N,), and "loss" their sum (NO_GAIT where the gait
+  is not steady)."""
   lg = lambda a, ref: np.log(np.maximum(np.nan_to_num(np.abs(a), nan=0.0), FLOOR_N) / abs(ref)) ** 2
   t = {}
   for cond in ("reset", "no_reset"):
@@ -126,9 +129,11 @@ def loss_terms(mt: dict) -> dict:
   t["phases"] = 0.25 * (d(mt["peak_rad"], PAPER_PEAK) + d(mt["trough_rad"], PAPER_TROUGH))
   wrong = sum(mt[f"{tag}_reset_fell"] + (1.0 - mt[f"{tag}_no_reset_fell"]) for tag, _, _ in SHOWCASES)
   t["showcases"] = 0.5 * wrong
-  t["period"] = np.log(np.nan_to_num(mt["robot_period_s"], nan=1e3) / paper.GAIT["period_s"]) ** 2
+  rp = np.asarray(mt["robot_period_s"], float)
+  with np.errstate(invalid="ignore", divide="ignore"):
+    t["period"] = np.where(np.isfinite(rp), np.log(rp / paper.GAIT["period_s"]) ** 2, NO_ROBOT_GAIT)
   total = sum(t.values())
-  t["loss"] = np.where(mt["steady"] > 0, np.minimum(total, scoring.FAILED_FITNESS), scoring.FAILED_FITNESS)
+  t["loss"] = np.where(mt["steady"] > 0, np.minimum(total, NO_GAIT), NO_GAIT)
   return t
 
 

@@ -49,9 +49,11 @@ def test_loss_is_zero_at_the_papers_numbers_and_grows_as_stated():
   slow = dict(mt, robot_period_s=np.array([0.37 * 1.2]))  # the robot's setting steps 20 % slower
   assert calibration.loss_terms(slow)["loss"][0] == pytest.approx(math.log(1.2) ** 2, rel=1e-9)
   fallen = dict(mt, steady=np.zeros(1))
-  assert calibration.loss_terms(fallen)["loss"][0] == calibration.scoring.FAILED_FITNESS
+  assert calibration.loss_terms(fallen)["loss"][0] == calibration.NO_GAIT
   no_robot_gait = dict(mt, robot_period_s=np.full(1, np.nan))  # falls at the robot's alpha = 0.8
-  assert calibration.loss_terms(no_robot_gait)["loss"][0] == calibration.scoring.FAILED_FITNESS
+  assert calibration.loss_terms(no_robot_gait)["loss"][0] == pytest.approx(calibration.NO_ROBOT_GAIT)
+  far = {k: v * 20 if k.endswith(("forward", "backward")) else v for k, v in mt.items()}  # 20x the paper's
+  assert 10 < calibration.loss_terms(far)["loss"][0] < calibration.NO_GAIT  # still ranked above a fall
 
 
 def test_unit_box_round_trip():

@@ -62,14 +62,14 @@ study() {
 bench() {
   mjxwalk bench --batches 128,512 --json figures/bench/cpu_2core.json --plot figures/bench/cpu_2core.png
 }
-calibration() {  # the search (about 45 min), the calibrated robot shipped, its Fig. 3 and study
-  rm -rf figures/calibration figures/fig3_calibrated figures/study_calibrated figures/response_calibrated
-  mjxwalk calibrate sweeps/calibrate_quick.toml --out figures/calibration --quiet
-  cp figures/calibration/biped_calibrated.xml mjxwalk/assets/biped_calibrated.xml
+calibration() {  # the second stage (about 40 min), its robot shipped, its Fig. 3, showcases and study
+  # figures/calibration (the first stage) was scored by an earlier loss (docs/calibration.md) and is kept as made
+  rm -rf figures/calibration_refine figures/fig3_calibrated figures/study_calibrated figures/response_calibrated
+  mjxwalk calibrate sweeps/calibrate_refine.toml --out figures/calibration_refine --quiet
+  cp figures/calibration_refine/biped_calibrated.xml mjxwalk/assets/biped_calibrated.xml
   mjxwalk sweep sweeps/fig3_cpu.toml --model calibrated --out figures/fig3_calibrated --quiet
   mjxwalk figure fig3 figures/fig3_calibrated && mjxwalk figure map figures/fig3_calibrated
   sweep_folder figures/fig3_calibrated
-  rm -rf figures/response_calibrated
   mjxwalk response --model calibrated --force 6 --phase 0.5 --out figures/response_calibrated/fig4_forward_6N.png
   mjxwalk response --model calibrated --force -2 --phase 2.0 --out figures/response_calibrated/fig5_backward_2N.png
   mjxwalk walk --model calibrated --both --seconds 20 --json figures/response_calibrated/walk.json

@@ -1,5 +1,5 @@
-<!-- mjxwalk calibrate sweeps/calibrate_quick.toml: best of 84 candidates, loss 1.2831
-  {"contact_timeconst": 0.020020762026309966, "friction": 0.8016332805156706, "hip_torque": 4.0, "knee_torque": 4.0, "push_z": 0.2607241302728653, "sole_radius": 0.05158165514469147, "torso_com_z": -0.14602152043953537, "torso_iyy": 0.008790652081370354} -->
+<!-- mjxwalk calibrate sweeps/calibrate_refine.toml: best of 84 candidates, loss 0.4278
+  {"contact_timeconst": 0.018669164478778838, "friction": 0.8951615154743193, "hip_torque": 3.719814658164978, "knee_torque": 4.0, "push_z": 0.3, "sole_radius": 0.047629643678665165, "torso_com_z": -0.11470989771187305, "torso_iyy": 0.01205720603466034} -->
 <mujoco model="biped5">
   <compiler angle="radian" autolimits="true" />
   <option timestep="0.001" gravity="0 0 -9.81" />
@@ -7,7 +7,7 @@
     <joint damping="0.01" />
     <geom contype="0" conaffinity="0" friction="1.0 0.005 0.0001" rgba="0.7 0.7 0.75 1" />
     <default class="sole">
-      <geom type="sphere" size="0.0515816551" contype="1" conaffinity="1" condim="3" rgba="0.2 0.2 0.2 1" solref="0.020020762 1" solimp="0.9 0.95 0.001 0.5 2" />
+      <geom type="sphere" size="0.0476296437" contype="1" conaffinity="1" condim="3" rgba="0.2 0.2 0.2 1" solref="0.0186691645 1" solimp="0.9 0.95 0.001 0.5 2" />
     </default>
   </default>
 
@@ -19,17 +19,17 @@
   <worldbody>
     <light pos="0 -2 3" dir="0 1 -1" directional="true" />
     
-    <geom name="floor" type="plane" size="50 2 0.1" material="grid" contype="1" conaffinity="1" condim="3" priority="1" solref="0.020020762 1" solimp="0.9 0.95 0.001 0.5 2" friction="0.801633281 0.005 0.0001" />
+    <geom name="floor" type="plane" size="50 2 0.1" material="grid" contype="1" conaffinity="1" condim="3" priority="1" solref="0.0186691645 1" solimp="0.9 0.95 0.001 0.5 2" friction="0.895161515 0.005 0.0001" />
     <body name="torso" pos="0 0 0.44">
       <camera name="side" mode="trackcom" pos="0 -1.6 0.1" xyaxes="1 0 0 0 0 1" />
       <joint name="rootx" type="slide" axis="1 0 0" damping="0" armature="0" />
       <joint name="rootz" type="slide" axis="0 0 1" damping="0" armature="0" />
       <joint name="rooty" type="hinge" axis="0 1 0" damping="0" armature="0" />
-      <inertial pos="0 0 -0.14602152" mass="2.0" diaginertia="0.00879065208 0.00879065208 0.00227" />
+      <inertial pos="0 0 -0.114709898" mass="2.0" diaginertia="0.012057206 0.012057206 0.00227" />
       <geom name="torso" type="box" size="0.05 0.03 0.1" pos="0 0 0.1" mass="0" rgba="0.3 0.4 0.7 1" />
       <site name="hip" pos="0 0 0" size="0.01" />
       
-      <site name="push" pos="0 0 0.26072413" size="0.012" />
+      <site name="push" pos="0 0 0.3" size="0.012" />
 
       <body name="lthigh" pos="0 0.04 0">
         <joint name="lhip" type="hinge" axis="0 -1 0" armature="0.002" />
@@ -61,9 +61,9 @@
   </contact>
 
   <actuator>
-    <motor name="lhip" joint="lhip" gear="1" ctrlrange="-4 4" />
+    <motor name="lhip" joint="lhip" gear="1" ctrlrange="-3.71981466 3.71981466" />
     <motor name="lknee" joint="lknee" gear="2" ctrlrange="-2 2" />
-    <motor name="rhip" joint="rhip" gear="1" ctrlrange="-4 4" />
+    <motor name="rhip" joint="rhip" gear="1" ctrlrange="-3.71981466 3.71981466" />
     <motor name="rknee" joint="rknee" gear="2" ctrlrange="-2 2" />
   </actuator>
 

@@ -312,7 +312,6 @@ def _study(path, table) -> dict:
 # The shipped MJCFs (mjxwalk/assets) by the name commands take (--model): the model as first
 # built, and the one `mjxwalk calibrate` found (docs/calibration.md).
 MODELS = {"shipped": "biped.xml", "calibrated": "biped_calibrated.xml"}
-MODEL_FILES = tuple(MODELS.values())
 
 
 def _model(path, table):
@@ -320,7 +319,7 @@ def _model(path, table):
   _check_keys(path, "model", table, set(MODEL) | {"file"})
   model_file = table.get("file", "")
   if model_file:
-    _choice(path, "model.file", model_file, MODEL_FILES)
+    _choice(path, "model.file", model_file, tuple(MODELS.values()))
   axes = {k: _axis(path, f"model.{k}", v, lo=MODEL[k][0], hi=MODEL[k][1]) for k, v in table.items() if k != "file"}
   return axes, model_file
 

@@ -190,8 +190,10 @@ def draw(folder, out=None) -> int:
 def _cases(sp) -> int:
   """Rollouts per candidate: 2 conditions x (phases x forces, the showcases, one unpushed walk), and
   the unpushed walk at the robot's settings."""
+  from mjxwalk import calibration
+
   n_f = len(sp.forces["forward"]) + len(sp.forces["backward"])
-  return 2 * (len(sp.phases) * n_f + 2 + 1) + 1
+  return 2 * (len(sp.phases) * n_f + len(calibration.SHOWCASES) + 1) + 1
 
 
 def _write_sensitivity(path, rows, centre):

@@ -34,7 +34,7 @@ def cmd_sweep(a):
     resume=a.resume,
     weights=a.weights,
     progress=not a.quiet,
-    model=spec.MODELS[a.model] if a.model else "",
+    model=spec.MODELS.get(a.model, ""),
     process=(a.process_id, a.num_processes),
     traces=runtime.trace_folder(),
   )
@@ -60,7 +60,7 @@ def cmd_study(a):
     f"mjxwalk study {sp.name}: {n_g} grid points x {case_table(sp)['force'].size // n_g} push cases "
     f"on {host.device_name()} -> {a.out}"
   )
-  model = spec.MODELS[a.model] if a.model else ""
+  model = spec.MODELS.get(a.model, "")
   doc = study.run(sp, a.out, resume=a.resume, weights=a.weights, progress=not a.quiet, model=model)
   if doc["status"] != "done":
     print(f"study {doc['status']}: rerun with --resume to continue", file=sys.stderr)

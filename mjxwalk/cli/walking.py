@@ -24,8 +24,9 @@ def _print_walk(label, res, a):
 def cmd_walk(a):
   from mjxwalk import ground, plots, walk
 
+  name = MODELS[a.model]
   try:
-    m = ground.load(a.ground, a.slope_deg, name=MODELS[a.model])
+    m = ground.load(a.ground, a.slope_deg, name=name)
   except ground.GroundError as e:
     print(f"mjxwalk walk: error: {e}", file=sys.stderr)
     return 2
@@ -41,7 +42,7 @@ def cmd_walk(a):
   for label, changes in runs:
     res = walk.walk(
       a.seconds,
-      model=MODELS[a.model],
+      model=name,
       generator=a.generator,
       weights=a.weights,
       vx=a.vx,
@@ -140,18 +141,18 @@ def cmd_response(a):
   conds = {"both": ("reset", "no_reset"), "reset": ("reset",), "no_reset": ("no_reset",)}[
     "no_reset" if a.no_reset else a.condition
   ]
-  results = {}
+  name, results = MODELS[a.model], {}
   for cond in conds:
     reset = 1.0 if cond == "reset" else 0.0
     try:
-      t0 = walk.push_time(a.phase, a.settle, model=MODELS[a.model], reset=reset)
+      t0 = walk.push_time(a.phase, a.settle, model=name, reset=reset)
     except ValueError as e:
       print(f"mjxwalk response: {cond}: {e}", file=sys.stderr)
       return 1
     push = rollout.Push(
       force=jnp.asarray(a.force, float), t_start=jnp.asarray(t0, float), duration=jnp.asarray(a.duration, float)
     )
-    res = walk.walk(t0 + a.after, push=push, trace_every=5, model=MODELS[a.model], reset=reset)
+    res = walk.walk(t0 + a.after, push=push, trace_every=5, model=name, reset=reset)
     label = "with phase reset" if cond == "reset" else "without phase reset"
     results[label] = (res, t0, a.duration)
     print(
@@ -160,7 +161,7 @@ def cmd_response(a):
     )
   out = a.out or f"response_{a.force:+g}N_{a.phase:g}rad.png"
   plots.response_figure(
-    biped.load_model(MODELS[a.model]),
+    biped.load_model(name),
     results,
     out,
     f"Push of {a.force:+g} N for {a.duration:g} s at phi_ref = {a.phase:g} rad (cf. paper Figs. 4, 5)",
@@ -187,12 +188,13 @@ def cmd_hw(a):
     if a.json:
       files.write_json(a.json, rep)
     return 0
-  m = biped.load_model(MODELS[a.model])
+  name = MODELS[a.model]
+  m = biped.load_model(name)
   p = walk.default_params(weights=a.weights, reset=0.0 if a.no_reset else 1.0)
   cs, qpos, qvel = walk.start(m, p)
   safety = loop.Safety(watchdog_s=a.watchdog_ms / 1000.0, safe=a.safe, on_fault=a.on_fault)
   if a.backend == "mujoco":
-    robot = robots.MujocoRobot(qpos, qvel, MODELS[a.model])
+    robot = robots.MujocoRobot(qpos, qvel, name)
   else:
     robot = robots.UdpRobot(a.host, a.port)
   try:

@@ -2,9 +2,10 @@
 
 A candidate is a set of model values (variants.py) over a config's [search.axes], each axis
 searched on [lo, hi] mapped to [0, 1]. It is scored on the config's reduced Fig. 3 (its [grid]'s
-phases and ascending forces, scoring.evaluate_gaits) with and without phase reset, plus the
-paper's two showcase pushes and an unpushed walk; and walked unpushed at the robot's settings
-(paper.CHOICE: alpha = 0.8, whose steps the paper measured). The loss (minimised):
+phases and ascending forces, scoring.evaluate_gaits; each tolerance the midpoint of the force
+step that brackets it) with and without phase reset, plus the paper's two showcase pushes and an
+unpushed walk; and walked unpushed at the robot's settings (paper.CHOICE: alpha = 0.8, whose
+steps the paper measured). The loss (minimised):
 
   sum over (reset, no_reset) x (forward, backward) of ln(mean / paper's mean)^2   (means >= 0.05 N)
   + ln(forward max/min with reset / the paper's 9.1 / 2.2)^2
@@ -31,7 +32,7 @@ SHOWCASES = (("fig4", 0.5, 6.0), ("fig5", 2.0, -2.0))  # paper Figs. 4 and 5: (n
 PAPER_RATIO = 9.1 / 2.2  # Fig. 3: forward max / min with reset
 PAPER_PEAK, PAPER_TROUGH = 1.1, 2.7  # rad: Fig. 3's forward max and min with reset
 FLOOR_N = 0.05  # means below this count as this in the loss (a log of 0 has no gradient)
-LOSS_VERSION = 3  # part of a search's identity: a folder scored by another loss is not resumed
+LOSS_VERSION = 4  # part of a search's identity: a folder scored by another loss is not resumed
 NO_GAIT = 100.0  # the loss of a candidate without a steady gait (walking ones stay below it)
 NO_ROBOT_GAIT = 2.0  # the period term of one that falls at the robot's settings (a period e^1.4 off)
 ROBOT = {k: paper.CHOICE[k] for k in ("K0", "alpha", "anneal", "omega0")}  # the settings of the paper's 0.37 s
@@ -55,7 +56,9 @@ METRICS = (
 
 def protocol(sp) -> scoring.Protocol:
   """The reduced Fig. 3 of a config: its [grid] phases and forces, its first duration, its
-  settle_s, and horizon_s as the walk after the push; the showcases as extra cases."""
+  settle_s, and horizon_s as the walk after the push; the showcases as extra cases. A tolerance
+  is the midpoint of the force step its threshold lies in: the largest tolerated force, which
+  Fig. 3's 0.1 N grid gives, lies half a step below that on average on a coarse grid."""
   return scoring.Protocol(
     phases=tuple(sp.phases),
     forward=tuple(sp.forces["forward"]),
@@ -64,6 +67,7 @@ def protocol(sp) -> scoring.Protocol:
     settle_s=float(sp.settle_s),
     after_s=float(sp.horizon_s),
     extra=tuple((ph, f) for _, ph, f in SHOWCASES),
+    midpoint=True,
   )
 
 

@@ -29,8 +29,10 @@ FAILED_FITNESS = 10.0  # the fitness (minimised) of a candidate that cannot be s
 @dataclasses.dataclass(frozen=True)
 class Protocol:
   """The reduced Fig. 3 a candidate is scored on: phi_ref phases, ascending forward and backward
-  force magnitudes (N), push duration (s), settle (s), walk after the push (s), and extra cases
-  ((phase rad, signed force N), ...)."""
+  force magnitudes (N), push duration (s), settle (s), walk after the push (s), extra cases
+  ((phase rad, signed force N), ...), and whether a tolerance is the midpoint between the largest
+  force tolerated and the first that fell (an estimate of the threshold a coarse grid brackets)
+  rather than the largest tolerated (a bound below it)."""
 
   phases: tuple = tuple(np.arange(8) * (TWO_PI / 8) + 0.2)
   forward: tuple = (4.0, 8.0, 12.0, 16.0, 20.0, 25.0, 30.0, 36.0)
@@ -39,6 +41,7 @@ class Protocol:
   settle_s: float = 10.0
   after_s: float = 6.0
   extra: tuple = ()
+  midpoint: bool = False
 
 
 @functools.partial(jax.jit, static_argnames=("ix", "n_steps", "max_strikes"))
@@ -52,13 +55,17 @@ def _pushed(mx, ix, gp, v, cs, d, push, n_steps: int, max_strikes: int):
   return jax.vmap(run)(gp, v, cs, d, push)
 
 
-def tolerances(fell, forces):
+def tolerances(fell, forces, midpoint: bool = False):
   """The monotone tolerance per row of fell (..., F) over ascending forces (F,): the largest force
-  before the first fall (0 if the smallest falls)."""
+  before the first fall (0 if the smallest falls); with midpoint, halfway between it and the first
+  force that fell (the largest force where none fell: the grid's top bounds it)."""
   fell = np.asarray(fell, bool)
   first = np.where(fell.any(axis=-1), fell.argmax(axis=-1), fell.shape[-1])
   top = np.concatenate([[0.0], np.asarray(forces, float)])
-  return top[first]
+  if not midpoint:
+    return top[first]
+  above = np.concatenate([np.asarray(forces, float), [forces[-1]]])
+  return 0.5 * (top[first] + above[first])
 
 
 def step_period(strike_t) -> float:
@@ -131,7 +138,8 @@ def evaluate_gaits(
   nf = len(proto.forward)
   vis = np.asarray(visited)[:, :n_p] & np.asarray(ok)[:, None]
   vis[n_u:] = False
-  fwd, bwd = tolerances(grid[..., :nf], proto.forward), tolerances(grid[..., nf:], proto.backward)
+  fwd = tolerances(grid[..., :nf], proto.forward, proto.midpoint)
+  bwd = tolerances(grid[..., nf:], proto.backward, proto.midpoint)
   return dict(
     forward=np.where(vis, fwd, np.nan),
     backward=np.where(vis, bwd, np.nan),

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The calibration's GPU runs (docs/calibration.md), one stage per command so that each fits a
 # 10-minute device call:
-#   bash scripts/gpu_calibration.sh search DIR   mjxwalk calibrate sweeps/calibrate.toml (1,024
-#                                                candidates); DIR holding a partial search resumes it
+#   bash scripts/gpu_calibration.sh search DIR [ARGS]
+#                                                mjxwalk calibrate sweeps/calibrate.toml (1,024
+#                                                candidates; ARGS such as --model calibrated go to
+#                                                it); DIR holding a partial search resumes it
 #   bash scripts/gpu_calibration.sh fig3 DIR     the calibrated robot's Fig. 3 at paper resolution
 #                                                (sweeps/fig3.toml, fast preset; resumable)
 #   bash scripts/gpu_calibration.sh study DIR    sweeps/k0_alpha.toml on the calibrated robot
@@ -11,18 +13,19 @@
 set -euo pipefail
 stage=${1:?usage: bash scripts/gpu_calibration.sh search|fig3|study DIR}
 out=${2:?usage: bash scripts/gpu_calibration.sh search|fig3|study DIR}
+shift 2
 export PYTHONUNBUFFERED=1
 nvidia-smi --query-gpu=name,memory.total --format=csv,noheader 2>/dev/null || echo "no nvidia-smi"
 resume=()
 case $stage in
   search)
     [[ -f $out/candidates.csv ]] && resume=(--resume)
-    mjxwalk calibrate sweeps/calibrate.toml --out "$out" --chunk 9440 --quiet "${resume[@]}" ;;
+    mjxwalk calibrate sweeps/calibrate.toml --out "$out" --chunk 9440 --quiet "${resume[@]}" "$@" ;;
   fig3)
     [[ -f $out/manifest.json ]] && resume=(--resume)
-    mjxwalk sweep sweeps/fig3.toml --model calibrated --preset fast --out "$out" --quiet "${resume[@]}" ;;
+    mjxwalk sweep sweeps/fig3.toml --model calibrated --preset fast --out "$out" --quiet "${resume[@]}" "$@" ;;
   study)
     [[ -f $out/study.json || -d $out/pushes ]] && resume=(--resume)
-    mjxwalk study sweeps/k0_alpha.toml --model calibrated --out "$out" --quiet "${resume[@]}" ;;
+    mjxwalk study sweeps/k0_alpha.toml --model calibrated --out "$out" --quiet "${resume[@]}" "$@" ;;
   *) echo "unknown stage '$stage': search, fig3 or study" >&2; exit 2 ;;
 esac

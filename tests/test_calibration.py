@@ -9,7 +9,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjxwalk import calibration, cli, paper, spec
+from mjxwalk import calibration, cli, paper, scoring, spec
 from mjxwalk.cli import calibrate
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -62,6 +62,17 @@ def test_unit_box_round_trip():
   assert vals[0] == pytest.approx({"friction": 0.9, "torso_com_z": 0.025})
   assert vals[1] == pytest.approx({"friction": 1.5, "torso_com_z": -0.05})  # clipped into the box
   np.testing.assert_allclose(calibration.encode(vals[0], axes), [0.5, 0.25])
+
+
+def test_midpoint_tolerance_is_the_centre_of_the_bracketing_step():
+  """Thresholds 2.4, 0.3 and above the grid on forces (1, 2, 3, 4): the largest tolerated force
+  gives 2, 0 and 4; the midpoint of the step that brackets each 2.5, 0.5 and 4 (the top bounds a
+  threshold the grid does not reach); calibration's protocol asks for the midpoint."""
+  forces = np.array([1.0, 2.0, 3.0, 4.0])
+  fell = forces[None, :] > np.array([2.4, 0.3, 9.0])[:, None]
+  np.testing.assert_allclose(scoring.tolerances(fell, forces), [2.0, 0.0, 4.0])
+  np.testing.assert_allclose(scoring.tolerances(fell, forces, midpoint=True), [2.5, 0.5, 4.0])
+  assert calibration.protocol(spec.load(TINY)).midpoint
 
 
 def test_search_config_errors_name_the_field(tmp_path):

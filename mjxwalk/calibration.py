@@ -168,6 +168,32 @@ def search(sp, done=(), on_generation=None, evaluate_fn=None, chunk: int = 256, 
   )
 
 
+def rescore(rows, k: int, proto, base=None, chunk: int = 256, name: str = "", pad_to: int = 1):
+  """The k best walking rows (by fitness) scored again, in one new batch padded with copies of the
+  first to a multiple of pad_to: a push near its threshold can go either way with the batch it is
+  computed in, so the best of many such scores is partly luck. Returns a dict per row (gen, index,
+  fitness, rescored: the new loss, mean_loss: the two losses' mean, and the new metrics), ranked
+  by mean_loss."""
+  top = sorted((r for r in rows if r["fitness"] < NO_GAIT), key=lambda r: r["fitness"])[:k]
+  if not top:
+    return []
+  vals = [r["values"] for r in top]
+  mt = evaluate(vals + [vals[0]] * (-len(vals) % pad_to), proto, base, chunk, name or "biped.xml")
+  new = loss_terms(mt)["loss"]
+  out = [
+    dict(
+      gen=r["gen"],
+      index=r["index"],
+      fitness=r["fitness"],
+      rescored=float(new[i]),
+      mean_loss=0.5 * (r["fitness"] + float(new[i])),
+      **{m: float(mt[m][i]) for m in METRICS},
+    )
+    for i, r in enumerate(top)
+  ]
+  return sorted(out, key=lambda d: d["mean_loss"])
+
+
 def fixed_values(sp) -> dict:
   """The config's fixed [model] and [params] values (each axis's first), under the searched ones."""
   return {k: v[0] for k, v in {**sp.params, **sp.model}.items()}

@@ -75,6 +75,35 @@ def test_midpoint_tolerance_is_the_centre_of_the_bracketing_step():
   assert calibration.protocol(spec.load(TINY)).midpoint
 
 
+def test_rescore_ranks_the_best_by_the_mean_of_both_scores(monkeypatch):
+  """Two walking rows (losses 1.0 and 1.2) and a fall: scored again, the first comes out 3x the
+  paper's reset forward mean (loss ln(3)^2) and the second at the paper's numbers (0), so the
+  second ranks first by the mean (0.6 against 1.10); the fall is not scored again; the batch is
+  padded to pad_to."""
+  rows = [
+    dict(gen=0, index=i, fitness=f, values={"torso_com_z": v})
+    for i, (f, v) in enumerate([(1.0, 0.1), (1.2, 0.2), (calibration.NO_GAIT, 0.3)])
+  ]
+  seen = []
+
+  def fake_evaluate(values, proto, base, chunk, name):
+    seen.append([v["torso_com_z"] for v in values])
+    mt = _paper_metrics(len(values))
+    mt["reset_forward"][0] *= 3.0
+    return mt
+
+  monkeypatch.setattr(calibration, "evaluate", fake_evaluate)
+  out = calibration.rescore(rows, 5, None, pad_to=4)
+  assert seen == [[0.1, 0.2, 0.1, 0.1]]
+  assert [(r["index"], r["rescored"]) for r in out] == [
+    (1, pytest.approx(0.0, abs=1e-12)),
+    (0, pytest.approx(math.log(3) ** 2)),
+  ]
+  assert out[0]["mean_loss"] == pytest.approx(0.6) and out[1]["mean_loss"] == pytest.approx(
+    0.5 * (1 + math.log(3) ** 2)
+  )
+
+
 def test_search_config_errors_name_the_field(tmp_path):
   base = open(TINY, encoding="utf-8").read()
   bad = tmp_path / "bad.toml"
@@ -96,7 +125,10 @@ def test_tiny_calibration_through_the_command(tmp_path, capsys, monkeypatch):
   assert len(rows) == 2 and {r["index"] for r in rows} == {0, 1}
   doc = json.load(open(os.path.join(out, "search.json")))
   assert doc["status"] == "done" and doc["candidates"] == 2
-  assert doc["best"]["fitness"] == min(r["fitness"] for r in rows)
+  again = doc["rescored"]  # both candidates scored again (the default 4, as many as there are)
+  assert len(again) == 2 and again[0]["mean_loss"] <= again[1]["mean_loss"]
+  assert all(r["mean_loss"] == pytest.approx(0.5 * (r["fitness"] + r["rescored"])) for r in again)
+  assert (doc["best"]["gen"], doc["best"]["index"]) == (again[0]["gen"], again[0]["index"])
   for r in rows:  # each row's loss is its terms' sum, recomputed from its metrics
     mt = {k: np.array([r[k]]) for k in calibration.METRICS}
     assert r["fitness"] == pytest.approx(float(calibration.loss_terms(mt)["loss"][0]), rel=1e-9)
@@ -117,8 +149,9 @@ def test_tiny_calibration_through_the_command(tmp_path, capsys, monkeypatch):
     raise AssertionError("a resumed, finished search evaluated a candidate")
 
   monkeypatch.setattr(calibration, "evaluate", no_evaluate)
-  assert cli.main(["calibrate", TINY, "--out", out, "--quiet", "--no-sensitivity", "--resume"]) == 0
-  assert json.load(open(os.path.join(out, "search.json")))["best"]["fitness"] == doc["best"]["fitness"]
+  args = ["calibrate", TINY, "--out", out, "--quiet", "--no-sensitivity", "--resume", "--rescore", "0"]
+  assert cli.main(args) == 0
+  assert json.load(open(os.path.join(out, "search.json")))["best"]["fitness"] == min(r["fitness"] for r in rows)
 
 
 @pytest.mark.slow  # 1 min; the tiny search in the default set runs this path

@@ -28,6 +28,13 @@ def add_parser(sub):
   s.add_argument("--model", choices=tuple(MODELS), default=None, help="the shipped MJCF the search starts from")
   s.add_argument("--chunk", type=count("--chunk"), default=256, help="rollouts per batch")
   s.add_argument("--resume", action="store_true", help="continue the search in DIR from its candidates.csv")
+  s.add_argument(
+    "--rescore",
+    type=count("--rescore", 0),
+    default=4,
+    metavar="K",
+    help="score the K best again in a new batch and take the best by the mean of both losses (0: the search's best)",
+  )
   s.add_argument("--no-sensitivity", action="store_true", help="skip the sensitivity table around the best")
   s.add_argument("--quiet", action="store_true", help="no progress bar")
   s.set_defaults(fn=cmd_calibrate)
@@ -133,6 +140,10 @@ def cmd_calibrate(a):
   best = _best(rows)
   base = calibration.fixed_values(sp)
   name = sp.model_file or "biped.xml"
+  proto, pad = calibration.protocol(sp), s["population"]
+  rescored = calibration.rescore(rows, a.rescore, proto, base, a.chunk, name, pad) if a.rescore else []
+  if rescored:  # the best by the mean of its two scores
+    best = next(r for r in rows if (r["gen"], r["index"]) == (rescored[0]["gen"], rescored[0]["index"]))
   controller, values = spec.SweepSpec.split({**base, **best["values"]})
   doc = dict(
     config_hash=_config_hash(sp),
@@ -140,6 +151,7 @@ def cmd_calibrate(a):
     status="done",
     candidates=len(rows),
     best=best,
+    rescored=rescored,  # the search's best few scored again, ranked by the mean of both losses
     model_values=values,
     controller_values=controller,  # [params] to walk the calibrated robot with (none if only [model] was searched)
     shipped=variants.shipped(name),
@@ -147,13 +159,12 @@ def cmd_calibrate(a):
     cost=dict(device=host.device_name(), search_s=t_search, cases_per_candidate=_cases(sp)),
   )
   if not a.no_sensitivity:
-    sens, centre = calibration.sensitivity(
-      best["values"], axes, calibration.protocol(sp), base, chunk=a.chunk, name=name, pad_to=s["population"]
-    )
+    sens, centre = calibration.sensitivity(best["values"], axes, proto, base, chunk=a.chunk, name=name, pad_to=pad)
     _write_sensitivity(os.path.join(a.out, "sensitivity.csv"), sens, centre)
     doc["sensitivity_centre"] = centre
   doc["cost"]["total_s"] = time.time() - t0
-  header = f"mjxwalk calibrate {a.config}: best of {len(rows)} candidates, loss {best['fitness']:.4f}"
+  again = f" ({rescored[0]['rescored']:.4f} scored again)" if rescored else ""
+  header = f"mjxwalk calibrate {a.config}: best of {len(rows)} candidates, loss {best['fitness']:.4f}{again}"
   xml = variants.model_xml(values, name)
   extra = f"\n  with the controller's [params] {json.dumps(controller)}" if controller else ""
   text = f"<!-- {header}\n  {json.dumps(values)}{extra} -->\n{xml}\n"

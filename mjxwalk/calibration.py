@@ -21,6 +21,7 @@ gait's period is reported (period_s) but not scored. `search`
 is the pure-ish part (a function of the config and an evaluate function); the command is the shell.
 """
 
+import dataclasses
 import math
 
 import numpy as np
@@ -168,16 +169,19 @@ def search(sp, done=(), on_generation=None, evaluate_fn=None, chunk: int = 256, 
   )
 
 
-def rescore(rows, k: int, proto, base=None, chunk: int = 256, name: str = "", pad_to: int = 1):
-  """The k best walking rows (by fitness) scored again, in one new batch padded with copies of the
-  first to a multiple of pad_to: a push near its threshold can go either way with the batch it is
-  computed in, so the best of many such scores is partly luck. Returns a dict per row (gen, index,
-  fitness, rescored: the new loss, mean_loss: the two losses' mean, and the new metrics), ranked
-  by mean_loss."""
+def rescore(rows, k: int, proto, base=None, chunk: int = 256, name: str = "", pad_to: int = 1, shift: float = 0.05):
+  """The k best walking rows (by fitness) scored again with every grid phase `shift` rad later, in
+  one batch padded with copies of the first to a multiple of pad_to. A push near its threshold can
+  go either way with the smallest change (the same cases in the same program give the same
+  outcomes, bit for bit), so the best of many scores is partly luck; a second sample of the phase
+  axis tells a robust candidate from a lucky one. Returns a dict per row (gen, index, fitness,
+  rescored: the new loss, mean_loss: the two losses' mean, and the new metrics), ranked by
+  mean_loss."""
   top = sorted((r for r in rows if r["fitness"] < NO_GAIT), key=lambda r: r["fitness"])[:k]
   if not top:
     return []
   vals = [r["values"] for r in top]
+  proto = dataclasses.replace(proto, phases=tuple(p + shift for p in proto.phases))
   mt = evaluate(vals + [vals[0]] * (-len(vals) % pad_to), proto, base, chunk, name or "biped.xml")
   new = loss_terms(mt)["loss"]
   out = [

@@ -79,7 +79,7 @@ def test_rescore_ranks_the_best_by_the_mean_of_both_scores(monkeypatch):
   """Two walking rows (losses 1.0 and 1.2) and a fall: scored again, the first comes out 3x the
   paper's reset forward mean (loss ln(3)^2) and the second at the paper's numbers (0), so the
   second ranks first by the mean (0.6 against 1.10); the fall is not scored again; the batch is
-  padded to pad_to."""
+  padded to pad_to, its phases shift-ed."""
   rows = [
     dict(gen=0, index=i, fitness=f, values={"torso_com_z": v})
     for i, (f, v) in enumerate([(1.0, 0.1), (1.2, 0.2), (calibration.NO_GAIT, 0.3)])
@@ -87,14 +87,14 @@ def test_rescore_ranks_the_best_by_the_mean_of_both_scores(monkeypatch):
   seen = []
 
   def fake_evaluate(values, proto, base, chunk, name):
-    seen.append([v["torso_com_z"] for v in values])
+    seen.append([v["torso_com_z"] for v in values] + list(proto.phases))
     mt = _paper_metrics(len(values))
     mt["reset_forward"][0] *= 3.0
     return mt
 
   monkeypatch.setattr(calibration, "evaluate", fake_evaluate)
-  out = calibration.rescore(rows, 5, None, pad_to=4)
-  assert seen == [[0.1, 0.2, 0.1, 0.1]]
+  out = calibration.rescore(rows, 5, scoring.Protocol(phases=(1.0, 2.5)), pad_to=4, shift=0.25)
+  assert seen == [[0.1, 0.2, 0.1, 0.1, 1.25, 2.75]]
   assert [(r["index"], r["rescored"]) for r in out] == [
     (1, pytest.approx(0.0, abs=1e-12)),
     (0, pytest.approx(math.log(3) ** 2)),

@@ -33,7 +33,8 @@ def add_parser(sub):
     type=count("--rescore", 0),
     default=4,
     metavar="K",
-    help="score the K best again in a new batch and take the best by the mean of both losses (0: the search's best)",
+    help="score the K best again with every phase 0.05 rad later, the best taken by the mean of both losses"
+    " (0: the search's best)",
   )
   s.add_argument("--no-sensitivity", action="store_true", help="skip the sensitivity table around the best")
   s.add_argument("--quiet", action="store_true", help="no progress bar")

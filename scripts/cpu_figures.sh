@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates every figure folder that a CPU can make (figures/README.md lists them and the GPU
 # ones). Usage: bash scripts/cpu_figures.sh [NAME ...]   (default: all; about 45 minutes on 2 cores)
-# Names: quick walk response ground_courses ground_sweep hw study limit_cycle calibration bench
+# Names: quick walk response ground_courses ground_sweep hw study limit_cycle calibration calibration_probe bench
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tmp=$(mktemp -d)
@@ -79,10 +79,17 @@ calibration() {  # the second stage (about 40 min), its robot shipped, its Fig. 
   cp "$tmp/study_cal/pushes/summary.json" figures/study_calibrated/pushes_summary.json
   cp "$tmp/study_cal/pushes/tolerance.csv" figures/study_calibrated/pushes_tolerance.csv
 }
+calibration_probe() {  # the third stage (about 45 min, its robot not shipped) and the kappa_ref sweep (10 min)
+  rm -rf figures/calibration_polish figures/kappa_ref_calibrated
+  mjxwalk calibrate sweeps/calibrate_polish.toml --out figures/calibration_polish --no-sensitivity --quiet
+  mjxwalk sweep sweeps/kappa_ref_calibrated.toml --out figures/kappa_ref_calibrated --quiet
+  mjxwalk figure means figures/kappa_ref_calibrated
+  sweep_folder figures/kappa_ref_calibrated
+}
 limit_cycle() {  # after study: the radius map reads figures/study_quick
   rm -rf figures/stability figures/reset_design figures/stability_map
   bash scripts/stability_figures.sh figures cpu
 }
-for job in "${@:-quick walk response ground_courses ground_sweep hw study limit_cycle calibration bench}"; do
+for job in "${@:-quick walk response ground_courses ground_sweep hw study limit_cycle calibration calibration_probe bench}"; do
   for j in $job; do echo "== $j"; ( time "$j" ) 2>&1 | tail -3; done
 done

@@ -151,7 +151,9 @@ def test_tiny_calibration_through_the_command(tmp_path, capsys, monkeypatch):
   monkeypatch.setattr(calibration, "evaluate", no_evaluate)
   args = ["calibrate", TINY, "--out", out, "--quiet", "--no-sensitivity", "--resume", "--rescore", "0"]
   assert cli.main(args) == 0
-  assert json.load(open(os.path.join(out, "search.json")))["best"]["fitness"] == min(r["fitness"] for r in rows)
+  resumed = json.load(open(os.path.join(out, "search.json")))
+  assert resumed["best"]["fitness"] == min(r["fitness"] for r in rows)
+  assert resumed["cost"]["search_s"] >= doc["cost"]["search_s"] > 0  # the first run's seconds carried on
 
 
 @pytest.mark.slow  # 1 min; the tiny search in the default set runs this path

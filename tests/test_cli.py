@@ -209,6 +209,23 @@ def test_figure_needs_results(tmp_path, capsys):
   assert code == 2 and "invalid choice: 'fig9'" in text
 
 
+def test_means_figure_needs_one_swept_parameter(tmp_path, capsys):
+  """`figure means` draws a sweep's means against its one swept parameter (summary.json's groups)
+  and refuses a sweep that sweeps none, naming why."""
+  groups = [
+    dict(params={"K0": k0, "anneal": 1.0}, condition=c, direction=d, mean_tolerated_N=m * (1 if d == "forward" else -1))
+    for k0, m in ((0.05, 2.0), (0.2, 3.0))
+    for c in ("reset", "no_reset")
+    for d in ("forward", "backward")
+  ]
+  (tmp_path / "summary.json").write_text(json.dumps(dict(groups=groups)))
+  code, text = run_cli(["figure", "means", str(tmp_path)], capsys)
+  assert code == 0 and os.path.getsize(tmp_path / "means.png") > 10000
+  (tmp_path / "summary.json").write_text(json.dumps(dict(groups=[dict(g, params={}) for g in groups])))
+  code, text = run_cli(["figure", "means", str(tmp_path)], capsys)
+  assert code == 2 and "varies 0 parameters" in text and "summary.json" in text
+
+
 @pytest.mark.slow
 def test_response_at_unvisited_phase_is_refused(capsys):
   """With reset, phi_ref jumps over 0.5 rad: `response` says so instead of pushing elsewhere."""

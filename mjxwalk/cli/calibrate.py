@@ -81,23 +81,28 @@ def read_rows(path, axes):
 
 
 def _open(a, sp):
-  """The rows done so far in --out (with --resume), after checking the folder may take this search."""
+  """(the rows done so far in --out with --resume, the seconds the search ran before), after
+  checking the folder may take this search."""
   os.makedirs(a.out, exist_ok=True)
   meta, table = os.path.join(a.out, "search.json"), os.path.join(a.out, TABLE)
   h = _config_hash(sp)
+  old, before = None, 0.0
   if os.path.exists(meta):
     try:
       with open(meta, encoding="utf-8") as f:
-        old = json.load(f).get("config_hash")
-    except (ValueError, UnicodeDecodeError, AttributeError):
-      old = None
+        doc = json.load(f)
+      old = doc.get("config_hash")
+      before = float(doc.get("search_s", (doc.get("cost") or {}).get("search_s", 0.0)))
+    except (ValueError, TypeError, UnicodeDecodeError, AttributeError):
+      pass
     if old is not None and old != h:
       raise ValueError(f"{a.out} holds a search of another config or loss; choose another --out")
   if os.path.exists(table) and not a.resume:
     raise ValueError(f"{a.out} already holds a search ({TABLE}); pass --resume to continue it, or choose another --out")
   done = read_rows(table, sp.search["axes"]) if a.resume and os.path.exists(table) else []
-  files.write_json(meta, dict(config_hash=h, config=sp.to_dict(), status="running"))
-  return done
+  before = before if done else 0.0
+  files.write_json(meta, dict(config_hash=h, config=sp.to_dict(), status="running", search_s=before))
+  return done, before
 
 
 def _best(rows):
@@ -121,7 +126,7 @@ def cmd_calibrate(a):
   if a.model:
     sp = dataclasses.replace(sp, model_file=spec.MODELS[a.model])
   try:
-    done = _open(a, sp)
+    done, before = _open(a, sp)
   except (ValueError, UnicodeDecodeError) as e:
     print(f"mjxwalk calibrate: error: {e}", file=sys.stderr)
     return 2
@@ -130,14 +135,16 @@ def cmd_calibrate(a):
   total = s["population"] * s["generations"]
   bar = tqdm(total=total, initial=len(done), desc="calibrate", unit="candidate", disable=a.quiet, file=sys.stderr)
 
-  def save(rows):
+  def save(rows):  # the table, and the search's seconds so far (a resumed search adds to them)
     _write_rows(os.path.join(a.out, TABLE), rows, axes)
+    doc = dict(config_hash=_config_hash(sp), config=sp.to_dict(), status="running", search_s=before + time.time() - t0)
+    files.write_json(os.path.join(a.out, "search.json"), doc)
     bar.update(len(rows) - bar.n)
     bar.set_postfix(best=f"{_best(rows)['fitness']:.3f}")
 
   rows = calibration.search(sp, done, save, chunk=a.chunk)
   bar.close()
-  t_search = time.time() - t0
+  t_search = before + time.time() - t0  # over every run of this search
   best = _best(rows)
   base = calibration.fixed_values(sp)
   name = sp.model_file or "biped.xml"
@@ -163,7 +170,7 @@ def cmd_calibrate(a):
     sens, centre = calibration.sensitivity(best["values"], axes, proto, base, chunk=a.chunk, name=name, pad_to=pad)
     _write_sensitivity(os.path.join(a.out, "sensitivity.csv"), sens, centre)
     doc["sensitivity_centre"] = centre
-  doc["cost"]["total_s"] = time.time() - t0
+  doc["cost"]["total_s"] = before + time.time() - t0
   again = f" ({rescored[0]['rescored']:.4f} scored again)" if rescored else ""
   header = f"mjxwalk calibrate {a.config}: best of {len(rows)} candidates, loss {best['fitness']:.4f}{again}"
   xml = variants.model_xml(values, name)

@@ -170,6 +170,8 @@ def cmd_figure(a):
       return 2
     _study_figures(a.dir, study.read_rows(os.path.join(a.dir, "study.csv")))
     return 0
+  if a.kind == "means":
+    return _means_figure(a)
   from_tolerance = a.kind in ("fig3", "durations")
   need = "tolerance.csv" if from_tolerance else "results.csv"
   if not (os.path.exists(os.path.join(a.dir, need)) if from_tolerance else store.results_path(a.dir)):
@@ -179,6 +181,25 @@ def cmd_figure(a):
   {"fig3": plots.fig3, "map": plots.survival_map, "impulse": plots.impulse_map, "durations": plots.durations_map}[
     a.kind
   ](a.dir, out)
+  print(f"wrote {out} (+ .pdf)")
+  return 0
+
+
+def _means_figure(a) -> int:
+  """`mjxwalk figure means DIR`: the mean tolerated pushes against the sweep's one swept parameter."""
+  import json
+
+  from mjxwalk import plots
+
+  path = os.path.join(a.dir, "summary.json")
+  try:
+    with open(path, encoding="utf-8") as f:
+      groups = json.load(f)["groups"]
+    out = a.out or os.path.join(a.dir, "means.png")
+    plots.means_vs_param(groups, out)
+  except (OSError, ValueError, KeyError, TypeError, UnicodeDecodeError) as e:
+    print(f"mjxwalk figure: error: {path}: {str(e)[:200]}", file=sys.stderr)
+    return 2
   print(f"wrote {out} (+ .pdf)")
   return 0
 

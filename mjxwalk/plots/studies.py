@@ -134,3 +134,39 @@ def period_vs_alpha(rows, path_png: str, title: str = ""):
     title or "Reset offset alpha: period and robustness (reset, K = K0/n; red line: the paper's alpha)", fontsize=10
   )
   save(fig, path_png)
+
+
+def means_vs_param(groups, path_png: str, title: str = ""):
+  """A sweep's mean tolerated force per condition and direction against its one swept controller
+  parameter (summary.json's groups: each with params, condition, direction, mean_tolerated_N), the
+  paper's means dotted; forward above, backward below. ValueError unless exactly one parameter
+  varies across the groups."""
+  from mjxwalk import paper
+  from mjxwalk.plots.common import COND_STYLE
+
+  names = sorted({k for g in groups for k in g["params"]})
+  varying = [n for n in names if len({g["params"].get(n) for g in groups}) > 1]
+  if len(varying) != 1:
+    raise ValueError(
+      f"the sweep varies {len(varying)} parameters ({', '.join(varying) or 'none'}); this figure needs one"
+    )
+  (name,) = varying
+  fig, axes = plt.subplots(2, 1, figsize=(6.5, 6), sharex=True, constrained_layout=True)
+  for ax, d in zip(axes, ("forward", "backward")):
+    for cond, style in COND_STYLE.items():
+      sel = sorted(
+        (g for g in groups if g["condition"] == cond and g["direction"] == d), key=lambda g: g["params"][name]
+      )
+      x = np.array([g["params"][name] for g in sel], float)
+      v = np.array([abs(g["mean_tolerated_N"]) if g["mean_tolerated_N"] is not None else np.nan for g in sel], float)
+      ax.plot(x, v, marker=style["marker"], color=style["color"], label=style["label"])
+      ax.axhline(abs(paper.TOLERANCE[cond][d]), color=style["color"], ls=":", lw=1.0)
+    ax.set_ylabel(f"mean tolerated {d} push [N]")
+    ax.set_xscale("log" if x.size and x.min() > 0 and x.max() / x.min() >= 8 else "linear")
+    ax.set_xticks(x, [f"{v:g}" for v in x], minor=False)
+    ax.xaxis.set_minor_locator(plt.NullLocator())
+    ax.grid(alpha=0.3)
+  axes[0].legend(fontsize=8, title="dotted: the paper's means", title_fontsize=8)
+  axes[1].set_xlabel(name)
+  axes[0].set_title(title or f"Mean tolerated pushes against {name}", fontsize=10)
+  save(fig, path_png)

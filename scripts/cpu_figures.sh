@@ -62,10 +62,10 @@ study() {
 bench() {
   mjxwalk bench --batches 128,512 --json figures/bench/cpu_2core.json --plot figures/bench/cpu_2core.png
 }
-calibration() {  # the second stage (about 40 min), its robot shipped, its Fig. 3, showcases and study
-  # figures/calibration (the first stage) was scored by an earlier loss (docs/calibration.md) and is kept as made
-  rm -rf figures/calibration_refine figures/fig3_calibrated figures/study_calibrated figures/response_calibrated
-  mjxwalk calibrate sweeps/calibrate_refine.toml --out figures/calibration_refine --quiet
+calibration() {  # the second stage's robot shipped (about 15 min): its Fig. 3, showcases and study
+  # figures/calibration and figures/calibration_refine (the first two stages) were scored by earlier
+  # versions of the loss (docs/calibration.md) and are kept as made
+  rm -rf figures/fig3_calibrated figures/study_calibrated figures/response_calibrated
   cp figures/calibration_refine/biped_calibrated.xml mjxwalk/assets/biped_calibrated.xml
   mjxwalk sweep sweeps/fig3_cpu.toml --model calibrated --out figures/fig3_calibrated --quiet
   mjxwalk figure fig3 figures/fig3_calibrated && mjxwalk figure map figures/fig3_calibrated

@@ -79,9 +79,10 @@ calibration() {  # the second stage's robot shipped (about 15 min): its Fig. 3, 
   cp "$tmp/study_cal/pushes/summary.json" figures/study_calibrated/pushes_summary.json
   cp "$tmp/study_cal/pushes/tolerance.csv" figures/study_calibrated/pushes_tolerance.csv
 }
-calibration_probe() {  # the third stage (about 45 min, its robot not shipped) and the kappa_ref sweep (10 min)
-  rm -rf figures/calibration_polish figures/kappa_ref_calibrated
+calibration_probe() {  # the third stage (45 min), the search with kappa_ref (20 min), neither robot shipped; the kappa_ref sweep (10 min)
+  rm -rf figures/calibration_polish figures/calibration_kappa figures/kappa_ref_calibrated
   mjxwalk calibrate sweeps/calibrate_polish.toml --out figures/calibration_polish --no-sensitivity --quiet
+  mjxwalk calibrate sweeps/calibrate_kappa.toml --out figures/calibration_kappa --no-sensitivity --quiet
   mjxwalk sweep sweeps/kappa_ref_calibrated.toml --out figures/kappa_ref_calibrated --quiet
   mjxwalk figure means figures/kappa_ref_calibrated
   sweep_folder figures/kappa_ref_calibrated

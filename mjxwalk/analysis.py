@@ -188,7 +188,34 @@ def summary_markdown(doc):
         f"(paper {PAPER['reset'][dname] / PAPER['no_reset'][dname]:.2f})"
       )
   lines.append(f"\npaper extremes: {paper.EXTREMES}")
+  lines += _per_parameter_set(doc)
   return "\n".join(lines) + "\n"
+
+
+def _per_parameter_set(doc) -> list:
+  """Lines of a table of every parameter set's four means at the headline duration (none for a
+  sweep of one set: the headline above is its own)."""
+  groups = [e for e in doc.get("groups", []) if e["duration_s"] == doc["headline_duration_s"]]
+  key = lambda e: tuple(sorted(e.get("params", {}).items()))
+  sets = sorted({key(e) for e in groups})
+  if len(sets) < 2:
+    return []
+  cols = [(c, d) for c in ("reset", "no_reset") for d in ("forward", "backward")]
+  cols = [cd for cd in cols if any((e["condition"], e["direction"]) == cd for e in groups)]
+  out = [
+    "",
+    f"The headline above is the first parameter set's; every one of the {len(sets)} (mean tolerated force, N):",
+    "",
+    "| parameters | " + " | ".join(f"{c} {d}" for c, d in cols) + " |",
+    "| --- |" + " --- |" * len(cols),
+  ]
+  for s in sets:
+    cells = []
+    for c, d in cols:
+      m = [e["mean_tolerated_N"] for e in groups if key(e) == s and (e["condition"], e["direction"]) == (c, d)]
+      cells.append(f"{m[0]:+.2f}" if m and m[0] is not None else "")
+    out.append(f"| {', '.join(f'{k} = {v:g}' for k, v in s)} | " + " | ".join(cells) + " |")
+  return out
 
 
 def read_tolerance(results_dir):

@@ -81,6 +81,38 @@ def test_headline_is_at_the_duration_nearest_the_papers():
   assert "pushes of 0.1 s (of 3 durations swept" in md and "+27.50" in md
 
 
+def test_summary_lists_every_parameter_set():
+  """A sweep of two kappa_ref values, both conditions: summary.md names the headline as the first
+  set's and tabulates the four means of each, sorted by value (5 before 20)."""
+  groups = [
+    dict(
+      gait=g,
+      params={"kappa_ref": k},
+      condition=c,
+      direction=d,
+      duration_s=0.1,
+      mean_tolerated_N=m if d == "forward" else -m / 4,
+      max_N=m,
+      max_at_rad=0.0,
+      min_N=m,
+      min_at_rad=0.0,
+      phases_visited=3,
+    )
+    for g, (k, c, m) in enumerate(
+      ((5.0, "reset", 4.0), (20.0, "reset", 6.0), (5.0, "no_reset", 2.0), (20.0, "no_reset", 3.0))
+    )
+    for d in ("forward", "backward")
+  ]
+  doc = analysis.headline(groups, ["reset", "no_reset"], [0.1])
+  md = analysis.summary_markdown(dict(doc, name="k", cases=8, cases_run=8, wall_s=1.0, device="cpu", groups=groups))
+  assert "the first parameter set's; every one of the 2" in md
+  assert "| kappa_ref = 5 | +4.00 | -1.00 | +2.00 | -0.50 |" in md
+  assert md.index("kappa_ref = 5 |") < md.index("kappa_ref = 20 | +6.00 | -1.50 | +3.00 | -0.75 |")
+  one = [dict(e, params={}) for e in groups if e["params"]["kappa_ref"] == 5.0]
+  md1 = analysis.summary_markdown(dict(doc, name="k", cases=4, cases_run=4, wall_s=1.0, device="cpu", groups=one))
+  assert "parameter set" not in md1
+
+
 def _results(curves):
   """A results table (as store.read_results_csv gives it) from {(direction, phase): [(force, status)]}."""
   rows = [(d, ph, f, st) for (d, ph), cases in curves.items() for f, st in cases]

@@ -200,20 +200,18 @@ def _per_parameter_set(doc) -> list:
   sets = sorted({key(e) for e in groups})
   if len(sets) < 2:
     return []
-  cols = [(c, d) for c in ("reset", "no_reset") for d in ("forward", "backward")]
-  cols = [cd for cd in cols if any((e["condition"], e["direction"]) == cd for e in groups)]
+  mean = {(key(e), e["condition"], e["direction"]): e["mean_tolerated_N"] for e in groups}
+  cols = [(c, d) for c in ("reset", "no_reset") for d in ("forward", "backward") if any(k[1:] == (c, d) for k in mean)]
+  head = f"The headline above is the first parameter set's; every one of the {len(sets)} (mean tolerated force, N):"
   out = [
     "",
-    f"The headline above is the first parameter set's; every one of the {len(sets)} (mean tolerated force, N):",
+    head,
     "",
     "| parameters | " + " | ".join(f"{c} {d}" for c, d in cols) + " |",
     "| --- |" + " --- |" * len(cols),
   ]
   for s in sets:
-    cells = []
-    for c, d in cols:
-      m = [e["mean_tolerated_N"] for e in groups if key(e) == s and (e["condition"], e["direction"]) == (c, d)]
-      cells.append(f"{m[0]:+.2f}" if m and m[0] is not None else "")
+    cells = [f"{mean[(s, c, d)]:+.2f}" if mean.get((s, c, d)) is not None else "" for c, d in cols]
     out.append(f"| {', '.join(f'{k} = {v:g}' for k, v in s)} | " + " | ".join(cells) + " |")
   return out
 

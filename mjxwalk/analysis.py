@@ -203,13 +203,8 @@ def _per_parameter_set(doc) -> list:
   mean = {(key(e), e["condition"], e["direction"]): e["mean_tolerated_N"] for e in groups}
   cols = [(c, d) for c in ("reset", "no_reset") for d in ("forward", "backward") if any(k[1:] == (c, d) for k in mean)]
   head = f"The headline above is the first parameter set's; every one of the {len(sets)} (mean tolerated force, N):"
-  out = [
-    "",
-    head,
-    "",
-    "| parameters | " + " | ".join(f"{c} {d}" for c, d in cols) + " |",
-    "| --- |" + " --- |" * len(cols),
-  ]
+  names = " | ".join(f"{c} {d}" for c, d in cols)
+  out = ["", head, "", f"| parameters | {names} |", "| --- |" + " --- |" * len(cols)]
   for s in sets:
     cells = [f"{mean[(s, c, d)]:+.2f}" if mean.get((s, c, d)) is not None else "" for c, d in cols]
     out.append(f"| {', '.join(f'{k} = {v:g}' for k, v in s)} | " + " | ".join(cells) + " |")

@@ -7,10 +7,7 @@ import dataclasses
 import itertools
 import math
 
-try:
-  import tomllib
-except ModuleNotFoundError:  # Python 3.10
-  import tomli as tomllib  # type: ignore
+import tomllib
 
 DIRECTIONS = ("forward", "backward")
 CONDITIONS = ("reset", "no_reset")

@@ -101,8 +101,14 @@ def _open(a, sp):
     raise ValueError(f"{a.out} already holds a search ({TABLE}); pass --resume to continue it, or choose another --out")
   done = read_rows(table, sp.search["axes"]) if a.resume and os.path.exists(table) else []
   before = before if done else 0.0
-  files.write_json(meta, dict(config_hash=h, config=sp.to_dict(), status="running", search_s=before))
+  _write_running(a.out, sp, before)
   return done, before
+
+
+def _write_running(out, sp, seconds):
+  """search.json while the search runs: its identity and its seconds so far (over every run)."""
+  doc = dict(config_hash=_config_hash(sp), config=sp.to_dict(), status="running", search_s=seconds)
+  files.write_json(os.path.join(out, "search.json"), doc)
 
 
 def _best(rows):
@@ -137,8 +143,7 @@ def cmd_calibrate(a):
 
   def save(rows):  # the table, and the search's seconds so far (a resumed search adds to them)
     _write_rows(os.path.join(a.out, TABLE), rows, axes)
-    doc = dict(config_hash=_config_hash(sp), config=sp.to_dict(), status="running", search_s=before + time.time() - t0)
-    files.write_json(os.path.join(a.out, "search.json"), doc)
+    _write_running(a.out, sp, before + time.time() - t0)
     bar.update(len(rows) - bar.n)
     bar.set_postfix(best=f"{_best(rows)['fitness']:.3f}")
 

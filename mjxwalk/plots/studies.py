@@ -151,6 +151,7 @@ def means_vs_param(groups, path_png: str, title: str = ""):
       f"the sweep varies {len(varying)} parameters ({', '.join(varying) or 'none'}); this figure needs one"
     )
   (name,) = varying
+  xs = np.array(sorted({g["params"][name] for g in groups}), float)
   fig, axes = plt.subplots(2, 1, figsize=(6.5, 6), sharex=True, constrained_layout=True)
   for ax, d in zip(axes, ("forward", "backward")):
     for cond, style in COND_STYLE.items():
@@ -162,8 +163,8 @@ def means_vs_param(groups, path_png: str, title: str = ""):
       ax.plot(x, v, marker=style["marker"], color=style["color"], label=style["label"])
       ax.axhline(abs(paper.TOLERANCE[cond][d]), color=style["color"], ls=":", lw=1.0)
     ax.set_ylabel(f"mean tolerated {d} push [N]")
-    ax.set_xscale("log" if x.size and x.min() > 0 and x.max() / x.min() >= 8 else "linear")
-    ax.set_xticks(x, [f"{v:g}" for v in x], minor=False)
+    ax.set_xscale("log" if xs[0] > 0 and xs[-1] / xs[0] >= 8 else "linear")
+    ax.set_xticks(xs, [f"{v:g}" for v in xs], minor=False)
     ax.xaxis.set_minor_locator(plt.NullLocator())
     ax.grid(alpha=0.3)
   axes[0].legend(fontsize=8, title="dotted: the paper's means", title_fontsize=8)

@@ -15,6 +15,8 @@ import jax.numpy as jnp
 import mujoco
 import numpy as np
 
+from mjxwalk import spec
+
 JOINTS = ("lhip", "lknee", "rhip", "rknee")
 SOLES = ("lsole", "rsole")
 TOUCH_SENSORS = ("lfoot", "rfoot")
@@ -34,6 +36,30 @@ FALL_CAUSES = ("none", "hip_low", "pitch", "no_strike", "diverged")
 def model_path(name: str = "biped.xml") -> str:
   """Path of a shipped MJCF file."""
   return str(importlib.resources.files("mjxwalk") / "assets" / name)
+
+
+# An MJCF's controller values: <custom><numeric name="mjxwalk:kappa_ref" data="10"/></custom> (a
+# spec.PARAMS name): what a gait on that model walks with unless the caller sets the value itself.
+CONTROLLER_NUMERIC = "mjxwalk:"
+
+
+def controller_values(m: mujoco.MjModel, name: str = "the model") -> dict:
+  """The controller values m's MJCF carries (CONTROLLER_NUMERIC), checked against spec.PARAMS;
+  raises spec.SpecError naming the numeric, its value and what is allowed."""
+  out = {}
+  for i in range(m.nnumeric):
+    key = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_NUMERIC, i) or ""
+    if not key.startswith(CONTROLLER_NUMERIC):
+      continue
+    k, data = key[len(CONTROLLER_NUMERIC) :], m.numeric_data[m.numeric_adr[i] : m.numeric_adr[i] + m.numeric_size[i]]
+    if k not in spec.PARAMS:
+      allowed = ", ".join(CONTROLLER_NUMERIC + n for n in spec.PARAMS)
+      raise spec.SpecError(f"{name}: custom numeric {key!r} is not a controller parameter; allowed: {allowed}")
+    lo, hi = spec.PARAMS[k]
+    if len(data) != 1 or not lo <= data[0] <= hi:
+      raise spec.SpecError(f"{name}: custom numeric {key!r} data {list(data)} must be one number in {lo:g} .. {hi:g}")
+    out[k] = float(data[0])
+  return out
 
 
 SOLVERS = {"newton": mujoco.mjtSolver.mjSOL_NEWTON, "cg": mujoco.mjtSolver.mjSOL_CG}

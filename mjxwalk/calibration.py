@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from mjxwalk import cpg, gait, paper, scoring, spec, variants
+from mjxwalk import controller, gait, paper, scoring, spec, variants
 from mjxwalk.constants import TWO_PI
 
 SHOWCASES = (("fig4", 0.5, 6.0), ("fig5", 2.0, -2.0))  # paper Figs. 4 and 5: (name, phase rad, force N)
@@ -205,8 +205,8 @@ def fixed_values(sp) -> dict:
 
 def controller_defaults() -> dict:
   """The default value of each controller axis a search may take (spec.PARAMS)."""
-  p = cpg.default_params()
-  return {k: float(p.prc_curve[int(k[5:])]) if k.startswith("prc_c") else float(getattr(p, k)) for k in spec.PARAMS}
+  p = controller.make_params(generator="pattern")
+  return {k: controller.axis_value(p, k) for k in spec.PARAMS}
 
 
 def sensitivity(best: dict, axes: dict, proto, base=None, step=0.1, chunk=256, name="", pad_to: int = 1):

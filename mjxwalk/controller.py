@@ -83,12 +83,28 @@ class ControllerState:
   dq_des: jax.Array
 
 
-def default_gains():
-  """(kp, kd, tau_max) of docs/design.md, joint order, joint side (the knee motor's gear included)."""
-  kp = jnp.array([17.0, 19.0, 17.0, 19.0], float)
-  kd = jnp.array([0.29, 0.81, 0.29, 0.81], float)
-  tau_max = jnp.array([4.0, 4.0, 4.0, 4.0], float)
-  return kp, kd, tau_max
+# The PD gains a sweep may set, both legs alike: name -> (ControllerParams field, joint indices)
+GAIN_AXES = {"hip_kp": ("kp", (0, 2)), "knee_kp": ("kp", (1, 3)), "hip_kd": ("kd", (0, 2)), "knee_kd": ("kd", (1, 3))}
+
+
+def default_gains(**gains):
+  """(kp, kd, tau_max) of docs/design.md, joint order, joint side (the knee motor's gear included);
+  gains: GAIN_AXES names and values (N m/rad, N m s/rad) in place of the defaults."""
+  g = dict(kp=jnp.array([17.0, 19.0, 17.0, 19.0], float), kd=jnp.array([0.29, 0.81, 0.29, 0.81], float))
+  for name, v in gains.items():
+    field, ix = GAIN_AXES[name]
+    g[field] = g[field].at[jnp.array(ix)].set(v)
+  return g["kp"], g["kd"], jnp.array([4.0, 4.0, 4.0, 4.0], float)
+
+
+def axis_value(p: "ControllerParams", name: str) -> float:
+  """The value of a sweep axis (spec.PARAMS: a CPG parameter, a knot prc_c<k> or a gain) in p."""
+  if name in GAIN_AXES:
+    field, ix = GAIN_AXES[name]
+    return float(getattr(p, field)[ix[0]])
+  if name.startswith("prc_c"):
+    return float(p.cpg.prc_curve[int(name[5:])])
+  return float(getattr(p.cpg, name))
 
 
 def pd_torque(p: ControllerParams, q_des, dq_des, q, dq):
@@ -130,9 +146,10 @@ def controller_step(p: ControllerParams, s: ControllerState, sensors: Sensors):
   return ControllerState(cpg=c, dmp=d, q_des=q_des, dq_des=dq_des), tau
 
 
-def make_params(dmp_params=None, generator: str = "dmp", dt: float = 0.001, **cpg_changes) -> ControllerParams:
-  """Controller parameters with the default gains and CPG (`walk.default_params` loads the shipped
-  DMP weights; this core module reads no files)."""
+def make_params(dmp_params=None, generator: str = "dmp", dt: float = 0.001, **changes) -> ControllerParams:
+  """Controller parameters with the default gains and CPG, changes (GAIN_AXES names, cpg.CPGParams
+  fields, prc_c<k>) applied (`walk.default_params` loads the shipped DMP weights; this core module
+  reads no files)."""
   if dmp_params is None:
     if generator == "dmp":
       raise ValueError("generator 'dmp' needs dmp_params (e.g. mjxwalk.demo.load_weights())")
@@ -146,9 +163,9 @@ def make_params(dmp_params=None, generator: str = "dmp", dt: float = 0.001, **cp
         alpha_z=jnp.asarray(25.0, float),
         beta_z=jnp.asarray(6.25, float),
       )
-  kp, kd, tau_max = default_gains()
+  kp, kd, tau_max = default_gains(**{k: v for k, v in changes.items() if k in GAIN_AXES})
   return ControllerParams(
-    cpg=cpg.default_params(**cpg_changes),
+    cpg=cpg.default_params(**{k: v for k, v in changes.items() if k not in GAIN_AXES}),
     dmp=dmp_params,
     pattern=default_pattern(),
     kp=kp,

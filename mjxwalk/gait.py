@@ -6,6 +6,7 @@ weights and the paper's CPG settings), `start` (the same start for every paramet
 full state where phi_ref crosses each target phase: where a push case starts.
 """
 
+import dataclasses
 import functools
 
 import jax
@@ -21,6 +22,12 @@ def default_params(generator: str = "dmp", weights=None, **cpg_changes) -> contr
   """Controller parameters: the shipped (or given) DMP weights, default gains and CPG settings."""
   dmp_params = demo.load_weights(weights) if generator == "dmp" else None
   return controller.make_params(dmp_params, generator=generator, **cpg_changes)
+
+
+def model_params(m, name: str = "biped.xml", generator: str = "dmp", weights=None, **changes):
+  """default_params for a walk on model m (the MJCF `name`): the controller values its MJCF carries
+  (biped.controller_values) under the caller's changes."""
+  return default_params(generator, weights, **{**biped.controller_values(m, name), **changes})
 
 
 # s after settle_s in which the snapshots are taken: one stride of the slowest gait and a margin
@@ -152,6 +159,16 @@ def on_host():
 def stack(trees):
   """The trees stacked leaf by leaf along a new leading axis, on the default device."""
   return jax.tree.map(lambda *a: jax.device_put(np.stack([np.asarray(x) for x in a])), *trees)
+
+
+def with_model(sp, model: str = ""):
+  """sp on the MJCF `model` ("": the spec's model.file, else biped.xml), with the controller values
+  that MJCF carries (biped.controller_values) as one-valued [params] axes where the spec sets none,
+  so that its gaits, hash and manifest hold them."""
+  name = model or sp.model_file or "biped.xml"
+  carried = biped.controller_values(biped.load_model(name), name)
+  params = {**sp.params, **{k: (v,) for k, v in carried.items() if k not in sp.params}}
+  return dataclasses.replace(sp, model_file=model or sp.model_file, params=params)
 
 
 def gait_params(sp, weights=None):

@@ -11,7 +11,8 @@ import tomllib
 
 DIRECTIONS = ("forward", "backward")
 CONDITIONS = ("reset", "no_reset")
-# Controller parameters a sweep may vary (cpg.CPGParams leaves), with their allowed ranges.
+# Controller parameters a sweep may vary (cpg.CPGParams leaves and controller.GAIN_AXES), with
+# their allowed ranges.
 PARAMS = {
   "K0": (0.0, 10.0),
   "alpha": (-2 * math.pi, 2 * math.pi),
@@ -21,6 +22,10 @@ PARAMS = {
   "kappa_ref": (0.0, 1000.0),
   "prc_gain": (-2.0, 2.0),  # the designed phase-resetting curve (cpg.reset_curve): 0 the paper's reset, 1 none
   **{f"prc_c{k}": (-math.pi, math.pi) for k in range(8)},  # its knots (cpg.PRC_KNOTS)
+  "hip_kp": (0.0, 500.0),  # the PD gains, joint side (controller.default_gains), both legs alike
+  "knee_kp": (0.0, 500.0),
+  "hip_kd": (0.0, 20.0),
+  "knee_kd": (0.0, 20.0),
 }
 # Physical parameters of the model a sweep may vary ([model]; variants.py builds each variant),
 # with their allowed ranges: m, kg m^2, N m s/rad, s, N m (variants.py names each one's meaning).

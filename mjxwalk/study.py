@@ -158,6 +158,7 @@ def read_rows(path):
 
 def run(sp, out, resume=False, weights=None, progress=True, model: str = "") -> dict:
   """Runs a study into `out`: pushes/ (the nested sweep), study.csv, study.json. Returns study.json's doc."""
+  sp = gait.with_model(sp, model)
   t0 = time.perf_counter()
   push_dir = os.path.join(out, "pushes")
   man = sweep.run(sp, push_dir, resume=resume, weights=weights, progress=progress, model=model)

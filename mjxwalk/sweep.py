@@ -90,7 +90,7 @@ def run(
   protocol.linalg "auto" becomes what it means on this platform (resolve_linalg) before anything
   else, so the manifest, the results' hash and the kept traces record what ran.
   """
-  sp = programs.resolve_linalg(sp if not model else dataclasses.replace(sp, model_file=model))
+  sp = programs.resolve_linalg(gait.with_model(sp, model))
   with programs.numerics(sp.matmul_precision, sp.dtype), _signals_interrupt():
     return _run(sp, out, resume, weights, progress, model, stop_after_parts, process, traces)
 

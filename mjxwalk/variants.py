@@ -88,11 +88,15 @@ def check(values: dict, where: str = "model") -> dict:
   return out
 
 
-def model_xml(values: dict, name: str = "biped.xml") -> str:
-  """The MJCF text of the shipped model `name` with the axes' values written in."""
+def model_xml(values: dict, name: str = "biped.xml", controller: dict = None) -> str:
+  """The MJCF text of the shipped model `name` with the axes' values written in, and controller
+  values (spec.PARAMS names) as the numerics it carries (biped.controller_values), in place of
+  any it had."""
   values = check(values)
   with open(biped.model_path(name)) as f:
     root = ET.fromstring(f.read())
+  if controller:
+    _carry(root, controller)
   torso = root.find(".//body[@name='torso']")
   inertial = torso.find("inertial")
   v = values.get
@@ -121,6 +125,23 @@ def model_xml(values: dict, name: str = "biped.xml") -> str:
         lim = v(key) / float(act.get("gear", "1"))
         act.set("ctrlrange", f"{-lim:.9g} {lim:.9g}")
   return ET.tostring(root, encoding="unicode")
+
+
+def _carry(root, controller: dict):
+  """controller's values as <custom><numeric name="mjxwalk:NAME"> of root, replacing any there."""
+  for k, v in controller.items():
+    lo, hi = spec.PARAMS.get(k, (math.inf, -math.inf))
+    if not lo <= v <= hi:
+      raise VariantError(f"controller value {k}={v!r} is not a controller parameter within its range (spec.PARAMS)")
+  custom = root.find("custom")
+  if custom is None:
+    custom = ET.Element("custom")
+    root.insert([c.tag for c in root].index("worldbody"), custom)
+  for el in list(custom):
+    if el.tag == "numeric" and el.get("name", "").startswith(biped.CONTROLLER_NUMERIC):
+      custom.remove(el)
+  for k in sorted(controller):
+    ET.SubElement(custom, "numeric", name=biped.CONTROLLER_NUMERIC + k, data=f"{controller[k]:.9g}")
 
 
 def _contact(root, values):

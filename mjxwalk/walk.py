@@ -9,7 +9,7 @@ import numpy as np
 from mjxwalk import biped, cpg, gait, rollout
 from mjxwalk import ground as ground_mod
 from mjxwalk.constants import TWO_PI, strike_capacity
-from mjxwalk.gait import default_params, start  # noqa: F401  (re-exported: a walk's set-up)
+from mjxwalk.gait import default_params, model_params, start  # noqa: F401  (re-exported: a walk's set-up)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -90,7 +90,7 @@ def walk(
   shipped MJCF, spec.MODELS) and returns the metrics and trace."""
   m = ground_mod.load(ground, slope_deg, name=model)
   ix = biped.Index.of(m)
-  p = default_params(generator, weights, **cpg_changes)
+  p = gait.model_params(m, model, generator, weights, **cpg_changes)
   cs, qpos, qvel = start(m, p, vx)
   mx, dx = rollout.put(m, qpos, qvel)
   every = max(1, trace_every)
@@ -117,7 +117,7 @@ def push_time(phase: float, settle_s: float = 10.0, model: str = "biped.xml", **
   """
   m = biped.load_model(model)
   ix = biped.Index.of(m)
-  p = default_params(**cpg_changes)
+  p = gait.model_params(m, model, **cpg_changes)
   cs, qpos, qvel = start(m, p)
   mx, dx = rollout.put(m, qpos, qvel)
   ok, _, snap_d, visited, _, sm = gait.settle(

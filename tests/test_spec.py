@@ -112,3 +112,22 @@ def test_bad_toml_and_missing_file(tmp_path):
     spec.load(str(p))
   with pytest.raises(SpecError, match="no such file"):
     spec.load(str(tmp_path / "nope.toml"))
+
+
+def test_gain_axes_set_both_legs_and_the_pd_torque():
+  """hip_kp ... knee_kd of [params] reach controller.ControllerParams and the PD law's torque."""
+  import numpy as np
+
+  from mjxwalk import controller
+
+  sp = spec.parse({**base(), "params": {"hip_kp": [30.0], "knee_kd": [1.5]}})
+  p = controller.make_params(generator="pattern", **sp.split(sp.gaits()[0][1])[0])
+  np.testing.assert_allclose(p.kp, [30.0, 19.0, 30.0, 19.0])
+  np.testing.assert_allclose(p.kd, [0.29, 1.5, 0.29, 1.5], rtol=1e-6)
+  assert controller.axis_value(p, "hip_kp") == 30.0 and controller.axis_value(p, "knee_kp") == 19.0
+  q_des, dq = np.array([0.1, 0.2, -0.1, 0.3]), np.array([0.2, -0.4, 0.0, 1.0])
+  tau = controller.pd_torque(p, q_des, np.zeros(4), np.zeros(4), dq)
+  expected = np.clip(np.array([30.0, 19.0, 30.0, 19.0]) * q_des - np.array([0.29, 1.5, 0.29, 1.5]) * dq, -4, 4)
+  np.testing.assert_allclose(tau, expected, rtol=1e-6)
+  with pytest.raises(SpecError, match="params.hip_kd"):
+    spec.parse({**base(), "params": {"hip_kd": [-1.0]}})

@@ -141,3 +141,44 @@ def test_a_batched_variant_sweeps_as_it_does_alone(tmp_path):
   tol_b = [line for line in open(tmp_path / "b" / "tolerance.csv").read().splitlines() if "torso_com_z=0.05" in line]
   tol_o = [line for line in open(tmp_path / "o" / "tolerance.csv").read().splitlines()[1:]]
   assert len(tol_b) == 4 and tol_b == tol_o  # 2 phases x 2 directions
+
+
+def test_controller_values_travel_with_the_model(tmp_path):
+  """An MJCF's <custom><numeric name="mjxwalk:..."> values are the controller's defaults on that
+  model: in a walk's params (under the caller's own), and in a sweep's spec as one-valued axes."""
+  path = tmp_path / "carried.xml"
+  path.write_text(variants.model_xml({"friction": 0.7}, "biped.xml", {"kappa_ref": 10.0, "hip_kp": 20.0}))
+  m = biped.load_model(str(path))
+  assert biped.controller_values(m) == {"kappa_ref": 10.0, "hip_kp": 20.0}
+  assert biped.controller_values(biped.load_model()) == {}
+  p = gait.model_params(m, str(path), reset=0.0, kappa_ref=5.0)
+  assert float(p.cpg.kappa_ref) == 5.0 and float(p.kp[0]) == float(p.kp[2]) == 20.0 and float(p.cpg.reset) == 0.0
+  assert float(gait.model_params(m, str(path)).cpg.kappa_ref) == 10.0
+  grid = {"force_N": [1.0], "phase_rad": [0.5], "duration_s": [0.1]}
+  doc = {"name": "t", "grid": grid, "params": {"kappa_ref": [40.0]}}
+  sp = gait.with_model(spec.parse(doc), str(path))
+  assert sp.params == {"kappa_ref": (40.0,), "hip_kp": (20.0,)} and sp.model_file == str(path)
+  _, plist = gait.gait_params(sp)
+  assert [float(q.kp[0]) for q in plist] == [20.0, 20.0] and float(plist[0].cpg.kappa_ref) == 40.0
+  assert sweep.spec_hash(sp) != sweep.spec_hash(gait.with_model(spec.parse(doc)))
+  # written again, the model's numerics are replaced, not added to
+  again = variants.model_xml({}, str(path), {"kappa_ref": 12.0})
+  assert again.count("mjxwalk:") == 1 and biped.controller_values(mujoco.MjModel.from_xml_string(again)) == {
+    "kappa_ref": 12.0
+  }
+
+
+@pytest.mark.parametrize(
+  "numeric, word",
+  [
+    ('name="mjxwalk:bogus" data="1"', "not a controller parameter"),
+    ('name="mjxwalk:kappa_ref" data="-3"', "0 .. 1000"),
+  ],
+)
+def test_a_bad_carried_value_is_named(tmp_path, numeric, word):
+  text = open(biped.model_path()).read().replace("<worldbody>", f"<custom><numeric {numeric}/></custom><worldbody>", 1)
+  path = tmp_path / "bad.xml"
+  path.write_text(text)
+  with pytest.raises(spec.SpecError, match=word) as e:
+    biped.controller_values(biped.load_model(str(path)), "bad.xml")
+  assert "bad.xml: custom numeric 'mjxwalk:" in str(e.value)

@@ -51,7 +51,7 @@ def opt_level(text: str):
 
 
 def param_pair(text: str):
-  """--param K=V: a CPG parameter a sweep may vary (spec.PARAMS) and a value within its range."""
+  """--param K=V: a controller parameter a sweep may vary (spec.PARAMS) and a value within its range."""
   name, sep, value = text.partition("=")
   if not sep or name not in spec.PARAMS:
     raise argparse.ArgumentTypeError(

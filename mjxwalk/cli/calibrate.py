@@ -120,7 +120,7 @@ def cmd_calibrate(a):
 
   from tqdm import tqdm
 
-  from mjxwalk import calibration, host, spec, variants
+  from mjxwalk import calibration, gait, host, spec, variants
   from mjxwalk.plots import calibration as plot
 
   sp = spec.load(a.config)
@@ -129,8 +129,7 @@ def cmd_calibrate(a):
   if a.generations or a.population:
     s = dict(sp.search, generations=a.generations or sp.search["generations"])
     sp = dataclasses.replace(sp, search=dict(s, population=a.population or s["population"]))
-  if a.model:
-    sp = dataclasses.replace(sp, model_file=spec.MODELS[a.model])
+  sp = gait.with_model(sp, spec.MODELS[a.model] if a.model else "")  # with the controller values it carries
   try:
     done, before = _open(a, sp)
   except (ValueError, UnicodeDecodeError) as e:
@@ -178,9 +177,8 @@ def cmd_calibrate(a):
   doc["cost"]["total_s"] = before + time.time() - t0
   again = f" ({rescored[0]['rescored']:.4f} scored again)" if rescored else ""
   header = f"mjxwalk calibrate {a.config}: best of {len(rows)} candidates, loss {best['fitness']:.4f}{again}"
-  xml = variants.model_xml(values, name)
-  extra = f"\n  with the controller's [params] {json.dumps(controller)}" if controller else ""
-  text = f"<!-- {header}\n  {json.dumps(values)}{extra} -->\n{xml}\n"
+  xml = variants.model_xml(values, name, controller)  # the controller values as its custom numerics
+  text = f"<!-- {header}\n  {json.dumps({**values, **controller})} -->\n{xml}\n"
   files.write_text(os.path.join(a.out, "biped_calibrated.xml"), text)
   files.write_json(os.path.join(a.out, "search.json"), doc)
   plot.search(rows, os.path.join(a.out, "search.png"))

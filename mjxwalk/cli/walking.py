@@ -190,7 +190,7 @@ def cmd_hw(a):
     return 0
   name = MODELS[a.model]
   m = biped.load_model(name)
-  p = walk.default_params(weights=a.weights, reset=0.0 if a.no_reset else 1.0)
+  p = walk.model_params(m, name, weights=a.weights, reset=0.0 if a.no_reset else 1.0)
   cs, qpos, qvel = walk.start(m, p)
   safety = loop.Safety(watchdog_s=a.watchdog_ms / 1000.0, safe=a.safe, on_fault=a.on_fault)
   if a.backend == "mujoco":

@@ -8,7 +8,7 @@ PKG = pathlib.Path(__file__).resolve().parent.parent / "mjxwalk"
 
 # Bottom to top. A module may import its own layer's modules (without a cycle) and lower ones.
 LAYERS = (
-  ("facts", {"_pytree", "constants", "status", "files", "paper", "spec"}),
+  ("facts", {"_pytree", "axes", "constants", "status", "files", "paper", "spec"}),
   ("core", {"biped", "dmp", "cpg", "controller", "physics", "rollout", "poincare"}),
   ("gait", {"demo", "gait", "ground", "aot", "host", "variants"}),
   ("results", {"cases", "store", "analysis"}),

@@ -131,3 +131,23 @@ def test_gain_axes_set_both_legs_and_the_pd_torque():
   np.testing.assert_allclose(tau, expected, rtol=1e-6)
   with pytest.raises(SpecError, match="params.hip_kd"):
     spec.parse({**base(), "params": {"hip_kd": [-1.0]}})
+
+
+def test_axis_overrides_replace_or_add_an_axis(tmp_path):
+  """--axis NAME=V1,V2: a [params] or [model] axis in place of the file's; bad ones are named."""
+  from mjxwalk.cli.args import axis_override
+
+  p = tmp_path / "a.toml"
+  grid = "[grid]\nforce_N = [1.0]\nphase_rad = [0.5]\nduration_s = [0.1]\n"
+  p.write_text(f'name = "a"\n{grid}[params]\nK0 = [0.0, 0.05]\n')
+  axes = dict(axis_override(t) for t in ("kappa_ref=10, 20", "K0=0.2", "torso_com_z=-0.1"))
+  sp = spec.load(str(p), axes=axes)
+  assert sp.params == {"K0": (0.2,), "kappa_ref": (10.0, 20.0)} and sp.model == {"torso_com_z": (-0.1,)}
+  assert len(sp.gaits()) == 2 * 2
+  with pytest.raises(SpecError, match="--axis bogus: not an axis; allowed: K0"):
+    spec.load(str(p), axes={"bogus": [1.0]})
+  with pytest.raises(SpecError, match=r"with --axis friction=\[9.0\]\): model.friction value 9.0 is out of range"):
+    spec.load(str(p), axes={"friction": [9.0]})
+  for bad in ("kappa_ref", "kappa_ref=", "kappa_ref=ten"):
+    with pytest.raises(SpecError, match="expected NAME=V1,V2"):
+      axis_override(bad)

@@ -101,3 +101,17 @@ def protocol_override(text: str):
   except spec.tomllib.TOMLDecodeError:
     value = val.strip()
   return key, value
+
+
+def axis_override(text: str):
+  """A command-line `NAME=V1,V2,...` for a [params] or [model] axis as (name, list of values);
+  spec.load checks the name and spec.parse the values, like the file's own."""
+  key, sep, val = text.partition("=")
+  key = key.strip()
+  try:
+    values = spec.tomllib.loads(f"v = [{val}]")["v"] if sep and key and val.strip() else None
+  except spec.tomllib.TOMLDecodeError:
+    values = None
+  if values is None:
+    raise spec.SpecError(f"--axis {text!r}: expected NAME=V1,V2,... (numbers), NAME a [params] or [model] axis")
+  return key, values

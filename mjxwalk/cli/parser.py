@@ -13,6 +13,7 @@ from mjxwalk.spec import LINALG as LINALG_CHOICES
 from mjxwalk.spec import LOOP as LOOP_CHOICES
 from mjxwalk.spec import MODELS, PRESETS
 
+AXIS_HELP = "a [params] or [model] axis in place of the config's, e.g. kappa_ref=10,20 or torso_com_z=-0.1,0"
 MODEL_HELP = "the robot: the shipped model or the calibrated one (mjxwalk calibrate, docs/calibration.md)"
 
 
@@ -94,6 +95,7 @@ def _sweep(sub):
     metavar="KEY=VALUE",
     help="replace a [protocol] setting of the config, e.g. chunk=32768 or solver_iterations=2",
   )
+  sw.add_argument("--axis", action="append", default=[], metavar="NAME=V1,V2", help=AXIS_HELP)
   sw.add_argument(
     "--num-processes",
     type=int,
@@ -126,6 +128,7 @@ def _study(sub):
   st.add_argument("--no-figures", action="store_true", help="only the CSV/JSON (e.g. where matplotlib is missing)")
   st.add_argument("--preset", default=None, choices=sorted(PRESETS), help="as for sweep")
   st.add_argument("--protocol", action="append", default=[], metavar="KEY=VALUE")
+  st.add_argument("--axis", action="append", default=[], metavar="NAME=V1,V2", help="as for sweep")
   st.set_defaults(fn=sweeps.cmd_study)
 
 

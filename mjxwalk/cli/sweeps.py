@@ -9,7 +9,15 @@ import mjxwalk.cli.limit_cycle as limit_cycle
 import mjxwalk.cli.runtime as runtime
 from mjxwalk import files, host
 from mjxwalk.cases import case_table
-from mjxwalk.cli.args import protocol_override, value_range
+from mjxwalk.cli.args import axis_override, protocol_override, value_range
+
+
+def _load(a):
+  """The config of a sweep or study command with its --preset, --protocol and --axis settings."""
+  from mjxwalk import spec
+
+  protocol, axes = dict(protocol_override(t) for t in a.protocol), dict(axis_override(t) for t in a.axis)
+  return spec.load(a.config, protocol, preset=a.preset, axes=axes)
 
 
 def cmd_sweep(a):
@@ -21,7 +29,7 @@ def cmd_sweep(a):
     raise sweep.SweepError(
       f"--process-id {a.process_id} is not allowed: 0..{a.num_processes - 1} for --num-processes {a.num_processes}"
     )
-  sp = spec.load(a.config, dict(protocol_override(t) for t in a.protocol), preset=a.preset)
+  sp = _load(a)
   if a.coordinator:  # one process per host, each taking its share of the cases
     import jax
 
@@ -52,7 +60,7 @@ def cmd_sweep(a):
 def cmd_study(a):
   from mjxwalk import spec, study
 
-  sp = spec.load(a.config, dict(protocol_override(t) for t in a.protocol), preset=a.preset)
+  sp = _load(a)
   if not sp.params:
     raise spec.SpecError(f"{a.config}: a study needs a [params] grid (e.g. K0, alpha, anneal, omega0)")
   n_g = len(sp.gaits())

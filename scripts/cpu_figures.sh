@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates every figure folder that a CPU can make (figures/README.md lists them and the GPU
 # ones). Usage: bash scripts/cpu_figures.sh [NAME ...]   (default: all; about 45 minutes on 2 cores)
-# Names: quick walk response ground_courses ground_sweep hw study limit_cycle calibration calibration_probe bench
+# Names: quick walk response ground_courses ground_sweep hw study limit_cycle calibration calibration_probe
+#        calibration_sensitivity bench
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tmp=$(mktemp -d)
@@ -87,10 +88,22 @@ calibration_probe() {  # the third stage (45 min), the search with kappa_ref (20
   mjxwalk figure means figures/kappa_ref_calibrated
   sweep_folder figures/kappa_ref_calibrated
 }
+calibration_sensitivity() {  # one axis at a time around the calibrated robot at Fig. 3's protocol (40 min)
+  local d=figures/sensitivity_calibrated
+  rm -rf "$d" && mkdir -p "$d"
+  mjxwalk sweep sweeps/sensitivity_calibrated.toml --out "$d/centre" --quiet >/dev/null && sweep_folder "$d/centre"
+  for axis in torso_com_z=-0.14,-0.09 torso_iyy=0.0075,0.0167 push_z=0.265,0.335 sole_radius=0.0426,0.0526 \
+    friction=0.785,1.005 contact_timeconst=0.014,0.0263 contact_dampratio=0.5,2.0 hip_armature=0.0005,0.005 \
+    knee_armature=0.001,0.008 joint_damping=0.0,0.05 hip_torque=3.42,4.0 hip_kp=13.6,20.4 knee_kp=15.2,22.8; do
+    mjxwalk sweep sweeps/sensitivity_calibrated.toml --axis "$axis" --out "$d/${axis%%=*}" --quiet >/dev/null
+    sweep_folder "$d/${axis%%=*}"
+  done
+  mjxwalk figure means $(ls -d "$d"/*/ | grep -v /centre/) --centre "$d/centre" --out "$d/means.png"
+}
 limit_cycle() {  # after study: the radius map reads figures/study_quick
   rm -rf figures/stability figures/reset_design figures/stability_map
   bash scripts/stability_figures.sh figures cpu
 }
-for job in "${@:-quick walk response ground_courses ground_sweep hw study limit_cycle calibration calibration_probe bench}"; do
+for job in "${@:-quick walk response ground_courses ground_sweep hw study limit_cycle calibration calibration_probe calibration_sensitivity bench}"; do
   for j in $job; do echo "== $j"; ( time "$j" ) 2>&1 | tail -3; done
 done

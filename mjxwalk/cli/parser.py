@@ -152,10 +152,12 @@ def _figure(sub):
   )
   fg.add_argument(
     "dir",
+    nargs="+",
     help="a sweep's results folder (hwlog: an `mjxwalk hw --log` file; limit-cycle: the folder of "
-    "stability / prc / basins / design-reset / stability-map results; calibration: a calibrate folder)",
+    "stability / prc / basins / design-reset / stability-map results; calibration: a calibrate folder; "
+    "means: one or more sweeps, each varying one parameter, a column each)",
   )
-  fg.add_argument("--out", default=None, metavar="PNG", help="default: DIR/KIND.png")
+  fg.add_argument("--out", default=None, metavar="PNG", help="default: DIR/KIND.png (means: the first DIR's)")
   fg.set_defaults(fn=sweeps.cmd_figure)
 
 

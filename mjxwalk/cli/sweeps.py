@@ -155,6 +155,13 @@ def cmd_ground_sweep(a):
 def cmd_figure(a):
   from mjxwalk import plots, store
 
+  if a.kind == "means":
+    return _means_figure(a)
+  if len(a.dir) > 1:
+    print(f"mjxwalk figure: error: figure {a.kind} takes one folder, got {len(a.dir)}", file=sys.stderr)
+    return 2
+  a.dir = a.dir[0]
+
   if a.kind == "hwlog":
     if not os.path.isfile(a.dir):
       print(f"mjxwalk figure: error: {a.dir} is not a hardware log (mjxwalk hw --log FILE)", file=sys.stderr)
@@ -178,8 +185,6 @@ def cmd_figure(a):
       return 2
     _study_figures(a.dir, study.read_rows(os.path.join(a.dir, "study.csv")))
     return 0
-  if a.kind == "means":
-    return _means_figure(a)
   from_tolerance = a.kind in ("fig3", "durations")
   need = "tolerance.csv" if from_tolerance else "results.csv"
   if not (os.path.exists(os.path.join(a.dir, need)) if from_tolerance else store.results_path(a.dir)):
@@ -194,20 +199,26 @@ def cmd_figure(a):
 
 
 def _means_figure(a) -> int:
-  """`mjxwalk figure means DIR`: the mean tolerated pushes against the sweep's one swept parameter."""
+  """`mjxwalk figure means DIR [DIR ...]`: the mean tolerated pushes against each sweep's one swept
+  parameter, a column each."""
   import json
 
   from mjxwalk import plots
+  from mjxwalk.plots.studies import swept_parameter
 
-  path = os.path.join(a.dir, "summary.json")
-  try:
-    with open(path, encoding="utf-8") as f:
-      groups = json.load(f)["groups"]
-    out = a.out or os.path.join(a.dir, "means.png")
-    plots.means_vs_param(groups, out)
-  except (OSError, ValueError, KeyError, TypeError, UnicodeDecodeError) as e:
-    print(f"mjxwalk figure: error: {path}: {str(e)[:200]}", file=sys.stderr)
-    return 2
+  sweeps = []
+  for folder in a.dir:
+    path = os.path.join(folder, "summary.json")
+    try:
+      with open(path, encoding="utf-8") as f:
+        groups = json.load(f)["groups"]
+      swept_parameter(groups)
+    except (OSError, ValueError, KeyError, TypeError, AttributeError, UnicodeDecodeError) as e:
+      print(f"mjxwalk figure: error: {path}: {str(e)[:200]}", file=sys.stderr)
+      return 2
+    sweeps.append(groups)
+  out = a.out or os.path.join(a.dir[0], "means.png")
+  plots.means_vs_param(sweeps, out)
   print(f"wrote {out} (+ .pdf)")
   return 0
 

@@ -136,38 +136,47 @@ def period_vs_alpha(rows, path_png: str, title: str = ""):
   save(fig, path_png)
 
 
-def means_vs_param(groups, path_png: str, title: str = ""):
-  """A sweep's mean tolerated force per condition and direction against its one swept controller
-  parameter (summary.json's groups: each with params, condition, direction, mean_tolerated_N), the
-  paper's means dotted; forward above, backward below. ValueError unless exactly one parameter
-  varies across the groups."""
-  from mjxwalk import paper
-  from mjxwalk.plots.common import COND_STYLE
-
+def swept_parameter(groups) -> str:
+  """The one parameter that varies across a sweep's summary.json groups; ValueError unless one does."""
   names = sorted({k for g in groups for k in g["params"]})
   varying = [n for n in names if len({g["params"].get(n) for g in groups}) > 1]
   if len(varying) != 1:
     raise ValueError(
       f"the sweep varies {len(varying)} parameters ({', '.join(varying) or 'none'}); this figure needs one"
     )
-  (name,) = varying
-  xs = np.array(sorted({g["params"][name] for g in groups}), float)
-  fig, axes = plt.subplots(2, 1, figsize=(6.5, 6), sharex=True, constrained_layout=True)
-  for ax, d in zip(axes, ("forward", "backward")):
-    for cond, style in COND_STYLE.items():
-      sel = sorted(
-        (g for g in groups if g["condition"] == cond and g["direction"] == d), key=lambda g: g["params"][name]
-      )
-      x = np.array([g["params"][name] for g in sel], float)
-      v = np.array([abs(g["mean_tolerated_N"]) if g["mean_tolerated_N"] is not None else np.nan for g in sel], float)
-      ax.plot(x, v, marker=style["marker"], color=style["color"], label=style["label"])
-      ax.axhline(abs(paper.TOLERANCE[cond][d]), color=style["color"], ls=":", lw=1.0)
-    ax.set_ylabel(f"mean tolerated {d} push [N]")
-    ax.set_xscale("log" if xs[0] > 0 and xs[-1] / xs[0] >= 8 else "linear")
-    ax.set_xticks(xs, [f"{v:g}" for v in xs], minor=False)
-    ax.xaxis.set_minor_locator(plt.NullLocator())
-    ax.grid(alpha=0.3)
-  axes[0].legend(fontsize=8, title="dotted: the paper's means", title_fontsize=8)
-  axes[1].set_xlabel(name)
-  axes[0].set_title(title or f"Mean tolerated pushes against {name}", fontsize=10)
+  return varying[0]
+
+
+def means_vs_param(sweeps, path_png: str, title: str = ""):
+  """The mean tolerated force per condition and direction against each sweep's one swept parameter
+  (sweeps: a list of summary.json groups lists, each group with params, condition, direction,
+  mean_tolerated_N; one column each, e.g. one axis each around a robot), the paper's means dotted;
+  forward above, backward below. ValueError unless each sweep varies exactly one parameter."""
+  from mjxwalk import paper
+  from mjxwalk.plots.common import COND_STYLE
+
+  names = [swept_parameter(groups) for groups in sweeps]
+  n = len(sweeps)
+  size = (2.2 + 3.3 * n if n > 1 else 6.5, 6)
+  fig, axes = plt.subplots(2, n, figsize=size, sharex="col", sharey="row", constrained_layout=True, squeeze=False)
+  for col, (groups, name) in enumerate(zip(sweeps, names)):
+    xs = np.array(sorted({g["params"][name] for g in groups}), float)
+    for ax, d in zip(axes[:, col], ("forward", "backward")):
+      for cond, style in COND_STYLE.items():
+        key = lambda g: g["params"][name]
+        sel = sorted((g for g in groups if g["condition"] == cond and g["direction"] == d), key=key)
+        x = np.array([g["params"][name] for g in sel], float)
+        v = [abs(g["mean_tolerated_N"]) if g["mean_tolerated_N"] is not None else np.nan for g in sel]
+        ax.plot(x, np.array(v, float), marker=style["marker"], color=style["color"], label=style["label"])
+        ax.axhline(abs(paper.TOLERANCE[cond][d]), color=style["color"], ls=":", lw=1.0)
+      if col == 0:
+        ax.set_ylabel(f"mean tolerated {d} push [N]")
+      ax.set_xscale("log" if xs[0] > 0 and xs[-1] / xs[0] >= 8 else "linear")
+      ax.set_xticks(xs, [f"{v:g}" for v in xs], minor=False)
+      ax.xaxis.set_minor_locator(plt.NullLocator())
+      ax.grid(alpha=0.3)
+    axes[1, col].set_xlabel(name)
+  axes[0, 0].legend(fontsize=8, title="dotted: the paper's means", title_fontsize=8)
+  default = f"Mean tolerated pushes against {names[0]}" if n == 1 else "Mean tolerated pushes, one parameter at a time"
+  fig.suptitle(title or default, fontsize=10)
   save(fig, path_png)

@@ -8,6 +8,7 @@ docs/design.md that walks the robot to make the demonstration the DMPs learn fro
 
 import jax
 import jax.numpy as jnp
+import numpy as np
 
 from mjxwalk import cpg, dmp
 from mjxwalk._pytree import pytree_dataclass, static_field
@@ -98,13 +99,15 @@ def default_gains(**gains):
 
 
 def axis_value(p: "ControllerParams", name: str) -> float:
-  """The value of a sweep axis (spec.PARAMS: a CPG parameter, a knot prc_c<k> or a gain) in p."""
+  """The value of a sweep axis (spec.PARAMS: a CPG parameter, a knot prc_c<k> or a gain) in p, as
+  the shortest decimal its float32 rounds to (0.05, not 0.0500000007)."""
   if name in GAIN_AXES:
     field, ix = GAIN_AXES[name]
-    return float(getattr(p, field)[ix[0]])
-  if name.startswith("prc_c"):
-    return float(p.cpg.prc_curve[int(name[5:])])
-  return float(getattr(p.cpg, name))
+    x = getattr(p, field)[ix[0]]
+  else:
+    x = p.cpg.prc_curve[int(name[5:])] if name.startswith("prc_c") else getattr(p.cpg, name)
+  v = np.asarray(x)
+  return float(str(v)) if v.dtype == np.float32 else float(v)
 
 
 def pd_torque(p: ControllerParams, q_des, dq_des, q, dq):

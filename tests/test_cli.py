@@ -1,5 +1,6 @@
 """The command line: bad input gets a clear message and a non-zero exit; learn and walk work."""
 
+import csv
 import json
 import os
 import pathlib
@@ -221,9 +222,35 @@ def test_means_figure_needs_one_swept_parameter(tmp_path, capsys):
   (tmp_path / "summary.json").write_text(json.dumps(dict(groups=groups)))
   code, text = run_cli(["figure", "means", str(tmp_path)], capsys)
   assert code == 0 and os.path.getsize(tmp_path / "means.png") > 10000
+  # a second sweep beside it, and the robot itself as the centre of each: drawn at the robot's K0
+  other, centre = tmp_path / "omega0", tmp_path / "centre"
+  other.mkdir(), centre.mkdir()
+  (other / "summary.json").write_text(
+    json.dumps(dict(groups=[dict(g, params={"omega0": 5.0 + g["params"]["K0"] * 10}) for g in groups]))
+  )
+  robot = [dict(g, params={}, mean_tolerated_N=g["mean_tolerated_N"] * 1.5) for g in groups[:4]]
+  (centre / "summary.json").write_text(json.dumps(dict(groups=robot)))
+  (centre / "manifest.json").write_text(json.dumps(dict(spec=dict(model_file="", params={}, model={}))))
+  out = tmp_path / "both.png"
+  args = ["figure", "means", str(tmp_path), str(other), "--centre", str(centre), "--out", str(out)]
+  code, text = run_cli(args, capsys)
+  assert code == 0 and os.path.getsize(out) > 10000
+  rows = list(csv.DictReader(open(tmp_path / "both.csv")))
+  assert [float(r["value"]) for r in rows if r["parameter"] == "K0"][::4] == [0.05, 0.2]  # the robot's K0 is 0.05
+  omega = sorted({float(r["value"]) for r in rows if r["parameter"] == "omega0"})
+  assert omega == pytest.approx([5.5, 5.71, 7.0])  # the robot's omega0, 5.71 rad/s, between the swept ones
+  at_robot = [r for r in rows if r["parameter"] == "omega0" and float(r["value"]) == pytest.approx(5.71)]
+  assert {(r["condition"], r["direction"], float(r["mean_tolerated_N"])) for r in at_robot} == {
+    ("reset", "forward", 3.0),
+    ("reset", "backward", -3.0),
+    ("no_reset", "forward", 3.0),
+    ("no_reset", "backward", -3.0),
+  }
   (tmp_path / "summary.json").write_text(json.dumps(dict(groups=[dict(g, params={}) for g in groups])))
   code, text = run_cli(["figure", "means", str(tmp_path)], capsys)
-  assert code == 2 and "varies 0 parameters" in text and "summary.json" in text
+  assert code == 2 and "varies 0 parameters" in text
+  code, text = run_cli(["figure", "fig3", str(tmp_path), str(other)], capsys)
+  assert code == 2 and "takes one folder, got 2" in text
 
 
 @pytest.mark.slow

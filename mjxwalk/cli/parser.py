@@ -158,6 +158,7 @@ def _figure(sub):
     "means: one or more sweeps, each varying one parameter, a column each)",
   )
   fg.add_argument("--out", default=None, metavar="PNG", help="default: DIR/KIND.png (means: the first DIR's)")
+  fg.add_argument("--centre", default=None, metavar="DIR", help="means: a sweep of the robot itself, at its values")
   fg.set_defaults(fn=sweeps.cmd_figure)
 
 

@@ -1,5 +1,6 @@
 """The commands over many cases: sweep, study, ground-sweep, figure, compare, bench, scaling."""
 
+import math
 import os
 import sys
 import time
@@ -199,28 +200,75 @@ def cmd_figure(a):
 
 
 def _means_figure(a) -> int:
-  """`mjxwalk figure means DIR [DIR ...]`: the mean tolerated pushes against each sweep's one swept
-  parameter, a column each."""
+  """`mjxwalk figure means DIR [DIR ...] [--centre DIR]`: the mean tolerated pushes against each
+  sweep's one swept parameter, a column each (--centre: a sweep of the robot itself, drawn at its
+  value of each parameter); the numbers drawn in means.csv beside the PNG."""
   import json
 
-  from mjxwalk import plots
+  from mjxwalk import files, plots
   from mjxwalk.plots.studies import swept_parameter
 
-  sweeps = []
-  for folder in a.dir:
+  def groups_of(folder, one=True):
     path = os.path.join(folder, "summary.json")
-    try:
-      with open(path, encoding="utf-8") as f:
-        groups = json.load(f)["groups"]
+    with open(path, encoding="utf-8") as f:
+      groups = json.load(f)["groups"]
+    if one:
       swept_parameter(groups)
-    except (OSError, ValueError, KeyError, TypeError, AttributeError, UnicodeDecodeError) as e:
-      print(f"mjxwalk figure: error: {path}: {str(e)[:200]}", file=sys.stderr)
-      return 2
-    sweeps.append(groups)
-  out = a.out or os.path.join(a.dir[0], "means.png")
-  plots.means_vs_param(sweeps, out)
-  print(f"wrote {out} (+ .pdf)")
+    return groups
+
+  try:
+    sweeps = [groups_of(folder) for folder in a.dir]
+    if a.centre:
+      centre, values = groups_of(a.centre, one=False), _robot_values(a.centre)
+      if len({json.dumps(g["params"], sort_keys=True) for g in centre}) > 1:
+        raise ValueError(f"--centre {a.centre} sweeps a parameter; it must be a sweep of the robot alone")
+      for groups in sweeps:
+        name = swept_parameter(groups)
+        if name in values and not any(math.isclose(values[name], g["params"][name], rel_tol=1e-6) for g in groups):
+          groups += [dict(g, params={**groups[0]["params"], name: values[name]}) for g in centre]
+    out = a.out or os.path.join(a.dir[0], "means.png")
+    plots.means_vs_param(sweeps, out)
+  except (OSError, ValueError, KeyError, TypeError, AttributeError, UnicodeDecodeError) as e:
+    print(f"mjxwalk figure: error: {str(e)[:300]}", file=sys.stderr)
+    return 2
+  keys = ("condition", "direction", "mean_tolerated_N")
+  rows = [
+    dict(parameter=n, value=g["params"][n], **{k: g[k] for k in keys})
+    for groups in sweeps
+    for n in [swept_parameter(groups)]
+    for g in sorted(groups, key=lambda g: g["params"][n])
+  ]
+  files.write_text(os.path.splitext(out)[0] + ".csv", _csv(rows))
+  print(f"wrote {out} (+ .pdf, .csv)")
   return 0
+
+
+def _robot_values(folder) -> dict:
+  """The parameter values of the robot a sweep folder walked (its MJCF's model values and carried
+  controller values, the controller's defaults, and the sweep's own one-valued axes)."""
+  import json
+
+  from mjxwalk import biped, calibration, variants
+
+  with open(os.path.join(folder, "manifest.json"), encoding="utf-8") as f:
+    sp = json.load(f)["spec"]
+  name = sp.get("model_file") or "biped.xml"
+  values = {**variants.shipped(name), **calibration.controller_defaults()}
+  values.update(biped.controller_values(biped.load_model(name), name))
+  values.update({k: v[0] for k, v in {**sp.get("params", {}), **sp.get("model", {})}.items() if len(v) == 1})
+  return values
+
+
+def _csv(rows) -> str:
+  """rows (dicts with the same keys) as CSV text."""
+  import csv
+  import io
+
+  buf = io.StringIO()
+  w = csv.DictWriter(buf, fieldnames=list(rows[0]) if rows else ["parameter"])
+  w.writeheader()
+  w.writerows(rows)
+  return buf.getvalue()
 
 
 def cmd_compare(a):

@@ -157,11 +157,17 @@ def means_vs_param(sweeps, path_png: str, title: str = ""):
 
   names = [swept_parameter(groups) for groups in sweeps]
   n = len(sweeps)
-  size = (2.2 + 3.3 * n if n > 1 else 6.5, 6)
-  fig, axes = plt.subplots(2, n, figsize=size, sharex="col", sharey="row", constrained_layout=True, squeeze=False)
-  for col, (groups, name) in enumerate(zip(sweeps, names)):
+  cols = min(n, 5)  # a row of at most 5 sweeps, each a forward and a backward panel
+  blocks = -(-n // cols)
+  size = (2.2 + 3.3 * cols if n > 1 else 6.5, 6 * blocks)
+  fig, axes = plt.subplots(2 * blocks, cols, figsize=size, sharey="row", constrained_layout=True, squeeze=False)
+  for i in range(n, blocks * cols):
+    for r in (0, 1):
+      axes[2 * (i // cols) + r, i % cols].set_axis_off()
+  for i, (groups, name) in enumerate(zip(sweeps, names)):
+    pair = axes[2 * (i // cols) : 2 * (i // cols) + 2, i % cols]
     xs = np.array(sorted({g["params"][name] for g in groups}), float)
-    for ax, d in zip(axes[:, col], ("forward", "backward")):
+    for ax, d in zip(pair, ("forward", "backward")):
       for cond, style in COND_STYLE.items():
         key = lambda g: g["params"][name]
         sel = sorted((g for g in groups if g["condition"] == cond and g["direction"] == d), key=key)
@@ -169,13 +175,18 @@ def means_vs_param(sweeps, path_png: str, title: str = ""):
         v = [abs(g["mean_tolerated_N"]) if g["mean_tolerated_N"] is not None else np.nan for g in sel]
         ax.plot(x, np.array(v, float), marker=style["marker"], color=style["color"], label=style["label"])
         ax.axhline(abs(paper.TOLERANCE[cond][d]), color=style["color"], ls=":", lw=1.0)
-      if col == 0:
+      if i % cols == 0:
         ax.set_ylabel(f"mean tolerated {d} push [N]")
       ax.set_xscale("log" if xs[0] > 0 and xs[-1] / xs[0] >= 8 else "linear")
-      ax.set_xticks(xs, [f"{v:g}" for v in xs], minor=False)
+      ax.set_xticks(xs, [f"{v:g}" for v in xs] if d == "backward" else [], minor=False)
       ax.xaxis.set_minor_locator(plt.NullLocator())
       ax.grid(alpha=0.3)
-    axes[1, col].set_xlabel(name)
+    pair[1].set_xlabel(name)
+  for r in (0, 1):  # one scale for every forward panel, and one for every backward panel
+    used = [axes[2 * (i // cols) + r, i % cols] for i in range(n)]
+    lo, hi = min(ax.get_ylim()[0] for ax in used), max(ax.get_ylim()[1] for ax in used)
+    for ax in used:
+      ax.set_ylim(lo, hi)
   axes[0, 0].legend(fontsize=8, title="dotted: the paper's means", title_fontsize=8)
   default = f"Mean tolerated pushes against {names[0]}" if n == 1 else "Mean tolerated pushes, one parameter at a time"
   fig.suptitle(title or default, fontsize=10)

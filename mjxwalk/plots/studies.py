@@ -178,7 +178,7 @@ def means_vs_param(sweeps, path_png: str, title: str = ""):
       if i % cols == 0:
         ax.set_ylabel(f"mean tolerated {d} push [N]")
       ax.set_xscale("log" if xs[0] > 0 and xs[-1] / xs[0] >= 8 else "linear")
-      ax.set_xticks(xs, [f"{v:g}" for v in xs] if d == "backward" else [], minor=False)
+      ax.set_xticks(xs, [f"{v:.3g}" for v in xs] if d == "backward" else [], minor=False)
       ax.xaxis.set_minor_locator(plt.NullLocator())
       ax.grid(alpha=0.3)
     pair[1].set_xlabel(name)

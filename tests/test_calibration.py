@@ -9,7 +9,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjxwalk import calibration, cli, paper, scoring, spec
+from mjxwalk import biped, calibration, cli, paper, scoring, spec
 from mjxwalk.cli import calibrate
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -133,9 +133,11 @@ def test_tiny_calibration_through_the_command(tmp_path, capsys, monkeypatch):
     mt = {k: np.array([r[k]]) for k in calibration.METRICS}
     assert r["fitness"] == pytest.approx(float(calibration.loss_terms(mt)["loss"][0]), rel=1e-9)
     assert -0.05 <= r["values"]["torso_com_z"] <= 0.25
-  assert doc["controller_values"] == {"omega0": doc["best"]["values"]["omega0"]}  # not in the MJCF
+  assert doc["controller_values"] == {"omega0": doc["best"]["values"]["omega0"]}
   assert 5.0 <= doc["controller_values"]["omega0"] <= 6.5 and "omega0" not in doc["model_values"]
   m = mujoco.MjModel.from_xml_path(os.path.join(out, "biped_calibrated.xml"))  # the best, as an MJCF
+  carried = biped.controller_values(m)  # its controller value, carried as the MJCF's numeric
+  assert carried == {"omega0": pytest.approx(doc["best"]["values"]["omega0"], rel=1e-8)}
   assert m.body("torso").ipos[2] == pytest.approx(doc["best"]["values"]["torso_com_z"], abs=1e-8)
   assert m.site("push").pos[2] == pytest.approx(doc["best"]["values"]["push_z"], abs=1e-8)
   assert os.path.getsize(os.path.join(out, "search.png")) > 10000

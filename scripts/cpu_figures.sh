@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates every figure folder that a CPU can make (figures/README.md lists them and the GPU
-# ones). Usage: bash scripts/cpu_figures.sh [NAME ...]   (default: all; about 45 minutes on 2 cores)
+# ones). Usage: bash scripts/cpu_figures.sh [NAME ...]   (default: all; about 5 hours on 2 cores)
 # Names: quick walk response ground_courses ground_sweep hw study limit_cycle calibration calibration_probe
-#        calibration_sensitivity bench
+#        calibration_sensitivity study_full_calibrated bench
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tmp=$(mktemp -d)
@@ -88,6 +88,15 @@ calibration_probe() {  # the third stage (45 min), the search with kappa_ref (20
   mjxwalk figure means figures/kappa_ref_calibrated
   sweep_folder figures/kappa_ref_calibrated
 }
+study_full_calibrated() {  # sweeps/k0_alpha.toml at its full size on the calibrated robot (192 gaits; about 55 min)
+  local d=figures/study_k0_alpha_calibrated
+  mjxwalk study sweeps/k0_alpha.toml --model calibrated --out "$tmp/study_full" --quiet \
+    --protocol chunk=128 --protocol tail_chunk=0 --protocol converge_strikes=4
+  rm -rf "$d" && mkdir -p "$d"
+  cp "$tmp/study_full"/study.csv "$tmp/study_full"/study.json "$tmp/study_full"/*.png "$tmp/study_full"/*.pdf "$d/"
+  cp "$tmp/study_full/pushes/summary.json" "$d/pushes_summary.json"
+  cp "$tmp/study_full/pushes/tolerance.csv" "$d/pushes_tolerance.csv"
+}
 calibration_sensitivity() {  # one axis at a time around the calibrated robot at Fig. 3's protocol (40 min)
   local d=figures/sensitivity_calibrated
   rm -rf "$d" && mkdir -p "$d"
@@ -105,6 +114,6 @@ limit_cycle() {  # after study: the radius map reads figures/study_quick
   rm -rf figures/stability figures/reset_design figures/stability_map
   bash scripts/stability_figures.sh figures cpu
 }
-for job in "${@:-quick walk response ground_courses ground_sweep hw study limit_cycle calibration calibration_probe calibration_sensitivity bench}"; do
+for job in "${@:-quick walk response ground_courses ground_sweep hw study limit_cycle calibration calibration_probe calibration_sensitivity study_full_calibrated bench}"; do
   for j in $job; do echo "== $j"; ( time "$j" ) 2>&1 | tail -3; done
 done

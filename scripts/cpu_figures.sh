@@ -104,11 +104,14 @@ calibration_sensitivity() {  # one axis at a time around the calibrated robot at
   for axis in torso_com_z=-0.14,-0.09 torso_iyy=0.0075,0.0167 push_z=0.265,0.335 sole_radius=0.0426,0.0526 \
     friction=0.785,1.005 contact_timeconst=0.014,0.0263 contact_dampratio=0.5,2.0 hip_armature=0.0005,0.005 \
     knee_armature=0.001,0.008 joint_damping=0.0,0.05 hip_torque=3.42,4.0 hip_kp=13.6,20.4 knee_kp=15.2,22.8 \
-    omega0=4.5,5.0,6.5,7.5; do
+    omega0=4.5,5.0,6.5,7.5 K0=0.2,0.5; do
     mjxwalk sweep sweeps/sensitivity_calibrated.toml --axis "$axis" --out "$d/${axis%%=*}" --quiet >/dev/null
     sweep_folder "$d/${axis%%=*}"
   done
   mjxwalk figure means $(ls -d "$d"/*/ | grep -v /centre/) --centre "$d/centre" --out "$d/means.png"
+  rm -rf figures/k0_kappa_ref_calibrated  # the adaptation gain that lowers the no-reset means, with kappa_ref
+  mjxwalk sweep sweeps/sensitivity_calibrated.toml --axis K0=0.5 --axis kappa_ref=7,10,14 \
+    --out figures/k0_kappa_ref_calibrated --quiet >/dev/null && sweep_folder figures/k0_kappa_ref_calibrated
 }
 limit_cycle() {  # after study: the radius map reads figures/study_quick
   rm -rf figures/stability figures/reset_design figures/stability_map

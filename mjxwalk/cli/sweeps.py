@@ -205,7 +205,7 @@ def _means_figure(a) -> int:
   value of each parameter); the numbers drawn in means.csv beside the PNG."""
   import json
 
-  from mjxwalk import files, plots
+  from mjxwalk import plots, study
   from mjxwalk.plots.studies import swept_parameter
 
   def groups_of(folder, one=True):
@@ -231,14 +231,20 @@ def _means_figure(a) -> int:
   except (OSError, ValueError, KeyError, TypeError, AttributeError, UnicodeDecodeError) as e:
     print(f"mjxwalk figure: error: {str(e)[:300]}", file=sys.stderr)
     return 2
-  keys = ("condition", "direction", "mean_tolerated_N")
+  nan = lambda v: float("nan") if v is None else v  # no gait: an empty cell
   rows = [
-    dict(parameter=n, value=g["params"][n], **{k: g[k] for k in keys})
+    dict(
+      parameter=n,
+      value=g["params"][n],
+      condition=g["condition"],
+      direction=g["direction"],
+      mean_tolerated_N=nan(g["mean_tolerated_N"]),
+    )
     for groups in sweeps
     for n in [swept_parameter(groups)]
     for g in sorted(groups, key=lambda g: g["params"][n])
   ]
-  files.write_text(os.path.splitext(out)[0] + ".csv", _csv(rows))
+  study.write_rows(os.path.splitext(out)[0] + ".csv", rows)
   print(f"wrote {out} (+ .pdf, .csv)")
   return 0
 
@@ -257,18 +263,6 @@ def _robot_values(folder) -> dict:
   values.update(biped.controller_values(biped.load_model(name), name))
   values.update({k: v[0] for k, v in {**sp.get("params", {}), **sp.get("model", {})}.items() if len(v) == 1})
   return values
-
-
-def _csv(rows) -> str:
-  """rows (dicts with the same keys) as CSV text."""
-  import csv
-  import io
-
-  buf = io.StringIO()
-  w = csv.DictWriter(buf, fieldnames=list(rows[0]) if rows else ["parameter"])
-  w.writeheader()
-  w.writerows(rows)
-  return buf.getvalue()
 
 
 def cmd_compare(a):

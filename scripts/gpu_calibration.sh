@@ -2,9 +2,10 @@
 # The calibration's GPU runs (docs/calibration.md), one stage per command so that each fits a
 # 10-minute device call:
 #   bash scripts/gpu_calibration.sh search DIR [ARGS]
-#                                                mjxwalk calibrate sweeps/calibrate.toml (1,024
-#                                                candidates; ARGS such as --model calibrated go to
-#                                                it); DIR holding a partial search resumes it
+#                                                mjxwalk calibrate $CONFIG (default
+#                                                sweeps/calibrate.toml; 1,024 candidates; ARGS such
+#                                                as --model calibrated go to it); DIR holding a
+#                                                partial search resumes it
 #   bash scripts/gpu_calibration.sh fig3 DIR     the calibrated robot's Fig. 3 at paper resolution
 #                                                (sweeps/fig3.toml, fast preset; resumable)
 #   bash scripts/gpu_calibration.sh study DIR    sweeps/k0_alpha.toml on the calibrated robot
@@ -20,7 +21,7 @@ resume=()
 case $stage in
   search)
     [[ -f $out/candidates.csv ]] && resume=(--resume)
-    mjxwalk calibrate sweeps/calibrate.toml --out "$out" --chunk 9440 --quiet "${resume[@]}" "$@" ;;
+    mjxwalk calibrate "${CONFIG:-sweeps/calibrate.toml}" --out "$out" --chunk 9440 --quiet "${resume[@]}" "$@" ;;
   fig3)
     [[ -f $out/manifest.json ]] && resume=(--resume)
     mjxwalk sweep sweeps/fig3.toml --model calibrated --preset fast --out "$out" --quiet "${resume[@]}" "$@" ;;

@@ -22,22 +22,23 @@ def with_grid(**changes):
 
 
 def test_shipped_configs_parse():
-  for name, n_cases in (("quick", 624), ("fig3", None), ("impulse", None), ("tiny", 32), ("fig3_cpu", 2700)):
+  for name, n_cases in (("quick", 624), ("fig3", None), ("impulse", None), ("tiny", 32), ("fig3_cpu", 2700), ("fig3_paper_cpu", 21420)):
     sp = spec.load(os.path.join(SWEEPS, f"{name}.toml"))
     if n_cases:
       assert cases.case_table(sp)["force"].size == n_cases
-  for name, axes, candidates in (("calibrate", 12, 1024), ("calibrate_quick", 8, 84), ("calibrate_tiny", 3, 2)):
+  for name, axes, candidates in (("calibrate", 12, 1024), ("calibrate_quick", 8, 84), ("calibrate_tiny", 3, 2), ("calibrate_k0", 16, 1024), ("calibrate_k0_cpu", 6, 32)):
     s = spec.load(os.path.join(SWEEPS, f"{name}.toml")).search
     assert (len(s["axes"]), s["population"] * s["generations"]) == (axes, candidates)
 
 
-def test_fig3_is_paper_protocol():
-  sp = spec.load(os.path.join(SWEEPS, "fig3.toml"))
+@pytest.mark.parametrize("name", ["fig3", "fig3_paper_cpu"])
+def test_fig3_is_paper_protocol(name):
+  sp = spec.load(os.path.join(SWEEPS, f"{name}.toml"))
   assert sp.durations == (0.1,) and sp.steps_after == 30
   assert len(sp.phases) == 63 and sp.phases[0] == 0.0 and math.isclose(sp.phases[-1], 6.2)
   for d in ("forward", "backward"):
     steps = {round(b - a, 6) for a, b in zip(sp.forces[d][:-1], sp.forces[d][1:])}
-    assert steps == {0.1}
+    assert steps == {0.1} and math.isclose(sp.forces[d][0], 0.1)
   assert set(sp.conditions) == {"reset", "no_reset"} and set(sp.directions) == {"forward", "backward"}
 
 

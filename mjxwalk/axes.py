@@ -39,5 +39,7 @@ MODEL = {
   "knee_torque": (0.2, 4.0),
 }
 # The shipped MJCFs (mjxwalk/assets) by the name commands take (--model): the model as first
-# built, and the one `mjxwalk calibrate` found (docs/calibration.md).
-MODELS = {"shipped": "biped.xml", "calibrated": "biped_calibrated.xml"}
+# built; the one `mjxwalk calibrate` found over its physical parameters, walked by the paper's
+# controller; and the one fitted with the controller values the paper leaves open (K0, kappa_ref,
+# the knee's stiffness), carried as numerics (docs/calibration.md).
+MODELS = {"shipped": "biped.xml", "calibrated": "biped_calibrated.xml", "fitted": "biped_fitted.xml"}

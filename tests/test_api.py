@@ -72,5 +72,5 @@ def test_run_study_needs_a_params_grid(tmp_path):
 
 
 def test_an_unknown_model_is_named():
-  with pytest.raises(spec.SpecError, match=r"model 'bogus' is not allowed; allowed: shipped, calibrated"):
+  with pytest.raises(spec.SpecError, match=r"model 'bogus' is not allowed; allowed: shipped, calibrated, fitted"):
     mjxwalk.run_walk(1.0, model="bogus")

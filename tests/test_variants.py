@@ -1,6 +1,9 @@
 """Model variants (variants.py): each value lands in the model MuJoCo C compiles, a batched variant
 steps as the same variant alone, MJX on a variant matches MuJoCo C, and the push's moment arm."""
 
+import json
+import os
+
 import jax
 import jax.numpy as jnp
 import mujoco
@@ -182,3 +185,17 @@ def test_a_bad_carried_value_is_named(tmp_path, numeric, word):
   with pytest.raises(spec.SpecError, match=word) as e:
     biped.controller_values(biped.load_model(str(path)), "bad.xml")
   assert "bad.xml: custom numeric 'mjxwalk:" in str(e.value)
+
+
+def test_the_fitted_robot_is_the_searchs_best_with_kappa_ref_14():
+  """biped_fitted.xml (--model fitted) is figures/calibration_k0's best, its kappa_ref raised to 14:
+  the calibrated robot but for the searched physical axes, and the controller values it carries."""
+  doc = json.load(open(os.path.join(os.path.dirname(__file__), "..", "figures", "calibration_k0", "search.json")))
+  cal, fit = variants.shipped("biped_calibrated.xml"), variants.shipped(spec.MODELS["fitted"])
+  moved = {k for k in cal if not np.isclose(cal[k], fit[k], rtol=1e-6)}
+  assert moved == set(doc["model_values"]) == {"push_z", "sole_radius", "torso_iyy"}
+  for k, v in doc["model_values"].items():
+    assert np.isclose(fit[k], v, rtol=1e-6), k
+  carried = biped.controller_values(biped.load_model(spec.MODELS["fitted"]), "biped_fitted.xml")
+  assert carried == pytest.approx({**doc["controller_values"], "kappa_ref": 14.0}, rel=1e-6)
+  assert doc["controller_values"]["kappa_ref"] != 14.0

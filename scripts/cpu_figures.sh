@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates every figure folder that a CPU can make (figures/README.md lists them and the GPU
-# ones). Usage: bash scripts/cpu_figures.sh [NAME ...]   (default: all; about 5 hours on 2 cores)
+# ones). Usage: bash scripts/cpu_figures.sh [NAME ...]   (default: all; about 6 hours on 2 cores)
 # Names: quick walk response ground_courses ground_sweep hw study limit_cycle calibration calibration_probe
-#        calibration_sensitivity study_full_calibrated bench
+#        calibration_sensitivity study_full_calibrated fitted bench
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tmp=$(mktemp -d)
@@ -113,10 +113,28 @@ calibration_sensitivity() {  # one axis at a time around the calibrated robot at
   mjxwalk sweep sweeps/sensitivity_calibrated.toml --axis K0=0.5 --axis kappa_ref=7,10,14 \
     --out figures/k0_kappa_ref_calibrated --quiet >/dev/null && sweep_folder figures/k0_kappa_ref_calibrated
 }
+fitted() {  # the search with K0 and kappa_ref (35 min), the fitted robot, its Fig. 3 at the paper's resolution (40 min)
+  local d=figures/calibration_k0
+  rm -rf "$d" figures/fig3_fitted figures/kappa_ref_fitted figures/response_fitted
+  mjxwalk calibrate sweeps/calibrate_k0_cpu.toml --model calibrated --out "$d" --rescore 2 --no-sensitivity --quiet
+  # the best with kappa_ref 14: at 12.56 the Fig. 5 push fells it with reset at Fig. 3's protocol (kappa_ref_fitted)
+  { echo "<!-- mjxwalk fitted: $d/biped_calibrated.xml (the search of sweeps/calibrate_k0_cpu.toml) with kappa_ref 14" \
+      "in place of its 12.56, the one-axis check at Fig. 3's protocol (docs/calibration.md) -->"
+    sed -E 's/(name="mjxwalk:kappa_ref" data=")[^"]*/\114/' "$d/biped_calibrated.xml"; } >mjxwalk/assets/biped_fitted.xml
+  mjxwalk sweep sweeps/sensitivity_calibrated.toml --model fitted --axis kappa_ref=12.5563,14,16 \
+    --out figures/kappa_ref_fitted --quiet >/dev/null
+  mjxwalk figure means figures/kappa_ref_fitted && sweep_folder figures/kappa_ref_fitted
+  mjxwalk sweep sweeps/fig3_paper_cpu.toml --model fitted --out figures/fig3_fitted --quiet
+  mjxwalk figure fig3 figures/fig3_fitted && mjxwalk figure map figures/fig3_fitted
+  sweep_folder figures/fig3_fitted
+  mjxwalk response --model fitted --force 6 --phase 0.5 --out figures/response_fitted/fig4_forward_6N.png
+  mjxwalk response --model fitted --force -2 --phase 2.0 --out figures/response_fitted/fig5_backward_2N.png
+  mjxwalk walk --model fitted --both --seconds 20 --json figures/response_fitted/walk.json
+}
 limit_cycle() {  # after study: the radius map reads figures/study_quick
   rm -rf figures/stability figures/reset_design figures/stability_map
   bash scripts/stability_figures.sh figures cpu
 }
-for job in "${@:-quick walk response ground_courses ground_sweep hw study limit_cycle calibration calibration_probe calibration_sensitivity study_full_calibrated bench}"; do
+for job in "${@:-quick walk response ground_courses ground_sweep hw study limit_cycle calibration calibration_probe calibration_sensitivity study_full_calibrated fitted bench}"; do
   for j in $job; do echo "== $j"; ( time "$j" ) 2>&1 | tail -3; done
 done

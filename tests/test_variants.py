@@ -187,8 +187,8 @@ def test_a_bad_carried_value_is_named(tmp_path, numeric, word):
   assert "bad.xml: custom numeric 'mjxwalk:" in str(e.value)
 
 
-def test_the_fitted_robot_is_the_searchs_best_with_kappa_ref_14():
-  """biped_fitted.xml (--model fitted) is figures/calibration_k0's best, its kappa_ref raised to 14:
+def test_the_fitted_robot_is_the_searchs_best_with_kappa_ref_16():
+  """biped_fitted.xml (--model fitted) is figures/calibration_k0's best, its kappa_ref raised to 16:
   the calibrated robot but for the searched physical axes, and the controller values it carries."""
   doc = json.load(open(os.path.join(os.path.dirname(__file__), "..", "figures", "calibration_k0", "search.json")))
   cal, fit = variants.shipped("biped_calibrated.xml"), variants.shipped(spec.MODELS["fitted"])
@@ -197,5 +197,5 @@ def test_the_fitted_robot_is_the_searchs_best_with_kappa_ref_14():
   for k, v in doc["model_values"].items():
     assert np.isclose(fit[k], v, rtol=1e-6), k
   carried = biped.controller_values(biped.load_model(spec.MODELS["fitted"]), "biped_fitted.xml")
-  assert carried == pytest.approx({**doc["controller_values"], "kappa_ref": 14.0}, rel=1e-6)
-  assert doc["controller_values"]["kappa_ref"] != 14.0
+  assert carried == pytest.approx({**doc["controller_values"], "kappa_ref": 16.0}, rel=1e-6)
+  assert doc["controller_values"]["kappa_ref"] != 16.0

@@ -1,4 +1,4 @@
-<!-- mjxwalk fitted: figures/calibration_k0/biped_calibrated.xml (the search of sweeps/calibrate_k0_cpu.toml) with kappa_ref 14 in place of its 12.56, the one-axis check at Fig. 3's protocol (docs/calibration.md) -->
+<!-- mjxwalk fitted: figures/calibration_k0/biped_calibrated.xml (the search of sweeps/calibrate_k0_cpu.toml) with kappa_ref 16 in place of its 12.56, the one-axis check at Fig. 3's protocol (docs/calibration.md) -->
 <!-- mjxwalk calibrate sweeps/calibrate_k0_cpu.toml: best of 32 candidates, loss 0.2601 (0.0949 scored again)
   {"push_z": 0.31851560056209566, "sole_radius": 0.04411065858602524, "torso_iyy": 0.008, "K0": 0.5348984241485595, "kappa_ref": 12.556343913078308, "knee_kp": 19.59920072555542} -->
 <mujoco model="biped5">
@@ -17,7 +17,7 @@
     <material name="grid" texture="grid" texrepeat="8 8" reflectance="0" />
   </asset>
 
-  <custom><numeric name="mjxwalk:K0" data="0.534898424" /><numeric name="mjxwalk:kappa_ref" data="14" /><numeric name="mjxwalk:knee_kp" data="19.5992007" /></custom><worldbody>
+  <custom><numeric name="mjxwalk:K0" data="0.534898424" /><numeric name="mjxwalk:kappa_ref" data="16" /><numeric name="mjxwalk:knee_kp" data="19.5992007" /></custom><worldbody>
     <light pos="0 -2 3" dir="0 1 -1" directional="true" />
     
     <geom name="floor" type="plane" size="50 2 0.1" material="grid" contype="1" conaffinity="1" condim="3" priority="1" solref="0.0186691645 1" solimp="0.9 0.95 0.001 0.5 2" friction="0.895161515 0.005 0.0001" />

@@ -63,17 +63,21 @@ study() {
 bench() {
   mjxwalk bench --batches 128,512 --json figures/bench/cpu_2core.json --plot figures/bench/cpu_2core.png
 }
+robot_figures() {  # MODEL CONFIG: its Fig. 3 (figures/fig3_MODEL), the paper's showcase pushes and a walk (response_MODEL)
+  local m=$1
+  mjxwalk sweep "$2" --model "$m" --out "figures/fig3_$m" --quiet
+  mjxwalk figure fig3 "figures/fig3_$m" && mjxwalk figure map "figures/fig3_$m"
+  sweep_folder "figures/fig3_$m"
+  mjxwalk response --model "$m" --force 6 --phase 0.5 --out "figures/response_$m/fig4_forward_6N.png"
+  mjxwalk response --model "$m" --force -2 --phase 2.0 --out "figures/response_$m/fig5_backward_2N.png"
+  mjxwalk walk --model "$m" --both --seconds 20 --json "figures/response_$m/walk.json"
+}
 calibration() {  # the second stage's robot shipped (about 15 min): its Fig. 3, showcases and study
   # figures/calibration and figures/calibration_refine (the first two stages) were scored by earlier
   # versions of the loss (docs/calibration.md) and are kept as made
   rm -rf figures/fig3_calibrated figures/study_calibrated figures/response_calibrated
   cp figures/calibration_refine/biped_calibrated.xml mjxwalk/assets/biped_calibrated.xml
-  mjxwalk sweep sweeps/fig3_cpu.toml --model calibrated --out figures/fig3_calibrated --quiet
-  mjxwalk figure fig3 figures/fig3_calibrated && mjxwalk figure map figures/fig3_calibrated
-  sweep_folder figures/fig3_calibrated
-  mjxwalk response --model calibrated --force 6 --phase 0.5 --out figures/response_calibrated/fig4_forward_6N.png
-  mjxwalk response --model calibrated --force -2 --phase 2.0 --out figures/response_calibrated/fig5_backward_2N.png
-  mjxwalk walk --model calibrated --both --seconds 20 --json figures/response_calibrated/walk.json
+  robot_figures calibrated sweeps/fig3_cpu.toml
   mjxwalk study sweeps/k0_alpha_calibrated_quick.toml --out "$tmp/study_cal" --quiet
   mkdir -p figures/study_calibrated
   cp "$tmp/study_cal"/study.csv "$tmp/study_cal"/study.json "$tmp/study_cal"/*.png "$tmp/study_cal"/*.pdf figures/study_calibrated/
@@ -124,12 +128,7 @@ fitted() {  # the search with K0 and kappa_ref (35 min), the fitted robot, its F
   mjxwalk sweep sweeps/sensitivity_calibrated.toml --model fitted --axis kappa_ref=12.5563,14,16 \
     --out figures/kappa_ref_fitted --quiet >/dev/null
   mjxwalk figure means figures/kappa_ref_fitted && sweep_folder figures/kappa_ref_fitted
-  mjxwalk sweep sweeps/fig3_paper_cpu.toml --model fitted --out figures/fig3_fitted --quiet
-  mjxwalk figure fig3 figures/fig3_fitted && mjxwalk figure map figures/fig3_fitted
-  sweep_folder figures/fig3_fitted
-  mjxwalk response --model fitted --force 6 --phase 0.5 --out figures/response_fitted/fig4_forward_6N.png
-  mjxwalk response --model fitted --force -2 --phase 2.0 --out figures/response_fitted/fig5_backward_2N.png
-  mjxwalk walk --model fitted --both --seconds 20 --json figures/response_fitted/walk.json
+  robot_figures fitted sweeps/fig3_paper_cpu.toml
 }
 limit_cycle() {  # after study: the radius map reads figures/study_quick
   rm -rf figures/stability figures/reset_design figures/stability_map

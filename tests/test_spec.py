@@ -22,11 +22,24 @@ def with_grid(**changes):
 
 
 def test_shipped_configs_parse():
-  for name, n_cases in (("quick", 624), ("fig3", None), ("impulse", None), ("tiny", 32), ("fig3_cpu", 2700), ("fig3_paper_cpu", 21420)):
+  for name, n_cases in (
+    ("quick", 624),
+    ("fig3", None),
+    ("impulse", None),
+    ("tiny", 32),
+    ("fig3_cpu", 2700),
+    ("fig3_paper_cpu", 21420),
+  ):
     sp = spec.load(os.path.join(SWEEPS, f"{name}.toml"))
     if n_cases:
       assert cases.case_table(sp)["force"].size == n_cases
-  for name, axes, candidates in (("calibrate", 12, 1024), ("calibrate_quick", 8, 84), ("calibrate_tiny", 3, 2), ("calibrate_k0", 16, 1024), ("calibrate_k0_cpu", 6, 32)):
+  for name, axes, candidates in (
+    ("calibrate", 12, 1024),
+    ("calibrate_quick", 8, 84),
+    ("calibrate_tiny", 3, 2),
+    ("calibrate_k0", 16, 1024),
+    ("calibrate_k0_cpu", 6, 32),
+  ):
     s = spec.load(os.path.join(SWEEPS, f"{name}.toml")).search
     assert (len(s["axes"]), s["population"] * s["generations"]) == (axes, candidates)
 

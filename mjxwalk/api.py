@@ -118,7 +118,7 @@ def run_study(
 
 
 def run_walk(seconds: float = 20.0, model: str = "shipped", **options) -> walk.WalkResult:
-  """One MJX walk from the default start on the shipped or calibrated robot (walk.walk's options:
+  """One MJX walk from the default start on a shipped robot (spec.MODELS) (walk.walk's options:
   push, ground, reset, K0, ...)."""
   return walk.walk(seconds, model=_model_file(model), **options)
 

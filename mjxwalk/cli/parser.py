@@ -14,7 +14,7 @@ from mjxwalk.spec import LOOP as LOOP_CHOICES
 from mjxwalk.spec import MODELS, PRESETS
 
 AXIS_HELP = "a [params] or [model] axis in place of the config's, e.g. kappa_ref=10,20 or torso_com_z=-0.1,0"
-MODEL_HELP = "the robot: the shipped model or the calibrated one (mjxwalk calibrate, docs/calibration.md)"
+MODEL_HELP = "the robot: shipped, calibrated or fitted (with K0 and kappa_ref; docs/calibration.md)"
 
 
 def _walk(sub):

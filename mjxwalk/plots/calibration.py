@@ -13,7 +13,7 @@ def search(rows, path_png: str):
   loss = np.array([r["fitness"] for r in rows])
   gen = np.array([r["gen"] for r in rows])
   best_i = np.array([int(np.argmin(loss[: k + 1])) for k in range(loss.size)])
-  fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
+  fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4), layout="constrained")
   a1.scatter(np.arange(loss.size), loss, c=gen, cmap="viridis", s=8, label="candidate (colour: generation)")
   a1.plot(np.arange(loss.size), loss[best_i], "k-", lw=1.5, label="best so far")
   a1.set(xlabel="candidate", ylabel="loss", yscale="log", title=f"CMA-ES search, {loss.size} candidates")

@@ -93,7 +93,7 @@ def run_sweep(
 ) -> Results:
   """Runs a sweep into folder `out` (as `mjxwalk sweep`) and returns its Results. protocol:
   [protocol] settings that replace the config's; resume: continue an interrupted sweep in out;
-  model: "shipped" or "calibrated" (spec.MODELS; default the config's model.file);
+  model: a shipped robot (spec.MODELS; default the config's model.file) or an MJCF file's path;
   traces: a folder of traced programs kept between runs (the command line's is
   MJXWALK_CACHE/traces), so that a second run of the same shapes skips tracing."""
   sp = _spec(config, preset, protocol)
@@ -118,12 +118,15 @@ def run_study(
 
 
 def run_walk(seconds: float = 20.0, model: str = "shipped", **options) -> walk.WalkResult:
-  """One MJX walk from the default start on a shipped robot (spec.MODELS) (walk.walk's options:
+  """One MJX walk from the default start on a robot (spec.MODELS, or an MJCF file) (walk.walk's options:
   push, ground, reset, K0, ...)."""
   return walk.walk(seconds, model=_model_file(model), **options)
 
 
-def _model_file(model: str) -> str:
-  if model not in spec.MODELS:
-    raise spec.SpecError(f"model {model!r} is not allowed; allowed: {', '.join(spec.MODELS)}")
-  return spec.MODELS[model]
+def _model_file(model) -> str:
+  """A shipped robot's file (spec.MODELS), or the absolute path of an MJCF file of one's own."""
+  if model in spec.MODELS:
+    return spec.MODELS[model]
+  if str(model).endswith(".xml") and os.path.isfile(model):
+    return os.path.abspath(model)
+  raise spec.SpecError(f"model {model!r} is not allowed; allowed: {', '.join(spec.MODELS)}, or an MJCF file (.xml)")

@@ -43,3 +43,9 @@ MODEL = {
 # controller; and the one fitted with the controller values the paper leaves open (K0, kappa_ref,
 # the knee's stiffness), carried as numerics (docs/calibration.md).
 MODELS = {"shipped": "biped.xml", "calibrated": "biped_calibrated.xml", "fitted": "biped_fitted.xml"}
+
+
+def robot_file(model: str) -> str:
+  """The MJCF a --model names: a shipped robot's file (MODELS), else model itself, the path of an
+  MJCF of one's own (`mjxwalk model` writes one; biped.model_path)."""
+  return MODELS.get(model, model)

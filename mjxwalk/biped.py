@@ -9,7 +9,9 @@ Conventions, defined here once and used everywhere:
 """
 
 import dataclasses
+import hashlib
 import importlib.resources
+import os
 
 import jax.numpy as jnp
 import mujoco
@@ -34,8 +36,20 @@ FALL_CAUSES = ("none", "hip_low", "pitch", "no_strike", "diverged")
 
 
 def model_path(name: str = "biped.xml") -> str:
-  """Path of a shipped MJCF file."""
+  """Path of an MJCF: a shipped file's name (mjxwalk/assets), or a path with a folder in it (an
+  MJCF of one's own, such as `mjxwalk model` writes), as it is."""
+  if os.path.dirname(name):
+    return name
   return str(importlib.resources.files("mjxwalk") / "assets" / name)
+
+
+def model_identity(name: str) -> str:
+  """What a results folder's identity holds of its MJCF: a shipped file's name, and for a file of
+  one's own its content's digest (sha256:...), so an edited file is another sweep and a moved one the same."""
+  if not os.path.dirname(name):
+    return name
+  with open(name, "rb") as f:
+    return "sha256:" + hashlib.sha256(f.read()).hexdigest()[:16]
 
 
 # An MJCF's controller values: <custom><numeric name="mjxwalk:kappa_ref" data="10"/></custom> (a

@@ -9,7 +9,7 @@ import math
 
 import tomllib
 
-from mjxwalk.axes import MODEL, MODELS, PARAMS  # noqa: F401  (re-exported: what a config may name)
+from mjxwalk.axes import MODEL, MODELS, PARAMS, robot_file  # noqa: F401  (re-exported: what a config may name)
 
 DIRECTIONS = ("forward", "backward")
 CONDITIONS = ("reset", "no_reset")

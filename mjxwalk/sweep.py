@@ -358,6 +358,8 @@ def spec_hash(sp) -> str:
   )
   layout = ("chunk", "tail_chunk", "kernel_opt_level", "solver_loop", "line_search", "preset")
   doc = {k: v for k, v in sp.to_dict().items() if k not in layout and not (k in later and v == later[k])}
+  if "model_file" in doc:
+    doc["model_file"] = biped.model_identity(doc["model_file"])
   return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:16]
 
 

@@ -22,6 +22,7 @@ The axes (spec.MODEL gives their ranges):
 """
 
 import functools
+import json
 import math
 import xml.etree.ElementTree as ET
 
@@ -125,6 +126,13 @@ def model_xml(values: dict, name: str = "biped.xml", controller: dict = None) ->
         lim = v(key) / float(act.get("gear", "1"))
         act.set("ctrlrange", f"{-lim:.9g} {lim:.9g}")
   return ET.tostring(root, encoding="unicode")
+
+
+def annotated_xml(header: str, values: dict, name: str = "biped.xml", controller: dict = None) -> str:
+  """model_xml's text under an XML comment: header, then the values set (JSON); a "--", which
+  XML comments may not hold, is written "- -"."""
+  note = f"{header}\n  {json.dumps({**values, **(controller or {})})}".replace("--", "- -")
+  return f"<!-- {note} -->\n{model_xml(values, name, controller)}\n"
 
 
 def _carry(root, controller: dict):

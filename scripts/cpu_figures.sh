@@ -122,9 +122,7 @@ fitted() {  # the search with K0 and kappa_ref (35 min), the fitted robot, its F
   rm -rf "$d" figures/fig3_fitted figures/kappa_ref_fitted figures/response_fitted
   mjxwalk calibrate sweeps/calibrate_k0_cpu.toml --model calibrated --out "$d" --rescore 2 --no-sensitivity --quiet
   # the best with kappa_ref 16: at 12.56 and 14 the Fig. 5 push fells it with reset at Fig. 3's protocol (kappa_ref_fitted)
-  { echo "<!-- mjxwalk fitted: $d/biped_calibrated.xml (the search of sweeps/calibrate_k0_cpu.toml) with kappa_ref 16" \
-      "in place of its 12.56, the one-axis check at Fig. 3's protocol (docs/calibration.md) -->"
-    sed -E 's/(name="mjxwalk:kappa_ref" data=")[^"]*/\116/' "$d/biped_calibrated.xml"; } >mjxwalk/assets/biped_fitted.xml
+  mjxwalk model --search "$d" --set kappa_ref=16 --out mjxwalk/assets/biped_fitted.xml
   mjxwalk sweep sweeps/sensitivity_calibrated.toml --model fitted --axis kappa_ref=12.5563,14,16 \
     --out figures/kappa_ref_fitted --quiet >/dev/null
   mjxwalk figure means figures/kappa_ref_fitted && sweep_folder figures/kappa_ref_fitted

@@ -199,3 +199,104 @@ def test_the_fitted_robot_is_the_searchs_best_with_kappa_ref_16():
   carried = biped.controller_values(biped.load_model(spec.MODELS["fitted"]), "biped_fitted.xml")
   assert carried == pytest.approx({**doc["controller_values"], "kappa_ref": 16.0}, rel=1e-6)
   assert doc["controller_values"]["kappa_ref"] != 16.0
+
+
+def test_the_fitted_mjcf_is_what_mjxwalk_model_writes(tmp_path, capsys):
+  """biped_fitted.xml, byte for byte, is `mjxwalk model --search figures/calibration_k0 --set
+  kappa_ref=16` (the command scripts/cpu_figures.sh runs)."""
+  from mjxwalk import cli
+
+  out, root = tmp_path / "fitted.xml", os.path.join(os.path.dirname(__file__), "..")
+  search = os.path.relpath(os.path.join(root, "figures", "calibration_k0"))
+  code = cli.main(["model", "--search", search, "--set", "kappa_ref=16", "--out", str(out)])
+  assert code == 0, capsys.readouterr().err
+  written = out.read_text(encoding="utf-8").replace(search, "figures/calibration_k0")
+  with open(biped.model_path(spec.MODELS["fitted"]), encoding="utf-8") as f:
+    assert written == f.read()
+
+
+def test_mjxwalk_model_sets_axes_and_controller_values(tmp_path, capsys):
+  """--from ROBOT --set NAME=V: the MJCF compiles to the robot with the model axis and the carried
+  controller value changed, and nothing else."""
+  from mjxwalk import cli
+
+  out = tmp_path / "v.xml"
+  code = cli.main(["model", "--from", "fitted", "--set", "torso_com_z=-0.1", "--set", "K0=0.2", "--out", str(out)])
+  assert code == 0, capsys.readouterr().err
+  m, fit = mujoco.MjModel.from_xml_path(str(out)), biped.load_model(spec.MODELS["fitted"])
+  assert m.body("torso").ipos[2] == pytest.approx(-0.1)
+  assert np.allclose(m.body_mass, fit.body_mass) and np.allclose(m.geom_size, fit.geom_size)
+  carried = biped.controller_values(fit, "fitted")
+  assert biped.controller_values(m, "v.xml") == pytest.approx({**carried, "K0": 0.2}, rel=1e-6)
+
+
+@pytest.mark.parametrize(
+  "args, says",
+  [
+    (["--set", "nose_length=1"], "--set 'nose_length=1': expected NAME=V, NAME a model axis"),
+    (["--set", "kappa_ref=ten"], "--set kappa_ref: value 'ten' is not a number"),
+    (["--set", "kappa_ref=1e9"], "kappa_ref=1000000000.0 is not a controller parameter within its range"),
+    (["--set", "torso_iyy=5"], "model.torso_iyy value 5.0 is out of range; allowed:"),
+    (["--search", "no/such/folder"], "--search no/such/folder: not a finished calibrate folder"),
+  ],
+)
+def test_mjxwalk_model_bad_input_exits_2_and_writes_nothing(tmp_path, capsys, args, says):
+  from mjxwalk import cli
+
+  out = tmp_path / "v.xml"
+  assert cli.main(["model", *args, "--out", str(out)]) == 2
+  assert says in capsys.readouterr().err
+  assert not out.exists()
+
+
+def test_a_model_file_walks_as_the_variant_it_was_written_from(tmp_path, capsys):
+  """--model FILE: the MJCF `mjxwalk model` wrote loads (biped.load_model of its path) as MuJoCo C
+  compiles the same variant of the fitted robot, field for field, and carries the same controller values."""
+  from mjxwalk import cli
+
+  out = tmp_path / "v.xml"
+  assert cli.main(["model", "--from", "fitted", "--set", "torso_com_z=-0.1", "--out", str(out)]) == 0
+  got, want = biped.load_model(str(out)), variants.load({"torso_com_z": -0.1}, spec.MODELS["fitted"])
+  for field in ("body_mass", "body_ipos", "body_inertia", "body_invweight0", "geom_size", "geom_solref", "dof_armature"):
+    assert np.array_equal(getattr(got, field), getattr(want, field)), field
+  fitted = biped.controller_values(biped.load_model(spec.MODELS["fitted"]), "fitted")
+  assert biped.controller_values(got, "v.xml") == fitted
+  assert variants.shipped(str(out))["torso_com_z"] == pytest.approx(-0.1)
+
+
+def test_the_sweep_identity_of_a_model_file_is_its_content(tmp_path, capsys):
+  """A sweep on an MJCF file of one's own is identified by the file's content: the same file moved
+  keeps the hash, an edited one changes it; a shipped robot keeps the hash its committed folder has."""
+  from mjxwalk import cli
+
+  root = os.path.join(os.path.dirname(__file__), "..")
+  sp = spec.load(os.path.join(root, "sweeps", "fig3_paper_cpu.toml"))
+  with open(os.path.join(root, "figures", "fig3_fitted", "manifest.json")) as f:
+    assert sweep.spec_hash(gait.with_model(sp, spec.MODELS["fitted"])) == json.load(f)["spec_hash"]
+  a, b = tmp_path / "a.xml", tmp_path / "sub" / "b.xml"
+  assert cli.main(["model", "--from", "fitted", "--out", str(a)]) == 0
+  b.parent.mkdir()
+  b.write_bytes(a.read_bytes())
+  h = lambda p: sweep.spec_hash(gait.with_model(sp, str(p)))
+  assert h(a) == h(b) != sweep.spec_hash(gait.with_model(sp, spec.MODELS["fitted"]))
+  b.write_text(a.read_text().replace('name="torso"', 'name="torso" ') + " ")
+  assert h(a) != h(b)
+
+
+@pytest.mark.parametrize(
+  "model, says",
+  [
+    ("no/such.xml", "'no/such.xml' is neither a robot (shipped, calibrated, fitted) nor an MJCF file"),
+    ("tiny.toml", "is neither a robot"),
+    ("bad.xml", "bad.xml: not an MJCF of mjxwalk's biped"),
+  ],
+)
+def test_a_bad_model_file_is_a_usage_error(tmp_path, capsys, monkeypatch, model, says):
+  from mjxwalk import cli
+
+  monkeypatch.chdir(tmp_path)
+  (tmp_path / "bad.xml").write_text("<mujoco/>")
+  (tmp_path / "tiny.toml").write_text("")
+  with pytest.raises(SystemExit) as e:
+    cli.main(["walk", "--model", model])
+  assert e.value.code == 2 and says in capsys.readouterr().err

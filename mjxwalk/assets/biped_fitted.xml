@@ -1,6 +1,5 @@
-<!-- mjxwalk fitted: figures/calibration_k0/biped_calibrated.xml (the search of sweeps/calibrate_k0_cpu.toml) with kappa_ref 16 in place of its 12.56, the one-axis check at Fig. 3's protocol (docs/calibration.md) -->
-<!-- mjxwalk calibrate sweeps/calibrate_k0_cpu.toml: best of 32 candidates, loss 0.2601 (0.0949 scored again)
-  {"push_z": 0.31851560056209566, "sole_radius": 0.04411065858602524, "torso_iyy": 0.008, "K0": 0.5348984241485595, "kappa_ref": 12.556343913078308, "knee_kp": 19.59920072555542} -->
+<!-- mjxwalk model: biped_calibrated.xml, the best of 32 candidates (loss 0.2601) of the search in figures/calibration_k0, with kappa_ref = 16
+  {"push_z": 0.31851560056209566, "sole_radius": 0.04411065858602524, "torso_iyy": 0.008, "K0": 0.5348984241485595, "kappa_ref": 16.0, "knee_kp": 19.59920072555542} -->
 <mujoco model="biped5">
   <compiler angle="radian" autolimits="true" />
   <option timestep="0.001" gravity="0 0 -9.81" />

@@ -2,8 +2,14 @@
 
 import argparse
 import math
+import os
 
 from mjxwalk import spec
+
+MODEL_HELP = (
+  "the robot: shipped, calibrated or fitted (with K0 and kappa_ref; docs/calibration.md), or an MJCF of"
+  " the biped's own (mjxwalk model writes one)"
+)
 
 
 def number(name: str, positive: bool = False):
@@ -115,3 +121,24 @@ def axis_override(text: str):
   if values is None:
     raise spec.SpecError(f"--axis {text!r}: expected NAME=V1,V2,... (numbers), NAME a [params] or [model] axis")
   return key, values
+
+
+def robot(text: str) -> str:
+  """--model: a shipped robot's name (spec.MODELS), or the path of an MJCF of mjxwalk's biped (one
+  `mjxwalk model` or `mjxwalk calibrate` wrote), as an absolute path; checked by compiling it."""
+  if text in spec.MODELS:
+    return text
+  if not text.endswith(".xml") or not os.path.isfile(text):
+    raise argparse.ArgumentTypeError(
+      f"{text!r} is neither a robot ({', '.join(spec.MODELS)}) nor an MJCF file (.xml) that exists"
+    )
+  path = os.path.abspath(text)
+  from mjxwalk import biped, variants
+
+  try:
+    variants.shipped(path)  # compiles it and reads the bodies, sites and motors the robot needs
+    biped.controller_values(biped.load_model(path), text)
+  except (ValueError, KeyError) as e:
+    why = str(e).splitlines()[0][:160]
+    raise argparse.ArgumentTypeError(f"{text}: not an MJCF of mjxwalk's biped ({why})") from None
+  return path

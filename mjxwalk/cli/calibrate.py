@@ -10,8 +10,7 @@ import sys
 import time
 
 from mjxwalk import files, paper
-from mjxwalk.cli.args import count
-from mjxwalk.spec import MODELS
+from mjxwalk.cli.args import MODEL_HELP, count, robot
 
 TABLE = "candidates.csv"
 
@@ -25,7 +24,7 @@ def add_parser(sub):
   s.add_argument("--out", required=True, metavar="DIR")
   s.add_argument("--generations", type=count("--generations", 1, 100000), default=None, help="default: the config's")
   s.add_argument("--population", type=count("--population", 2, 100000), default=None, help="default: the config's")
-  s.add_argument("--model", choices=tuple(MODELS), default=None, help="the shipped MJCF the search starts from")
+  s.add_argument("--model", type=robot, default=None, help="the robot the search starts from: " + MODEL_HELP)
   s.add_argument("--chunk", type=count("--chunk"), default=256, help="rollouts per batch")
   s.add_argument("--resume", action="store_true", help="continue the search in DIR from its candidates.csv")
   s.add_argument(
@@ -44,9 +43,11 @@ def add_parser(sub):
 def _config_hash(sp) -> str:
   """Identifies a search: its config as it runs (the search, the grid, the protocol, the model)
   and the loss's version."""
-  from mjxwalk import calibration
+  from mjxwalk import biped, calibration
 
   doc = dict(sp.to_dict(), loss_version=calibration.LOSS_VERSION)
+  if doc.get("model_file"):  # a shipped name as it is, a file of one's own by its content
+    doc["model_file"] = biped.model_identity(doc["model_file"])
   return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:16]
 
 
@@ -129,7 +130,7 @@ def cmd_calibrate(a):
   if a.generations or a.population:
     s = dict(sp.search, generations=a.generations or sp.search["generations"])
     sp = dataclasses.replace(sp, search=dict(s, population=a.population or s["population"]))
-  sp = gait.with_model(sp, spec.MODELS[a.model] if a.model else "")  # with the controller values it carries
+  sp = gait.with_model(sp, spec.robot_file(a.model) if a.model else "")  # with the controller values it carries
   try:
     done, before = _open(a, sp)
   except (ValueError, UnicodeDecodeError) as e:
@@ -177,8 +178,7 @@ def cmd_calibrate(a):
   doc["cost"]["total_s"] = before + time.time() - t0
   again = f" ({rescored[0]['rescored']:.4f} scored again)" if rescored else ""
   header = f"mjxwalk calibrate {a.config}: best of {len(rows)} candidates, loss {best['fitness']:.4f}{again}"
-  xml = variants.model_xml(values, name, controller)  # the controller values as its custom numerics
-  text = f"<!-- {header}\n  {json.dumps({**values, **controller})} -->\n{xml}\n"
+  text = variants.annotated_xml(header, values, name, controller)  # the controller values as its custom numerics
   files.write_text(os.path.join(a.out, "biped_calibrated.xml"), text)
   files.write_json(os.path.join(a.out, "search.json"), doc)
   plot.search(rows, os.path.join(a.out, "search.png"))

@@ -5,16 +5,16 @@ import os
 
 import mjxwalk.cli.calibrate as calibrate
 import mjxwalk.cli.limit_cycle as limit_cycle
+import mjxwalk.cli.model as model
 import mjxwalk.cli.sweeps as sweeps
 import mjxwalk.cli.walking as walking
-from mjxwalk.cli.args import count, finite_float, number_list, opt_level, param_pair, positive_float
+from mjxwalk.cli.args import MODEL_HELP, count, finite_float, number_list, opt_level, param_pair, positive_float, robot
 from mjxwalk.phase_response import BASIN_AXES
 from mjxwalk.spec import LINALG as LINALG_CHOICES
 from mjxwalk.spec import LOOP as LOOP_CHOICES
-from mjxwalk.spec import MODELS, PRESETS
+from mjxwalk.spec import PRESETS
 
 AXIS_HELP = "a [params] or [model] axis in place of the config's, e.g. kappa_ref=10,20 or torso_com_z=-0.1,0"
-MODEL_HELP = "the robot: shipped, calibrated or fitted (with K0 and kappa_ref; docs/calibration.md)"
 
 
 def _walk(sub):
@@ -37,7 +37,7 @@ def _walk(sub):
     help="switch the phase reset off at T seconds",
   )
   w.add_argument("--generator", choices=("dmp", "pattern"), default="dmp")
-  w.add_argument("--model", choices=tuple(MODELS), default="shipped", help=MODEL_HELP)
+  w.add_argument("--model", type=robot, default="shipped", help=MODEL_HELP)
   w.add_argument("--weights", default=None, help="DMP weights JSON (default: the shipped ones)")
   w.add_argument("--vx", type=finite_float("--vx"), default=0.4, help="start speed, m/s")
   w.add_argument("--json", default=None, metavar="FILE")
@@ -80,7 +80,7 @@ def _sweep(sub):
   sw.add_argument("--out", required=True, metavar="DIR")
   sw.add_argument("--resume", action="store_true", help="continue an interrupted sweep in DIR")
   sw.add_argument("--weights", default=None, help="DMP weights JSON (default: the shipped ones)")
-  sw.add_argument("--model", choices=tuple(MODELS), default=None, help=MODEL_HELP + " (default: the config's)")
+  sw.add_argument("--model", type=robot, default=None, help=MODEL_HELP + " (default: the config's)")
   sw.add_argument("--quiet", action="store_true", help="no progress line")
   sw.add_argument(
     "--preset",
@@ -123,7 +123,7 @@ def _study(sub):
   st.add_argument("--out", required=True, metavar="DIR")
   st.add_argument("--resume", action="store_true", help="continue an interrupted study in DIR")
   st.add_argument("--weights", default=None)
-  st.add_argument("--model", choices=tuple(MODELS), default=None, help=MODEL_HELP + " (default: the config's)")
+  st.add_argument("--model", type=robot, default=None, help=MODEL_HELP + " (default: the config's)")
   st.add_argument("--quiet", action="store_true")
   st.add_argument("--no-figures", action="store_true", help="only the CSV/JSON (e.g. where matplotlib is missing)")
   st.add_argument("--preset", default=None, choices=sorted(PRESETS), help="as for sweep")
@@ -191,7 +191,7 @@ def _response(sub):
   rp.add_argument("--force", type=finite_float("--force"), required=True, help="N, forward > 0")
   rp.add_argument("--phase", type=finite_float("--phase"), required=True, help="phi_ref at the push, rad")
   rp.add_argument("--duration", type=positive_float("--duration"), default=0.1)
-  rp.add_argument("--model", choices=tuple(MODELS), default="shipped", help=MODEL_HELP)
+  rp.add_argument("--model", type=robot, default="shipped", help=MODEL_HELP)
   rp.add_argument("--condition", choices=("both", "reset", "no_reset"), default="both")
   rp.add_argument("--no-reset", action="store_true", help="only the run without reset")
   rp.add_argument("--settle", type=positive_float("--settle"), default=10.0, help="s of walking before the push")
@@ -273,7 +273,7 @@ def _hw(sub):
   hw.add_argument("--on-fault", choices=("stop", "recover"), default="recover")
   hw.add_argument("--no-reset", action="store_true")
   hw.add_argument("--weights", default=None)
-  hw.add_argument("--model", choices=tuple(MODELS), default="shipped", help=MODEL_HELP)
+  hw.add_argument("--model", type=robot, default="shipped", help=MODEL_HELP)
   hw.add_argument("--log", default=None, metavar="NPZ", help="every tick's sensors, commands and timing")
   hw.add_argument("--json", default=None, metavar="FILE")
   hw.add_argument("--cpu", type=int, default=None, help="core to pin the loop to (default: the last)")
@@ -388,6 +388,7 @@ def build_parser() -> argparse.ArgumentParser:
     limit_cycle.add_design_reset,
     _stability_map,
     calibrate.add_parser,
+    model.add_parser,
     _bench,
     _scaling,
     _hw,

@@ -43,7 +43,7 @@ def cmd_sweep(a):
     resume=a.resume,
     weights=a.weights,
     progress=not a.quiet,
-    model=spec.MODELS.get(a.model, ""),
+    model=spec.robot_file(a.model) if a.model else "",
     process=(a.process_id, a.num_processes),
     traces=runtime.trace_folder(),
   )
@@ -69,7 +69,7 @@ def cmd_study(a):
     f"mjxwalk study {sp.name}: {n_g} grid points x {case_table(sp)['force'].size // n_g} push cases "
     f"on {host.device_name()} -> {a.out}"
   )
-  model = spec.MODELS.get(a.model, "")
+  model = spec.robot_file(a.model) if a.model else ""
   doc = study.run(sp, a.out, resume=a.resume, weights=a.weights, progress=not a.quiet, model=model)
   if doc["status"] != "done":
     print(f"study {doc['status']}: rerun with --resume to continue", file=sys.stderr)

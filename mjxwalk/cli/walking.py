@@ -4,7 +4,7 @@ import os
 import sys
 
 from mjxwalk import files, paper
-from mjxwalk.spec import MODELS
+from mjxwalk.spec import robot_file
 
 
 def _print_walk(label, res, a):
@@ -24,7 +24,7 @@ def _print_walk(label, res, a):
 def cmd_walk(a):
   from mjxwalk import ground, plots, walk
 
-  name = MODELS[a.model]
+  name = robot_file(a.model)
   try:
     m = ground.load(a.ground, a.slope_deg, name=name)
   except ground.GroundError as e:
@@ -141,7 +141,7 @@ def cmd_response(a):
   conds = {"both": ("reset", "no_reset"), "reset": ("reset",), "no_reset": ("no_reset",)}[
     "no_reset" if a.no_reset else a.condition
   ]
-  name, results = MODELS[a.model], {}
+  name, results = robot_file(a.model), {}
   for cond in conds:
     reset = 1.0 if cond == "reset" else 0.0
     try:
@@ -188,7 +188,7 @@ def cmd_hw(a):
     if a.json:
       files.write_json(a.json, rep)
     return 0
-  name = MODELS[a.model]
+  name = robot_file(a.model)
   m = biped.load_model(name)
   p = walk.model_params(m, name, weights=a.weights, reset=0.0 if a.no_reset else 1.0)
   cs, qpos, qvel = walk.start(m, p)

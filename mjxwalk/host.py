@@ -50,3 +50,20 @@ def process_age():
 def device_name():
   d = jax.local_devices()
   return f"{len(d)} x {d[0].device_kind} ({d[0].platform})"
+
+
+# XLA's CPU runtime (jaxlib 0.10.2, on 2 cores) hung, idle and never finishing, on batches this
+# size and larger: a sweep's 2,048 slots a device on 2 CPU devices, a calibration's 4,096 rollouts
+# on one; 1,024 and 1,536 a device ran (docs/performance.md). A batch's size is layout only: it
+# changes no case's outcome.
+CPU_HANG_SLOTS = 2048
+CPU_MAX_SLOTS = 1024
+
+
+def batch_slots(chunk: int, devices: int = 1, platform: str = None) -> int:
+  """chunk rounded up to a multiple of the device count, and on the CPU at most CPU_MAX_SLOTS a
+  device (platform: the default backend's by default)."""
+  per = -(-int(chunk) // devices)
+  if (platform or jax.default_backend()) == "cpu":
+    per = min(per, CPU_MAX_SLOTS)
+  return per * devices

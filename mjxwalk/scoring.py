@@ -16,7 +16,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from mjxwalk import biped, gait, rollout, variants
+from mjxwalk import biped, gait, host, rollout, variants
 from mjxwalk.constants import TWO_PI, strike_capacity
 
 # The searches' solver: the fast preset's (spec.PRESETS["fast"]), whose outcomes match MuJoCo's
@@ -107,6 +107,7 @@ def evaluate_gaits(
   t0 = np.asarray(snap_d.time)[gi, pi]
   mv = variants.values_at(mx, slice(None))
   fell, strikes = [], []
+  chunk = host.batch_slots(chunk)  # on the CPU, batches XLA's runtime runs (host.CPU_MAX_SLOTS)
   for lo in range(0, gi.size, chunk):
     k = np.arange(lo, lo + chunk) % gi.size
     g_, p_ = jnp.asarray(gi[k]), jnp.asarray(pi[k])

@@ -266,7 +266,10 @@ def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, t
   gp, plist = gait.gait_params(sp, weights)
   cases = case_table(sp)
   layout = programs.sharding()
-  chunk = int(np.ceil(sp.chunk / layout[2]) * layout[2])
+  chunk = host.batch_slots(sp.chunk, layout[2], jax.local_devices()[0].platform)
+  if chunk < sp.chunk and lead:
+    why = f"at most {host.CPU_MAX_SLOTS} slots a CPU device: XLA's CPU runtime hangs on larger batches"
+    _warn(f"chunk {sp.chunk}: running batches of {chunk} ({why}); the outcomes are the same")
   manifest = _new_manifest(sp, h, cases, chunk, layout, p_count, age)
   if lead:
     files.write_json(man_path, manifest)

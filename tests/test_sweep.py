@@ -174,6 +174,15 @@ def test_auto_linalg_is_inline_on_a_gpu_only():
   assert sweep.spec_hash(tiny) == sweep.spec_hash(spec.load(TINY, dict(linalg="mjx")))
 
 
+def test_cpu_batches_stay_below_the_size_xla_cpu_hangs_on():
+  """host.batch_slots: a chunk rounded up to the devices, and on the CPU at most CPU_MAX_SLOTS a
+  device, below the size XLA's CPU runtime hung on; a GPU's is left as asked."""
+  assert host.batch_slots(9, 2, "cpu") == 10
+  assert host.batch_slots(8192, 2, "cpu") == 2 * host.CPU_MAX_SLOTS < 2 * host.CPU_HANG_SLOTS
+  assert host.batch_slots(9440, 1, "cpu") == host.CPU_MAX_SLOTS
+  assert host.batch_slots(8192, 1, "gpu") == 8192 and host.batch_slots(8191, 4, "gpu") == 8192
+
+
 def test_kernel_opt_level_reaches_xla():
   """protocol.kernel_opt_level: "auto" is LLVM level 1 on a GPU and XLA's own elsewhere, a number
   is that level; the options reach XLA's compile (one it does not know is refused there), and they

@@ -257,7 +257,8 @@ def test_a_model_file_walks_as_the_variant_it_was_written_from(tmp_path, capsys)
   out = tmp_path / "v.xml"
   assert cli.main(["model", "--from", "fitted", "--set", "torso_com_z=-0.1", "--out", str(out)]) == 0
   got, want = biped.load_model(str(out)), variants.load({"torso_com_z": -0.1}, spec.MODELS["fitted"])
-  for field in ("body_mass", "body_ipos", "body_inertia", "body_invweight0", "geom_size", "geom_solref", "dof_armature"):
+  fields = ("body_mass", "body_ipos", "body_inertia", "body_invweight0", "geom_size", "geom_solref", "dof_armature")
+  for field in fields:
     assert np.array_equal(getattr(got, field), getattr(want, field)), field
   fitted = biped.controller_values(biped.load_model(spec.MODELS["fitted"]), "fitted")
   assert biped.controller_values(got, "v.xml") == fitted

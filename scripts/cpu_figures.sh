@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates every figure folder that a CPU can make (figures/README.md lists them and the GPU
-# ones). Usage: bash scripts/cpu_figures.sh [NAME ...]   (default: all; about 6 hours on 2 cores)
+# ones). Usage: bash scripts/cpu_figures.sh [NAME ...]   (default: all; about 7.5 hours on 2 cores)
 # Names: quick walk response ground_courses ground_sweep hw study limit_cycle calibration calibration_probe
-#        calibration_sensitivity study_full_calibrated fitted bench
+#        calibration_sensitivity study_full_calibrated fitted fitted_sensitivity study_full_fitted bench
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tmp=$(mktemp -d)
@@ -92,27 +92,34 @@ calibration_probe() {  # the third stage (45 min), the search with kappa_ref (20
   mjxwalk figure means figures/kappa_ref_calibrated
   sweep_folder figures/kappa_ref_calibrated
 }
-study_full_calibrated() {  # sweeps/k0_alpha.toml at its full size on the calibrated robot (192 gaits; about 55 min)
-  local d=figures/study_k0_alpha_calibrated
-  mjxwalk study sweeps/k0_alpha.toml --model calibrated --out "$tmp/study_full" --quiet \
+study_full() {  # MODEL: sweeps/k0_alpha.toml at its full size on MODEL (192 gaits; about 50 min)
+  local d=figures/study_k0_alpha_$1
+  mjxwalk study sweeps/k0_alpha.toml --model "$1" --out "$tmp/study_full_$1" --quiet \
     --protocol chunk=128 --protocol tail_chunk=0 --protocol converge_strikes=4
   rm -rf "$d" && mkdir -p "$d"
-  cp "$tmp/study_full"/study.csv "$tmp/study_full"/study.json "$tmp/study_full"/*.png "$tmp/study_full"/*.pdf "$d/"
-  cp "$tmp/study_full/pushes/summary.json" "$d/pushes_summary.json"
-  cp "$tmp/study_full/pushes/tolerance.csv" "$d/pushes_tolerance.csv"
+  cp "$tmp/study_full_$1"/study.csv "$tmp/study_full_$1"/study.json "$tmp/study_full_$1"/*.png "$tmp/study_full_$1"/*.pdf "$d/"
+  cp "$tmp/study_full_$1/pushes/summary.json" "$d/pushes_summary.json"
+  cp "$tmp/study_full_$1/pushes/tolerance.csv" "$d/pushes_tolerance.csv"
 }
-calibration_sensitivity() {  # one axis at a time around the calibrated robot at Fig. 3's protocol (40 min)
-  local d=figures/sensitivity_calibrated
+study_full_calibrated() { study_full calibrated; }
+study_full_fitted() { study_full fitted; }
+sensitivity() {  # MODEL DIR AXIS=V1,V2...: one axis at a time around MODEL at Fig. 3's protocol, every 0.5 rad
+  local model=$1 d=$2 axis
+  shift 2
   rm -rf "$d" && mkdir -p "$d"
-  mjxwalk sweep sweeps/sensitivity_calibrated.toml --out "$d/centre" --quiet >/dev/null && sweep_folder "$d/centre"
-  for axis in torso_com_z=-0.14,-0.09 torso_iyy=0.0075,0.0167 push_z=0.265,0.335 sole_radius=0.0426,0.0526 \
-    friction=0.785,1.005 contact_timeconst=0.014,0.0263 contact_dampratio=0.5,2.0 hip_armature=0.0005,0.005 \
-    knee_armature=0.001,0.008 joint_damping=0.0,0.05 hip_torque=3.42,4.0 hip_kp=13.6,20.4 knee_kp=15.2,22.8 \
-    omega0=4.5,5.0,6.5,7.5 K0=0.2,0.5; do
-    mjxwalk sweep sweeps/sensitivity_calibrated.toml --axis "$axis" --out "$d/${axis%%=*}" --quiet >/dev/null
+  mjxwalk sweep sweeps/sensitivity_calibrated.toml --model "$model" --out "$d/centre" --quiet >/dev/null
+  sweep_folder "$d/centre"
+  for axis in "$@"; do
+    mjxwalk sweep sweeps/sensitivity_calibrated.toml --model "$model" --axis "$axis" --out "$d/${axis%%=*}" --quiet >/dev/null
     sweep_folder "$d/${axis%%=*}"
   done
   mjxwalk figure means $(ls -d "$d"/*/ | grep -v /centre/) --centre "$d/centre" --out "$d/means.png"
+}
+calibration_sensitivity() {  # one axis at a time around the calibrated robot at Fig. 3's protocol (40 min)
+  sensitivity calibrated figures/sensitivity_calibrated torso_com_z=-0.14,-0.09 torso_iyy=0.0075,0.0167 \
+    push_z=0.265,0.335 sole_radius=0.0426,0.0526 friction=0.785,1.005 contact_timeconst=0.014,0.0263 \
+    contact_dampratio=0.5,2.0 hip_armature=0.0005,0.005 knee_armature=0.001,0.008 joint_damping=0.0,0.05 \
+    hip_torque=3.42,4.0 hip_kp=13.6,20.4 knee_kp=15.2,22.8 omega0=4.5,5.0,6.5,7.5 K0=0.2,0.5
   rm -rf figures/k0_kappa_ref_calibrated  # the adaptation gain that lowers the no-reset means, with kappa_ref
   mjxwalk sweep sweeps/sensitivity_calibrated.toml --axis K0=0.5 --axis kappa_ref=7,10,14 \
     --out figures/k0_kappa_ref_calibrated --quiet >/dev/null && sweep_folder figures/k0_kappa_ref_calibrated
@@ -128,10 +135,14 @@ fitted() {  # the search with K0 and kappa_ref (35 min), the fitted robot, its F
   mjxwalk figure means figures/kappa_ref_fitted && sweep_folder figures/kappa_ref_fitted
   robot_figures fitted sweeps/fig3_paper_cpu.toml
 }
+fitted_sensitivity() {  # one axis at a time around the fitted robot, 10 % each way (25 min)
+  sensitivity fitted figures/sensitivity_fitted K0=0.481,0.588 knee_kp=17.6,21.6 hip_kp=15.3,18.7 \
+    torso_iyy=0.0072,0.0088 sole_radius=0.0397,0.0485 push_z=0.287,0.350 torso_com_z=-0.126,-0.103
+}
 limit_cycle() {  # after study: the radius map reads figures/study_quick
   rm -rf figures/stability figures/reset_design figures/stability_map
   bash scripts/stability_figures.sh figures cpu
 }
-for job in "${@:-quick walk response ground_courses ground_sweep hw study limit_cycle calibration calibration_probe calibration_sensitivity study_full_calibrated fitted bench}"; do
+for job in "${@:-quick walk response ground_courses ground_sweep hw study limit_cycle calibration calibration_probe calibration_sensitivity study_full_calibrated fitted fitted_sensitivity study_full_fitted bench}"; do
   for j in $job; do echo "== $j"; ( time "$j" ) 2>&1 | tail -3; done
 done

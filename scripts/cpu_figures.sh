@@ -2,7 +2,7 @@
 # Regenerates every figure folder that a CPU can make (figures/README.md lists them and the GPU
 # ones). Usage: bash scripts/cpu_figures.sh [NAME ...]   (default: all; about 7.5 hours on 2 cores)
 # Names: quick walk response ground_courses ground_sweep hw study limit_cycle calibration calibration_probe
-#        calibration_sensitivity study_full_calibrated fitted fitted_sensitivity study_full_fitted bench
+#        calibration_sensitivity study_full_calibrated fitted study_fitted fitted_sensitivity study_full_fitted bench
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tmp=$(mktemp -d)
@@ -78,11 +78,15 @@ calibration() {  # the second stage's robot shipped (about 15 min): its Fig. 3, 
   rm -rf figures/fig3_calibrated figures/study_calibrated figures/response_calibrated
   cp figures/calibration_refine/biped_calibrated.xml mjxwalk/assets/biped_calibrated.xml
   robot_figures calibrated sweeps/fig3_cpu.toml
-  mjxwalk study sweeps/k0_alpha_calibrated_quick.toml --out "$tmp/study_cal" --quiet
-  mkdir -p figures/study_calibrated
-  cp "$tmp/study_cal"/study.csv "$tmp/study_cal"/study.json "$tmp/study_cal"/*.png "$tmp/study_cal"/*.pdf figures/study_calibrated/
-  cp "$tmp/study_cal/pushes/summary.json" figures/study_calibrated/pushes_summary.json
-  cp "$tmp/study_cal/pushes/tolerance.csv" figures/study_calibrated/pushes_tolerance.csv
+  robot_study calibrated
+}
+robot_study() {  # MODEL: the quick K0 x alpha study (sweeps/k0_alpha_calibrated_quick.toml) on MODEL (10 min)
+  local d=figures/study_$1
+  rm -rf "$d" && mkdir -p "$d"
+  mjxwalk study sweeps/k0_alpha_calibrated_quick.toml --model "$1" --out "$tmp/study_$1" --quiet
+  cp "$tmp/study_$1"/study.csv "$tmp/study_$1"/study.json "$tmp/study_$1"/*.png "$tmp/study_$1"/*.pdf "$d/"
+  cp "$tmp/study_$1/pushes/summary.json" "$d/pushes_summary.json"
+  cp "$tmp/study_$1/pushes/tolerance.csv" "$d/pushes_tolerance.csv"
 }
 calibration_probe() {  # the third stage (45 min), the search with kappa_ref (20 min), neither robot shipped; the kappa_ref sweep (10 min)
   rm -rf figures/calibration_polish figures/calibration_kappa figures/kappa_ref_calibrated
@@ -135,6 +139,7 @@ fitted() {  # the search with K0 and kappa_ref (35 min), the fitted robot, its F
   mjxwalk figure means figures/kappa_ref_fitted && sweep_folder figures/kappa_ref_fitted
   robot_figures fitted sweeps/fig3_paper_cpu.toml
 }
+study_fitted() { robot_study fitted; }
 fitted_sensitivity() {  # one axis at a time around the fitted robot, 10 % each way (25 min)
   sensitivity fitted figures/sensitivity_fitted K0=0.481,0.588 knee_kp=17.6,21.6 hip_kp=15.3,18.7 \
     torso_iyy=0.0072,0.0088 sole_radius=0.0397,0.0485 push_z=0.287,0.350 torso_com_z=-0.126,-0.103
@@ -143,6 +148,6 @@ limit_cycle() {  # after study: the radius map reads figures/study_quick
   rm -rf figures/stability figures/reset_design figures/stability_map
   bash scripts/stability_figures.sh figures cpu
 }
-for job in "${@:-quick walk response ground_courses ground_sweep hw study limit_cycle calibration calibration_probe calibration_sensitivity study_full_calibrated fitted fitted_sensitivity study_full_fitted bench}"; do
+for job in "${@:-quick walk response ground_courses ground_sweep hw study limit_cycle calibration calibration_probe calibration_sensitivity study_full_calibrated fitted study_fitted fitted_sensitivity study_full_fitted bench}"; do
   for j in $job; do echo "== $j"; ( time "$j" ) 2>&1 | tail -3; done
 done

@@ -123,10 +123,4 @@ def run_walk(seconds: float = 20.0, model: str = "shipped", **options) -> walk.W
   return walk.walk(seconds, model=_model_file(model), **options)
 
 
-def _model_file(model) -> str:
-  """A shipped robot's file (spec.MODELS), or the absolute path of an MJCF file of one's own."""
-  if model in spec.MODELS:
-    return spec.MODELS[model]
-  if str(model).endswith(".xml") and os.path.isfile(model):
-    return os.path.abspath(model)
-  raise spec.SpecError(f"model {model!r} is not allowed; allowed: {', '.join(spec.MODELS)}, or an MJCF file (.xml)")
+_model_file = spec.robot_path  # a shipped robot's file, or the absolute path of an MJCF file

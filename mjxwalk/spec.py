@@ -6,6 +6,7 @@ Every error names the file, the field, the value and what is allowed. See sweeps
 import dataclasses
 import itertools
 import math
+import os
 
 import tomllib
 
@@ -52,6 +53,16 @@ STUDY_DEFAULTS = dict(walk_s=20.0, steady_tol=0.05, converge_tol=0.02)
 
 class SpecError(ValueError):
   """A sweep config that cannot be run; the message names the field."""
+
+
+def robot_path(model: str) -> str:
+  """The MJCF a --model (or the API's model=) names: a shipped robot's file (MODELS), or the
+  absolute path of an existing .xml file; else SpecError naming what is allowed."""
+  if model in MODELS:
+    return MODELS[model]
+  if str(model).endswith(".xml") and os.path.isfile(model):
+    return os.path.abspath(model)
+  raise SpecError(f"model {model!r} is not allowed; allowed: {', '.join(MODELS)}, or an MJCF file (.xml) that exists")
 
 
 @dataclasses.dataclass(frozen=True)

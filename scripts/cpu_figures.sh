@@ -10,6 +10,11 @@ sweep_folder() {  # DIR: keep results.csv gzipped, drop the part files
   gzip -f "$1/results.csv"
   rm -rf "$1/chunks"
 }
+keep_study() {  # SRC DIR: a study folder's files worth keeping (rows, findings, figures, the pushes' summary)
+  cp "$1"/study.csv "$1"/study.json "$1"/*.png "$1"/*.pdf "$2/"
+  cp "$1/pushes/summary.json" "$2/pushes_summary.json"
+  cp "$1/pushes/tolerance.csv" "$2/pushes_tolerance.csv"
+}
 quick() {
   rm -rf figures/quick
   mjxwalk sweep sweeps/quick.toml --out figures/quick --quiet
@@ -55,9 +60,7 @@ study() {
     [ "$s" = k0_quick_no_reset ] && dest=figures/study_quick_no_reset
     mjxwalk study "sweeps/$s.toml" --out "$tmp/$s" --quiet
     rm -rf "$dest" && mkdir -p "$dest"
-    cp "$tmp/$s"/study.csv "$tmp/$s"/study.json "$tmp/$s"/*.png "$tmp/$s"/*.pdf "$dest/"
-    cp "$tmp/$s/pushes/summary.json" "$dest/pushes_summary.json"
-    cp "$tmp/$s/pushes/tolerance.csv" "$dest/pushes_tolerance.csv"
+    keep_study "$tmp/$s" "$dest"
   done
 }
 bench() {
@@ -84,9 +87,7 @@ robot_study() {  # MODEL: the quick K0 x alpha study (sweeps/k0_alpha_calibrated
   local d=figures/study_$1
   rm -rf "$d" && mkdir -p "$d"
   mjxwalk study sweeps/k0_alpha_calibrated_quick.toml --model "$1" --out "$tmp/study_$1" --quiet
-  cp "$tmp/study_$1"/study.csv "$tmp/study_$1"/study.json "$tmp/study_$1"/*.png "$tmp/study_$1"/*.pdf "$d/"
-  cp "$tmp/study_$1/pushes/summary.json" "$d/pushes_summary.json"
-  cp "$tmp/study_$1/pushes/tolerance.csv" "$d/pushes_tolerance.csv"
+  keep_study "$tmp/study_$1" "$d"
 }
 calibration_probe() {  # the third stage (45 min), the search with kappa_ref (20 min), neither robot shipped; the kappa_ref sweep (10 min)
   rm -rf figures/calibration_polish figures/calibration_kappa figures/kappa_ref_calibrated
@@ -101,9 +102,7 @@ study_full() {  # MODEL: sweeps/k0_alpha.toml at its full size on MODEL (192 gai
   mjxwalk study sweeps/k0_alpha.toml --model "$1" --out "$tmp/study_full_$1" --quiet \
     --protocol chunk=128 --protocol tail_chunk=0 --protocol converge_strikes=4
   rm -rf "$d" && mkdir -p "$d"
-  cp "$tmp/study_full_$1"/study.csv "$tmp/study_full_$1"/study.json "$tmp/study_full_$1"/*.png "$tmp/study_full_$1"/*.pdf "$d/"
-  cp "$tmp/study_full_$1/pushes/summary.json" "$d/pushes_summary.json"
-  cp "$tmp/study_full_$1/pushes/tolerance.csv" "$d/pushes_tolerance.csv"
+  keep_study "$tmp/study_full_$1" "$d"
 }
 study_full_calibrated() { study_full calibrated; }
 study_full_fitted() { study_full fitted; }

@@ -2,7 +2,6 @@
 
 import argparse
 import math
-import os
 
 from mjxwalk import spec
 
@@ -128,11 +127,12 @@ def robot(text: str) -> str:
   `mjxwalk model` or `mjxwalk calibrate` wrote), as an absolute path; checked by compiling it."""
   if text in spec.MODELS:
     return text
-  if not text.endswith(".xml") or not os.path.isfile(text):
-    raise argparse.ArgumentTypeError(
-      f"{text!r} is neither a robot ({', '.join(spec.MODELS)}) nor an MJCF file (.xml) that exists"
-    )
-  path = os.path.abspath(text)
+  try:
+    path = spec.robot_path(text)
+  except spec.SpecError:
+    names = ", ".join(spec.MODELS)
+    why = f"{text!r} is neither a robot ({names}) nor an MJCF file (.xml) that exists"
+    raise argparse.ArgumentTypeError(why) from None
   from mjxwalk import biped, variants
 
   try:

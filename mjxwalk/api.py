@@ -117,7 +117,7 @@ def run_study(
   return study.read_rows(os.path.join(os.fspath(out), "study.csv"))
 
 
-def run_walk(seconds: float = 20.0, model: str = "shipped", **options) -> walk.WalkResult:
+def run_walk(seconds: float = 20.0, model: str = spec.DEFAULT_ROBOT, **options) -> walk.WalkResult:
   """One MJX walk from the default start on a robot (spec.MODELS, or an MJCF file) (walk.walk's options:
   push, ground, reset, K0, ...)."""
   return walk.walk(seconds, model=_model_file(model), **options)

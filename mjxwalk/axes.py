@@ -38,11 +38,16 @@ MODEL = {
   "hip_torque": (0.2, 4.0),  # at most the controller's clamp (controller.default_gains)
   "knee_torque": (0.2, 4.0),
 }
-# The shipped MJCFs (mjxwalk/assets) by the name commands take (--model): the model as first
-# built; the one `mjxwalk calibrate` found over its physical parameters, walked by the paper's
-# controller; and the one fitted with the controller values the paper leaves open (K0, kappa_ref,
-# the knee's stiffness), carried as numerics (docs/calibration.md).
-MODELS = {"shipped": "biped.xml", "calibrated": "biped_calibrated.xml", "fitted": "biped_fitted.xml"}
+# The robots commands take by name (--model), their MJCFs in mjxwalk/assets: the fitted one, calibrated
+# to the paper's Fig. 3 with the controller values the paper leaves open (K0, kappa_ref, the knee's
+# stiffness) carried as numerics, is the default; the nominal one is the model as first built, the
+# record of where calibration started (docs/calibration.md).
+MODELS = {"fitted": "biped_fitted.xml", "nominal": "biped.xml"}
+DEFAULT_ROBOT = "fitted"
+DEFAULT_MODEL = MODELS[DEFAULT_ROBOT]  # the MJCF every command and config runs unless told otherwise
+# A calibration stage's robot, shipped only as the start of the fitted robot's search (a config's
+# [model] file may name it; no command offers it by name).
+STAGE_MODELS = ("biped_calibrated.xml",)
 
 
 def robot_file(model: str) -> str:

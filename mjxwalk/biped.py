@@ -18,6 +18,7 @@ import mujoco
 import numpy as np
 
 from mjxwalk import spec
+from mjxwalk.axes import DEFAULT_MODEL
 
 JOINTS = ("lhip", "lknee", "rhip", "rknee")
 SOLES = ("lsole", "rsole")
@@ -35,7 +36,7 @@ FALL_NONE, FALL_HIP_LOW, FALL_PITCH_OVER, FALL_NO_STRIKE, FALL_DIVERGED = range(
 FALL_CAUSES = ("none", "hip_low", "pitch", "no_strike", "diverged")
 
 
-def model_path(name: str = "biped.xml") -> str:
+def model_path(name: str = DEFAULT_MODEL) -> str:
   """Path of an MJCF: a shipped file's name (mjxwalk/assets), or a path with a folder in it (an
   MJCF of one's own, such as `mjxwalk model` writes), as it is."""
   if os.path.dirname(name):
@@ -80,7 +81,7 @@ SOLVERS = {"newton": mujoco.mjtSolver.mjSOL_NEWTON, "cg": mujoco.mjtSolver.mjSOL
 
 
 def load_model(
-  name: str = "biped.xml", iterations: int = 0, ls_iterations: int = 0, solver: str = "", eulerdamp: bool = True
+  name: str = DEFAULT_MODEL, iterations: int = 0, ls_iterations: int = 0, solver: str = "", eulerdamp: bool = True
 ) -> mujoco.MjModel:
   """Loads a shipped MJCF model with MuJoCo C, with optional solver overrides.
 

@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from mjxwalk import controller, gait, paper, scoring, spec, variants
+from mjxwalk import biped, controller, gait, paper, scoring, spec, variants
 from mjxwalk.constants import TWO_PI
 
 SHOWCASES = (("fig4", 0.5, 6.0), ("fig5", 2.0, -2.0))  # paper Figs. 4 and 5: (name, phase rad, force N)
@@ -89,7 +89,9 @@ def _circ(a, b):
   return abs(math.remainder(a - b, TWO_PI))
 
 
-def evaluate(values_list, proto: scoring.Protocol, base: dict = None, chunk: int = 256, name: str = "biped.xml"):
+def evaluate(
+  values_list, proto: scoring.Protocol, base: dict = None, chunk: int = 256, name: str = biped.DEFAULT_MODEL
+):
   """The metrics (dict of (N,) arrays, METRICS) of each candidate's values over base: model
   values (spec.MODEL) build its variant, controller values (spec.PARAMS) its gaits."""
   split = [spec.SweepSpec.split({**(base or {}), **v}) for v in values_list]
@@ -149,7 +151,7 @@ def search(sp, done=(), on_generation=None, evaluate_fn=None, chunk: int = 256, 
   Rows: gen, index, genes, the values, the metrics, the loss terms (loss_<term>, loss_loss the
   sum), fitness. Resumes from done."""
   axes, s = sp.search["axes"], sp.search
-  name = name or sp.model_file or "biped.xml"
+  name = name or sp.model_file or biped.DEFAULT_MODEL
   base = fixed_values(sp)
   x0 = encode({**variants.shipped(name), **controller_defaults(), **base}, axes)
   proto = protocol(sp)
@@ -182,7 +184,7 @@ def rescore(rows, k: int, proto, base=None, chunk: int = 256, name: str = "", pa
     return []
   vals = [r["values"] for r in top]
   proto = dataclasses.replace(proto, phases=tuple(p + shift for p in proto.phases))
-  mt = evaluate(vals + [vals[0]] * (-len(vals) % pad_to), proto, base, chunk, name or "biped.xml")
+  mt = evaluate(vals + [vals[0]] * (-len(vals) % pad_to), proto, base, chunk, name or biped.DEFAULT_MODEL)
   new = loss_terms(mt)["loss"]
   out = [
     dict(
@@ -221,7 +223,7 @@ def sensitivity(best: dict, axes: dict, proto, base=None, step=0.1, chunk=256, n
       cands.append(dict(best, **{n: v}))
       labels.append((n, v))
   n = len(cands)
-  mt = evaluate(cands + [dict(best)] * (-n % pad_to), proto, base, chunk, name or "biped.xml")
+  mt = evaluate(cands + [dict(best)] * (-n % pad_to), proto, base, chunk, name or biped.DEFAULT_MODEL)
   terms = loss_terms(mt)
   rows = [
     dict(axis=a, value=v, **{k: float(mt[k][i]) for k in METRICS}, loss=float(terms["loss"][i]))

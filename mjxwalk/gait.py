@@ -24,7 +24,7 @@ def default_params(generator: str = "dmp", weights=None, **cpg_changes) -> contr
   return controller.make_params(dmp_params, generator=generator, **cpg_changes)
 
 
-def model_params(m, name: str = "biped.xml", generator: str = "dmp", weights=None, **changes):
+def model_params(m, name: str = biped.DEFAULT_MODEL, generator: str = "dmp", weights=None, **changes):
   """default_params for a walk on model m (the MJCF `name`): the controller values its MJCF carries
   (biped.controller_values) under the caller's changes."""
   return default_params(generator, weights, **{**biped.controller_values(m, name), **changes})
@@ -162,13 +162,13 @@ def stack(trees):
 
 
 def with_model(sp, model: str = ""):
-  """sp on the MJCF `model` ("": the spec's model.file, else biped.xml), with the controller values
+  """sp on the MJCF `model` ("": the spec's model.file, else the default robot's), with the controller values
   that MJCF carries (biped.controller_values) as one-valued [params] axes where the spec sets none,
   so that its gaits, hash and manifest hold them."""
-  name = model or sp.model_file or "biped.xml"
+  name = model or sp.model_file or biped.DEFAULT_MODEL
   carried = biped.controller_values(biped.load_model(name), name)
   params = {**sp.params, **{k: (v,) for k, v in carried.items() if k not in sp.params}}
-  return dataclasses.replace(sp, model_file=model or sp.model_file, params=params)
+  return dataclasses.replace(sp, model_file=name, params=params)
 
 
 def gait_params(sp, weights=None):
@@ -184,8 +184,8 @@ def gait_params(sp, weights=None):
 def gait_models(sp, name: str = "", **solver):
   """(the base MuJoCo model, a list of each gait's model variant, or None when the spec has no
   [model] axes) for a spec; name: the MJCF the variants start from (default the spec's
-  model.file, else biped.xml); solver: biped.load_model's overrides."""
-  name = name or sp.model_file or "biped.xml"
+  model.file, else the default robot's); solver: biped.load_model's overrides."""
+  name = name or sp.model_file or biped.DEFAULT_MODEL
   m = biped.load_model(name, **solver)
   if not sp.model:
     return m, None

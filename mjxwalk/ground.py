@@ -61,7 +61,7 @@ def gravity(slope_deg: float):
   return np.array([-9.81 * math.sin(a), 0.0, -9.81 * math.cos(a)])
 
 
-def model_xml(ground: str = "flat", slope_deg: float = 0.0, name: str = "biped.xml") -> str:
+def model_xml(ground: str = "flat", slope_deg: float = 0.0, name: str = biped.DEFAULT_MODEL) -> str:
   """The MJCF text of the biped on `ground` (one of GROUNDS)."""
   if ground not in GROUNDS:
     raise GroundError(f"ground {ground!r} is not allowed; allowed: {', '.join(GROUNDS)}")
@@ -152,7 +152,7 @@ def load(
   ls_iterations: int = 0,
   solver: str = "",
   eulerdamp: bool = True,
-  name: str = "biped.xml",
+  name: str = biped.DEFAULT_MODEL,
 ) -> mujoco.MjModel:
   """The biped (the shipped MJCF `name`) on `ground` as a MuJoCo C model (solver overrides as in
   biped.load_model)."""

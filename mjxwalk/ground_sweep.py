@@ -21,7 +21,13 @@ def _walk_batch(mx_b, ix, gp, cs0, d0, n_steps: int, max_strikes: int):
 
 
 def survival(
-  friction, slope_deg, seconds: float = 20.0, conditions=("reset", "no_reset"), weights=None, chunk: int = 64
+  friction,
+  slope_deg,
+  seconds: float = 20.0,
+  conditions=("reset", "no_reset"),
+  weights=None,
+  chunk: int = 64,
+  model: str = biped.DEFAULT_MODEL,
 ) -> dict:
   """Walks the flat-floor biped from the default start for `seconds` on each (friction, slope)
   sample under each condition, all vmapped in one program (model fields batched).
@@ -40,10 +46,10 @@ def survival(
     raise ground.GroundError("friction values must be finite and > 0")
   if not np.all(np.abs(slope_deg) <= 15.0):
     raise ground.GroundError("slope_deg values must lie in -15 .. 15 degrees")
-  m = biped.load_model()
+  m = biped.load_model(model)
   ix = biped.Index.of(m)
   n_b, n_c = friction.size, len(conditions)
-  plist = [gait.default_params("dmp", weights, reset=1.0 if c == "reset" else 0.0) for c in conditions]
+  plist = [gait.model_params(m, model, "dmp", weights, reset=1.0 if c == "reset" else 0.0) for c in conditions]
   mx, cs_g, d_g = gait.gait_starts(m, plist)  # each condition's default start, stacked (C,)
   rep = lambda tree: jax.tree.map(lambda a: jnp.repeat(a, n_b, 0), tree)  # (C,) -> (C * B,), condition-major
   gp, cs0, d0 = rep(jax.tree.map(lambda *a: jnp.stack(a), *plist)), rep(cs_g), rep(d_g)

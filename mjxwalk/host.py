@@ -13,14 +13,17 @@ from mjxwalk.constants import VERSION
 
 
 def git_revision():
+  """The checkout's commit; outside a git checkout (a copy of the tree on another machine) the
+  MJXWALK_COMMIT variable's value, or None."""
   try:
     here = os.path.dirname(os.path.abspath(__file__))
     return (
       subprocess.run(["git", "-C", here, "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5).stdout.strip()
+      or os.environ.get("MJXWALK_COMMIT")
       or None
     )
   except Exception:
-    return None
+    return os.environ.get("MJXWALK_COMMIT")
 
 
 def versions():

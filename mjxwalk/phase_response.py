@@ -88,6 +88,7 @@ def prc(
   settle_s: float = 10.0,
   after_s: float = 12.0,
   chunk: int = 64,
+  model: str = biped.DEFAULT_MODEL,
   **params,
 ) -> dict:
   """The phase response curve of one gait: for each visited phase of phi_ref and each force (N, +
@@ -95,9 +96,9 @@ def prc(
   against the same start unpushed, as a phase (rad of the stride, > 0: advanced), the schedule's
   drift over the last strikes, whether the robot fell, and the gait sensitivity norm. A dict of
   (P, F) arrays (NaN where the phase is not visited or the robot fell)."""
-  m = biped.load_model()
+  m = biped.load_model(model)
   ix = biped.Index.of(m)
-  p = gait.default_params(reset=1.0 if reset else 0.0, **params)
+  p = gait.model_params(m, model, reset=1.0 if reset else 0.0, **params)
   cs, qpos, qvel = gait.start(m, p)
   mx, d = rollout.put(m, qpos, qvel)
   ph = jnp.asarray(phases, float)
@@ -157,6 +158,7 @@ def basins(
   seconds: float = 8.0,
   settle_s: float = 20.0,
   chunk: int = 64,
+  model: str = biped.DEFAULT_MODEL,
   **params,
 ) -> dict:
   """Survival over a 2-D slice of state perturbations at a left heel strike of the settled gait:
@@ -166,10 +168,10 @@ def basins(
   for a in axes:
     if a not in BASIN_AXES:
       raise ValueError(f"basin axis {a!r} is not allowed; allowed: {', '.join(BASIN_AXES)}")
-  m = biped.load_model()
+  m = biped.load_model(model)
   ix = biped.Index.of(m)
   mx = rollout.put_model(m)
-  p = gait.default_params(reset=1.0 if reset else 0.0, **params)
+  p = gait.model_params(m, model, reset=1.0 if reset else 0.0, **params)
   carry, fell = stability.settled_section(m, mx, ix, p, settle_s)
   units = [BASIN_AXES[a][2] for a in axes]
   out = dict(condition="reset" if reset else "no_reset", params=params, axes=list(axes), units=units, spans=list(spans))

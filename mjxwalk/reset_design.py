@@ -13,7 +13,7 @@ import dataclasses
 
 import numpy as np
 
-from mjxwalk import cpg, gait, scoring
+from mjxwalk import biped, cpg, gait, scoring
 from mjxwalk.constants import TWO_PI
 from mjxwalk.scoring import FAILED_FITNESS, SOLVER, Protocol, tolerances  # noqa: F401 (this module's API)
 
@@ -26,15 +26,16 @@ def curve_params(genes) -> dict:
   return dict(prc_gain=float(g[0]), **{f"prc_c{k}": float(v) for k, v in enumerate(g[1:])})
 
 
-def evaluate(genes, proto: Protocol = None, chunk: int = 256, weights=None) -> dict:
+def evaluate(genes, proto: Protocol = None, chunk: int = 256, weights=None, model: str = biped.DEFAULT_MODEL) -> dict:
   """The reduced Fig. 3 of each candidate curve (G, N_GENES) with reset on (scoring.evaluate_gaits):
   mean forward and backward tolerance over the visited phases (N), their per-phase values (G, P),
   visited (G, P), steady (G,) and the score log(mean forward) + log(mean backward) (G,) (-inf
   where no steady gait or no visited phase)."""
   genes, proto = np.atleast_2d(np.asarray(genes, float)), proto or Protocol()
   with gait.on_host():
-    plist = [gait.default_params("dmp", weights, reset=1.0, **curve_params(g)) for g in genes]
-  ev = scoring.evaluate_gaits(plist, proto, chunk=chunk)
+    m = biped.load_model(model)
+    plist = [gait.model_params(m, model, "dmp", weights, reset=1.0, **curve_params(g)) for g in genes]
+  ev = scoring.evaluate_gaits(plist, proto, chunk=chunk, name=model)
   mf, mb = scoring.phase_mean(ev["forward"], ev["visited"]), scoring.phase_mean(ev["backward"], ev["visited"])
   ok = np.isfinite(mf) & np.isfinite(mb) & ev["steady"]
   score = np.where(ok, np.log(np.maximum(mf, 1e-3)) + np.log(np.maximum(mb, 1e-3)), -np.inf)

@@ -77,7 +77,7 @@ def step_period(strike_t) -> float:
 
 
 def evaluate_gaits(
-  plist, proto: Protocol, models=None, chunk: int = 256, name: str = "biped.xml", pushed: int = None
+  plist, proto: Protocol, models=None, chunk: int = 256, name: str = biped.DEFAULT_MODEL, pushed: int = None
 ) -> dict:
   """The reduced Fig. 3 of each gait (G,): plist its ControllerParams, models its MuJoCo model
   variants (or None: the shipped `name` with SOLVER for all). Returns forward and backward

@@ -10,7 +10,7 @@ import os
 
 import tomllib
 
-from mjxwalk.axes import MODEL, MODELS, PARAMS, robot_file  # noqa: F401  (re-exported: what a config may name)
+from mjxwalk.axes import DEFAULT_MODEL, DEFAULT_ROBOT, MODEL, MODELS, PARAMS, STAGE_MODELS, robot_file  # noqa: F401  (re-exported: what a config may name)
 
 DIRECTIONS = ("forward", "backward")
 CONDITIONS = ("reset", "no_reset")
@@ -97,7 +97,7 @@ class SweepSpec:
   conditions: tuple
   params: dict  # name -> tuple of values (each a grid axis); empty: the defaults
   model: dict = dataclasses.field(default_factory=dict)  # [model]: name -> tuple of values (MODEL), grid axes too
-  model_file: str = ""  # [model] file: a shipped MJCF the variants start from ("": biped.xml)
+  model_file: str = ""  # [model] file: a shipped MJCF the variants start from ("": DEFAULT_MODEL)
   search: dict = dataclasses.field(default_factory=dict)  # [search] (SEARCH_DEFAULTS), for `mjxwalk calibrate`
   study: dict = dataclasses.field(default_factory=lambda: dict(STUDY_DEFAULTS))  # see STUDY_DEFAULTS
 
@@ -295,7 +295,7 @@ def _model(path, table):
   _check_keys(path, "model", table, set(MODEL) | {"file"})
   model_file = table.get("file", "")
   if model_file:
-    _choice(path, "model.file", model_file, tuple(MODELS.values()))
+    _choice(path, "model.file", model_file, tuple(MODELS.values()) + STAGE_MODELS)
   axes = {k: _axis(path, f"model.{k}", v, lo=MODEL[k][0], hi=MODEL[k][1]) for k, v in table.items() if k != "file"}
   return axes, model_file
 

@@ -22,7 +22,7 @@ from mjxwalk.controller import ControllerParams
 SCALE = dict(qpos=rollout.BAND_QPOS, qvel=rollout.BAND_QVEL, phase=rollout.BAND_PHASE, freq=0.25, amp=0.02, dmp_z=0.25)
 SIGMAS = (0.1, 0.2, 0.4)  # sizes of the random differences tried, in units of SCALE per component
 JITTER_STRIDES = 8  # unpushed strides that give the fixed point (their mean) and the jitter about it
-DECAY_PUSHES = ((6.0, 0.25), (-3.0, 0.4))  # (force N, s after the section's heel strike): the measured decay's
+DECAY_PUSHES = ((3.0, 0.25), (-1.0, 0.4))  # (force N, s after the section's heel strike): the measured decay's
 NO_STRIDE_S = 2.0  # s without the next left heel strike: no return (a fall)
 TICK_TOL = 0.2  # a return more than this fraction off the unperturbed stride's ticks is another branch
 REGULAR_SHARE = 0.9  # the headline fit: the largest difference size with this share of pairs on one branch
@@ -282,6 +282,7 @@ def analyse(
   jacfwd: bool = True,
   adaptation: str = "auto",
   subspace: str = "slow",
+  model: str = biped.DEFAULT_MODEL,
   **params,
 ) -> dict:
   """The limit cycle of one gait (condition reset or no_reset, CPG params): its fixed point at left
@@ -296,10 +297,10 @@ def analyse(
   dict."""
   if subspace not in ("slow", "full"):
     raise ValueError(f"subspace {subspace!r} is not allowed; allowed: slow, full")
-  m = biped.load_model()
+  m = biped.load_model(model)
   ix = biped.Index.of(m)
   mx = rollout.put_model(m)
-  p = gait.default_params(reset=1.0 if reset else 0.0, **params)
+  p = gait.model_params(m, model, reset=1.0 if reset else 0.0, **params)
   if adaptation == "auto":
     adaptation = "live" if float(p.cpg.anneal) == 0.0 and float(p.cpg.K0) > 0.0 else "frozen"
   if adaptation not in ("frozen", "live"):

@@ -42,7 +42,7 @@ class VariantError(ValueError):
   """A variant that cannot be built; the message names the value and what is allowed."""
 
 
-def shipped(name: str = "biped.xml") -> dict:
+def shipped(name: str = biped.DEFAULT_MODEL) -> dict:
   """The axes' values in a shipped MJCF (what a variant leaves alone); read once per file."""
   return dict(_shipped(name))
 
@@ -89,7 +89,7 @@ def check(values: dict, where: str = "model") -> dict:
   return out
 
 
-def model_xml(values: dict, name: str = "biped.xml", controller: dict = None) -> str:
+def model_xml(values: dict, name: str = biped.DEFAULT_MODEL, controller: dict = None) -> str:
   """The MJCF text of the shipped model `name` with the axes' values written in, and controller
   values (spec.PARAMS names) as the numerics it carries (biped.controller_values), in place of
   any it had."""
@@ -128,7 +128,7 @@ def model_xml(values: dict, name: str = "biped.xml", controller: dict = None) ->
   return ET.tostring(root, encoding="unicode")
 
 
-def annotated_xml(header: str, values: dict, name: str = "biped.xml", controller: dict = None) -> str:
+def annotated_xml(header: str, values: dict, name: str = biped.DEFAULT_MODEL, controller: dict = None) -> str:
   """model_xml's text under an XML comment: header, then the values set (JSON); a "--", which
   XML comments may not hold, is written "- -"."""
   note = f"{header}\n  {json.dumps({**values, **(controller or {})})}".replace("--", "- -")
@@ -168,7 +168,7 @@ def _contact(root, values):
     floor.set("friction", f"{values['friction']:.9g} {roll} {spin}")
 
 
-def load(values: dict, name: str = "biped.xml", **solver) -> mujoco.MjModel:
+def load(values: dict, name: str = biped.DEFAULT_MODEL, **solver) -> mujoco.MjModel:
   """A variant as a MuJoCo C model (solver overrides as in biped.load_model); the shipped model
   itself for no values."""
   if not values:

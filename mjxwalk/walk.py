@@ -83,7 +83,7 @@ def walk(
   trace_every: int = 10,
   ground: str = "flat",
   slope_deg: float = 0.0,
-  model: str = "biped.xml",
+  model: str = biped.DEFAULT_MODEL,
   **cpg_changes,
 ) -> WalkResult:
   """Walks from the default start for `seconds` in MJX (on `ground`, see mjxwalk.ground; model: a
@@ -109,7 +109,7 @@ def walk(
   return summarize(sm, tr)
 
 
-def push_time(phase: float, settle_s: float = 10.0, model: str = "biped.xml", **cpg_changes) -> float:
+def push_time(phase: float, settle_s: float = 10.0, model: str = biped.DEFAULT_MODEL, **cpg_changes) -> float:
   """When phi_ref first advances across `phase` (not jumped over) after settle_s of walking, s.
 
   The sweep's own snapshot rule (`gait.settle`), so a response push starts where the sweep's

@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # The GPU benchmark suite (docs/performance.md): the sweep kernel's throughput against a MuJoCo C +
 # numpy baseline, then the paper-resolution Fig. 3 with the fast preset, cold (empty caches) and
-# warm (kept traces and compiled programs), each sweep's outcomes compared with figures/fig3.
-# Usage: bash scripts/gpu_bench.sh OUTDIR    (writes bench.json, fig3_*.json, suite.json there)
+# warm (kept traces and compiled programs), each sweep's outcomes compared with REF (default
+# figures/fig3: the same grid with MuJoCo's default solver).
+# Usage: bash scripts/gpu_bench.sh OUTDIR [REF]   (writes bench.json, fig3_*.json, suite.json there)
 set -euo pipefail
-out=${1:?usage: bash scripts/gpu_bench.sh OUTDIR}
+out=${1:?usage: bash scripts/gpu_bench.sh OUTDIR [REF]}
+ref=${2:-figures/fig3}
 mkdir -p "$out"
 export PYTHONUNBUFFERED=1
 work=$(mktemp -d)
@@ -16,7 +18,7 @@ mjxwalk bench --batches 4096,16384,32768 --baseline-seconds 10 --json "$out/benc
 run_fig3() {  # NAME: one Fig. 3 sweep with the fast preset; its manifest's timings and its agreement with figures/fig3
   local name=$1
   ( time mjxwalk sweep sweeps/fig3.toml --out "$work/$name" --preset fast --quiet ) 2> "$work/$name.time"
-  mjxwalk compare figures/fig3 "$work/$name" --json "$out/${name}_compare.json" > /dev/null
+  mjxwalk compare "$ref" "$work/$name" --json "$out/${name}_compare.json" > /dev/null
   python3 - "$work/$name/manifest.json" "$work/$name.time" "$out/$name.json" <<'PY'
 import json, re, sys
 man = json.load(open(sys.argv[1]))

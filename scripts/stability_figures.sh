@@ -14,13 +14,13 @@ parts=${*:-stability prc basins design map}
 mkdir -p "$out"
 export PYTHONUNBUFFERED=1
 if [ "$size" = gpu ]; then
-  stab="--pairs 4096 --repeats 256 --strides 20"; prc="--phases 32 --forces=-6,-4,-3,-2,-1,1,2,4,8,12,16 --chunk 1024"
+  stab="--pairs 4096 --repeats 256 --strides 20"; prc="--phases 32 --forces=-3,-2,-1.5,-1,-0.5,0.5,1,2,4,6,8 --chunk 1024"
   basins="--n 41 --seconds 8 --chunk 2048"; design="--generations 24 --population 16 --chunk 4096"
   map="--K0 0,0.05,0.2 --alpha 0,0.4,0.8,1.2 --pairs 1024 --repeats 64 --strides 16"
 else
-  stab="--pairs 1024 --sigmas 0.1,0.2 --repeats 32 --strides 12"; prc="--phases 16 --forces=-4,-2,-1,1,2,4,8,12"
+  stab="--pairs 1024 --sigmas 0.1,0.2 --repeats 32 --strides 12"; prc="--phases 16 --forces=-2,-1,-0.5,0.5,1,2,4,6"
   basins="--n 17 --seconds 6"; design="--generations 5 --population 8 --phases 4 --settle 8 --after 4"
-  map="--K0 0,0.05,0.2 --alpha 0.4,0.8,1.2 --pairs 128 --repeats 16 --strides 8 --settle 12"
+  map="--K0 0,0.05,0.2 --alpha 0,0.4,0.8,1.2 --pairs 128 --repeats 16 --strides 8 --settle 12"
 fi
 for part in $parts; do
   case $part in

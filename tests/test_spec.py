@@ -23,11 +23,12 @@ def with_grid(**changes):
 
 def test_shipped_configs_parse():
   for name, n_cases in (
-    ("quick", 624),
-    ("fig3", None),
+    ("quick", 546),
+    ("fig3", 21420),
+    ("million", 1002456),
     ("impulse", None),
     ("tiny", 32),
-    ("fig3_cpu", 2700),
+    ("sensitivity", 1404),
     ("fig3_paper_cpu", 21420),
   ):
     sp = spec.load(os.path.join(SWEEPS, f"{name}.toml"))

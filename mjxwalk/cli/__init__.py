@@ -3,8 +3,10 @@
 import atexit
 import os
 import sys
+import time
 
 import mjxwalk.cli.errors as errors
+import mjxwalk.cli.provenance as provenance
 from mjxwalk.cli.parser import build_parser  # noqa: F401  (re-exported)
 from mjxwalk.cli.runtime import pin_to_one_core, start_backends, use_all_cpu_cores, use_compilation_cache  # noqa: F401
 
@@ -14,13 +16,25 @@ def main(argv=None) -> int:
   exit code: 0, 2 for a usage or input error, 1 for a failed write or an internal error (its
   traceback in a log file), 128 + the signal for an interrupted sweep; a one-line message on
   stderr says which (cli.errors)."""
+  argv = sys.argv[1:] if argv is None else list(argv)
   args = build_parser().parse_args(argv)
+  t0, state = time.monotonic(), provenance.code_state()
+  code = _run(args)
+  if code != 2 and args.cmd not in ("report", "robot-sim"):  # a usage or input error made nothing
+    try:
+      provenance.write_all(args, argv, code or 0, time.monotonic() - t0, state)
+    except Exception as e:  # noqa: BLE001 (the command's own outcome stands; the record's failure is told)
+      print(f"mjxwalk: no provenance.json written: {e}", file=sys.stderr)
+  return code
+
+
+def _run(args) -> int:
   if args.cmd == "hw":
     pin_to_one_core(args.cpu)
     import jax
 
     jax.config.update("jax_cpu_enable_async_dispatch", False)  # run each tick on this thread
-  elif args.cmd != "robot-sim":
+  elif args.cmd not in ("robot-sim", "report"):
     use_all_cpu_cores()
     use_compilation_cache()
     if args.cmd in ("sweep", "study") and not getattr(args, "coordinator", None):  # distributed: initialize first

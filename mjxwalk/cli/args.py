@@ -6,8 +6,8 @@ import math
 from mjxwalk import spec
 
 MODEL_HELP = (
-  "the robot: shipped, calibrated or fitted (with K0 and kappa_ref; docs/calibration.md), or an MJCF of"
-  " the biped's own (mjxwalk model writes one)"
+  "the robot: fitted (the default: calibrated to the paper's Fig. 3, with its K0 and kappa_ref) or nominal"
+  " (the model as first built; docs/calibration.md), or an MJCF of the biped's own (mjxwalk model writes one)"
 )
 
 

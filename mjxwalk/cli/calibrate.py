@@ -152,7 +152,7 @@ def cmd_calibrate(a):
   t_search = before + time.time() - t0  # over every run of this search
   best = _best(rows)
   base = calibration.fixed_values(sp)
-  name = sp.model_file or "biped.xml"
+  name = sp.model_file or biped.DEFAULT_MODEL
   proto, pad = calibration.protocol(sp), s["population"]
   rescored = calibration.rescore(rows, a.rescore, proto, base, a.chunk, name, pad) if a.rescore else []
   if rescored:  # the best by the mean of its two scores

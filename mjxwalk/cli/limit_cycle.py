@@ -9,8 +9,11 @@ import time
 import numpy as np
 
 from mjxwalk import files
-from mjxwalk.cli.args import count, positive_float
+from mjxwalk.cli.args import count, number_list, positive_float
 
+# design-reset's reduced Fig. 3 forces, N, sized for the default robot (its tolerances lie at 0.5-10 N)
+DESIGN_FORWARD = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0)
+DESIGN_BACKWARD = (0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0)
 CONDITIONS = {"both": ("reset", "no_reset"), "reset": ("reset",), "no_reset": ("no_reset",)}
 
 
@@ -192,6 +195,18 @@ def add_design_reset(sub):
   s.add_argument("--settle", type=positive_float("--settle"), default=10.0, help="s of walking before the pushes")
   s.add_argument("--after", type=positive_float("--after"), default=6.0, help="s a pushed case must walk on")
   s.add_argument("--chunk", type=count("--chunk"), default=256, help="rollouts per batch")
+  s.add_argument(
+    "--forward",
+    type=number_list("--forward", positive=True),
+    default=list(DESIGN_FORWARD),
+    help="ascending forward forces, N (default: sized for the default robot)",
+  )
+  s.add_argument(
+    "--backward",
+    type=number_list("--backward", positive=True),
+    default=list(DESIGN_BACKWARD),
+    help="ascending backward force magnitudes, N",
+  )
   s.add_argument("--resume", action="store_true", help="continue the search in DIR from its candidates.csv")
   s.add_argument("--quiet", action="store_true", help="no progress bar")
   s.set_defaults(fn=cmd_design_reset)
@@ -212,8 +227,16 @@ def cmd_design_reset(a):
     except (ValueError, UnicodeDecodeError) as e:
       print(f"mjxwalk design-reset: error: cannot resume from {table}: {e}", file=os.sys.stderr)
       return 2
+  for name, forces in (("--forward", a.forward), ("--backward", a.backward)):
+    if list(forces) != sorted(set(forces)):
+      print(f"mjxwalk design-reset: error: {name} {forces} must be ascending and distinct", file=os.sys.stderr)
+      return 2
   proto = reset_design.Protocol(
-    phases=tuple(np.arange(a.phases) * (2 * np.pi / a.phases) + 0.2), settle_s=a.settle, after_s=a.after
+    phases=tuple(np.arange(a.phases) * (2 * np.pi / a.phases) + 0.2),
+    settle_s=a.settle,
+    after_s=a.after,
+    forward=tuple(a.forward),
+    backward=tuple(a.backward),
   )
   bar = tqdm(total=a.generations, desc="design-reset", unit="gen", disable=a.quiet)
   bar.update(len({r["gen"] for r in done}))

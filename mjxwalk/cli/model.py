@@ -8,7 +8,7 @@ import json
 import os
 
 from mjxwalk import files
-from mjxwalk.spec import MODEL, MODELS, PARAMS, SpecError
+from mjxwalk.spec import DEFAULT_MODEL, DEFAULT_ROBOT, MODEL, MODELS, PARAMS, STAGE_MODELS, SpecError
 
 SEARCH = "search.json"
 
@@ -54,12 +54,12 @@ def from_search(folder: str) -> tuple:
     with open(path, encoding="utf-8") as f:
       doc = json.load(f)
     done = doc["status"] == "done"
-    name = doc["config"].get("model_file") or MODELS["shipped"]
+    name = doc["config"].get("model_file") or DEFAULT_MODEL
     values, controller = dict(doc["model_values"]), dict(doc["controller_values"])
     loss, n = float(doc["best"]["fitness"]), int(doc["candidates"])
   except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
     raise SpecError(f"--search {folder}: not a finished calibrate folder ({path}: {str(e)[:120]})") from None
-  if not done or name not in MODELS.values():
+  if not done or name not in (*MODELS.values(), *STAGE_MODELS):
     raise SpecError(f"--search {folder}: {path} is not a finished search of a shipped robot (status {doc['status']!r})")
   return name, values, controller, f"the best of {n} candidates (loss {loss:.4f}) of the search in {folder}"
 
@@ -86,7 +86,7 @@ def cmd_model(a) -> int:
   if a.search:
     name, values, controller, origin = from_search(a.search)
   else:
-    name, values, controller, origin = MODELS[a.base or "shipped"], {}, {}, f"the {a.base or 'shipped'} robot"
+    name, values, controller, origin = MODELS[a.base or DEFAULT_ROBOT], {}, {}, f"the {a.base or DEFAULT_ROBOT} robot"
   text = variant_text(name, values, controller, origin, sets)
   files.write_text(a.out, text)
   print(f"wrote {a.out}: {origin}" + (f", with {', '.join(f'{k}={v:g}' for k, v in sets.items())}" if sets else ""))

@@ -6,13 +6,14 @@ import os
 import mjxwalk.cli.calibrate as calibrate
 import mjxwalk.cli.limit_cycle as limit_cycle
 import mjxwalk.cli.model as model
+import mjxwalk.cli.report as report
 import mjxwalk.cli.sweeps as sweeps
 import mjxwalk.cli.walking as walking
 from mjxwalk.cli.args import MODEL_HELP, count, finite_float, number_list, opt_level, param_pair, positive_float, robot
 from mjxwalk.phase_response import BASIN_AXES
 from mjxwalk.spec import LINALG as LINALG_CHOICES
 from mjxwalk.spec import LOOP as LOOP_CHOICES
-from mjxwalk.spec import PRESETS
+from mjxwalk.spec import DEFAULT_ROBOT, PRESETS
 
 AXIS_HELP = "a [params] or [model] axis in place of the config's, e.g. kappa_ref=10,20 or torso_com_z=-0.1,0"
 
@@ -37,7 +38,7 @@ def _walk(sub):
     help="switch the phase reset off at T seconds",
   )
   w.add_argument("--generator", choices=("dmp", "pattern"), default="dmp")
-  w.add_argument("--model", type=robot, default="shipped", help=MODEL_HELP)
+  w.add_argument("--model", type=robot, default=DEFAULT_ROBOT, help=MODEL_HELP)
   w.add_argument("--weights", default=None, help="DMP weights JSON (default: the shipped ones)")
   w.add_argument("--vx", type=finite_float("--vx"), default=0.4, help="start speed, m/s")
   w.add_argument("--json", default=None, metavar="FILE")
@@ -191,7 +192,7 @@ def _response(sub):
   rp.add_argument("--force", type=finite_float("--force"), required=True, help="N, forward > 0")
   rp.add_argument("--phase", type=finite_float("--phase"), required=True, help="phi_ref at the push, rad")
   rp.add_argument("--duration", type=positive_float("--duration"), default=0.1)
-  rp.add_argument("--model", type=robot, default="shipped", help=MODEL_HELP)
+  rp.add_argument("--model", type=robot, default=DEFAULT_ROBOT, help=MODEL_HELP)
   rp.add_argument("--condition", choices=("both", "reset", "no_reset"), default="both")
   rp.add_argument("--no-reset", action="store_true", help="only the run without reset")
   rp.add_argument("--settle", type=positive_float("--settle"), default=10.0, help="s of walking before the push")
@@ -273,7 +274,7 @@ def _hw(sub):
   hw.add_argument("--on-fault", choices=("stop", "recover"), default="recover")
   hw.add_argument("--no-reset", action="store_true")
   hw.add_argument("--weights", default=None)
-  hw.add_argument("--model", type=robot, default="shipped", help=MODEL_HELP)
+  hw.add_argument("--model", type=robot, default=DEFAULT_ROBOT, help=MODEL_HELP)
   hw.add_argument("--log", default=None, metavar="NPZ", help="every tick's sensors, commands and timing")
   hw.add_argument("--json", default=None, metavar="FILE")
   hw.add_argument("--cpu", type=int, default=None, help="core to pin the loop to (default: the last)")
@@ -322,7 +323,7 @@ def _prc(sub):
   s = sub.add_parser("prc", help="phase response curves and the gait sensitivity norm over push phase and force")
   _limit_cycle_common(s, 10.0)
   s.add_argument("--phases", type=count("--phases", 1, 720), default=16, help="push phases, evenly over 2 pi")
-  s.add_argument("--forces", type=number_list("--forces"), default=[-4.0, -2.0, -1.0, 1.0, 2.0, 4.0, 8.0], help="N")
+  s.add_argument("--forces", type=number_list("--forces"), default=[-2.0, -1.0, -0.5, 0.5, 1.0, 2.0, 4.0], help="N")
   s.add_argument("--duration", type=positive_float("--duration"), default=0.1, help="s")
   s.add_argument("--after", type=positive_float("--after"), default=12.0, help="s walked after the push")
   s.add_argument("--chunk", type=count("--chunk"), default=64, help="rollouts per batch")
@@ -393,6 +394,7 @@ def build_parser() -> argparse.ArgumentParser:
     _scaling,
     _hw,
     _robot_sim,
+    report.add_parser,
   ):
     add(sub)
   return ap

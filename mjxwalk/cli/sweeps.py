@@ -258,7 +258,7 @@ def _robot_values(folder) -> dict:
 
   with open(os.path.join(folder, "manifest.json"), encoding="utf-8") as f:
     sp = json.load(f)["spec"]
-  name = sp.get("model_file") or "biped.xml"
+  name = sp.get("model_file") or biped.DEFAULT_MODEL
   values = {**variants.shipped(name), **calibration.controller_defaults()}
   values.update(biped.controller_values(biped.load_model(name), name))
   values.update({k: v[0] for k, v in {**sp.get("params", {}), **sp.get("model", {})}.items() if len(v) == 1})

@@ -222,7 +222,7 @@ def cmd_robot_sim(a):
   from mjxwalk.hardware import sim_server
 
   m = biped.load_model()
-  _, qpos, qvel = walk.start(m, walk.default_params())
+  _, qpos, qvel = walk.start(m, walk.model_params(m, biped.DEFAULT_MODEL))
   print(f"robot-sim: MuJoCo C biped at {a.rate:g} Hz on udp://{a.host}:{a.port}, waiting for a client", flush=True)
   stats = sim_server.serve(a.port, a.host, a.rate, a.seconds, a.watchdog_ms / 1000.0, qpos, qvel, wait_s=a.wait)
   print(f"robot-sim: {stats}")

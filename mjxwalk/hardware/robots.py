@@ -19,7 +19,7 @@ class MujocoRobot:
 
   self_paced = False
 
-  def __init__(self, qpos, qvel, model: str = "biped.xml"):
+  def __init__(self, qpos, qvel, model: str = biped.DEFAULT_MODEL):
     self.m = biped.load_model(model)
     self.ix = biped.Index.of(self.m)
     self.d = mujoco.MjData(self.m)

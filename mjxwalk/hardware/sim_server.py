@@ -23,7 +23,7 @@ def serve(
   watchdog_s: float = 0.05,
   qpos=None,
   qvel=None,
-  model: str = "biped.xml",
+  model: str = biped.DEFAULT_MODEL,
   realtime: bool = True,
   wait_s: float = 30.0,
   faults=None,

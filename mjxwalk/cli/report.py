@@ -1,0 +1,208 @@
+"""`mjxwalk report`: the numbers and tables quoted in README.md and docs/*.md, filled in from the
+committed files that hold them (`--write`), or checked against them (`--check`, the default).
+
+A quoted number sits between two HTML comments, which markdown does not show:
+
+    <!-- r: figures/fig3_fitted/summary.json#reset.forward.mean_tolerated_N :+.2f -->+5.76<!-- /r -->
+
+The opening comment names the source and the format: `FILE#KEY` (a JSON file and a dotted key into
+it; list items by index, `-1` the last), or `= EXPR`, a Python expression over `v("FILE#KEY")` and
+the helpers below (`pct(a, b)`: a's difference from b in per cent); after the last ` :` a format
+spec (Python's, `:.2f`; none: str()). A generated table is a block:
+
+    <!-- r: table fig3 figures/fig3_fitted -->
+    ...
+    <!-- /r -->
+
+whose generators (TABLES) read the same files. Paths are relative to the repository's root."""
+
+import argparse
+import csv
+import difflib
+import glob
+import gzip
+import json
+import math
+import os
+import re
+import statistics
+import sys
+
+MARK = re.compile(r"<!-- r: (?P<src>.*?) -->(?P<body>.*?)<!-- /r -->", re.S)
+DOCS = ("README.md", "docs/*.md", "figures/README.md")
+
+
+class ReportError(ValueError):
+  """A marker whose source cannot be read; the message names the document, the marker and why."""
+
+
+def _root():
+  return os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def _load(root, path, cache):
+  full = os.path.join(root, path)
+  if full not in cache:
+    opener = gzip.open if full.endswith(".gz") else open
+    with opener(full, "rt", encoding="utf-8") as f:
+      cache[full] = json.load(f) if ".json" in full else list(csv.DictReader(f))
+  return cache[full]
+
+
+def lookup(root, ref: str, cache=None):
+  """The value at `FILE#KEY` (a dotted key; list items by index)."""
+  cache = {} if cache is None else cache
+  path, _, key = ref.partition("#")
+  doc = _load(root, path.strip(), cache)
+  for part in key.strip().split(".") if key.strip() else []:
+    if isinstance(doc, list):
+      doc = doc[int(part)]
+    elif isinstance(doc, dict) and part in doc:
+      doc = doc[part]
+    else:
+      raise KeyError(f"{path}: no key {part!r} in {key!r}")
+  return doc
+
+
+def pct(a, b):
+  """a's difference from b, in per cent of b."""
+  return 100.0 * (a - b) / b
+
+
+HELPERS = dict(pct=pct, abs=abs, min=min, max=max, round=round, len=len, sum=sum, math=math, median=statistics.median)
+
+
+def _fmt(value, spec: str) -> str:
+  return format(value, spec) if spec else str(value)
+
+
+def _split_format(src: str):
+  head, sep, spec = src.rpartition(" :")
+  return (head, spec.strip()) if sep else (src, "")
+
+
+def _value(root, src: str, cache) -> str:
+  expr, spec = _split_format(src.strip())
+  expr = expr.strip()
+  if expr.startswith("="):
+    v = lambda ref: lookup(root, ref, cache)
+    value = eval(expr[1:], {"__builtins__": {}}, dict(HELPERS, v=v))  # noqa: S307 (the project's own docs)
+  else:
+    value = lookup(root, expr, cache)
+  return _fmt(value, spec)
+
+
+# -- tables ------------------------------------------------------------------------------------------------
+
+PAPER_MEANS = ("reset", "forward"), ("reset", "backward"), ("no_reset", "forward"), ("no_reset", "backward")
+
+
+def table_fig3(root, cache, folder):
+  """A Fig. 3 sweep's means against the paper's, with the extremes and the phases visited."""
+  s = lookup(root, f"{folder}/summary.json", cache)
+  rows = [
+    "| condition | direction | mjxwalk mean [N] | paper mean [N] | difference | max [N] @ phase [rad] "
+    "| min [N] @ phase [rad] | phases visited |",
+    "| --- | --- | --- | --- | --- | --- | --- | --- |",
+  ]
+  totals = {(g["condition"], g["direction"]): g["phases_total"] for g in s["groups"]}
+  for cond, d in PAPER_MEANS:
+    r = s[cond][d]
+    mean, paper = r["mean_tolerated_N"], s["paper"][cond][d]
+    rows.append(
+      f"| {cond.replace('_', ' ')} | {d} | {mean:+.2f} | {paper:+.2f} | {pct(mean, paper):+.0f} % "
+      f"| {r['max_N']:+.1f} @ {r['max_at_rad']:.1f} | {r['min_N']:+.1f} @ {r['min_at_rad']:.1f} "
+      f"| {r['phases_visited']} of {totals.get((cond, d), '?')} |"
+    )
+  return "\n".join(rows)
+
+
+def table_robots(root, cache, *folders):
+  """Each robot's four Fig. 3 means (one sweep folder per robot, its manifest naming the robot)."""
+  head = "| robot | sweep | reset fwd [N] | reset bwd [N] | no reset fwd [N] | no reset bwd [N] |"
+  rows = [head, "| --- | --- | --- | --- | --- | --- |"]
+  paper = lookup(root, f"{folders[0]}/summary.json", cache)
+  rows.append("| the paper | | " + " | ".join(f"{paper['paper'][c][d]:+.2f}" for c, d in PAPER_MEANS) + " |")
+  for folder in folders:
+    s = lookup(root, f"{folder}/summary.json", cache)
+    m = lookup(root, f"{folder}/manifest.json", cache)
+    name = m.get("model_file") or (m.get("spec") or {}).get("model_file") or "?"
+    robot = os.path.basename(name).removesuffix(".xml")
+    cells = " | ".join(f"{s[c][d]['mean_tolerated_N']:+.2f}" for c, d in PAPER_MEANS)
+    rows.append(f"| `{robot}` | `{folder}` | {cells} |")
+  return "\n".join(rows)
+
+
+TABLES = dict(fig3=table_fig3, robots=table_robots)
+
+
+def _block(root, src: str, cache) -> str:
+  name, *args = src.split()[1:]
+  if name not in TABLES:
+    raise KeyError(f"no table {name!r}; tables: {', '.join(TABLES)}")
+  return "\n" + TABLES[name](root, cache, *args) + "\n"
+
+
+def fill(text: str, root: str, where: str = "", cache=None) -> str:
+  """text with every marker's body remade from its source; ReportError naming a marker that fails."""
+  cache = {} if cache is None else cache
+
+  def one(m):
+    src = m.group("src")
+    try:
+      body = _block(root, src, cache) if src.startswith("table ") else _value(root, src, cache)
+    except Exception as e:  # noqa: BLE001 (any failure of a source is the marker's error)
+      line = text.count("\n", 0, m.start()) + 1
+      raise ReportError(f"{where}:{line}: marker {src!r}: {type(e).__name__}: {e}") from None
+    return f"<!-- r: {src} -->{body}<!-- /r -->"
+
+  return MARK.sub(one, text)
+
+
+def documents(root: str) -> list:
+  out = []
+  for pattern in DOCS:
+    out += sorted(glob.glob(os.path.join(root, pattern)))
+  return out
+
+
+def run(root: str = None, write: bool = False, out=None) -> int:
+  """Checks (or with write, fills) every document; the number of documents that differ."""
+  root, out = root or _root(), out or sys.stdout
+  cache, stale, markers = {}, 0, 0
+  for path in documents(root):
+    with open(path, encoding="utf-8") as f:
+      text = f.read()
+    rel = os.path.relpath(path, root)
+    new = fill(text, root, rel, cache)
+    markers += len(MARK.findall(text))
+    if new == text:
+      continue
+    stale += 1
+    if write:
+      with open(path, "w", encoding="utf-8") as f:
+        f.write(new)
+      print(f"report: {rel} updated", file=out)
+    else:
+      diff = difflib.unified_diff(text.splitlines(), new.splitlines(), rel, rel + " (from its files)", lineterm="", n=0)
+      print("\n".join(list(diff)[:40]), file=out)
+  verb = "updated" if write else "differ from their files"
+  print(f"report: {markers} quoted numbers and tables; {stale} documents {verb}", file=out)
+  return stale
+
+
+def add_parser(sub):
+  r = sub.add_parser("report", help="check (or --write) the numbers README.md and docs/ quote against their files")
+  r.add_argument("--write", action="store_true", help="fill every marker in from its file")
+  r.add_argument("--check", action="store_true", help="exit 1 if a quoted number differs from its file (default)")
+  r.add_argument("--root", default=None, help="the repository's root (default: this checkout's)")
+  r.set_defaults(fn=cmd_report)
+
+
+def cmd_report(a: argparse.Namespace) -> int:
+  try:
+    stale = run(a.root, write=a.write)
+  except ReportError as e:
+    print(f"mjxwalk report: {e}", file=sys.stderr)
+    return 2
+  return 0 if a.write or stale == 0 else 1

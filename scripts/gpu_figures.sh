@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# The GPU folders of figures/ (figures/README.md), one stage per command so that each fits a
+# 10-minute device call; every stage writes under OUTDIR and resumes a folder it finds there.
+#   bash scripts/gpu_figures.sh fig3 OUTDIR     the default robot's Fig. 3 at the paper's resolution
+#                                               (sweeps/fig3.toml, MuJoCo's default solver), then the
+#                                               benchmark suite (scripts/gpu_bench.sh) against it
+#   bash scripts/gpu_figures.sh million OUTDIR  sweeps/million.toml (fast preset) and its durations map
+#   bash scripts/gpu_figures.sh study OUTDIR    the full K0 x alpha study (sweeps/k0_alpha.toml)
+# Each folder records its command, commit, card, date and wall time (provenance.json, manifest.json).
+set -euo pipefail
+stage=${1:?usage: bash scripts/gpu_figures.sh fig3|million|study OUTDIR}
+out=${2:?usage: bash scripts/gpu_figures.sh fig3|million|study OUTDIR}
+mkdir -p "$out"
+export PYTHONUNBUFFERED=1
+nvidia-smi --query-gpu=name,memory.total --format=csv,noheader 2>/dev/null || echo "no nvidia-smi"
+resume() { [[ -f $1/manifest.json || -f $1/study.json || -d $1/pushes ]] && echo --resume || true; }
+case $stage in
+  fig3)
+    mjxwalk sweep sweeps/fig3.toml --out "$out/fig3" --quiet $(resume "$out/fig3")
+    mjxwalk figure fig3 "$out/fig3" && mjxwalk figure map "$out/fig3"
+    bash scripts/gpu_bench.sh "$out/bench" "$out/fig3" ;;
+  million)
+    mjxwalk sweep sweeps/million.toml --out "$out/million" --preset fast --quiet $(resume "$out/million")
+    mjxwalk figure durations "$out/million" ;;
+  study)
+    mjxwalk study sweeps/k0_alpha.toml --out "$out/study_k0_alpha" --quiet $(resume "$out/study_k0_alpha") ;;
+  *) echo "unknown stage '$stage': fig3, million or study" >&2; exit 2 ;;
+esac

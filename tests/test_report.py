@@ -1,0 +1,103 @@
+"""`mjxwalk report`: the numbers README.md and docs/ quote are their files' (the check passes on the
+repository and fails on one edited number), and what each command records of itself (provenance.json)."""
+
+import json
+import os
+import shutil
+
+import pytest
+
+from mjxwalk import cli
+from mjxwalk.cli import provenance, report
+
+ROOT = os.path.join(os.path.dirname(__file__), "..")
+
+
+def test_every_quoted_number_matches_its_file():
+  """The repository's documents, as committed, are what `mjxwalk report --write` makes of them."""
+  lines = []
+
+  class Out:
+    write = staticmethod(lines.append)
+
+  assert report.run(ROOT, out=Out) == 0, "".join(lines)
+  assert sum(len(report.MARK.findall(open(p, encoding="utf-8").read())) for p in report.documents(ROOT)) >= 20
+
+
+def _tree(tmp_path, text):
+  (tmp_path / "figures" / "run").mkdir(parents=True)
+  (tmp_path / "figures" / "run" / "summary.json").write_text(json.dumps({"a": {"b": [1.25, 2.5]}, "n": 7}))
+  (tmp_path / "README.md").write_text(text)
+  return str(tmp_path)
+
+
+def test_check_fails_on_an_edited_number_and_write_repairs_it(tmp_path, capsys):
+  """A number typed over its marker's value is found (exit 1, the line in a diff); --write puts the
+  file's value back, and the check passes again."""
+  good = (
+    "mean <!-- r: figures/run/summary.json#a.b.1 :.2f -->2.50<!-- /r --> N, n = "
+    "<!-- r: figures/run/summary.json#n -->7<!-- /r -->, ratio <!-- r: = v('figures/run/summary.json#a.b.1')"
+    " / v('figures/run/summary.json#a.b.0') :.1f -->2.0<!-- /r -->, "
+    "<!-- r: = pct(v('figures/run/summary.json#a.b.1'), 2.0) :+.0f -->+25<!-- /r --> %\n"
+  )
+  root = _tree(tmp_path, good)
+  assert cli.main(["report", "--root", root]) == 0
+  (tmp_path / "README.md").write_text(good.replace("-->2.50<", "-->2.60<"))
+  assert cli.main(["report", "--check", "--root", root]) == 1
+  assert "2.60" in capsys.readouterr().out
+  assert cli.main(["report", "--write", "--root", root]) == 0
+  assert (tmp_path / "README.md").read_text() == good
+
+
+def test_the_repositorys_check_fails_when_one_quoted_number_is_edited(tmp_path):
+  """The same on a copy of this repository's README and the files it quotes: one digit changed fails."""
+  text = open(os.path.join(ROOT, "README.md"), encoding="utf-8").read()
+  m = next(m for m in report.MARK.finditer(text) if any(c.isdigit() for c in m.group("body")))
+  body = m.group("body")
+  i = max(i for i, c in enumerate(body) if c.isdigit())
+  edited = body[:i] + str((int(body[i]) + 1) % 10) + body[i + 1 :]
+  shutil.copytree(os.path.join(ROOT, "figures"), tmp_path / "figures")
+  (tmp_path / "README.md").write_text(text[: m.start("body")] + edited + text[m.end("body") :], encoding="utf-8")
+  assert report.run(str(tmp_path), out=open(os.devnull, "w")) == 1
+
+
+def test_a_bad_marker_is_named_with_its_line(tmp_path, capsys):
+  root = _tree(tmp_path, "x\n<!-- r: figures/run/summary.json#a.nope -->1<!-- /r -->\n")
+  assert cli.main(["report", "--root", root]) == 2
+  err = capsys.readouterr().err
+  assert "README.md:2" in err and "'a.nope'" in err
+  _tree(tmp_path / "t", "<!-- r: table nosuch figures/run --><!-- /r -->")
+  with pytest.raises(report.ReportError, match="no table 'nosuch'"):
+    report.run(str(tmp_path / "t"), out=open(os.devnull, "w"))
+
+
+def test_a_command_records_what_made_its_folder(tmp_path):
+  """provenance.json beside a command's output: its command line, commit, dirty flag, versions,
+  device, date and wall time; a rerun of the same line replaces its record, another line adds one."""
+  out = tmp_path / "robots"
+  out.mkdir()
+  argv = ["model", "--from", "fitted", "--set", "torso_com_z=-0.1", "--out", str(out / "a.xml")]
+  assert cli.main(argv) == 0
+  assert cli.main(argv) == 0
+  assert cli.main([*argv[:-1], str(out / "b.xml")]) == 0
+  runs = json.loads((out / "provenance.json").read_text())["runs"]
+  assert [r["argv"][-1] for r in runs] == [str(out / "a.xml"), str(out / "b.xml")]
+  r = runs[0]
+  assert r["command"] == "mjxwalk " + " ".join(argv) and r["exit_code"] == 0
+  assert r["versions"]["mujoco"] == "3.17.0" and "cpu" in r["device"] and r["date"].startswith("20")
+  assert r["wall_s"] > 0 and set(r) >= {"git_revision", "dirty"}
+  if r["git_revision"] is not None:  # a git checkout: a 40-digit commit and a yes/no
+    assert len(r["git_revision"]) == 40 and isinstance(r["dirty"], bool)
+
+
+def test_a_usage_error_records_nothing(tmp_path):
+  assert cli.main(["model", "--from", "fitted", "--set", "torso_com_z=9", "--out", str(tmp_path / "x.xml")]) == 2
+  assert not (tmp_path / "provenance.json").exists()
+
+
+def test_the_folders_a_command_writes_to():
+  p = cli.build_parser()
+  walk = p.parse_args(["walk", "--out", "r/walk", "--json", "r/walk.json", "--gif", "r/w.gif"])
+  assert provenance.folders(walk) == ["r/walk", "r"]
+  assert provenance.folders(p.parse_args(["figure", "fig3", "r/q"])) == ["r/q"]
+  assert provenance.folders(p.parse_args(["response", "--force", "6", "--phase", "0.5", "--out", "push.png"])) == ["."]

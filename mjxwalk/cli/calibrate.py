@@ -10,6 +10,7 @@ import sys
 import time
 
 from mjxwalk import files, paper
+from mjxwalk.axes import DEFAULT_MODEL
 from mjxwalk.cli.args import MODEL_HELP, count, robot
 
 TABLE = "candidates.csv"
@@ -152,7 +153,7 @@ def cmd_calibrate(a):
   t_search = before + time.time() - t0  # over every run of this search
   best = _best(rows)
   base = calibration.fixed_values(sp)
-  name = sp.model_file or biped.DEFAULT_MODEL
+  name = sp.model_file or DEFAULT_MODEL
   proto, pad = calibration.protocol(sp), s["population"]
   rescored = calibration.rescore(rows, a.rescore, proto, base, a.chunk, name, pad) if a.rescore else []
   if rescored:  # the best by the mean of its two scores

@@ -11,9 +11,9 @@ import mjxwalk.cli.sweeps as sweeps
 import mjxwalk.cli.walking as walking
 from mjxwalk.cli.args import MODEL_HELP, count, finite_float, number_list, opt_level, param_pair, positive_float, robot
 from mjxwalk.phase_response import BASIN_AXES
+from mjxwalk.spec import DEFAULT_ROBOT, PRESETS
 from mjxwalk.spec import LINALG as LINALG_CHOICES
 from mjxwalk.spec import LOOP as LOOP_CHOICES
-from mjxwalk.spec import DEFAULT_ROBOT, PRESETS
 
 AXIS_HELP = "a [params] or [model] axis in place of the config's, e.g. kappa_ref=10,20 or torso_com_z=-0.1,0"
 

@@ -36,8 +36,8 @@ walk() {
 }
 response() {  # the paper's Figs. 4 and 5: +6 N at 0.5 rad, -2 N at 2.0 rad, with and without reset
   rm -rf figures/response
-  mjxwalk response --force 6 --phase 0.5 --out figures/response/fig4_forward_6N.png
-  mjxwalk response --force -2 --phase 2.0 --out figures/response/fig5_backward_2N.png
+  mjxwalk response --force 6 --phase 0.5 --out figures/response/fig4_forward_6N.png --json figures/response/fig4.json
+  mjxwalk response --force -2 --phase 2.0 --out figures/response/fig5_backward_2N.png --json figures/response/fig5.json
 }
 ground_courses() {
   for g in seesaw patches; do
@@ -84,12 +84,12 @@ sweep_set() {  # DIR AXIS=V1,V2...: sweeps/sensitivity.toml at the robot's own v
   mjxwalk figure means $(ls -d "$d"/*/ | grep -v /centre/) --centre "$d/centre" --out "$d/means.png"
 }
 kappa_ref() {  # the search's own kappa_ref (12.56) beside 14 and the shipped 16 (10 min)
-  rm -rf figures/kappa_ref
-  mjxwalk sweep sweeps/sensitivity.toml --axis kappa_ref=12.5563,14,16 --out figures/kappa_ref --quiet >/dev/null
-  mjxwalk figure means figures/kappa_ref && sweep_folder figures/kappa_ref
+  rm -rf figures/kappa_ref_fitted
+  mjxwalk sweep sweeps/sensitivity.toml --axis kappa_ref=12.5563,14,16 --out figures/kappa_ref_fitted --quiet >/dev/null
+  mjxwalk figure means figures/kappa_ref_fitted && sweep_folder figures/kappa_ref_fitted
 }
 sensitivity() {  # one value at a time around the default robot, about 10 % each way (40 min)
-  sweep_set figures/sensitivity K0=0.481,0.588 knee_kp=17.6,21.6 hip_kp=15.3,18.7 torso_iyy=0.0072,0.0088 \
+  sweep_set figures/sensitivity_fitted K0=0.481,0.588 knee_kp=17.6,21.6 hip_kp=15.3,18.7 torso_iyy=0.0072,0.0088 \
     sole_radius=0.0397,0.0485 push_z=0.287,0.350 torso_com_z=-0.126,-0.103
 }
 limit_cycle() {  # after study: the radius map reads figures/study_quick (about 70 min)

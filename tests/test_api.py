@@ -58,10 +58,10 @@ def test_run_walk_is_the_walk(monkeypatch):
   calls = []
   monkeypatch.setattr(walk, "walk", lambda *a, **k: calls.append((a, k)) or "the walk's result")
   assert mjxwalk.run_walk(3.0, reset=0.0, ground="slope", slope_deg=2.0) == "the walk's result"
-  assert mjxwalk.run_walk(3.0, model="calibrated") == "the walk's result"
+  assert mjxwalk.run_walk(3.0, model="nominal") == "the walk's result"
   assert calls == [
-    ((3.0,), dict(model="biped.xml", reset=0.0, ground="slope", slope_deg=2.0)),
-    ((3.0,), dict(model="biped_calibrated.xml")),
+    ((3.0,), dict(model="biped_fitted.xml", reset=0.0, ground="slope", slope_deg=2.0)),
+    ((3.0,), dict(model="biped.xml")),
   ]
 
 
@@ -72,5 +72,5 @@ def test_run_study_needs_a_params_grid(tmp_path):
 
 
 def test_an_unknown_model_is_named():
-  with pytest.raises(spec.SpecError, match=r"model 'bogus' is not allowed; allowed: shipped, calibrated, fitted"):
+  with pytest.raises(spec.SpecError, match=r"model 'bogus' is not allowed; allowed: fitted, nominal"):
     mjxwalk.run_walk(1.0, model="bogus")

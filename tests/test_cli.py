@@ -230,7 +230,7 @@ def test_means_figure_needs_one_swept_parameter(tmp_path, capsys):
   )
   robot = [dict(g, params={}, mean_tolerated_N=g["mean_tolerated_N"] * 1.5) for g in groups[:4]]
   (centre / "summary.json").write_text(json.dumps(dict(groups=robot)))
-  (centre / "manifest.json").write_text(json.dumps(dict(spec=dict(model_file="", params={}, model={}))))
+  (centre / "manifest.json").write_text(json.dumps(dict(spec=dict(model_file="biped.xml", params={}, model={}))))
   out = tmp_path / "both.png"
   args = ["figure", "means", str(tmp_path), str(other), "--centre", str(centre), "--out", str(out)]
   code, text = run_cli(args, capsys)

@@ -49,7 +49,7 @@ def test_every_value_lands_in_the_compiled_model():
   # derived by MuJoCo C, consistent with the change: a lighter knee rotor, a larger sole
   assert m.dof_invweight0[dof("lknee")] != base.dof_invweight0[dof("lknee")]
   assert m.geom_rbound[sole] == pytest.approx(0.05)
-  assert variants.shipped()["sole_radius"] == pytest.approx(0.04)
+  assert variants.shipped("biped.xml")["sole_radius"] == pytest.approx(0.04)
 
 
 @pytest.mark.parametrize(
@@ -153,7 +153,7 @@ def test_controller_values_travel_with_the_model(tmp_path):
   path.write_text(variants.model_xml({"friction": 0.7}, "biped.xml", {"kappa_ref": 10.0, "hip_kp": 20.0}))
   m = biped.load_model(str(path))
   assert biped.controller_values(m) == {"kappa_ref": 10.0, "hip_kp": 20.0}
-  assert biped.controller_values(biped.load_model()) == {}
+  assert biped.controller_values(biped.load_model("biped.xml")) == {}
   p = gait.model_params(m, str(path), reset=0.0, kappa_ref=5.0)
   assert float(p.cpg.kappa_ref) == 5.0 and float(p.kp[0]) == float(p.kp[2]) == 20.0 and float(p.cpg.reset) == 0.0
   assert float(gait.model_params(m, str(path)).cpg.kappa_ref) == 10.0
@@ -179,7 +179,11 @@ def test_controller_values_travel_with_the_model(tmp_path):
   ],
 )
 def test_a_bad_carried_value_is_named(tmp_path, numeric, word):
-  text = open(biped.model_path()).read().replace("<worldbody>", f"<custom><numeric {numeric}/></custom><worldbody>", 1)
+  text = (
+    open(biped.model_path("biped.xml"))
+    .read()
+    .replace("<worldbody>", f"<custom><numeric {numeric}/></custom><worldbody>", 1)
+  )
   path = tmp_path / "bad.xml"
   path.write_text(text)
   with pytest.raises(spec.SpecError, match=word) as e:
@@ -287,7 +291,7 @@ def test_the_sweep_identity_of_a_model_file_is_its_content(tmp_path, capsys):
 @pytest.mark.parametrize(
   "model, says",
   [
-    ("no/such.xml", "'no/such.xml' is neither a robot (shipped, calibrated, fitted) nor an MJCF file"),
+    ("no/such.xml", "'no/such.xml' is neither a robot (fitted, nominal) nor an MJCF file"),
     ("tiny.toml", "is neither a robot"),
     ("bad.xml", "bad.xml: not an MJCF of mjxwalk's biped"),
   ],

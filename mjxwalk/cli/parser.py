@@ -198,6 +198,7 @@ def _response(sub):
   rp.add_argument("--settle", type=positive_float("--settle"), default=10.0, help="s of walking before the push")
   rp.add_argument("--after", type=positive_float("--after"), default=5.0, help="s simulated after the push")
   rp.add_argument("--out", default=None, metavar="PNG")
+  rp.add_argument("--json", default=None, metavar="FILE", help="each condition's outcome: fell, when, steps")
   rp.set_defaults(fn=walking.cmd_response)
 
 

@@ -72,6 +72,21 @@ def pct(a, b):
 HELPERS = dict(pct=pct, abs=abs, min=min, max=max, round=round, len=len, sum=sum, math=math, median=statistics.median)
 
 
+def _row(rows, path, match):
+  """The one row of a CSV whose columns equal match's values (numbers compared as numbers)."""
+
+  def same(a, b):
+    try:
+      return math.isclose(float(a), float(b), abs_tol=1e-9)
+    except (TypeError, ValueError):
+      return str(a) == str(b)
+
+  hits = [r for r in rows if all(same(r.get(k), want) for k, want in match.items())]
+  if len(hits) != 1:
+    raise KeyError(f"{path}: {len(hits)} rows match {match}, not one")
+  return hits[0]
+
+
 def _fmt(value, spec: str) -> str:
   return format(value, spec) if spec else str(value)
 
@@ -86,7 +101,8 @@ def _value(root, src: str, cache) -> str:
   expr = expr.strip()
   if expr.startswith("="):
     v = lambda ref: lookup(root, ref, cache)
-    value = eval(expr[1:], {"__builtins__": {}}, dict(HELPERS, v=v))  # noqa: S307 (the project's own docs)
+    row = lambda path, **match: _row(lookup(root, path, cache), path, match)
+    value = eval(expr[1:], {"__builtins__": {}}, dict(HELPERS, v=v, row=row))  # noqa: S307 (the project's own docs)
   else:
     value = lookup(root, expr, cache)
   return _fmt(value, spec)
@@ -133,7 +149,23 @@ def table_robots(root, cache, *folders):
   return "\n".join(rows)
 
 
-TABLES = dict(fig3=table_fig3, robots=table_robots)
+def table_means(root, cache, path):
+  """A `mjxwalk figure means` CSV as one row per (parameter, value): the four means, N."""
+  rows, cells = lookup(root, path, cache), {}
+  for r in rows:
+    key = (r["parameter"], float(r["value"]))
+    cells.setdefault(key, {})[(r["condition"], r["direction"])] = float(r["mean_tolerated_N"])
+  out = [
+    "| parameter | value | reset fwd [N] | reset bwd [N] | no reset fwd [N] | no reset bwd [N] |",
+    "| --- | --- | --- | --- | --- | --- |",
+  ]
+  for (name, value), c in sorted(cells.items()):
+    means = " | ".join(f"{c[k]:+.2f}" if k in c and math.isfinite(c[k]) else "no gait" for k in PAPER_MEANS)
+    out.append(f"| {name} | {value:g} | {means} |")
+  return "\n".join(out)
+
+
+TABLES = dict(fig3=table_fig3, robots=table_robots, means=table_means)
 
 
 def _block(root, src: str, cache) -> str:

@@ -141,7 +141,7 @@ def cmd_response(a):
   conds = {"both": ("reset", "no_reset"), "reset": ("reset",), "no_reset": ("no_reset",)}[
     "no_reset" if a.no_reset else a.condition
   ]
-  name, results = robot_file(a.model), {}
+  name, results, outcomes = robot_file(a.model), {}, {}
   for cond in conds:
     reset = 1.0 if cond == "reset" else 0.0
     try:
@@ -155,6 +155,13 @@ def cmd_response(a):
     res = walk.walk(t0 + a.after, push=push, trace_every=5, model=name, reset=reset)
     label = "with phase reset" if cond == "reset" else "without phase reset"
     results[label] = (res, t0, a.duration)
+    outcomes[cond] = dict(
+      fell=bool(res.fell),
+      fall_s_after_push=float(res.fall_time - t0) if res.fell else None,
+      fall_cause=res.fall_cause if res.fell else None,
+      steps=int(res.steps),
+      push_t_s=float(t0),
+    )
     print(
       f"{label}: push {a.force:+g} N for {a.duration:g} s at phi_ref = {a.phase:g} rad (t = {t0:.3f} s): "
       + (f"fell at {res.fall_time:.2f} s ({res.fall_cause})" if res.fell else f"walks on ({res.steps} steps)")
@@ -167,6 +174,10 @@ def cmd_response(a):
     f"Push of {a.force:+g} N for {a.duration:g} s at phi_ref = {a.phase:g} rad (cf. paper Figs. 4, 5)",
   )
   print(f"wrote {out} (+ .pdf)")
+  if a.json:
+    doc = dict(force_N=a.force, phase_rad=a.phase, duration_s=a.duration, settle_s=a.settle, after_s=a.after)
+    files.write_json(a.json, dict(doc, model=a.model, conditions=outcomes))
+    print(f"wrote {a.json}")
   return 0
 
 

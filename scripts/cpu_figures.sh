@@ -39,11 +39,14 @@ response() {  # the paper's Figs. 4 and 5: +6 N at 0.5 rad, -2 N at 2.0 rad, wit
   mjxwalk response --force 6 --phase 0.5 --out figures/response/fig4_forward_6N.png --json figures/response/fig4.json
   mjxwalk response --force -2 --phase 2.0 --out figures/response/fig5_backward_2N.png --json figures/response/fig5.json
 }
-ground_courses() {
+ground_courses() {  # the see-saw (paper Figs. 8-11) and friction patches; the see-saw on the nominal robot too
   for g in seesaw patches; do
     rm -rf "figures/$g"
     mjxwalk walk --ground "$g" --both --seconds 20 --out "figures/$g" --json "figures/$g/walk.json"
   done
+  rm -rf figures/seesaw_nominal
+  mjxwalk walk --model nominal --ground seesaw --both --seconds 20 --out figures/seesaw_nominal \
+    --json figures/seesaw_nominal/walk.json
 }
 ground_sweep() {
   rm -rf figures/ground

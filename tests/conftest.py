@@ -28,9 +28,15 @@ def own_cache(tmp_path_factory):
     os.environ["MJXWALK_CACHE"] = old
 
 
+# The engine's tests (MJX against MuJoCo C, the numpy baseline, the 1 kHz loop) run on the nominal
+# robot with the controller's own defaults, whose gait their windows are sized for; the default
+# robot's walk has a test of its own (test_rollout).
+NOMINAL = "biped.xml"
+
+
 @pytest.fixture(scope="session")
 def model():
-  return biped.load_model()
+  return biped.load_model(NOMINAL)
 
 
 @pytest.fixture(scope="session")
@@ -53,8 +59,8 @@ def start(model, params):
 
 @pytest.fixture(scope="session")
 def walk_with_reset():
-  """A 16 s MJX walk of the learned DMPs with phase reset (the issue's acceptance walk)."""
-  return walk.walk(16.0)
+  """A 16 s MJX walk of the learned DMPs with phase reset on the nominal robot (the acceptance walk)."""
+  return walk.walk(16.0, model=NOMINAL)
 
 
 @pytest.fixture(scope="session")

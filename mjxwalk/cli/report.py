@@ -69,7 +69,26 @@ def pct(a, b):
   return 100.0 * (a - b) / b
 
 
-HELPERS = dict(pct=pct, abs=abs, min=min, max=max, round=round, len=len, sum=sum, math=math, median=statistics.median)
+HELPERS = dict(
+  pct=pct,
+  median=statistics.median,
+  math=math,
+  abs=abs,
+  min=min,
+  max=max,
+  round=round,
+  len=len,
+  sum=sum,
+  tuple=tuple,
+  list=list,
+  float=float,
+  int=int,
+  str=str,
+  sorted=sorted,
+  any=any,
+  all=all,
+  zip=zip,
+)
 
 
 def _row(rows, path, match):
@@ -102,7 +121,7 @@ def _value(root, src: str, cache) -> str:
   if expr.startswith("="):
     v = lambda ref: lookup(root, ref, cache)
     row = lambda path, **match: _row(lookup(root, path, cache), path, match)
-    value = eval(expr[1:], {"__builtins__": {}}, dict(HELPERS, v=v, row=row))  # noqa: S307 (the project's own docs)
+    value = eval(expr[1:], dict(HELPERS, v=v, row=row, __builtins__={}))  # noqa: S307 (the project's own docs)
   else:
     value = lookup(root, expr, cache)
   return _fmt(value, spec)

@@ -147,14 +147,16 @@ def _render_mujoco(m, qpos_rows):
 def response_figure(m, results: dict, path_png: str, title: str):
   """Paper Figs. 4/5: one push, with reset and without: joint angles, hip height, phase, sticks.
 
-  results: {label: (WalkResult, push t_start, push duration)}.
+  results: {label: (WalkResult, push t_start, push duration)}. A fallen robot's traces end at its
+  fall (only the soles collide with the floor, so past it the body would sink through the floor).
   """
   n = len(results)
   fig = plt.figure(figsize=(12, 3.2 + 5.6 * n), constrained_layout=True)
   gs = fig.add_gridspec(4 * n, 1, height_ratios=[1, 1, 1, 1.1] * n)
   for i, (label, (res, t0, dur)) in enumerate(results.items()):
     tr = res.trace
-    keep = (tr["t"] >= t0 - 1.0) & (tr["t"] <= t0 + 3.0)
+    stop = min(t0 + 3.0, res.fall_time) if res.fell else t0 + 3.0
+    keep = (tr["t"] >= t0 - 1.0) & (tr["t"] <= stop)
     t = tr["t"][keep]
     ax = fig.add_subplot(gs[4 * i])
     for j, name in enumerate(("L-HIP", "L-KNEE", "R-HIP", "R-KNEE")):
@@ -174,7 +176,7 @@ def response_figure(m, results: dict, path_png: str, title: str):
     ax.plot(t, tr["phi"][keep, 0], color="tab:red", lw=1, ls="--", label=r"$\phi_1$ (L-HIP)")
     ax.axvspan(t0, t0 + dur, color="tab:purple", alpha=0.2)
     ax.set_ylabel("phase [rad]")
-    ax.set_xlabel("time [s]")
+    ax.set_xlabel("time [s]" + (" (the trace ends at the fall)" if res.fell else ""))
     ax.legend(fontsize=7, loc="upper right")
     ax = fig.add_subplot(gs[4 * i + 3])
     end = min(t[-1], res.fall_time if res.fell else t[-1])

@@ -5,7 +5,7 @@ import jax.numpy as jnp
 import mujoco
 import numpy as np
 
-from mjxwalk import rollout
+from mjxwalk import rollout, walk
 
 # Named tolerances for MJX (float32) against MuJoCo C (float64) on the same model and torques.
 ONE_STEP_TOL = 1e-6  # max |qpos| difference after one step from the same state, m or rad

@@ -271,6 +271,7 @@ def test_diverged_case_is_recorded_and_isolated(full_run, tmp_path):
       "phase_rad": [0.7, 2.7, 4.2, 6.0],
       "duration_s": [0.1],
     },
+    "model": {"file": "biped.xml"},  # tiny.toml's robot
   }
   sp = spec.parse(doc)
   sweep.run(sp, str(tmp_path), progress=False, traces=cli.runtime.trace_folder())  # the tiny sweep's programs

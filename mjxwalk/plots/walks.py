@@ -264,6 +264,8 @@ def course_figure(m, results: dict, path_png: str, ground: str):
       sel = np.ones_like(t, bool)
     end = res.fall_time + 0.3 if res.fell else t[-1]
     sel &= t <= end
+    if not sel.any():  # fell before the stretch: the walk up to the fall
+      sel = t <= end
     ts = t[sel]
 
     def shade(ax):

@@ -79,8 +79,18 @@ def model_xml(ground: str = "flat", slope_deg: float = 0.0, name: str = biped.DE
   elif ground == "patches":
     _add_patches(world, floor)
   elif ground == "seesaw":
-    _add_seesaw(root, world)
+    _add_seesaw(root, world, floor)
   return ET.tostring(root, encoding="unicode")
+
+
+def _floor_contact(floor) -> dict:
+  """The model's own floor contact (solref, solimp), which a ground's new geoms keep: a robot
+  calibrated with its contact walks on the same contact on every ground."""
+  return {k: floor.get(k) for k in ("solref", "solimp") if floor.get(k)}
+
+
+def _floor_friction(floor) -> float:
+  return float(floor.get("friction", f"{FRICTION['floor']}").split()[0])
 
 
 def _add_patches(world, floor):
@@ -89,6 +99,7 @@ def _add_patches(world, floor):
   floor.set("conaffinity", "0")
   x_end = float(floor.get("size").split()[0])
   segs = [("floor", -x_end, PATCHES[0][1])] + list(PATCHES) + [("floor", PATCHES[-1][2], x_end)]
+  mu = dict(FRICTION, floor=_floor_friction(floor))  # the plain floor keeps the model's friction
   colours = dict(floor=".75 .75 .75 1", carpet=".55 .25 .25 1", cork=".75 .6 .4 1", metal=".6 .65 .7 1")
   for i, (surface, x0, x1) in enumerate(segs):
     ET.SubElement(
@@ -98,16 +109,17 @@ def _add_patches(world, floor):
       type="box",
       size=f"{(x1 - x0) / 2:.6g} 1 0.05",
       pos=f"{(x0 + x1) / 2:.6g} 0 -0.05",
-      friction=f"{FRICTION[surface]} 0.005 0.0001",
+      friction=f"{mu[surface]} 0.005 0.0001",
       priority="1",
       contype="1",
       conaffinity="1",
       condim="3",
       rgba=colours[surface],
+      **_floor_contact(floor),
     )
 
 
-def _add_seesaw(root, world):
+def _add_seesaw(root, world, floor):
   """The see-saw (SEESAW): a plate hinged at its top centre, tipping to its end stops, that
   collides with the soles only."""
   s = SEESAW
@@ -134,12 +146,13 @@ def _add_seesaw(root, world):
     pos=f"0 0 {-s['box_depth'] / 2}",
     size=f"{s['half_length']} {s['half_width']} {s['box_depth'] / 2}",
     mass=str(s["mass"]),
-    friction=f"{FRICTION['floor']} 0.005 0.0001",
+    friction=f"{_floor_friction(floor)} 0.005 0.0001",
     priority="1",
     contype="2",
     conaffinity="2",
     condim="3",
     rgba=".5 .45 .35 1",
+    **_floor_contact(floor),
   )
   for sole in ("lsole", "rsole"):
     root.find(f".//geom[@name='{sole}']").set("conaffinity", "3")

@@ -46,8 +46,12 @@ def test_seesaw_loads_and_mjx_matches_c():
 
 
 def test_patch_friction_is_the_contacts():
-  """A sole standing on each patch gets that patch's friction (ground geoms have priority)."""
+  """A sole standing on each patch gets that patch's friction (ground geoms have priority), and
+  the contact's solref / solimp are the robot's own floor's (the default robot's differ from
+  MuJoCo's defaults)."""
   m = ground.load("patches")
+  flat = biped.load_model()
+  floor = flat.geom("floor").id
   ix = biped.Index.of(m)
   p = walk.default_params()
   for surface, x0, x1 in ground.PATCHES:
@@ -60,6 +64,8 @@ def test_patch_friction_is_the_contacts():
     assert d.ncon >= 1
     for c in d.contact[: d.ncon]:
       assert c.friction[0] == pytest.approx(ground.FRICTION[surface])
+      assert np.allclose(c.solref, flat.geom_solref[floor]) and np.allclose(c.solimp, flat.geom_solimp[floor])
+  assert not np.allclose(flat.geom_solref[floor], mujoco.MjModel.from_xml_string("<mujoco/>").opt.o_solref)
 
 
 def test_slope_is_rotated_gravity():

@@ -54,7 +54,9 @@ def test_in_process_loop_matches_mjx(controller_and_start, short_trace, walk_wit
   """The jitted controller ticking MuJoCo C in process retraces the MJX rollout of the same start."""
   p, cs, qpos, qvel = controller_and_start
   rep_log = "/tmp/_mjxwalk_hw_test.npz"
-  rep = loop.run(robots.MujocoRobot(qpos, qvel, model="biped.xml"), p, cs, seconds=3.0, realtime=False, log_path=rep_log)
+  rep = loop.run(
+    robots.MujocoRobot(qpos, qvel, model="biped.xml"), p, cs, seconds=3.0, realtime=False, log_path=rep_log
+  )
   assert rep["ticks"] == 3000 and not rep["fell"]
   log = np.load(rep_log, allow_pickle=False)
   _, tr = short_trace

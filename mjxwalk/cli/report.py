@@ -184,7 +184,58 @@ def table_means(root, cache, path):
   return "\n".join(out)
 
 
-TABLES = dict(fig3=table_fig3, robots=table_robots, means=table_means)
+def _finite(xs):
+  return [float(x) for x in xs if x is not None and math.isfinite(float(x))]
+
+
+def table_prc(root, cache, path):
+  """`mjxwalk prc`'s JSON per force: each condition's asymptotic phase shift over the visited
+  phases (median and range), the runs survived, and the median gait sensitivity norm."""
+  doc = lookup(root, path, cache)
+  conds = [c for c in ("reset", "no_reset") if c in doc]
+  head = "| force [N] | " + " | ".join(
+    f"{c.replace('_', ' ')}: shift [rad], median (range) | {c.replace('_', ' ')}: survived | "
+    f"{c.replace('_', ' ')}: GSN, median"
+    for c in conds
+  )
+  out = [head + " |", "| --- |" + " --- | --- | --- |" * len(conds)]
+  forces = doc[conds[0]]["forces"]
+  for j, f in enumerate(forces):
+    cells = []
+    for c in conds:
+      r = doc[c]
+      vis = [i for i, v in enumerate(r["visited"]) if v]
+      shift = _finite(r["shift_rad"][i][j] for i in vis)
+      gsn = _finite(r["gsn"][i][j] for i in vis)
+      alive = sum(1 for i in vis if not r["fell"][i][j])
+      sh = f"{statistics.median(shift):+.2f} ({min(shift):+.2f} .. {max(shift):+.2f})" if shift else "none"
+      g = f"{statistics.median(gsn):.2f}" if gsn else "none"
+      cells += [sh, f"{alive} of {len(vis)}", g]
+    out.append(f"| {f:+g} | " + " | ".join(cells) + " |")
+  return "\n".join(out)
+
+
+def table_design(root, cache, path):
+  """`mjxwalk design-reset`'s curves on the searched and the held-out protocol."""
+  doc = lookup(root, path, cache)
+  names = dict(designed="designed", paper_reset="paper's reset (g = 0)", no_reset="no reset (g = e)")
+  out = [
+    "| curve | searched: mean fwd / bwd [N] | held out: mean fwd / bwd [N] | phases visited (searched, held out) |",
+    "| --- | --- | --- | --- |",
+  ]
+  for key, label in names.items():
+    a, b = doc["searched"].get(key), doc["held_out"].get(key)
+    if a is None or b is None:
+      continue
+    seen = lambda r: f"{len(_finite(r['forward']))} of {len(r['forward'])}"
+    out.append(
+      f"| {label} | {a['mean_forward']:+.2f} / {-a['mean_backward']:+.2f} | "
+      f"{b['mean_forward']:+.2f} / {-b['mean_backward']:+.2f} | {seen(a)}, {seen(b)} |"
+    )
+  return "\n".join(out)
+
+
+TABLES = dict(fig3=table_fig3, robots=table_robots, means=table_means, prc=table_prc, design=table_design)
 
 
 def _block(root, src: str, cache) -> str:

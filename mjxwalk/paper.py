@@ -12,4 +12,4 @@ EXTREMES = (
   "forward max 9.1 N at 1.1 rad, min 2.2 N at 2.7 rad; backward max -2.4 N at 4.9 rad, min -1.0 N at 0.4-0.5 rad"
 )
 GAIT = dict(period_s=0.37, speed_mps=0.51)  # Sec. V, the robot's steady step period and speed
-CHOICE = dict(K0=0.05, alpha=0.8, anneal=1.0, omega0=5.71)  # Secs. III-IV, the controller's settings
+CHOICE = dict(K0=0.05, alpha=0.8, anneal=1.0, omega0=5.71)  # Sec. V, the robot experiment's controller settings

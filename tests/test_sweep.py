@@ -11,7 +11,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from mjxwalk import aot, cases, cli, host, plots, programs, spec, store, sweep
+from mjxwalk import aot, cases, cli, gait, host, plots, programs, spec, store, sweep
 
 ROOT = os.path.join(os.path.dirname(__file__), "..")
 TINY = os.path.join(ROOT, "sweeps", "tiny.toml")
@@ -117,7 +117,7 @@ def test_gpu_levers_and_layout(full_run, tmp_path, monkeypatch):
 
   with open(os.path.join(ROOT, "tests", "data", "spec_hashes.json")) as f:  # the committed runs' identities
     for name, h in json.load(f).items():
-      assert sweep.spec_hash(spec.load(os.path.join(ROOT, "sweeps", f"{name}.toml"))) == h
+      assert sweep.spec_hash(gait.with_model(spec.load(os.path.join(ROOT, "sweeps", f"{name}.toml")))) == h
   loops = dict(solver_loop="scan", line_search="scan")
   sp = spec.load(TINY, dict(linalg="inline", matmul_precision="highest", settle_device="cpu", tail_chunk=4, **loops))
   assert sweep.spec_hash(sp) != sweep.spec_hash(spec.load(TINY))

@@ -194,7 +194,7 @@ def test_a_bad_carried_value_is_named(tmp_path, numeric, word):
 def test_the_fitted_robot_is_the_searchs_best_with_kappa_ref_16():
   """biped_fitted.xml (--model fitted) is figures/calibration_k0's best, its kappa_ref raised to 16:
   the calibrated robot but for the searched physical axes, and the controller values it carries."""
-  doc = json.load(open(os.path.join(os.path.dirname(__file__), "..", "figures", "calibration_k0", "search.json")))
+  doc = json.load(open(os.path.join(os.path.dirname(__file__), "data", "calibration_k0", "search.json")))
   cal, fit = variants.shipped("biped_calibrated.xml"), variants.shipped(spec.MODELS["fitted"])
   moved = {k for k in cal if not np.isclose(cal[k], fit[k], rtol=1e-6)}
   assert moved == set(doc["model_values"]) == {"push_z", "sole_radius", "torso_iyy"}
@@ -211,7 +211,7 @@ def test_the_fitted_mjcf_is_what_mjxwalk_model_writes(tmp_path, capsys):
   from mjxwalk import cli
 
   out, root = tmp_path / "fitted.xml", os.path.join(os.path.dirname(__file__), "..")
-  search = os.path.relpath(os.path.join(root, "figures", "calibration_k0"))
+  search = os.path.relpath(os.path.join(root, "tests", "data", "calibration_k0"))  # figures/calibration_k0's files
   code = cli.main(["model", "--search", search, "--set", "kappa_ref=16", "--out", str(out)])
   assert code == 0, capsys.readouterr().err
   written = out.read_text(encoding="utf-8").replace(search, "figures/calibration_k0")
@@ -276,8 +276,9 @@ def test_the_sweep_identity_of_a_model_file_is_its_content(tmp_path, capsys):
 
   root = os.path.join(os.path.dirname(__file__), "..")
   sp = spec.load(os.path.join(root, "sweeps", "fig3_paper_cpu.toml"))
-  with open(os.path.join(root, "figures", "fig3_fitted", "manifest.json")) as f:
-    assert sweep.spec_hash(gait.with_model(sp, spec.MODELS["fitted"])) == json.load(f)["spec_hash"]
+  with open(os.path.join(root, "tests", "data", "spec_hashes.json")) as f:  # the committed folder's identity
+    committed = json.load(f)["fig3_paper_cpu"]
+  assert sweep.spec_hash(gait.with_model(sp, spec.MODELS["fitted"])) == committed == sweep.spec_hash(gait.with_model(sp))
   a, b = tmp_path / "a.xml", tmp_path / "sub" / "b.xml"
   assert cli.main(["model", "--from", "fitted", "--out", str(a)]) == 0
   b.parent.mkdir()

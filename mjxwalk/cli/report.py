@@ -3,14 +3,14 @@ committed files that hold them (`--write`), or checked against them (`--check`, 
 
 A quoted number sits between two HTML comments, which markdown does not show:
 
-    <!-- r: figures/fig3_fitted/summary.json#reset.forward.mean_tolerated_N :+.2f -->+5.76<!-- /r -->
+    <!-- r: figures/fig3_paper_cpu/summary.json#reset.forward.mean_tolerated_N :+.2f -->+5.76<!-- /r -->
 
 The opening comment names the source and the format: `FILE#KEY` (a JSON file and a dotted key into
 it; list items by index, `-1` the last), or `= EXPR`, a Python expression over `v("FILE#KEY")` and
 the helpers below (`pct(a, b)`: a's difference from b in per cent); after the last ` :` a format
 spec (Python's, `:.2f`; none: str()). A generated table is a block:
 
-    <!-- r: table fig3 figures/fig3_fitted -->
+    <!-- r: table fig3 figures/fig3_paper_cpu -->
     ...
     <!-- /r -->
 
@@ -69,7 +69,15 @@ def pct(a, b):
   return 100.0 * (a - b) / b
 
 
+def wilson(k, n, z=1.96):
+  """The Wilson score interval (low, high) of a share k of n, as fractions (95 % by default)."""
+  p, zz = k / n, z * z
+  centre, half = (p + zz / (2 * n)) / (1 + zz / n), z * math.sqrt(p * (1 - p) / n + zz / (4 * n * n)) / (1 + zz / n)
+  return centre - half, centre + half
+
+
 HELPERS = dict(
+  wilson=wilson,
   pct=pct,
   median=statistics.median,
   math=math,

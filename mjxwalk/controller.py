@@ -41,8 +41,7 @@ class PatternParams:
 
 def default_pattern() -> PatternParams:
   """The hip/knee pattern of docs/design.md, which walks with alpha = 0: its left heel strike is
-  the phase frame's 0 (the pattern of docs/design.md, found to walk with its strike at 0.8 rad,
-  moved 0.8 rad earlier: c and ck less 0.8)."""
+  the phase frame's 0."""
   f = lambda x: jnp.asarray(x, float)
   return PatternParams(A=f(0.31), h0=f(0.16), c=f(-1.3), Ak=f(0.36), k0=f(0.12), ck=f(0.42), w=f(0.45))
 

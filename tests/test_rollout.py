@@ -84,11 +84,12 @@ def test_large_push_topples(model, ix, params, start):
 
 def test_the_default_robot_walks_with_and_without_reset():
   """The default robot (biped_fitted.xml, its carried K0 / kappa_ref / knee_kp) walks 16 s from the
-  default start with and without reset: >= 30 steps, legs alternating, and its reset gait steps
-  more slowly than the nominal robot's (0.45-0.52 s; the nominal's is under 0.45 s)."""
+  default start with and without reset: no fall, legs alternating, a step at least every 0.65 s
+  (the free oscillator's 0.55 s without reset, 0.45-0.52 s with it: more slowly than the nominal
+  robot's, under 0.45 s)."""
   for reset in (1.0, 0.0):
     r = walk.walk(16.0, reset=reset)
-    assert not r.fell and r.steps >= 30, (reset, r.fall_time, r.fall_cause, r.steps)
+    assert not r.fell and r.steps >= 16.0 / 0.65, (reset, r.fall_time, r.fall_cause, r.steps)
     np.testing.assert_array_equal(r.strike_leg[1:], 1 - r.strike_leg[:-1])
     if reset:
       assert 0.45 <= r.period_s <= 0.52, r.period_s

@@ -278,7 +278,9 @@ def test_the_sweep_identity_of_a_model_file_is_its_content(tmp_path, capsys):
   sp = spec.load(os.path.join(root, "sweeps", "fig3_paper_cpu.toml"))
   with open(os.path.join(root, "tests", "data", "spec_hashes.json")) as f:  # the committed folder's identity
     committed = json.load(f)["fig3_paper_cpu"]
-  assert sweep.spec_hash(gait.with_model(sp, spec.MODELS["fitted"])) == committed == sweep.spec_hash(gait.with_model(sp))
+  assert (
+    sweep.spec_hash(gait.with_model(sp, spec.MODELS["fitted"])) == committed == sweep.spec_hash(gait.with_model(sp))
+  )
   a, b = tmp_path / "a.xml", tmp_path / "sub" / "b.xml"
   assert cli.main(["model", "--from", "fitted", "--out", str(a)]) == 0
   b.parent.mkdir()

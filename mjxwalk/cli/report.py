@@ -96,6 +96,10 @@ HELPERS = dict(
   any=any,
   all=all,
   zip=zip,
+  map=map,
+  bool=bool,
+  range=range,
+  enumerate=enumerate,
 )
 
 
@@ -181,7 +185,8 @@ def table_means(root, cache, path):
   rows, cells = lookup(root, path, cache), {}
   for r in rows:
     key = (r["parameter"], float(r["value"]))
-    cells.setdefault(key, {})[(r["condition"], r["direction"])] = float(r["mean_tolerated_N"])
+    mean = r["mean_tolerated_N"]
+    cells.setdefault(key, {})[(r["condition"], r["direction"])] = float(mean) if mean else math.nan  # "": no gait
   out = [
     "| parameter | value | reset fwd [N] | reset bwd [N] | no reset fwd [N] | no reset bwd [N] |",
     "| --- | --- | --- | --- | --- | --- |",

@@ -80,7 +80,9 @@ def test_a_command_records_what_made_its_folder(tmp_path):
   assert cli.main(argv) == 0
   assert cli.main(argv) == 0
   assert cli.main([*argv[:-1], str(out / "b.xml")]) == 0
-  runs = json.loads((out / "provenance.json").read_text())["runs"]
+  doc = json.loads((out / "provenance.json").read_text())
+  runs = doc["runs"]
+  assert (doc["git_revision"], doc["dirty"]) == (runs[-1]["git_revision"], runs[-1]["dirty"])  # the newest on top
   assert [r["argv"][-1] for r in runs] == [str(out / "a.xml"), str(out / "b.xml")]
   r = runs[0]
   assert r["command"] == "mjxwalk " + " ".join(argv) and r["exit_code"] == 0

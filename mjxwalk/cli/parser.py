@@ -30,13 +30,7 @@ def _walk(sub):
     help="patches: carpet/cork/metal friction; slope: see --slope-deg; seesaw: paper Fig. 8",
   )
   w.add_argument("--slope-deg", type=finite_float("--slope-deg"), default=0.0, help="uphill > 0 (ground slope)")
-  w.add_argument(
-    "--reset-off-at",
-    type=positive_float("--reset-off-at"),
-    default=None,
-    metavar="T",
-    help="switch the phase reset off at T seconds",
-  )
+  w.add_argument("--reset-off-at", type=positive_float("--reset-off-at"), metavar="T", help="reset off at T s")
   w.add_argument("--generator", choices=("dmp", "pattern"), default="dmp")
   w.add_argument("--model", type=robot, default=DEFAULT_ROBOT, help=MODEL_HELP)
   w.add_argument("--weights", default=None, help="DMP weights JSON (default: the shipped ones)")
@@ -198,7 +192,7 @@ def _response(sub):
   rp.add_argument("--settle", type=positive_float("--settle"), default=10.0, help="s of walking before the push")
   rp.add_argument("--after", type=positive_float("--after"), default=5.0, help="s simulated after the push")
   rp.add_argument("--out", default=None, metavar="PNG")
-  rp.add_argument("--json", default=None, metavar="FILE", help="each condition's outcome: fell, when, steps")
+  rp.add_argument("--json", default=None, metavar="FILE", help="each condition's outcome")
   rp.set_defaults(fn=walking.cmd_response)
 
 

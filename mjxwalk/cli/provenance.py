@@ -81,7 +81,8 @@ def record(argv, code: int, wall_s: float, state: dict) -> dict:
 
 
 def write(folder: str, rec: dict):
-  """Adds rec to folder's provenance.json, replacing a record of the same command line."""
+  """Adds rec to folder's provenance.json, replacing a record of the same command line; the top
+  level names the newest record's commit and dirty flag."""
   path = os.path.join(folder, NAME)
   runs = []
   try:
@@ -89,7 +90,9 @@ def write(folder: str, rec: dict):
       runs = [r for r in json.load(f).get("runs", []) if r.get("argv") != rec["argv"]]
   except (OSError, ValueError, AttributeError):
     runs = []
-  files.write_json(path, dict(runs=[*runs, rec]))
+  runs = [*runs, rec]
+  # the newest record's commit at the top, where a reader (or a script) looks first
+  files.write_json(path, dict(git_revision=rec["git_revision"], dirty=rec["dirty"], runs=runs))
 
 
 def write_all(args, argv, code: int, wall_s: float, state: dict):

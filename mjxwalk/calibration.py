@@ -26,13 +26,14 @@ import math
 
 import numpy as np
 
-from mjxwalk import biped, controller, gait, paper, scoring, spec, variants
+from mjxwalk import biped, bisection, controller, gait, paper, scoring, spec, variants
 from mjxwalk.constants import TWO_PI
 
 SHOWCASES = (("fig4", 0.5, 6.0), ("fig5", 2.0, -2.0))  # paper Figs. 4 and 5: (name, phase rad, force N)
 PAPER_RATIO = 9.1 / 2.2  # Fig. 3: forward max / min with reset
 PAPER_PEAK, PAPER_TROUGH = 1.1, 2.7  # rad: Fig. 3's forward max and min with reset
 FLOOR_N = 0.05  # means below this count as this in the loss (a log of 0 has no gradient)
+SCORERS = ("grid",) + bisection.METHODS
 LOSS_VERSION = 4  # part of a search's identity: a folder scored by another loss is not resumed
 NO_GAIT = 100.0  # the loss of a candidate without a steady gait (walking ones stay below it)
 NO_ROBOT_GAIT = 2.0  # the period term of one that falls at the robot's settings (a period e^1.4 off)
@@ -90,17 +91,31 @@ def _circ(a, b):
 
 
 def evaluate(
-  values_list, proto: scoring.Protocol, base: dict = None, chunk: int = 256, name: str = biped.DEFAULT_MODEL
+  values_list,
+  proto: scoring.Protocol,
+  base: dict = None,
+  chunk: int = 256,
+  name: str = biped.DEFAULT_MODEL,
+  scorer: str = "grid",
 ):
   """The metrics (dict of (N,) arrays, METRICS) of each candidate's values over base: model
-  values (spec.MODEL) build its variant, controller values (spec.PARAMS) its gaits."""
+  values (spec.MODEL) build its variant, controller values (spec.PARAMS) its gaits; and "cost",
+  the physics steps the scorer spent. scorer: SCORERS ("grid": every force of the grid pushed and
+  walked for the whole horizon, scoring.evaluate_gaits; "bisect" or "ladder": each tolerance found
+  by bisection or by climbing the grid, every push walked until it is decided,
+  bisection.evaluate_gaits)."""
+  if scorer not in SCORERS:
+    raise ValueError(f"scorer: {scorer!r} is not one of {', '.join(SCORERS)}")
   split = [spec.SweepSpec.split({**(base or {}), **v}) for v in values_list]
   models = [variants.load(model, name, **scoring.SOLVER) for _, model in split]
   n = len(models)
   with gait.on_host():
     plist = [gait.default_params(reset=r, **ctrl) for r in (1.0, 0.0) for ctrl, _ in split]
     plist += [gait.default_params(**{**ctrl, **ROBOT}) for ctrl, _ in split]  # walked unpushed only
-  ev = scoring.evaluate_gaits(plist, proto, models * 3, chunk, pushed=2 * n)
+  if scorer == "grid":
+    ev = scoring.evaluate_gaits(plist, proto, models * 3, chunk, pushed=2 * n)
+  else:
+    ev = bisection.evaluate_gaits(plist, proto, models * 3, chunk, pushed=2 * n, method=scorer)
   out = {k: np.full(n, np.nan) for k in METRICS}
   mean = lambda key: scoring.phase_mean(ev[key], ev["visited"])
   fwd, bwd = mean("forward"), mean("backward")
@@ -120,6 +135,7 @@ def evaluate(
   out["period_s"] = ev["period_s"][:n]
   out["robot_period_s"] = np.where(ev["steady"][2 * n :], ev["period_s"][2 * n :], np.nan)
   out["steady"] = (ev["steady"][:n] & ev["steady"][n : 2 * n]).astype(float)
+  out["cost"], out["scored"] = ev["cost"], ev  # and the scorer's own result (tolerances per phase)
   return out
 
 

@@ -81,8 +81,8 @@ def evaluate_gaits(
 ) -> dict:
   """The reduced Fig. 3 of each gait (G,): plist its ControllerParams, models its MuJoCo model
   variants (or None: the shipped `name` with SOLVER for all). Returns forward and backward
-  tolerances (G, P) (NaN where unvisited), visited (G, P), steady (G,), extra_fell (G, E) and
-  period_s (G,) of the unpushed walk. pushed: only the first `pushed` gaits are pushed (the
+  tolerances (G, P) (NaN where unvisited), visited (G, P), steady (G,), extra_fell (G, E),
+  period_s (G,) of the unpushed walk, and cost (the physics steps spent: bisection.evaluate_gaits). pushed: only the first `pushed` gaits are pushed (the
   others are settled and walked unpushed only: their tolerances NaN, their extra cases True)."""
   m = biped.load_model(name, **SOLVER) if models is None else models[0]
   ix = biped.Index.of(m)
@@ -141,6 +141,12 @@ def evaluate_gaits(
   vis[n_u:] = False
   fwd = tolerances(grid[..., :nf], proto.forward, proto.midpoint)
   bwd = tolerances(grid[..., nf:], proto.backward, proto.midpoint)
+  cost = dict(
+    settle_steps=n_g * (steps(proto.settle_s) + steps(gait.SNAPSHOT_WINDOW_S)),
+    case_steps=gi.size * steps(proto.after_s),  # every rollout runs the whole walk after its push
+    slot_steps=-(-gi.size // chunk) * chunk * steps(proto.after_s),
+    pushes=int(gi.size),
+  )
   return dict(
     forward=np.where(vis, fwd, np.nan),
     backward=np.where(vis, bwd, np.nan),
@@ -148,6 +154,7 @@ def evaluate_gaits(
     steady=np.asarray(ok) & ~walk_fell,
     extra_fell=np.where(np.asarray(visited)[:, n_p:], extra, True),  # an unvisited phase: no such push
     period_s=np.array([step_period(s) for s in walk_strikes]),
+    cost=cost,
   )
 
 

@@ -4,6 +4,7 @@ import argparse
 import os
 
 import mjxwalk.cli.calibrate as calibrate
+import mjxwalk.cli.scorer_bench as scorer_bench
 import mjxwalk.cli.limit_cycle as limit_cycle
 import mjxwalk.cli.model as model
 import mjxwalk.cli.report as report
@@ -384,6 +385,7 @@ def build_parser() -> argparse.ArgumentParser:
     limit_cycle.add_design_reset,
     _stability_map,
     calibrate.add_parser,
+    scorer_bench.add_parser,
     model.add_parser,
     _bench,
     _scaling,

@@ -29,3 +29,35 @@ def search(rows, path_png: str):
   a2.set_title("best so far (faint lines: the paper's)", fontsize=10)
   a2.legend(fontsize=7)
   save(fig, path_png)
+
+
+def scorer_bench(doc, path_png: str):
+  """bench.png (+ .pdf) from bench-scorer's document: physics steps per candidate by scorer (the
+  cases' own and every slot's, the settle included), and each candidate's loss by each scorer
+  against the reference's."""
+  names = list(doc["scorers"])
+  runs = [doc["scorers"][s] for s in names]
+  fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4), layout="constrained")
+  x = np.arange(len(names))
+  a1.bar(x - 0.2, [r["env_steps_per_candidate"] for r in runs], 0.4, label="cases' steps")
+  a1.bar(x + 0.2, [r["slot_steps_per_candidate"] for r in runs], 0.4, label="slots' steps (idle ones too)")
+  for i, r in enumerate(runs):
+    a1.annotate(f"{r['env_steps_ratio']:.1f}x fewer" if i else "reference", (i - 0.2, r["env_steps_per_candidate"]),
+                ha="center", va="bottom", fontsize=8)  # fmt: skip
+  a1.set(xticks=x, xticklabels=names, ylabel="physics steps per candidate", yscale="log")
+  a1.set_title(f"{doc['candidates']} candidates, {doc['device']}", fontsize=10)
+  a1.legend(fontsize=8)
+  ref = np.array(doc["scorers"][doc["reference"]]["agreement"]["losses"])
+  for s, r in zip(names[1:], runs[1:]):
+    ag = r["agreement"]
+    a2.scatter(
+      ref,
+      ag["losses"],
+      s=14,
+      label=f"{s} (Spearman {ag['loss_spearman']:.2f})" if ag["loss_spearman"] is not None else s,
+    )
+  lim = [min(ref.min(), 0.05), max(ref.max(), 1.0)]
+  a2.plot(lim, lim, "k:", lw=0.8)
+  a2.set(xlabel=f"loss, {doc['reference']} scorer", ylabel="loss, other scorer", xscale="log", yscale="log")
+  a2.legend(fontsize=8)
+  save(fig, path_png)

@@ -1,0 +1,208 @@
+"""Tolerances by bisection through a stream of slots: the searches' scorer that spends physics
+steps only where they decide a tolerance.
+
+scoring.evaluate_gaits pushes every force of a protocol's ascending grid at every phase and runs
+each rollout for the whole walk after the push. Here, per (gait, phase, direction), the same
+grid's levels are bisected (about log2(levels + 1) pushes instead of all of them), and each push
+runs in a slot of a fixed batch only until it is decided: fallen, back on its gait's steady band
+for `converge_strikes` heel strikes in a row (rollout.Summary.converged), or walked for the
+protocol's after_s (a timeout: tolerated, as the grid scorer counts a walk that did not fall).
+A decided case leaves its slot at the end of a window, and the next push of its line, or another
+pending case, takes the slot (programs.refill, the sweep engine's compiled programs). With
+nothing left to start the batch shrinks (programs.compact), so that idle slots cost little.
+
+The tolerance of a line is that of scoring.tolerances on the grid's outcomes when the line's
+outcomes are monotone in force (tolerated up to a force, fallen above it). Where they are not,
+bisection finds one fall-tolerate boundary and the grid scorer the first one; a push tolerated
+by converging back to the gait that would have fallen later within after_s also counts as
+tolerated here. docs/performance.md measures how often either happens (scripts/scorer_bench.py).
+"""
+
+import collections
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from mjxwalk import biped, gait, host, programs, scoring
+from mjxwalk.status import Status
+
+METHODS = ("bisect", "ladder")
+WALK_STRIKES = 8  # heel strikes of the unpushed walk whose mean interval is its step period
+
+
+def _lines(visited, n_u, n_p, n_fwd, n_bwd):
+  """The (gait, phase, direction) lines to bisect: every visited phase of the first n_u gaits,
+  forward (0) and backward (1); with each line's level count."""
+  g, p, dr = np.meshgrid(np.arange(n_u), np.arange(n_p), np.arange(2), indexing="ij")
+  g, p, dr = g.ravel(), p.ravel(), dr.ravel()
+  keep = visited[g, p]
+  g, p, dr = g[keep], p[keep], dr[keep]
+  return g, p, dr, np.where(dr == 0, n_fwd, n_bwd)
+
+
+class _Cases:
+  """A growing case table (gait, phase, signed force, owner line or -1, level) that the host
+  loop reads from (refill) and appends to (the next push of a line)."""
+
+  def __init__(self, cap):
+    self.gait = np.zeros(cap, np.int32)
+    self.phase = np.zeros(cap, np.int32)
+    self.force = np.zeros(cap, np.float32)
+    self.line = np.full(cap, -1, np.int64)
+    self.level = np.zeros(cap, np.int64)
+    self.stop = np.full(cap, 2**30, np.int32)  # heel strikes after which the case is done
+    self.n = 0
+
+  def add(self, g, p, f, line=-1, level=0, stop=2**30):
+    i = self.n
+    self.gait[i], self.phase[i], self.force[i], self.line[i], self.level[i], self.stop[i] = g, p, f, line, level, stop
+    self.n += 1
+    return i
+
+
+def evaluate_gaits(
+  plist,
+  proto: scoring.Protocol,
+  models=None,
+  chunk: int = 256,
+  name: str = biped.DEFAULT_MODEL,
+  pushed: int = None,
+  window_s: float = 0.25,
+  converge_strikes: int = 4,
+  method: str = "bisect",
+) -> dict:
+  """scoring.evaluate_gaits's result (forward, backward, visited, steady, extra_fell, period_s)
+  by bisection through the stream, plus "cost": the physics steps spent (settle_steps: the
+  settle's; case_steps: the cases' own, a case counted from its push to its window's end;
+  slot_steps: every slot's, idle ones included), the pushes run and the windows. method:
+  "bisect" halves each line's levels; "ladder" climbs them from the smallest and stops at the
+  first fall (the grid scorer's tolerance, the largest force before the first fall, whatever the
+  outcomes above it; about as many pushes as levels below the threshold)."""
+  if method not in METHODS:
+    raise ValueError(f"method: {method!r} is not one of {', '.join(METHODS)}")
+  m = biped.load_model(name, **scoring.SOLVER) if models is None else models[0]
+  ix = biped.Index.of(m)
+  n_g = len(plist)
+  n_u = n_g if pushed is None else int(pushed)
+  n_p, n_e = len(proto.phases), len(proto.extra)
+  phases = tuple(proto.phases) + tuple(p for p, _ in proto.extra)
+  with gait.on_host():
+    gp = gait.stack(plist)
+  mx, cs0, d0 = gait.gait_starts(m, plist, models)
+  steps = lambda s: int(round(s / m.opt.timestep))
+  ok, snap_cs, snap_d, visited, ref, _ = gait.settle_gaits(
+    mx, ix, gp, cs0, d0, jnp.asarray(phases, float), steps(proto.settle_s), steps(gait.SNAPSHOT_WINDOW_S)
+  )
+  ok, visited = np.asarray(ok), np.asarray(visited) & np.asarray(ok)[:, None]
+  snaps = programs.Snapshots(cs=snap_cs, d=snap_d, ref=ref)
+  levels = (np.asarray(proto.forward, float), -np.asarray(proto.backward, float))
+  lg, lp, ld, nl = _lines(visited, n_u, n_p, len(levels[0]), len(levels[1]))
+  lo, hi = np.full(lg.size, -1), nl.copy()  # largest level tolerated, smallest fallen (bisection bounds)
+
+  cases = _Cases(lg.size * (int(nl.max(initial=1)) + 1) + n_g * (n_e + 1))
+  queue = collections.deque()
+  nxt = (lambda k: (lo[k] + hi[k]) // 2) if method == "bisect" else (lambda k: lo[k] + 1)
+  for k in range(lg.size):  # each line's first push: the middle level, or the smallest
+    mid = nxt(k)
+    queue.append(cases.add(lg[k], lp[k], levels[ld[k]][mid], k, mid))
+  extra_case = np.full((n_g, n_e), -1)
+  for e, (_, f) in enumerate(proto.extra):
+    for g in np.flatnonzero(visited[:n_u, n_p + e]):
+      extra_case[g, e] = cases.add(g, n_p + e, f, -2)
+      queue.append(extra_case[g, e])
+  walk_from = visited.argmax(axis=1)  # the first phase each gait visits
+  walk_case = np.full(n_g, -1)
+  for g in np.flatnonzero(ok):
+    walk_case[g] = cases.add(g, walk_from[g], 0.0, -3, stop=WALK_STRIKES)
+    queue.append(walk_case[g])
+
+  status = {}  # case -> (status, heel strikes, time it was decided, its first strike's time)
+  win = steps(window_s)
+  max_windows = int(np.ceil(steps(proto.after_s) / win))
+  cost = dict(settle_steps=n_g * (steps(proto.settle_s) + steps(gait.SNAPSHOT_WINDOW_S)), case_steps=0, slot_steps=0)
+  case_sh, repl, n_dev = programs.sharding()
+  n_slots = host.batch_slots(chunk, n_dev)
+  sizes = sorted({n_slots, max(n_dev, n_slots // 8 // n_dev * n_dev)}, reverse=True)  # the batch, and the tail's
+  put = lambda a: jax.device_put(jnp.asarray(a), case_sh)
+  mxd, gpd, snaps = jax.device_put((mx, gp, snaps), repl)
+
+  def refill(slots, retire, take, idx, src):
+    c = cases
+    return programs.refill(
+      snaps, slots, put(retire), put(idx.astype(np.int32)), put(c.gait[src]), put(c.phase[src]),
+      put(np.where(take, c.force[src], 0.0).astype(np.float32)), put(np.full(idx.size, proto.duration_s, np.float32)),
+      put(c.stop[src]), jnp.int32(converge_strikes),
+    )  # fmt: skip
+
+  def take_from_queue(free):
+    new = [queue.popleft() for _ in range(min(int(free.sum()), len(queue)))]
+    idx = np.full(free.size, -1, np.int64)
+    idx[np.flatnonzero(free)[: len(new)]] = new
+    take = idx >= 0
+    return take, idx, np.where(take, idx, idx[take][0] if take.any() else 0)
+
+  take, idx, src = take_from_queue(np.ones(n_slots, bool))
+  slots = refill(programs.empty_slots(snaps, n_slots, put), np.ones(n_slots, bool), take, idx, src)
+  windows = 0
+  while (idx >= 0).any():
+    active = idx >= 0
+    if not queue and len(sizes) > 1 and active.sum() <= sizes[1] < n_slots:  # the tail: fewer slots
+      live = np.flatnonzero(active)
+      keep = np.concatenate([live, np.full(sizes[1] - live.size, live[0])])
+      idx = np.where(np.arange(sizes[1]) < live.size, idx[keep], -1)
+      slots = jax.device_put(programs.compact(slots, put(keep.astype(np.int32))), case_sh)
+      slots = slots.replace(case=put(idx.astype(np.int32)))
+      n_slots, sizes, active = sizes[1], sizes[1:], idx >= 0
+    slots = programs.advance(mxd, ix, gpd, slots, win)
+    res, first_t, t_end = jax.device_get((programs.harvest(slots, max_windows), slots.sm.strike_t[:, 0], slots.sm.t))
+    windows += 1
+    cost["slot_steps"] += n_slots * win
+    cost["case_steps"] += int(active.sum()) * win
+    case_np, done_np = res[0], res[1] & (res[0] >= 0)
+    for s in np.flatnonzero(done_np):
+      c = int(case_np[s])
+      status[c] = (int(res[2][s]), int(res[3][s]), float(t_end[s]), float(first_t[s]))
+      k = cases.line[c]
+      if k >= 0:  # a line's push: narrow its bounds, queue its next push
+        if status[c][0] == Status.TOLERATED or status[c][0] == Status.TIMEOUT:
+          lo[k] = cases.level[c]
+        else:
+          hi[k] = cases.level[c]
+        if hi[k] - lo[k] > 1:
+          mid = nxt(k)
+          queue.append(cases.add(lg[k], lp[k], levels[ld[k]][mid], k, mid))
+    if done_np.any() or not queue:
+      retire = done_np | (case_np < 0)
+      take, new_idx, src = take_from_queue(retire)
+      keep_idx = np.where(retire & ~take, -1, case_np)
+      idx = np.where(take, new_idx, keep_idx)
+      slots = refill(slots.replace(case=put(keep_idx.astype(np.int32))), retire, take, idx, src)
+
+  fell_of = lambda c: c < 0 or status[c][0] not in (Status.TOLERATED, Status.TIMEOUT)
+  out_f, out_b = np.full((n_g, n_p), np.nan), np.full((n_g, n_p), np.nan)
+  for k in range(lg.size):
+    forces = np.abs(levels[ld[k]])
+    grid = np.arange(nl[k]) > lo[k]  # the monotone outcomes the bounds imply
+    (out_f if ld[k] == 0 else out_b)[lg[k], lp[k]] = scoring.tolerances(grid, forces, proto.midpoint)
+  extra = np.ones((n_g, n_e), bool)
+  for g, e in zip(*np.nonzero(extra_case >= 0)):
+    extra[g, e] = fell_of(int(extra_case[g, e]))
+  period, walk_fell = np.full(n_g, np.nan), np.ones(n_g, bool)
+  for g in np.flatnonzero(walk_case >= 0):
+    st, n_st, t_end, t_first = status[int(walk_case[g])]
+    walk_fell[g] = st not in (Status.TOLERATED, Status.TIMEOUT)
+    if st == Status.TOLERATED and n_st >= 3 and np.isfinite(t_first):  # done at its WALK_STRIKES-th strike
+      period[g] = (t_end - t_first) / (n_st - 1)
+  vis = visited[:, :n_p].copy()
+  vis[n_u:] = False
+  cost.update(pushes=int(cases.n), windows=windows)
+  return dict(
+    forward=np.where(vis, out_f, np.nan),
+    backward=np.where(vis, out_b, np.nan),
+    visited=vis,
+    steady=ok & ~walk_fell,
+    extra_fell=np.where(visited[:, n_p:], extra, True),
+    period_s=period,
+    cost=cost,
+  )

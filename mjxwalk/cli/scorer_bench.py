@@ -1,0 +1,142 @@
+"""`mjxwalk bench-scorer CONFIG --out DIR`: the calibration's scorers side by side in one run, on the
+same candidates: the physics steps, pushes and seconds each spends per candidate, and how far its
+tolerances, means, showcase outcomes and losses lie from the grid scorer's (bench.json, bench.png).
+
+The candidates are the search's start (the config's [model] file and [params]) and draws around it
+in the unit box of [search.axes] (normal, the config's sigma, clipped), seeded."""
+
+import json
+import os
+import sys
+import time
+
+import numpy as np
+
+from mjxwalk import files
+from mjxwalk.cli.args import MODEL_HELP, count, robot
+
+
+def add_parser(sub):
+  """The `bench-scorer` subcommand on the parser's subparsers."""
+  s = sub.add_parser("bench-scorer", help="the calibration's scorers side by side: cost and agreement per candidate")
+  s.add_argument("config", help="a sweep config with a [search] table (sweeps/calibrate*.toml)")
+  s.add_argument("--out", required=True, metavar="DIR")
+  s.add_argument("--candidates", type=count("--candidates", 1, 4096), default=8, help="candidates scored by each")
+  s.add_argument("--scorers", default="grid,ladder,bisect", help="comma-separated, the first the reference")
+  s.add_argument("--seed", type=count("--seed", 0), default=0)
+  s.add_argument("--model", type=robot, default=None, help="the robot the candidates are drawn around: " + MODEL_HELP)
+  s.add_argument("--chunk", type=count("--chunk"), default=256, help="slots (rollouts per batch)")
+  s.add_argument("--repeat", type=count("--repeat", 1, 10), default=1, help="runs of each scorer; seconds are the last's"
+                 " (the first compiles)")  # fmt: skip
+  s.set_defaults(fn=cmd_bench_scorer)
+
+
+def candidates(sp, n: int, seed: int, name: str) -> list:
+  """n model-values dicts: the search's start, then draws around it (module docstring)."""
+  from mjxwalk import calibration, variants
+
+  axes = sp.search["axes"]
+  x0 = calibration.encode(
+    {**variants.shipped(name), **calibration.controller_defaults(), **calibration.fixed_values(sp)}, axes
+  )
+  rng = np.random.default_rng(seed)
+  x = np.clip(x0 + sp.search["sigma"] * rng.standard_normal((n, x0.size)), 0.0, 1.0)
+  x[0] = x0
+  return calibration.decode(x, axes)
+
+
+def agreement(ref: dict, other: dict) -> dict:
+  """How other's metrics (calibration.evaluate) lie from ref's: per-line tolerances (fraction
+  equal, mean |difference|), the four means (max |difference|), the showcase outcomes (fraction
+  equal), the losses (max |difference|, Spearman rank correlation)."""
+  from mjxwalk import calibration
+
+  out = {}
+  for d in ("forward", "backward"):
+    a, b = ref["scored"][d], other["scored"][d]
+    both = np.isfinite(a) & np.isfinite(b)
+    out[f"{d}_lines"] = int(both.sum())
+    out[f"{d}_equal"] = float((a[both] == b[both]).mean()) if both.any() else None
+    out[f"{d}_mean_abs_diff_N"] = float(np.abs(a[both] - b[both]).mean()) if both.any() else None
+  means = calibration.METRICS[:4]
+  out["means_max_abs_diff_N"] = float(np.nanmax([np.abs(ref[k] - other[k]) for k in means]))
+  shows = [k for k in calibration.METRICS if k.endswith("_fell")]
+  out["showcases_equal"] = float(np.mean([ref[k] == other[k] for k in shows]))
+  la, lb = calibration.loss_terms(ref)["loss"], calibration.loss_terms(other)["loss"]
+  out["loss_max_abs_diff"] = float(np.max(np.abs(la - lb)))
+  rank = lambda v: np.argsort(np.argsort(v))
+  out["loss_spearman"] = float(np.corrcoef(rank(la), rank(lb))[0, 1]) if la.size > 2 else None
+  out["losses"] = [float(x) for x in lb]
+  return out
+
+
+def cmd_bench_scorer(a):
+  from mjxwalk import calibration, gait, host, spec
+  from mjxwalk.axes import DEFAULT_MODEL
+  from mjxwalk.plots import calibration as plot
+
+  sp = spec.load(a.config)
+  if not sp.search:
+    raise spec.SpecError(f"{a.config}: [search] is missing (population, generations, axes)")
+  scorers = [s.strip() for s in a.scorers.split(",") if s.strip()]
+  bad = [s for s in scorers if s not in calibration.SCORERS]
+  if bad or not scorers:
+    print(
+      f"mjxwalk bench-scorer: error: --scorers {a.scorers!r}: each must be one of {', '.join(calibration.SCORERS)}",
+      file=sys.stderr,
+    )
+    return 2
+  sp = gait.with_model(sp, spec.robot_file(a.model) if a.model else "")
+  name = sp.model_file or DEFAULT_MODEL
+  vals = candidates(sp, a.candidates, a.seed, name)
+  proto, base = calibration.protocol(sp), calibration.fixed_values(sp)
+  runs, metrics = {}, {}
+  for s in scorers:
+    walls = []
+    for _ in range(a.repeat):
+      t0 = time.perf_counter()
+      mt = calibration.evaluate(vals, proto, base, a.chunk, name, scorer=s)
+      walls.append(time.perf_counter() - t0)
+    wall, c, n = walls[-1], mt["cost"], len(vals)
+    runs[s] = dict(
+      seconds=wall,
+      seconds_each_run=walls,
+      seconds_per_candidate=wall / n,
+      env_steps_per_candidate=(c["settle_steps"] + c["case_steps"]) / n,
+      slot_steps_per_candidate=(c["settle_steps"] + c["slot_steps"]) / n,
+      pushes_per_candidate=c["pushes"] / n,
+      cost=c,
+    )
+    metrics[s] = mt
+    print(
+      f"{s}: {wall:.1f} s, {runs[s]['env_steps_per_candidate']:.3g} env-steps and {runs[s]['pushes_per_candidate']:.0f} rollouts per candidate"
+    )
+  ref = scorers[0]
+  for s in scorers:
+    r = runs[s]
+    r["env_steps_ratio"] = runs[ref]["env_steps_per_candidate"] / r["env_steps_per_candidate"]
+    r["slot_steps_ratio"] = runs[ref]["slot_steps_per_candidate"] / r["slot_steps_per_candidate"]
+    r["seconds_ratio"] = runs[ref]["seconds"] / r["seconds"]
+    r["agreement"] = agreement(metrics[ref], metrics[s])
+  doc = dict(
+    config=a.config,
+    model=name,
+    candidates=len(vals),
+    seed=a.seed,
+    chunk=a.chunk,
+    device=host.device_name(),
+    reference=ref,
+    repeat=a.repeat,
+    note="seconds: each scorer's last run; with repeat 1 they include its compiles (a search compiles once)",
+    scorers=runs,
+    values=vals,
+    metrics={s: {k: [float(x) for x in metrics[s][k]] for k in calibration.METRICS} for s in scorers},
+  )
+  os.makedirs(a.out, exist_ok=True)
+  files.write_json(os.path.join(a.out, "bench.json"), doc)
+  plot.scorer_bench(doc, os.path.join(a.out, "bench.png"))
+  print(
+    json.dumps({s: {k: runs[s][k] for k in ("env_steps_ratio", "slot_steps_ratio", "seconds_ratio")} for s in scorers})
+  )
+  print(f"wrote {a.out}/bench.json, bench.png")
+  return 0

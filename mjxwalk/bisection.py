@@ -41,6 +41,49 @@ def _lines(visited, n_u, n_p, n_fwd, n_bwd):
   return g, p, dr, np.where(dr == 0, n_fwd, n_bwd)
 
 
+class Lines:
+  """The bounds of each line's tolerance over its ascending levels (n_levels (L,)): lo, the
+  largest level seen tolerated (-1: none yet), and hi, the smallest seen to fall (n_levels: none
+  yet), and the level each line pushes next ("bisect": the middle of the bounds; "ladder": the
+  level above lo) until the bounds meet (hi = lo + 1)."""
+
+  def __init__(self, n_levels, method: str = "bisect"):
+    if method not in METHODS:
+      raise ValueError(f"method: {method!r} is not one of {', '.join(METHODS)}")
+    self.n = np.asarray(n_levels, np.int64)
+    self.lo, self.hi, self.method = np.full(self.n.size, -1), self.n.copy(), method
+
+  def next(self, k: int):
+    """Line k's next level to push, or None once it is decided."""
+    if self.hi[k] - self.lo[k] <= 1:
+      return None
+    return int((self.lo[k] + self.hi[k]) // 2 if self.method == "bisect" else self.lo[k] + 1)
+
+  def tell(self, k: int, level: int, fell: bool):
+    """Line k's push at `level` fell, or not."""
+    if fell:
+      self.hi[k] = min(self.hi[k], level)
+    else:
+      self.lo[k] = max(self.lo[k], level)
+
+  def outcomes(self, k: int):
+    """The monotone outcomes (fell per level) the bounds of line k imply."""
+    return np.arange(self.n[k]) > self.lo[k]
+
+
+def solve(fell, method: str = "bisect"):
+  """Lines run against known outcomes fell (L, F) (True: that level falls): (the monotone
+  outcomes they imply (L, F), pushes per line (L,)). With "ladder", scoring.tolerances of the
+  result is that of fell; with "bisect" too wherever fell is monotone in force."""
+  fell = np.asarray(fell, bool)
+  lines, pushes = Lines(np.full(fell.shape[0], fell.shape[1]), method), np.zeros(fell.shape[0], int)
+  for k in range(fell.shape[0]):
+    while (level := lines.next(k)) is not None:
+      lines.tell(k, level, bool(fell[k, level]))
+      pushes[k] += 1
+  return np.array([lines.outcomes(k) for k in range(fell.shape[0])]).reshape(fell.shape), pushes
+
+
 class _Cases:
   """A growing case table (gait, phase, signed force, owner line or -1, level) that the host
   loop reads from (refill) and appends to (the next push of a line)."""
@@ -98,13 +141,12 @@ def evaluate_gaits(
   snaps = programs.Snapshots(cs=snap_cs, d=snap_d, ref=ref)
   levels = (np.asarray(proto.forward, float), -np.asarray(proto.backward, float))
   lg, lp, ld, nl = _lines(visited, n_u, n_p, len(levels[0]), len(levels[1]))
-  lo, hi = np.full(lg.size, -1), nl.copy()  # largest level tolerated, smallest fallen (bisection bounds)
+  lines = Lines(nl, method)
 
   cases = _Cases(lg.size * (int(nl.max(initial=1)) + 1) + n_g * (n_e + 1))
   queue = collections.deque()
-  nxt = (lambda k: (lo[k] + hi[k]) // 2) if method == "bisect" else (lambda k: lo[k] + 1)
-  for k in range(lg.size):  # each line's first push: the middle level, or the smallest
-    mid = nxt(k)
+  for k in range(lg.size):  # each line's first push
+    mid = lines.next(k)
     queue.append(cases.add(lg[k], lp[k], levels[ld[k]][mid], k, mid))
   extra_case = np.full((n_g, n_e), -1)
   for e, (_, f) in enumerate(proto.extra):
@@ -165,12 +207,8 @@ def evaluate_gaits(
       status[c] = (int(res[2][s]), int(res[3][s]), float(t_end[s]), float(first_t[s]))
       k = cases.line[c]
       if k >= 0:  # a line's push: narrow its bounds, queue its next push
-        if status[c][0] == Status.TOLERATED or status[c][0] == Status.TIMEOUT:
-          lo[k] = cases.level[c]
-        else:
-          hi[k] = cases.level[c]
-        if hi[k] - lo[k] > 1:
-          mid = nxt(k)
+        lines.tell(k, int(cases.level[c]), status[c][0] not in (Status.TOLERATED, Status.TIMEOUT))
+        if (mid := lines.next(k)) is not None:
           queue.append(cases.add(lg[k], lp[k], levels[ld[k]][mid], k, mid))
     if done_np.any() or not queue:
       retire = done_np | (case_np < 0)
@@ -183,8 +221,8 @@ def evaluate_gaits(
   out_f, out_b = np.full((n_g, n_p), np.nan), np.full((n_g, n_p), np.nan)
   for k in range(lg.size):
     forces = np.abs(levels[ld[k]])
-    grid = np.arange(nl[k]) > lo[k]  # the monotone outcomes the bounds imply
-    (out_f if ld[k] == 0 else out_b)[lg[k], lp[k]] = scoring.tolerances(grid, forces, proto.midpoint)
+    tol = scoring.tolerances(lines.outcomes(k), forces, proto.midpoint)
+    (out_f if ld[k] == 0 else out_b)[lg[k], lp[k]] = tol
   extra = np.ones((n_g, n_e), bool)
   for g, e in zip(*np.nonzero(extra_case >= 0)):
     extra[g, e] = fell_of(int(extra_case[g, e]))

@@ -33,7 +33,7 @@ SHOWCASES = (("fig4", 0.5, 6.0), ("fig5", 2.0, -2.0))  # paper Figs. 4 and 5: (n
 PAPER_RATIO = 9.1 / 2.2  # Fig. 3: forward max / min with reset
 PAPER_PEAK, PAPER_TROUGH = 1.1, 2.7  # rad: Fig. 3's forward max and min with reset
 FLOOR_N = 0.05  # means below this count as this in the loss (a log of 0 has no gradient)
-SCORERS = ("grid",) + bisection.METHODS
+SCORERS = spec.SCORERS  # "grid" (scoring.py), and bisection.METHODS
 LOSS_VERSION = 4  # part of a search's identity: a folder scored by another loss is not resumed
 NO_GAIT = 100.0  # the loss of a candidate without a steady gait (walking ones stay below it)
 NO_ROBOT_GAIT = 2.0  # the period term of one that falls at the robot's settings (a period e^1.4 off)
@@ -160,12 +160,13 @@ def loss_terms(mt: dict) -> dict:
   return t
 
 
-def search(sp, done=(), on_generation=None, evaluate_fn=None, chunk: int = 256, name: str = ""):
+def search(sp, done=(), on_generation=None, evaluate_fn=None, chunk: int = 256, name: str = "", spent: dict = None):
   """CMA-ES over sp.search's axes from the shipped model's values (clipped into the box),
   minimising the loss of each candidate's reduced Fig. 3 (evaluate on protocol(sp), over the
   config's fixed [model] values). evaluate_fn(values_list) -> metrics dict replaces evaluate.
   Rows: gen, index, genes, the values, the metrics, the loss terms (loss_<term>, loss_loss the
-  sum), fitness. Resumes from done."""
+  sum), fitness. Resumes from done. spent: a dict the scorer's cost (evaluate's "cost") is added
+  into, over the candidates this call evaluates."""
   axes, s = sp.search["axes"], sp.search
   name = name or sp.model_file or biped.DEFAULT_MODEL
   base = fixed_values(sp)
@@ -174,8 +175,10 @@ def search(sp, done=(), on_generation=None, evaluate_fn=None, chunk: int = 256, 
 
   def fitness_of(pop):
     vals = decode(pop, axes)
-    mt = evaluate_fn(vals) if evaluate_fn is not None else evaluate(vals, proto, base, chunk, name)
+    mt = evaluate_fn(vals) if evaluate_fn is not None else evaluate(vals, proto, base, chunk, name, s["scorer"])
     terms = loss_terms(mt)
+    for k, v in (mt.get("cost") or {}).items() if spent is not None else ():
+      spent[k] = spent.get(k, 0) + v
     rows = [
       dict(values=vals[i], **{k: float(mt[k][i]) for k in METRICS}, **{f"loss_{k}": float(terms[k][i]) for k in terms})
       for i in range(len(vals))
@@ -187,7 +190,9 @@ def search(sp, done=(), on_generation=None, evaluate_fn=None, chunk: int = 256, 
   )
 
 
-def rescore(rows, k: int, proto, base=None, chunk: int = 256, name: str = "", pad_to: int = 1, shift: float = 0.05):
+def rescore(
+  rows, k: int, proto, base=None, chunk: int = 256, name: str = "", pad_to: int = 1, shift: float = 0.05, scorer="grid"
+):
   """The k best walking rows (by fitness) scored again with every grid phase `shift` rad later, in
   one batch padded with copies of the first to a multiple of pad_to. A push near its threshold can
   go either way with the smallest change (the same cases in the same program give the same
@@ -200,7 +205,7 @@ def rescore(rows, k: int, proto, base=None, chunk: int = 256, name: str = "", pa
     return []
   vals = [r["values"] for r in top]
   proto = dataclasses.replace(proto, phases=tuple(p + shift for p in proto.phases))
-  mt = evaluate(vals + [vals[0]] * (-len(vals) % pad_to), proto, base, chunk, name or biped.DEFAULT_MODEL)
+  mt = evaluate(vals + [vals[0]] * (-len(vals) % pad_to), proto, base, chunk, name or biped.DEFAULT_MODEL, scorer)
   new = loss_terms(mt)["loss"]
   out = [
     dict(
@@ -227,7 +232,7 @@ def controller_defaults() -> dict:
   return {k: controller.axis_value(p, k) for k in spec.PARAMS}
 
 
-def sensitivity(best: dict, axes: dict, proto, base=None, step=0.1, chunk=256, name="", pad_to: int = 1):
+def sensitivity(best: dict, axes: dict, proto, base=None, step=0.1, chunk=256, name="", pad_to: int = 1, scorer="grid"):
   """One-at-a-time sensitivity around best (model values): each axis moved by -step and +step of
   its range (clipped). Returns (rows: axis, value, each metric and the loss, the best's row). The
   batch is padded with copies of best to a multiple of pad_to (the search's population: its
@@ -239,7 +244,7 @@ def sensitivity(best: dict, axes: dict, proto, base=None, step=0.1, chunk=256, n
       cands.append(dict(best, **{n: v}))
       labels.append((n, v))
   n = len(cands)
-  mt = evaluate(cands + [dict(best)] * (-n % pad_to), proto, base, chunk, name or biped.DEFAULT_MODEL)
+  mt = evaluate(cands + [dict(best)] * (-n % pad_to), proto, base, chunk, name or biped.DEFAULT_MODEL, scorer)
   terms = loss_terms(mt)
   rows = [
     dict(axis=a, value=v, **{k: float(mt[k][i]) for k in METRICS}, loss=float(terms["loss"][i]))

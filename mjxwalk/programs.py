@@ -55,8 +55,8 @@ def refill(
   """Starts new cases in the slots where take (C,) is set, each from its (gait, phase) snapshot.
 
   The push of force (N, signed) for duration (s) starts at the snapshot's time. A case is done
-  after steps_after heel strikes (a scalar, or one count per slot), or after converge_after (> 0) consecutive ones back on its
-  gait's steady band (rollout.Summary).
+  after steps_after heel strikes (a scalar, or one count per slot), or after converge_after (> 0)
+  consecutive ones back on its gait's steady band (rollout.Summary).
   """
   cs = tree_index(snaps.cs, gait, phase)
   d = tree_index(snaps.d, gait, phase)

@@ -82,7 +82,8 @@ def evaluate_gaits(
   """The reduced Fig. 3 of each gait (G,): plist its ControllerParams, models its MuJoCo model
   variants (or None: the shipped `name` with SOLVER for all). Returns forward and backward
   tolerances (G, P) (NaN where unvisited), visited (G, P), steady (G,), extra_fell (G, E),
-  period_s (G,) of the unpushed walk, and cost (the physics steps spent: bisection.evaluate_gaits). pushed: only the first `pushed` gaits are pushed (the
+  period_s (G,) of the unpushed walk, and cost (the physics steps spent, as
+  bisection.evaluate_gaits counts them). pushed: only the first `pushed` gaits are pushed (the
   others are settled and walked unpushed only: their tolerances NaN, their extra cases True)."""
   m = biped.load_model(name, **SOLVER) if models is None else models[0]
   ix = biped.Index.of(m)

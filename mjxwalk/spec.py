@@ -46,7 +46,8 @@ LOOP = ("unrolled", "scan")  # physics.LOOP: solver_loop's and line_search's val
 KERNEL_OPT_LEVELS = ("auto", "default", 0, 1, 2, 3)  # sweep.kernel_compiler_options
 # `mjxwalk calibrate` only: the CMA-ES search over [search.axes] (name = [lo, hi], spec.MODEL's
 # names within their ranges), scored on the config's [grid] (calibration.py).
-SEARCH_DEFAULTS = dict(population=16, generations=4, seed=0, sigma=0.25, axes={})
+SCORERS = ("grid", "bisect", "ladder")  # calibration.SCORERS: how a candidate's tolerances are found
+SEARCH_DEFAULTS = dict(population=16, generations=4, seed=0, sigma=0.25, scorer="ladder", axes={})
 # `mjxwalk study` only: the unpushed walk each grid point's gait metrics come from.
 STUDY_DEFAULTS = dict(walk_s=20.0, steady_tol=0.05, converge_tol=0.02)
 
@@ -308,6 +309,7 @@ def _search(path, table) -> dict:
   _number(path, "search.generations", out["generations"], lo=1, hi=100000, integer=True)
   _number(path, "search.seed", out["seed"], lo=0, integer=True)
   _number(path, "search.sigma", out["sigma"], lo=0.0, hi=1.0, lo_open=True)
+  _choice(path, "search.scorer", out["scorer"], SCORERS)
   axes = out["axes"]
   _check_keys(path, "search.axes", axes, set(MODEL) | set(PARAMS))
   if not axes:

@@ -148,14 +148,16 @@ def cmd_calibrate(a):
     bar.update(len(rows) - bar.n)
     bar.set_postfix(best=f"{_best(rows)['fitness']:.3f}")
 
-  rows = calibration.search(sp, done, save, chunk=a.chunk)
+  spent = {}
+  rows = calibration.search(sp, done, save, chunk=a.chunk, spent=spent)
   bar.close()
   t_search = before + time.time() - t0  # over every run of this search
   best = _best(rows)
   base = calibration.fixed_values(sp)
   name = sp.model_file or DEFAULT_MODEL
   proto, pad = calibration.protocol(sp), s["population"]
-  rescored = calibration.rescore(rows, a.rescore, proto, base, a.chunk, name, pad) if a.rescore else []
+  scorer = s["scorer"]
+  rescored = calibration.rescore(rows, a.rescore, proto, base, a.chunk, name, pad, scorer=scorer) if a.rescore else []
   if rescored:  # the best by the mean of its two scores
     best = next(r for r in rows if (r["gen"], r["index"]) == (rescored[0]["gen"], rescored[0]["index"]))
   controller, values = spec.SweepSpec.split({**base, **best["values"]})
@@ -170,10 +172,18 @@ def cmd_calibrate(a):
     controller_values=controller,  # [params] to walk the calibrated robot with (none if only [model] was searched)
     shipped=variants.shipped(name),
     paper=dict(tolerance=paper.TOLERANCE, ratio=calibration.PAPER_RATIO, period_s=paper.GAIT["period_s"]),
-    cost=dict(device=host.device_name(), search_s=t_search, cases_per_candidate=_cases(sp)),
+    cost=dict(
+      device=host.device_name(),
+      search_s=t_search,
+      cases_per_candidate=_cases(sp),
+      scorer=s["scorer"],
+      steps_this_run=spent,  # physics steps of the candidates this run evaluated (scoring.evaluate_gaits)
+    ),
   )
   if not a.no_sensitivity:
-    sens, centre = calibration.sensitivity(best["values"], axes, proto, base, chunk=a.chunk, name=name, pad_to=pad)
+    sens, centre = calibration.sensitivity(
+      best["values"], axes, proto, base, chunk=a.chunk, name=name, pad_to=pad, scorer=scorer
+    )
     _write_sensitivity(os.path.join(a.out, "sensitivity.csv"), sens, centre)
     doc["sensitivity_centre"] = centre
   doc["cost"]["total_s"] = before + time.time() - t0

@@ -4,10 +4,10 @@ import argparse
 import os
 
 import mjxwalk.cli.calibrate as calibrate
-import mjxwalk.cli.scorer_bench as scorer_bench
 import mjxwalk.cli.limit_cycle as limit_cycle
 import mjxwalk.cli.model as model
 import mjxwalk.cli.report as report
+import mjxwalk.cli.scorer_bench as scorer_bench
 import mjxwalk.cli.sweeps as sweeps
 import mjxwalk.cli.walking as walking
 from mjxwalk.cli.args import MODEL_HELP, count, finite_float, number_list, opt_level, param_pair, positive_float, robot

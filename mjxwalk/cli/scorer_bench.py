@@ -26,8 +26,9 @@ def add_parser(sub):
   s.add_argument("--seed", type=count("--seed", 0), default=0)
   s.add_argument("--model", type=robot, default=None, help="the robot the candidates are drawn around: " + MODEL_HELP)
   s.add_argument("--chunk", type=count("--chunk"), default=256, help="slots (rollouts per batch)")
-  s.add_argument("--repeat", type=count("--repeat", 1, 10), default=1, help="runs of each scorer; seconds are the last's"
-                 " (the first compiles)")  # fmt: skip
+  s.add_argument(
+    "--repeat", type=count("--repeat", 1, 10), default=1, help="runs of each scorer; seconds are the last's"
+  )
   s.set_defaults(fn=cmd_bench_scorer)
 
 
@@ -108,9 +109,9 @@ def cmd_bench_scorer(a):
       cost=c,
     )
     metrics[s] = mt
-    print(
-      f"{s}: {wall:.1f} s, {runs[s]['env_steps_per_candidate']:.3g} env-steps and {runs[s]['pushes_per_candidate']:.0f} rollouts per candidate"
-    )
+    r = runs[s]
+    per = f"{r['env_steps_per_candidate']:.3g} env-steps, {r['pushes_per_candidate']:.0f} rollouts"
+    print(f"{s}: {wall:.1f} s; per candidate {per}")
   ref = scorers[0]
   for s in scorers:
     r = runs[s]

@@ -1,0 +1,49 @@
+"""The searches' bisection scorer's line logic against known outcomes (no physics): on outcomes
+monotone in force both methods find the grid scorer's tolerance, the ladder finds it on any
+outcomes, and bisection ends on a fall-tolerate boundary in about log2(levels + 1) pushes."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from mjxwalk import bisection, scoring
+
+FORCES = np.array([0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.5, 8.0, 10.0, 13.0])  # sweeps/calibrate_k0.toml's
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.integers(0, FORCES.size), min_size=1, max_size=20))
+def test_monotone_outcomes_give_the_grids_tolerance(first_fall):
+  """Each line falls from level first_fall on (FORCES.size: never)."""
+  fell = np.arange(FORCES.size)[None, :] >= np.asarray(first_fall)[:, None]
+  for method in bisection.METHODS:
+    found, pushes = bisection.solve(fell, method)
+    np.testing.assert_array_equal(found, fell)
+    for mid in (False, True):
+      np.testing.assert_array_equal(scoring.tolerances(found, FORCES, mid), scoring.tolerances(fell, FORCES, mid))
+    if method == "ladder":  # every level up to the first fall, or all of them
+      np.testing.assert_array_equal(pushes, np.minimum(np.asarray(first_fall) + 1, FORCES.size))
+    else:
+      assert pushes.max() <= math.ceil(math.log2(FORCES.size + 1))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.lists(st.booleans(), min_size=FORCES.size, max_size=FORCES.size), min_size=1, max_size=20))
+def test_any_outcomes(rows):
+  """Outcomes that need not be monotone (a robot that falls at 2 N may walk on at 3 N)."""
+  fell = np.asarray(rows, bool)
+  ladder, _ = bisection.solve(fell, "ladder")
+  np.testing.assert_array_equal(scoring.tolerances(ladder, FORCES), scoring.tolerances(fell, FORCES))
+  found, _ = bisection.solve(fell, "bisect")
+  for f, g in zip(found, fell):  # a boundary of the true outcomes: tolerated at lo, fallen at lo + 1
+    lo = int(np.argmax(f)) - 1 if f.any() else FORCES.size - 1
+    assert lo < 0 or not g[lo]
+    assert lo + 1 >= FORCES.size or g[lo + 1]
+
+
+def test_a_bad_method_is_named():
+  with pytest.raises(ValueError, match=r"method: 'halve' is not one of bisect, ladder"):
+    bisection.Lines([3], "halve")

@@ -4,26 +4,29 @@ and the order in which pending cases enter the stream."""
 import numpy as np
 
 
+def case_count(sp) -> int:
+  """How many cases case_table(sp) holds, counted without building it."""
+  per_phase = len(sp.durations) * sum(len(sp.forces[d]) for d in sp.directions)
+  return sp.gait_count() * len(sp.phases) * per_phase
+
+
 def case_table(sp):
-  """All cases in a fixed order (gait, phase, duration, direction, force): dict of (N,) arrays."""
-  rows = dict(gait=[], phase=[], duration=[], direction=[], force=[])
-  for g in range(len(sp.gaits())):
-    for pi in range(len(sp.phases)):
-      for dur in sp.durations:
-        for di, dname in enumerate(sp.directions):
-          sign = 1.0 if dname == "forward" else -1.0
-          for f in sp.forces[dname]:
-            rows["gait"].append(g)
-            rows["phase"].append(pi)
-            rows["duration"].append(dur)
-            rows["direction"].append(di)
-            rows["force"].append(sign * f)
+  """All cases in a fixed order (gait, phase, duration, direction, force): dict of (N,) arrays,
+  built as arrays (about 20 bytes a case)."""
+  dirs = [
+    (di, 1.0 if d == "forward" else -1.0, np.asarray(sp.forces[d], np.float64)) for di, d in enumerate(sp.directions)
+  ]
+  inner_dir = np.concatenate([np.full(f.size, di, np.int32) for di, _, f in dirs])  # one duration's pushes
+  inner_force = np.concatenate([sign * f for _, sign, f in dirs]).astype(np.float32)
+  n_in, n_d, n_p, n_g = inner_dir.size, len(sp.durations), len(sp.phases), len(sp.gaits())
+  outer = n_g * n_p * n_d  # (gait, phase, duration) blocks in order, each with the inner pushes
+  block = np.arange(outer)
   return dict(
-    gait=np.array(rows["gait"], np.int32),
-    phase=np.array(rows["phase"], np.int32),
-    duration=np.array(rows["duration"], np.float32),
-    direction=np.array(rows["direction"], np.int32),
-    force=np.array(rows["force"], np.float32),
+    gait=np.repeat((block // (n_p * n_d)).astype(np.int32), n_in),
+    phase=np.repeat((block // n_d % n_p).astype(np.int32), n_in),
+    duration=np.repeat(np.asarray(sp.durations, np.float32)[block % n_d], n_in),
+    direction=np.tile(inner_dir, outer),
+    force=np.tile(inner_force, outer),
   )
 
 

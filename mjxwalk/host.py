@@ -70,3 +70,25 @@ def batch_slots(chunk: int, devices: int = 1, platform: str = None) -> int:
   if (platform or jax.default_backend()) == "cpu":
     per = min(per, CPU_MAX_SLOTS)
   return per * devices
+
+
+def free_memory():
+  """(host bytes available, default device's bytes free or None): the host's from /proc/meminfo
+  (MemAvailable; None where there is none), a GPU's from its allocator's statistics."""
+  host = None
+  try:
+    with open("/proc/meminfo", encoding="ascii") as f:
+      for line in f:
+        if line.startswith("MemAvailable:"):
+          host = int(line.split()[1]) * 1024
+  except (OSError, ValueError):
+    pass
+  dev = jax.local_devices()[0]
+  device = None
+  if dev.platform != "cpu":
+    try:
+      st = dev.memory_stats() or {}
+      device = int(st["bytes_limit"]) - int(st.get("bytes_in_use", 0))
+    except (KeyError, TypeError, ValueError, RuntimeError):
+      device = None
+  return host, device

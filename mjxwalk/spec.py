@@ -110,6 +110,10 @@ class SweepSpec:
     combos = list(itertools.product(*(axes[n] for n in names))) or [()]
     return [(c, dict(zip(names, vals))) for c in self.conditions for vals in combos]
 
+  def gait_count(self) -> int:
+    """len(self.gaits()), counted without building them."""
+    return len(self.conditions) * math.prod(len(v) for v in {**self.params, **self.model}.values())
+
   @staticmethod
   def split(values: dict):
     """A gait's values dict as (controller params, model values)."""
@@ -147,6 +151,9 @@ def _number(path, key, v, lo=None, hi=None, lo_open=False, integer=False):
   return v
 
 
+MAX_AXIS_VALUES = 100_000  # values on one axis of a config (a range's count is checked before it is built)
+
+
 def _axis(path, key, v, lo=None, hi=None, lo_open=False, hi_open=False):
   """A list of numbers, or a {start, stop, step} range (stop included), as a sorted tuple."""
   if isinstance(v, dict):
@@ -162,6 +169,11 @@ def _axis(path, key, v, lo=None, hi=None, lo_open=False, hi_open=False):
     if v["stop"] < v["start"]:
       raise SpecError(f"{_where(path, key)} is empty: stop {v['stop']!r} < start {v['start']!r}")
     n = int(math.floor((v["stop"] - v["start"]) / v["step"] + 1e-9)) + 1
+    if n > MAX_AXIS_VALUES:  # counted before any value is made: a typo'd step must not fill the memory
+      raise SpecError(
+        f"{_where(path, key)}: start {v['start']!r}, stop {v['stop']!r}, step {v['step']!r} make {n:,} values;"
+        f" at most {MAX_AXIS_VALUES:,} are allowed on one axis (is the step a typo?)"
+      )
     values = [round(v["start"] + k * v["step"], 9) for k in range(n)]
   elif isinstance(v, list):
     if not v:

@@ -156,12 +156,12 @@ def read_rows(path):
   return rows
 
 
-def run(sp, out, resume=False, weights=None, progress=True, model: str = "") -> dict:
+def run(sp, out, resume=False, weights=None, progress=True, model: str = "", force: bool = False) -> dict:
   """Runs a study into `out`: pushes/ (the nested sweep), study.csv, study.json. Returns study.json's doc."""
   sp = gait.with_model(sp, model)
   t0 = time.perf_counter()
   push_dir = os.path.join(out, "pushes")
-  man = sweep.run(sp, push_dir, resume=resume, weights=weights, progress=progress, model=model)
+  man = sweep.run(sp, push_dir, resume=resume, weights=weights, progress=progress, model=model, force=force)
   if man["status"] != "done":
     return dict(status=man["status"])
   with open(os.path.join(push_dir, "summary.json")) as f:

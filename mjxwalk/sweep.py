@@ -25,7 +25,7 @@ import jax
 import numpy as np
 from tqdm import tqdm
 
-from mjxwalk import analysis, biped, files, gait, host, programs, rollout, store, stream, variants
+from mjxwalk import analysis, biped, files, gait, guards, host, programs, rollout, store, stream, variants
 from mjxwalk.cases import case_table, queue_order
 from mjxwalk.status import Status
 
@@ -71,6 +71,7 @@ def run(
   stop_after_parts: int = None,
   process: tuple = None,
   traces: str = None,
+  force: bool = False,
 ) -> dict:
   """Runs a sweep into folder `out` (results.csv, chunks/, manifest.json, summary.json/.md).
 
@@ -88,9 +89,12 @@ def run(
   Returns the manifest (status "share_done" for a process other than 0). Every program is traced
   under protocol.matmul_precision and protocol.dtype (`numerics`), in this thread and its jobs'.
   protocol.linalg "auto" becomes what it means on this platform (resolve_linalg) before anything
-  else, so the manifest, the results' hash and the kept traces record what ran.
+  else, so the manifest, the results' hash and the kept traces record what ran. force: run a
+  sweep that guards.sweep would refuse (budget.refusal).
   """
   sp = programs.resolve_linalg(gait.with_model(sp, model))
+  if not force:
+    guards.sweep(sp)
   with programs.numerics(sp.matmul_precision, sp.dtype), _signals_interrupt():
     return _run(sp, out, resume, weights, progress, model, stop_after_parts, process, traces)
 

@@ -11,6 +11,7 @@ import tempfile
 import traceback
 
 from mjxwalk.analysis import CompareError
+from mjxwalk.budget import ResourceError
 from mjxwalk.demo import DemoError
 from mjxwalk.ground import GroundError
 from mjxwalk.spec import SpecError
@@ -18,7 +19,7 @@ from mjxwalk.store import StoreError
 from mjxwalk.sweep import Interrupted, SweepError
 from mjxwalk.variants import VariantError
 
-INPUT_ERRORS = (DemoError, SpecError, SweepError, GroundError, CompareError, StoreError, VariantError)
+INPUT_ERRORS = (DemoError, SpecError, SweepError, GroundError, CompareError, StoreError, VariantError, ResourceError)
 RESUMABLE = ("sweep", "study", "calibrate")  # commands whose finished work a --resume keeps
 
 

@@ -9,7 +9,7 @@ import mjxwalk.cli.calibrate as calibrate
 import mjxwalk.cli.limit_cycle as limit_cycle
 import mjxwalk.cli.runtime as runtime
 from mjxwalk import files, host
-from mjxwalk.cases import case_table
+from mjxwalk.cases import case_count
 from mjxwalk.cli.args import axis_override, protocol_override, value_range
 
 
@@ -36,7 +36,7 @@ def cmd_sweep(a):
 
     jax.distributed.initialize(a.coordinator, num_processes=a.num_processes, process_id=a.process_id)
   share = f" (share {a.process_id} of {a.num_processes})" if a.num_processes > 1 else ""
-  print(f"mjxwalk sweep {sp.name}: {case_table(sp)['force'].size} cases{share} on {host.device_name()} -> {a.out}")
+  print(f"mjxwalk sweep {sp.name}: {case_count(sp):,} cases{share} on {host.device_name()} -> {a.out}")
   man = sweep.run(
     sp,
     a.out,
@@ -46,6 +46,7 @@ def cmd_sweep(a):
     model=spec.robot_file(a.model) if a.model else "",
     process=(a.process_id, a.num_processes),
     traces=runtime.trace_folder(),
+    force=a.force,
   )
   if man["status"] == "share_done":
     print(f"process {a.process_id}: its {man['share']} cases are in {a.out}/chunks; process 0 writes the results")
@@ -64,13 +65,13 @@ def cmd_study(a):
   sp = _load(a)
   if not sp.params:
     raise spec.SpecError(f"{a.config}: a study needs a [params] grid (e.g. K0, alpha, anneal, omega0)")
-  n_g = len(sp.gaits())
+  n_g = sp.gait_count()
   print(
-    f"mjxwalk study {sp.name}: {n_g} grid points x {case_table(sp)['force'].size // n_g} push cases "
+    f"mjxwalk study {sp.name}: {n_g} grid points x {case_count(sp) // n_g} push cases "
     f"on {host.device_name()} -> {a.out}"
   )
   model = spec.robot_file(a.model) if a.model else ""
-  doc = study.run(sp, a.out, resume=a.resume, weights=a.weights, progress=not a.quiet, model=model)
+  doc = study.run(sp, a.out, resume=a.resume, weights=a.weights, progress=not a.quiet, model=model, force=a.force)
   if doc["status"] != "done":
     print(f"study {doc['status']}: rerun with --resume to continue", file=sys.stderr)
     return 1

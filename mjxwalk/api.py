@@ -6,14 +6,17 @@
     df = res.to_pandas()                      # one row per case (needs pandas)
     again = mjxwalk.load_results("results/tiny")
 
-A config is a path to a TOML file, a dict holding such a document, or a spec.SweepSpec.
+A config is a path to a TOML file, a dict holding such a document, or a spec.SweepSpec. Every
+argument is checked as the command line checks it (checks.py, spec.py): a bad one raises one of
+the project's errors (ValueError subclasses: checks.ArgumentError, spec.SpecError,
+budget.ResourceError) or sweep.SweepError, naming the argument, the value and what is allowed.
 """
 
 import dataclasses
 import json
 import os
 
-from mjxwalk import analysis, spec, store, study, sweep, walk
+from mjxwalk import analysis, checks, ground, rollout, spec, store, study, sweep, walk
 
 
 @dataclasses.dataclass(frozen=True)
@@ -45,6 +48,12 @@ class Results:
 
 
 def _spec(config, preset=None, protocol=None) -> spec.SweepSpec:
+  if preset is not None:
+    checks.choice("preset", preset, tuple(spec.PRESETS))
+  if protocol is not None and not isinstance(protocol, dict):
+    raise checks.ArgumentError(f"protocol must be a dict of [protocol] settings, got {protocol!r}")
+  if not isinstance(config, (spec.SweepSpec, dict, str, os.PathLike)):
+    raise checks.ArgumentError(f"config must be a TOML file's path, a dict or a spec.SweepSpec, got {config!r}")
   if isinstance(config, spec.SweepSpec):
     if preset or protocol:
       doc = config.to_dict()
@@ -62,7 +71,7 @@ def _spec(config, preset=None, protocol=None) -> spec.SweepSpec:
 def load_results(folder) -> Results:
   """A finished sweep folder (results.csv or results.csv.gz, tolerance.csv, summary.json,
   manifest.json) as Results; SweepError if it is not one."""
-  folder = os.fspath(folder)
+  folder = checks.path("folder", folder)
   path = store.results_path(folder)
   if path is None:
     raise sweep.SweepError(f"{folder} holds no results.csv: run the sweep to the end (or --resume it) first")
@@ -90,37 +99,89 @@ def run_sweep(
   progress: bool = True,
   traces=None,
   model: str = "",
+  force: bool = False,
 ) -> Results:
   """Runs a sweep into folder `out` (as `mjxwalk sweep`) and returns its Results. protocol:
   [protocol] settings that replace the config's; resume: continue an interrupted sweep in out;
   model: a shipped robot (spec.MODELS; default the config's model.file) or an MJCF file's path;
   traces: a folder of traced programs kept between runs (the command line's is
-  MJXWALK_CACHE/traces), so that a second run of the same shapes skips tracing."""
+  MJXWALK_CACHE/traces), so that a second run of the same shapes skips tracing; force: run past
+  the size guard (budget.py), as --force."""
+  out, weights, traces = (
+    checks.path("out", out),
+    checks.path("weights", weights, True),
+    checks.path("traces", traces, True),
+  )
+  resume, progress, force = (
+    checks.flag(n, v) for n, v in (("resume", resume), ("progress", progress), ("force", force))
+  )
   sp = _spec(config, preset, protocol)
   name = _model_file(model) if model else ""
-  man = sweep.run(sp, os.fspath(out), resume=resume, weights=weights, progress=progress, traces=traces, model=name)
+  man = sweep.run(sp, out, resume=resume, weights=weights, progress=progress, traces=traces, model=name, force=force)
   if man["status"] != "done":
     raise sweep.SweepError(f"sweep {man['status']}: run again with resume=True to continue")
   return load_results(out)
 
 
 def run_study(
-  config, out, *, preset: str = None, protocol: dict = None, resume: bool = False, weights=None, progress: bool = True
+  config,
+  out,
+  *,
+  preset: str = None,
+  protocol: dict = None,
+  resume: bool = False,
+  weights=None,
+  progress: bool = True,
+  force: bool = False,
 ) -> list:
   """Runs a parameter study into `out` (as `mjxwalk study`); returns study.csv's rows (dicts)."""
+  out, weights = checks.path("out", out), checks.path("weights", weights, True)
+  resume, progress, force = (
+    checks.flag(n, v) for n, v in (("resume", resume), ("progress", progress), ("force", force))
+  )
   sp = _spec(config, preset, protocol)
   if not sp.params:
     raise spec.SpecError(f"{sp.name}: a study needs a [params] grid (e.g. K0, alpha, anneal, omega0)")
-  doc = study.run(sp, os.fspath(out), resume=resume, weights=weights, progress=progress)
+  doc = study.run(sp, out, resume=resume, weights=weights, progress=progress, force=force)
   if doc["status"] != "done":
     raise sweep.SweepError(f"study {doc['status']}: run again with resume=True to continue")
-  return study.read_rows(os.path.join(os.fspath(out), "study.csv"))
+  return study.read_rows(os.path.join(out, "study.csv"))
 
 
 def run_walk(seconds: float = 20.0, model: str = spec.DEFAULT_ROBOT, **options) -> walk.WalkResult:
   """One MJX walk from the default start on a robot (spec.MODELS, or an MJCF file) (walk.walk's options:
-  push, ground, reset, K0, ...)."""
-  return walk.walk(seconds, model=_model_file(model), **options)
+  push, ground, reset, K0, ...), seconds in (0, MAX_WALK_S]."""
+  return walk.walk(checks.number("seconds", seconds, 0.0, MAX_WALK_S, positive=True), model=_model_file(model),
+                   **_walk_options(options))  # fmt: skip
+
+
+MAX_WALK_S = 3600.0  # the longest run_walk
+_WALK_KEYS = dict(generator=("dmp", "pattern"), ground=tuple(ground.GROUNDS), reset=(0.0, 1.0), reset_until=(0.0, 1e6))
+
+
+def _walk_options(options: dict) -> dict:
+  """run_walk's options checked: walk.walk's own and the controller's values (spec.PARAMS)."""
+  out = {}
+  for k, v in options.items():
+    if k in ("generator", "ground"):
+      out[k] = checks.choice(k, v, _WALK_KEYS[k])
+    elif k in spec.PARAMS or k in ("reset", "reset_until", "vx", "slope_deg"):
+      lo, hi = spec.PARAMS.get(k) or _WALK_KEYS.get(k) or ((-2.0, 2.0) if k == "vx" else (-30.0, 30.0))
+      out[k] = checks.number(k, v, lo, hi)
+    elif k == "trace_every":
+      out[k] = checks.integer(k, v, 1, 10000)
+    elif k == "weights":
+      out[k] = checks.path(k, v, optional=True)
+    elif k == "push":
+      if v is not None and not isinstance(v, rollout.Push):
+        raise checks.ArgumentError(f"push must be a rollout.Push or None, got {v!r}")
+      out[k] = v
+    else:
+      allowed = ", ".join(
+        ["generator", "ground", "push", "reset", "slope_deg", "trace_every", "vx", "weights", *spec.PARAMS]
+      )
+      raise checks.ArgumentError(f"run_walk has no option {k!r}; allowed: {allowed}")
+  return out
 
 
 _model_file = spec.robot_path  # a shipped robot's file, or the absolute path of an MJCF file

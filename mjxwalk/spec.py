@@ -59,6 +59,9 @@ class SpecError(ValueError):
 def robot_path(model: str) -> str:
   """The MJCF a --model (or the API's model=) names: a shipped robot's file (MODELS), or the
   absolute path of an existing .xml file; else SpecError naming what is allowed."""
+  model = os.fspath(model) if isinstance(model, os.PathLike) else model
+  if not isinstance(model, str):
+    raise SpecError(f"model {model!r} is not allowed; allowed: {', '.join(MODELS)}, or an MJCF file (.xml) that exists")
   if model in MODELS:
     return MODELS[model]
   if str(model).endswith(".xml") and os.path.isfile(model):

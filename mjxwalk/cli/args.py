@@ -3,7 +3,7 @@
 import argparse
 import math
 
-from mjxwalk import spec
+from mjxwalk import checks, spec
 
 MODEL_HELP = (
   "the robot: fitted (the default: calibrated to the paper's Fig. 3, with its K0 and kappa_ref) or nominal"
@@ -16,12 +16,9 @@ def number(name: str, positive: bool = False):
 
   def parse(text):
     try:
-      v = float(text)
-    except ValueError:
-      raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
-    if not math.isfinite(v) or (positive and not v > 0):
-      raise argparse.ArgumentTypeError(f"{name} must be a finite number{' > 0' if positive else ''}, got {text!r}")
-    return v
+      return checks.number(name, text, positive=positive)
+    except checks.ArgumentError as e:
+      raise argparse.ArgumentTypeError(str(e)) from None
 
   return parse
 
@@ -84,12 +81,9 @@ def count(name: str, lo: int = 1, hi: int = 1 << 20):
 
   def parse(text):
     try:
-      v = int(text)
-    except ValueError:
-      raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
-    if not lo <= v <= hi:
-      raise argparse.ArgumentTypeError(f"{name} must lie in {lo}..{hi}, got {v}")
-    return v
+      return checks.integer(name, text, lo, hi)
+    except checks.ArgumentError as e:
+      raise argparse.ArgumentTypeError(str(e)) from None
 
   return parse
 

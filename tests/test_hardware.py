@@ -70,35 +70,56 @@ def test_in_process_loop_matches_mjx(controller_and_start, short_trace, walk_wit
   np.testing.assert_allclose(strikes_hw[: len(strikes_mjx)], strikes_mjx, atol=STRIKE_TOL)
 
 
-def run_udp(p, cs, qpos, qvel, seconds, faults=None, safety=loop.Safety(), realtime=False):  # noqa: B008 (frozen)
+def run_udp(p, cs, qpos, qvel, seconds, faults=None, safety=loop.Safety(), realtime=False, robot_late=False):  # noqa: B008
+  """The loop against sim_server in a thread; robot_late: the server starts only once the client
+  has waited a second for it (its hello refused meanwhile)."""
   port = free_port()
   out = {}
-  bound = threading.Event()
+  bound, waited = threading.Event(), threading.Event()
   th = threading.Thread(
-    target=lambda: out.update(
-      sim_server.serve(
-        port,
-        "127.0.0.1",
-        seconds=seconds + 0.5,
-        qpos=qpos,
-        qvel=qvel,
-        realtime=realtime,
-        faults=faults,
-        wait_s=30,
-        on_bind=lambda addr: (out.update(addr=addr), bound.set()),
-      )
+    target=lambda: (
+      waited.wait(30) if robot_late else None,
+      out.update(
+        sim_server.serve(
+          port,
+          "127.0.0.1",
+          seconds=seconds + 0.5,
+          qpos=qpos,
+          qvel=qvel,
+          realtime=realtime,
+          faults=faults,
+          wait_s=30,
+          on_bind=lambda addr: (out.update(addr=addr), bound.set()),
+        )
+      ),
     ),
     daemon=True,
   )
   th.start()
-  bound.wait(10)
+  if not robot_late:
+    bound.wait(10)
   robot = robots.UdpRobot("127.0.0.1", port)
+  on_wait = lambda s: (out.setdefault("waits", []).append(s), waited.set())
+  log = "/tmp/_mjxwalk_udp_test.npz"
   try:
-    rep = loop.run(robot, p, cs, seconds=seconds, safety=safety, log_path="/tmp/_mjxwalk_udp_test.npz")
+    rep = loop.run(robot, p, cs, seconds=seconds, safety=safety, log_path=log, connect_s=20.0, on_wait=on_wait)
   finally:
     robot.close()
   th.join(30)
   return rep, out, np.load("/tmp/_mjxwalk_udp_test.npz", allow_pickle=False)
+
+
+def test_udp_client_started_before_its_robot_waits_for_it(controller_and_start, capsys):
+  """The client comes up first and says hello to nobody; the robot starts a second later; the
+  loop then runs as usual. With no robot at all it ends past --connect-s in one line, exit 1."""
+  p, cs, qpos, qvel = controller_and_start
+  rep, sim, _ = run_udp(p, cs, qpos, qvel, 0.3, robot_late=True)
+  assert len(sim["waits"]) >= 1 and rep["ticks"] == 300 and rep["stop_reason"] is None and not rep["fell"]
+  args = ["hw", "--backend", "udp", "--port", str(free_port()), "--seconds", "0.1", "--connect-s", "1.5"]
+  assert cli.main(args) == 1
+  err = capsys.readouterr().err.strip().splitlines()
+  assert err[-1] == "mjxwalk hw: error: no sensor data from the robot within 1.5 s (--connect-s to wait longer)"
+  assert err[0].startswith("mjxwalk hw: waiting for the robot at 127.0.0.1:")
 
 
 @pytest.mark.slow

@@ -268,6 +268,9 @@ def _hw(sub):
   hw.add_argument("--host", default="127.0.0.1", help="UDP robot address")
   hw.add_argument("--port", type=int, default=47010)
   hw.add_argument("--watchdog-ms", type=positive_float("--watchdog-ms"), default=20.0)
+  hw.add_argument(
+    "--connect-s", type=positive_float("--connect-s"), default=10.0, help="wait for the robot's first packet"
+  )
   hw.add_argument("--safe", choices=("zero", "damping"), default="damping", help="the safe output")
   hw.add_argument("--on-fault", choices=("stop", "recover"), default="recover")
   hw.add_argument("--no-reset", action="store_true")

@@ -209,7 +209,12 @@ def cmd_hw(a):
   else:
     robot = robots.UdpRobot(a.host, a.port)
   try:
-    rep = loop.run(robot, p, cs, rate=a.rate, seconds=a.seconds, safety=safety, log_path=a.log)
+    wait = lambda s: print(f"mjxwalk hw: waiting for the robot at {a.host}:{a.port} ({s:.0f} s)", file=sys.stderr)
+    run = dict(rate=a.rate, seconds=a.seconds, safety=safety, log_path=a.log, connect_s=a.connect_s, on_wait=wait)
+    rep = loop.run(robot, p, cs, **run)
+  except loop.LinkError as e:
+    print(f"mjxwalk hw: error: {e}", file=sys.stderr)
+    return 1
   finally:
     robot.close()
   print(

@@ -190,6 +190,22 @@ def _report(robot, rate, seconds, ticks, steps, stop_reason, trips, log, compute
   )
 
 
+class LinkError(RuntimeError):
+  """No valid reading came from the robot before the loop's connect timeout."""
+
+
+def _first_reading(robot, connect_s: float, on_wait):
+  """The robot's first valid reading, waited for up to connect_s (None if none came)."""
+  t0 = time.perf_counter()
+  while (left := connect_s - (time.perf_counter() - t0)) > 0:
+    reading = robot.read(timeout=min(1.0, left))
+    if reading is not None:
+      return reading
+    if on_wait is not None and time.perf_counter() - t0 < connect_s:
+      on_wait(time.perf_counter() - t0)
+  return None
+
+
 def run(
   robot,
   p: controller.ControllerParams,
@@ -199,12 +215,16 @@ def run(
   safety: Safety = Safety(),
   log_path: str = None,
   realtime: bool = True,
+  connect_s: float = 1.0,
+  on_wait=None,
 ) -> dict:
   """Runs the loop for `seconds` (ticks = rate * seconds) and returns its report.
 
   Each tick: read the sensors (waiting at most the watchdog for a self-paced robot), call the
   jitted controller, clamp, write the torques. Without fresh data past the watchdog, or beyond a
   joint limit, or after a fall, the robot gets the safe output. Ctrl-C stops with a safe command.
+  Before the first tick it waits up to connect_s for the robot's first valid reading, calling
+  on_wait(seconds waited) once a second meanwhile; LinkError past it.
   """
   step, flat, unravel = make_step(p, cs)
   tau_max = np.asarray(p.tau_max, np.float64)
@@ -216,10 +236,10 @@ def run(
   log = {k: np.zeros((n,) + sh, dt) for k, sh, dt in _LOG_FIELDS}
   gc.collect()
   gc.disable()  # no collector pauses inside the loop
-  reading = robot.read(timeout=1.0)
+  reading = _first_reading(robot, connect_s, on_wait)
   if reading is None:
     gc.enable()
-    raise RuntimeError("no sensor data from the robot within 1 s")
+    raise LinkError(f"no sensor data from the robot within {connect_s:g} s (--connect-s to wait longer)")
   pacer = Pacer(period)
   guard, prev_start, k = _Guard(safety, pacer.t0), pacer.t0, 0
   try:

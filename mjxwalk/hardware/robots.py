@@ -76,11 +76,15 @@ class UdpRobot:
   def read(self, timeout: float):
     """The newest valid sensor reading, waiting up to `timeout` s for one; None if none came.
 
-    The first call says hello (a safe command) so the robot starts streaming. Packets queued
-    behind the newest are read and dropped: the controller acts on the freshest data.
+    Until the first valid packet every call says hello (a safe command), so that a robot that
+    comes up later starts streaming. Packets queued behind the newest are read and dropped: the
+    controller acts on the freshest data.
     """
-    if not self.connected:
-      self.sock.sendto(protocol.pack_command(0, time.monotonic(), np.zeros(4), safe=True), self.addr)
+    if not self.stats["received"]:
+      try:
+        self.sock.sendto(protocol.pack_command(0, time.monotonic(), np.zeros(4), safe=True), self.addr)
+      except OSError:  # no route yet (the robot's network is not up): the next call tries again
+        pass
       self.connected = True
     got = self._recv(timeout)
     while got is not None:
@@ -97,7 +101,7 @@ class UdpRobot:
     while True:
       try:
         data, _ = self.sock.recvfrom(256)
-      except BlockingIOError:
+      except (BlockingIOError, ConnectionRefusedError):  # nothing yet; refused: a hello reached no robot
         if time.perf_counter() >= deadline:
           return None
         time.sleep(0)  # yield the GIL (a simulator thread in the same process) without idling

@@ -28,6 +28,7 @@ from mjxwalk import biped, gait, host, programs, scoring
 from mjxwalk.status import Status
 
 METHODS = ("bisect", "ladder")
+OUTCOMES = {Status.TOLERATED: "converged", Status.TIMEOUT: "walked_on"}  # how a case ended (else it fell)
 WALK_STRIKES = 8  # heel strikes of the unpushed walk whose mean interval is its step period
 
 
@@ -118,7 +119,8 @@ def evaluate_gaits(
   """scoring.evaluate_gaits's result (forward, backward, visited, steady, extra_fell, period_s)
   by bisection through the stream, plus "cost": the physics steps spent (settle_steps: the
   settle's; case_steps: the cases' own, a case counted from its push to its window's end;
-  slot_steps: every slot's, idle ones included), the pushes run and the windows. method:
+  slot_steps: every slot's, idle ones included; and the steps and cases of those that converged,
+  walked on to the horizon and fell), the pushes run and the windows. method:
   "bisect" halves each line's levels; "ladder" climbs them from the smallest and stops at the
   first fall (the grid scorer's tolerance, the largest force before the first fall, whatever the
   outcomes above it; about as many pushes as levels below the threshold)."""
@@ -163,6 +165,7 @@ def evaluate_gaits(
   win = steps(window_s)
   max_windows = int(np.ceil(steps(proto.after_s) / win))
   cost = dict(settle_steps=n_g * (steps(proto.settle_s) + steps(gait.SNAPSHOT_WINDOW_S)), case_steps=0, slot_steps=0)
+  cost.update({f"{how}_{k}": 0 for how in ("converged", "walked_on", "fell") for k in ("steps", "cases")})
   case_sh, repl, n_dev = programs.sharding()
   n_slots = host.batch_slots(chunk, n_dev)
   sizes = sorted({n_slots, max(n_dev, n_slots // 8 // n_dev * n_dev)}, reverse=True)  # the batch, and the tail's
@@ -197,7 +200,8 @@ def evaluate_gaits(
       slots = slots.replace(case=put(idx.astype(np.int32)))
       n_slots, sizes, active = sizes[1], sizes[1:], idx >= 0
     slots = programs.advance(mxd, ix, gpd, slots, win)
-    res, first_t, t_end = jax.device_get((programs.harvest(slots, max_windows), slots.sm.strike_t[:, 0], slots.sm.t))
+    got = (programs.harvest(slots, max_windows), slots.sm.strike_t[:, 0], slots.sm.t, slots.windows)
+    res, first_t, t_end, wins = jax.device_get(got)
     windows += 1
     cost["slot_steps"] += n_slots * win
     cost["case_steps"] += int(active.sum()) * win
@@ -205,6 +209,9 @@ def evaluate_gaits(
     for s in np.flatnonzero(done_np):
       c = int(case_np[s])
       status[c] = (int(res[2][s]), int(res[3][s]), float(t_end[s]), float(first_t[s]))
+      how = OUTCOMES.get(status[c][0], "fell")
+      cost[f"{how}_steps"] += int(wins[s]) * win
+      cost[f"{how}_cases"] += 1
       k = cases.line[c]
       if k >= 0:  # a line's push: narrow its bounds, queue its next push
         lines.tell(k, int(cases.level[c]), status[c][0] not in (Status.TOLERATED, Status.TIMEOUT))

@@ -638,3 +638,35 @@ def test_sigterm_flushes_marks_interrupted_and_resumes_identically(full_run, tmp
   man = sweep.run(spec.load(TINY), str(out), progress=False, traces=cli.runtime.trace_folder(), resume=True)
   assert man["status"] == "done"
   assert outcomes(out) == outcomes(full_run)
+
+
+@pytest.mark.slow  # about 3 min: 21 processes
+def test_soak_twenty_sigterms_at_random_points_resume_to_identical_results(full_run, tmp_path):
+  """The tiny sweep (4 part files) SIGTERMed 20 times at random points (while Python starts, while
+  it compiles, between and during part writes), each time resumed: the 21st run finishes, its
+  results are those of an uninterrupted run, and no temporary file is left in the folder."""
+  import random
+  import signal
+  import time
+
+  out, rng, kills, codes = tmp_path / "soak", random.Random(7), 0, []
+  cmd = [sys.executable, "-m", "mjxwalk.cli", "sweep", TINY, "--out", str(out), "--quiet"]
+  while kills < 20:
+    resume = ["--resume"] if (out / "manifest.json").exists() else []
+    proc = subprocess.Popen(cmd + resume, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    time.sleep(rng.uniform(0.5, 12.0))
+    if proc.poll() is None:
+      proc.send_signal(signal.SIGTERM)
+      kills += 1
+    err = proc.communicate(timeout=120)[1]
+    codes.append(proc.returncode)
+    assert proc.returncode in (0, 143, -signal.SIGTERM), err  # done, stopped by its handler, or before it was set
+    if proc.returncode == 0:
+      break
+  if codes[-1] != 0:
+    r = subprocess.run(cmd + ["--resume"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+  assert kills >= 10, codes  # most runs were stopped part-way
+  assert outcomes(out) == outcomes(full_run)
+  left = [os.path.join(d, f) for d, _, fs in os.walk(out) for f in fs if ".tmp" in f]
+  assert not left, left

@@ -109,17 +109,30 @@ def run_udp(p, cs, qpos, qvel, seconds, faults=None, safety=loop.Safety(), realt
   return rep, out, np.load("/tmp/_mjxwalk_udp_test.npz", allow_pickle=False)
 
 
-def test_udp_client_started_before_its_robot_waits_for_it(controller_and_start, capsys):
-  """The client comes up first and says hello to nobody; the robot starts a second later; the
-  loop then runs as usual. With no robot at all it ends past --connect-s in one line, exit 1."""
+def test_udp_client_started_before_its_robot_waits_for_it(controller_and_start):
+  """The client comes up first and says hello to nobody; the robot starts once the client has
+  waited a second; the loop then runs as usual."""
   p, cs, qpos, qvel = controller_and_start
   rep, sim, _ = run_udp(p, cs, qpos, qvel, 0.3, robot_late=True)
   assert len(sim["waits"]) >= 1 and rep["ticks"] == 300 and rep["stop_reason"] is None and not rep["fell"]
-  args = ["hw", "--backend", "udp", "--port", str(free_port()), "--seconds", "0.1", "--connect-s", "1.5"]
-  assert cli.main(args) == 1
-  err = capsys.readouterr().err.strip().splitlines()
-  assert err[-1] == "mjxwalk hw: error: no sensor data from the robot within 1.5 s (--connect-s to wait longer)"
-  assert err[0].startswith("mjxwalk hw: waiting for the robot at 127.0.0.1:")
+
+
+def test_no_robot_ends_past_the_connect_timeout_in_one_line(monkeypatch, capsys):
+  """No packet at all: waits said once a second, then LinkError, and `mjxwalk hw` exits 1 in one line."""
+
+  class Silent:
+    def read(self, timeout):
+      time.sleep(timeout)
+      return None
+
+  waits = []
+  t0 = time.perf_counter()
+  assert loop._first_reading(Silent(), 2.5, waits.append) is None
+  assert 2.5 <= time.perf_counter() - t0 < 3.5 and len(waits) == 2  # after 1 s and 2 s, not after the last
+  port = str(free_port())
+  monkeypatch.setattr(loop, "run", lambda *a, **k: (_ for _ in ()).throw(loop.LinkError("no sensor data (test)")))
+  assert cli.main(["hw", "--backend", "udp", "--port", port, "--seconds", "0.1", "--connect-s", "1.5"]) == 1
+  assert capsys.readouterr().err.strip().splitlines() == ["mjxwalk hw: error: no sensor data (test)"]
 
 
 @pytest.mark.slow

@@ -160,13 +160,16 @@ def loss_terms(mt: dict) -> dict:
   return t
 
 
-def search(sp, done=(), on_generation=None, evaluate_fn=None, chunk: int = 256, name: str = "", spent: dict = None):
+def search(
+  sp, done=(), on_generation=None, evaluate_fn=None, chunk: int = 256, name: str = "", spent: dict = None, final=None
+):
   """CMA-ES over sp.search's axes from the shipped model's values (clipped into the box),
   minimising the loss of each candidate's reduced Fig. 3 (evaluate on protocol(sp), over the
   config's fixed [model] values). evaluate_fn(values_list) -> metrics dict replaces evaluate.
   Rows: gen, index, genes, the values, the metrics, the loss terms (loss_<term>, loss_loss the
   sum), fitness. Resumes from done. spent: a dict the scorer's cost (evaluate's "cost") is added
-  into, over the candidates this call evaluates."""
+  into, over the candidates this call evaluates. final: given the search distribution at its end
+  (scoring.cma_search)."""
   axes, s = sp.search["axes"], sp.search
   name = name or sp.model_file or biped.DEFAULT_MODEL
   base = fixed_values(sp)
@@ -186,7 +189,22 @@ def search(sp, done=(), on_generation=None, evaluate_fn=None, chunk: int = 256, 
     return terms["loss"], rows
 
   return scoring.cma_search(
-    x0, s["generations"], s["population"], fitness_of, s["seed"], s["sigma"], done, on_generation
+    x0, s["generations"], s["population"], fitness_of, s["seed"], s["sigma"], done, on_generation, final
+  )
+
+
+def distribution(final: dict, axes: dict) -> dict:
+  """The search's last distribution in the unit box (scoring.cma_search's final): its mean as
+  values, each axis's standard deviation as a share of its box (std * sqrt(C_ii)), and the
+  correlation matrix of the axes (sorted names), rounded."""
+  names, c = sorted(axes), np.asarray(final["C"], float)
+  sd = np.sqrt(np.diag(c))
+  corr = c / np.outer(sd, sd)
+  return dict(
+    axes=names,
+    mean=decode(final["mean"], axes)[0],
+    std_of_box=dict(zip(names, (final["std"] * sd).round(4).tolist())),
+    correlation=corr.round(3).tolist(),
   )
 
 

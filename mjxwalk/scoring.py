@@ -165,13 +165,23 @@ def phase_mean(tol, visited):
 
 
 def cma_search(
-  x0, generations: int, population: int, evaluate_fn, seed: int = 0, sigma0: float = 0.3, done=(), on_generation=None
+  x0,
+  generations: int,
+  population: int,
+  evaluate_fn,
+  seed: int = 0,
+  sigma0: float = 0.3,
+  done=(),
+  on_generation=None,
+  final: dict = None,
 ):
   """CMA-ES (evosax) minimising evaluate_fn(pop (N, D)) -> (fitness (N,), rows: a dict per member)
   from x0 (D,). `done`: rows of an earlier run (each with "gen", "index" and "fitness") replayed
   without evaluating, so that a resumed search continues where it stopped (ask and tell are
   deterministic in the seed). on_generation(rows) is called after each evaluated generation with
-  every row so far. Returns every row, each with gen, index, genes and fitness added."""
+  every row so far. final: a dict given the search distribution's last mean (D,), step size and
+  covariance C (D, D) (evosax's state after the last tell). Returns every row, each with gen,
+  index, genes and fitness added."""
   from evosax.algorithms import CMA_ES
 
   x0 = jnp.asarray(x0, jnp.float32)
@@ -196,4 +206,6 @@ def cma_search(
       if on_generation is not None:
         on_generation(rows)
     state, _ = es.tell(kt, pop, jnp.asarray(fitness, jnp.float32), state, params)
+  if final is not None:
+    final.update(mean=np.asarray(state.mean, float), std=float(state.std), C=np.asarray(state.C, float))
   return rows

@@ -86,7 +86,7 @@ def test_rescore_ranks_the_best_by_the_mean_of_both_scores(monkeypatch):
   ]
   seen = []
 
-  def fake_evaluate(values, proto, base, chunk, name):
+  def fake_evaluate(values, proto, base, chunk, name, scorer="grid"):
     seen.append([v["torso_com_z"] for v in values] + list(proto.phases))
     mt = _paper_metrics(len(values))
     mt["reset_forward"][0] *= 3.0

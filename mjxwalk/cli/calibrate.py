@@ -148,8 +148,8 @@ def cmd_calibrate(a):
     bar.update(len(rows) - bar.n)
     bar.set_postfix(best=f"{_best(rows)['fitness']:.3f}")
 
-  spent = {}
-  rows = calibration.search(sp, done, save, chunk=a.chunk, spent=spent)
+  spent, final = {}, {}
+  rows = calibration.search(sp, done, save, chunk=a.chunk, spent=spent, final=final)
   bar.close()
   t_search = before + time.time() - t0  # over every run of this search
   best = _best(rows)
@@ -169,6 +169,7 @@ def cmd_calibrate(a):
     best=best,
     rescored=rescored,  # the search's best few scored again, ranked by the mean of both losses
     model_values=values,
+    distribution=calibration.distribution(final, axes),  # CMA-ES's last mean, spread and correlations
     controller_values=controller,  # [params] to walk the calibrated robot with (none if only [model] was searched)
     shipped=variants.shipped(name),
     paper=dict(tolerance=paper.TOLERANCE, ratio=calibration.PAPER_RATIO, period_s=paper.GAIT["period_s"]),

@@ -269,3 +269,20 @@ def sensitivity(best: dict, axes: dict, proto, base=None, step=0.1, chunk=256, n
     for i, (a, v) in enumerate(labels)
   ]
   return rows[1:], rows[0]
+
+
+def slices(best: dict, axes: dict, proto, base=None, k: int = 6, chunk=256, name="", pad_to: int = 1, scorer="grid"):
+  """The loss along each axis through best (model values): the axis at k values evenly over its
+  box, the others held at best's (a slice, not a profile: nothing is re-optimised). Returns rows:
+  axis, value, each metric and the loss. Padded as sensitivity is."""
+  cands, labels = [], []
+  for n in sorted(axes):
+    for v in np.linspace(*axes[n], k):
+      cands.append(dict(best, **{n: float(v)}))
+      labels.append((n, float(v)))
+  mt = evaluate(cands + [dict(best)] * (-len(cands) % pad_to), proto, base, chunk, name or biped.DEFAULT_MODEL, scorer)
+  terms = loss_terms(mt)
+  return [
+    dict(axis=a, value=v, **{m: float(mt[m][i]) for m in METRICS}, loss=float(terms["loss"][i]))
+    for i, (a, v) in enumerate(labels)
+  ]

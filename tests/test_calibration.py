@@ -178,3 +178,24 @@ def test_walk_only_gaits_are_not_pushed_and_leave_the_pushed_ones_unchanged():
   np.testing.assert_array_equal(one["steady"], both["steady"])
   np.testing.assert_allclose(one["period_s"], both["period_s"], rtol=0, atol=0)
   assert 0.2 < one["period_s"][1] < one["period_s"][0] < 0.6  # alpha = 0.8 steps faster (docs/calibration.md)
+
+
+def test_slices_move_one_axis_at_a_time_over_its_box(monkeypatch):
+  """k values evenly over each axis's box, the others at the best's, padded to pad_to; the loss of
+  a point at the paper's numbers is 0."""
+  seen = []
+
+  def fake_evaluate(values, proto, base, chunk, name, scorer="grid"):
+    seen.append(values)
+    return _paper_metrics(len(values))
+
+  monkeypatch.setattr(calibration, "evaluate", fake_evaluate)
+  axes = {"push_z": (0.2, 0.4), "torso_com_z": (-0.1, 0.1)}
+  best = {"push_z": 0.3, "torso_com_z": 0.05}
+  rows = calibration.slices(best, axes, scoring.Protocol(), k=3, pad_to=4, scorer="bisect")
+  assert [(r["axis"], r["value"]) for r in rows] == [
+    ("push_z", 0.2), ("push_z", pytest.approx(0.3)), ("push_z", 0.4),
+    ("torso_com_z", -0.1), ("torso_com_z", 0.0), ("torso_com_z", 0.1),
+  ]  # fmt: skip
+  assert len(seen[0]) == 8 and seen[0][0] == {"push_z": 0.2, "torso_com_z": 0.05} and seen[0][6:] == [best, best]
+  assert all(r["loss"] == pytest.approx(0.0, abs=1e-12) for r in rows)

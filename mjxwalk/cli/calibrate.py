@@ -37,6 +37,13 @@ def add_parser(sub):
     " (0: the search's best)",
   )
   s.add_argument("--no-sensitivity", action="store_true", help="skip the sensitivity table around the best")
+  s.add_argument(
+    "--slices",
+    type=count("--slices", 0, 64),
+    default=0,
+    metavar="K",
+    help="the loss along each axis through the best at K values",
+  )
   s.add_argument("--quiet", action="store_true", help="no progress bar")
   s.set_defaults(fn=cmd_calibrate)
 
@@ -187,6 +194,11 @@ def cmd_calibrate(a):
     )
     _write_sensitivity(os.path.join(a.out, "sensitivity.csv"), sens, centre)
     doc["sensitivity_centre"] = centre
+  if a.slices:
+    sl = calibration.slices(best["values"], axes, proto, base, a.slices, a.chunk, name, pad, scorer)
+    _write_slices(os.path.join(a.out, "slices.csv"), sl)
+    plot.slices(sl, best, axes, os.path.join(a.out, "slices.png"))
+    doc["slices"] = dict(k=a.slices, candidates=len(sl))
   doc["cost"]["total_s"] = before + time.time() - t0
   again = f" ({rescored[0]['rescored']:.4f} scored again)" if rescored else ""
   header = f"mjxwalk calibrate {a.config}: best of {len(rows)} candidates, loss {best['fitness']:.4f}{again}"
@@ -239,4 +251,15 @@ def _write_sensitivity(path, rows, centre):
   for r in rows:
     d = [r[k] - centre[k] if math.isfinite(r[k]) and math.isfinite(centre[k]) else float("nan") for k in keys]
     lines.append(f"{r['axis']},{r['value']:.6g}," + ",".join(f"{x:.4g}" for x in d))
+  files.write_text(path, "\n".join(lines) + "\n")
+
+
+def _write_slices(path, rows):
+  """slices.csv: axis, value, the metrics and the loss of every point of every slice."""
+  from mjxwalk import calibration
+
+  keys = [*calibration.METRICS, "loss"]
+  lines = ["axis,value," + ",".join(keys)] + [
+    f"{r['axis']},{r['value']:.6g}," + ",".join(f"{r[k]:.6g}" for k in keys) for r in rows
+  ]
   files.write_text(path, "\n".join(lines) + "\n")

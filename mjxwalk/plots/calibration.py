@@ -61,3 +61,25 @@ def scorer_bench(doc, path_png: str):
   a2.set(xlabel=f"loss, {doc['reference']} scorer", ylabel="loss, other scorer", xscale="log", yscale="log")
   a2.legend(fontsize=8)
   save(fig, path_png)
+
+
+def slices(rows, best, axes, path_png: str):
+  """slices.png (+ .pdf): the loss along each axis through the best (one panel per axis), the
+  best's value marked; a loss at or above the no-gait score is drawn at the top."""
+  names = sorted(axes)
+  cols = 4
+  fig, axs = plt.subplots(
+    -(-len(names) // cols), cols, figsize=(12, 2.4 * -(-len(names) // cols)), layout="constrained"
+  )
+  for ax, n in zip(np.ravel(axs), names):
+    pts = sorted((r["value"], min(r["loss"], 20.0)) for r in rows if r["axis"] == n)
+    ax.plot(*zip(*pts), "o-", ms=3)
+    ax.axvline(best["values"][n], color="k", lw=0.8, ls=":")
+    ax.axhline(best["fitness"], color="grey", lw=0.6)
+    ax.set_title(n, fontsize=9)
+    ax.set_yscale("log")
+    ax.tick_params(labelsize=7)
+  for ax in np.ravel(axs)[len(names) :]:
+    ax.axis("off")
+  fig.suptitle("loss along each axis through the best (dotted: its value; grey: its loss; capped at 20)", fontsize=10)
+  save(fig, path_png)

@@ -53,6 +53,7 @@ METRICS = (
   "period_s",
   "robot_period_s",
   "steady",
+  "fig5_margin_N",
 )
 
 
@@ -132,6 +133,9 @@ def evaluate(
       lo = max(np.nanmin(tv), FLOOR_N)
       out["forward_ratio"][i] = np.nanmax(tv) / lo
       out["peak_rad"][i], out["trough_rad"][i] = ph[np.nanargmax(tv)], ph[np.nanargmin(tv)]
+  near = np.flatnonzero(np.abs(ph - SHOWCASES[1][1]) < 0.05)  # Fig. 5's phase, where the grid has it
+  if near.size:  # the backward push tolerated there with reset (the paper's -2 N needs 2 N or more)
+    out["fig5_margin_N"] = np.where(ev["visited"][:n, near[0]], ev["backward"][:n, near[0]], np.nan)
   out["period_s"] = ev["period_s"][:n]
   out["robot_period_s"] = np.where(ev["steady"][2 * n :], ev["period_s"][2 * n :], np.nan)
   out["steady"] = (ev["steady"][:n] & ev["steady"][n : 2 * n]).astype(float)

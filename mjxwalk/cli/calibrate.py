@@ -69,7 +69,7 @@ def _write_rows(path, rows, axes):
   lines = [",".join(head)]
   for r in sorted(rows, key=lambda r: (r["gen"], r["index"])):
     vals = [r["gen"], r["index"], *r["genes"], *(r["values"][n] for n in names)]
-    vals += [r[k] for k in calibration.METRICS] + [r[k] for k in terms] + [r["fitness"]]
+    vals += [r.get(k, float("nan")) for k in calibration.METRICS] + [r[k] for k in terms] + [r["fitness"]]
     lines.append(",".join(repr(float(v)) if isinstance(v, float) else str(v) for v in vals))
   files.write_text(path, "\n".join(lines) + "\n")
 
@@ -206,6 +206,8 @@ def cmd_calibrate(a):
   files.write_text(os.path.join(a.out, "biped_calibrated.xml"), text)
   files.write_json(os.path.join(a.out, "search.json"), doc)
   plot.search(rows, os.path.join(a.out, "search.png"))
+  plot.pareto(rows, os.path.join(a.out, "pareto.png"))
+  _write_front(os.path.join(a.out, "front.csv"), plot.front(rows), axes)
   print(header)
   for k in calibration.METRICS[:4]:
     print(f"  {k}: {best[k]:+.2f} N")
@@ -229,6 +231,7 @@ def draw(folder, out=None) -> int:
     return 2
   out = out or os.path.join(folder, "search.png")
   plot.search(rows, out)
+  plot.pareto(rows, os.path.join(os.path.dirname(out) or ".", "pareto.png"))
   print(f"wrote {out} (+ .pdf)")
   return 0
 
@@ -262,4 +265,17 @@ def _write_slices(path, rows):
   lines = ["axis,value," + ",".join(keys)] + [
     f"{r['axis']},{r['value']:.6g}," + ",".join(f"{r[k]:.6g}" for k in keys) for r in rows
   ]
+  files.write_text(path, "\n".join(lines) + "\n")
+
+
+def _write_front(path, rows, axes):
+  """front.csv: the candidates of the search's front (plots.calibration.front), best means first."""
+  keys = ["gen", "index", "fitness", "means_log_error", "forward_ratio", "fig5_reset_fell", "fig5_margin_N"]
+  lines = [",".join(keys + sorted(axes))]
+  for r in rows:
+    lines.append(
+      ",".join(f"{r.get(k, float('nan')):.6g}" for k in keys)
+      + ","
+      + ",".join(f"{r['values'][n]:.6g}" for n in sorted(axes))
+    )
   files.write_text(path, "\n".join(lines) + "\n")

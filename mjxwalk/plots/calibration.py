@@ -83,3 +83,42 @@ def slices(rows, best, axes, path_png: str):
     ax.axis("off")
   fig.suptitle("loss along each axis through the best (dotted: its value; grey: its loss; capped at 20)", fontsize=10)
   save(fig, path_png)
+
+
+def front(rows) -> list:
+  """The walking rows no other walking row beats on all three: the four means' error (the RMS of
+  their log ratios to the paper's, smaller), the forward max/min with reset (larger) and Fig. 5
+  with reset (tolerated over fallen); sorted by the means' error."""
+  pts = []
+  for r in rows:
+    if r["fitness"] >= 100.0:  # calibration.NO_GAIT
+      continue
+    err = float(np.sqrt(np.mean([r[f"loss_{c}_{d}"] for c in ("reset", "no_reset") for d in ("forward", "backward")])))
+    pts.append((err, -float(r["forward_ratio"]), float(r["fig5_reset_fell"]), r))
+  keep = [p for p in pts if not any(all(q[i] <= p[i] for i in range(3)) and q[:3] != p[:3] for q in pts)]
+  return [dict(p[3], means_log_error=p[0]) for p in sorted(keep, key=lambda p: p[0])]
+
+
+def pareto(rows, path_png: str):
+  """pareto.png (+ .pdf): every walking candidate's means' error against its forward max/min with
+  reset, marked by Fig. 5's outcome with reset; the front (front) joined; the targets dashed."""
+  fig, ax = plt.subplots(figsize=(6.5, 4.5), layout="constrained")
+  walk = [r for r in rows if r["fitness"] < 100.0]
+  err = lambda r: np.sqrt(np.mean([r[f"loss_{c}_{d}"] for c in ("reset", "no_reset") for d in ("forward", "backward")]))
+  for fell, mk, col, lab in (
+    (0.0, "o", "tab:blue", "Fig. 5 tolerated with reset"),
+    (1.0, "x", "tab:red", "Fig. 5 falls with reset"),
+  ):
+    pick = [r for r in walk if r["fig5_reset_fell"] == fell]
+    ax.scatter([err(r) for r in pick], [r["forward_ratio"] for r in pick], marker=mk, c=col, s=18, label=lab)
+  fr = front(rows)
+  ax.plot([r["means_log_error"] for r in fr], [r["forward_ratio"] for r in fr], "k-", lw=0.8, label="front")
+  ax.axhline(3.0, color="grey", ls="--", lw=0.8)
+  ax.axhline(9.1 / 2.2, color="grey", ls=":", lw=0.8)
+  ax.axvline(np.log(1.3), color="grey", ls="--", lw=0.8)
+  ax.set(xlabel="the four means' error (RMS of ln(mean / paper's))", ylabel="forward max / min with reset")
+  ax.set_title(
+    f"{len(walk)} walking candidates (dashed: the targets 3 and +-30 %; dotted: the paper's 4.1)", fontsize=9
+  )
+  ax.legend(fontsize=8)
+  save(fig, path_png)

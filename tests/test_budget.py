@@ -65,3 +65,27 @@ def test_the_shipped_configs_pass_the_guard_and_their_count_is_their_table():
     guards.sweep(sp)  # raises if refused
     if name != "million":
       assert case_count(sp) == case_table(sp)["force"].size
+
+
+def test_every_search_and_limit_cycle_command_refuses_before_it_starts(tmp_path, capsys, monkeypatch):
+  """calibrate and design-reset past the case limit; prc and basins past the free memory (a
+  machine with 64 MB free, stood in); each exits 2 in one line and writes nothing."""
+  from mjxwalk import host
+
+  out = str(tmp_path / "o")
+  cmds = [
+    (
+      ["calibrate", "sweeps/calibrate_k0.toml", "--population", "100000"],
+      "53,500,000 cases (largest axis search.population",
+    ),
+    (["design-reset", "--population", "4096", "--phases", "720"], "50,135,040 cases (largest axis --population"),
+  ]
+  for argv, why in cmds:
+    assert cli.main([*argv, "--out", out]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and why in err[0] and "--force" in err[0] and not os.path.exists(out)
+  monkeypatch.setattr(host, "free_memory", lambda: (64 * 2**20, None))
+  for argv in (["prc", "--phases", "720"], ["basins", "--n", "401"]):
+    assert cli.main([*argv, "--out", out]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "of host memory" in err[0] and "64.0 MB is free" in err[0] and not os.path.exists(out)

@@ -45,6 +45,7 @@ def add_parser(sub):
     help="the loss along each axis through the best at K values",
   )
   s.add_argument("--quiet", action="store_true", help="no progress bar")
+  s.add_argument("--force", action="store_true", help="run even past the size guard (docs/config.md)")
   s.set_defaults(fn=cmd_calibrate)
 
 
@@ -139,6 +140,11 @@ def cmd_calibrate(a):
     s = dict(sp.search, generations=a.generations or sp.search["generations"])
     sp = dataclasses.replace(sp, search=dict(s, population=a.population or s["population"]))
   sp = gait.with_model(sp, spec.robot_file(a.model) if a.model else "")  # with the controller values it carries
+  from mjxwalk import guards
+
+  pop, n_ph = sp.search["population"], len(sp.phases) + len(calibration.SHOWCASES)
+  largest = max((("search.population", pop), ("grid.phase_rad", len(sp.phases))), key=lambda kv: kv[1])
+  guards.run(f"calibrate {sp.name!r}", pop * _cases(sp), 3 * pop, n_ph, a.chunk, largest, sp.model_file, a.force)
   try:
     done, before = _open(a, sp)
   except (ValueError, UnicodeDecodeError) as e:

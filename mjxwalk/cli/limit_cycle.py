@@ -131,7 +131,10 @@ def cmd_stability(a):
 
 
 def cmd_prc(a):
-  from mjxwalk import phase_response
+  from mjxwalk import guards, phase_response
+
+  big = max((("--phases", a.phases), ("--forces", len(a.forces))), key=lambda kv: kv[1])
+  guards.run("prc", a.phases * len(a.forces) * 2, 2, a.phases, a.chunk, big, force=a.force)
 
   run = functools.partial(
     phase_response.prc,
@@ -149,7 +152,9 @@ def cmd_prc(a):
 
 
 def cmd_basins(a):
-  from mjxwalk import phase_response
+  from mjxwalk import guards, phase_response
+
+  guards.run("basins", 2 * a.n * a.n, 2, 1, a.chunk, ("--n", a.n), force=a.force)
 
   run = functools.partial(
     phase_response.basins,
@@ -209,14 +214,20 @@ def add_design_reset(sub):
   )
   s.add_argument("--resume", action="store_true", help="continue the search in DIR from its candidates.csv")
   s.add_argument("--quiet", action="store_true", help="no progress bar")
+  s.add_argument("--force", action="store_true", help="run even past the size guard (docs/config.md)")
   s.set_defaults(fn=cmd_design_reset)
 
 
 def cmd_design_reset(a):
   from tqdm import tqdm
 
-  from mjxwalk import reset_design
+  from mjxwalk import guards, reset_design
 
+  n_f, big = (
+    len(a.forward) + len(a.backward),
+    max((("--population", a.population), ("--phases", a.phases)), key=lambda kv: kv[1]),
+  )
+  guards.run("design-reset", a.population * a.phases * n_f, a.population, a.phases, a.chunk, big, force=a.force)
   t0 = time.time()
   os.makedirs(a.out, exist_ok=True)
   table = os.path.join(a.out, "candidates.csv")

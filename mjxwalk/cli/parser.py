@@ -300,6 +300,7 @@ def _limit_cycle_common(p, settle: float):
   )
   p.add_argument("--settle", type=positive_float("--settle"), default=settle, help="s of walking before the analysis")
   p.add_argument("--out", required=True, metavar="DIR")
+  p.add_argument("--force", action="store_true", help="run even past the size guard (docs/config.md)")
 
 
 def _stability(sub):

@@ -2,9 +2,9 @@
 # Remakes every figure folder a CPU can make, on the default robot unless the folder compares robots
 # (figures/README.md lists them, the GPU ones and each folder's command). Every folder records the
 # command, commit, device, date and wall time that made it (provenance.json).
-# Usage: bash scripts/cpu_figures.sh [NAME ...]   (default: all but calibration; about 3 hours on 2 cores)
+# Usage: bash scripts/cpu_figures.sh [NAME ...]   (default: all but calibration, scorer and calibration16; about 3 hours on 2 cores)
 # Names: quick robots walk response ground_courses ground_sweep hw study fig3_paper kappa_ref sensitivity
-#        limit_cycle bench calibration
+#        limit_cycle bench calibration scorer calibration16
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tmp=$(mktemp -d)
@@ -110,6 +110,14 @@ calibration() {  # the search that made the default robot (35 min), and the robo
   rm -rf "$d"
   mjxwalk calibrate sweeps/calibrate_k0_cpu.toml --out "$d" --rescore 2 --no-sensitivity --quiet
   mjxwalk model --search "$d" --set kappa_ref=16 --out mjxwalk/assets/biped_fitted.xml
+}
+scorer() {  # the calibration's three scorers side by side on 8 candidates (30 min)
+  mjxwalk bench-scorer sweeps/calibrate_k0.toml --out figures/calibration_scorer --candidates 8 --repeat 2
+}
+calibration16() {  # the 16-axis search from the default robot at CPU size (bisect scorer, 20 min), its slices (12 min)
+  local d=figures/calibration_16axes
+  rm -rf "$d"
+  mjxwalk calibrate sweeps/calibrate16_cpu.toml --out "$d" --no-sensitivity --slices 6 --quiet
 }
 for job in "${@:-quick robots walk response ground_courses ground_sweep hw study fig3_paper kappa_ref sensitivity limit_cycle bench}"; do
   for j in $job; do echo "== $j"; ( time "$j" ) 2>&1 | tail -3; done

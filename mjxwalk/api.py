@@ -48,8 +48,8 @@ class Results:
 
 
 def _spec(config, preset=None, protocol=None) -> spec.SweepSpec:
-  if preset is not None:
-    checks.choice("preset", preset, tuple(spec.PRESETS))
+  if preset is not None and (not isinstance(preset, str) or preset not in spec.PRESETS):
+    raise spec.SpecError(f"preset {preset!r} is not allowed; allowed: {', '.join(spec.PRESETS)}")
   if protocol is not None and not isinstance(protocol, dict):
     raise checks.ArgumentError(f"protocol must be a dict of [protocol] settings, got {protocol!r}")
   if not isinstance(config, (spec.SweepSpec, dict, str, os.PathLike)):
@@ -60,8 +60,12 @@ def _spec(config, preset=None, protocol=None) -> spec.SweepSpec:
       raise spec.SpecError(f"{doc['name']}: preset and protocol apply to a config file or dict, not a SweepSpec")
     return config
   if isinstance(config, dict):
-    doc = json.loads(json.dumps(config))  # a copy the overrides may change
-    doc.setdefault("protocol", {})
+    try:
+      doc = json.loads(json.dumps(config))  # a copy the overrides may change
+    except (TypeError, ValueError) as e:
+      raise spec.SpecError(f"<dict>: not a TOML-like document of tables, strings and numbers ({e})") from None
+    if not isinstance(doc.setdefault("protocol", {}), dict):
+      raise spec.SpecError(f"<dict>: [protocol] must be a table, got {doc['protocol']!r}")
     doc["protocol"].update(spec.PRESETS[preset] if preset else {}, **({"preset": preset} if preset else {}))
     doc["protocol"].update(protocol or {})
     return spec.parse(doc, "<dict>")

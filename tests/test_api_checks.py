@@ -103,7 +103,7 @@ def test_the_checks_name_the_argument():
     api.run_walk(seconds=float("nan"))
   with pytest.raises(checks.ArgumentError, match=r"run_walk has no option 'k0'; allowed: generator, ground"):
     api.run_walk(seconds=1.0, k0=0.5)
-  with pytest.raises(checks.ArgumentError, match=r"preset 'quick' is not allowed; allowed: "):
+  with pytest.raises(spec.SpecError, match=r"preset .quick. is not allowed; allowed: "):
     api.run_sweep(TINY, "x", preset="quick")
   with pytest.raises(checks.ArgumentError, match=r"resume must be True or False, got 'yes'"):
     api.run_sweep(TINY, "x", resume="yes")

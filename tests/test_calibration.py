@@ -31,6 +31,7 @@ def _paper_metrics(n=1):
     fig4_no_reset_fell=one(1),
     fig5_reset_fell=one(0),
     fig5_no_reset_fell=one(1),
+    fig5_margin_N=one(2.5),
     period_s=one(0.5),  # alpha = 0's period: reported, not scored
     robot_period_s=one(0.37),
     steady=one(1),

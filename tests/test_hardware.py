@@ -109,6 +109,7 @@ def run_udp(p, cs, qpos, qvel, seconds, faults=None, safety=loop.Safety(), realt
   return rep, out, np.load("/tmp/_mjxwalk_udp_test.npz", allow_pickle=False)
 
 
+@pytest.mark.slow  # 30 s on 2 cores; test_no_robot_ends_past_the_connect_timeout_in_one_line is its fast half
 def test_udp_client_started_before_its_robot_waits_for_it(controller_and_start):
   """The client comes up first and says hello to nobody; the robot starts once the client has
   waited a second; the loop then runs as usual."""

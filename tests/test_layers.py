@@ -8,10 +8,10 @@ PKG = pathlib.Path(__file__).resolve().parent.parent / "mjxwalk"
 
 # Bottom to top. A module may import its own layer's modules (without a cycle) and lower ones.
 LAYERS = (
-  ("facts", {"_pytree", "axes", "constants", "status", "files", "paper", "spec"}),
+  ("facts", {"_pytree", "axes", "constants", "status", "files", "paper", "spec", "checks"}),
   ("core", {"biped", "dmp", "cpg", "controller", "physics", "rollout", "poincare"}),
   ("gait", {"demo", "gait", "ground", "aot", "host", "variants"}),
-  ("results", {"cases", "store", "analysis"}),
+  ("results", {"cases", "store", "analysis", "budget"}),
   (
     "engines",
     {
@@ -27,6 +27,8 @@ LAYERS = (
       "phase_response",
       "reset_design",
       "scoring",
+      "bisection",
+      "guards",
       "calibration",
     },
   ),

@@ -174,8 +174,9 @@ def _axis(path, key, v, lo=None, hi=None, lo_open=False, hi_open=False):
     n = int(math.floor((v["stop"] - v["start"]) / v["step"] + 1e-9)) + 1
     if n > MAX_AXIS_VALUES:  # counted before any value is made: a typo'd step must not fill the memory
       raise SpecError(
-        f"{_where(path, key)}: start {v['start']!r}, stop {v['stop']!r}, step {v['step']!r} make {n:,} values;"
-        f" at most {MAX_AXIS_VALUES:,} are allowed on one axis (is the step a typo?)"
+        f"{_where(path, key)}: start {v['start']!r}, stop {v['stop']!r}, step {v['step']!r} make {n:,} values"
+        f" (their cases alone at least {n * 64 / 2**30:.1f} GB of memory); at most {MAX_AXIS_VALUES:,} are allowed"
+        " on one axis (is the step a typo?)"
       )
     values = [round(v["start"] + k * v["step"], 9) for k in range(n)]
   elif isinstance(v, list):

@@ -26,7 +26,10 @@ def _config(tmp_path, forward, phases="[1.0, 2.0]"):
 def test_a_typod_step_is_refused_at_once_naming_the_axis(tmp_path, capsys):
   path = _config(tmp_path, "{start = 0.1, stop = 40.0, step = 0.000001}")
   t0 = time.perf_counter()
-  with pytest.raises(spec.SpecError, match=r"grid.force_N.forward: .* make 39,900,001 values; at most 100,000"):
+  why = (
+    r"grid.force_N.forward: .* make 39,900,001 values \(their cases alone at least 2.4 GB of memory\); at most 100,000"
+  )
+  with pytest.raises(spec.SpecError, match=why):
     spec.load(path)
   assert time.perf_counter() - t0 < 1.0
   out = str(tmp_path / "out")

@@ -27,14 +27,17 @@ def sweep(sp, what: str = None):
     raise budget.ResourceError(why)
 
 
-def run(what: str, cases: int, gaits: int, phases: int, slots: int, largest: tuple, model: str = "", force=False):
+def run(
+  what: str, cases: int, gaits: int, phases: int, slots: int, largest: tuple, model: str = "", force=False, batched=True
+):
   """Raises budget.ResourceError when a search or limit-cycle run of this size cannot fit:
   `cases` rollouts from gaits x phases snapshots of the robot `model`, in batches of `slots`;
+  batched: the slots run in batches of at most host.batch_slots (False: all at once, as one vmap);
   nothing with force."""
   if force:
     return
   sp = type("Robot", (), dict(model_file=model))  # what snapshot_bytes reads
-  s = budget.size(cases, gaits, phases, largest, snapshot_bytes(sp), host.batch_slots(slots))
+  s = budget.size(cases, gaits, phases, largest, snapshot_bytes(sp), host.batch_slots(slots) if batched else slots)
   host_free, device_free = host.free_memory()
   why = budget.refusal(s, host_free, device_free, what)
   if why:

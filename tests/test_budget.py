@@ -71,7 +71,7 @@ def test_the_shipped_configs_pass_the_guard_and_their_count_is_their_table():
 
 
 def test_every_search_and_limit_cycle_command_refuses_before_it_starts(tmp_path, capsys, monkeypatch):
-  """calibrate and design-reset past the case limit; prc and basins past the free memory (a
+  """calibrate and design-reset past the case limit; prc, basins and stability past the free memory (a
   machine with 2 MB free, stood in); each exits 2 in one line and writes nothing."""
   from mjxwalk import host
 
@@ -88,14 +88,15 @@ def test_every_search_and_limit_cycle_command_refuses_before_it_starts(tmp_path,
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and why in err[0] and "--force" in err[0] and not os.path.exists(out)
   monkeypatch.setattr(host, "free_memory", lambda: (2 * 2**20, None))
-  from mjxwalk import phase_response
+  from mjxwalk import phase_response, stability
 
   def never(*a, **k):
     raise AssertionError("the run started past its guard")
 
   monkeypatch.setattr(phase_response, "prc", never)
   monkeypatch.setattr(phase_response, "basins", never)
-  for argv in (["prc", "--phases", "720"], ["basins", "--n", "401"]):
+  monkeypatch.setattr(stability, "analyse", never)
+  for argv in (["prc", "--phases", "720"], ["basins", "--n", "401"], ["stability", "--repeats", "100000"]):
     assert cli.main([*argv, "--out", out]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "of host memory" in err[0] and "2.0 MB is free" in err[0] and not os.path.exists(out)

@@ -107,7 +107,12 @@ def _each_condition(a, analyse, report, name: str) -> int:
 
 
 def cmd_stability(a):
-  from mjxwalk import stability
+  from mjxwalk import guards, stability
+
+  # two conditions: +- pairs per size, and the decay's starts, which run in one vmap keeping each stride's state
+  rollouts = 2 * (2 * a.pairs * len(a.sigmas) + 2 * a.repeats)
+  big = max((("--pairs", a.pairs), ("--repeats", a.repeats), ("--sigmas", len(a.sigmas))), key=lambda kv: kv[1])
+  guards.run("stability", rollouts, 2, 1, 2 * a.repeats * a.strides, big, force=a.force, batched=False)
 
   def report(r):
     jf = r.get("jacfwd", {}).get("spectral_radius_off_orbit", float("nan"))

@@ -30,6 +30,7 @@ from mjxwalk.status import Status
 METHODS = ("bisect", "ladder")
 OUTCOMES = {Status.TOLERATED: "converged", Status.TIMEOUT: "walked_on"}  # how a case ended (else it fell)
 WALK_STRIKES = 8  # heel strikes of the unpushed walk whose mean interval is its step period
+TAIL_FROM = 128  # slots from which the stream's tail runs on fewer
 
 
 def _lines(visited, n_u, n_p, n_fwd, n_bwd):
@@ -168,7 +169,10 @@ def evaluate_gaits(
   cost.update({f"{how}_{k}": 0 for how in ("converged", "walked_on", "fell") for k in ("steps", "cases")})
   case_sh, repl, n_dev = programs.sharding()
   n_slots = host.batch_slots(chunk, n_dev)
-  sizes = sorted({n_slots, max(n_dev, n_slots // 8 // n_dev * n_dev)}, reverse=True)  # the batch, and the tail's
+  # the batch, and with nothing left to start a tail an eighth its size (for a batch of 128 or more:
+  # below that the tail's own compile costs more than its idle slots)
+  tail = max(n_dev, n_slots // 8 // n_dev * n_dev)
+  sizes = [n_slots, tail] if n_slots >= TAIL_FROM else [n_slots]
   put = lambda a: jax.device_put(jnp.asarray(a), case_sh)
   mxd, gpd, snaps = jax.device_put((mx, gp, snaps), repl)
 

@@ -310,6 +310,7 @@ def test_four_devices_give_the_same_results(full_run, tmp_path):
   assert outcomes(tmp_path / "all") == outcomes(full_run)
 
 
+@pytest.mark.slow  # 1 min; test_interrupted_then_resumed_is_identical resumes in the default set
 def test_killed_then_resumed_is_identical(full_run, tmp_path):
   """`mjxwalk sweep` killed (SIGKILL) once its first part is on disk, then resumed: same results."""
   import signal

@@ -127,19 +127,10 @@ def evaluate_gaits(
   outcomes above it; about as many pushes as levels below the threshold)."""
   if method not in METHODS:
     raise ValueError(f"method: {method!r} is not one of {', '.join(METHODS)}")
-  m = biped.load_model(name, **scoring.SOLVER) if models is None else models[0]
-  ix = biped.Index.of(m)
+  m, ix, gp, mx, steps, (ok, snap_cs, snap_d, visited, ref, _) = scoring.settled(plist, proto, models, name)
   n_g = len(plist)
   n_u = n_g if pushed is None else int(pushed)
   n_p, n_e = len(proto.phases), len(proto.extra)
-  phases = tuple(proto.phases) + tuple(p for p, _ in proto.extra)
-  with gait.on_host():
-    gp = gait.stack(plist)
-  mx, cs0, d0 = gait.gait_starts(m, plist, models)
-  steps = lambda s: int(round(s / m.opt.timestep))
-  ok, snap_cs, snap_d, visited, ref, _ = gait.settle_gaits(
-    mx, ix, gp, cs0, d0, jnp.asarray(phases, float), steps(proto.settle_s), steps(gait.SNAPSHOT_WINDOW_S)
-  )
   ok, visited = np.asarray(ok), np.asarray(visited) & np.asarray(ok)[:, None]
   snaps = programs.Snapshots(cs=snap_cs, d=snap_d, ref=ref)
   levels = (np.asarray(proto.forward, float), -np.asarray(proto.backward, float))

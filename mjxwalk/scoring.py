@@ -76,6 +76,23 @@ def step_period(strike_t) -> float:
   return float(np.median(np.diff(t[1:]))) if t.size >= 3 else float("nan")
 
 
+def settled(plist, proto: Protocol, models=None, name: str = biped.DEFAULT_MODEL):
+  """Every gait of plist walked to its steady gait and snapshotted at the protocol's phases, then
+  its extra cases' (gait.settle_gaits, on the shipped `name` with SOLVER or each gait's variant):
+  (MuJoCo model, Index, stacked params, mjx model, seconds -> steps, settle_gaits's outputs)."""
+  m = biped.load_model(name, **SOLVER) if models is None else models[0]
+  ix = biped.Index.of(m)
+  phases = tuple(proto.phases) + tuple(p for p, _ in proto.extra)
+  with gait.on_host():
+    gp = gait.stack(plist)
+  mx, cs0, d0 = gait.gait_starts(m, plist, models)
+  steps = lambda s: int(round(s / m.opt.timestep))
+  out = gait.settle_gaits(
+    mx, ix, gp, cs0, d0, jnp.asarray(phases, float), steps(proto.settle_s), steps(gait.SNAPSHOT_WINDOW_S)
+  )
+  return m, ix, gp, mx, steps, out
+
+
 def evaluate_gaits(
   plist, proto: Protocol, models=None, chunk: int = 256, name: str = biped.DEFAULT_MODEL, pushed: int = None
 ) -> dict:
@@ -85,17 +102,8 @@ def evaluate_gaits(
   period_s (G,) of the unpushed walk, and cost (the physics steps spent, as
   bisection.evaluate_gaits counts them). pushed: only the first `pushed` gaits are pushed (the
   others are settled and walked unpushed only: their tolerances NaN, their extra cases True)."""
-  m = biped.load_model(name, **SOLVER) if models is None else models[0]
-  ix = biped.Index.of(m)
+  m, ix, gp, mx, steps, (ok, snap_cs, snap_d, visited, _, _) = settled(plist, proto, models, name)
   n_g = len(plist)
-  phases = tuple(proto.phases) + tuple(p for p, _ in proto.extra)
-  with gait.on_host():
-    gp = gait.stack(plist)
-  mx, cs0, d0 = gait.gait_starts(m, plist, models)
-  steps = lambda s: int(round(s / m.opt.timestep))
-  ok, snap_cs, snap_d, visited, _, _ = gait.settle_gaits(
-    mx, ix, gp, cs0, d0, jnp.asarray(phases, float), steps(proto.settle_s), steps(gait.SNAPSHOT_WINDOW_S)
-  )
   forces = np.concatenate([np.asarray(proto.forward, float), -np.asarray(proto.backward, float)])
   n_p, n_f = len(proto.phases), forces.size
   n_u = n_g if pushed is None else int(pushed)  # the pushed gaits: the first n_u

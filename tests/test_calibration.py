@@ -170,8 +170,8 @@ def test_walk_only_gaits_are_not_pushed_and_leave_the_pushed_ones_unchanged():
   )
   with gait.on_host():
     plist = [gait.default_params(), gait.default_params(**calibration.ROBOT)]
-  both = scoring.evaluate_gaits(plist, proto, chunk=16)
-  one = scoring.evaluate_gaits(plist, proto, chunk=16, pushed=1)
+  both = scoring.evaluate_gaits(plist, proto, chunk=16, name="biped.xml")  # the nominal robot: the windows are its
+  one = scoring.evaluate_gaits(plist, proto, chunk=16, name="biped.xml", pushed=1)
   for k in ("forward", "backward", "visited", "extra_fell"):
     np.testing.assert_array_equal(one[k][0], both[k][0])
   assert both["visited"][0].all() and both["forward"][0, 0] >= 2.0  # a real push was tolerated

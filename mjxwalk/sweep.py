@@ -44,8 +44,10 @@ class Interrupted(KeyboardInterrupt):
 
 
 @contextlib.contextmanager
-def _signals_interrupt():
-  """SIGINT and SIGTERM raise Interrupted in the main thread while the sweep runs."""
+def signals_interrupt():
+  """SIGINT and SIGTERM raise Interrupted in the main thread while the block runs (a sweep, or any
+  command: the CLI wraps each in it, so a signalled command ends with its line, exit code and
+  provenance.json rather than the default handler's instant death)."""
   if threading.current_thread() is not threading.main_thread():
     yield
     return
@@ -95,7 +97,7 @@ def run(
   sp = programs.resolve_linalg(gait.with_model(sp, model))
   if not force:
     guards.sweep(sp)
-  with programs.numerics(sp.matmul_precision, sp.dtype), _signals_interrupt():
+  with programs.numerics(sp.matmul_precision, sp.dtype), signals_interrupt():
     return _run(sp, out, resume, weights, progress, model, stop_after_parts, process, traces)
 
 

@@ -258,3 +258,29 @@ def test_response_at_unvisited_phase_is_refused(capsys):
   """With reset, phi_ref jumps over 0.5 rad: `response` says so instead of pushing elsewhere."""
   code, text = run_cli(["response", "--force", "5", "--phase", "0.5", "--condition", "reset", "--settle", "3"], capsys)
   assert code == 1 and "phase 0.5 rad is not visited" in text
+
+
+def test_sigterm_ends_any_command_with_its_line_code_and_provenance(monkeypatch, tmp_path, capsys):
+  """A SIGTERM during a command that is not a sweep (here `calibrate`, its work replaced by one
+  that signals itself) ends it as Ctrl-C would: one line naming the signal, exit 143, and the
+  folder's provenance.json recording that exit, rather than the default handler's silent death."""
+  import signal
+  import time
+
+  import mjxwalk.cli.calibrate as calibrate
+
+  def signalled(args):
+    os.makedirs(args.out, exist_ok=True)
+    os.kill(os.getpid(), signal.SIGTERM)
+    time.sleep(5)  # the handler raises before this ends
+    return 0
+
+  monkeypatch.setattr(calibrate, "cmd_calibrate", signalled)
+  out = tmp_path / "cal"
+  t0 = time.monotonic()
+  code = cli.main(["calibrate", "sweeps/calibrate_tiny.toml", "--out", str(out)])
+  assert code == 143 and time.monotonic() - t0 < 4
+  assert capsys.readouterr().err.strip().splitlines()[-1].startswith("mjxwalk calibrate: interrupted by SIGTERM")
+  rec = json.loads((out / "provenance.json").read_text())
+  assert rec["runs"][-1]["exit_code"] == 143
+  assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL  # the handler is put back

@@ -8,6 +8,7 @@ import time
 import mjxwalk.cli.errors as errors
 import mjxwalk.cli.provenance as provenance
 from mjxwalk.cli.parser import build_parser  # noqa: F401  (re-exported)
+from mjxwalk.sweep import signals_interrupt
 from mjxwalk.cli.runtime import pin_to_one_core, start_backends, use_all_cpu_cores, use_compilation_cache  # noqa: F401
 
 
@@ -40,7 +41,8 @@ def _run(args) -> int:
     if args.cmd in ("sweep", "study") and not getattr(args, "coordinator", None):  # distributed: initialize first
       start_backends()
   try:
-    return args.fn(args)
+    with signals_interrupt():  # SIGTERM ends every command as Ctrl-C does: a line, 143, provenance
+      return args.fn(args)
   except BaseException as e:  # noqa: BLE001 (every error ends in a line and an exit code, never an abort)
     return errors.exit_code(args, e)
 

@@ -5,24 +5,34 @@
 #                                               (sweeps/fig3.toml, MuJoCo's default solver), then the
 #                                               benchmark suite (scripts/gpu_bench.sh) against it
 #   bash scripts/gpu_figures.sh million OUTDIR  sweeps/million.toml (fast preset) and its durations map
-#   bash scripts/gpu_figures.sh study OUTDIR    the full K0 x alpha study (sweeps/k0_alpha.toml)
+#   bash scripts/gpu_figures.sh study OUTDIR    the full K0 x alpha study (sweeps/k0_alpha.toml), fast preset
+#   bash scripts/gpu_figures.sh calibration16 OUTDIR
+#                                               the 16-axis calibration search at 64 x 16 candidates
+#                                               (about 1 s a candidate on one H200: two or three calls, each
+#                                               resuming OUTDIR/calibration16_gpu)
 # Each folder records its command, commit, card, date and wall time (provenance.json, manifest.json).
 set -euo pipefail
-stage=${1:?usage: bash scripts/gpu_figures.sh fig3|million|study OUTDIR}
-out=${2:?usage: bash scripts/gpu_figures.sh fig3|million|study OUTDIR}
+stage=${1:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16 OUTDIR}
+out=${2:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16 OUTDIR}
 mkdir -p "$out"
 export PYTHONUNBUFFERED=1
 nvidia-smi --query-gpu=name,memory.total --format=csv,noheader 2>/dev/null || echo "no nvidia-smi"
-resume() { [[ -f $1/manifest.json || -f $1/study.json || -d $1/pushes ]] && echo --resume || true; }
+resume() { [[ -f $1/manifest.json || -f $1/study.json || -d $1/pushes || -f $1/candidates.csv ]] && echo --resume || true; }
 case $stage in
   fig3)
     mjxwalk sweep sweeps/fig3.toml --out "$out/fig3" --quiet $(resume "$out/fig3")
     mjxwalk figure fig3 "$out/fig3" && mjxwalk figure map "$out/fig3"
-    bash scripts/gpu_bench.sh "$out/bench" "$out/fig3" ;;
+    bash scripts/gpu_bench.sh "$out/bench_gpu" "$out/fig3" ;;
   million)
     mjxwalk sweep sweeps/million.toml --out "$out/million" --preset fast --quiet $(resume "$out/million")
     mjxwalk figure durations "$out/million" ;;
   study)
-    mjxwalk study sweeps/k0_alpha.toml --out "$out/study_k0_alpha" --quiet $(resume "$out/study_k0_alpha") ;;
-  *) echo "unknown stage '$stage': fig3, million or study" >&2; exit 2 ;;
+    # fast preset, 4096-case parts: with MuJoCo's default solver no part of 16,384 had finished after
+    # 250 s on an H100 (192 gaits, some far off a steady walk); this way it took 198 s on an H200
+    mjxwalk study sweeps/k0_alpha.toml --out "$out/study_k0_alpha" --preset fast --protocol chunk=4096 --quiet \
+      $(resume "$out/study_k0_alpha") ;;
+  calibration16)
+    mjxwalk calibrate sweeps/calibrate16_cpu.toml --out "$out/calibration16_gpu" --population 64 --generations 16 \
+      --chunk 8192 --no-sensitivity --slices 6 --quiet $(resume "$out/calibration16_gpu") ;;
+  *) echo "unknown stage '$stage': fig3, million, study or calibration16" >&2; exit 2 ;;
 esac

@@ -47,6 +47,34 @@ def return_map(step, event, get_state, set_state, template, max_ticks: int):
   return P
 
 
+def crossing_map(step, g, get_state, set_state, template, max_ticks: int, periodic=None):
+  """P(x) -> (x', ticks, found) on a smooth section: the first tick across which g(carry) rises
+  through 0, the state linearly interpolated to the crossing (periodic components across their
+  wrap), ticks fractional. Unlike a section on an event counted at a tick (an impact), this map is
+  as smooth as the flow between ticks: a start moved by less than a tick moves its return by as
+  little. set_state must put the carry on the section (g = 0)."""
+
+  def P(x):
+    def cond(c):
+      k, found, _, _ = c
+      return (~found) & (k < max_ticks)
+
+    def body(c):
+      k, _, _, cur = c
+      new = step(cur)
+      return k + 1, (g(cur) < 0) & (g(new) >= 0), cur, new
+
+    c0 = set_state(template, x)
+    k, found, old, new = jax.lax.while_loop(cond, body, (jnp.int32(0), jnp.bool_(False), c0, c0))
+    g0, g1 = g(old), g(new)
+    s = jnp.where(found, -g0 / jnp.where(g1 - g0 == 0, 1.0, g1 - g0), 0.0)
+    a, b = get_state(old), get_state(new)
+    d = b - a if periodic is None else wrap(b - a, periodic)
+    return a + s * d, k - 1 + s, found
+
+  return P
+
+
 def fd_jacobian(P, x, h, periodic):
   """Central differences of P at x, every column at once (vmapped): step h (D,) per component.
 
@@ -122,6 +150,18 @@ def random_differences(
     ok = ok & (np.abs(np.asarray(k) - ticks) <= tick_tol * ticks)
   A, B = np.asarray(dx / scale, np.float64)[:, mask], np.asarray(dy / scale, np.float64)[:, mask]
   return A, B, ok[:n_pairs] & ok[n_pairs:]
+
+
+def r_squared(A, B, J, scale):
+  """Per component of the image, the fraction of the half-differences' variance (about zero: a
+  central difference has no offset) that the fitted J explains: 1 - SS_res / SS_tot, in units of
+  scale. A map that is linear at the fit's sigma gives 1; jumps of a tick, a branch or a contact
+  change lower it."""
+  s = np.asarray(scale, np.float64)
+  Js = (np.asarray(J, np.float64) * s[None, :] / s[:, None]).T  # back to the scaled units of A, B
+  res = np.sum((A @ Js - B) ** 2, axis=0)
+  tot = np.sum(B**2, axis=0)
+  return 1.0 - res / np.where(tot > 0, tot, np.inf)
 
 
 def fit_jacobian(A, B, scale):

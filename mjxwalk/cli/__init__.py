@@ -8,8 +8,8 @@ import time
 import mjxwalk.cli.errors as errors
 import mjxwalk.cli.provenance as provenance
 from mjxwalk.cli.parser import build_parser  # noqa: F401  (re-exported)
-from mjxwalk.sweep import signals_interrupt
 from mjxwalk.cli.runtime import pin_to_one_core, start_backends, use_all_cpu_cores, use_compilation_cache  # noqa: F401
+from mjxwalk.sweep import signals_interrupt
 
 
 def main(argv=None) -> int:

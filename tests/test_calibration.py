@@ -119,17 +119,28 @@ def test_search_config_errors_name_the_field(tmp_path):
     spec.load(str(bad))
 
 
-def test_tiny_calibration_through_the_command(tmp_path, capsys, monkeypatch):
+@pytest.mark.parametrize(
+  "rescore",
+  [
+    "0",  # the default set: the rescore's phases, shifted, are another compile (its ranking: the test above)
+    pytest.param(None, marks=pytest.mark.slow),  # the command's default rescore, wired into search.json
+  ],
+)
+def test_tiny_calibration_through_the_command(tmp_path, capsys, monkeypatch, rescore):
   out = str(tmp_path / "cal")
-  assert cli.main(["calibrate", TINY, "--out", out, "--quiet", "--no-sensitivity", "--chunk", "48"]) == 0
+  extra = [] if rescore is None else ["--rescore", rescore]
+  assert cli.main(["calibrate", TINY, "--out", out, "--quiet", "--no-sensitivity", "--chunk", "48", *extra]) == 0
   rows = calibrate.read_rows(os.path.join(out, "candidates.csv"), spec.load(TINY).search["axes"])
   assert len(rows) == 2 and {r["index"] for r in rows} == {0, 1}
   doc = json.load(open(os.path.join(out, "search.json")))
   assert doc["status"] == "done" and doc["candidates"] == 2
-  again = doc["rescored"]  # both candidates scored again (the default 4, as many as there are)
-  assert len(again) == 2 and again[0]["mean_loss"] <= again[1]["mean_loss"]
-  assert all(r["mean_loss"] == pytest.approx(0.5 * (r["fitness"] + r["rescored"])) for r in again)
-  assert (doc["best"]["gen"], doc["best"]["index"]) == (again[0]["gen"], again[0]["index"])
+  again = doc["rescored"]
+  if rescore is None:  # both candidates scored again (the default 4, as many as there are)
+    assert len(again) == 2 and again[0]["mean_loss"] <= again[1]["mean_loss"]
+    assert all(r["mean_loss"] == pytest.approx(0.5 * (r["fitness"] + r["rescored"])) for r in again)
+    assert (doc["best"]["gen"], doc["best"]["index"]) == (again[0]["gen"], again[0]["index"])
+  else:  # none scored again: the best is the lowest loss
+    assert again == [] and doc["best"]["fitness"] == min(r["fitness"] for r in rows)
   for r in rows:  # each row's loss is its terms' sum, recomputed from its metrics
     mt = {k: np.array([r[k]]) for k in calibration.METRICS}
     assert r["fitness"] == pytest.approx(float(calibration.loss_terms(mt)["loss"][0]), rel=1e-9)

@@ -23,8 +23,8 @@ PROTOCOL_DEFAULTS = dict(
   tail_chunk=0,  # > 0: once no case is pending and at most this many run, the stream runs on this many slots
   solver_iterations=0,
   ls_iterations=0,  # 0: the MJCF's solver settings
-  solver="",
-  eulerdamp=True,  # "": the MJCF's solver; "newton" or "cg"
+  solver="",  # "": the MJCF's solver; "newton" or "cg"
+  eulerdamp=True,
   converge_strikes=0,  # > 0: tolerated once this many heel strikes in a row are back on the steady gait
   settle_device="default",  # "cpu": walk the gaits to steady state on the CPU (the GPU compiles meanwhile)
   linalg="auto",  # "inline": the step's small factorizations written out; "mjx": MJX's; "auto": inline on a GPU
@@ -60,11 +60,9 @@ def robot_path(model: str) -> str:
   """The MJCF a --model (or the API's model=) names: a shipped robot's file (MODELS), or the
   absolute path of an existing .xml file; else SpecError naming what is allowed."""
   model = os.fspath(model) if isinstance(model, os.PathLike) else model
-  if not isinstance(model, str):
-    raise SpecError(f"model {model!r} is not allowed; allowed: {', '.join(MODELS)}, or an MJCF file (.xml) that exists")
-  if model in MODELS:
+  if isinstance(model, str) and model in MODELS:
     return MODELS[model]
-  if str(model).endswith(".xml") and os.path.isfile(model):
+  if isinstance(model, str) and model.endswith(".xml") and os.path.isfile(model):
     return os.path.abspath(model)
   raise SpecError(f"model {model!r} is not allowed; allowed: {', '.join(MODELS)}, or an MJCF file (.xml) that exists")
 

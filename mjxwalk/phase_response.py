@@ -80,6 +80,39 @@ def sensitivity(t, x, t_push: float, step_s: float, step_m: float, impulse: floa
   return float(np.linalg.norm(g) / abs(impulse)) if impulse else float(np.linalg.norm(g))
 
 
+def paired_sensitivity(t, x, t_ref, x_ref, t_push: float, step_s: float, step_m: float, impulse: float):
+  """The gait sensitivity norm against the paired unpushed run from the same start (Hobbelen and
+  Wisse 2007, with the deviation taken step by step from that run rather than from the steady
+  gait's median): the 2-norm over the steps that end after t_push of each step time's and step
+  length's difference from the unpushed run's same step (relative to the steady step), per unit
+  impulse. The two runs share every tick up to the push, so the gait's own tick jitter, which a
+  median reference counts as response, cancels. Steps are matched by their index after the push;
+  NaN where either run has no step after it."""
+
+  def steps(tt, xx):
+    ok = np.isfinite(tt)
+    tt, xx = tt[ok], xx[ok]
+    after = tt[1:] > t_push
+    return np.diff(tt)[after], np.diff(xx)[after]
+
+  (dt_, dx), (dt0, dx0) = steps(np.asarray(t), np.asarray(x)), steps(np.asarray(t_ref), np.asarray(x_ref))
+  n = min(dt_.size, dt0.size)
+  if n == 0:
+    return float("nan")
+  g = np.concatenate([(dt_[:n] - dt0[:n]) / step_s, (dx[:n] - dx0[:n]) / step_m])
+  return float(np.linalg.norm(g) / abs(impulse)) if impulse else float(np.linalg.norm(g))
+
+
+def small_impulse_slope(impulses, norms, max_impulse: float):
+  """The GSN as the slope at zero impulse: the least-squares line through the origin of the
+  response's norm (a paired_sensitivity times its impulse) against |impulse|, over the pushes of
+  at most max_impulse N s that did not fall (NaN where none did). For a response linear in the
+  push it is the response per unit impulse; a larger push's nonlinear part stays out."""
+  a, r = np.abs(np.asarray(impulses, float)), np.asarray(norms, float) * np.abs(np.asarray(impulses, float))
+  use = (a <= max_impulse) & np.isfinite(r) & (a > 0)
+  return float(np.sum(a[use] * r[use]) / np.sum(a[use] ** 2)) if use.any() else float("nan")
+
+
 def prc(
   reset: bool = True,
   phases=PRC_PHASES,
@@ -121,7 +154,7 @@ def prc(
   shape = (n_p, fs.size)
   st, sl, sx = (np.asarray(a).reshape(shape + (-1,)) for a in (sm.strike_t, sm.strike_leg, sm.strike_x))
   fell = np.asarray(sm.fell).reshape(shape)
-  shift, drift, gsn = (np.full((n_p, fs.size - 1), np.nan) for _ in range(3))
+  shift, drift, gsn, paired = (np.full((n_p, fs.size - 1), np.nan) for _ in range(4))
   steady_step = float("nan")
   for i in range(n_p):
     ref_t, ref_x = st[i, 0], sx[i, 0]
@@ -137,6 +170,9 @@ def prc(
       shift[i, j - 1] = -TWO_PI * s / (2 * step_s)
       drift[i, j - 1] = dr
       gsn[i, j - 1] = sensitivity(st[i, j], sx[i, j], t_push[i * fs.size], step_s, step_m, fs[j] * duration_s)
+      paired[i, j - 1] = paired_sensitivity(
+        st[i, j], sx[i, j], ref_t, ref_x, t_push[i * fs.size], step_s, step_m, fs[j] * duration_s
+      )
   return dict(
     out,
     steady=True,
@@ -146,6 +182,8 @@ def prc(
     drift_s=drift,
     fell=fell[:, 1:] | ~np.asarray(visited)[:, None],
     gsn=gsn,
+    gsn_paired=paired,  # against each push's own unpushed run (paired_sensitivity)
+    gsn_slope=np.array([small_impulse_slope(fs[1:] * duration_s, paired[i], 2.0 * duration_s) for i in range(n_p)]),
     duration_s=duration_s,
   )
 

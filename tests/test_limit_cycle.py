@@ -31,6 +31,29 @@ def test_sensitivity_norm_of_a_known_deviation():
   assert g == pytest.approx(0.1 / 0.5, rel=1e-6)
 
 
+def test_paired_sensitivity_cancels_the_gaits_own_jitter():
+  """A gait whose steps jitter by +-5 ms: against the steady median every step's jitter counts as
+  response, against the paired unpushed run (the same jitter, tick for tick) only the push's own
+  deviation does, here one step 10 % longer; a response linear in the push has that per unit
+  impulse as its small-impulse slope, with a larger push's nonlinear part left out."""
+  rng = np.random.default_rng(0)
+  steps = 0.4 + rng.choice([-0.005, 0.0, 0.005], 20)
+  t_ref = np.concatenate([[0.0], np.cumsum(steps)])
+  x = np.arange(21) * 0.2
+  t = t_ref.copy()
+  t[5:] += 0.04
+  paired = phase_response.paired_sensitivity(t, x, t_ref, x, 1.0, 0.4, 0.2, 0.5)
+  assert paired == pytest.approx(0.1 / 0.5, rel=1e-9)
+  # unpushed, the median reference still sees the jitter (a floor under every GSN); the pair none
+  assert phase_response.sensitivity(t_ref, x, 1.0, 0.4, 0.2, 0.5) > 0.05
+  assert phase_response.paired_sensitivity(t_ref, x, t_ref, x, 1.0, 0.4, 0.2, 0.5) == 0.0
+  assert np.isnan(phase_response.paired_sensitivity(t, x, t_ref, x, 99.0, 0.4, 0.2, 0.5))
+  impulses = np.array([-0.2, -0.1, 0.1, 0.2, 0.8])
+  norms = np.array([0.3, 0.3, 0.3, 0.3, 5.0])  # per unit impulse: linear up to 0.2 N s, then not
+  assert phase_response.small_impulse_slope(impulses, norms, 0.2) == pytest.approx(0.3)
+  assert np.isnan(phase_response.small_impulse_slope(impulses, np.full(5, np.nan), 0.2))
+
+
 def test_tolerances_are_the_forces_before_the_first_fall():
   fell = np.array([[False, False, True, False], [True, True, True, True], [False, False, False, False]])
   np.testing.assert_allclose(reset_design.tolerances(fell, [1.0, 2.0, 3.0, 4.0]), [2.0, 0.0, 4.0])

@@ -152,6 +152,7 @@ def cmd_prc(a):
   )
   report = lambda r: (
     f"max |shift| {np.nanmax(np.abs(r['shift_rad'])):.3f} rad; median GSN {np.nanmedian(r['gsn']):.2f} / (N s)"
+    f" against the steady gait, {np.nanmedian(r['gsn_paired']):.2f} against the paired unpushed runs"
   )
   return _each_condition(a, run, report, "prc.json")
 

@@ -75,12 +75,14 @@ def prc_figure(results: dict, path: str):
 
 
 def gsn_figure(results: dict, path: str):
-  """The gait sensitivity norm against push force (median over the phases; the band: quartiles)."""
+  """The gait sensitivity norm against push force (median over the phases; the band: quartiles):
+  against each push's paired unpushed run where the results have it, else the steady median."""
   fig, ax = plt.subplots(figsize=(5.5, 4))
+  paired = all("gsn_paired" in r for r in results.values() if r.get("steady"))
   for cond, r in results.items():
     if not r.get("steady"):
       continue
-    fs, g = np.asarray(r["forces"]), np.asarray(r["gsn"])
+    fs, g = np.asarray(r["forces"]), np.asarray(r["gsn_paired" if paired else "gsn"])
     q1, med, q3 = (
       np.array([np.nanpercentile(c, q) if np.isfinite(c).any() else np.nan for c in g.T]) for q in (25, 50, 75)
     )
@@ -88,7 +90,7 @@ def gsn_figure(results: dict, path: str):
     ax.plot(fs, med, color=st["color"], marker=st["marker"], label=st["label"])
     ax.fill_between(fs, q1, q3, color=st["color"], alpha=0.2)
   ax.set_xlabel("push force [N] (0.1 s)")
-  ax.set_ylabel("gait sensitivity norm [1 / (N s)]")
+  ax.set_ylabel("gait sensitivity norm [1 / (N s)]" + (" (paired)" if paired else ""))
   ax.set_yscale("log")
   ax.legend(fontsize=8)
   save(fig, path)

@@ -252,6 +252,7 @@ def _fits(Pn, lay: Layout, x, sigmas, pairs: int, seed: int, ticks: float, mask)
       Pn, x, lay.scale, sigma, pairs, jax.random.PRNGKey(seed + i), lay.periodic, ticks, TICK_TOL, mask
     )
     J, res = poincare.fit_jacobian(A[found], B[found], lay.scale[mask])
+    r2 = poincare.r_squared(A[found], B[found], J, lay.scale[mask])
     mult, rad = spectrum(J)
     std, p5, p95 = bootstrap_radius(A[found], B[found], 200, seed + i)
     out.append(
@@ -259,6 +260,7 @@ def _fits(Pn, lay: Layout, x, sigmas, pairs: int, seed: int, ticks: float, mask)
         sigma=sigma,
         pairs=int(found.sum()),
         residual=res,
+        r2=[float(v) for v in r2],  # per fitted component (poincare.r_squared)
         spectral_radius=rad,
         radius_std=std,
         radius_p5_p95=[p5, p95],
@@ -332,7 +334,11 @@ def analyse(
     for (f_, o_), (rate, mean, floor, n) in zip(decay_pushes, measured)
   ]
   rates = [d["rate"] for d in decays if np.isfinite(d["rate"])]
+  y_star = np.asarray(Pn(x_star)[0])  # |P(x*) - x*| in band units: how fixed the fixed point is
+  fp_residual = float(np.linalg.norm(np.asarray(poincare.wrap(y_star - np.asarray(x_star), lay.periodic)) / lay.scale))
   out.update(
+    r2=head["r2"],
+    fixed_point_residual=fp_residual,
     steady=True,
     state=list(lay.names),
     fixed_point=[float(v) for v in x_star],

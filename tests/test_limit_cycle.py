@@ -153,3 +153,5 @@ def test_biped_return_map_batch_equals_loop_and_reset_contracts():
   r = stability.analyse(reset=True, settle_s=12.0, pairs=192, repeats=16, strides=10, sigmas=(0.2,), jacfwd=False)
   assert r["spectral_radius"] < 1.0
   assert abs(r["spectral_radius"] - r["measured_decay_per_stride"]) < 0.25
+  assert len(r["r2"]) == len(r["fitted"]) and all(v <= 1.0 for v in r["r2"])  # reported, per fitted component
+  assert np.isfinite(r["fixed_point_residual"]) and r["fixed_point_residual"] >= 0.0

@@ -171,3 +171,71 @@ def fit_jacobian(A, B, scale):
   res = float(np.sqrt(np.mean((A @ Js - B) ** 2)))
   s = np.asarray(scale, np.float64)
   return (Js.T * s[:, None]) / s[None, :], res
+
+
+def leading_mode(J):
+  """(lambda_1, v_1, u_1) of J: the largest-modulus eigenvalue, its right eigenvector, and its left
+  one scaled so that u_1 . v_1 = 1 (numpy, complex). Projected on u_1, a deviation's component
+  along v_1 is read out however non-normal J is: it shrinks by |lambda_1| and turns by
+  arg(lambda_1) each stride."""
+  w, V = np.linalg.eig(np.asarray(J, np.float64))
+  k = int(np.argmax(np.abs(w)))
+  U = np.linalg.inv(V)
+  return w[k], V[:, k], U[k]
+
+
+def mode_decay(coefficients, floor: float, skip: int = 1):
+  """The per-stride rate |c_{k+1} / c_k| and turn arg(c_{k+1} / c_k) of a mode's coefficients c
+  (strides + 1,) complex: the rate by decay_per_stride over the strides above floor, the turn the
+  median of the angles between them. (rate, turn [rad], strides used)."""
+  c = np.asarray(coefficients, complex)
+  rate, used = decay_per_stride(np.abs(c), floor, skip)
+  if used.size < 2:
+    return float("nan"), float("nan"), used
+  turns = np.angle(c[used[1:]] / c[used[:-1]])
+  return rate, float(np.median(turns)), used
+
+
+def zero_amplitude(amplitudes, rates):
+  """The rate extrapolated to zero amplitude: the intercept of the least-squares line of rate
+  against amplitude (finite rates only; NaN with fewer than two). A map's nonlinear part moves the
+  measured rate with the start's size; the linear part, the multiplier, is what is left at zero."""
+  a, r = np.asarray(amplitudes, float), np.asarray(rates, float)
+  ok = np.isfinite(r)
+  if ok.sum() < 2:
+    return float("nan")
+  return float(np.polyfit(a[ok], r[ok], 1)[1])
+
+
+def amplitude_ladder(P, x, direction, amplitudes, strides: int, repeats: int, key, periodic, scale, u, spread=0.05):
+  """The leading mode's decay from starts of growing size: for each amplitude a (band units), the
+  starts x + scale (a direction + spread n) for `repeats` draws n, each paired with the start
+  x + scale spread n (the same draw, no offset), all iterated `strides` strides in one batch; the
+  paired deviations (band units) projected on u (leading_mode's left eigenvector) and averaged
+  over the draws, so that the map's own jitter, shared by a pair up to where their events part,
+  mostly cancels and the rest shrinks by sqrt(repeats). Per amplitude (rate, turn, strides used,
+  runs used) from mode_decay above three standard errors; and zero_amplitude over them."""
+  scale, d = np.asarray(scale, np.float64), x.shape[0]
+  n = spread * np.asarray(jax.random.normal(key, (repeats, d)))
+  offs = np.asarray(direction, np.float64)[None, :] * np.asarray(amplitudes, np.float64)[:, None]  # (K, D)
+  starts = np.concatenate([(offs[:, None, :] + n[None]).reshape(-1, d), n]) * scale  # K R runs, then R bases
+  xs, ok = [jnp.asarray(x) + jnp.asarray(starts)], np.ones(starts.shape[0], bool)
+  for _ in range(strides):
+    y, _, found = jax.vmap(P)(xs[-1])
+    xs.append(xs[-1] + wrap(y - xs[-1], periodic))
+    ok &= np.asarray(found)
+  xs = np.asarray(jnp.stack(xs, axis=1))  # (runs, strides + 1, D)
+  k, base = len(amplitudes), xs[-repeats:]
+  out = []
+  for i in range(k):
+    runs = xs[i * repeats : (i + 1) * repeats]
+    use = ok[i * repeats : (i + 1) * repeats] & ok[-repeats:]
+    c = (np.asarray(wrap(runs - base, periodic)) / scale) @ np.asarray(u)  # (R, strides + 1)
+    if use.sum() < 2:
+      out.append((float("nan"), float("nan"), np.array([], int), int(use.sum())))
+      continue
+    c = c[use]
+    floor = 3.0 * np.std(np.abs(c), axis=0, ddof=1) / np.sqrt(c.shape[0])
+    rate, turn, used = mode_decay(c.mean(axis=0), floor)
+    out.append((rate, turn, used, int(use.sum())))
+  return out, zero_amplitude(amplitudes, [r[0] if r[2].size >= 5 else np.nan for r in out])  # 5+ strides

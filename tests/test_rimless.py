@@ -133,3 +133,30 @@ def test_impact_section_is_what_a_tick_counted_event_gives():
     r2 = poincare.r_squared(A_[ok], B_[ok], J, scale)
     assert r2[0] < 0.2 and r2[1] > 0.99  # the angle after the impact: the overshoot, not a function of the start
     assert abs(J[1, 1] - KNOWN) < 0.03 * KNOWN  # the velocity's own multiplier
+
+
+def test_the_leading_modes_decay_extrapolates_to_its_multiplier():
+  """Starts off the fixed point in the wheel's velocity by 2-8 band units (32 draws each, paired
+  with unshifted starts), iterated 8 strides and projected on the fitted J's left eigenvector of its
+  leading multiplier: the coefficient shrinks by cos^2(2A) a stride within 3 % without turning, as
+  does the rate extrapolated to zero amplitude; on a map x' = L x + B x^2, whose rate grows with the
+  start, the extrapolation recovers L. Below about 1 band unit the impact's tick jitter (0.05 band
+  units a stride, 15x in this projection) holds the coefficient up and the rate reads high (0.73
+  at 0.5 units in a development run): the ladder's small end needs many more repeats."""
+  with jax.enable_x64(True):
+    P = mid_stance_map(0.5)
+    x = fixed_point(P, jnp.asarray([1.2, 0.0]))
+    J, _ = fit(P, x, sigma=2.0)
+    lam, _, u = poincare.leading_mode(J)
+    assert abs(lam - KNOWN) < 0.03 * KNOWN
+    amps = [2.0, 4.0, 8.0]
+    rows, zero = poincare.amplitude_ladder(
+      P, x, [1.0, 0.0], amps, 8, 32, jax.random.PRNGKey(1), PERIODIC, [0.05] * 2, u
+    )
+    for rate, turn, used, runs in rows:
+      assert runs == 32 and used.size >= 5 and abs(turn) < 0.1 and abs(rate - KNOWN) < 0.03 * KNOWN, rows
+    assert abs(zero - KNOWN) < 0.03 * KNOWN, (zero, rows)
+  L, B = 0.6, 0.05
+  amps = [0.5, 1.0, 2.0]
+  quad = [(L * a + B * a * a) / a for a in amps]  # the first stride's rate from a start of size a
+  assert quad[-1] > L + 0.09 and poincare.zero_amplitude(amps, quad) == pytest.approx(L, abs=1e-9)

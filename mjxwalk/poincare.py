@@ -239,3 +239,30 @@ def amplitude_ladder(P, x, direction, amplitudes, strides: int, repeats: int, ke
     rate, turn, used = mode_decay(c.mean(axis=0), floor)
     out.append((rate, turn, used, int(use.sum())))
   return out, zero_amplitude(amplitudes, [r[0] if r[2].size >= 5 else np.nan for r in out])  # 5+ strides
+
+
+def leading_mode_ladder(
+  P, x, J, mask, scale, periodic, amplitudes, strides: int, repeats: int, key, direction=None
+) -> dict:
+  """amplitude_ladder along `direction` (D,) (default Re(v_1) of J, a Jacobian fitted on the
+  components `mask`, in the state's units), read on J's left eigenvector: a JSON-able dict with the
+  zero-amplitude rate, the leading multiplier as [modulus, angle] and a row per amplitude (band
+  units). Along v_1 the start is the mode itself; where the components' bands are unequal in
+  noise, a start along a quiet component reads the same rate with less of it."""
+  mask, scale = np.asarray(mask, bool), np.asarray(scale, np.float64)
+  s = scale[mask]
+  lam, v, u = leading_mode(np.asarray(J) * s[None, :] / s[:, None])  # J in band units
+  left = np.zeros(mask.size, complex)
+  left[mask] = u
+  if direction is None:
+    direction = np.zeros(mask.size)
+    direction[mask] = np.real(v) / np.linalg.norm(np.real(v))
+  rows, zero = amplitude_ladder(P, x, direction, amplitudes, strides, repeats, key, periodic, scale, left)
+  return dict(
+    zero_amplitude_decay=zero,
+    leading_multiplier=[float(abs(lam)), float(np.angle(lam))],
+    rows=[
+      dict(amplitude=float(a), rate=r, turn_rad=t, strides_used=int(used.size), runs=n)
+      for a, (r, t, used, n) in zip(amplitudes, rows)
+    ],
+  )

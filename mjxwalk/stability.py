@@ -21,6 +21,7 @@ from mjxwalk.controller import ControllerParams
 # Scales per kind of component, the units of the deviation norm and of the difference steps.
 SCALE = dict(qpos=rollout.BAND_QPOS, qvel=rollout.BAND_QVEL, phase=rollout.BAND_PHASE, freq=0.25, amp=0.02, dmp_z=0.25)
 SIGMAS = (0.1, 0.2, 0.4)  # sizes of the random differences tried, in units of SCALE per component
+AMPLITUDES = (0.5, 1.0, 2.0, 4.0, 8.0)  # band units of the amplitude ladder's starts (poincare.amplitude_ladder)
 JITTER_STRIDES = 8  # unpushed strides that give the fixed point (their mean) and the jitter about it
 DECAY_PUSHES = ((3.0, 0.25), (-1.0, 0.4))  # (force N, s after the section's heel strike): the measured decay's
 NO_STRIDE_S = 2.0  # s without the next left heel strike: no return (a fall)
@@ -281,6 +282,7 @@ def analyse(
   seed: int = 0,
   decay_pushes=DECAY_PUSHES,
   duration_s: float = 0.1,
+  amplitudes=AMPLITUDES,
   jacfwd: bool = True,
   adaptation: str = "auto",
   subspace: str = "slow",
@@ -334,11 +336,17 @@ def analyse(
     for (f_, o_), (rate, mean, floor, n) in zip(decay_pushes, measured)
   ]
   rates = [d["rate"] for d in decays if np.isfinite(d["rate"])]
+  key = jax.random.PRNGKey(seed + 200)
+  ladder = poincare.leading_mode_ladder(
+    Pn, x_star, head["J"], mask, lay.scale, lay.periodic, amplitudes, strides, repeats, key
+  )
   y_star = np.asarray(Pn(x_star)[0])  # |P(x*) - x*| in band units: how fixed the fixed point is
   fp_residual = float(np.linalg.norm(np.asarray(poincare.wrap(y_star - np.asarray(x_star), lay.periodic)) / lay.scale))
   out.update(
     r2=head["r2"],
     fixed_point_residual=fp_residual,
+    zero_amplitude_decay=ladder.pop("zero_amplitude_decay"),
+    amplitude_ladder=ladder,
     steady=True,
     state=list(lay.names),
     fixed_point=[float(v) for v in x_star],

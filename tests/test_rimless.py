@@ -156,6 +156,12 @@ def test_the_leading_modes_decay_extrapolates_to_its_multiplier():
     for rate, turn, used, runs in rows:
       assert runs == 32 and used.size >= 5 and abs(turn) < 0.1 and abs(rate - KNOWN) < 0.03 * KNOWN, rows
     assert abs(zero - KNOWN) < 0.03 * KNOWN, (zero, rows)
+    # the stability command's wrapper: the same numbers from the same starts
+    d = poincare.leading_mode_ladder(
+      P, x, J, [True, True], [0.05] * 2, PERIODIC, amps, 8, 32, jax.random.PRNGKey(1), direction=[1.0, 0.0]
+    )
+    assert d["zero_amplitude_decay"] == zero and [r["rate"] for r in d["rows"]] == [r[0] for r in rows]
+    assert d["leading_multiplier"] == [abs(lam), 0.0]
   L, B = 0.6, 0.05
   amps = [0.5, 1.0, 2.0]
   quad = [(L * a + B * a * a) / a for a in amps]  # the first stride's rate from a start of size a

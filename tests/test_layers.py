@@ -10,7 +10,7 @@ PKG = pathlib.Path(__file__).resolve().parent.parent / "mjxwalk"
 LAYERS = (
   ("facts", {"_pytree", "axes", "constants", "status", "files", "paper", "spec", "checks"}),
   ("core", {"biped", "dmp", "cpg", "controller", "physics", "rollout", "poincare"}),
-  ("gait", {"demo", "gait", "ground", "aot", "host", "variants"}),
+  ("gait", {"demo", "gait", "ground", "aot", "host", "variants", "card"}),
   ("results", {"cases", "store", "analysis", "budget"}),
   (
     "engines",

@@ -7,6 +7,7 @@ import mjxwalk.cli.calibrate as calibrate
 import mjxwalk.cli.limit_cycle as limit_cycle
 import mjxwalk.cli.model as model
 import mjxwalk.cli.report as report
+import mjxwalk.cli.robots as robots
 import mjxwalk.cli.scorer_bench as scorer_bench
 import mjxwalk.cli.sweeps as sweeps
 import mjxwalk.cli.walking as walking
@@ -393,6 +394,7 @@ def build_parser() -> argparse.ArgumentParser:
     calibrate.add_parser,
     scorer_bench.add_parser,
     model.add_parser,
+    robots.add_parser,
     _bench,
     _scaling,
     _hw,

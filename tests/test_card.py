@@ -1,0 +1,91 @@
+"""Robot cards (mjxwalk/card.py): the shipped biped's card holds the values the code runs it with
+(its joints, sensors, soles, fall limits, PD gains, torque limits, demonstration and CPG values),
+and a malformed card is refused with one line naming the field."""
+
+import os
+import pathlib
+
+import numpy as np
+import pytest
+
+from mjxwalk import biped, card, cli, demo, gait
+from mjxwalk.spec import SpecError
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+BIPED = ROOT / "robots" / "biped5" / "card.toml"
+
+
+def test_the_shipped_card_is_the_robot_the_code_runs():
+  c = card.load(str(BIPED))
+  assert os.path.samefile(c.mjcf, biped.model_path(biped.DEFAULT_MODEL))
+  assert c.joints == biped.JOINTS
+  assert tuple(leg[2] for leg in c.legs) == biped.TOUCH_SENSORS and tuple(leg[3] for leg in c.legs) == biped.SOLES
+  assert (c.fall_hip_height_m, c.fall_pitch_rad) == (biped.FALL_HIP_HEIGHT, biped.FALL_PITCH)
+  m = biped.load_model(biped.DEFAULT_MODEL)
+  p = gait.model_params(m, biped.DEFAULT_MODEL)  # the controller values the MJCF carries included
+  np.testing.assert_allclose(c.kp, np.asarray(p.kp), rtol=1e-6)
+  np.testing.assert_allclose(c.kd, np.asarray(p.kd), rtol=1e-6)
+  np.testing.assert_allclose(c.torque_limit, np.asarray(p.tau_max), rtol=1e-6)
+  assert c.min_air_s == pytest.approx(float(p.cpg.min_air))
+  for key, value in c.cpg.items():
+    assert value == pytest.approx(float(getattr(p.cpg, key)), rel=1e-6), key
+  ix = biped.Index.of(m)
+  assert m.body(c.torso).id == ix.torso_body and m.site(c.push_site).id == ix.push_site
+  assert os.path.samefile(c.demo_csv, demo.data_path(demo.DEMO_CSV))
+
+
+def write(tmp_path, text):
+  """The shipped card with `text` in place of what its first line of the same key says."""
+  src = BIPED.read_text()
+  key = text.split("=")[0].strip() + " ="
+  lines = [text if ln.strip().startswith(key) else ln for ln in src.splitlines()]
+  assert lines != src.splitlines(), key
+  path = tmp_path / "robots" / "x" / "card.toml"
+  path.parent.mkdir(parents=True, exist_ok=True)
+  path.write_text("\n".join(lines).replace("../../", str(ROOT) + "/"))
+  return str(path)
+
+
+@pytest.mark.parametrize(
+  "text, message",
+  [
+    ('mjcf = "nowhere.xml"', "mjcf 'nowhere.xml': MuJoCo cannot load it"),
+    ('joints = ["lhip", "lankle"]', "legs[0].joints 'lankle' is not a joint of"),
+    ('strike_sensor = "lheel"', "legs[0].strike_sensor 'lheel' is not a sensor of"),
+    ('sole = "lfoot"', "legs[0].sole 'lfoot' is not a geom of"),
+    ("min_air_s = -0.1", "strike.min_air_s must be a number in 0 .. 2, got -0.1"),
+    ('pitch_rad = "one"', "fall.pitch_rad must be a number in 0 .. 3.14159, got 'one'"),
+    (
+      "kp = {lhip = 17.0, lknee = 19.0}",
+      "pd.kp must give one number for each joint ['lhip', 'lknee', 'rhip', 'rknee']",
+    ),
+    (
+      "kd = {lhip = 0.29, lknee = -1.0, rhip = 0.29, rknee = 0.81}",
+      "pd.kd.lknee must be a number in 0 .. 10000, got -1.0",
+    ),
+    ('torso = "pelvis"', "body.torso 'pelvis' is not a body of"),
+    ('csv = "missing.csv"', "demo.csv must name a CSV file that exists (relative to the card), got 'missing.csv'"),
+    ("omega0 = 0.0", "cpg.omega0 must be a number in 0.1 .. 100, got 0.0"),
+  ],
+)
+def test_a_malformed_card_names_the_field(tmp_path, text, message):
+  with pytest.raises(SpecError, match=None) as e:
+    card.load(write(tmp_path, text))
+  assert message in str(e.value), str(e.value)
+
+
+def test_card_check_is_one_line_and_exit_2_on_a_bad_card(tmp_path, capsys):
+  assert cli.main(["card", str(BIPED)]) == 0
+  out = capsys.readouterr().out
+  assert "biped5: 2 legs, 4 joints (lhip, lknee, rhip, rknee)" in out
+  bad = write(tmp_path, 'push_site = "hand"')
+  assert cli.main(["card", bad]) == 2
+  err = capsys.readouterr().err.strip().splitlines()
+  assert len(err) == 1 and "body.push_site 'hand' is not a site of" in err[0]
+  text = BIPED.read_text().replace("../../", str(ROOT) + "/")
+  other = tmp_path / "extra.toml"
+  other.write_text('colour = "red"\n' + text)
+  assert cli.main(["card", str(other)]) == 2 and "colour is not a card field" in capsys.readouterr().err
+  other.write_text(text + 'colour = "red"\n')  # after [cpg]: a key of that table
+  assert cli.main(["card", str(other)]) == 2
+  assert "cpg.colour is not a field of [cpg]; allowed: K0, alpha, kappa, kappa_ref, omega0" in capsys.readouterr().err

@@ -10,10 +10,13 @@
 #                                               the 16-axis calibration search at 64 x 16 candidates
 #                                               (about 1 s a candidate on one H200: two or three calls, each
 #                                               resuming OUTDIR/calibration16_gpu)
+#   bash scripts/gpu_figures.sh best OUTDIR MODEL.xml
+#                                               a robot (a search's best, written by mjxwalk model) at
+#                                               the paper's resolution: sweeps/fig3.toml on it
 # Each folder records its command, commit, card, date and wall time (provenance.json, manifest.json).
 set -euo pipefail
-stage=${1:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16 OUTDIR}
-out=${2:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16 OUTDIR}
+stage=${1:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16|best OUTDIR [MODEL.xml]}
+out=${2:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16|best OUTDIR [MODEL.xml]}
 mkdir -p "$out"
 export PYTHONUNBUFFERED=1
 nvidia-smi --query-gpu=name,memory.total --format=csv,noheader 2>/dev/null || echo "no nvidia-smi"
@@ -34,5 +37,9 @@ case $stage in
   calibration16)
     mjxwalk calibrate sweeps/calibrate16_cpu.toml --out "$out/calibration16_gpu" --population 64 --generations 16 \
       --chunk 8192 --no-sensitivity --slices 6 --quiet $(resume "$out/calibration16_gpu") ;;
-  *) echo "unknown stage '$stage': fig3, million, study or calibration16" >&2; exit 2 ;;
+  best)
+    model=${3:?usage: bash scripts/gpu_figures.sh best OUTDIR MODEL.xml}
+    mjxwalk sweep sweeps/fig3.toml --model "$model" --out "$out/best" --quiet $(resume "$out/best")
+    mjxwalk figure fig3 "$out/best" && mjxwalk figure map "$out/best" ;;
+  *) echo "unknown stage '$stage': fig3, million, study, calibration16 or best" >&2; exit 2 ;;
 esac

@@ -152,6 +152,20 @@ def random_differences(
   return A, B, ok[:n_pairs] & ok[n_pairs:]
 
 
+def bootstrap_radius(A, B, draws: int, seed: int):
+  """The spread of the fitted spectral radius over bootstrap resamples of the difference pairs:
+  (A, B) the scaled inputs and half-differences of fit_jacobian. Returns (std, 5th and
+  95th percentiles)."""
+  rng = np.random.default_rng(seed)
+  radii = []
+  for _ in range(draws):
+    k = rng.integers(0, A.shape[0], A.shape[0])
+    J, _ = fit_jacobian(A[k], B[k], np.ones(A.shape[1]))
+    radii.append(np.abs(multipliers(J)[0]))
+  radii = np.array(radii)
+  return float(radii.std()), float(np.percentile(radii, 5)), float(np.percentile(radii, 95))
+
+
 def r_squared(A, B, J, scale):
   """Per component of the image, the fraction of the half-differences' variance (about zero: a
   central difference has no offset) that the fitted J explains: 1 - SS_res / SS_tot, in units of

@@ -230,20 +230,6 @@ def spectrum(J):
   return [[float(e.real), float(e.imag)] for e in ev], float(np.abs(ev[0]))
 
 
-def bootstrap_radius(A, B, draws: int, seed: int):
-  """The spread of the fitted spectral radius over bootstrap resamples of the difference pairs:
-  (A, B) the scaled inputs and half-differences of poincare.lsq_jacobian. Returns (std, 5th and
-  95th percentiles)."""
-  rng = np.random.default_rng(seed)
-  radii = []
-  for _ in range(draws):
-    k = rng.integers(0, A.shape[0], A.shape[0])
-    J, _ = poincare.fit_jacobian(A[k], B[k], np.ones(A.shape[1]))
-    radii.append(np.abs(poincare.multipliers(J)[0]))
-  radii = np.array(radii)
-  return float(radii.std()), float(np.percentile(radii, 5)), float(np.percentile(radii, 95))
-
-
 def _fits(Pn, lay: Layout, x, sigmas, pairs: int, seed: int, ticks: float, mask):
   """The least-squares Jacobian at each difference size on the components `mask`: a list of
   dicts, J included."""
@@ -255,7 +241,7 @@ def _fits(Pn, lay: Layout, x, sigmas, pairs: int, seed: int, ticks: float, mask)
     J, res = poincare.fit_jacobian(A[found], B[found], lay.scale[mask])
     r2 = poincare.r_squared(A[found], B[found], J, lay.scale[mask])
     mult, rad = spectrum(J)
-    std, p5, p95 = bootstrap_radius(A[found], B[found], 200, seed + i)
+    std, p5, p95 = poincare.bootstrap_radius(A[found], B[found], 200, seed + i)
     out.append(
       dict(
         sigma=sigma,
@@ -283,6 +269,7 @@ def analyse(
   decay_pushes=DECAY_PUSHES,
   duration_s: float = 0.1,
   amplitudes=AMPLITUDES,
+  settles: int = 1,
   jacfwd: bool = True,
   adaptation: str = "auto",
   subspace: str = "slow",
@@ -336,6 +323,18 @@ def analyse(
     for (f_, o_), (rate, mean, floor, n) in zip(decay_pushes, measured)
   ]
   rates = [d["rate"] for d in decays if np.isfinite(d["rate"])]
+  spread = [head["spectral_radius"]]
+  for k in range(1, settles):  # the headline fit again from other settles (k s longer) and seeds
+    carry_k, fell_k = settled_section(m, mx, ix, p, settle_s + k)
+    if fell_k:
+      spread.append(float("nan"))
+      continue
+    P_k = section_map(mx, ix, p_map, lay, carry_k, m.opt.timestep)
+    Pn_k = lambda x, P_k=P_k: P_k(x, rollout.no_push())
+    xs_k, _ = poincare.iterate(Pn_k, get_state(lay, carry_k), JITTER_STRIDES, lay.periodic)
+    x_k = xs_k[1:].mean(axis=0)
+    t_k = float(np.asarray(jax.vmap(Pn_k)(xs_k[1:])[1]).mean())
+    spread.append(_fits(Pn_k, lay, x_k, (head["sigma"],), pairs, seed + 1000 * k, t_k, mask)[0]["spectral_radius"])
   key = jax.random.PRNGKey(seed + 200)
   ladder = poincare.leading_mode_ladder(
     Pn, x_star, head["J"], mask, lay.scale, lay.periodic, amplitudes, strides, repeats, key
@@ -346,6 +345,9 @@ def analyse(
     r2=head["r2"],
     fixed_point_residual=fp_residual,
     zero_amplitude_decay=ladder.pop("zero_amplitude_decay"),
+    settle_spread=dict(
+      settles=settles, spectral_radius=spread, std=float(np.nanstd(spread)) if settles > 1 else float("nan")
+    ),
     amplitude_ladder=ladder,
     steady=True,
     state=list(lay.names),

@@ -14,7 +14,7 @@ parts=${*:-stability prc basins design map}
 mkdir -p "$out"
 export PYTHONUNBUFFERED=1
 if [ "$size" = gpu ]; then
-  stab="--pairs 4096 --repeats 256 --strides 20"; prc="--phases 32 --forces=-3,-2,-1.5,-1,-0.5,0.5,1,2,4,6,8 --chunk 1024"
+  stab="--pairs 4096 --repeats 256 --strides 20 --settles 5"; prc="--phases 32 --forces=-3,-2,-1.5,-1,-0.5,0.5,1,2,4,6,8 --chunk 1024"
   basins="--n 41 --seconds 8 --chunk 2048"; design="--generations 24 --population 16 --chunk 4096"
   map="--K0 0,0.05,0.2 --alpha 0,0.4,0.8,1.2 --pairs 1024 --repeats 64 --strides 16"
 else

@@ -156,3 +156,4 @@ def test_biped_return_map_batch_equals_loop_and_reset_contracts():
   assert len(r["r2"]) == len(r["fitted"]) and all(v <= 1.0 for v in r["r2"])  # reported, per fitted component
   assert np.isfinite(r["fixed_point_residual"]) and r["fixed_point_residual"] >= 0.0
   assert len(r["amplitude_ladder"]["rows"]) == len(stability.AMPLITUDES) and "zero_amplitude_decay" in r
+  assert r["settle_spread"]["spectral_radius"] == [r["spectral_radius"]]  # one settle: the headline's own

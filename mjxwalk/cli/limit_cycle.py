@@ -110,7 +110,8 @@ def cmd_stability(a):
   from mjxwalk import guards, stability
 
   # two conditions: +- pairs per size, and the decay's starts, which run in one vmap keeping each stride's state
-  rollouts = 2 * (2 * a.pairs * len(a.sigmas) + 2 * a.repeats)
+  # and the amplitude ladder's starts and their pairs, and each further settle's fit
+  rollouts = 2 * (2 * a.pairs * len(a.sigmas) + 2 * a.repeats + 6 * a.repeats + 2 * a.pairs * (a.settles - 1))
   big = max((("--pairs", a.pairs), ("--repeats", a.repeats), ("--sigmas", len(a.sigmas))), key=lambda kv: kv[1])
   guards.run("stability", rollouts, 2, 1, 2 * a.repeats * a.strides, big, force=a.force, batched=False)
 
@@ -131,6 +132,7 @@ def cmd_stability(a):
     jacfwd=not a.no_jacfwd,
     subspace=a.subspace,
     sigmas=tuple(a.sigmas),
+    settles=a.settles,
   )
   return _each_condition(a, run, report, "stability.json")
 

@@ -6,11 +6,16 @@
 set -uo pipefail
 cd "$(dirname "$0")/.."
 mkdir -p figures/tests
+rm -f /tmp/mjxwalk_junit.xml  # a stale report from an earlier run must not be read as this one's
 start=$(date +%s.%N)
 python -m pytest -q -p no:cacheprovider --junitxml=/tmp/mjxwalk_junit.xml "$@" > /tmp/mjxwalk_tests.log 2>&1
 code=$?
 end=$(date +%s.%N)
 tail -3 /tmp/mjxwalk_tests.log
+if [[ ! -s /tmp/mjxwalk_junit.xml ]]; then  # pytest never ran the tests (no jax, a usage error): nothing to record
+  echo "time_tests: pytest wrote no report (exit $code); figures/tests/timing.json left as it was" >&2
+  exit 1
+fi
 python3 - "$start" "$end" "$code" "$*" <<'PY'
 import datetime, json, os, subprocess, sys
 import xml.etree.ElementTree as ET

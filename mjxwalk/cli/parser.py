@@ -313,15 +313,9 @@ def _stability(sub):
   s.add_argument("--seed", type=count("--seed", 0), default=0)
   s.add_argument("--no-jacfwd", action="store_true", help="skip the jax.jacfwd cross-check")
   s.add_argument("--subspace", choices=("slow", "full"), default="slow", help="the state the Jacobian is fitted on")
-  s.add_argument(
-    "--settles", type=count("--settles", 1, 50), default=1, help="settles (and seeds) the radius is fitted from"
-  )
-  s.add_argument(
-    "--sigmas",
-    type=number_list("--sigmas", positive=True),
-    default=[0.1, 0.2, 0.4],
-    help="difference sizes, band units",
-  )
+  s.add_argument("--settles", type=count("--settles", 1, 50), default=1, help="settles (and seeds) fitted from")
+  sigmas = number_list("--sigmas", positive=True)
+  s.add_argument("--sigmas", type=sigmas, default=[0.1, 0.2, 0.4], help="difference sizes, band units")
   s.set_defaults(fn=limit_cycle.cmd_stability)
 
 

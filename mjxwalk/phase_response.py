@@ -68,16 +68,24 @@ def schedule_shift(t, leg, t_ref, leg_ref, stride_s: float, tail: int = TAIL_STR
   return float(np.median(diffs)), float(diffs[-1] - diffs[0])
 
 
+def _steps_after(t, x, t_push: float):
+  """(step times, step lengths) of the strides that end after t_push (NaN strikes dropped)."""
+  ok = np.isfinite(t)
+  t, x = np.asarray(t)[ok], np.asarray(x)[ok]
+  after = t[1:] > t_push
+  return np.diff(t)[after], np.diff(x)[after]
+
+
+def _per_impulse(g, impulse: float) -> float:
+  return float(np.linalg.norm(g) / abs(impulse)) if impulse else float(np.linalg.norm(g))
+
+
 def sensitivity(t, x, t_push: float, step_s: float, step_m: float, impulse: float):
   """The gait sensitivity norm of one pushed run: the 2-norm over the steps after t_push of the
   step time's and step length's deviations from the steady gait's (each relative to it), per unit
   impulse (1 / (N s)). NaN for a zero impulse."""
-  ok = np.isfinite(t)
-  t, x = t[ok], x[ok]
-  after = t > t_push
-  dt_, dx = np.diff(t)[after[1:]], np.diff(x)[after[1:]]
-  g = np.concatenate([(dt_ - step_s) / step_s, (dx - step_m) / step_m])
-  return float(np.linalg.norm(g) / abs(impulse)) if impulse else float(np.linalg.norm(g))
+  dt_, dx = _steps_after(t, x, t_push)
+  return _per_impulse(np.concatenate([(dt_ - step_s) / step_s, (dx - step_m) / step_m]), impulse)
 
 
 def paired_sensitivity(t, x, t_ref, x_ref, t_push: float, step_s: float, step_m: float, impulse: float):
@@ -89,18 +97,11 @@ def paired_sensitivity(t, x, t_ref, x_ref, t_push: float, step_s: float, step_m:
   median reference counts as response, cancels. Steps are matched by their index after the push;
   NaN where either run has no step after it."""
 
-  def steps(tt, xx):
-    ok = np.isfinite(tt)
-    tt, xx = tt[ok], xx[ok]
-    after = tt[1:] > t_push
-    return np.diff(tt)[after], np.diff(xx)[after]
-
-  (dt_, dx), (dt0, dx0) = steps(np.asarray(t), np.asarray(x)), steps(np.asarray(t_ref), np.asarray(x_ref))
+  (dt_, dx), (dt0, dx0) = _steps_after(t, x, t_push), _steps_after(t_ref, x_ref, t_push)
   n = min(dt_.size, dt0.size)
   if n == 0:
     return float("nan")
-  g = np.concatenate([(dt_[:n] - dt0[:n]) / step_s, (dx[:n] - dx0[:n]) / step_m])
-  return float(np.linalg.norm(g) / abs(impulse)) if impulse else float(np.linalg.norm(g))
+  return _per_impulse(np.concatenate([(dt_[:n] - dt0[:n]) / step_s, (dx[:n] - dx0[:n]) / step_m]), impulse)
 
 
 def small_impulse_slope(impulses, norms, max_impulse: float):

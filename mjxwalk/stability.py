@@ -258,6 +258,15 @@ def _fits(Pn, lay: Layout, x, sigmas, pairs: int, seed: int, ticks: float, mask)
   return out
 
 
+def _fixed_point(mx, ix, p_map, lay: Layout, carry, timestep: float):
+  """(P, P unpushed, the JITTER_STRIDES iterates from the settled carry, their mean x*, each
+  iterate's stride in ticks) of one settled gait."""
+  P = section_map(mx, ix, p_map, lay, carry, timestep)
+  Pn = lambda x: P(x, rollout.no_push())
+  xs, _ = poincare.iterate(Pn, get_state(lay, carry), JITTER_STRIDES, lay.periodic)
+  return P, Pn, xs, xs[1:].mean(axis=0), np.asarray(jax.vmap(Pn)(xs[1:])[1])
+
+
 def analyse(
   reset: bool = True,
   settle_s: float = 20.0,
@@ -302,12 +311,8 @@ def analyse(
     return dict(out, steady=False)
   lay = layout(m, ix, with_frequency=adaptation == "live")
   p_map = frozen(p) if adaptation == "frozen" else p
-  P = section_map(mx, ix, p_map, lay, carry, m.opt.timestep)
-  Pn = lambda x: P(x, rollout.no_push())
-  xs, _ = poincare.iterate(Pn, get_state(lay, carry), JITTER_STRIDES, lay.periodic)
-  x_star = xs[1:].mean(axis=0)
+  P, Pn, xs, x_star, ticks = _fixed_point(mx, ix, p_map, lay, carry, m.opt.timestep)
   jitter = float(np.sqrt(np.mean(np.sum(((np.asarray(xs[1:]) - np.asarray(x_star)) / lay.scale) ** 2, axis=1))))
-  ticks = np.asarray(jax.vmap(Pn)(xs[1:])[1])
   mask = lay.slow if subspace == "slow" else np.ones(len(lay.names), bool)
   fits = _fits(Pn, lay, x_star, sigmas, pairs, seed, float(ticks.mean()), mask)
   regular = [f for f in fits if f["pairs"] >= REGULAR_SHARE * pairs]
@@ -329,12 +334,9 @@ def analyse(
     if fell_k:
       spread.append(float("nan"))
       continue
-    P_k = section_map(mx, ix, p_map, lay, carry_k, m.opt.timestep)
-    Pn_k = lambda x, P_k=P_k: P_k(x, rollout.no_push())
-    xs_k, _ = poincare.iterate(Pn_k, get_state(lay, carry_k), JITTER_STRIDES, lay.periodic)
-    x_k = xs_k[1:].mean(axis=0)
-    t_k = float(np.asarray(jax.vmap(Pn_k)(xs_k[1:])[1]).mean())
-    spread.append(_fits(Pn_k, lay, x_k, (head["sigma"],), pairs, seed + 1000 * k, t_k, mask)[0]["spectral_radius"])
+    _, Pn_k, _, x_k, t_k = _fixed_point(mx, ix, p_map, lay, carry_k, m.opt.timestep)
+    fit_k = _fits(Pn_k, lay, x_k, (head["sigma"],), pairs, seed + 1000 * k, float(t_k.mean()), mask)
+    spread.append(fit_k[0]["spectral_radius"])
   key = jax.random.PRNGKey(seed + 200)
   ladder = poincare.leading_mode_ladder(
     Pn, x_star, head["J"], mask, lay.scale, lay.periodic, amplitudes, strides, repeats, key

@@ -7,9 +7,10 @@
 #   bash scripts/gpu_figures.sh million OUTDIR  sweeps/million.toml (fast preset) and its durations map
 #   bash scripts/gpu_figures.sh study OUTDIR    the full K0 x alpha study (sweeps/k0_alpha.toml), fast preset
 #   bash scripts/gpu_figures.sh calibration16 OUTDIR
-#                                               the 16-axis calibration search at 64 x 16 candidates
-#                                               (about 1 s a candidate on one H200: two or three calls, each
-#                                               resuming OUTDIR/calibration16_gpu)
+#                                               the 16-axis calibration search at 128 x 8 candidates (a
+#                                               generation's time is the bisection's sequential rounds, nearly
+#                                               the same for 64 candidates or 128 on one GPU; a call that is
+#                                               stopped leaves OUTDIR/calibration16_gpu to resume)
 #   bash scripts/gpu_figures.sh best OUTDIR MODEL.xml
 #                                               a robot (a search's best, written by mjxwalk model) at
 #                                               the paper's resolution: sweeps/fig3.toml on it
@@ -35,7 +36,7 @@ case $stage in
     mjxwalk study sweeps/k0_alpha.toml --out "$out/study_k0_alpha" --preset fast --protocol chunk=4096 --quiet \
       $(resume "$out/study_k0_alpha") ;;
   calibration16)
-    mjxwalk calibrate sweeps/calibrate16_cpu.toml --out "$out/calibration16_gpu" --population 64 --generations 16 \
+    mjxwalk calibrate sweeps/calibrate16_cpu.toml --out "$out/calibration16_gpu" --population 128 --generations 8 \
       --chunk 8192 --no-sensitivity --slices 6 --quiet $(resume "$out/calibration16_gpu") ;;
   best)
     model=${3:?usage: bash scripts/gpu_figures.sh best OUTDIR MODEL.xml}

@@ -13,17 +13,16 @@ from mjxwalk.constants import VERSION
 
 
 def git_revision():
-  """The checkout's commit; outside a git checkout (a copy of the tree on another machine) the
-  MJXWALK_COMMIT variable's value, or None."""
+  """The checkout's commit; where MJXWALK_COMMIT is set (a copy of the tree on another machine),
+  its value; None outside a git checkout without it."""
+  if os.environ.get("MJXWALK_COMMIT"):
+    return os.environ["MJXWALK_COMMIT"]
   try:
     here = os.path.dirname(os.path.abspath(__file__))
-    return (
-      subprocess.run(["git", "-C", here, "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5).stdout.strip()
-      or os.environ.get("MJXWALK_COMMIT")
-      or None
-    )
+    out = subprocess.run(["git", "-C", here, "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5)
+    return out.stdout.strip() or None
   except Exception:
-    return os.environ.get("MJXWALK_COMMIT")
+    return None
 
 
 def versions():

@@ -71,6 +71,25 @@ def test_a_bad_marker_is_named_with_its_line(tmp_path, capsys):
     report.run(str(tmp_path / "t"), out=open(os.devnull, "w"))
 
 
+def test_the_targets_table_reads_means_extremes_and_the_fig5_phase(tmp_path):
+  """A robot's row: each mean with its difference from the paper's, max/min with reset and its
+  peak, the push tolerated at 2.0 rad with and without reset; a condition with no gait says so."""
+  d = tmp_path / "figures" / "robot"
+  d.mkdir(parents=True)
+  means = {("reset", "forward"): 6.0, ("reset", "backward"): -2.0, ("no_reset", "forward"): None}
+  summary = {"paper": {"reset": {"forward": 4.0, "backward": -1.6}, "no_reset": {"forward": 2.0, "backward": -0.8}}}
+  for c in ("reset", "no_reset"):
+    summary[c] = {k: {"mean_tolerated_N": means.get((c, k))} for k in ("forward", "backward")}
+  summary["reset"]["forward"].update(max_N=9.0, min_N=2.5, max_at_rad=1.1)
+  (d / "summary.json").write_text(json.dumps(summary))
+  rows = ["condition,direction,phase_rad,max_tolerated_N", "reset,backward,1.9,-3.0", "reset,backward,2.0,-2.4"]
+  (d / "tolerance.csv").write_text("\n".join([*rows, "no_reset,backward,2.0,"]) + "\n")
+  table = report.table_targets(str(tmp_path), {}, "figures/robot")
+  assert table.splitlines()[-1] == (
+    "| `figures/robot` | +6.00 (+50 %) | -2.00 (+25 %) | no gait | no gait | 3.60 | 1.1 | 2.4 | no gait |"
+  )
+
+
 def test_a_command_records_what_made_its_folder(tmp_path):
   """provenance.json beside a command's output: its command line, commit, dirty flag, versions,
   device, date and wall time; a rerun of the same line replaces its record, another line adds one."""
@@ -90,6 +109,19 @@ def test_a_command_records_what_made_its_folder(tmp_path):
   assert r["wall_s"] > 0 and set(r) >= {"git_revision", "dirty"}
   if r["git_revision"] is not None:  # a git checkout: a 40-digit commit and a yes/no
     assert len(r["git_revision"]) == 40 and isinstance(r["dirty"], bool)
+
+
+def test_a_commit_named_for_a_copied_tree_wins_over_its_checkout(monkeypatch):
+  """On another machine the tree travels with a .git that may be an older commit's: MJXWALK_COMMIT
+  and MJXWALK_DIRTY, where set, are what the records name."""
+  from mjxwalk import host
+
+  monkeypatch.setenv("MJXWALK_COMMIT", "0123abc")
+  monkeypatch.setenv("MJXWALK_DIRTY", "0")
+  assert provenance.code_state() == dict(git_revision="0123abc", dirty=False)
+  assert host.git_revision() == "0123abc"
+  monkeypatch.delenv("MJXWALK_COMMIT")
+  assert provenance.code_state()["git_revision"] != "0123abc"
 
 
 def test_a_usage_error_records_nothing(tmp_path):

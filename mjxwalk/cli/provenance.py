@@ -29,9 +29,10 @@ def _git(*args):
 
 
 def code_state() -> dict:
-  """The checkout's commit and whether the code differs from it. Outside a git checkout (a copy of
-  the tree on another machine): MJXWALK_COMMIT's commit, and MJXWALK_DIRTY ("0"/"1") or None."""
-  rev = (_git("rev-parse", "HEAD") or "").strip() or None
+  """The checkout's commit and whether the code differs from it. Where MJXWALK_COMMIT is set (a
+  copy of the tree on another machine, whose .git may be another commit's or none): its commit, and
+  MJXWALK_DIRTY ("0"/"1") or None."""
+  rev = None if os.environ.get("MJXWALK_COMMIT") else (_git("rev-parse", "HEAD") or "").strip() or None
   if rev is None:
     flag = os.environ.get("MJXWALK_DIRTY")
     return dict(git_revision=os.environ.get("MJXWALK_COMMIT"), dirty=None if flag is None else flag == "1")

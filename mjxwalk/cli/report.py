@@ -248,7 +248,38 @@ def table_design(root, cache, path):
   return "\n".join(out)
 
 
-TABLES = dict(fig3=table_fig3, robots=table_robots, means=table_means, prc=table_prc, design=table_design)
+def _fig5(root, cache, folder, cond):
+  """The largest backward push tolerated at Fig. 5's phase (2.0 rad) in a sweep's tolerance.csv, N."""
+  rows = lookup(root, f"{folder}/tolerance.csv", cache)
+  r = _row(rows, folder, dict(condition=cond, direction="backward", phase_rad=2.0))
+  x = float(r["max_tolerated_N"]) if r["max_tolerated_N"] not in ("", None) else math.nan
+  return f"{-x:.1f}" if math.isfinite(x) else "no gait"
+
+
+def table_targets(root, cache, *folders):
+  """The calibration's targets per robot (one Fig. 3 sweep folder each): the four means and their
+  difference from the paper's, the forward max/min with reset and where its peak lies, and the
+  largest backward push tolerated at Fig. 5's phase (2.0 rad) with and without reset."""
+  out = [
+    "| sweep | reset fwd [N] | reset bwd [N] | no reset fwd [N] | no reset bwd [N] | fwd max/min with reset "
+    "| its peak [rad] | Fig. 5 phase, tolerated with reset [N] | without [N] |",
+    "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+  ]
+  for folder in folders:
+    s = lookup(root, f"{folder}/summary.json", cache)
+    cells = []
+    for c, d in PAPER_MEANS:
+      mean = s[c][d]["mean_tolerated_N"]
+      cells.append("no gait" if mean is None else f"{mean:+.2f} ({pct(mean, s['paper'][c][d]):+.0f} %)")
+    f = s["reset"]["forward"]
+    fig5 = " | ".join(_fig5(root, cache, folder, c) for c in ("reset", "no_reset"))
+    out.append(f"| `{folder}` | {' | '.join(cells)} | {f['max_N'] / f['min_N']:.2f} | {f['max_at_rad']:.1f} | {fig5} |")
+  return "\n".join(out)
+
+
+TABLES = dict(
+  fig3=table_fig3, robots=table_robots, means=table_means, prc=table_prc, design=table_design, targets=table_targets
+)
 
 
 def _block(root, src: str, cache) -> str:

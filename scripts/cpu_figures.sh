@@ -103,13 +103,13 @@ bench() {
   mkdir -p figures/bench
   mjxwalk bench --batches 128,512 --json figures/bench/cpu_2core.json --plot figures/bench/cpu_2core.png
 }
-calibration() {  # the search that made the default robot (35 min), and the robot: its best with kappa_ref 16
-  # It starts from biped_calibrated.xml, the previous search's robot (docs/calibration.md). A rerun on
-  # other hardware may find another best: the shipped robot is this folder's best as committed.
-  local d=figures/calibration_k0
+calibration() {  # the search that found the default robot, run again by today's code (35 min)
+  # The record of the search that found it, and the command that writes the robot from it, are in
+  # robots/biped5/fitted_search/ (made once, kept as made): a rerun may find another best, and the
+  # robot changes only by a deliberate `mjxwalk model --search DIR --out mjxwalk/assets/biped_fitted.xml`.
+  local d=figures/calibration_k0_rerun
   rm -rf "$d"
   mjxwalk calibrate sweeps/calibrate_k0_cpu.toml --out "$d" --rescore 2 --no-sensitivity --quiet
-  mjxwalk model --search "$d" --set kappa_ref=16 --out mjxwalk/assets/biped_fitted.xml
 }
 scorer() {  # the calibration's three scorers side by side on 8 candidates (30 min)
   mjxwalk bench-scorer sweeps/calibrate_k0.toml --out figures/calibration_scorer --candidates 8 --repeat 2

@@ -135,3 +135,22 @@ def test_the_folders_a_command_writes_to():
   assert provenance.folders(walk) == ["r/walk", "r"]
   assert provenance.folders(p.parse_args(["figure", "fig3", "r/q"])) == ["r/q"]
   assert provenance.folders(p.parse_args(["response", "--force", "6", "--phase", "0.5", "--out", "push.png"])) == ["."]
+
+
+def test_every_results_folder_records_what_made_it():
+  """Every folder under figures/ that holds files has the provenance.json its command wrote (with a
+  commit); the test timing names its own commit. The record of the search that found the default
+  robot, made before commands wrote provenance, lives with the robot (robots/biped5/fitted_search)."""
+  figures, missing = os.path.join(ROOT, "figures"), []
+  for here, _, files in os.walk(figures):
+    rel = os.path.relpath(here, figures)
+    if rel == "." or not files:
+      continue
+    if rel == "tests":
+      assert json.load(open(os.path.join(here, "timing.json")))["git_revision"]
+      continue
+    if "provenance.json" not in files:
+      missing.append(rel)
+    else:
+      assert json.load(open(os.path.join(here, "provenance.json")))["runs"], rel
+  assert not missing, f"folders with no provenance.json: {missing}"

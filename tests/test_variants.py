@@ -192,7 +192,7 @@ def test_a_bad_carried_value_is_named(tmp_path, numeric, word):
 
 
 def test_the_fitted_robot_is_the_searchs_best_with_kappa_ref_16():
-  """biped_fitted.xml (--model fitted) is figures/calibration_k0's best, its kappa_ref raised to 16:
+  """biped_fitted.xml (--model fitted) is robots/biped5/fitted_search's best, its kappa_ref raised to 16:
   the calibrated robot but for the searched physical axes, and the controller values it carries."""
   doc = json.load(open(os.path.join(os.path.dirname(__file__), "data", "calibration_k0", "search.json")))
   cal, fit = variants.shipped("biped_calibrated.xml"), variants.shipped(spec.MODELS["fitted"])
@@ -206,15 +206,15 @@ def test_the_fitted_robot_is_the_searchs_best_with_kappa_ref_16():
 
 
 def test_the_fitted_mjcf_is_what_mjxwalk_model_writes(tmp_path, capsys):
-  """biped_fitted.xml, byte for byte, is `mjxwalk model --search figures/calibration_k0 --set
+  """biped_fitted.xml, byte for byte, is `mjxwalk model --search robots/biped5/fitted_search --set
   kappa_ref=16` (the command scripts/cpu_figures.sh runs)."""
   from mjxwalk import cli
 
   out, root = tmp_path / "fitted.xml", os.path.join(os.path.dirname(__file__), "..")
-  search = os.path.relpath(os.path.join(root, "tests", "data", "calibration_k0"))  # figures/calibration_k0's files
+  search = os.path.relpath(os.path.join(root, "tests", "data", "calibration_k0"))  # robots/biped5/fitted_search's files
   code = cli.main(["model", "--search", search, "--set", "kappa_ref=16", "--out", str(out)])
   assert code == 0, capsys.readouterr().err
-  written = out.read_text(encoding="utf-8").replace(search, "figures/calibration_k0")
+  written = out.read_text(encoding="utf-8").replace(search, "robots/biped5/fitted_search")
   with open(biped.model_path(spec.MODELS["fitted"]), encoding="utf-8") as f:
     assert written == f.read()
 

@@ -1,4 +1,4 @@
-<!-- mjxwalk model: biped_calibrated.xml, the best of 32 candidates (loss 0.2601) of the search in figures/calibration_k0, with kappa_ref = 16
+<!-- mjxwalk model: biped_calibrated.xml, the best of 32 candidates (loss 0.2601) of the search in robots/biped5/fitted_search, with kappa_ref = 16
   {"push_z": 0.31851560056209566, "sole_radius": 0.04411065858602524, "torso_iyy": 0.008, "K0": 0.5348984241485595, "kappa_ref": 16.0, "knee_kp": 19.59920072555542} -->
 <mujoco model="biped5">
   <compiler angle="radian" autolimits="true" />

@@ -47,12 +47,13 @@ def return_map(step, event, get_state, set_state, template, max_ticks: int):
   return P
 
 
-def crossing_map(step, g, get_state, set_state, template, max_ticks: int, periodic=None):
+def crossing_map(step, g, get_state, set_state, template, max_ticks: int, periodic=None, min_ticks: int = 1):
   """P(x) -> (x', ticks, found) on a smooth section: the first tick across which g(carry) rises
   through 0, the state linearly interpolated to the crossing (periodic components across their
   wrap), ticks fractional. Unlike a section on an event counted at a tick (an impact), this map is
   as smooth as the flow between ticks: a start moved by less than a tick moves its return by as
-  little. set_state must put the carry on the section (g = 0)."""
+  little. set_state must put the carry on the section (g = 0); a crossing before min_ticks (a
+  start a rounding below the section) does not count."""
 
   def P(x):
     def cond(c):
@@ -62,7 +63,7 @@ def crossing_map(step, g, get_state, set_state, template, max_ticks: int, period
     def body(c):
       k, _, _, cur = c
       new = step(cur)
-      return k + 1, (g(cur) < 0) & (g(new) >= 0), cur, new
+      return k + 1, (k + 1 >= min_ticks) & (g(cur) < 0) & (g(new) >= 0), cur, new
 
     c0 = set_state(template, x)
     k, found, old, new = jax.lax.while_loop(cond, body, (jnp.int32(0), jnp.bool_(False), c0, c0))
@@ -137,6 +138,31 @@ def random_differences(
   mask = np.ones(x.shape[0], bool) if mask is None else np.asarray(mask, bool)
   u = jax.random.normal(key, (n_pairs, x.shape[0])) * jnp.asarray(mask, float)
   dx = sigma * u * scale
+  dy, ok = _pair_returns(P, x, dx, periodic, ticks, tick_tol, chunk)
+  A, B = np.asarray(dx / scale, np.float64)[:, mask], np.asarray(dy / scale, np.float64)[:, mask]
+  return A, B, ok
+
+
+def basis_differences(
+  P, x, scale, basis, sigma: float, n_pairs: int, key, periodic, ticks=None, tick_tol=0.2, chunk=256
+):
+  """random_differences along the columns of `basis` (D, k), orthonormal in units of scale (e.g.
+  the directions a contact allows): d = sigma * scale * (basis @ u), u standard normal (k,).
+  Returns (A (n, k): sigma * u, B (n, k): the half-differences projected on the basis, ok (n,),
+  off (n,): the norm of each half-difference's part off the basis, in units of scale)."""
+  basis = np.asarray(basis, np.float64)
+  u = jax.random.normal(key, (n_pairs, basis.shape[1]))
+  dx = sigma * (u @ jnp.asarray(basis.T, jnp.float32)) * scale
+  dy, ok = _pair_returns(P, x, dx, periodic, ticks, tick_tol, chunk)
+  Bs = np.asarray(dy / scale, np.float64)
+  B = Bs @ basis
+  off = np.linalg.norm((Bs - B @ basis.T) * (np.abs(basis).sum(axis=1) > 0), axis=1)
+  return sigma * np.asarray(u, np.float64), B, ok, off
+
+
+def _pair_returns(P, x, dx, periodic, ticks, tick_tol, chunk):
+  """(P(x + dx) - P(x - dx)) / 2 per row of dx (n, D), and where both runs returned regularly."""
+  n_pairs = dx.shape[0]
   parts = []
   for lo in range(0, n_pairs, chunk):
     idx = np.arange(lo, lo + chunk) % n_pairs
@@ -148,8 +174,7 @@ def random_differences(
   ok = np.array(found)
   if ticks is not None:
     ok = ok & (np.abs(np.asarray(k) - ticks) <= tick_tol * ticks)
-  A, B = np.asarray(dx / scale, np.float64)[:, mask], np.asarray(dy / scale, np.float64)[:, mask]
-  return A, B, ok[:n_pairs] & ok[n_pairs:]
+  return dy, ok[:n_pairs] & ok[n_pairs:]
 
 
 def bootstrap_radius(A, B, draws: int, seed: int):

@@ -24,6 +24,7 @@ LAYERS = (
       "baseline",
       "hardware",
       "stability",
+      "midswing",
       "phase_response",
       "reset_design",
       "scoring",

@@ -94,3 +94,39 @@ def test_random_differences_fit_the_known_multipliers():
     assert res < 1e-4
     _, _, off = poincare.random_differences(P, x_star, scale, 0.1, 4, jax.random.PRNGKey(0), np.zeros(2, bool), 2 * N)
     assert not off.any()
+
+
+def test_the_contact_basis_keeps_the_stance_sole_on_the_ground():
+  """midswing.contact_basis at the start posture (the lower sole the stance): its directions are orthonormal
+  in band units, and a step along one leaves the stance sole's height (MuJoCo C) unchanged to
+  second order, while an unconstrained step of the same size moves it to first order."""
+  import types
+
+  import mujoco
+
+  from mjxwalk import biped, gait, midswing, stability
+
+  m = biped.load_model(biped.DEFAULT_MODEL)
+  ix = biped.Index.of(m)
+  with gait.on_host():
+    _, qpos, qvel = gait.start(m, gait.default_params())
+  lay = stability.layout(m, ix)
+  mask = lay.slow & (np.array(lay.names) != "phi_ref")
+  basis, info = midswing.contact_basis(m, ix, lay, (None, types.SimpleNamespace(qpos=qpos, qvel=qvel)), mask)
+  assert info["constraints"] == 3
+  sole = ix.sole_geoms[0 if info["stance"] == "left" else 1]
+  assert basis.shape == (len(lay.names), int(mask.sum()) - 3)
+  np.testing.assert_allclose(basis.T @ basis, np.eye(basis.shape[1]), atol=1e-9)
+  assert not basis[~mask].any()
+  md = mujoco.MjData(m)
+
+  def sole_z(dx):
+    md.qpos[:] = qpos
+    md.qpos[list(lay.keep_qpos)] += (dx * lay.scale)[: len(lay.keep_qpos)]
+    mujoco.mj_kinematics(m, md)
+    return md.geom_xpos[sole, 2]
+
+  z0, h = sole_z(np.zeros(len(lay.names))), 0.5
+  along = max(abs(sole_z(h * basis[:, j]) - z0) for j in range(basis.shape[1]))
+  free = abs(sole_z(h * np.eye(len(lay.names))[ix.root_z - 1]) - z0)  # the root's height, a band's half
+  assert free > 5e-3 and along < 0.05 * free

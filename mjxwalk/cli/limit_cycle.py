@@ -46,6 +46,7 @@ def _write(out, name, doc):
 # What `draw` redraws: the kind, the results file it reads and the figures it writes.
 FIGURES = {
   "stability": ("stability.json", ("multipliers",)),
+  "midswing": ("stability_midswing.json", ("midswing",)),
   "prc": ("prc.json", ("prc", "gsn")),
   "basins": ("basins.json", ("basins",)),
   "design": ("design.json", ("design",)),
@@ -75,6 +76,8 @@ def draw(folder, kinds) -> int:
     png = lambda n: os.path.join(folder, f"{n}.png")
     if kind == "stability":
       figs.multipliers_figure(res, png("multipliers"))
+    elif kind == "midswing":
+      figs.midswing_figure(res, png("midswing"))
     elif kind == "prc":
       figs.prc_figure(res, png("prc"))
       figs.gsn_figure(res, png("gsn"))
@@ -107,13 +110,17 @@ def _each_condition(a, analyse, report, name: str) -> int:
 
 
 def cmd_stability(a):
-  from mjxwalk import guards, stability
+  from mjxwalk import guards, midswing, stability
 
   # two conditions: +- pairs per size, and the decay's starts, which run in one vmap keeping each stride's state
   # and the amplitude ladder's starts and their pairs, and each further settle's fit
+  a.sigmas = a.sigmas or (stability.SIGMAS if a.section == "strike" else midswing.SIGMAS)
   rollouts = 2 * (2 * a.pairs * len(a.sigmas) + 2 * a.repeats + 6 * a.repeats + 2 * a.pairs * (a.settles - 1))
   big = max((("--pairs", a.pairs), ("--repeats", a.repeats), ("--sigmas", len(a.sigmas))), key=lambda kv: kv[1])
   guards.run("stability", rollouts, 2, 1, 2 * a.repeats * a.strides, big, force=a.force, batched=False)
+
+  if a.section == "midswing":
+    return _midswing(a)
 
   def report(r):
     jf = r.get("jacfwd", {}).get("spectral_radius_off_orbit", float("nan"))
@@ -135,6 +142,26 @@ def cmd_stability(a):
     settles=a.settles,
   )
   return _each_condition(a, run, report, "stability.json")
+
+
+def _midswing(a):
+  """`stability --section midswing`: the return map on the mid-stance section (midswing.py)."""
+  from mjxwalk import midswing
+
+  def report(r):
+    sm = r["smoothness"]
+    return (
+      f"spectral radius {r['spectral_radius']:.3f} at difference size {r['difference_size']:g}, R^2 "
+      f"{r['r2_overall']:.2f}; zero-amplitude decay {r['zero_amplitude_decay']:.3f}; second / first differences "
+      f"along a scan {sm['second_difference'] / sm['first_difference']:.1f}"
+    )
+
+  sigmas = tuple(a.sigmas)
+  run = functools.partial(
+    midswing.analyse, settle_s=a.settle, pairs=a.pairs, repeats=a.repeats, strides=a.strides, seed=a.seed,
+    sigmas=sigmas, settles=a.settles,
+  )  # fmt: skip
+  return _each_condition(a, run, report, "stability_midswing.json")
 
 
 def cmd_prc(a):

@@ -208,3 +208,37 @@ def radius_map_figure(rows, path: str):
   ax.set_title("smaller multiplier, larger push?", fontsize=9)
   ax.legend(fontsize=7)
   save(fig, path)
+
+
+def midswing_figure(results: dict, path: str):
+  """The mid-stance section (midswing.analyse): per condition, the map along one random
+  contact-consistent direction (each basis direction's return against the start's size), and,
+  right, R^2 of the least-squares fit against the difference size."""
+  conds = [c for c, r in results.items() if r.get("steady")]
+  fig, axes = plt.subplots(1, len(conds) + 1, figsize=(4.6 * (len(conds) + 1), 4.0), squeeze=False)
+  axes = axes[0]
+  for ax, cond in zip(axes, conds):
+    sm = results[cond]["smoothness"]
+    t, y = np.array(sm["t"]), np.array(sm["returns"])[0]
+    ax.plot(t, y, lw=0.8)
+    ax.set_title(
+      f"{COND_STYLE[cond]['label']}: |2nd diff| / |1st diff| = {sm['second_difference'] / sm['first_difference']:.1f}",
+      fontsize=9,
+    )
+    ax.set_xlabel("start along a random contact-consistent direction [band units]")
+    ax.set_ylabel("return - x* on each basis direction [band units]")
+  bx = axes[-1]
+  for cond in conds:
+    d = results[cond]["differences"]
+    st = COND_STYLE[cond]
+    bx.plot(
+      [f["sigma"] for f in d], [f["r2_overall"] for f in d], color=st["color"], marker=st["marker"], label=st["label"]
+    )
+  bx.axhline(0.8, color="0.5", ls="--", lw=1, label="R^2 = 0.8")
+  bx.set_xscale("log")
+  bx.set_ylim(0, 1)
+  bx.set_xlabel("difference size sigma [band units]")
+  bx.set_ylabel("R^2 of the fitted Jacobian")
+  bx.legend(fontsize=8)
+  fig.suptitle("return map on the mid-stance section (phi_ref crossing mid-way through the left stance)", fontsize=10)
+  save(fig, path)

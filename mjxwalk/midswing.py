@@ -1,0 +1,220 @@
+"""The biped's smooth Poincaré section: phi_ref crossing a value mid-way through the left stance,
+where one sole is on the ground and the flow between ticks is smooth (poincare.crossing_map), with
+perturbations that keep that contact: the stance sole's height and its contact point's velocity
+unchanged to first order. The return map is fitted on that subspace of the slow state
+(Layout.slow, phi_ref left out: it is the section's coordinate).
+
+The heel-strike section of stability.analyse sits on an impact: both soles down, a tick-counted
+event, a 4 mm perturbation putting a sole into the ground or lifting it. Here a perturbation moves
+the two impacts inside the stride by fractions of a tick, which the fit averages over; how well it
+does is what `r2` says at each difference size and pair count."""
+
+import functools
+
+import jax
+import jax.numpy as jnp
+import mujoco
+import numpy as np
+
+from mjxwalk import biped, gait, poincare, rollout, stability
+from mjxwalk.constants import TWO_PI
+
+SIGMAS = (0.05, 0.1, 0.2, 0.4)  # difference sizes, in band units (stability.SCALE)
+PAIR_COUNTS = (64, 128, 256)  # the headline fit refitted on its first n pairs: has it converged?
+R2_HEADLINE = 0.8  # the headline fit: the smallest size whose R^2 over the fitted subspace reaches this
+SCAN = (3, 81, 0.4)  # the smoothness scan: random directions, points along each, and its half-width (band units)
+
+
+def phase_gap(carry, c):
+  """The section's function: phi_ref - c wrapped to [-pi, pi), rising through 0 at the section."""
+  return jnp.mod(carry[0].cpg.phi_ref - c + jnp.pi, TWO_PI) - jnp.pi
+
+
+@functools.partial(jax.jit, static_argnames=("ix", "lay", "max_ticks", "min_ticks"))
+def _crossing(mx, ix, lay, max_ticks: int, min_ticks: int, p, template, c, x, push):
+  return poincare.crossing_map(
+    stability.stepper(mx, ix, p, push),
+    lambda cr: phase_gap(cr, c),
+    lambda cr: stability.get_state(lay, cr),
+    lambda cr, x: stability.set_state(lay, cr, x),
+    template,
+    max_ticks,
+    lay.periodic,
+    min_ticks,
+  )(x)
+
+
+@functools.partial(jax.jit, static_argnames=("ix", "max_ticks"))
+def _half_stance(mx, ix, p, carry, max_ticks: int):
+  """phi_ref half-way (in ticks) from the left heel strike of `carry` to the next heel strike."""
+  step = stability.stepper(mx, ix, p)
+  _, k, _ = poincare.first_event(step, lambda o, n: rollout.counted_strike(o[0], n[0]), carry, max_ticks)
+  mid = jax.lax.fori_loop(0, k // 2, lambda _, c: step(c), carry)
+  return mid[0].cpg.phi_ref
+
+
+@functools.partial(jax.jit, static_argnames=("ix", "max_ticks"))
+def _to_section(mx, ix, p, carry, c, max_ticks: int):
+  rise = lambda o, n: (phase_gap(o, c) < 0) & (phase_gap(n, c) >= 0)
+  return poincare.first_event(stability.stepper(mx, ix, p), rise, carry, max_ticks)
+
+
+def section(m, mx, ix, p, strike_carry):
+  """(carry on the section, its phi_ref value c) from a carry at a left heel strike."""
+  n = int(round(stability.NO_STRIDE_S / m.opt.timestep))
+  c = _half_stance(mx, ix, p, strike_carry, n)
+  carry, _, found = _to_section(mx, ix, p, strike_carry, c, n)
+  return carry, float(c), bool(found)
+
+
+def contact_basis(m, ix: biped.Index, lay: stability.Layout, carry, mask):
+  """An orthonormal basis (D, k), in units of lay.scale, of the directions among `mask`'s
+  components that keep the stance sole (the lower one) on the ground to first order: its centre's
+  height and its contact point's horizontal and vertical velocity unchanged (MuJoCo C's point
+  Jacobians at the state of `carry`). Also a dict: the stance sole, the swing sole's clearance (m)."""
+  _, d = carry
+  md = mujoco.MjData(m)
+  md.qpos[:], md.qvel[:] = np.asarray(d.qpos), np.asarray(d.qvel)
+  mujoco.mj_forward(m, md)
+  soles = np.asarray(ix.sole_geoms)
+  z = md.geom_xpos[soles, 2]
+  g = soles[np.argmin(z)]
+  body, centre = int(m.geom_bodyid[g]), md.geom_xpos[g].copy()
+  point = centre - np.array([0.0, 0.0, ix.sole_radius])
+  jc, jp = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+  mujoco.mj_jac(m, md, jc, None, centre, body)
+  mujoco.mj_jac(m, md, jp, None, point, body)
+  names, nk = lay.names, len(lay.keep_qpos)
+  C = np.zeros((3, len(names)))
+  C[0, :nk] = jc[2, list(lay.keep_qpos)]  # qpos and qvel share their indices: hinges and slides only
+  C[1, nk : nk + m.nv], C[2, nk : nk + m.nv] = jp[0], jp[2]
+  mask = np.asarray(mask, bool)
+  Cs = C[:, mask] * np.asarray(lay.scale, np.float64)[mask]
+  _, sv, vt = np.linalg.svd(Cs)
+  rank = int((sv > 1e-9 * sv[0]).sum())
+  basis = np.zeros((len(names), mask.sum() - rank))
+  basis[mask] = vt[rank:].T
+  info = dict(stance="left" if g == soles[0] else "right", swing_clearance_m=float(z.max() - z.min()), constraints=rank)
+  return basis, info
+
+
+def scan(Pn, x, basis, scale, periodic, seed: int, dirs: int = SCAN[0], points: int = SCAN[1], width: float = SCAN[2]):
+  """The map along `dirs` random directions of the basis, at `points` evenly spaced sizes in
+  [-width, width] band units: (t (points,), the returns' deviation from x projected on the basis
+  (dirs, points, k)), and the median size of the first and second differences between neighbouring
+  points: a smooth map has second differences far below its first (their ratio about the spacing),
+  a map with a noise floor has them about as large."""
+  rng = np.random.default_rng(seed)
+  t = np.linspace(-width, width, points)
+  ys = []
+  for _ in range(dirs):
+    u = rng.standard_normal(basis.shape[1])
+    d = jnp.asarray((basis @ (u / np.linalg.norm(u))) * scale, jnp.float32)
+    y = jax.vmap(Pn)(x[None] + jnp.asarray(t, jnp.float32)[:, None] * d[None])[0]
+    ys.append((np.asarray(poincare.wrap(y - x[None], periodic)) / scale) @ basis)
+  ys = np.stack(ys)
+  first = float(np.median(np.abs(np.diff(ys, axis=1))))
+  second = float(np.median(np.abs(np.diff(ys, 2, axis=1))))
+  return t, ys, dict(first_difference=first, second_difference=second, spacing=float(t[1] - t[0]))
+
+
+def _fit(A, B, seed):
+  J, res = poincare.fit_jacobian(A, B, np.ones(A.shape[1]))
+  r2 = poincare.r_squared(A, B, J, np.ones(A.shape[1]))
+  tot = 1.0 - np.sum((A @ J.T - B) ** 2) / np.sum(B**2)
+  mult, rad = stability.spectrum(J)
+  std, p5, p95 = poincare.bootstrap_radius(A, B, 200, seed)
+  return dict(
+    residual=res, r2_overall=float(tot), r2_min=float(np.min(r2)), r2=[float(v) for v in r2],
+    spectral_radius=rad, radius_p5_p95=[p5, p95], radius_std=std, multipliers=mult, J=J,
+  )  # fmt: skip
+
+
+def analyse(reset: bool = True, settle_s: float = 20.0, sigmas=SIGMAS, pairs: int = 256, settles: int = 5,
+            seed: int = 0, amplitudes=stability.AMPLITUDES, strides: int = 16, repeats: int = 16,
+            model: str = biped.DEFAULT_MODEL, **params) -> dict:  # fmt: skip
+  """The limit cycle of one gait on the mid-stance section (module docstring): the fixed point and
+  |P(x*) - x*|, the fits at each difference size (R^2 overall and per basis direction, residual,
+  radius with its bootstrap interval, multipliers) and the headline fit's convergence in pair
+  count; the headline radius again from `settles` settles (settle_s + k s) and seeds; and the
+  leading mode's amplitude ladder (poincare.leading_mode_ladder) with its zero-amplitude decay.
+  The frequency adaptation is frozen after the settle (stability.frozen). A JSON-able dict."""
+  m = biped.load_model(model)
+  ix, mx = biped.Index.of(m), rollout.put_model(m)
+  p = gait.model_params(m, model, reset=1.0 if reset else 0.0, **params)
+  out = dict(condition="reset" if reset else "no_reset", params=params, settle_s=settle_s, section="midswing")
+  lay = stability.layout(m, ix)
+  mask = lay.slow & (np.array(lay.names) != "phi_ref")
+  p_map = stability.frozen(p)
+  n_max = int(round(stability.NO_STRIDE_S / m.opt.timestep))
+
+  def settle(extra_s):
+    carry, fell = stability.settled_section(m, mx, ix, p, settle_s + extra_s)
+    if fell:
+      return None
+    template, c, found = section(m, mx, ix, p_map, carry)
+    if not found:
+      return None
+    P = functools.partial(_crossing, mx, ix, lay, n_max, n_max // 4, p_map, template, jnp.float32(c))
+    Pn = lambda x: P(x, rollout.no_push())
+    xs, _ = poincare.iterate(Pn, stability.get_state(lay, template), stability.JITTER_STRIDES, lay.periodic)
+    x_star = xs[1:].mean(axis=0)
+    ticks = float(np.mean(np.asarray(jax.vmap(Pn)(xs[1:])[1])))
+    basis, info = contact_basis(m, ix, lay, template, mask)
+    return dict(P=P, Pn=Pn, x=x_star, xs=xs, ticks=ticks, basis=basis, info=info, c=c)
+
+  s0 = settle(0.0)
+  if s0 is None:
+    return dict(out, steady=False)
+  Pn, x_star, basis = s0["Pn"], s0["x"], s0["basis"]
+  fits = []
+  for i, sigma in enumerate(sigmas):
+    A, B, ok, off = poincare.basis_differences(
+      Pn, x_star, lay.scale, basis, sigma, pairs, jax.random.PRNGKey(seed + i), lay.periodic, s0["ticks"]
+    )
+    f = _fit(A[ok], B[ok], seed + i)
+    f.update(sigma=sigma, pairs=int(ok.sum()), off_basis_rms=float(np.sqrt(np.mean(off[ok] ** 2))))
+    keep = ("pairs", "spectral_radius", "r2_overall")
+    f["by_pairs"] = [
+      {k: v for k, v in dict(_fit(A[ok][:n], B[ok][:n], seed), pairs=n).items() if k in keep}
+      for n in PAIR_COUNTS if n <= ok.sum()
+    ]  # fmt: skip
+    fits.append(f)
+  good = [f for f in fits if f["r2_overall"] >= R2_HEADLINE]
+  head = min(good, key=lambda f: f["sigma"]) if good else max(fits, key=lambda f: f["r2_overall"])
+  spread = [head["spectral_radius"]]
+  for k in range(1, settles):
+    sk = settle(float(k))
+    if sk is None:
+      spread.append(float("nan"))
+      continue
+    A, B, ok, _ = poincare.basis_differences(
+      sk["Pn"], sk["x"], lay.scale, sk["basis"], head["sigma"], pairs, jax.random.PRNGKey(seed + 1000 * k),
+      lay.periodic, sk["ticks"],
+    )  # fmt: skip
+    spread.append(_fit(A[ok], B[ok], seed + k)["spectral_radius"])
+  # the fit on the masked components in the state's units, for the leading mode's ladder
+  s = np.asarray(lay.scale, np.float64)[mask]
+  Jb = basis[mask] @ head["J"] @ basis[mask].T
+  ladder = poincare.leading_mode_ladder(
+    Pn, x_star, Jb * s[:, None] / s[None, :], mask, lay.scale, lay.periodic, amplitudes, strides, repeats,
+    jax.random.PRNGKey(seed + 200),
+  )  # fmt: skip
+  t, ys, smooth = scan(Pn, x_star, basis, np.asarray(lay.scale), lay.periodic, seed + 300)
+  y = np.asarray(Pn(x_star)[0])
+  fp = float(np.linalg.norm((np.asarray(poincare.wrap(y - np.asarray(x_star), lay.periodic)) / lay.scale)[mask]))
+  jitter = np.asarray(poincare.wrap(np.asarray(s0["xs"][1:]) - np.asarray(x_star), lay.periodic)) / lay.scale
+  out.update(
+    steady=True, phi_ref_section=s0["c"], contact=s0["info"], basis_size=int(basis.shape[1]),
+    fitted=[n for n, k in zip(lay.names, mask) if k], fixed_point=[float(v) for v in x_star],
+    fixed_point_residual=fp, jitter=float(np.sqrt(np.mean(np.sum(jitter[:, mask] ** 2, axis=1)))),
+    stride_s=s0["ticks"] * m.opt.timestep, difference_size=head["sigma"], r2=head["r2"],
+    r2_overall=head["r2_overall"], multipliers=head["multipliers"], spectral_radius=head["spectral_radius"],
+    radius_p5_p95=head["radius_p5_p95"],
+    settle_spread=dict(settles=settles, spectral_radius=spread, std=float(np.nanstd(spread))),
+    zero_amplitude_decay=ladder.pop("zero_amplitude_decay"), amplitude_ladder=ladder,
+    differences=[{k: v for k, v in f.items() if k != "J"} for f in fits],
+    smoothness=dict(smooth, t=t.tolist(), returns=ys.tolist()),
+    settings=dict(pairs=pairs, seed=seed, strides=strides, repeats=repeats, scale=dict(stability.SCALE)),
+  )  # fmt: skip
+  return out

@@ -33,6 +33,7 @@ SHOWCASES = (("fig4", 0.5, 6.0), ("fig5", 2.0, -2.0))  # paper Figs. 4 and 5: (n
 PAPER_RATIO = 9.1 / 2.2  # Fig. 3: forward max / min with reset
 PAPER_PEAK, PAPER_TROUGH = 1.1, 2.7  # rad: Fig. 3's forward max and min with reset
 FLOOR_N = 0.05  # means below this count as this in the loss (a log of 0 has no gradient)
+SOLVERS = dict(fast=scoring.SOLVER, default={})  # evaluate's solvers: the searches', MuJoCo's own
 SCORERS = spec.SCORERS  # "grid" (scoring.py), and bisection.METHODS
 LOSS_VERSION = 4  # part of a search's identity: a folder scored by another loss is not resumed
 NO_GAIT = 100.0  # the loss of a candidate without a steady gait (walking ones stay below it)
@@ -98,17 +99,21 @@ def evaluate(
   chunk: int = 256,
   name: str = biped.DEFAULT_MODEL,
   scorer: str = "grid",
+  solver: str = "fast",
 ):
   """The metrics (dict of (N,) arrays, METRICS) of each candidate's values over base: model
   values (spec.MODEL) build its variant, controller values (spec.PARAMS) its gaits; and "cost",
   the physics steps the scorer spent. scorer: SCORERS ("grid": every force of the grid pushed and
   walked for the whole horizon, scoring.evaluate_gaits; "bisect" or "ladder": each tolerance found
   by bisection or by climbing the grid, every push walked until it is decided,
-  bisection.evaluate_gaits)."""
+  bisection.evaluate_gaits). solver: SOLVERS ("fast": the searches' scoring.SOLVER; "default":
+  MuJoCo's own, as the paper-resolution sweeps run)."""
   if scorer not in SCORERS:
     raise ValueError(f"scorer: {scorer!r} is not one of {', '.join(SCORERS)}")
+  if solver not in SOLVERS:
+    raise ValueError(f"solver: {solver!r} is not one of {', '.join(SOLVERS)}")
   split = [spec.SweepSpec.split({**(base or {}), **v}) for v in values_list]
-  models = [variants.load(model, name, **scoring.SOLVER) for _, model in split]
+  models = [variants.load(model, name, **SOLVERS[solver]) for _, model in split]
   n = len(models)
   with gait.on_host():
     plist = [gait.default_params(reset=r, **ctrl) for r in (1.0, 0.0) for ctrl, _ in split]
@@ -213,13 +218,24 @@ def distribution(final: dict, axes: dict) -> dict:
 
 
 def rescore(
-  rows, k: int, proto, base=None, chunk: int = 256, name: str = "", pad_to: int = 1, shift: float = 0.05, scorer="grid"
+  rows,
+  k: int,
+  proto,
+  base=None,
+  chunk: int = 256,
+  name: str = "",
+  pad_to: int = 1,
+  shift: float = 0.05,
+  scorer="grid",
+  solver: str = "fast",
 ):
   """The k best walking rows (by fitness) scored again with every grid phase `shift` rad later, in
   one batch padded with copies of the first to a multiple of pad_to. A push near its threshold can
   go either way with the smallest change (the same cases in the same program give the same
   outcomes, bit for bit), so the best of many scores is partly luck; a second sample of the phase
-  axis tells a robust candidate from a lucky one. Returns a dict per row (gen, index, fitness,
+  axis tells a robust candidate from a lucky one. solver (evaluate's): "default" scores them with
+  MuJoCo's own solver, which the paper-resolution sweeps use, so that a candidate whose gait
+  exists only under the searches' fast solver ranks last. Returns a dict per row (gen, index, fitness,
   rescored: the new loss, mean_loss: the two losses' mean, and the new metrics), ranked by
   mean_loss."""
   top = sorted((r for r in rows if r["fitness"] < NO_GAIT), key=lambda r: r["fitness"])[:k]
@@ -227,7 +243,9 @@ def rescore(
     return []
   vals = [r["values"] for r in top]
   proto = dataclasses.replace(proto, phases=tuple(p + shift for p in proto.phases))
-  mt = evaluate(vals + [vals[0]] * (-len(vals) % pad_to), proto, base, chunk, name or biped.DEFAULT_MODEL, scorer)
+  mt = evaluate(
+    vals + [vals[0]] * (-len(vals) % pad_to), proto, base, chunk, name or biped.DEFAULT_MODEL, scorer, solver
+  )
   new = loss_terms(mt)["loss"]
   out = [
     dict(

@@ -87,15 +87,15 @@ def test_rescore_ranks_the_best_by_the_mean_of_both_scores(monkeypatch):
   ]
   seen = []
 
-  def fake_evaluate(values, proto, base, chunk, name, scorer="grid"):
-    seen.append([v["torso_com_z"] for v in values] + list(proto.phases))
+  def fake_evaluate(values, proto, base, chunk, name, scorer="grid", solver="fast"):
+    seen.append([v["torso_com_z"] for v in values] + list(proto.phases) + [solver])
     mt = _paper_metrics(len(values))
     mt["reset_forward"][0] *= 3.0
     return mt
 
   monkeypatch.setattr(calibration, "evaluate", fake_evaluate)
-  out = calibration.rescore(rows, 5, scoring.Protocol(phases=(1.0, 2.5)), pad_to=4, shift=0.25)
-  assert seen == [[0.1, 0.2, 0.1, 0.1, 1.25, 2.75]]
+  out = calibration.rescore(rows, 5, scoring.Protocol(phases=(1.0, 2.5)), pad_to=4, shift=0.25, solver="default")
+  assert seen == [[0.1, 0.2, 0.1, 0.1, 1.25, 2.75, "default"]]
   assert [(r["index"], r["rescored"]) for r in out] == [
     (1, pytest.approx(0.0, abs=1e-12)),
     (0, pytest.approx(math.log(3) ** 2)),
@@ -211,3 +211,15 @@ def test_slices_move_one_axis_at_a_time_over_its_box(monkeypatch):
   ]  # fmt: skip
   assert len(seen[0]) == 8 and seen[0][0] == {"push_z": 0.2, "torso_com_z": 0.05} and seen[0][6:] == [best, best]
   assert all(r["loss"] == pytest.approx(0.0, abs=1e-12) for r in rows)
+
+
+def test_the_rescoring_solver_is_mujocos_own_or_the_searchs():
+  """evaluate's solvers: "fast" the searches' (scoring.SOLVER), "default" the model's own options,
+  as the paper-resolution sweeps run it; another name is refused before any work."""
+  from mjxwalk import biped, variants
+
+  assert calibration.SOLVERS == dict(fast=scoring.SOLVER, default={})
+  own, fast = variants.load({}, biped.DEFAULT_MODEL), variants.load({}, biped.DEFAULT_MODEL, **scoring.SOLVER)
+  assert own.opt.iterations == biped.load_model(biped.DEFAULT_MODEL).opt.iterations != fast.opt.iterations
+  with pytest.raises(ValueError, match="solver: 'exact' is not one of fast, default"):
+    calibration.evaluate([{}], scoring.Protocol(), solver="exact")

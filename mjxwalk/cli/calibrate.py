@@ -36,6 +36,12 @@ def add_parser(sub):
     help="score the K best again with every phase 0.05 rad later, the best taken by the mean of both losses"
     " (0: the search's best)",
   )
+  s.add_argument(
+    "--rescore-solver",
+    choices=("default", "fast"),
+    default="default",
+    help="the solver of that second score: MuJoCo's own (as the paper-resolution sweeps), or the search's",
+  )
   s.add_argument("--no-sensitivity", action="store_true", help="skip the sensitivity table around the best")
   s.add_argument(
     "--slices",
@@ -170,7 +176,11 @@ def cmd_calibrate(a):
   name = sp.model_file or DEFAULT_MODEL
   proto, pad = calibration.protocol(sp), s["population"]
   scorer = s["scorer"]
-  rescored = calibration.rescore(rows, a.rescore, proto, base, a.chunk, name, pad, scorer=scorer) if a.rescore else []
+  rescored = []
+  if a.rescore:
+    rescored = calibration.rescore(
+      rows, a.rescore, proto, base, a.chunk, name, pad, scorer=scorer, solver=a.rescore_solver
+    )
   if rescored:  # the best by the mean of its two scores
     best = next(r for r in rows if (r["gen"], r["index"]) == (rescored[0]["gen"], rescored[0]["index"]))
   controller, values = spec.SweepSpec.split({**base, **best["values"]})
@@ -181,6 +191,7 @@ def cmd_calibrate(a):
     candidates=len(rows),
     best=best,
     rescored=rescored,  # the search's best few scored again, ranked by the mean of both losses
+    rescore_solver=a.rescore_solver if a.rescore else None,
     model_values=values,
     distribution=calibration.distribution(final, axes),  # CMA-ES's last mean, spread and correlations
     controller_values=controller,  # [params] to walk the calibrated robot with (none if only [model] was searched)

@@ -1,26 +1,29 @@
 #!/usr/bin/env bash
 # The limit-cycle results (docs/stability.md):
 #   bash scripts/stability_figures.sh OUTDIR [cpu|gpu] [PART ...]
-# cpu: the committed sizes, run on 2 CPU cores (about 70 minutes); gpu: the sizes planned for one
+# cpu: the committed sizes, run on 2 CPU cores (about 100 minutes); gpu: the sizes planned for one
 # GPU (more difference pairs, repeats, phases and a longer search). PART: stability (return map,
 # multipliers, measured decay), prc (phase response curves, GSN), basins, design (the searched
-# resetting curve), map (the spectral radius over K0 x alpha beside figures/study_quick). No PART:
-# all of them, in that order. OUTDIR/stability, OUTDIR/reset_design, OUTDIR/stability_map.
+# resetting curve), map (the spectral radius over K0 x alpha beside figures/study_quick), midswing
+# (the return map on the mid-stance section, about 30 minutes). No PART: all of them, in that order.
+# OUTDIR/stability, OUTDIR/reset_design, OUTDIR/stability_map, OUTDIR/stability_midswing.
 set -euo pipefail
 out=${1:?usage: bash scripts/stability_figures.sh OUTDIR [cpu|gpu] [PART ...]}
 size=${2:-cpu}
 shift $(( $# >= 2 ? 2 : 1 ))
-parts=${*:-stability prc basins design map}
+parts=${*:-stability prc basins design map midswing}
 mkdir -p "$out"
 export PYTHONUNBUFFERED=1
 if [ "$size" = gpu ]; then
   stab="--pairs 4096 --repeats 256 --strides 20 --settles 5"; prc="--phases 32 --forces=-3,-2,-1.5,-1,-0.5,0.5,1,2,4,6,8 --chunk 1024"
   basins="--n 41 --seconds 8 --chunk 2048"; design="--generations 24 --population 16 --chunk 4096"
   map="--K0 0,0.05,0.2 --alpha 0,0.4,0.8,1.2 --pairs 1024 --repeats 64 --strides 16"
+  mid="--pairs 2048 --settles 5 --repeats 64 --strides 16"
 else
   stab="--pairs 1024 --sigmas 0.1,0.2 --repeats 32 --strides 12"; prc="--phases 16 --forces=-2,-1,-0.5,0.5,1,2,4,6"
   basins="--n 17 --seconds 6"; design="--generations 5 --population 8 --phases 4 --settle 8 --after 4"
   map="--K0 0,0.05,0.2 --alpha 0,0.4,0.8,1.2 --pairs 128 --repeats 16 --strides 8 --settle 12"
+  mid="--pairs 256 --settles 5 --repeats 8 --strides 12"
 fi
 for part in $parts; do
   case $part in
@@ -28,6 +31,7 @@ for part in $parts; do
     prc) mjxwalk prc $prc --out "$out/stability" ;;
     basins) mjxwalk basins $basins --spans 0.5,5 --out "$out/stability" ;;
     design) mjxwalk design-reset $design --quiet --out "$out/reset_design" ;;
+    midswing) mjxwalk stability --section midswing --condition both $mid --out "$out/stability_midswing" ;;
     map) mjxwalk stability-map $map --study figures/study_quick --out "$out/stability_map" ;;
     *) echo "unknown part $part" >&2; exit 2 ;;
   esac

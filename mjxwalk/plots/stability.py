@@ -217,7 +217,7 @@ def midswing_figure(results: dict, path: str):
   conds = [c for c, r in results.items() if r.get("steady")]
   fig, axes = plt.subplots(1, len(conds) + 1, figsize=(4.6 * (len(conds) + 1), 4.0), squeeze=False)
   axes = axes[0]
-  for ax, cond in zip(axes, conds):
+  for i, (ax, cond) in enumerate(zip(axes, conds)):
     sm = results[cond]["smoothness"]
     t, y = np.array(sm["t"]), np.array(sm["returns"])[0]
     ax.plot(t, y, lw=0.8)
@@ -225,8 +225,9 @@ def midswing_figure(results: dict, path: str):
       f"{COND_STYLE[cond]['label']}: |2nd diff| / |1st diff| = {sm['second_difference'] / sm['first_difference']:.1f}",
       fontsize=9,
     )
-    ax.set_xlabel("start along a random contact-consistent direction [band units]")
-    ax.set_ylabel("return - x* on each basis direction [band units]")
+    ax.set_xlabel("start along a random direction [band units]", fontsize=9)
+    if i == 0:
+      ax.set_ylabel("return - x*, per basis direction [band units]", fontsize=9)
   bx = axes[-1]
   for cond in conds:
     d = results[cond]["differences"]
@@ -235,10 +236,14 @@ def midswing_figure(results: dict, path: str):
       [f["sigma"] for f in d], [f["r2_overall"] for f in d], color=st["color"], marker=st["marker"], label=st["label"]
     )
   bx.axhline(0.8, color="0.5", ls="--", lw=1, label="R^2 = 0.8")
+  sig = [f["sigma"] for f in results[conds[0]]["differences"]] if conds else []
   bx.set_xscale("log")
+  bx.set_xticks(sig, [f"{x:g}" for x in sig], minor=False)
+  bx.minorticks_off()
   bx.set_ylim(0, 1)
   bx.set_xlabel("difference size sigma [band units]")
   bx.set_ylabel("R^2 of the fitted Jacobian")
   bx.legend(fontsize=8)
   fig.suptitle("return map on the mid-stance section (phi_ref crossing mid-way through the left stance)", fontsize=10)
+  fig.tight_layout()
   save(fig, path)

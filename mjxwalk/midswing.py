@@ -103,19 +103,74 @@ def scan(Pn, x, basis, scale, periodic, seed: int, dirs: int = SCAN[0], points: 
   [-width, width] band units: (t (points,), the returns' deviation from x projected on the basis
   (dirs, points, k)), and the median size of the first and second differences between neighbouring
   points: a smooth map has second differences far below its first (their ratio about the spacing),
-  a map with a noise floor has them about as large."""
+  a map with a noise floor has them about as large; and the directions (state units)."""
   rng = np.random.default_rng(seed)
   t = np.linspace(-width, width, points)
-  ys = []
+  ys, dirs_ = [], []
   for _ in range(dirs):
     u = rng.standard_normal(basis.shape[1])
-    d = jnp.asarray((basis @ (u / np.linalg.norm(u))) * scale, jnp.float32)
-    y = jax.vmap(Pn)(x[None] + jnp.asarray(t, jnp.float32)[:, None] * d[None])[0]
+    d = (basis @ (u / np.linalg.norm(u))) * scale
+    y = jax.vmap(Pn)(x[None] + jnp.asarray(t, jnp.float32)[:, None] * jnp.asarray(d, jnp.float32)[None])[0]
     ys.append((np.asarray(poincare.wrap(y - x[None], periodic)) / scale) @ basis)
+    dirs_.append(d)
   ys = np.stack(ys)
-  first = float(np.median(np.abs(np.diff(ys, axis=1))))
-  second = float(np.median(np.abs(np.diff(ys, 2, axis=1))))
-  return t, ys, dict(first_difference=first, second_difference=second, spacing=float(t[1] - t[0]))
+  return t, ys, dict(differences(ys), spacing=float(t[1] - t[0])), dirs_
+
+
+def differences(ys):
+  """The median sizes of the first and second differences between neighbouring points of scans
+  (dirs, points, k)."""
+  ys = np.asarray(ys, np.float64)
+  return dict(
+    first_difference=float(np.nanmedian(np.abs(np.diff(ys, axis=1)))),
+    second_difference=float(np.nanmedian(np.abs(np.diff(ys, 2, axis=1)))),
+  )
+
+
+def scan_c(m, ix, lay, p, template, c: float, x, direction, t, basis):
+  """The first of `scan`'s lines again in MuJoCo C (float64, its own solver) with the same
+  controller ticked beside it as the 1 kHz loop ticks it (hardware.loop.make_step): each start
+  x + t_i * direction (direction in the state's units) walked from the template's time and
+  controller state to phi_ref's next rise through c, interpolated between ticks. Returns the
+  returns' deviation from x projected on the basis (points, k); NaN rows where none returned."""
+  from mjxwalk.hardware import loop
+
+  step, flat0, unravel = loop.make_step(p, jax.device_get(template[0]))
+  keep, nk, scale = list(lay.keep_qpos), len(lay.keep_qpos), np.asarray(lay.scale, np.float64)
+  n_max = int(round(stability.NO_STRIDE_S / m.opt.timestep))
+  gap = lambda phi: (phi - c + np.pi) % TWO_PI - np.pi
+  q0, t0, n_mech = np.asarray(template[1].qpos, np.float64), float(template[1].time), nk + m.nv
+  rows = []
+  for ti in t:
+    xi = np.asarray(x, np.float64) + ti * np.asarray(direction, np.float64)
+    d = mujoco.MjData(m)
+    d.qpos[:], d.qvel[:], d.time = q0, xi[nk:n_mech], t0
+    d.qpos[keep] = xi[:nk]
+    mujoco.mj_forward(m, d)
+    flat, y = flat0, None
+    state = lambda f: np.concatenate([d.qpos[keep], d.qvel, [float(unravel(f).cpg.phi_ref)]])
+    prev = state(flat)
+    for k in range(n_max):
+      touch = (d.sensordata[list(ix.touch)] > 0).astype(float)
+      sens = np.concatenate([[d.time], d.qpos[list(ix.q)], d.qvel[list(ix.dq)], touch])
+      flat, out = step(flat, jnp.asarray(sens, jnp.float32))
+      d.ctrl[:] = np.asarray(out[:4], np.float64) / np.asarray(ix.gear)
+      mujoco.mj_step(m, d)
+      cur = state(flat)
+      g0, g1 = gap(prev[-1]), gap(cur[-1])
+      if k + 1 >= n_max // 4 and g0 < 0 <= g1:
+        y = prev + (-g0 / (g1 - g0)) * (cur - prev)
+        break
+      prev = cur
+    dev = np.zeros(len(lay.names))
+    if y is None:
+      rows.append(np.full(basis.shape[1], np.nan))
+      continue
+    dev[: n_mech + 1] = (
+      np.asarray(poincare.wrap(y - xi[: n_mech + 1], lay.periodic[: n_mech + 1])) / scale[: n_mech + 1]
+    )
+    rows.append(dev @ basis)
+  return np.array(rows)
 
 
 def _fit(A, B, seed):
@@ -161,7 +216,7 @@ def analyse(reset: bool = True, settle_s: float = 20.0, sigmas=SIGMAS, pairs: in
     x_star = xs[1:].mean(axis=0)
     ticks = float(np.mean(np.asarray(jax.vmap(Pn)(xs[1:])[1])))
     basis, info = contact_basis(m, ix, lay, template, mask)
-    return dict(P=P, Pn=Pn, x=x_star, xs=xs, ticks=ticks, basis=basis, info=info, c=c)
+    return dict(P=P, Pn=Pn, x=x_star, xs=xs, ticks=ticks, basis=basis, info=info, c=c, template=template)
 
   s0 = settle(0.0)
   if s0 is None:
@@ -200,7 +255,11 @@ def analyse(reset: bool = True, settle_s: float = 20.0, sigmas=SIGMAS, pairs: in
     Pn, x_star, Jb * s[:, None] / s[None, :], mask, lay.scale, lay.periodic, amplitudes, strides, repeats,
     jax.random.PRNGKey(seed + 200),
   )  # fmt: skip
-  t, ys, smooth = scan(Pn, x_star, basis, np.asarray(lay.scale), lay.periodic, seed + 300)
+  t, ys, smooth, dirs = scan(Pn, x_star, basis, np.asarray(lay.scale), lay.periodic, seed + 300)
+  yc = scan_c(m, ix, lay, p_map, s0["template"], s0["c"], np.asarray(x_star), dirs[0], t, basis)
+  smooth["mujoco_c"] = dict(
+    differences(yc[None]), returns=yc.tolist(), mjx_minus_c=float(np.nanmedian(np.abs(ys[0] - yc)))
+  )
   y = np.asarray(Pn(x_star)[0])
   fp = float(np.linalg.norm((np.asarray(poincare.wrap(y - np.asarray(x_star), lay.periodic)) / lay.scale)[mask]))
   jitter = np.asarray(poincare.wrap(np.asarray(s0["xs"][1:]) - np.asarray(x_star), lay.periodic)) / lay.scale

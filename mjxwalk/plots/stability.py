@@ -221,10 +221,10 @@ def midswing_figure(results: dict, path: str):
     sm = results[cond]["smoothness"]
     t, y = np.array(sm["t"]), np.array(sm["returns"])[0]
     ax.plot(t, y, lw=0.8)
-    ax.set_title(
-      f"{COND_STYLE[cond]['label']}: |2nd diff| / |1st diff| = {sm['second_difference'] / sm['first_difference']:.1f}",
-      fontsize=9,
-    )
+    ratio = sm["second_difference"] / sm["first_difference"]
+    c = sm.get("mujoco_c")
+    c_ratio = f", MuJoCo C {c['second_difference'] / c['first_difference']:.1f}" if c else ""
+    ax.set_title(f"{COND_STYLE[cond]['label']}: |2nd diff| / |1st diff| = {ratio:.1f} (MJX){c_ratio}", fontsize=9)
     ax.set_xlabel("start along a random direction [band units]", fontsize=9)
     if i == 0:
       ax.set_ylabel("return - x*, per basis direction [band units]", fontsize=9)

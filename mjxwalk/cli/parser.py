@@ -314,8 +314,7 @@ def _stability(sub):
   s.add_argument("--no-jacfwd", action="store_true", help="skip the jax.jacfwd cross-check")
   s.add_argument("--subspace", choices=("slow", "full"), default="slow", help="the state the Jacobian is fitted on")
   s.add_argument("--settles", type=count("--settles", 1, 50), default=1, help="settles (and seeds) fitted from")
-  sigmas = number_list("--sigmas", positive=True)
-  s.add_argument("--sigmas", type=sigmas, default=None, help="difference sizes, band units (default: per section)")
+  s.add_argument("--sigmas", type=number_list("--sigmas", positive=True), help="sizes, band units (per section)")
   s.add_argument("--section", choices=("strike", "midswing"), default="strike", help="left heel strike, or mid-stance")
   s.set_defaults(fn=limit_cycle.cmd_stability)
 

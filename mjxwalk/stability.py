@@ -206,15 +206,11 @@ def measured_decay(P, lay: Layout, x, pushes, strides: int, repeats: int, key, t
   return out
 
 
+@functools.partial(jax.jit, static_argnames=("ix", "lay", "ticks"))
 def strobe_jacobian(mx, ix, p: ControllerParams, lay: Layout, template, x, ticks: int):
   """jax.jacfwd of the map that steps `ticks` control ticks from state x (no event): the derivative
   through MJX with every event held at its tick. Its multipliers are the return map's where that
   map is smooth, plus one near 1 (the orbit's own direction)."""
-  return _strobe_jacobian(mx, ix, p, lay, template, x, ticks)
-
-
-@functools.partial(jax.jit, static_argnames=("ix", "lay", "ticks"))
-def _strobe_jacobian(mx, ix, p, lay, template, x, ticks):
   step = stepper(mx, ix, p)
 
   def strobe(x):

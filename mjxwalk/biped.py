@@ -77,6 +77,31 @@ def controller_values(m: mujoco.MjModel, name: str = "the model") -> dict:
   return out
 
 
+# A robot card's facts (mjxwalk/card.py writes them into the MJCF it runs): names as custom texts,
+# numbers as custom numerics, under this prefix. An MJCF without them is the shipped biped's layout.
+ROBOT_PREFIX = "mjxwalk_robot:"
+ROBOT_TEXTS = ("joints", "touch", "soles", "torso", "push", "demo", "card")
+ROBOT_NUMERICS = ("fall_hip_height", "fall_pitch", "min_air", "kp", "kd", "torque_limit", "posture")
+
+
+def robot_facts(m: mujoco.MjModel) -> dict:
+  """The robot card's facts an MJCF carries (ROBOT_PREFIX): texts as str (joints, touch, soles: as
+  tuples of names), numerics as tuples of floats; {} for an MJCF without any (the shipped biped)."""
+  out = {}
+  for i in range(m.ntext):
+    key = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_TEXT, i) or ""
+    if key.startswith(ROBOT_PREFIX):
+      data = bytes(m.text_data[m.text_adr[i] : m.text_adr[i] + m.text_size[i]]).rstrip(b"\0").decode()
+      k = key[len(ROBOT_PREFIX) :]
+      out[k] = tuple(data.split()) if k in ("joints", "touch", "soles") else data
+  for i in range(m.nnumeric):
+    key = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_NUMERIC, i) or ""
+    if key.startswith(ROBOT_PREFIX):
+      a = m.numeric_adr[i]
+      out[key[len(ROBOT_PREFIX) :]] = tuple(float(v) for v in m.numeric_data[a : a + m.numeric_size[i]])
+  return out
+
+
 SOLVERS = {"newton": mujoco.mjtSolver.mjSOL_NEWTON, "cg": mujoco.mjtSolver.mjSOL_CG}
 
 
@@ -125,30 +150,45 @@ class Index:
   push_site: int  # where a push acts (rollout.push_wrench)
   gear: tuple  # (4,) actuator gear per joint, actuators in JOINTS order
   tau_max: tuple  # (4,) joint torque limit = ctrlrange * gear
+  dpitch: int = 2  # qvel address of the torso's pitch
+  fall_hip_height: float = FALL_HIP_HEIGHT  # m: the robot's fall limits (a card's [fall])
+  fall_pitch: float = FALL_PITCH  # rad
 
   @classmethod
   def of(cls, m: mujoco.MjModel) -> "Index":
-    """Reads the named addresses from a model; fails loudly if a name is missing."""
+    """Reads the named addresses from a model (the names its robot card gave, robot_facts, else
+    the shipped biped's); fails loudly if a name is missing. The actuators carry the joints' names."""
+    facts = robot_facts(m)
+    joints, touch = facts.get("joints", JOINTS), facts.get("touch", TOUCH_SENSORS)
+    soles, torso, push = facts.get("soles", SOLES), facts.get("torso", "torso"), facts.get("push", "push")
     jnt = lambda n: m.joint(n).id
-    act = [m.actuator(n) for n in JOINTS]
-    for a, n in zip(act, JOINTS):
+    act = [m.actuator(n) for n in joints]
+    for a, n in zip(act, joints):
       if m.actuator_trnid[a.id, 0] != jnt(n):
         raise ValueError(f"actuator {n!r} must drive joint {n!r}")
     return cls(
       root_x=int(m.jnt_qposadr[jnt("rootx")]),
       root_z=int(m.jnt_qposadr[jnt("rootz")]),
       pitch=int(m.jnt_qposadr[jnt("rooty")]),
-      hip_z0=float(m.body("torso").pos[2]),
-      q=tuple(int(m.jnt_qposadr[jnt(n)]) for n in JOINTS),
-      dq=tuple(int(m.jnt_dofadr[jnt(n)]) for n in JOINTS),
-      touch=tuple(int(m.sensor(n).adr[0]) for n in TOUCH_SENSORS),
-      sole_geoms=tuple(int(m.geom(n).id) for n in SOLES),
-      sole_radius=float(m.geom(SOLES[0]).size[0]),
-      torso_body=int(m.body("torso").id),
-      push_site=int(m.site("push").id),
+      hip_z0=float(m.body(torso).pos[2]),
+      q=tuple(int(m.jnt_qposadr[jnt(n)]) for n in joints),
+      dq=tuple(int(m.jnt_dofadr[jnt(n)]) for n in joints),
+      touch=tuple(int(m.sensor(n).adr[0]) for n in touch),
+      sole_geoms=tuple(int(m.geom(n).id) for n in soles),
+      sole_radius=float(m.geom(soles[0]).size[0]),
+      torso_body=int(m.body(torso).id),
+      push_site=int(m.site(push).id),
       gear=tuple(float(m.actuator_gear[a.id, 0]) for a in act),
       tau_max=tuple(float(m.actuator_ctrlrange[a.id, 1] * m.actuator_gear[a.id, 0]) for a in act),
+      dpitch=int(m.jnt_dofadr[jnt("rooty")]),
+      fall_hip_height=facts.get("fall_hip_height", (FALL_HIP_HEIGHT,))[0],
+      fall_pitch=facts.get("fall_pitch", (FALL_PITCH,))[0],
     )
+
+
+def fallen(ix: Index, qpos) -> bool:
+  """Whether a pose (numpy) is past the robot's fall limits (fall_cause on the host)."""
+  return bool(hip_height(ix, qpos) < ix.fall_hip_height or abs(torso_pitch(ix, qpos)) > ix.fall_pitch)
 
 
 def hip_height(ix: Index, qpos):
@@ -183,8 +223,8 @@ def ctrl_from_torque(ix: Index, tau):
 
 def fall_cause(ix: Index, qpos):
   """Fall cause code from the body pose alone: FALL_NONE, FALL_HIP_LOW or FALL_PITCH_OVER."""
-  low = hip_height(ix, qpos) < FALL_HIP_HEIGHT
-  over = jnp.abs(torso_pitch(ix, qpos)) > FALL_PITCH
+  low = hip_height(ix, qpos) < ix.fall_hip_height
+  over = jnp.abs(torso_pitch(ix, qpos)) > ix.fall_pitch
   return jnp.where(low, FALL_HIP_LOW, jnp.where(over, FALL_PITCH_OVER, FALL_NONE))
 
 

@@ -5,17 +5,22 @@ CPG's values), parsed once into a validated, frozen `Card`. Every error names th
 the value and what is allowed; names are checked against the MJCF that MuJoCo C compiles.
 
 The shipped biped's card is `robots/biped5/card.toml`; `tests/test_card.py` holds it to the values
-the code runs with. The runs do not read cards yet: this module is the format and its checks
-(docs/robots.md).
+the code runs with. A command given `--robot CARD` runs `runtime_model(card)`: the card's MJCF with
+every fact of the card written into it as custom texts and numerics (biped.robot_facts reads them,
+so that every engine that takes an MJCF takes the card's robot), saved beside the card's MJCF under
+a name that holds its content's digest (docs/robots.md).
 """
 
 import dataclasses
+import hashlib
 import math
 import os
+import re
 
 import mujoco
 import tomllib
 
+from mjxwalk import biped, files
 from mjxwalk.spec import SpecError
 
 LEG_KEYS = {"name", "joints", "strike_sensor", "sole"}
@@ -31,7 +36,9 @@ TABLES = {
   "pd": dict,
   "demo": dict,
   "cpg": dict,
+  "posture": dict,  # optional
 }
+OPTIONAL = {"posture"}
 # number fields: (table, key) -> (lo, hi)
 RANGES = {
   ("strike", "min_air_s"): (0.0, 2.0),
@@ -42,6 +49,8 @@ RANGES = {
   ("cpg", "kappa_ref"): (0.0, 1000.0),
   ("cpg", "K0"): (0.0, 10.0),
   ("cpg", "alpha"): (-2 * math.pi, 2 * math.pi),
+  ("posture", "kp"): (0.0, 1e4),
+  ("posture", "kd"): (0.0, 1e3),
 }
 TABLE_KEYS = {
   "strike": {"min_air_s"},
@@ -50,6 +59,7 @@ TABLE_KEYS = {
   "pd": {"kp", "kd", "torque_limit"},
   "demo": {"csv"},
   "cpg": {"omega0", "kappa", "kappa_ref", "K0", "alpha"},
+  "posture": {"kp", "kd"},
 }
 GAIN_RANGE = (0.0, 1e4)  # kp N m/rad, kd N m s/rad, torque N m: per joint
 
@@ -73,6 +83,8 @@ class Card:
   torque_limit: tuple
   demo_csv: str
   cpg: dict
+  posture: tuple = None  # (kp N m/rad, kd N m s/rad) on the torso's pitch, by the stance hips; None: none
+  path: str = ""  # the card itself
 
   @property
   def joints(self) -> tuple:
@@ -111,8 +123,9 @@ def _names(m, kind, what):
   return {mujoco.mj_id2name(m, what, i) for i in range(n)} - {None}
 
 
-def load(path: str) -> Card:
-  """Parses and validates the card at path (its MJCF compiled by MuJoCo C to check the names)."""
+def load(path: str, need_demo: bool = True) -> Card:
+  """Parses and validates the card at path (its MJCF compiled by MuJoCo C to check the names).
+  need_demo False: the demonstration CSV may be missing (`mjxwalk demo` is making it)."""
   try:
     with open(path, "rb") as f:
       raw = tomllib.load(f)
@@ -124,12 +137,14 @@ def load(path: str) -> Card:
     if key not in TABLES:
       raise _err(path, key, f"is not a card field; allowed: {', '.join(TABLES)}")
   for key, kind in TABLES.items():
+    if key not in raw and key in OPTIONAL:
+      continue
     if key not in raw:
       raise _err(path, key, "is missing")
     if not isinstance(raw[key], kind):
       raise _err(path, key, f"must be a {kind.__name__}, got {raw[key]!r}")
   for table, keys in TABLE_KEYS.items():
-    for key in raw[table]:
+    for key in raw.get(table, {}):
       if key not in keys:
         raise _err(path, f"{table}.{key}", f"is not a field of [{table}]; allowed: {', '.join(sorted(keys))}")
   here = os.path.dirname(os.path.abspath(path))
@@ -176,11 +191,32 @@ def load(path: str) -> Card:
     if key not in pd:
       raise _err(path, f"pd.{key}", "is missing")
   demo = raw["demo"].get("csv")
-  if not isinstance(demo, str) or not os.path.isfile(os.path.join(here, demo)):
+  if not isinstance(demo, str) or (need_demo and not os.path.isfile(os.path.join(here, demo))):
     raise _err(path, "demo.csv", f"must name a CSV file that exists (relative to the card), got {demo!r}")
   for key in ("omega0", "kappa", "kappa_ref", "K0", "alpha"):
     if key not in raw["cpg"]:
       raise _err(path, f"cpg.{key}", "is missing")
+  if len(legs) != 2 or any(len(leg[1]) != 2 for leg in legs):
+    shape = [len(leg[1]) for leg in legs]
+    raise _err(path, "legs", f"must be 2 legs of 2 joints (hip, knee) each for now, got joints per leg {shape}")
+  for key in ("rootx", "rootz", "rooty"):
+    if key not in names["joint"]:
+      raise _err(
+        path,
+        "mjcf",
+        f"must have the planar root joints rootx, rootz, rooty (slide x, slide z, hinge y); {key!r} is missing",
+      )
+  act = {mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i) for i in range(m.nu)}
+  if not set(joints) <= act:
+    raise _err(
+      path, "mjcf", f"must have one actuator named as each joint {list(joints)}; it has {sorted(act - {None})}"
+    )
+  posture = None
+  if "posture" in raw:
+    for key in ("kp", "kd"):
+      if key not in raw["posture"]:
+        raise _err(path, f"posture.{key}", "is missing")
+    posture = tuple(_number(path, "posture", k, raw["posture"][k]) for k in ("kp", "kd"))
   return Card(
     name=raw["name"],
     description=raw["description"],
@@ -197,4 +233,65 @@ def load(path: str) -> Card:
     torque_limit=_per_joint(path, "pd.torque_limit", pd["torque_limit"], joints),
     demo_csv=os.path.normpath(os.path.join(here, demo)),
     cpg={k: _number(path, "cpg", k, raw["cpg"][k]) for k in ("omega0", "kappa", "kappa_ref", "K0", "alpha")},
+    posture=posture,
+    path=os.path.abspath(path),
   )
+
+
+def _digest(path: str) -> str:
+  with open(path, "rb") as f:
+    return hashlib.sha256(f.read()).hexdigest()[:16]
+
+
+def runtime_xml(c: Card) -> str:
+  """The card's MJCF with the card's facts as custom texts and numerics (biped.ROBOT_PREFIX; the
+  CPG's values as the controller numerics gait.model_params reads), before its closing tag."""
+  with open(c.mjcf) as f:
+    xml = f.read()
+  pre, num = biped.ROBOT_PREFIX, biped.CONTROLLER_NUMERIC
+  text = dict(
+    joints=" ".join(c.joints),
+    touch=" ".join(leg[2] for leg in c.legs),
+    soles=" ".join(leg[3] for leg in c.legs),
+    torso=c.torso,
+    push=c.push_site,
+    demo=c.demo_csv,
+    card=f"{c.name} sha256:{_digest(c.path)} demo sha256:{_digest(c.demo_csv) if os.path.isfile(c.demo_csv) else '-'}",
+  )
+  nums = dict(
+    fall_hip_height=(c.fall_hip_height_m,),
+    fall_pitch=(c.fall_pitch_rad,),
+    min_air=(c.min_air_s,),
+    kp=c.kp,
+    kd=c.kd,
+    torque_limit=c.torque_limit,
+  )
+  if c.posture is not None:
+    nums["posture"] = c.posture
+  fmt = lambda v: " ".join(repr(float(x)) for x in v)
+  lines = [f'    <text name="{pre}{k}" data="{v}" />' for k, v in text.items()]
+  lines += [f'    <numeric name="{pre}{k}" data="{fmt(v)}" />' for k, v in nums.items()]
+  lines += [f'    <numeric name="{num}{k}" data="{v!r}" />' for k, v in c.cpg.items()]
+  # the MJCF's own controller numerics give way to the card's CPG values
+  xml = re.sub(r'<numeric\s+name="' + re.escape(num) + r"(" + "|".join(c.cpg) + r')"[^>]*/>', "", xml)
+  block = "  <custom>\n" + "\n".join(lines) + "\n  </custom>\n"
+  end = xml.rindex("</mujoco>")
+  return xml[:end] + block + xml[end:]
+
+
+def runtime_model(c: Card) -> str:
+  """The path of the card's runtime MJCF (runtime_xml), written beside the card's MJCF (so that its
+  relative asset paths hold) as .<stem>.<digest>.xml if it is not there yet."""
+  xml = runtime_xml(c)
+  stem = os.path.splitext(os.path.basename(c.mjcf))[0]
+  out = os.path.join(os.path.dirname(c.mjcf), f".{stem}.{hashlib.sha256(xml.encode()).hexdigest()[:12]}.xml")
+  if os.path.exists(out):
+    return out
+  try:
+    files.write_text(out, xml)
+  except OSError:  # a folder one may not write to (an installed package): the user's cache
+    cache = os.path.join(os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "mjxwalk")
+    os.makedirs(cache, exist_ok=True)
+    out = os.path.join(cache, os.path.basename(out)[1:])
+    files.write_text(out, xml)
+  return out

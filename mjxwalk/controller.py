@@ -18,12 +18,16 @@ from mjxwalk.constants import TWO_PI
 @pytree_dataclass
 class Sensors:
   """What the robot reports each tick: time, s; q, dq: (4,) joint angles, rad, and rates, rad/s
-  (order of biped.JOINTS); contact: (2,) bool foot switches (left, right)."""
+  (order of biped.JOINTS); contact: (2,) bool foot switches (left, right); pitch, pitch_rate: the
+  torso's pitch, rad (> 0 leans forward), and its rate, rad/s (an IMU's; read only by a controller
+  with posture feedback, ControllerParams.posture)."""
 
   time: jax.Array
   q: jax.Array
   dq: jax.Array
   contact: jax.Array
+  pitch: jax.Array = 0.0
+  pitch_rate: jax.Array = 0.0
 
 
 @pytree_dataclass
@@ -61,7 +65,10 @@ def pattern(p: PatternParams, phi):
 @pytree_dataclass
 class ControllerParams:
   """cpg, dmp, pattern: the generators' parameters; kp: (4,) N m/rad; kd: (4,) N m s/rad;
-  tau_max: (4,) joint torque limits, N m; dt: control period, s; generator: "dmp" or "pattern"."""
+  tau_max: (4,) joint torque limits, N m; dt: control period, s; generator: "dmp" or "pattern";
+  posture (static): whether the stance hips also hold the torso upright, with posture_gain (2,)
+  = (N m/rad, N m s/rad) on its pitch and pitch rate (a robot card's [posture]: a torso whose
+  centre of mass is above the hips; the shipped biped's hangs below them and has none)."""
 
   cpg: cpg.CPGParams
   dmp: dmp.DMPParams
@@ -70,7 +77,9 @@ class ControllerParams:
   kd: jax.Array
   tau_max: jax.Array
   dt: jax.Array
+  posture_gain: jax.Array = None
   generator: str = static_field("dmp")
+  posture: bool = static_field(False)
 
 
 @pytree_dataclass
@@ -87,14 +96,17 @@ class ControllerState:
 GAIN_AXES = {"hip_kp": ("kp", (0, 2)), "knee_kp": ("kp", (1, 3)), "hip_kd": ("kd", (0, 2)), "knee_kd": ("kd", (1, 3))}
 
 
-def default_gains(**gains):
-  """(kp, kd, tau_max) of docs/design.md, joint order, joint side (the knee motor's gear included);
-  gains: GAIN_AXES names and values (N m/rad, N m s/rad) in place of the defaults."""
-  g = dict(kp=jnp.array([17.0, 19.0, 17.0, 19.0], float), kd=jnp.array([0.29, 0.81, 0.29, 0.81], float))
+def default_gains(base=None, **gains):
+  """(kp, kd, tau_max) of docs/design.md (or base: a robot card's (kp, kd, tau_max), each (4,)),
+  joint order, joint side (the knee motor's gear included); gains: GAIN_AXES names and values
+  (N m/rad, N m s/rad) in place of those."""
+  if base is None:
+    base = ([17.0, 19.0, 17.0, 19.0], [0.29, 0.81, 0.29, 0.81], [4.0, 4.0, 4.0, 4.0])
+  g = dict(kp=jnp.array(base[0], float), kd=jnp.array(base[1], float))
   for name, v in gains.items():
     field, ix = GAIN_AXES[name]
     g[field] = g[field].at[jnp.array(ix)].set(v)
-  return g["kp"], g["kd"], jnp.array([4.0, 4.0, 4.0, 4.0], float)
+  return g["kp"], g["kd"], jnp.array(base[2], float)
 
 
 def axis_value(p: "ControllerParams", name: str) -> float:
@@ -109,9 +121,23 @@ def axis_value(p: "ControllerParams", name: str) -> float:
   return float(str(v)) if v.dtype == np.float32 else float(v)
 
 
+HIPS = (0, 2)  # each leg's first joint, its hip: where the posture torque acts
+
+
 def pd_torque(p: ControllerParams, q_des, dq_des, q, dq):
   """Joint torques tracking desired angle and rate, clamped to +-tau_max."""
   tau = p.kp * (q_des - q) + p.kd * (dq_des - dq)
+  return jnp.clip(tau, -p.tau_max, p.tau_max)
+
+
+def posture_torque(p: ControllerParams, sensors: Sensors, tau):
+  """tau with the torso's posture held by the stance hips: -(kp pitch + kd pitch_rate) shared
+  among the legs whose foot switch is pressed (a hip torque > 0 flexes the hip and pitches the
+  torso forward), clamped to +-tau_max."""
+  stance = sensors.contact.astype(tau.dtype)
+  share = stance / jnp.maximum(stance.sum(), 1.0)
+  corr = -(p.posture_gain[0] * sensors.pitch + p.posture_gain[1] * sensors.pitch_rate)
+  tau = tau.at[jnp.array(HIPS)].add(corr * share)
   return jnp.clip(tau, -p.tau_max, p.tau_max)
 
 
@@ -145,13 +171,18 @@ def controller_step(p: ControllerParams, s: ControllerState, sensors: Sensors):
   else:
     raise ValueError(f"generator must be 'dmp' or 'pattern', got {p.generator!r}")
   tau = pd_torque(p, q_des, dq_des, sensors.q, sensors.dq)
+  if p.posture:
+    tau = posture_torque(p, sensors, tau)
   return ControllerState(cpg=c, dmp=d, q_des=q_des, dq_des=dq_des), tau
 
 
-def make_params(dmp_params=None, generator: str = "dmp", dt: float = 0.001, **changes) -> ControllerParams:
+def make_params(
+  dmp_params=None, generator: str = "dmp", dt: float = 0.001, gains=None, posture=None, **changes
+) -> ControllerParams:
   """Controller parameters with the default gains and CPG, changes (GAIN_AXES names, cpg.CPGParams
   fields, prc_c<k>) applied (`walk.default_params` loads the shipped DMP weights; this core module
-  reads no files)."""
+  reads no files). gains: a robot's (kp, kd, tau_max) in place of the defaults; posture: its
+  (kp, kd) on the torso's pitch (None: no posture feedback)."""
   if dmp_params is None:
     if generator == "dmp":
       raise ValueError("generator 'dmp' needs dmp_params (e.g. mjxwalk.demo.load_weights())")
@@ -165,7 +196,7 @@ def make_params(dmp_params=None, generator: str = "dmp", dt: float = 0.001, **ch
         alpha_z=jnp.asarray(25.0, float),
         beta_z=jnp.asarray(6.25, float),
       )
-  kp, kd, tau_max = default_gains(**{k: v for k, v in changes.items() if k in GAIN_AXES})
+  kp, kd, tau_max = default_gains(gains, **{k: v for k, v in changes.items() if k in GAIN_AXES})
   return ControllerParams(
     cpg=cpg.default_params(**{k: v for k, v in changes.items() if k not in GAIN_AXES}),
     dmp=dmp_params,
@@ -174,5 +205,7 @@ def make_params(dmp_params=None, generator: str = "dmp", dt: float = 0.001, **ch
     kd=kd,
     tau_max=tau_max,
     dt=jnp.asarray(dt, float),
+    posture_gain=None if posture is None else jnp.asarray(posture, float),
     generator=generator,
+    posture=posture is not None,
   )

@@ -7,9 +7,11 @@ weights learned from it ship in `mjxwalk/data/`; `mjxwalk demo` remakes both (`w
 records), `mjxwalk learn CSV` learns from a user's own demonstration.
 """
 
+import functools
 import importlib.resources
 import json
 import math
+import os
 
 import jax
 import jax.numpy as jnp
@@ -118,6 +120,18 @@ def learn(
   omega = 2 * np.pi / (n * dt)
   joint_phase0 = phase0 + 0.5 * omega * dt + cpg.LIMB_OFFSET  # each joint's own oscillator
   return dmp.fit(y, omega, dt, n_kernels=n_kernels, phase0=joint_phase0, method=method)
+
+
+@functools.lru_cache(maxsize=8)
+def _learn_cached(path: str, mtime: float) -> dmp.DMPParams:
+  t, q = read_csv(path)
+  return learn(t, q)
+
+
+def learn_file(path: str) -> dmp.DMPParams:
+  """The DMPs learned (learn's defaults) from a demonstration CSV (read_csv's format), once per
+  version of the file."""
+  return _learn_cached(path, os.path.getmtime(path))
 
 
 def save_weights(path: str, p: dmp.DMPParams, meta: dict):

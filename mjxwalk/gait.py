@@ -13,21 +13,45 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from mjxwalk import biped, controller, demo, physics, rollout, variants
+from mjxwalk import biped, controller, demo, dmp, physics, rollout, variants
 from mjxwalk.constants import TWO_PI
 from mjxwalk.controller import ControllerParams
 
 
 def default_params(generator: str = "dmp", weights=None, **cpg_changes) -> controller.ControllerParams:
-  """Controller parameters: the shipped (or given) DMP weights, default gains and CPG settings."""
-  dmp_params = demo.load_weights(weights) if generator == "dmp" else None
+  """Controller parameters: the shipped (or given: a JSON's path, or dmp.DMPParams) DMP weights,
+  default gains and CPG settings."""
+  if generator != "dmp":
+    dmp_params = None
+  elif isinstance(weights, dmp.DMPParams):
+    dmp_params = weights
+  else:
+    dmp_params = demo.load_weights(weights)
   return controller.make_params(dmp_params, generator=generator, **cpg_changes)
+
+
+def robot_params(m, learn: bool = True) -> dict:
+  """make_params's arguments for the robot card whose facts m's MJCF carries (biped.robot_facts):
+  its gains, posture gains, heel-strike time and (learn) the DMPs learned from its demonstration
+  as "weights"; {} for the shipped biped."""
+  f = biped.robot_facts(m)
+  if not f:
+    return {}
+  out = dict(gains=(f["kp"], f["kd"], f["torque_limit"]), min_air=f["min_air"][0])
+  if "posture" in f:
+    out["posture"] = f["posture"]
+  if learn:
+    out["weights"] = demo.learn_file(f["demo"])
+  return out
 
 
 def model_params(m, name: str = biped.DEFAULT_MODEL, generator: str = "dmp", weights=None, **changes):
   """default_params for a walk on model m (the MJCF `name`): the controller values its MJCF carries
-  (biped.controller_values) under the caller's changes."""
-  return default_params(generator, weights, **{**biped.controller_values(m, name), **changes})
+  (biped.controller_values; a robot card's gains, posture and demonstration, robot_params) under
+  the caller's changes."""
+  robot = robot_params(m, learn=generator == "dmp" and weights is None)
+  learned = robot.pop("weights", None)
+  return default_params(generator, weights or learned, **{**robot, **biped.controller_values(m, name), **changes})
 
 
 # s after settle_s in which the snapshots are taken: one stride of the slowest gait and a margin
@@ -172,10 +196,13 @@ def with_model(sp, model: str = ""):
 
 
 def gait_params(sp, weights=None):
-  """(stacked ControllerParams (G,), list of per-gait params) for the spec's gaits."""
+  """(stacked ControllerParams (G,), list of per-gait params) for the spec's gaits, on its MJCF's
+  robot (a robot card's gains, posture and demonstration, robot_params)."""
+  robot = robot_params(biped.load_model(sp.model_file), learn=weights is None) if sp.model_file else {}
+  weights = weights or robot.pop("weights", None)
   with on_host():
     ps = [
-      default_params("dmp", weights, reset=1.0 if cond == "reset" else 0.0, **sp.split(vals)[0])
+      default_params("dmp", weights, **robot, reset=1.0 if cond == "reset" else 0.0, **sp.split(vals)[0])
       for cond, vals in sp.gaits()
     ]
     return stack(ps), ps

@@ -91,6 +91,8 @@ def read_sensors(ix: biped.Index, d) -> Sensors:
     q=biped.joint_angles(ix, d.qpos),
     dq=biped.joint_rates(ix, d.qvel),
     contact=biped.foot_contact(ix, d.sensordata),
+    pitch=d.qpos[ix.pitch],
+    pitch_rate=d.qvel[ix.dpitch],
   )
 
 

@@ -256,7 +256,15 @@ def _new_manifest(sp, h, cases, chunk, layout, p_count, age) -> dict:
     kernel_compiler_options=dict(programs.kernel_compiler_options(sp.kernel_opt_level)),
     status="running",
     timings=dict(before_run_s=age),
+    robot=robot_identity(sp.model_file),
   )
+
+
+def robot_identity(name: str) -> str:
+  """The robot a results folder ran: its card's name and content digests (card.runtime_xml's
+  record), else the MJCF's identity (biped.model_identity)."""
+  name = name or biped.DEFAULT_MODEL
+  return biped.robot_facts(biped.load_model(name)).get("card") or biped.model_identity(name)
 
 
 def _run(sp, out, resume, weights, progress, model, stop_after_parts, process, traces):

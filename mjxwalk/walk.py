@@ -138,7 +138,12 @@ def push_time(phase: float, settle_s: float = 10.0, model: str = biped.DEFAULT_M
 
 
 def record_demo(
-  seconds: float = 20.0, settle: float = 8.0, dt: float = 0.001, source: str = "q_des", phase0: float = 0.0
+  seconds: float = 20.0,
+  settle: float = 8.0,
+  dt: float = 0.001,
+  source: str = "q_des",
+  phase0: float = 0.0,
+  model: str = biped.DEFAULT_MODEL,
 ):
   """Walks the pattern controller in MJX and returns one steady stride against the CPG's phase.
 
@@ -149,7 +154,7 @@ def record_demo(
   stride frequency, so row k is phase phase0 + omega k dt: a CSV `learn` reads with phase0.
   Returns (t, q, info).
   """
-  r = walk(seconds, generator="pattern", trace_every=1)
+  r = walk(seconds, generator="pattern", trace_every=1, model=model)
   if r.fell:
     raise RuntimeError(f"the demonstration controller fell at {r.fall_time:.2f} s ({r.fall_cause})")
   tr = r.trace

@@ -89,3 +89,94 @@ def test_card_check_is_one_line_and_exit_2_on_a_bad_card(tmp_path, capsys):
   other.write_text(text + 'colour = "red"\n')  # after [cpg]: a key of that table
   assert cli.main(["card", str(other)]) == 2
   assert "cpg.colour is not a field of [cpg]; allowed: K0, alpha, kappa, kappa_ref, omega0" in capsys.readouterr().err
+
+
+RABBIT = ROOT / "robots" / "rabbit" / "card.toml"
+
+
+def test_the_shipped_card_runs_the_shipped_controller_leaf_for_leaf():
+  """--robot robots/biped5/card.toml: the same addresses, fall limits and controller (every leaf
+  of its parameters, its static fields) as the default robot, so its sweeps are the default's."""
+  import jax
+
+  path = card.runtime_model(card.load(str(BIPED)))
+  m, m0 = biped.load_model(path), biped.load_model(biped.DEFAULT_MODEL)
+  assert biped.Index.of(m) == biped.Index.of(m0)
+  p, p0 = gait.model_params(m, path), gait.model_params(m0, biped.DEFAULT_MODEL)
+  leaves, tree = jax.tree.flatten(p)
+  leaves0, tree0 = jax.tree.flatten(p0)
+  assert tree == tree0
+  for a, b in zip(leaves, leaves0):
+    np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
+
+
+def test_posture_feedback_is_shared_by_the_stance_hips():
+  """-(kp pitch + kd rate) on the hips of the legs in contact, halved for two: a known answer."""
+  import jax.numpy as jnp
+
+  from mjxwalk import controller
+
+  big = (100.0,) * 4
+  p = controller.make_params(generator="pattern", gains=((0.0,) * 4, (0.0,) * 4, big), posture=(100.0, 10.0))
+  cs = controller.init_state(p, 0.0)
+  for contact, want in (((True, False), (-15.0, 0.0)), ((True, True), (-7.5, -7.5)), ((False, False), (0.0, 0.0))):
+    s = controller.Sensors(
+      time=jnp.asarray(1.0), q=cs.q_des, dq=cs.dq_des, contact=jnp.array(contact), pitch=0.1, pitch_rate=0.5
+    )
+    _, tau = controller.controller_step(p, cs, s)
+    np.testing.assert_allclose(np.asarray(tau)[[0, 2]], want, atol=1e-4)
+    np.testing.assert_allclose(np.asarray(tau)[[1, 3]], 0.0, atol=1e-4)
+  assert not controller.make_params(generator="pattern").posture
+
+
+def test_rabbit_walks_tick_by_tick_in_mujoco_c():
+  """The second robot's card through the 1 kHz loop against MuJoCo C: its facts (names, gains,
+  posture, fall limits, the DMPs learned from its demonstration) reach the controller, and it walks."""
+  from mjxwalk.hardware import loop, robots
+
+  c = card.load(str(RABBIT))
+  path = card.runtime_model(c)
+  m = biped.load_model(path)
+  ix = biped.Index.of(m)
+  assert (ix.fall_hip_height, ix.fall_pitch) == (0.5, 1.0)
+  p = gait.model_params(m, path)
+  assert p.posture and np.asarray(p.posture_gain).tolist() == list(c.posture)
+  np.testing.assert_allclose(np.asarray(p.kp), c.kp)
+  assert float(p.cpg.omega0) == pytest.approx(c.cpg["omega0"])
+  cs, qpos, qvel = gait.start(m, p)
+  rep = loop.run(robots.MujocoRobot(qpos, qvel, model=path), p, cs, seconds=4.0, realtime=False)
+  assert rep["stop_reason"] is None, rep["stop_reason"]
+  assert not rep["fell"] and rep["steps"] >= 5, rep
+
+
+def test_a_robot_without_a_torso_reading_is_refused_for_posture_feedback():
+  from mjxwalk.hardware import loop
+
+  class NoImu:
+    self_paced = True
+
+  path = card.runtime_model(card.load(str(RABBIT)))
+  m = biped.load_model(path)
+  p = gait.model_params(m, path, generator="pattern")
+  with pytest.raises(loop.LinkError, match="reports no torso pitch"):
+    loop.run(NoImu(), p, gait.start(m, p)[0], seconds=0.1)
+
+
+@pytest.mark.parametrize(
+  "old, new, message",
+  [
+    ('joints = ["lhip", "lknee"]', 'joints = ["lhip"]', "legs must be 2 legs of 2 joints (hip, knee) each for now"),
+    ("kd = 40.0", "kd = -1.0", "posture.kd must be a number in 0 .. 1000, got -1.0"),
+  ],
+)
+def test_a_malformed_rabbit_card_names_the_field(tmp_path, old, new, message):
+  text = RABBIT.read_text()
+  assert old in text
+  (tmp_path / "card.toml").write_text(
+    text.replace(old, new, 1)
+    .replace('"rabbit.xml"', f'"{RABBIT.parent}/rabbit.xml"')
+    .replace('"demo_gait.csv"', f'"{RABBIT.parent}/demo_gait.csv"')
+  )
+  with pytest.raises(SpecError) as e:
+    card.load(str(tmp_path / "card.toml"))
+  assert message in str(e.value), str(e.value)

@@ -7,7 +7,8 @@ from mjxwalk import checks, spec
 
 MODEL_HELP = (
   "the robot: fitted (the default: calibrated to the paper's Fig. 3, with its K0 and kappa_ref) or nominal"
-  " (the model as first built; docs/calibration.md), or an MJCF of the biped's own (mjxwalk model writes one)"
+  " (the model as first built; docs/calibration.md), an MJCF of the biped's own (mjxwalk model writes one),"
+  " or a robot card (CARD.toml, docs/robots.md; --robot is the same option)"
 )
 
 
@@ -116,11 +117,24 @@ def axis_override(text: str):
   return key, values
 
 
-def robot(text: str) -> str:
-  """--model: a shipped robot's name (spec.MODELS), or the path of an MJCF of mjxwalk's biped (one
-  `mjxwalk model` or `mjxwalk calibrate` wrote), as an absolute path; checked by compiling it."""
+def robot_demo(text: str) -> str:
+  """robot, for `mjxwalk demo`: a card's demonstration may not exist yet."""
+  return robot(text, need_demo=True if not text.endswith(".toml") else False)
+
+
+def robot(text: str, need_demo: bool = True) -> str:
+  """--model / --robot: a shipped robot's name (spec.MODELS), the path of an MJCF of mjxwalk's biped
+  (one `mjxwalk model` or `mjxwalk calibrate` wrote), as an absolute path, checked by compiling it;
+  or a robot card's path (.toml), as the runtime MJCF it makes (card.runtime_model)."""
   if text in spec.MODELS:
     return text
+  if text.endswith(".toml"):  # a robot card: the runtime MJCF it makes (card.runtime_model)
+    from mjxwalk import card
+
+    try:
+      return card.runtime_model(card.load(text, need_demo))
+    except spec.SpecError as e:
+      raise argparse.ArgumentTypeError(str(e)) from None
   try:
     path = spec.robot_path(text)
   except spec.SpecError:

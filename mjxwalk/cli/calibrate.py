@@ -25,7 +25,7 @@ def add_parser(sub):
   s.add_argument("--out", required=True, metavar="DIR")
   s.add_argument("--generations", type=count("--generations", 1, 100000), default=None, help="default: the config's")
   s.add_argument("--population", type=count("--population", 2, 100000), default=None, help="default: the config's")
-  s.add_argument("--model", type=robot, default=None, help="the robot the search starts from: " + MODEL_HELP)
+  s.add_argument("--model", "--robot", type=robot, default=None, help="the robot the search starts from: " + MODEL_HELP)
   s.add_argument("--chunk", type=count("--chunk"), default=256, help="rollouts per batch")
   s.add_argument("--resume", action="store_true", help="continue the search in DIR from its candidates.csv")
   s.add_argument(

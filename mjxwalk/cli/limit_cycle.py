@@ -10,6 +10,7 @@ import numpy as np
 
 from mjxwalk import files
 from mjxwalk.cli.args import count, number_list, positive_float
+from mjxwalk.spec import robot_file
 
 # design-reset's reduced Fig. 3 forces, N, sized for the default robot (its tolerances lie at 0.5-10 N)
 DESIGN_FORWARD = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0)
@@ -34,6 +35,12 @@ def _header(t0):
   from mjxwalk import host
 
   return dict(device=host.device_name(), versions=host.versions(), commit=host.git_revision(), seconds=time.time() - t0)
+
+
+def _robot(a) -> str:
+  from mjxwalk import sweep
+
+  return sweep.robot_identity(robot_file(getattr(a, "model", "") or ""))
 
 
 def _write(out, name, doc):
@@ -103,9 +110,9 @@ def _each_condition(a, analyse, report, name: str) -> int:
   t0 = time.time()
   res = {}
   for cond in CONDITIONS[a.condition]:
-    res[cond] = r = analyse(reset=cond == "reset", **dict(a.param))
+    res[cond] = r = analyse(reset=cond == "reset", model=robot_file(a.model), **dict(a.param))
     print(f"{cond}: {report(r)}" if r["steady"] else f"{cond}: no steady gait (the robot fell while settling)")
-  _write(a.out, name, dict(res, **_header(t0)))
+  _write(a.out, name, dict(res, robot=_robot(a), **_header(t0)))
   return draw(a.out, (next(k for k, v in FIGURES.items() if v[0] == name),))
 
 

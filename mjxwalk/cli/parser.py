@@ -1,7 +1,6 @@
 """The command line's parser, one function per subcommand."""
 
 import argparse
-import os
 
 import mjxwalk.cli.calibrate as calibrate
 import mjxwalk.cli.limit_cycle as limit_cycle
@@ -11,7 +10,16 @@ import mjxwalk.cli.robots as robots
 import mjxwalk.cli.scorer_bench as scorer_bench
 import mjxwalk.cli.sweeps as sweeps
 import mjxwalk.cli.walking as walking
-from mjxwalk.cli.args import MODEL_HELP, count, finite_float, number_list, opt_level, param_pair, positive_float, robot
+from mjxwalk.cli.args import (
+  MODEL_HELP,
+  count,
+  finite_float,
+  number_list,
+  opt_level,
+  param_pair,
+  positive_float,
+  robot,
+)
 from mjxwalk.phase_response import BASIN_AXES
 from mjxwalk.spec import DEFAULT_ROBOT, PRESETS
 from mjxwalk.spec import LINALG as LINALG_CHOICES
@@ -34,41 +42,13 @@ def _walk(sub):
   w.add_argument("--slope-deg", type=finite_float("--slope-deg"), default=0.0, help="uphill > 0 (ground slope)")
   w.add_argument("--reset-off-at", type=positive_float("--reset-off-at"), metavar="T", help="reset off at T s")
   w.add_argument("--generator", choices=("dmp", "pattern"), default="dmp")
-  w.add_argument("--model", type=robot, default=DEFAULT_ROBOT, help=MODEL_HELP)
+  w.add_argument("--model", "--robot", type=robot, default=DEFAULT_ROBOT, help=MODEL_HELP)
   w.add_argument("--weights", default=None, help="DMP weights JSON (default: the shipped ones)")
   w.add_argument("--vx", type=finite_float("--vx"), default=0.4, help="start speed, m/s")
   w.add_argument("--json", default=None, metavar="FILE")
   w.add_argument("--out", default=None, metavar="DIR", help="write gait.png and strip.png here")
   w.add_argument("--gif", default=None, metavar="FILE")
   w.set_defaults(fn=walking.cmd_walk)
-
-
-def _demo(sub):
-  d = sub.add_parser("demo", help="remake the demonstration gait and the DMP weights learned from it")
-  d.add_argument("--seconds", type=positive_float("--seconds"), default=20.0)
-  d.add_argument("--out-dir", default=os.path.join(os.path.dirname(os.path.dirname(__file__)), "data"))
-  d.set_defaults(fn=walking.cmd_demo)
-
-
-def _learn(sub):
-  lr = sub.add_parser("learn", help="learn DMP weights from a demo CSV (time + 4 joint angles)")
-  lr.add_argument("csv")
-  lr.add_argument("--out", required=True, metavar="FILE")
-  lr.add_argument(
-    "--period",
-    type=positive_float("--period"),
-    default=None,
-    help="stride period, s (default: the CSV holds exactly one)",
-  )
-  lr.add_argument(
-    "--phase0",
-    type=finite_float("--phase0"),
-    default=0.0,
-    help="phi_ref of the first row, rad (default 0: the row is a left heel strike)",
-  )
-  lr.add_argument("--kernels", type=int, default=25)
-  lr.add_argument("--method", choices=("batch", "incremental"), default="batch")
-  lr.set_defaults(fn=walking.cmd_learn)
 
 
 def _sweep(sub):
@@ -78,7 +58,7 @@ def _sweep(sub):
   sw.add_argument("--resume", action="store_true", help="continue an interrupted sweep in DIR")
   sw.add_argument("--force", action="store_true", help="run even past the size guard (docs/config.md)")
   sw.add_argument("--weights", default=None, help="DMP weights JSON (default: the shipped ones)")
-  sw.add_argument("--model", type=robot, default=None, help=MODEL_HELP + " (default: the config's)")
+  sw.add_argument("--model", "--robot", type=robot, default=None, help=MODEL_HELP + " (default: the config's)")
   sw.add_argument("--quiet", action="store_true", help="no progress line")
   sw.add_argument(
     "--preset",
@@ -122,7 +102,7 @@ def _study(sub):
   st.add_argument("--resume", action="store_true", help="continue an interrupted study in DIR")
   st.add_argument("--force", action="store_true", help="run even past the size guard (docs/config.md)")
   st.add_argument("--weights", default=None)
-  st.add_argument("--model", type=robot, default=None, help=MODEL_HELP + " (default: the config's)")
+  st.add_argument("--model", "--robot", type=robot, default=None, help=MODEL_HELP + " (default: the config's)")
   st.add_argument("--quiet", action="store_true")
   st.add_argument("--no-figures", action="store_true", help="only the CSV/JSON (e.g. where matplotlib is missing)")
   st.add_argument("--preset", default=None, choices=sorted(PRESETS), help="as for sweep")
@@ -190,7 +170,7 @@ def _response(sub):
   rp.add_argument("--force", type=finite_float("--force"), required=True, help="N, forward > 0")
   rp.add_argument("--phase", type=finite_float("--phase"), required=True, help="phi_ref at the push, rad")
   rp.add_argument("--duration", type=positive_float("--duration"), default=0.1)
-  rp.add_argument("--model", type=robot, default=DEFAULT_ROBOT, help=MODEL_HELP)
+  rp.add_argument("--model", "--robot", type=robot, default=DEFAULT_ROBOT, help=MODEL_HELP)
   rp.add_argument("--condition", choices=("both", "reset", "no_reset"), default="both")
   rp.add_argument("--no-reset", action="store_true", help="only the run without reset")
   rp.add_argument("--settle", type=positive_float("--settle"), default=10.0, help="s of walking before the push")
@@ -276,7 +256,7 @@ def _hw(sub):
   hw.add_argument("--on-fault", choices=("stop", "recover"), default="recover")
   hw.add_argument("--no-reset", action="store_true")
   hw.add_argument("--weights", default=None)
-  hw.add_argument("--model", type=robot, default=DEFAULT_ROBOT, help=MODEL_HELP)
+  hw.add_argument("--model", "--robot", type=robot, default=DEFAULT_ROBOT, help=MODEL_HELP)
   hw.add_argument("--log", default=None, metavar="NPZ", help="every tick's sensors, commands and timing")
   hw.add_argument("--json", default=None, metavar="FILE")
   hw.add_argument("--cpu", type=int, default=None, help="core to pin the loop to (default: the last)")
@@ -302,6 +282,7 @@ def _limit_cycle_common(p, settle: float):
   p.add_argument("--settle", type=positive_float("--settle"), default=settle, help="s of walking before the analysis")
   p.add_argument("--out", required=True, metavar="DIR")
   p.add_argument("--force", action="store_true", help="run even past the size guard (docs/config.md)")
+  p.add_argument("--robot", "--model", dest="model", type=robot, default=DEFAULT_ROBOT, help=MODEL_HELP)
 
 
 def _stability(sub):
@@ -375,8 +356,8 @@ def build_parser() -> argparse.ArgumentParser:
   sub = ap.add_subparsers(dest="cmd", required=True)
   for add in (
     _walk,
-    _demo,
-    _learn,
+    robots.add_demo,
+    robots.add_learn,
     _sweep,
     _study,
     _ground_sweep,

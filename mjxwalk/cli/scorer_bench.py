@@ -24,7 +24,9 @@ def add_parser(sub):
   s.add_argument("--candidates", type=count("--candidates", 1, 4096), default=8, help="candidates scored by each")
   s.add_argument("--scorers", default="grid,ladder,bisect", help="comma-separated, the first the reference")
   s.add_argument("--seed", type=count("--seed", 0), default=0)
-  s.add_argument("--model", type=robot, default=None, help="the robot the candidates are drawn around: " + MODEL_HELP)
+  s.add_argument(
+    "--model", "--robot", type=robot, default=None, help="the robot the candidates are drawn around: " + MODEL_HELP
+  )
   s.add_argument("--chunk", type=count("--chunk"), default=256, help="slots (rollouts per batch)")
   s.add_argument(
     "--repeat", type=count("--repeat", 1, 10), default=1, help="runs of each scorer; seconds are the last's"

@@ -87,7 +87,7 @@ def cmd_walk(a):
 def cmd_demo(a):
   from mjxwalk import demo, walk
 
-  t, q, info = walk.record_demo(seconds=a.seconds)
+  t, q, info = walk.record_demo(seconds=a.seconds, model=robot_file(a.model))
   os.makedirs(a.out_dir, exist_ok=True)
   csv = os.path.join(a.out_dir, demo.DEMO_CSV)
   demo.write_csv(

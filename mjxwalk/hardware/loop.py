@@ -43,8 +43,8 @@ class Safety:
 def make_step(p: controller.ControllerParams, cs: controller.ControllerState):
   """controller_step with the parameters compiled in, jitted for the CPU, on flat arrays.
 
-  Returns (step, flat0, unravel): step(flat_state, sensors (11,) = [t, q (4), dq (4), contact
-  (2)]) -> (flat_state, out (12,) = [tau (4), q_des (4), phi_ref, strike (2), heel strikes]).
+  Returns (step, flat0, unravel): step(flat_state, sensors (13,) = [t, q (4), dq (4), contact
+  (2), torso pitch, pitch rate]) -> (flat_state, out (12,) = [tau (4), q_des (4), phi_ref, strike (2), heel strikes]).
   One array in and out instead of the state's pytree keeps the per-tick dispatch small.
   """
   cpu = jax.devices("cpu")[0]
@@ -52,7 +52,7 @@ def make_step(p: controller.ControllerParams, cs: controller.ControllerState):
   flat0, unravel = ravel_pytree(cs)
 
   def step(flat, x):
-    sens = Sensors(time=x[0], q=x[1:5], dq=x[5:9], contact=x[9:11] > 0.5)
+    sens = Sensors(time=x[0], q=x[1:5], dq=x[5:9], contact=x[9:11] > 0.5, pitch=x[11], pitch_rate=x[12])
     s, tau = controller.controller_step(p, unravel(flat), sens)
     c = s.cpg
     out = jnp.concatenate([tau, s.q_des, c.phi_ref[None], c.strike.astype(tau.dtype), c.n[None].astype(tau.dtype)])
@@ -226,10 +226,16 @@ def run(
   Before the first tick it waits up to connect_s for the robot's first valid reading, calling
   on_wait(seconds waited) once a second meanwhile; LinkError past it.
   """
+  attitude = getattr(robot, "attitude", None)  # (torso pitch, rate): what posture feedback reads
+  if p.posture and attitude is None:
+    raise LinkError(
+      f"{type(robot).__name__} reports no torso pitch, and this robot's controller holds its posture on it "
+      "(its card's [posture]); the UDP link carries none yet: run it against MuJoCo C (--sim)"
+    )
   step, flat, unravel = make_step(p, cs)
   tau_max = np.asarray(p.tau_max, np.float64)
   period, n = 1.0 / rate, int(round(seconds * rate))
-  x = np.zeros(11, np.float32)  # the controller's input: t, q (4), dq (4), contact (2)
+  x = np.zeros(13, np.float32)  # the controller's input: t, q (4), dq (4), contact (2), pitch, rate
   for _ in range(3):  # compile and warm up before the robot is contacted: no compile in the loop
     jax.block_until_ready(step(flat, x))
   out, compute, jitter, stop_reason = np.zeros(12), [], [], None
@@ -257,6 +263,8 @@ def run(
       if not safe:
         tc = time.perf_counter()
         x[0], x[1:5], x[5:9], x[9:11] = reading
+        if p.posture:
+          x[11:13] = attitude()
         flat, out_j = step(flat, x)
         out = np.asarray(out_j)
         tau = np.clip(out[:4].astype(np.float64), -tau_max, tau_max)

@@ -38,12 +38,14 @@ class MujocoRobot:
     self.d.ctrl[:] = 0.0 if safe else np.asarray(tau) / self.gear
     mujoco.mj_step(self.m, self.d)
 
+  def attitude(self):
+    """(torso pitch, rad; its rate, rad/s) now: an IMU's reading."""
+    return self.d.qpos[self.ix.pitch], self.d.qvel[self.ix.dpitch]
+
   @property
   def fallen(self):
     q = self.d.qpos
-    return bool(
-      biped.hip_height(self.ix, q) < biped.FALL_HIP_HEIGHT or abs(biped.torso_pitch(self.ix, q)) > biped.FALL_PITCH
-    )
+    return biped.fallen(self.ix, q)
 
   def pose(self):
     """(hip height, pitch, x) for logs (a real robot reports none: None)."""

@@ -50,7 +50,7 @@ def serve(
   period, t0, seq = 1.0 / rate, time.perf_counter(), 0
   try:
     while seconds is None or d.time < seconds:
-      fallen = bool(biped.hip_height(ix, d.qpos) < biped.FALL_HIP_HEIGHT or abs(d.qpos[ix.pitch]) > biped.FALL_PITCH)
+      fallen = biped.fallen(ix, d.qpos)
       stats["fell"] |= fallen
       flags = protocol.FLAG_FALLEN if fallen else 0
       pkt = protocol.pack_sensors(seq, d.time, d.qpos[q_i], d.qvel[dq_i], d.sensordata[touch] > 0, flags)

@@ -11,13 +11,15 @@
 #                                               generation's time is the bisection's sequential rounds, nearly
 #                                               the same for 64 candidates or 128 on one GPU; a call that is
 #                                               stopped leaves OUTDIR/calibration16_gpu to resume)
+#   bash scripts/gpu_figures.sh rabbit OUTDIR   the second robot, RABBIT (robots/rabbit/card.toml), at the paper's
+#                                               phase resolution (sweeps/fig3_rabbit.toml), its Fig. 3 and map
 #   bash scripts/gpu_figures.sh best OUTDIR MODEL.xml
 #                                               a robot (a search's best, written by mjxwalk model) at
 #                                               the paper's resolution: sweeps/fig3.toml on it
 # Each folder records its command, commit, card, date and wall time (provenance.json, manifest.json).
 set -euo pipefail
-stage=${1:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16|best OUTDIR [MODEL.xml]}
-out=${2:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16|best OUTDIR [MODEL.xml]}
+stage=${1:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16|rabbit|best OUTDIR [MODEL.xml]}
+out=${2:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16|rabbit|best OUTDIR [MODEL.xml]}
 mkdir -p "$out"
 export PYTHONUNBUFFERED=1
 nvidia-smi --query-gpu=name,memory.total --format=csv,noheader 2>/dev/null || echo "no nvidia-smi"
@@ -38,9 +40,13 @@ case $stage in
   calibration16)
     mjxwalk calibrate sweeps/calibrate16_cpu.toml --out "$out/calibration16_gpu" --population 128 --generations 8 \
       --chunk 8192 --no-sensitivity --slices 6 --quiet $(resume "$out/calibration16_gpu") ;;
+  rabbit)
+    mjxwalk sweep sweeps/fig3_rabbit.toml --robot robots/rabbit/card.toml --out "$out/fig3_rabbit" --quiet \
+      $(resume "$out/fig3_rabbit")
+    mjxwalk figure fig3 "$out/fig3_rabbit" && mjxwalk figure map "$out/fig3_rabbit" ;;
   best)
     model=${3:?usage: bash scripts/gpu_figures.sh best OUTDIR MODEL.xml}
     mjxwalk sweep sweeps/fig3.toml --model "$model" --out "$out/best" --quiet $(resume "$out/best")
     mjxwalk figure fig3 "$out/best" && mjxwalk figure map "$out/best" ;;
-  *) echo "unknown stage '$stage': fig3, million, study, calibration16 or best" >&2; exit 2 ;;
+  *) echo "unknown stage '$stage': fig3, million, study, calibration16, rabbit or best" >&2; exit 2 ;;
 esac

@@ -3,7 +3,7 @@
 # (figures/README.md lists them, the GPU ones and each folder's command). Every folder records the
 # command, commit, device, date and wall time that made it (provenance.json).
 # Usage: bash scripts/cpu_figures.sh [NAME ...]   (default: all but calibration, scorer and calibration16; about 3 hours on 2 cores)
-# Names: quick robots walk response ground_courses ground_sweep hw study fig3_paper kappa_ref sensitivity
+# Names: quick robots rabbit walk response ground_courses ground_sweep hw study fig3_paper kappa_ref sensitivity
 #        limit_cycle bench calibration scorer calibration16
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,6 +27,16 @@ fig3_folder() {  # CONFIG DIR [ARGS]: a Fig. 3 sweep, its figures, its files kep
 }
 quick() { fig3_folder sweeps/quick.toml figures/quick; }
 robots() { fig3_folder sweeps/quick.toml figures/quick_nominal --model nominal; }  # the first-guess robot, beside the default
+rabbit() {  # the second robot (robots/rabbit/card.toml): its demonstration, its walk, its quick Fig. 3, its return map
+  mjxwalk demo --robot robots/rabbit/card.toml --out-dir robots/rabbit  # deterministic: the committed CSV again
+  rm -rf figures/walk_rabbit && mkdir -p figures/walk_rabbit
+  mjxwalk walk --robot robots/rabbit/card.toml --seconds 30 --out figures/walk_rabbit/reset --json figures/walk_rabbit/reset.json
+  mjxwalk walk --robot robots/rabbit/card.toml --seconds 30 --no-reset --out figures/walk_rabbit/no_reset \
+    --json figures/walk_rabbit/no_reset.json
+  fig3_folder sweeps/quick_rabbit.toml figures/quick_rabbit --robot robots/rabbit/card.toml
+  rm -rf figures/stability_rabbit
+  mjxwalk stability --robot robots/rabbit/card.toml --out figures/stability_rabbit
+}
 fig3_paper() { fig3_folder sweeps/fig3_paper_cpu.toml figures/fig3_paper_cpu; }  # the paper's resolution (about 20 min)
 walk() {
   rm -rf figures/walk && mkdir -p figures/walk
@@ -119,6 +129,6 @@ calibration16() {  # the 16-axis search from the default robot at CPU size (bise
   rm -rf "$d"
   mjxwalk calibrate sweeps/calibrate16_cpu.toml --out "$d" --no-sensitivity --slices 6 --quiet
 }
-for job in "${@:-quick robots walk response ground_courses ground_sweep hw study fig3_paper kappa_ref sensitivity limit_cycle bench}"; do
+for job in "${@:-quick robots rabbit walk response ground_courses ground_sweep hw study fig3_paper kappa_ref sensitivity limit_cycle bench}"; do
   for j in $job; do echo "== $j"; ( time "$j" ) 2>&1 | tail -3; done
 done

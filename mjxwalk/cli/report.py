@@ -277,8 +277,37 @@ def table_targets(root, cache, *folders):
   return "\n".join(out)
 
 
+def table_reset_gain(root, cache, *folders):
+  """Per Fig. 3 sweep (one per robot: its manifest names the robot or card), the mean tolerated
+  push with and without reset per direction and their ratio, beside the paper's."""
+  head = "| robot | sweep | device | forward with / without reset [N] | ratio | backward with / without [N] | ratio |"
+  rows = [head, "| --- | --- | --- | --- | --- | --- | --- |"]
+  pp = lookup(root, f"{folders[0]}/summary.json", cache)["paper"]
+  cell = lambda r, n, d: f"{abs(r[d]):.2f} / {abs(n[d]):.2f} | {abs(r[d]) / abs(n[d]):.2f}"
+  flat = lambda t: {d: t[d] for d in ("forward", "backward")}
+  rows.append(
+    f"| the paper's biped | | | {cell(flat(pp['reset']), flat(pp['no_reset']), 'forward')} "
+    f"| {cell(flat(pp['reset']), flat(pp['no_reset']), 'backward')} |"
+  )
+  for folder in folders:
+    s = lookup(root, f"{folder}/summary.json", cache)
+    m = lookup(root, f"{folder}/manifest.json", cache)
+    robot = m.get("robot") or os.path.basename((m.get("spec") or {}).get("model_file") or "?")
+    robot = robot.split()[0] if " sha256:" in robot else robot.removesuffix(".xml")
+    mean = lambda c: {d: s[c][d]["mean_tolerated_N"] for d in ("forward", "backward")}
+    rs, nr = mean("reset"), mean("no_reset")
+    rows.append(f"| `{robot}` | `{folder}` | {m['device']} | {cell(rs, nr, 'forward')} | {cell(rs, nr, 'backward')} |")
+  return "\n".join(rows)
+
+
 TABLES = dict(
-  fig3=table_fig3, robots=table_robots, means=table_means, prc=table_prc, design=table_design, targets=table_targets
+  fig3=table_fig3,
+  robots=table_robots,
+  means=table_means,
+  prc=table_prc,
+  design=table_design,
+  targets=table_targets,
+  reset_gain=table_reset_gain,
 )
 
 

@@ -45,16 +45,32 @@ def fig3(results_dir: str, path_png: str, duration: float = None, params: str = 
           ms=5,
           label=f"not visited ({cond})" if dname == "forward" else None,
         )
-  _paper_marks(ax)
+  robot = _card_robot(results_dir)
+  if robot in ("", "biped5"):  # the paper's numbers are its own robot's: drawn beside that robot only
+    _paper_marks(ax)
   ax.axhline(0, color="k", lw=0.8)
   ax.set_xlim(0, 2 * np.pi)
   ax.set_xlabel(r"phase of the reference oscillator $\phi_{ref}$ at the push [rad]")
   ax.set_ylabel("largest tolerated force [N]  (forward > 0, backward < 0)")
   extra = f", {prm}" if prm else ""
-  ax.set_title(f"Tolerated pushes of {dur:g} s (survive the push and walk on; cf. paper Fig. 3){extra}")
+  who = f"{robot}: " if robot not in ("", "biped5") else ""
+  ax.set_title(f"{who}Tolerated pushes of {dur:g} s (survive the push and walk on; cf. paper Fig. 3){extra}")
   ax.legend(fontsize=8, loc="upper right")
   ax.grid(alpha=0.3)
   save(fig, path_png)
+
+
+def _card_robot(results_dir: str) -> str:
+  """The robot card's name a sweep's manifest records (sweep.robot_identity), "" for an MJCF's run."""
+  import json
+  import os
+
+  try:
+    with open(os.path.join(results_dir, "manifest.json"), encoding="utf-8") as f:
+      robot = json.load(f).get("robot") or ""
+  except (OSError, ValueError):
+    return ""
+  return robot.split()[0] if " sha256:" in robot else ""
 
 
 def _paper_marks(ax):

@@ -180,3 +180,33 @@ def test_a_malformed_rabbit_card_names_the_field(tmp_path, old, new, message):
   with pytest.raises(SpecError) as e:
     card.load(str(tmp_path / "card.toml"))
   assert message in str(e.value), str(e.value)
+
+
+def _walked(strike_t, strike_leg, fell=False, fall_time=np.inf, cause="none"):
+  from mjxwalk import walk
+
+  t = np.asarray(strike_t, float)
+  return walk.WalkResult(
+    steps=len(t), fell=fell, fall_time=fall_time, fall_cause=cause, period_s=float(np.mean(np.diff(t))),
+    speed_mps=1.0, omega_hat=5.0, distance_m=1.0, strike_t=t, strike_leg=np.asarray(strike_leg), trace={},
+  )  # fmt: skip
+
+
+def test_a_walk_is_judged_from_its_heel_strikes():
+  """Known answers: a fall names its step, time and cause; a sole striking twice is a stumble;
+  step periods alternating 0.4 / 0.6 s vary by 20 % (std / mean), above the steady limit; even ones walk."""
+  from mjxwalk import find_gait
+
+  legs = [k % 2 for k in range(20)]
+  even = find_gait.judge(_walked(np.arange(20) * 0.5, legs), 10.0)
+  assert even["outcome"] == "walks" and even["steady"] and even["period_cv"] == pytest.approx(0.0, abs=1e-9)
+  t = np.cumsum([0.4 if k % 2 else 0.6 for k in range(20)])
+  odd = find_gait.judge(_walked(t, legs), 10.0)
+  assert odd["outcome"] == "walks" and not odd["steady"] and odd["period_cv"] == pytest.approx(0.2, rel=1e-6)
+  assert "irregularly (step periods vary by 20%)" in odd["why"]
+  fell = find_gait.judge(_walked([0.5, 1.0, 1.5], [0, 1, 0], True, 1.8, "pitch"), 10.0)
+  assert fell["outcome"] == "falls" and fell["why"] == "falls at step 3, 1.80 s (pitch)"
+  stop = find_gait.judge(_walked([0.5, 1.0], [0, 1], True, 3.0, "no_strike"), 10.0)
+  assert stop["why"] == "falls at step 2, 3.00 s (stopped stepping)"
+  st = find_gait.judge(_walked(np.arange(6) * 0.5, [0, 1, 1, 0, 1, 0]), 10.0)
+  assert st["outcome"] == "stumbles" and st["stumbles"] == 1

@@ -31,6 +31,7 @@ LAYERS = (
       "bisection",
       "guards",
       "calibration",
+      "find_gait",
     },
   ),
   ("shells", {"plots", "bench", "scaling", "api"}),

@@ -373,6 +373,7 @@ def build_parser() -> argparse.ArgumentParser:
     scorer_bench.add_parser,
     model.add_parser,
     robots.add_parser,
+    robots.add_gait,
     _bench,
     _scaling,
     _hw,

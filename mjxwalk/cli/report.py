@@ -277,10 +277,42 @@ def table_targets(root, cache, *folders):
   return "\n".join(out)
 
 
+def ratio_interval(root, cache, folder, direction, n=4000, seed=0):
+  """A 95 % interval of (mean tolerated with reset) / (mean without), bootstrapping the visited
+  phases of each condition independently (the sweep's headline duration, tolerance.csv); the
+  phases are neighbours on one curve, not independent draws, so this is the spread of the phase
+  means, not a sampling interval of the robot. Returns (low, high, n_reset, n_no_reset)."""
+  import numpy as np
+
+  s = lookup(root, f"{folder}/summary.json", cache)
+  rows = lookup(root, f"{folder}/tolerance.csv", cache)
+  dur = float(s.get("headline_duration_s", 0.1))
+  vals = {
+    c: np.array(
+      [
+        abs(float(r["monotone_N"]))
+        for r in rows
+        if r["condition"] == c and r["direction"] == direction and r["state"] == "ok"
+        and abs(float(r["duration_s"]) - dur) < 1e-9
+      ]
+    )
+    for c in ("reset", "no_reset")
+  }  # fmt: skip
+  rng = np.random.default_rng(seed)
+  boot = lambda v: v[rng.integers(0, v.size, (n, v.size))].mean(axis=1)
+  ratio = boot(vals["reset"]) / boot(vals["no_reset"])
+  lo, hi = np.percentile(ratio, [2.5, 97.5])
+  return float(lo), float(hi), int(vals["reset"].size), int(vals["no_reset"].size)
+
+
 def table_reset_gain(root, cache, *folders):
   """Per Fig. 3 sweep (one per robot: its manifest names the robot or card), the mean tolerated
-  push with and without reset per direction and their ratio, beside the paper's."""
-  head = "| robot | sweep | device | forward with / without reset [N] | ratio | backward with / without [N] | ratio |"
+  push with and without reset per direction and their ratio, beside the paper's, with the
+  ratio's 95 % interval over the visited phases (ratio_interval) and their counts."""
+  head = (
+    "| robot | sweep | device | forward with / without reset [N] | ratio [95 % over phases] "
+    "| backward with / without [N] | ratio [95 % over phases] |"
+  )
   rows = [head, "| --- | --- | --- | --- | --- | --- | --- |"]
   pp = lookup(root, f"{folders[0]}/summary.json", cache)["paper"]
   cell = lambda r, n, d: f"{abs(r[d]):.2f} / {abs(n[d]):.2f} | {abs(r[d]) / abs(n[d]):.2f}"
@@ -296,7 +328,14 @@ def table_reset_gain(root, cache, *folders):
     robot = robot.split()[0] if " sha256:" in robot else robot.removesuffix(".xml")
     mean = lambda c: {d: s[c][d]["mean_tolerated_N"] for d in ("forward", "backward")}
     rs, nr = mean("reset"), mean("no_reset")
-    rows.append(f"| `{robot}` | `{folder}` | {m['device']} | {cell(rs, nr, 'forward')} | {cell(rs, nr, 'backward')} |")
+    ci = {}
+    for d in ("forward", "backward"):
+      lo, hi, n1, n0 = ratio_interval(root, cache, folder, d)
+      ci[d] = f" [{lo:.2f}, {hi:.2f}], n = {n1} / {n0}"
+    rows.append(
+      f"| `{robot}` | `{folder}` | {m['device']} | {cell(rs, nr, 'forward')}{ci['forward']} "
+      f"| {cell(rs, nr, 'backward')}{ci['backward']} |"
+    )
   return "\n".join(rows)
 
 

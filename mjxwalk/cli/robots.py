@@ -5,8 +5,8 @@ from a demonstration CSV)."""
 import os
 
 import mjxwalk.cli.walking as walking
-from mjxwalk import card
-from mjxwalk.cli.args import MODEL_HELP, finite_float, positive_float, robot_demo
+from mjxwalk import card, files
+from mjxwalk.cli.args import MODEL_HELP, finite_float, positive_float, robot, robot_demo
 from mjxwalk.spec import DEFAULT_ROBOT
 
 
@@ -14,6 +14,35 @@ def add_parser(sub):
   s = sub.add_parser("card", help="check a robot card (TOML beside an MJCF) and list what it names")
   s.add_argument("card", help="the card's path, e.g. robots/biped5/card.toml")
   s.set_defaults(fn=cmd_card)
+
+
+def add_gait(sub):
+  g = sub.add_parser(
+    "gait", help="does the robot walk with and without reset, and if not, why (a short omega0 x alpha scan)"
+  )
+  g.add_argument("--robot", "--model", dest="model", type=robot, default=DEFAULT_ROBOT, help=MODEL_HELP)
+  g.add_argument("--seconds", type=positive_float("--seconds"), default=15.0, help="s of each walk")
+  g.add_argument("--scan", action="store_true", help="scan omega0 x alpha even when the card's gait walks")
+  g.add_argument("--out", default=None, metavar="DIR", help="write gait.json here")
+  g.set_defaults(fn=cmd_gait)
+
+
+def cmd_gait(a) -> int:
+  from mjxwalk import find_gait, sweep
+  from mjxwalk.spec import robot_file
+
+  def on_walk(settings, cond, o):
+    print(
+      f"  omega0 {settings['omega0']:g}, alpha {settings['alpha']:g}, {cond.replace('_', ' ')}: {o['why']}", flush=True
+    )
+
+  res = find_gait.find(robot_file(a.model), a.seconds, a.scan, on_walk)
+  print(res["verdict"])
+  if a.out:
+    os.makedirs(a.out, exist_ok=True)
+    files.write_json(os.path.join(a.out, "gait.json"), dict(res, robot=sweep.robot_identity(robot_file(a.model))))
+    print(f"wrote {os.path.join(a.out, 'gait.json')}")
+  return 0 if res["found"] is not None else 1
 
 
 def cmd_card(a) -> int:

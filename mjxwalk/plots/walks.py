@@ -17,7 +17,9 @@ def stick_points(m: mujoco.MjModel, qpos_rows):
   d = mujoco.MjData(m)
   names = dict(hip="torso", lknee="lshank", rknee="rshank")
   out = {k: [] for k in ("top", "hip", "lknee", "rknee", "lsole", "rsole")}
-  top = m.geom("torso").pos + np.array([0, 0, m.geom("torso").size[2]])
+  g = m.geom("torso")
+  half = g.size[2] if m.geom_type[g.id] == mujoco.mjtGeom.mjGEOM_BOX else g.size[1]  # a box's, a capsule's
+  top = g.pos + np.array([0, 0, half])
   for q in qpos_rows:
     d.qpos[:] = q
     mujoco.mj_kinematics(m, d)
@@ -81,13 +83,15 @@ def strip_figure(
   ks = np.searchsorted(t, np.linspace(t0, min(t0 + span, end), frames))
   ks = np.clip(ks, 0, len(t) - 1)
   pts = stick_points(m, tr["qpos"][ks])
+  scale = max(1.0, float(np.max(pts["top"][:, 1])) / 0.7)  # a robot taller than the shipped biped: drawn to fit
+  spread *= scale
   fig, ax = plt.subplots(figsize=(14, 2.8), constrained_layout=True)
   for i in range(len(ks)):
-    draw_stick(ax, pts, i, dx=spread * i)
-    ax.text(pts["hip"][i, 0] + spread * i, 0.68, f"{t[ks[i]]:.2f}", ha="center", fontsize=7)
+    draw_stick(ax, pts, i, dx=spread * i, radius=0.04 * scale)
+    ax.text(pts["hip"][i, 0] + spread * i, 0.68 * scale, f"{t[ks[i]]:.2f}", ha="center", fontsize=7)
   ax.axhline(0, color="k", lw=1)
   ax.set_aspect("equal")
-  ax.set_ylim(-0.05, 0.75)
+  ax.set_ylim(-0.05 * scale, 0.75 * scale)
   ax.set_xlabel(f"x [m] (frame i drawn {spread} i m further on)")
   ax.set_title(f"{title}: {t[ks[0]]:.2f}–{t[ks[-1]]:.2f} s (time above each frame; left leg red)")
   save(fig, path_png)

@@ -33,6 +33,8 @@ rabbit() {  # the second robot (robots/rabbit/card.toml): its demonstration, its
   mjxwalk walk --robot robots/rabbit/card.toml --seconds 30 --out figures/walk_rabbit/reset --json figures/walk_rabbit/reset.json
   mjxwalk walk --robot robots/rabbit/card.toml --seconds 30 --no-reset --out figures/walk_rabbit/no_reset \
     --json figures/walk_rabbit/no_reset.json
+  rm -rf figures/gait_rabbit
+  mjxwalk gait --robot robots/rabbit/card.toml --scan --out figures/gait_rabbit  # the omega0 x alpha scan, every setting
   fig3_folder sweeps/quick_rabbit.toml figures/quick_rabbit --robot robots/rabbit/card.toml
   rm -rf figures/stability_rabbit
   mjxwalk stability --robot robots/rabbit/card.toml --out figures/stability_rabbit

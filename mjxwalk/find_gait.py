@@ -2,9 +2,10 @@
 omega0 and alpha around the card's values when either falls (`mjxwalk gait`, docs/robots.md).
 
 A walk is judged from its heel strikes: it falls (at which step, when, and how: the rollout's fall
-cause), it stops stepping (no heel strike for rollout.NO_STRIKE_LIMIT: "no_strike"), it stumbles
-(a sole striking twice in a row, which the rollout does not count as a step), or it walks, steadily
-when the last strikes' step periods vary by at most STEADY_CV (their coefficient of variation).
+cause), it stops stepping (no heel strike for rollout.NO_STRIKE_LIMIT: "no_strike"), or it walks,
+steadily when the last strikes' step periods vary by at most STEADY_CV (their coefficient of
+variation). A sole striking twice in a row is not counted as a step (rollout.counted_strike), so a
+stumbling walk shows as long, uneven steps.
 """
 
 import itertools
@@ -20,13 +21,11 @@ ALPHAS = (0.0, 0.4, 0.8)  # and these reset offsets, rad
 
 
 def judge(r: walk.WalkResult, seconds: float) -> dict:
-  """One walk's outcome: "walks" (steady or irregular), "falls" or "stumbles", with its numbers."""
-  t, leg = np.asarray(r.strike_t, float), np.asarray(r.strike_leg)
-  ok = np.isfinite(t)
-  t, leg = t[ok], leg[ok]
+  """One walk's outcome: "walks" (steady or irregular) or "falls", with its numbers and why."""
+  t = np.asarray(r.strike_t, float)
+  t = t[np.isfinite(t)]
   periods = np.diff(t)[-LAST_STEPS:]
   cv = float(np.std(periods) / np.mean(periods)) if periods.size >= 3 else float("nan")
-  stumbles = int(np.sum(leg[1:] == leg[:-1])) if leg.size > 1 else 0
   out = dict(
     steps=int(r.steps), seconds=seconds, period_s=float(r.period_s), speed_mps=float(r.speed_mps), period_cv=cv
   )
@@ -34,10 +33,6 @@ def judge(r: walk.WalkResult, seconds: float) -> dict:
     why = "stopped stepping" if r.fall_cause == biped.FALL_CAUSES[biped.FALL_NO_STRIKE] else r.fall_cause
     return dict(out, outcome="falls", fall_time_s=float(r.fall_time), fall_cause=r.fall_cause,
                 why=f"falls at step {int(r.steps)}, {float(r.fall_time):.2f} s ({why})")  # fmt: skip
-  if stumbles:
-    return dict(
-      out, outcome="stumbles", stumbles=stumbles, why=f"walks but a sole strikes twice in a row {stumbles} times"
-    )
   steady = bool(np.isfinite(cv) and cv <= STEADY_CV)
   why = "walks steadily" if steady else f"walks, irregularly (step periods vary by {cv:.0%})"
   return dict(out, outcome="walks", steady=steady, why=why)

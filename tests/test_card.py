@@ -193,8 +193,8 @@ def _walked(strike_t, strike_leg, fell=False, fall_time=np.inf, cause="none"):
 
 
 def test_a_walk_is_judged_from_its_heel_strikes():
-  """Known answers: a fall names its step, time and cause; a sole striking twice is a stumble;
-  step periods alternating 0.4 / 0.6 s vary by 20 % (std / mean), above the steady limit; even ones walk."""
+  """Known answers: a fall names its step, time and cause; step periods alternating 0.4 / 0.6 s
+  vary by 20 % (std / mean), above the steady limit; even ones walk steadily."""
   from mjxwalk import find_gait
 
   legs = [k % 2 for k in range(20)]
@@ -208,5 +208,19 @@ def test_a_walk_is_judged_from_its_heel_strikes():
   assert fell["outcome"] == "falls" and fell["why"] == "falls at step 3, 1.80 s (pitch)"
   stop = find_gait.judge(_walked([0.5, 1.0], [0, 1], True, 3.0, "no_strike"), 10.0)
   assert stop["why"] == "falls at step 2, 3.00 s (stopped stepping)"
-  st = find_gait.judge(_walked(np.arange(6) * 0.5, [0, 1, 1, 0, 1, 0]), 10.0)
-  assert st["outcome"] == "stumbles" and st["stumbles"] == 1
+
+
+@pytest.mark.slow  # 2 min: two tiny sweeps and RABBIT's; the leaf-for-leaf test above is the default set's
+def test_both_cards_run_a_tiny_sweep_and_the_shipped_one_is_the_default_robot(tmp_path, capsys):
+  import json
+
+  outs = {}
+  for name, robot in (("default", "fitted"), ("card", str(BIPED)), ("rabbit", str(RABBIT))):
+    out = tmp_path / name
+    assert cli.main(["sweep", "sweeps/tiny.toml", "--robot", robot, "--out", str(out), "--quiet"]) == 0
+    outs[name] = out
+  capsys.readouterr()
+  assert (outs["card"] / "results.csv").read_bytes() == (outs["default"] / "results.csv").read_bytes()
+  man = json.loads((outs["rabbit"] / "manifest.json").read_text())
+  assert man["robot"].startswith("rabbit sha256:") and all(g["steady"] for g in man["gaits"])
+  assert cli.main(["figure", "fig3", str(outs["rabbit"])]) == 0 and (outs["rabbit"] / "fig3.png").exists()

@@ -13,13 +13,15 @@
 #                                               stopped leaves OUTDIR/calibration16_gpu to resume)
 #   bash scripts/gpu_figures.sh rabbit OUTDIR   the second robot, RABBIT (robots/rabbit/card.toml), at the paper's
 #                                               phase resolution (sweeps/fig3_rabbit.toml), its Fig. 3 and map
+#   bash scripts/gpu_figures.sh rabbit_study OUTDIR
+#                                               the K0 x alpha study on RABBIT (sweeps/k0_alpha_rabbit.toml), fast preset
 #   bash scripts/gpu_figures.sh best OUTDIR MODEL.xml
 #                                               a robot (a search's best, written by mjxwalk model) at
 #                                               the paper's resolution: sweeps/fig3.toml on it
 # Each folder records its command, commit, card, date and wall time (provenance.json, manifest.json).
 set -euo pipefail
-stage=${1:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16|rabbit|best OUTDIR [MODEL.xml]}
-out=${2:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16|rabbit|best OUTDIR [MODEL.xml]}
+stage=${1:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16|rabbit|rabbit_study|best OUTDIR [MODEL.xml]}
+out=${2:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16|rabbit|rabbit_study|best OUTDIR [MODEL.xml]}
 mkdir -p "$out"
 export PYTHONUNBUFFERED=1
 nvidia-smi --query-gpu=name,memory.total --format=csv,noheader 2>/dev/null || echo "no nvidia-smi"
@@ -44,9 +46,12 @@ case $stage in
     mjxwalk sweep sweeps/fig3_rabbit.toml --robot robots/rabbit/card.toml --out "$out/fig3_rabbit" --quiet \
       $(resume "$out/fig3_rabbit")
     mjxwalk figure fig3 "$out/fig3_rabbit" && mjxwalk figure map "$out/fig3_rabbit" ;;
+  rabbit_study)
+    mjxwalk study sweeps/k0_alpha_rabbit.toml --robot robots/rabbit/card.toml --out "$out/study_rabbit" --preset fast \
+      --protocol chunk=4096 --quiet $(resume "$out/study_rabbit") ;;
   best)
     model=${3:?usage: bash scripts/gpu_figures.sh best OUTDIR MODEL.xml}
     mjxwalk sweep sweeps/fig3.toml --model "$model" --out "$out/best" --quiet $(resume "$out/best")
     mjxwalk figure fig3 "$out/best" && mjxwalk figure map "$out/best" ;;
-  *) echo "unknown stage '$stage': fig3, million, study, calibration16, rabbit or best" >&2; exit 2 ;;
+  *) echo "unknown stage '$stage': fig3, million, study, calibration16, rabbit, rabbit_study or best" >&2; exit 2 ;;
 esac

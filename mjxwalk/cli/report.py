@@ -339,7 +339,33 @@ def table_reset_gain(root, cache, *folders):
   return "\n".join(rows)
 
 
+def table_study_pairs(root, cache, *folders):
+  """Per K0 x alpha study (study.csv): each gait with reset that walks steadily paired with the gait
+  without reset at its K0 and annealing (alpha moves only the reset), per direction: how many
+  tolerate more with reset, the Wilson 95 % interval of that share over the grid's pairs, and the
+  median ratio of the two means (pairs with a mean of no visited phase left out)."""
+  head = "| robot | study | direction | steady pairs | reset tolerates more | share [95 %] | median ratio |"
+  rows = [head, "| --- | --- | --- | --- | --- | --- | --- |"]
+  for folder in folders:
+    table = lookup(root, f"{folder}/study.csv", cache)
+    prov = lookup(root, f"{folder}/provenance.json", cache)
+    cmd = prov["runs"][0]["command"]
+    robot = cmd.split("--robot ")[1].split()[0] if "--robot " in cmd else "the default robot"
+    key = lambda r: (float(r["K0"]), float(r["anneal"]))
+    base = {key(r): r for r in table if r["condition"] == "no_reset" and r["steady"] == "True"}
+    pairs = [(r, base[key(r)]) for r in table if r["condition"] == "reset" and r["steady"] == "True" and key(r) in base]
+    for d in ("forward", "backward"):
+      col = f"mean_{d}_N"
+      a = [(abs(float(r[col])), abs(float(b[col]))) for r, b in pairs if r[col] and b[col]]  # '': no phase visited
+      k, n = sum(x > y for x, y in a), len(a)
+      lo, hi = wilson(k, n)
+      ratio = statistics.median(x / y for x, y in a if y > 0)
+      rows.append(f"| `{robot}` | `{folder}` | {d} | {n} | {k} | {k / n:.2f} [{lo:.2f}, {hi:.2f}] | {ratio:.2f} |")
+  return "\n".join(rows)
+
+
 TABLES = dict(
+  study_pairs=table_study_pairs,
   fig3=table_fig3,
   robots=table_robots,
   means=table_means,

@@ -134,7 +134,9 @@ def robot(text: str, need_demo: bool = True) -> str:
     try:
       return card.runtime_model(card.load(text, need_demo))
     except spec.SpecError as e:
-      raise argparse.ArgumentTypeError(str(e)) from None
+      names = ", ".join(spec.MODELS)
+      why = f"{text!r} is neither a robot ({names}), an MJCF file (.xml) nor a robot card: {e}"
+      raise argparse.ArgumentTypeError(why) from None
   try:
     path = spec.robot_path(text)
   except spec.SpecError:

@@ -17,16 +17,15 @@ spec (Python's, `:.2f`; none: str()). A generated table is a block:
 whose generators (TABLES) read the same files. Paths are relative to the repository's root."""
 
 import argparse
-import csv
 import difflib
 import glob
-import gzip
-import json
 import math
 import os
 import re
 import statistics
 import sys
+
+from mjxwalk.cli.tables import TABLES, _load, _row, lookup, pct, wilson  # noqa: F401  (the API of markers)
 
 MARK = re.compile(r"<!-- r: (?P<src>.*?) -->(?P<body>.*?)<!-- /r -->", re.S)
 DOCS = ("README.md", "docs/*.md", "figures/README.md")
@@ -38,42 +37,6 @@ class ReportError(ValueError):
 
 def _root():
   return os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-
-
-def _load(root, path, cache):
-  full = os.path.join(root, path)
-  if full not in cache:
-    opener = gzip.open if full.endswith(".gz") else open
-    with opener(full, "rt", encoding="utf-8") as f:
-      cache[full] = json.load(f) if ".json" in full else list(csv.DictReader(f))
-  return cache[full]
-
-
-def lookup(root, ref: str, cache=None):
-  """The value at `FILE#KEY` (a dotted key; list items by index)."""
-  cache = {} if cache is None else cache
-  path, _, key = ref.partition("#")
-  doc = _load(root, path.strip(), cache)
-  for part in key.strip().split(".") if key.strip() else []:
-    if isinstance(doc, list):
-      doc = doc[int(part)]
-    elif isinstance(doc, dict) and part in doc:
-      doc = doc[part]
-    else:
-      raise KeyError(f"{path}: no key {part!r} in {key!r}")
-  return doc
-
-
-def pct(a, b):
-  """a's difference from b, in per cent of b."""
-  return 100.0 * (a - b) / b
-
-
-def wilson(k, n, z=1.96):
-  """The Wilson score interval (low, high) of a share k of n, as fractions (95 % by default)."""
-  p, zz = k / n, z * z
-  centre, half = (p + zz / (2 * n)) / (1 + zz / n), z * math.sqrt(p * (1 - p) / n + zz / (4 * n * n)) / (1 + zz / n)
-  return centre - half, centre + half
 
 
 HELPERS = dict(
@@ -103,21 +66,6 @@ HELPERS = dict(
 )
 
 
-def _row(rows, path, match):
-  """The one row of a CSV whose columns equal match's values (numbers compared as numbers)."""
-
-  def same(a, b):
-    try:
-      return math.isclose(float(a), float(b), abs_tol=1e-9)
-    except (TypeError, ValueError):
-      return str(a) == str(b)
-
-  hits = [r for r in rows if all(same(r.get(k), want) for k, want in match.items())]
-  if len(hits) != 1:
-    raise KeyError(f"{path}: {len(hits)} rows match {match}, not one")
-  return hits[0]
-
-
 def _fmt(value, spec: str) -> str:
   return format(value, spec) if spec else str(value)
 
@@ -140,240 +88,6 @@ def _value(root, src: str, cache) -> str:
 
 
 # -- tables ------------------------------------------------------------------------------------------------
-
-PAPER_MEANS = ("reset", "forward"), ("reset", "backward"), ("no_reset", "forward"), ("no_reset", "backward")
-
-
-def table_fig3(root, cache, folder):
-  """A Fig. 3 sweep's means against the paper's, with the extremes and the phases visited."""
-  s = lookup(root, f"{folder}/summary.json", cache)
-  rows = [
-    "| condition | direction | mjxwalk mean [N] | paper mean [N] | difference | max [N] @ phase [rad] "
-    "| min [N] @ phase [rad] | phases visited |",
-    "| --- | --- | --- | --- | --- | --- | --- | --- |",
-  ]
-  totals = {(g["condition"], g["direction"]): g["phases_total"] for g in s["groups"]}
-  for cond, d in PAPER_MEANS:
-    r = s[cond][d]
-    mean, paper = r["mean_tolerated_N"], s["paper"][cond][d]
-    rows.append(
-      f"| {cond.replace('_', ' ')} | {d} | {mean:+.2f} | {paper:+.2f} | {pct(mean, paper):+.0f} % "
-      f"| {r['max_N']:+.1f} @ {r['max_at_rad']:.1f} | {r['min_N']:+.1f} @ {r['min_at_rad']:.1f} "
-      f"| {r['phases_visited']} of {totals.get((cond, d), '?')} |"
-    )
-  return "\n".join(rows)
-
-
-def table_robots(root, cache, *folders):
-  """Each robot's four Fig. 3 means (one sweep folder per robot, its manifest naming the robot)."""
-  head = "| robot | sweep | reset fwd [N] | reset bwd [N] | no reset fwd [N] | no reset bwd [N] |"
-  rows = [head, "| --- | --- | --- | --- | --- | --- |"]
-  paper = lookup(root, f"{folders[0]}/summary.json", cache)
-  rows.append("| the paper | | " + " | ".join(f"{paper['paper'][c][d]:+.2f}" for c, d in PAPER_MEANS) + " |")
-  for folder in folders:
-    s = lookup(root, f"{folder}/summary.json", cache)
-    m = lookup(root, f"{folder}/manifest.json", cache)
-    name = m.get("model_file") or (m.get("spec") or {}).get("model_file") or "?"
-    robot = os.path.basename(name).removesuffix(".xml")
-    cells = " | ".join(f"{s[c][d]['mean_tolerated_N']:+.2f}" for c, d in PAPER_MEANS)
-    rows.append(f"| `{robot}` | `{folder}` | {cells} |")
-  return "\n".join(rows)
-
-
-def table_means(root, cache, path):
-  """A `mjxwalk figure means` CSV as one row per (parameter, value): the four means, N."""
-  rows, cells = lookup(root, path, cache), {}
-  for r in rows:
-    key = (r["parameter"], float(r["value"]))
-    mean = r["mean_tolerated_N"]
-    cells.setdefault(key, {})[(r["condition"], r["direction"])] = float(mean) if mean else math.nan  # "": no gait
-  out = [
-    "| parameter | value | reset fwd [N] | reset bwd [N] | no reset fwd [N] | no reset bwd [N] |",
-    "| --- | --- | --- | --- | --- | --- |",
-  ]
-  for (name, value), c in sorted(cells.items()):
-    means = " | ".join(f"{c[k]:+.2f}" if k in c and math.isfinite(c[k]) else "no gait" for k in PAPER_MEANS)
-    out.append(f"| {name} | {value:g} | {means} |")
-  return "\n".join(out)
-
-
-def _finite(xs):
-  return [float(x) for x in xs if x is not None and math.isfinite(float(x))]
-
-
-def table_prc(root, cache, path):
-  """`mjxwalk prc`'s JSON per force: each condition's asymptotic phase shift over the visited
-  phases (median and range), the runs survived, and the median gait sensitivity norm."""
-  doc = lookup(root, path, cache)
-  conds = [c for c in ("reset", "no_reset") if c in doc]
-  head = "| force [N] | " + " | ".join(
-    f"{c.replace('_', ' ')}: shift [rad], median (range) | {c.replace('_', ' ')}: survived | "
-    f"{c.replace('_', ' ')}: GSN, median"
-    for c in conds
-  )
-  out = [head + " |", "| --- |" + " --- | --- | --- |" * len(conds)]
-  forces = doc[conds[0]]["forces"]
-  for j, f in enumerate(forces):
-    cells = []
-    for c in conds:
-      r = doc[c]
-      vis = [i for i, v in enumerate(r["visited"]) if v]
-      shift = _finite(r["shift_rad"][i][j] for i in vis)
-      gsn = _finite(r["gsn"][i][j] for i in vis)
-      alive = sum(1 for i in vis if not r["fell"][i][j])
-      sh = f"{statistics.median(shift):+.2f} ({min(shift):+.2f} .. {max(shift):+.2f})" if shift else "none"
-      g = f"{statistics.median(gsn):.2f}" if gsn else "none"
-      cells += [sh, f"{alive} of {len(vis)}", g]
-    out.append(f"| {f:+g} | " + " | ".join(cells) + " |")
-  return "\n".join(out)
-
-
-def table_design(root, cache, path):
-  """`mjxwalk design-reset`'s curves on the searched and the held-out protocol."""
-  doc = lookup(root, path, cache)
-  names = dict(designed="designed", paper_reset="paper's reset (g = 0)", no_reset="no reset (g = e)")
-  out = [
-    "| curve | searched: mean fwd / bwd [N] | held out: mean fwd / bwd [N] | phases visited (searched, held out) |",
-    "| --- | --- | --- | --- |",
-  ]
-  for key, label in names.items():
-    a, b = doc["searched"].get(key), doc["held_out"].get(key)
-    if a is None or b is None:
-      continue
-    seen = lambda r: f"{len(_finite(r['forward']))} of {len(r['forward'])}"
-    out.append(
-      f"| {label} | {a['mean_forward']:+.2f} / {-a['mean_backward']:+.2f} | "
-      f"{b['mean_forward']:+.2f} / {-b['mean_backward']:+.2f} | {seen(a)}, {seen(b)} |"
-    )
-  return "\n".join(out)
-
-
-def _fig5(root, cache, folder, cond):
-  """The largest backward push tolerated at Fig. 5's phase (2.0 rad) in a sweep's tolerance.csv, N."""
-  rows = lookup(root, f"{folder}/tolerance.csv", cache)
-  r = _row(rows, folder, dict(condition=cond, direction="backward", phase_rad=2.0))
-  x = float(r["max_tolerated_N"]) if r["max_tolerated_N"] not in ("", None) else math.nan
-  return f"{-x:.1f}" if math.isfinite(x) else "no gait"
-
-
-def table_targets(root, cache, *folders):
-  """The calibration's targets per robot (one Fig. 3 sweep folder each): the four means and their
-  difference from the paper's, the forward max/min with reset and where its peak lies, and the
-  largest backward push tolerated at Fig. 5's phase (2.0 rad) with and without reset."""
-  out = [
-    "| sweep | reset fwd [N] | reset bwd [N] | no reset fwd [N] | no reset bwd [N] | fwd max/min with reset "
-    "| its peak [rad] | Fig. 5 phase, tolerated with reset [N] | without [N] |",
-    "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
-  ]
-  for folder in folders:
-    s = lookup(root, f"{folder}/summary.json", cache)
-    cells = []
-    for c, d in PAPER_MEANS:
-      mean = s[c][d]["mean_tolerated_N"]
-      cells.append("no gait" if mean is None else f"{mean:+.2f} ({pct(mean, s['paper'][c][d]):+.0f} %)")
-    f = s["reset"]["forward"]
-    fig5 = " | ".join(_fig5(root, cache, folder, c) for c in ("reset", "no_reset"))
-    out.append(f"| `{folder}` | {' | '.join(cells)} | {f['max_N'] / f['min_N']:.2f} | {f['max_at_rad']:.1f} | {fig5} |")
-  return "\n".join(out)
-
-
-def ratio_interval(root, cache, folder, direction, n=4000, seed=0):
-  """A 95 % interval of (mean tolerated with reset) / (mean without), bootstrapping the visited
-  phases of each condition independently (the sweep's headline duration, tolerance.csv); the
-  phases are neighbours on one curve, not independent draws, so this is the spread of the phase
-  means, not a sampling interval of the robot. Returns (low, high, n_reset, n_no_reset)."""
-  import numpy as np
-
-  s = lookup(root, f"{folder}/summary.json", cache)
-  rows = lookup(root, f"{folder}/tolerance.csv", cache)
-  dur = float(s.get("headline_duration_s", 0.1))
-  vals = {
-    c: np.array(
-      [
-        abs(float(r["monotone_N"]))
-        for r in rows
-        if r["condition"] == c and r["direction"] == direction and r["state"] == "ok"
-        and abs(float(r["duration_s"]) - dur) < 1e-9
-      ]
-    )
-    for c in ("reset", "no_reset")
-  }  # fmt: skip
-  rng = np.random.default_rng(seed)
-  boot = lambda v: v[rng.integers(0, v.size, (n, v.size))].mean(axis=1)
-  ratio = boot(vals["reset"]) / boot(vals["no_reset"])
-  lo, hi = np.percentile(ratio, [2.5, 97.5])
-  return float(lo), float(hi), int(vals["reset"].size), int(vals["no_reset"].size)
-
-
-def table_reset_gain(root, cache, *folders):
-  """Per Fig. 3 sweep (one per robot: its manifest names the robot or card), the mean tolerated
-  push with and without reset per direction and their ratio, beside the paper's, with the
-  ratio's 95 % interval over the visited phases (ratio_interval) and their counts."""
-  head = (
-    "| robot | sweep | device | forward with / without reset [N] | ratio [95 % over phases] "
-    "| backward with / without [N] | ratio [95 % over phases] |"
-  )
-  rows = [head, "| --- | --- | --- | --- | --- | --- | --- |"]
-  pp = lookup(root, f"{folders[0]}/summary.json", cache)["paper"]
-  cell = lambda r, n, d: f"{abs(r[d]):.2f} / {abs(n[d]):.2f} | {abs(r[d]) / abs(n[d]):.2f}"
-  flat = lambda t: {d: t[d] for d in ("forward", "backward")}
-  rows.append(
-    f"| the paper's biped | | | {cell(flat(pp['reset']), flat(pp['no_reset']), 'forward')} "
-    f"| {cell(flat(pp['reset']), flat(pp['no_reset']), 'backward')} |"
-  )
-  for folder in folders:
-    s = lookup(root, f"{folder}/summary.json", cache)
-    m = lookup(root, f"{folder}/manifest.json", cache)
-    robot = m.get("robot") or os.path.basename((m.get("spec") or {}).get("model_file") or "?")
-    robot = robot.split()[0] if " sha256:" in robot else robot.removesuffix(".xml")
-    mean = lambda c: {d: s[c][d]["mean_tolerated_N"] for d in ("forward", "backward")}
-    rs, nr = mean("reset"), mean("no_reset")
-    ci = {}
-    for d in ("forward", "backward"):
-      lo, hi, n1, n0 = ratio_interval(root, cache, folder, d)
-      ci[d] = f" [{lo:.2f}, {hi:.2f}], n = {n1} / {n0}"
-    rows.append(
-      f"| `{robot}` | `{folder}` | {m['device']} | {cell(rs, nr, 'forward')}{ci['forward']} "
-      f"| {cell(rs, nr, 'backward')}{ci['backward']} |"
-    )
-  return "\n".join(rows)
-
-
-def table_study_pairs(root, cache, *folders):
-  """Per K0 x alpha study (study.csv): each gait with reset that walks steadily paired with the gait
-  without reset at its K0 and annealing (alpha moves only the reset), per direction: how many
-  tolerate more with reset, the Wilson 95 % interval of that share over the grid's pairs, and the
-  median ratio of the two means (pairs with a mean of no visited phase left out)."""
-  head = "| robot | study | direction | steady pairs | reset tolerates more | share [95 %] | median ratio |"
-  rows = [head, "| --- | --- | --- | --- | --- | --- | --- |"]
-  for folder in folders:
-    table = lookup(root, f"{folder}/study.csv", cache)
-    prov = lookup(root, f"{folder}/provenance.json", cache)
-    cmd = prov["runs"][0]["command"]
-    robot = cmd.split("--robot ")[1].split()[0] if "--robot " in cmd else "the default robot"
-    key = lambda r: (float(r["K0"]), float(r["anneal"]))
-    base = {key(r): r for r in table if r["condition"] == "no_reset" and r["steady"] == "True"}
-    pairs = [(r, base[key(r)]) for r in table if r["condition"] == "reset" and r["steady"] == "True" and key(r) in base]
-    for d in ("forward", "backward"):
-      col = f"mean_{d}_N"
-      a = [(abs(float(r[col])), abs(float(b[col]))) for r, b in pairs if r[col] and b[col]]  # '': no phase visited
-      k, n = sum(x > y for x, y in a), len(a)
-      lo, hi = wilson(k, n)
-      ratio = statistics.median(x / y for x, y in a if y > 0)
-      rows.append(f"| `{robot}` | `{folder}` | {d} | {n} | {k} | {k / n:.2f} [{lo:.2f}, {hi:.2f}] | {ratio:.2f} |")
-  return "\n".join(rows)
-
-
-TABLES = dict(
-  study_pairs=table_study_pairs,
-  fig3=table_fig3,
-  robots=table_robots,
-  means=table_means,
-  prc=table_prc,
-  design=table_design,
-  targets=table_targets,
-  reset_gain=table_reset_gain,
-)
 
 
 def _block(root, src: str, cache) -> str:

@@ -8,7 +8,7 @@ import shutil
 import pytest
 
 from mjxwalk import cli
-from mjxwalk.cli import provenance, report
+from mjxwalk.cli import provenance, report, tables
 
 ROOT = os.path.join(os.path.dirname(__file__), "..")
 
@@ -84,7 +84,7 @@ def test_the_targets_table_reads_means_extremes_and_the_fig5_phase(tmp_path):
   (d / "summary.json").write_text(json.dumps(summary))
   rows = ["condition,direction,phase_rad,max_tolerated_N", "reset,backward,1.9,-3.0", "reset,backward,2.0,-2.4"]
   (d / "tolerance.csv").write_text("\n".join([*rows, "no_reset,backward,2.0,"]) + "\n")
-  table = report.table_targets(str(tmp_path), {}, "figures/robot")
+  table = tables.table_targets(str(tmp_path), {}, "figures/robot")
   assert table.splitlines()[-1] == (
     "| `figures/robot` | +6.00 (+50 %) | -2.00 (+25 %) | no gait | no gait | 3.60 | 1.1 | 2.4 | no gait |"
   )

@@ -154,3 +154,30 @@ def test_every_results_folder_records_what_made_it():
     else:
       assert json.load(open(os.path.join(here, "provenance.json")))["runs"], rel
   assert not missing, f"folders with no provenance.json: {missing}"
+
+
+def test_the_reset_tables_on_known_numbers(tmp_path):
+  """reset_gain's interval: constant curves give their ratio exactly; study_pairs counts the pairs
+  where reset tolerates more (3 of 4 forward, 1 of 4 backward) with Wilson's interval."""
+  d = tmp_path / "figures" / "s"
+  d.mkdir(parents=True)
+  rows = ["condition,params,duration_s,direction,phase_rad,state,monotone_N,max_tolerated_N"]
+  for cond, f in (("reset", 3.0), ("no_reset", 1.5)):
+    for k in range(5):
+      rows.append(f"{cond},p,0.1000,forward,{k * 0.5:.4f},ok,{f:.4f},{f:.4f}")
+      rows.append(f"{cond},p,0.1000,backward,{k * 0.5:.4f},ok,{-f:.4f},{-f:.4f}")
+  (d / "tolerance.csv").write_text("\n".join(rows) + "\n")
+  (d / "summary.json").write_text(json.dumps({"headline_duration_s": 0.1}))
+  lo, hi, n1, n0 = tables.ratio_interval(str(tmp_path), {}, "figures/s", "forward")
+  assert (lo, hi, n1, n0) == (2.0, 2.0, 5, 5)
+  head = "gait,condition,K0,alpha,anneal,steady,mean_forward_N,mean_backward_N"
+  study = [head] + [f"{g},no_reset,{k},0,1,True,2,-2" for g, k in enumerate((0.0, 0.1, 0.2, 0.5))]
+  study += [f"{4 + g},reset,{k},0.4,1,True,{fw},{bw}" for g, (k, fw, bw) in enumerate(
+    ((0.0, 3, -1), (0.1, 4, -1), (0.2, 1, -1), (0.5, 5, -3)))]  # fmt: skip
+  (d / "study.csv").write_text("\n".join(study) + "\n")
+  (d / "provenance.json").write_text(json.dumps({"runs": [{"command": "mjxwalk study x --robot r.toml"}]}))
+  table = tables.table_study_pairs(str(tmp_path), {}, "figures/s").splitlines()
+  lo, hi = report.wilson(3, 4)
+  assert table[2] == f"| `r.toml` | `figures/s` | forward | 4 | 3 | 0.75 [{lo:.2f}, {hi:.2f}] | 1.75 |"
+  lo, hi = report.wilson(1, 4)
+  assert table[3] == f"| `r.toml` | `figures/s` | backward | 4 | 1 | 0.25 [{lo:.2f}, {hi:.2f}] | 0.50 |"

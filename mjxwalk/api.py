@@ -107,7 +107,8 @@ def run_sweep(
 ) -> Results:
   """Runs a sweep into folder `out` (as `mjxwalk sweep`) and returns its Results. protocol:
   [protocol] settings that replace the config's; resume: continue an interrupted sweep in out;
-  model: a shipped robot (spec.MODELS; default the config's model.file) or an MJCF file's path;
+  model: a shipped robot (spec.MODELS; default the config's model.file), an MJCF file's path or a
+  robot card's (.toml, docs/robots.md);
   traces: a folder of traced programs kept between runs (the command line's is
   MJXWALK_CACHE/traces), so that a second run of the same shapes skips tracing; force: run past
   the size guard (budget.py), as --force."""
@@ -153,7 +154,7 @@ def run_study(
 
 
 def run_walk(seconds: float = 20.0, model: str = spec.DEFAULT_ROBOT, **options) -> walk.WalkResult:
-  """One MJX walk from the default start on a robot (spec.MODELS, or an MJCF file) (walk.walk's options:
+  """One MJX walk from the default start on a robot (spec.MODELS, an MJCF file or a robot card) (walk.walk's options:
   push, ground, reset, K0, ...), seconds in (0, MAX_WALK_S]."""
   return walk.walk(checks.number("seconds", seconds, 0.0, MAX_WALK_S, positive=True), model=_model_file(model),
                    **_walk_options(options))  # fmt: skip
@@ -188,4 +189,11 @@ def _walk_options(options: dict) -> dict:
   return out
 
 
-_model_file = spec.robot_path  # a shipped robot's file, or the absolute path of an MJCF file
+def _model_file(model: str) -> str:
+  """A shipped robot's file, the absolute path of an MJCF file, or a robot card's (.toml) runtime
+  MJCF (card.runtime_model); spec.SpecError naming what is wrong."""
+  if str(model).endswith(".toml"):
+    from mjxwalk import card
+
+    return card.runtime_model(card.load(str(model)))
+  return spec.robot_path(model)

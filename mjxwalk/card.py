@@ -243,9 +243,19 @@ def _digest(path: str) -> str:
     return hashlib.sha256(f.read()).hexdigest()[:16]
 
 
+def _cpg_defaults() -> dict:
+  """The controller's own value of each of a card's CPG fields."""
+  from mjxwalk import controller
+
+  p = controller.make_params(generator="pattern")
+  return {k: controller.axis_value(p, k) for k in TABLE_KEYS["cpg"]}
+
+
 def runtime_xml(c: Card) -> str:
   """The card's MJCF with the card's facts as custom texts and numerics (biped.ROBOT_PREFIX; the
-  CPG's values as the controller numerics gait.model_params reads), before its closing tag."""
+  CPG's values that differ from the controller's defaults as the controller numerics
+  gait.model_params reads, so that a card of the shipped biped names the values its MJCF names),
+  before its closing tag."""
   with open(c.mjcf) as f:
     xml = f.read()
   pre, num = biped.ROBOT_PREFIX, biped.CONTROLLER_NUMERIC
@@ -271,7 +281,8 @@ def runtime_xml(c: Card) -> str:
   fmt = lambda v: " ".join(repr(float(x)) for x in v)
   lines = [f'    <text name="{pre}{k}" data="{v}" />' for k, v in text.items()]
   lines += [f'    <numeric name="{pre}{k}" data="{fmt(v)}" />' for k, v in nums.items()]
-  lines += [f'    <numeric name="{num}{k}" data="{v!r}" />' for k, v in c.cpg.items()]
+  defaults = _cpg_defaults()  # a value the code defaults to is left to it, as the shipped MJCFs do
+  lines += [f'    <numeric name="{num}{k}" data="{v!r}" />' for k, v in c.cpg.items() if v != defaults[k]]
   # the MJCF's own controller numerics give way to the card's CPG values
   xml = re.sub(r'<numeric\s+name="' + re.escape(num) + r"(" + "|".join(c.cpg) + r')"[^>]*/>', "", xml)
   block = "  <custom>\n" + "\n".join(lines) + "\n  </custom>\n"

@@ -224,3 +224,14 @@ def test_both_cards_run_a_tiny_sweep_and_the_shipped_one_is_the_default_robot(tm
   man = json.loads((outs["rabbit"] / "manifest.json").read_text())
   assert man["robot"].startswith("rabbit sha256:") and all(g["steady"] for g in man["gaits"])
   assert cli.main(["figure", "fig3", str(outs["rabbit"])]) == 0 and (outs["rabbit"] / "fig3.png").exists()
+
+
+def test_the_api_takes_a_card_and_refuses_a_bad_one(tmp_path):
+  from mjxwalk import api
+
+  path = api._model_file(str(RABBIT))
+  assert biped.robot_facts(biped.load_model(path))["card"].startswith("rabbit sha256:")
+  with pytest.raises(SpecError, match="posture.kd must be a number"):
+    text = RABBIT.read_text().replace("kd = 40.0", "kd = -1.0").replace('"rabbit.xml"', f'"{RABBIT.parent}/rabbit.xml"')
+    (tmp_path / "c.toml").write_text(text.replace('"demo_gait.csv"', f'"{RABBIT.parent}/demo_gait.csv"'))
+    api._model_file(str(tmp_path / "c.toml"))

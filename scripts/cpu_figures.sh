@@ -37,7 +37,7 @@ rabbit() {  # the second robot (robots/rabbit/card.toml): its demonstration, its
   mjxwalk gait --robot robots/rabbit/card.toml --scan --out figures/gait_rabbit  # the omega0 x alpha scan, every setting
   fig3_folder sweeps/quick_rabbit.toml figures/quick_rabbit --robot robots/rabbit/card.toml
   rm -rf figures/stability_rabbit
-  mjxwalk stability --robot robots/rabbit/card.toml --out figures/stability_rabbit
+  mjxwalk stability --robot robots/rabbit/card.toml --decay-forces 36,-12 --out figures/stability_rabbit  # 12x: its mass
 }
 fig3_paper() { fig3_folder sweeps/fig3_paper_cpu.toml figures/fig3_paper_cpu; }  # the paper's resolution (about 20 min)
 walk() {

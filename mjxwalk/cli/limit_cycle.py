@@ -136,8 +136,14 @@ def cmd_stability(a):
       f"{r['measured_decay_per_stride']:.3f} per stride, jacfwd {jf:.3f}; stride {r['stride_s']:.3f} s"
     )
 
+  if len(a.decay_forces) != len(stability.DECAY_PUSHES):
+    print(f"mjxwalk stability: error: --decay-forces takes {len(stability.DECAY_PUSHES)} forces, got {a.decay_forces}",
+          file=os.sys.stderr)  # fmt: skip
+    return 2
+  pushes = tuple((float(f), o) for f, (_, o) in zip(a.decay_forces, stability.DECAY_PUSHES))
   run = functools.partial(
     stability.analyse,
+    decay_pushes=pushes,
     settle_s=a.settle,
     pairs=a.pairs,
     repeats=a.repeats,

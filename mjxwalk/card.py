@@ -244,11 +244,11 @@ def _digest(path: str) -> str:
 
 
 def _cpg_defaults() -> dict:
-  """The controller's own value of each of a card's CPG fields."""
-  from mjxwalk import controller
+  """The controller's own value of each of a card's CPG fields (cpg.DEFAULTS: read without starting
+  JAX, which a command sets up after its arguments are parsed)."""
+  from mjxwalk import cpg
 
-  p = controller.make_params(generator="pattern")
-  return {k: controller.axis_value(p, k) for k in TABLE_KEYS["cpg"]}
+  return {k: cpg.DEFAULTS[k] for k in TABLE_KEYS["cpg"]}
 
 
 def runtime_xml(c: Card) -> str:

@@ -50,6 +50,10 @@ class CPGParams:
   prc_curve: jax.Array
 
 
+# The scalar settings default_params starts from, as plain numbers (readable without starting JAX)
+DEFAULTS = dict(omega0=5.71, K0=0.05, anneal=1.0, alpha=0.0, reset=1.0, kappa=2.0, kappa_ref=20.0, mu=1.0, min_air=0.1)
+
+
 def default_params(**changes) -> CPGParams:
   """The paper's settings: omega0 = 5.71 rad/s and K0 = 0.05 of its experiment (Sec. V), alpha = 0
   of its simulation (Eq. 11: phi_ref reset to the demonstration's heel-strike phase; the robot's
@@ -58,17 +62,9 @@ def default_params(**changes) -> CPGParams:
   A change `prc_c<k>` sets knot k of prc_curve (so that a sweep's scalar axes can name it)."""
   f = lambda x: jnp.asarray(x, float)
   p = CPGParams(
-    omega0=f(5.71),
-    K0=f(0.05),
-    anneal=f(1.0),
-    alpha=f(0.0),
-    reset=f(1.0),
+    **{k: f(v) for k, v in DEFAULTS.items()},
     reset_until=f(jnp.inf),
-    kappa=f(2.0),
-    kappa_ref=f(20.0),
-    mu=f(1.0),
     r0=jnp.ones(4, float),
-    min_air=f(0.1),
     C=jnp.asarray(COUPLING, float),
     prc_gain=f(0.0),
     prc_curve=jnp.zeros(PRC_KNOTS, float),

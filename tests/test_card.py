@@ -235,3 +235,22 @@ def test_the_api_takes_a_card_and_refuses_a_bad_one(tmp_path):
     text = RABBIT.read_text().replace("kd = 40.0", "kd = -1.0").replace('"rabbit.xml"', f'"{RABBIT.parent}/rabbit.xml"')
     (tmp_path / "c.toml").write_text(text.replace('"demo_gait.csv"', f'"{RABBIT.parent}/demo_gait.csv"'))
     api._model_file(str(tmp_path / "c.toml"))
+
+
+def test_parsing_a_card_leaves_jax_unstarted():
+  """--robot CARD is checked while the arguments are parsed, before the command sets up JAX (one
+  CPU device per core): reading the card must not start JAX, or a sweep runs on one device."""
+  import subprocess
+  import sys
+
+  code = (
+    "import os; from mjxwalk.cli.parser import build_parser; "
+    f"build_parser().parse_args(['walk', '--robot', {str(RABBIT)!r}]); "
+    "os.environ['XLA_FLAGS'] = '--xla_force_host_platform_device_count=3'; "
+    "import jax; print(len(jax.devices('cpu')))"
+  )
+  env = {k: v for k, v in os.environ.items() if k != "XLA_FLAGS"}
+  out = subprocess.run(
+    [sys.executable, "-c", code], capture_output=True, text=True, env=env, cwd=str(ROOT), timeout=120
+  )
+  assert out.stdout.strip().splitlines()[-1] == "3", out.stderr[-2000:]

@@ -115,9 +115,11 @@ def evaluate(
   split = [spec.SweepSpec.split({**(base or {}), **v}) for v in values_list]
   models = [variants.load(model, name, **SOLVERS[solver]) for _, model in split]
   n = len(models)
+  robot = gait.robot_params(models[0]) if models else {}  # a robot card's gains, posture, DMPs ({}: the biped)
+  weights = robot.pop("weights", None)
   with gait.on_host():
-    plist = [gait.default_params(reset=r, **ctrl) for r in (1.0, 0.0) for ctrl, _ in split]
-    plist += [gait.default_params(**{**ctrl, **ROBOT}) for ctrl, _ in split]  # walked unpushed only
+    plist = [gait.default_params("dmp", weights, **robot, reset=r, **ctrl) for r in (1.0, 0.0) for ctrl, _ in split]
+    plist += [gait.default_params("dmp", weights, **robot, **{**ctrl, **ROBOT}) for ctrl, _ in split]  # unpushed only
   if scorer == "grid":
     ev = scoring.evaluate_gaits(plist, proto, models * 3, chunk, pushed=2 * n)
   else:

@@ -92,7 +92,7 @@ def strip_figure(
   ax.axhline(0, color="k", lw=1)
   ax.set_aspect("equal")
   ax.set_ylim(-0.05 * scale, 0.75 * scale)
-  ax.set_xlabel(f"x [m] (frame i drawn {spread} i m further on)")
+  ax.set_xlabel(f"x [m] (frame i drawn {spread:.2g} i m further on)")
   ax.set_title(f"{title}: {t[ks[0]]:.2f}–{t[ks[-1]]:.2f} s (time above each frame; left leg red)")
   save(fig, path_png)
 

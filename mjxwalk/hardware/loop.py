@@ -230,7 +230,7 @@ def run(
   if p.posture and attitude is None:
     raise LinkError(
       f"{type(robot).__name__} reports no torso pitch, and this robot's controller holds its posture on it "
-      "(its card's [posture]); the UDP link carries none yet: run it against MuJoCo C (--sim)"
+      "(its card's [posture]); the UDP link carries none yet: run it against MuJoCo C (hw --backend mujoco)"
     )
   step, flat, unravel = make_step(p, cs)
   tau_max = np.asarray(p.tau_max, np.float64)

@@ -152,7 +152,8 @@ def scan_c(m, ix, lay, p, template, c: float, x, direction, t, basis):
     prev = state(flat)
     for k in range(n_max):
       touch = (d.sensordata[list(ix.touch)] > 0).astype(float)
-      sens = np.concatenate([[d.time], d.qpos[list(ix.q)], d.qvel[list(ix.dq)], touch])
+      att = [d.qpos[ix.pitch], d.qvel[ix.dpitch]]  # the torso's pitch and rate: a posture robot reads them
+      sens = np.concatenate([[d.time], d.qpos[list(ix.q)], d.qvel[list(ix.dq)], touch, att])
       flat, out = step(flat, jnp.asarray(sens, jnp.float32))
       d.ctrl[:] = np.asarray(out[:4], np.float64) / np.asarray(ix.gear)
       mujoco.mj_step(m, d)

@@ -254,3 +254,20 @@ def test_parsing_a_card_leaves_jax_unstarted():
     [sys.executable, "-c", code], capture_output=True, text=True, env=env, cwd=str(ROOT), timeout=120
   )
   assert out.stdout.strip().splitlines()[-1] == "3", out.stderr[-2000:]
+
+
+def test_the_loop_step_takes_the_pitch_and_refuses_another_layout():
+  """The 1 kHz step's sensor vector carries the torso's pitch and rate (13 entries); one without
+  them is refused, not read past its end (JAX clamps an index out of range)."""
+  from mjxwalk import controller
+  from mjxwalk.hardware import loop
+
+  p = controller.make_params(generator="pattern", posture=(100.0, 0.0))
+  step, flat, _ = loop.make_step(p, controller.init_state(p, 0.0))
+  with pytest.raises(ValueError, match="13 entries"):
+    step(flat, np.zeros(11, np.float32))
+  x = np.zeros(loop.SENSORS, np.float32)
+  x[9], x[11] = 1.0, 0.01  # left foot down, pitched 0.01 rad forward
+  _, out = step(flat, x)
+  _, out0 = step(flat, np.where(np.arange(loop.SENSORS) == 11, 0.0, x).astype(np.float32))
+  assert float(out[0] - out0[0]) == pytest.approx(-1.0, abs=1e-3)  # -kp pitch on the stance hip

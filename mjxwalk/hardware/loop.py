@@ -40,6 +40,9 @@ class Safety:
       raise ValueError(f"watchdog_s must be > 0, got {self.watchdog_s!r}")
 
 
+SENSORS = 13  # the controller's input per tick: t, q (4), dq (4), contact (2), torso pitch, pitch rate
+
+
 def make_step(p: controller.ControllerParams, cs: controller.ControllerState):
   """controller_step with the parameters compiled in, jitted for the CPU, on flat arrays.
 
@@ -52,6 +55,10 @@ def make_step(p: controller.ControllerParams, cs: controller.ControllerState):
   flat0, unravel = ravel_pytree(cs)
 
   def step(flat, x):
+    if x.shape != (SENSORS,):  # static under jit: a caller's vector of another layout fails here, not silently
+      raise ValueError(
+        f"the loop's sensor vector has {SENSORS} entries (t, q 4, dq 4, contact 2, pitch, rate), got {x.shape}"
+      )
     sens = Sensors(time=x[0], q=x[1:5], dq=x[5:9], contact=x[9:11] > 0.5, pitch=x[11], pitch_rate=x[12])
     s, tau = controller.controller_step(p, unravel(flat), sens)
     c = s.cpg
@@ -235,7 +242,7 @@ def run(
   step, flat, unravel = make_step(p, cs)
   tau_max = np.asarray(p.tau_max, np.float64)
   period, n = 1.0 / rate, int(round(seconds * rate))
-  x = np.zeros(13, np.float32)  # the controller's input: t, q (4), dq (4), contact (2), pitch, rate
+  x = np.zeros(SENSORS, np.float32)  # the controller's input
   for _ in range(3):  # compile and warm up before the robot is contacted: no compile in the loop
     jax.block_until_ready(step(flat, x))
   out, compute, jitter, stop_reason = np.zeros(12), [], [], None

@@ -54,6 +54,8 @@ def cmd_card(a) -> int:
   falls = f"hip below {c.fall_hip_height_m:g} m or pitch past {c.fall_pitch_rad:g} rad"
   print(f"  torso {c.torso}, pushed at site {c.push_site}; falls: {falls}")
   print(f"  kp {c.kp}, kd {c.kd}, torque limits {c.torque_limit} (joint side)")
+  if c.posture is not None:
+    print(f"  posture: the stance hips hold the torso's pitch, kp {c.posture[0]:g}, kd {c.posture[1]:g}")
   print(f"  demonstration {c.demo_csv}; CPG " + ", ".join(f"{k} {v:g}" for k, v in c.cpg.items()))
   return 0
 

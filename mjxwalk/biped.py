@@ -80,8 +80,6 @@ def controller_values(m: mujoco.MjModel, name: str = "the model") -> dict:
 # A robot card's facts (mjxwalk/card.py writes them into the MJCF it runs): names as custom texts,
 # numbers as custom numerics, under this prefix. An MJCF without them is the shipped biped's layout.
 ROBOT_PREFIX = "mjxwalk_robot:"
-ROBOT_TEXTS = ("joints", "touch", "soles", "torso", "push", "demo", "card")
-ROBOT_NUMERICS = ("fall_hip_height", "fall_pitch", "min_air", "kp", "kd", "torque_limit", "posture")
 
 
 def robot_facts(m: mujoco.MjModel) -> dict:

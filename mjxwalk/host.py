@@ -36,6 +36,22 @@ def versions():
   )
 
 
+def processor() -> str:
+  """The host's CPU model (Linux: /proc/cpuinfo's "model name"; else platform.processor()), or "":
+  the CPU's XLA code, and with it a near-threshold case's outcome, can differ between models
+  (docs/performance.md)."""
+  try:
+    with open("/proc/cpuinfo", encoding="utf-8") as f:
+      for line in f:
+        if line.startswith("model name"):
+          return line.split(":", 1)[1].strip()
+  except OSError:
+    pass
+  import platform
+
+  return platform.processor() or ""
+
+
 def process_age():
   """Seconds since this process started (Linux: /proc), or None where that is not known: what a
   command spent before the sweep (Python's start, the imports, the backends' start)."""

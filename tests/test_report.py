@@ -106,7 +106,8 @@ def test_a_command_records_what_made_its_folder(tmp_path):
   r = runs[0]
   assert r["command"] == "mjxwalk " + " ".join(argv) and r["exit_code"] == 0
   assert r["versions"]["mujoco"] == "3.17.0" and "cpu" in r["device"] and r["date"].startswith("20")
-  assert r["wall_s"] > 0 and set(r) >= {"git_revision", "dirty"}
+  assert r["wall_s"] > 0 and set(r) >= {"git_revision", "dirty", "processor"}
+  assert isinstance(r["processor"], str)  # the CPU model where the host names one
   if r["git_revision"] is not None:  # a git checkout: a 40-digit commit and a yes/no
     assert len(r["git_revision"]) == 40 and isinstance(r["dirty"], bool)
 

@@ -76,6 +76,7 @@ def record(argv, code: int, wall_s: float, state: dict) -> dict:
     **state,
     versions=host.versions(),
     device=device,
+    processor=host.processor(),
     date=datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
     wall_s=round(float(wall_s), 3),
   )

@@ -37,12 +37,6 @@ def _header(t0):
   return dict(device=host.device_name(), versions=host.versions(), commit=host.git_revision(), seconds=time.time() - t0)
 
 
-def _robot(a) -> str:
-  from mjxwalk import sweep
-
-  return sweep.robot_identity(robot_file(getattr(a, "model", "") or ""))
-
-
 def _write(out, name, doc):
   os.makedirs(out, exist_ok=True)
   path = os.path.join(out, name)
@@ -107,17 +101,24 @@ def draw(folder, kinds) -> int:
 def _each_condition(a, analyse, report, name: str) -> int:
   """analyse(reset=..., **--param) for each of --condition's conditions, a line of report(result)
   each; the results (and where they ran) written to OUT/name and their figures drawn."""
+  from mjxwalk import sweep
+
   t0 = time.time()
   res = {}
   for cond in CONDITIONS[a.condition]:
     res[cond] = r = analyse(reset=cond == "reset", model=robot_file(a.model), **dict(a.param))
     print(f"{cond}: {report(r)}" if r["steady"] else f"{cond}: no steady gait (the robot fell while settling)")
-  _write(a.out, name, dict(res, robot=_robot(a), **_header(t0)))
+  _write(a.out, name, dict(res, robot=sweep.robot_identity(robot_file(a.model)), **_header(t0)))
   return draw(a.out, (next(k for k, v in FIGURES.items() if v[0] == name),))
 
 
 def cmd_stability(a):
   from mjxwalk import guards, midswing, stability
+
+  if len(a.decay_forces) != len(stability.DECAY_PUSHES):  # a usage error: before anything runs
+    n = len(stability.DECAY_PUSHES)
+    print(f"mjxwalk stability: error: --decay-forces takes {n} forces, got {a.decay_forces}", file=os.sys.stderr)
+    return 2
 
   # two conditions: +- pairs per size, and the decay's starts, which run in one vmap keeping each stride's state
   # and the amplitude ladder's starts and their pairs, and each further settle's fit
@@ -136,14 +137,9 @@ def cmd_stability(a):
       f"{r['measured_decay_per_stride']:.3f} per stride, jacfwd {jf:.3f}; stride {r['stride_s']:.3f} s"
     )
 
-  if len(a.decay_forces) != len(stability.DECAY_PUSHES):
-    print(f"mjxwalk stability: error: --decay-forces takes {len(stability.DECAY_PUSHES)} forces, got {a.decay_forces}",
-          file=os.sys.stderr)  # fmt: skip
-    return 2
-  pushes = tuple((float(f), o) for f, (_, o) in zip(a.decay_forces, stability.DECAY_PUSHES))
   run = functools.partial(
     stability.analyse,
-    decay_pushes=pushes,
+    decay_pushes=tuple((float(f), o) for f, (_, o) in zip(a.decay_forces, stability.DECAY_PUSHES)),
     settle_s=a.settle,
     pairs=a.pairs,
     repeats=a.repeats,

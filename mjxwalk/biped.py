@@ -100,6 +100,12 @@ def robot_facts(m: mujoco.MjModel) -> dict:
   return out
 
 
+def robot_legs(facts: dict) -> tuple:
+  """Joints per leg of the robot whose facts these are (robot_facts): the card's layout, (2, 2) for
+  the shipped biped's."""
+  return tuple(int(n) for n in facts.get("leg_joints", (2, 2)))
+
+
 SOLVERS = {"newton": mujoco.mjtSolver.mjSOL_NEWTON, "cg": mujoco.mjtSolver.mjSOL_CG}
 
 
@@ -139,18 +145,19 @@ class Index:
   root_z: int
   pitch: int
   hip_z0: float  # hip height when root_z = 0, m
-  q: tuple  # (4,) qpos addresses of JOINTS
-  dq: tuple  # (4,) qvel addresses of JOINTS
-  touch: tuple  # (2,) sensordata addresses of the sole touch sensors
-  sole_geoms: tuple  # (2,) geom ids of the soles
+  q: tuple  # (J,) qpos addresses of the joints, leg by leg (JOINTS for the shipped biped)
+  dq: tuple  # (J,) qvel addresses of the joints
+  touch: tuple  # (L,) sensordata addresses of the sole touch sensors, one per leg
+  sole_geoms: tuple  # (L,) geom ids of the soles
   sole_radius: float
   torso_body: int
   push_site: int  # where a push acts (rollout.push_wrench)
-  gear: tuple  # (4,) actuator gear per joint, actuators in JOINTS order
-  tau_max: tuple  # (4,) joint torque limit = ctrlrange * gear
+  gear: tuple  # (J,) actuator gear per joint, actuators in the joints' order
+  tau_max: tuple  # (J,) joint torque limit = ctrlrange * gear
   dpitch: int = 2  # qvel address of the torso's pitch
   fall_hip_height: float = FALL_HIP_HEIGHT  # m: the robot's fall limits (a card's [fall])
   fall_pitch: float = FALL_PITCH  # rad
+  legs: tuple = (2, 2)  # joints per leg (cpg.CPGParams.legs): the robot's layout
 
   @classmethod
   def of(cls, m: mujoco.MjModel) -> "Index":
@@ -181,6 +188,7 @@ class Index:
       dpitch=int(m.jnt_dofadr[jnt("rooty")]),
       fall_hip_height=facts.get("fall_hip_height", (FALL_HIP_HEIGHT,))[0],
       fall_pitch=facts.get("fall_pitch", (FALL_PITCH,))[0],
+      legs=robot_legs(facts),
     )
 
 
@@ -200,22 +208,22 @@ def torso_pitch(ix: Index, qpos):
 
 
 def joint_angles(ix: Index, qpos):
-  """(4,) joint angles in JOINTS order, rad."""
+  """(J,) joint angles, the joints leg by leg, rad."""
   return qpos[np.array(ix.q)]
 
 
 def joint_rates(ix: Index, qvel):
-  """(4,) joint rates in JOINTS order, rad/s."""
+  """(J,) joint rates, rad/s."""
   return qvel[np.array(ix.dq)]
 
 
 def foot_contact(ix: Index, sensordata):
-  """(2,) bool: is each sole's foot switch pressed (touch sensor > 0)."""
+  """(L,) bool: is each leg's foot switch pressed (touch sensor > 0)."""
   return sensordata[np.array(ix.touch)] > 0.0
 
 
 def ctrl_from_torque(ix: Index, tau):
-  """Actuator commands (motor side) for (4,) joint torques."""
+  """Actuator commands (motor side) for (J,) joint torques."""
   return tau / jnp.asarray(ix.gear, dtype=tau.dtype)
 
 
@@ -229,7 +237,7 @@ def fall_cause(ix: Index, qpos):
 def start_state(m: mujoco.MjModel, q_joints, vx: float = 0.4, clearance: float = 0.001):
   """(qpos, qvel) numpy arrays for a start on the left sole.
 
-  The joints take `q_joints` (4,), the torso is upright, the left sole is `clearance` above the
+  The joints take `q_joints` (J,), the torso is upright, the left sole is `clearance` above the
   floor, the torso moves forward at `vx` m/s, and the left (stance) hip rate is set so that the
   sole's lowest point is at rest along x.
   """

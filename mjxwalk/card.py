@@ -196,9 +196,6 @@ def load(path: str, need_demo: bool = True) -> Card:
   for key in ("omega0", "kappa", "kappa_ref", "K0", "alpha"):
     if key not in raw["cpg"]:
       raise _err(path, f"cpg.{key}", "is missing")
-  if len(legs) != 2 or any(len(leg[1]) != 2 for leg in legs):
-    shape = [len(leg[1]) for leg in legs]
-    raise _err(path, "legs", f"must be 2 legs of 2 joints (hip, knee) each for now, got joints per leg {shape}")
   for key in ("rootx", "rootz", "rooty"):
     if key not in names["joint"]:
       raise _err(
@@ -278,6 +275,9 @@ def runtime_xml(c: Card) -> str:
   )
   if c.posture is not None:
     nums["posture"] = c.posture
+  layout = tuple(len(leg[1]) for leg in c.legs)
+  if layout != (2, 2):  # the shipped layout is what an MJCF without it has (biped.robot_legs)
+    nums["leg_joints"] = layout
   fmt = lambda v: " ".join(repr(float(x)) for x in v)
   lines = [f'    <text name="{pre}{k}" data="{v}" />' for k, v in text.items()]
   lines += [f'    <numeric name="{pre}{k}" data="{fmt(v)}" />' for k, v in nums.items()]

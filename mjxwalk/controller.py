@@ -17,8 +17,9 @@ from mjxwalk.constants import TWO_PI
 
 @pytree_dataclass
 class Sensors:
-  """What the robot reports each tick: time, s; q, dq: (4,) joint angles, rad, and rates, rad/s
-  (order of biped.JOINTS); contact: (2,) bool foot switches (left, right); pitch, pitch_rate: the
+  """What the robot reports each tick: time, s; q, dq: (J,) joint angles, rad, and rates, rad/s
+  (the joints leg by leg: biped.JOINTS for the shipped biped); contact: (L,) bool foot switches,
+  one per leg (left, right); pitch, pitch_rate: the
   torso's pitch, rad (> 0 leans forward), and its rate, rad/s (an IMU's; read only by a controller
   with posture feedback, ControllerParams.posture)."""
 
@@ -50,22 +51,35 @@ def default_pattern() -> PatternParams:
   return PatternParams(A=f(0.31), h0=f(0.16), c=f(-1.3), Ak=f(0.36), k0=f(0.12), ck=f(0.42), w=f(0.45))
 
 
-def pattern(p: PatternParams, phi):
-  """(angles, d angles / d phi) for limb phases phi (4,): hip pattern at 0, 2; knee at 1, 3."""
+def joint_role(legs=cpg.BIPED) -> np.ndarray:
+  """(J,) each joint's place in its leg: 0 its hip, 1 its knee, 2 its ankle, ..."""
+  return np.concatenate([np.arange(n) for n in legs])
+
+
+def pattern(p: PatternParams, phi, legs=cpg.BIPED):
+  """(angles, d angles / d phi) for limb phases phi (J,) of a layout (legs: joints per leg): the
+  hip pattern at each leg's first joint, the knee's at its second; a third (an ankle, dorsiflexion
+  > 0) keeps the foot parallel to the torso, knee - hip; any further joint holds 0."""
+  role = joint_role(legs)
   hip = p.h0 + p.A * jnp.cos(phi - p.c)
   dhip = -p.A * jnp.sin(phi - p.c)
   s = jnp.mod(phi - p.ck - jnp.pi, TWO_PI)
   swing = s < jnp.pi * p.w
   knee = p.k0 + jnp.where(swing, p.Ak * jnp.sin(s / p.w) ** 2, 0.0)
   dknee = jnp.where(swing, p.Ak * jnp.sin(2.0 * s / p.w) / p.w, 0.0)
-  is_hip = jnp.array([True, False, True, False])
-  return jnp.where(is_hip, hip, knee), jnp.where(is_hip, dhip, dknee)
+  is_hip = jnp.array(role == 0)
+  q, dq = jnp.where(is_hip, hip, knee), jnp.where(is_hip, dhip, dknee)
+  if role.max() > 1:  # static: legs with ankles
+    # each joint's leg's hip and knee (the same phase for the joints of a leg)
+    q = jnp.where(jnp.array(role == 2), knee - hip, jnp.where(jnp.array(role > 2), 0.0, q))
+    dq = jnp.where(jnp.array(role == 2), dknee - dhip, jnp.where(jnp.array(role > 2), 0.0, dq))
+  return q, dq
 
 
 @pytree_dataclass
 class ControllerParams:
-  """cpg, dmp, pattern: the generators' parameters; kp: (4,) N m/rad; kd: (4,) N m s/rad;
-  tau_max: (4,) joint torque limits, N m; dt: control period, s; generator: "dmp" or "pattern";
+  """cpg, dmp, pattern: the generators' parameters (the layout: cpg.legs); kp: (J,) N m/rad; kd:
+  (J,) N m s/rad; tau_max: (J,) joint torque limits, N m; dt: control period, s; generator: "dmp" or "pattern";
   posture (static): whether the stance hips also hold the torso upright, with posture_gain (2,)
   = (N m/rad, N m s/rad) on its pitch and pitch rate (a robot card's [posture]: a torso whose
   centre of mass is above the hips; the shipped biped's hangs below them and has none)."""
@@ -84,7 +98,7 @@ class ControllerParams:
 
 @pytree_dataclass
 class ControllerState:
-  """cpg and dmp states, and the last desired angles q_des and rates dq_des, (4,)."""
+  """cpg and dmp states, and the last desired angles q_des and rates dq_des, (J,)."""
 
   cpg: cpg.CPGState
   dmp: dmp.DMPState
@@ -92,20 +106,27 @@ class ControllerState:
   dq_des: jax.Array
 
 
-# The PD gains a sweep may set, both legs alike: name -> (ControllerParams field, joint indices)
-GAIN_AXES = {"hip_kp": ("kp", (0, 2)), "knee_kp": ("kp", (1, 3)), "hip_kd": ("kd", (0, 2)), "knee_kd": ("kd", (1, 3))}
+# The PD gains a sweep may set, every leg alike: name -> (ControllerParams field, joint_role)
+GAIN_AXES = {"hip_kp": ("kp", 0), "knee_kp": ("kp", 1), "hip_kd": ("kd", 0), "knee_kd": ("kd", 1)}
 
 
-def default_gains(base=None, **gains):
-  """(kp, kd, tau_max) of docs/design.md (or base: a robot card's (kp, kd, tau_max), each (4,)),
+def gain_joints(name: str, legs=cpg.BIPED) -> tuple:
+  """The joints (indices) a GAIN_AXES name sets: every leg's hip, or every leg's knee."""
+  return tuple(int(i) for i in np.flatnonzero(joint_role(legs) == GAIN_AXES[name][1]))
+
+
+def default_gains(base=None, legs=cpg.BIPED, **gains):
+  """(kp, kd, tau_max) of docs/design.md (or base: a robot card's (kp, kd, tau_max), each (J,)),
   joint order, joint side (the knee motor's gear included); gains: GAIN_AXES names and values
-  (N m/rad, N m s/rad) in place of those."""
+  (N m/rad, N m s/rad) in place of those, on every leg's joints of that role (legs: the layout)."""
   if base is None:
+    if tuple(legs) != cpg.BIPED:
+      raise ValueError(f"a robot of legs {tuple(legs)} needs its own gains (a robot card's [pd])")
     base = ([17.0, 19.0, 17.0, 19.0], [0.29, 0.81, 0.29, 0.81], [4.0, 4.0, 4.0, 4.0])
   g = dict(kp=jnp.array(base[0], float), kd=jnp.array(base[1], float))
   for name, v in gains.items():
-    field, ix = GAIN_AXES[name]
-    g[field] = g[field].at[jnp.array(ix)].set(v)
+    field = GAIN_AXES[name][0]
+    g[field] = g[field].at[jnp.array(gain_joints(name, legs))].set(v)
   return g["kp"], g["kd"], jnp.array(base[2], float)
 
 
@@ -113,15 +134,11 @@ def axis_value(p: "ControllerParams", name: str) -> float:
   """The value of a sweep axis (spec.PARAMS: a CPG parameter, a knot prc_c<k> or a gain) in p, as
   the shortest decimal its float32 rounds to (0.05, not 0.0500000007)."""
   if name in GAIN_AXES:
-    field, ix = GAIN_AXES[name]
-    x = getattr(p, field)[ix[0]]
+    x = getattr(p, GAIN_AXES[name][0])[gain_joints(name, p.cpg.legs)[0]]
   else:
     x = p.cpg.prc_curve[int(name[5:])] if name.startswith("prc_c") else getattr(p.cpg, name)
   v = np.asarray(x)
   return float(str(v)) if v.dtype == np.float32 else float(v)
-
-
-HIPS = (0, 2)  # each leg's first joint, its hip: where the posture torque acts
 
 
 def pd_torque(p: ControllerParams, q_des, dq_des, q, dq):
@@ -137,11 +154,12 @@ def posture_torque(p: ControllerParams, sensors: Sensors, tau):
   stance = sensors.contact.astype(tau.dtype)
   share = stance / jnp.maximum(stance.sum(), 1.0)
   corr = -(p.posture_gain[0] * sensors.pitch + p.posture_gain[1] * sensors.pitch_rate)
-  tau = tau.at[jnp.array(HIPS)].add(corr * share)
+  hips = np.flatnonzero(joint_role(p.cpg.legs) == 0)  # each leg's first joint, its hip
+  tau = tau.at[jnp.array(hips)].add(corr * share)
   return jnp.clip(tau, -p.tau_max, p.tau_max)
 
 
-def init_state(p: ControllerParams, phi_ref, contact=(True, False)) -> ControllerState:
+def init_state(p: ControllerParams, phi_ref, contact=None) -> ControllerState:
   """Controller state at reference phase phi_ref, the DMPs on their limit cycles."""
   c = cpg.init_state(p.cpg, phi_ref, contact)
   if p.generator == "dmp":
@@ -149,8 +167,9 @@ def init_state(p: ControllerParams, phi_ref, contact=(True, False)) -> Controlle
     q_des = d.y
     dq_des = dmp.velocity(p.dmp, d, c.phi, c.r, c.omega)
   else:
-    d = dmp.DMPState(y=jnp.zeros(4), z=jnp.zeros(4))
-    q_des, dphase = pattern(p.pattern, c.phi)
+    n = sum(p.cpg.legs)
+    d = dmp.DMPState(y=jnp.zeros(n), z=jnp.zeros(n))
+    q_des, dphase = pattern(p.pattern, c.phi, p.cpg.legs)
     dq_des = dphase * c.omega
   return ControllerState(cpg=c, dmp=d, q_des=q_des, dq_des=dq_des)
 
@@ -158,7 +177,7 @@ def init_state(p: ControllerParams, phi_ref, contact=(True, False)) -> Controlle
 def controller_step(p: ControllerParams, s: ControllerState, sensors: Sensors):
   """One control tick: CPG update from the foot switches, desired trajectory, PD torque.
 
-  Returns (state, torque) with torque (4,) joint-side N m in biped.JOINTS order.
+  Returns (state, torque) with torque (J,) joint-side N m, the joints leg by leg.
   """
   c = cpg.cpg_step(p.cpg, s.cpg, sensors.contact, sensors.time, p.dt)
   if p.generator == "dmp":
@@ -166,7 +185,7 @@ def controller_step(p: ControllerParams, s: ControllerState, sensors: Sensors):
     q_des = s.dmp.y
   elif p.generator == "pattern":
     d = s.dmp
-    q_des, dphase = pattern(p.pattern, s.cpg.phi)
+    q_des, dphase = pattern(p.pattern, s.cpg.phi, p.cpg.legs)
     dq_des = dphase * s.cpg.omega
   else:
     raise ValueError(f"generator must be 'dmp' or 'pattern', got {p.generator!r}")
@@ -177,28 +196,38 @@ def controller_step(p: ControllerParams, s: ControllerState, sensors: Sensors):
 
 
 def make_params(
-  dmp_params=None, generator: str = "dmp", dt: float = 0.001, gains=None, posture=None, **changes
+  dmp_params=None,
+  generator: str = "dmp",
+  dt: float = 0.001,
+  gains=None,
+  posture=None,
+  legs=cpg.BIPED,
+  **changes,
 ) -> ControllerParams:
   """Controller parameters with the default gains and CPG, changes (GAIN_AXES names, cpg.CPGParams
   fields, prc_c<k>) applied (`walk.default_params` loads the shipped DMP weights; this core module
   reads no files). gains: a robot's (kp, kd, tau_max) in place of the defaults; posture: its
-  (kp, kd) on the torso's pitch (None: no posture feedback)."""
+  (kp, kd) on the torso's pitch (None: no posture feedback); legs: joints per leg (the layout)."""
+  n = sum(legs)
   if dmp_params is None:
     if generator == "dmp":
       raise ValueError("generator 'dmp' needs dmp_params (e.g. mjxwalk.demo.load_weights())")
     else:
       c, h = dmp.kernel_grid(25)
       dmp_params = dmp.DMPParams(
-        w=jnp.zeros((4, 25, 2)),
+        w=jnp.zeros((n, 25, 2)),
         c=c,
         h=h,
-        y_m=jnp.zeros(4),
+        y_m=jnp.zeros(n),
         alpha_z=jnp.asarray(25.0, float),
         beta_z=jnp.asarray(6.25, float),
       )
-  kp, kd, tau_max = default_gains(gains, **{k: v for k, v in changes.items() if k in GAIN_AXES})
+  kp, kd, tau_max = default_gains(gains, legs, **{k: v for k, v in changes.items() if k in GAIN_AXES})
+  if dmp_params.w.shape[0] != n or kp.shape != (n,):
+    got = f"the DMPs have {dmp_params.w.shape[0]}, the gains {kp.shape[0]}"
+    raise ValueError(f"legs {tuple(legs)} have {n} joints; {got}")
   return ControllerParams(
-    cpg=cpg.default_params(**{k: v for k, v in changes.items() if k not in GAIN_AXES}),
+    cpg=cpg.default_params(legs, **{k: v for k, v in changes.items() if k not in GAIN_AXES}),
     dmp=dmp_params,
     pattern=default_pattern(),
     kp=kp,

@@ -2,7 +2,7 @@
 
 The demonstration is the biped walking under the analytic phase pattern (`generator="pattern"`),
 recorded in MJX; one stride (left heel strike to left heel strike), averaged over the steady
-strides, is the demonstrated trajectory. Its joint angles (time + 4 columns, CSV) and the DMP
+strides, is the demonstrated trajectory. Its joint angles (time + one column per joint, CSV) and the DMP
 weights learned from it ship in `mjxwalk/data/`; `mjxwalk demo` remakes both (`walk.record_demo`
 records), `mjxwalk learn CSV` learns from a user's own demonstration.
 """
@@ -21,7 +21,6 @@ from mjxwalk import biped, cpg, dmp, files
 
 DEMO_CSV = "demo_gait.csv"
 WEIGHTS_JSON = "dmp_weights.json"
-CSV_HEADER = "time_s," + ",".join(f"{j}_rad" for j in biped.JOINTS)
 
 
 def data_path(name: str) -> str:
@@ -33,15 +32,16 @@ class DemoError(ValueError):
   """A demonstration file or array that cannot be learned from."""
 
 
-def validate_demo(t, q, source: str = "demo"):
-  """Checks a demonstration: t (T,) strictly increasing, evenly spaced; q (T, 4) finite."""
+def validate_demo(t, q, source: str = "demo", joints=biped.JOINTS):
+  """Checks a demonstration: t (T,) strictly increasing, evenly spaced; q (T, J) finite, one
+  column per joint (joints: the robot's, leg by leg)."""
   t = np.asarray(t, float)
   q = np.asarray(q, float)
-  if q.ndim != 2 or q.shape[1] != len(biped.JOINTS):
+  if q.ndim != 2 or q.shape[1] != len(joints):
     got = q.shape[1] if q.ndim == 2 else q.ndim
-    raise DemoError(f"{source}: expected {len(biped.JOINTS)} joint columns {biped.JOINTS} after time, got {got}")
+    raise DemoError(f"{source}: expected {len(joints)} joint columns {tuple(joints)} after time, got {got}")
   if t.shape[0] != q.shape[0] or t.shape[0] < 20:
-    raise DemoError(f"{source}: need at least 20 rows of time + 4 joint angles, got {t.shape[0]}")
+    raise DemoError(f"{source}: need at least 20 rows of time + {len(joints)} joint angles, got {t.shape[0]}")
   bad = np.argwhere(~np.isfinite(np.column_stack([t, q])))
   if bad.size:
     r, c = bad[0]
@@ -56,8 +56,9 @@ def validate_demo(t, q, source: str = "demo"):
   return t, q
 
 
-def read_csv(path: str):
-  """(t, q) from a CSV of time + 4 joint angles (a header line, '#' comments allowed)."""
+def read_csv(path: str, joints=biped.JOINTS):
+  """(t, q) from a CSV of time + one angle per joint (joints: the robot's, leg by leg; a header
+  line, '#' comments allowed)."""
   rows = []
   with open(path) as f:
     for k, line in enumerate(f, 1):
@@ -71,35 +72,43 @@ def read_csv(path: str):
         if not rows:  # header
           continue
         raise DemoError(f"{path}: line {k} is not numeric: {line[:60]!r}") from None
-      if len(cells) != 1 + len(biped.JOINTS):
+      if len(cells) != 1 + len(joints):
         raise DemoError(
-          f"{path}: line {k} has {len(cells)} columns; expected {1 + len(biped.JOINTS)} "
-          f"(time, {', '.join(biped.JOINTS)})"
+          f"{path}: line {k} has {len(cells)} columns; expected {1 + len(joints)} (time, {', '.join(joints)})"
         )
   if not rows:
     raise DemoError(f"{path}: no data rows")
   a = np.array(rows)
-  return validate_demo(a[:, 0], a[:, 1:], path)
+  return validate_demo(a[:, 0], a[:, 1:], path, joints)
 
 
-def write_csv(path: str, t, q, comment: str = ""):
-  """Writes a demonstration CSV (atomically)."""
-  lines = [f"# {line}" for line in comment.splitlines()] + [CSV_HEADER]
+def write_csv(path: str, t, q, comment: str = "", joints=biped.JOINTS):
+  """Writes a demonstration CSV (atomically): time, then one column per joint."""
+  header = "time_s," + ",".join(f"{j}_rad" for j in joints)
+  lines = [f"# {line}" for line in comment.splitlines()] + [header]
   lines += [f"{ti:.6f}," + ",".join(f"{v:.6f}" for v in qi) for ti, qi in zip(t, q)]
   files.write_text(path, "\n".join(lines) + "\n")
 
 
 def learn(
-  t, q, dt: float = 0.001, period=None, phase0: float = 0.0, n_kernels: int = 25, method: str = "batch"
+  t,
+  q,
+  dt: float = 0.001,
+  period=None,
+  phase0: float = 0.0,
+  n_kernels: int = 25,
+  method: str = "batch",
+  legs=cpg.BIPED,
 ) -> dmp.DMPParams:
-  """Learns DMPs from a demonstration: rows from a left heel strike over whole periods.
+  """Learns DMPs from a demonstration: rows from a left heel strike over whole periods, one
+  column per joint of the layout legs (joints per leg).
 
   period: s (default: the span of t plus one sample, i.e. t holds exactly one period); phase0:
   the CPG phase the first row stands for (default 0: the first row is a left heel strike, the
   phase frame's 0, so that alpha = 0 resets to the demonstration's own strike, Eq. 11).
   Resamples one period at dt, averaging over periods.
   """
-  t, q = validate_demo(t, q)
+  t, q = validate_demo(t, q, joints=[f"joint {j}" for j in range(sum(legs))])
   step = float(np.median(np.diff(t)))
   span = t[-1] - t[0] + step
   if period is None:
@@ -118,27 +127,27 @@ def learn(
     axis=0,
   )
   omega = 2 * np.pi / (n * dt)
-  joint_phase0 = phase0 + 0.5 * omega * dt + cpg.LIMB_OFFSET  # each joint's own oscillator
+  joint_phase0 = phase0 + 0.5 * omega * dt + cpg.limb_offset(legs)  # each joint's own oscillator
   return dmp.fit(y, omega, dt, n_kernels=n_kernels, phase0=joint_phase0, method=method)
 
 
 @functools.lru_cache(maxsize=8)
-def _learn_cached(path: str, mtime: float) -> dmp.DMPParams:
-  t, q = read_csv(path)
-  return learn(t, q)
+def _learn_cached(path: str, mtime: float, joints: tuple, legs: tuple) -> dmp.DMPParams:
+  t, q = read_csv(path, joints)
+  return learn(t, q, legs=legs)
 
 
-def learn_file(path: str) -> dmp.DMPParams:
-  """The DMPs learned (learn's defaults) from a demonstration CSV (read_csv's format), once per
-  version of the file."""
-  return _learn_cached(path, os.path.getmtime(path))
+def learn_file(path: str, joints=biped.JOINTS, legs=cpg.BIPED) -> dmp.DMPParams:
+  """The DMPs learned (learn's defaults) from a demonstration CSV (read_csv's format) of a robot's
+  joints (leg by leg, legs: joints per leg), once per version of the file."""
+  return _learn_cached(path, os.path.getmtime(path), tuple(joints), tuple(legs))
 
 
-def save_weights(path: str, p: dmp.DMPParams, meta: dict):
+def save_weights(path: str, p: dmp.DMPParams, meta: dict, joints=biped.JOINTS):
   """Writes DMP parameters as JSON (atomically)."""
   doc = dict(
     meta=meta,
-    joints=list(biped.JOINTS),
+    joints=list(joints),
     w=np.asarray(p.w).tolist(),
     c=np.asarray(p.c).tolist(),
     h=np.asarray(p.h).tolist(),
@@ -155,23 +164,24 @@ def load_weights(path=None) -> dmp.DMPParams:
     doc = json.load(f)
   a = lambda k: jnp.asarray(doc[k], float)
   w = a("w")
-  if w.ndim != 3 or w.shape[0] != len(biped.JOINTS) or w.shape[2] != 2:
-    raise DemoError(f"{path}: 'w' must have shape (4, N, 2), got {tuple(w.shape)}")
+  n = len(doc.get("joints", biped.JOINTS))
+  if w.ndim != 3 or w.shape[0] != n or w.shape[2] != 2:
+    raise DemoError(f"{path}: 'w' must have shape ({n}, N, 2) for its {n} joints, got {tuple(w.shape)}")
   return dmp.DMPParams(w=w, c=a("c"), h=a("h"), y_m=a("y_m"), alpha_z=a("alpha_z"), beta_z=a("beta_z"))
 
 
-def reproduction_error(p: dmp.DMPParams, t, q, period=None, phase0: float = 0.0, dt: float = 0.001):
-  """RMS error (4,) rad of the primitives run open loop (on their limit cycle) against the demo.
+def reproduction_error(p: dmp.DMPParams, t, q, period=None, phase0: float = 0.0, dt: float = 0.001, legs=cpg.BIPED):
+  """RMS error (J,) rad of the primitives run open loop (on their limit cycle) against the demo.
 
   The demo is taken as `learn` takes it (rows from phi_ref = phase0, one period averaged).
   """
-  t, q = validate_demo(t, q)
+  t, q = validate_demo(t, q, joints=[f"joint {j}" for j in range(sum(legs))])
   step = float(np.median(np.diff(t)))
   period = period or (t[-1] - t[0] + step)
   n = int(round(period / dt))
   omega = 2 * np.pi / (n * dt)
-  phi0 = jnp.asarray(phase0, float) + jnp.asarray(cpg.LIMB_OFFSET)
-  r = jnp.ones(4)
+  phi0 = jnp.asarray(phase0, float) + jnp.asarray(cpg.limb_offset(legs))
+  r = jnp.ones(sum(legs))
   s = dmp.init_state(p, phi0, r, omega, dt)
 
   def body(s, k):
@@ -179,5 +189,5 @@ def reproduction_error(p: dmp.DMPParams, t, q, period=None, phase0: float = 0.0,
     return s2, s.y
 
   _, ys = jax.lax.scan(body, s, jnp.arange(n))
-  ref = np.stack([np.interp(np.arange(n) * dt, t - t[0], q[:, j]) for j in range(4)], 1)
+  ref = np.stack([np.interp(np.arange(n) * dt, t - t[0], q[:, j]) for j in range(q.shape[1])], 1)
   return np.sqrt(np.mean((np.asarray(ys) - ref) ** 2, axis=0))

@@ -37,11 +37,11 @@ def robot_params(m, learn: bool = True) -> dict:
   f = biped.robot_facts(m)
   if not f:
     return {}
-  out = dict(gains=(f["kp"], f["kd"], f["torque_limit"]), min_air=f["min_air"][0])
+  out = dict(gains=(f["kp"], f["kd"], f["torque_limit"]), min_air=f["min_air"][0], legs=biped.robot_legs(f))
   if "posture" in f:
     out["posture"] = f["posture"]
   if learn:
-    out["weights"] = demo.learn_file(f["demo"])
+    out["weights"] = demo.learn_file(f["demo"], f["joints"], out["legs"])
   return out
 
 
@@ -122,9 +122,8 @@ def _settle(
 
   def begin(cs, d):
     ss = rollout.strike_state(ix, cs, d)
-    return (stack(cs), stack(d), jnp.zeros(n_p, bool), jnp.zeros((2,) + ss.shape, ss.dtype)), rollout.init_summary(
-      8, d.time
-    )
+    ref = jnp.zeros((len(ix.legs),) + ss.shape, ss.dtype)
+    return (stack(cs), stack(d), jnp.zeros(n_p, bool), ref), rollout.init_summary(8, d.time)
 
   obs, sm = lift(begin)(cs, d)
   (_, _, (snap_cs, snap_d, visited, ref), sm), _ = jax.lax.scan(
@@ -148,7 +147,7 @@ def settle(
 ):
   """Walks one gait to steady state, then snapshots (cs, d) at each target phase (P,).
 
-  Returns (ok, snap_cs, snap_d, visited (P,), ref (2, D), summary of the settling walk). A phase
+  Returns (ok, snap_cs, snap_d, visited (P,), ref (L, D), summary of the settling walk). A phase
   is visited when phi_ref advances continuously across it (not jumped over by a reset) in the
   window after settle_steps; ok is False when the robot fell before the window ended; ref is the
   steady gait's rollout.strike_state at the window's last left (0) and right (1) heel strike.

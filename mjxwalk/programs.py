@@ -229,13 +229,13 @@ def tail_size(chunk, tail_chunk, n_dev=1):
 
 def snapshot_shapes(ix, cs, d, n_phases: int) -> Snapshots:
   """The shapes settle_gaits(mx, ix, gp, cs, d, phases, ...) gives its snapshots, from those of
-  its cs and d (G,) and the number of phases, without tracing it: cs and d (G, P), ref (G, 2, D)."""
+  its cs and d (G,) and the number of phases, without tracing it: cs and d (G, P), ref (G, L, D)."""
   grow = lambda a: jax.ShapeDtypeStruct(a.shape[:1] + (n_phases,) + a.shape[1:], a.dtype)
   ref = jax.eval_shape(jax.vmap(lambda c, x: rollout.strike_state(ix, c, x)), cs, d)
   return Snapshots(
     cs=jax.tree.map(grow, cs),
     d=jax.tree.map(grow, d),
-    ref=jax.ShapeDtypeStruct(ref.shape[:1] + (2,) + ref.shape[1:], ref.dtype),
+    ref=jax.ShapeDtypeStruct(ref.shape[:1] + (len(ix.legs),) + ref.shape[1:], ref.dtype),
   )
 
 

@@ -52,9 +52,9 @@ class Summary:
   biped.FALL_* code; strike_t, strike_x: (S,) time, s, and hip x, m, of each strike (NaN
   past the last); strike_leg: (S,) leg of each strike (-1 past the last); x: final hip x, m;
   t: final time, s; omega_hat: final adapted frequency, rad/s; t0: start time, s; stop_after:
-  heel strikes after which the summary is final (the case is done); ref: (2, D) the steady
-  gait's strike_state after a left (0) and a right (1) heel strike, or (2, 0) for none; last:
-  (2, D) the strike_state at each leg's last counted strike (NaN before the first); band:
+  heel strikes after which the summary is final (the case is done); ref: (L, D) the steady
+  gait's strike_state after each leg's heel strike (left 0, right 1), or (L, 0) for none; last:
+  (L, D) the strike_state at each leg's last counted strike (NaN before the first); band:
   consecutive heel strikes so far near the steady gait (`near_steady`); converge_after: this many
   such strikes also make the summary final, as converged back to a steady gait (0: never)."""
 
@@ -109,7 +109,7 @@ def push_wrench(ix: biped.Index, push: Push, d):
 def init_summary(max_strikes: int, t0, stop_after=2**30, ref=None, converge_after=0) -> Summary:
   """An empty summary for a rollout starting at time t0 (ref, converge_after: see Summary)."""
   f = float
-  ref = jnp.zeros((2, 0), f) if ref is None else jnp.asarray(ref, f)
+  ref = jnp.zeros((2, 0), f) if ref is None else jnp.asarray(ref, f)  # no ref: its leg count is not used
   return Summary(
     steps=jnp.int32(0),
     fell=jnp.bool_(False),
@@ -160,7 +160,7 @@ def near_steady(x, ref, last, band):
 
 def counted_strike(cs_old: ControllerState, cs: ControllerState):
   """A heel strike that counts as a step: of the other leg than the last one."""
-  strike = cs.cpg.strike[0] | cs.cpg.strike[1]
+  strike = jnp.any(cs.cpg.strike)
   return strike & (cs.cpg.last_leg != cs_old.cpg.last_leg)
 
 

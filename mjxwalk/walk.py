@@ -155,12 +155,13 @@ def record_demo(
   Returns (t, q, info).
   """
   r = walk(seconds, generator="pattern", trace_every=1, model=model)
+  legs = biped.robot_legs(biped.robot_facts(biped.load_model(model)))
   if r.fell:
     raise RuntimeError(f"the demonstration controller fell at {r.fall_time:.2f} s ({r.fall_cause})")
   tr = r.trace
   keep = tr["t"] >= settle
   qq = tr[source][keep]
-  phis = np.unwrap(tr["phi"][keep], axis=0) - cpg.LIMB_OFFSET  # each joint by its own oscillator
+  phis = np.unwrap(tr["phi"][keep], axis=0) - cpg.limb_offset(legs)  # each joint by its own oscillator
   phis += TWO_PI * np.round((phis[:1, :1] - phis[:1]) / (TWO_PI))  # same branch as joint 0
   phi = phis[:, 0]
   lefts = r.strike_t[(r.strike_leg == biped.LEFT) & (r.strike_t >= settle)]

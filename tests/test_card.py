@@ -165,7 +165,8 @@ def test_a_robot_without_a_torso_reading_is_refused_for_posture_feedback():
 @pytest.mark.parametrize(
   "old, new, message",
   [
-    ('joints = ["lhip", "lknee"]', 'joints = ["lhip"]', "legs must be 2 legs of 2 joints (hip, knee) each for now"),
+    # a leg of one joint is a layout the core takes: the gains must then name the card's joints
+    ('joints = ["lhip", "lknee"]', 'joints = ["lhip"]', "pd.kp must give one number for each joint ['lhip', 'rhip'"),
     ("kd = 40.0", "kd = -1.0", "posture.kd must be a number in 0 .. 1000, got -1.0"),
   ],
 )

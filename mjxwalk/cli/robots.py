@@ -69,8 +69,16 @@ def add_demo(sub):
 
 
 def add_learn(sub):
-  lr = sub.add_parser("learn", help="learn DMP weights from a demo CSV (time + 4 joint angles)")
+  lr = sub.add_parser("learn", help="learn DMP weights from a demo CSV (time + one angle per joint)")
   lr.add_argument("csv")
+  lr.add_argument(
+    "--robot",
+    "--model",
+    dest="model",
+    type=robot,
+    default=DEFAULT_ROBOT,
+    help="the robot whose joints the CSV's columns are, leg by leg (" + MODEL_HELP + ")",
+  )
   lr.add_argument("--out", required=True, metavar="FILE")
   lr.add_argument(
     "--period",

@@ -84,9 +84,18 @@ def cmd_walk(a):
   return 0
 
 
+def robot_layout(model: str):
+  """(joints, legs) of a --robot's value: its joints leg by leg, and joints per leg."""
+  from mjxwalk import biped
+
+  facts = biped.robot_facts(biped.load_model(robot_file(model)))
+  return facts.get("joints", biped.JOINTS), biped.robot_legs(facts)
+
+
 def cmd_demo(a):
   from mjxwalk import demo, walk
 
+  joints, legs = robot_layout(a.model)
   t, q, info = walk.record_demo(seconds=a.seconds, model=robot_file(a.model))
   os.makedirs(a.out_dir, exist_ok=True)
   csv = os.path.join(a.out_dir, demo.DEMO_CSV)
@@ -97,11 +106,12 @@ def cmd_demo(a):
     comment=(
       "mjxwalk demonstration gait: one stride of the pattern controller's commanded joint angles,\n"
       f"averaged over {info['cycles']} steady strides, row k at phi_ref = {info['phase0']} + omega k dt.\n"
-      "Made by `mjxwalk demo`. Columns: time, then joint angles in rad (biped.JOINTS order)."
+      "Made by `mjxwalk demo`. Columns: time, then joint angles in rad (the robot's joints, leg by leg)."
     ),
+    joints=joints,
   )
-  p = demo.learn(t, q, phase0=info["phase0"])
-  demo.save_weights(os.path.join(a.out_dir, demo.WEIGHTS_JSON), p, dict(info, source_csv=demo.DEMO_CSV))
+  p = demo.learn(t, q, phase0=info["phase0"], legs=legs)
+  demo.save_weights(os.path.join(a.out_dir, demo.WEIGHTS_JSON), p, dict(info, source_csv=demo.DEMO_CSV), joints)
   print(
     f"demo: {info['cycles']} strides of {info['stride_s']:.3f} s, step {info['step_s']:.3f} s, "
     f"{info['speed_mps']:.3f} m/s -> {csv}"
@@ -112,25 +122,27 @@ def cmd_demo(a):
 def cmd_learn(a):
   from mjxwalk import demo
 
-  t, q = demo.read_csv(a.csv)
-  p = demo.learn(t, q, period=a.period, phase0=a.phase0, n_kernels=a.kernels, method=a.method)
-  rms = demo_rms(p, t, q, a.period, a.phase0)
-  demo.save_weights(a.out, p, dict(source_csv=os.path.abspath(a.csv), method=a.method, rms_rad=rms.tolist()))
+  joints, legs = robot_layout(a.model)
+  t, q = demo.read_csv(a.csv, joints)
+  p = demo.learn(t, q, period=a.period, phase0=a.phase0, n_kernels=a.kernels, method=a.method, legs=legs)
+  rms = demo_rms(p, t, q, a.period, a.phase0, legs)
+  meta = dict(source_csv=os.path.abspath(a.csv), method=a.method, rms_rad=rms.tolist())
+  demo.save_weights(a.out, p, meta, joints)
   print(
-    f"learned {a.kernels} kernels x 4 joints from {a.csv}: RMS error per joint "
+    f"learned {a.kernels} kernels x {len(joints)} joints from {a.csv}: RMS error per joint "
     + ", ".join(f"{v:.4f}" for v in rms)
     + f" rad -> {a.out}"
   )
   return 0
 
 
-def demo_rms(p, t, q, period, phase0):
-  """RMS error (4,) of the learned primitives run open loop over one period of the demo."""
+def demo_rms(p, t, q, period, phase0, legs=(2, 2)):
+  """RMS error (J,) of the learned primitives run open loop over one period of the demo."""
   import numpy as np
 
   from mjxwalk import demo
 
-  return np.asarray(demo.reproduction_error(p, t, q, period, phase0))
+  return np.asarray(demo.reproduction_error(p, t, q, period, phase0, legs=legs))
 
 
 def cmd_response(a):
@@ -206,6 +218,8 @@ def cmd_hw(a):
   safety = loop.Safety(watchdog_s=a.watchdog_ms / 1000.0, safe=a.safe, on_fault=a.on_fault)
   if a.backend == "mujoco":
     robot = robots.MujocoRobot(qpos, qvel, name)
+    if robot.legs != (2, 2):  # the default limits are the shipped biped's: another robot's own ranges
+      safety = loop.for_robot(safety, robot.joint_ranges())
   else:
     robot = robots.UdpRobot(a.host, a.port)
   try:

@@ -21,8 +21,9 @@ class Safety:
 
   watchdog_s: sensor data older than this (none valid since) trips the watchdog; safe: the safe
   output, "zero" (zero torque) or "damping" (tau = -damping * dq); on_fault: "stop" ends the run
-  at a watchdog trip, "recover" resumes control when valid data returns; joint_limits: (4, 2)
-  rad, leaving them stops the run; damping: N m s/rad.
+  at a watchdog trip, "recover" resumes control when valid data returns; joint_limits: (J, 2)
+  rad, one (low, high) per joint, leaving them stops the run (the default: the shipped biped's;
+  `for_robot` takes a robot's own joint ranges); damping: N m s/rad.
   """
 
   watchdog_s: float = 0.02
@@ -40,26 +41,47 @@ class Safety:
       raise ValueError(f"watchdog_s must be > 0, got {self.watchdog_s!r}")
 
 
-SENSORS = 13  # the controller's input per tick: t, q (4), dq (4), contact (2), torso pitch, pitch rate
+def for_robot(safety: Safety, ranges) -> Safety:
+  """safety with a robot's own joint ranges (J, 2) as its joint limits."""
+  return dataclasses.replace(safety, joint_limits=tuple((float(lo), float(hi)) for lo, hi in ranges))
+
+
+def sensor_size(legs=(2, 2)) -> int:
+  """The controller's input per tick for a layout (legs: joints per leg): t, q (J), dq (J),
+  contact (L), torso pitch, pitch rate; 13 for the shipped biped."""
+  return 1 + 2 * sum(legs) + len(legs) + 2
+
+
+SENSORS = sensor_size()  # the shipped biped's
 
 
 def make_step(p: controller.ControllerParams, cs: controller.ControllerState):
   """controller_step with the parameters compiled in, jitted for the CPU, on flat arrays.
 
-  Returns (step, flat0, unravel): step(flat_state, sensors (13,) = [t, q (4), dq (4), contact
-  (2), torso pitch, pitch rate]) -> (flat_state, out (12,) = [tau (4), q_des (4), phi_ref, strike (2), heel strikes]).
-  One array in and out instead of the state's pytree keeps the per-tick dispatch small.
+  Returns (step, flat0, unravel): step(flat_state, sensors (sensor_size,) = [t, q (J), dq (J),
+  contact (L), torso pitch, pitch rate]) -> (flat_state, out (2 J + L + 2,) = [tau (J), q_des (J),
+  phi_ref, strike (L), heel strikes]); J joints and L legs of p.cpg.legs (4 and 2 for the shipped
+  biped). One array in and out instead of the state's pytree keeps the per-tick dispatch small.
   """
   cpu = jax.devices("cpu")[0]
   p = jax.device_put(p, cpu)
   flat0, unravel = ravel_pytree(cs)
+  nj, nl = sum(p.cpg.legs), len(p.cpg.legs)
+  size = sensor_size(p.cpg.legs)
 
   def step(flat, x):
-    if x.shape != (SENSORS,):  # static under jit: a caller's vector of another layout fails here, not silently
+    if x.shape != (size,):  # static under jit: a caller's vector of another layout fails here, not silently
       raise ValueError(
-        f"the loop's sensor vector has {SENSORS} entries (t, q 4, dq 4, contact 2, pitch, rate), got {x.shape}"
+        f"the loop's sensor vector has {size} entries (t, q {nj}, dq {nj}, contact {nl}, pitch, rate), got {x.shape}"
       )
-    sens = Sensors(time=x[0], q=x[1:5], dq=x[5:9], contact=x[9:11] > 0.5, pitch=x[11], pitch_rate=x[12])
+    sens = Sensors(
+      time=x[0],
+      q=x[1 : 1 + nj],
+      dq=x[1 + nj : 1 + 2 * nj],
+      contact=x[1 + 2 * nj : 1 + 2 * nj + nl] > 0.5,
+      pitch=x[size - 2],
+      pitch_rate=x[size - 1],
+    )
     s, tau = controller.controller_step(p, unravel(flat), sens)
     c = s.cpg
     out = jnp.concatenate([tau, s.q_des, c.phi_ref[None], c.strike.astype(tau.dtype), c.n[None].astype(tau.dtype)])
@@ -116,19 +138,21 @@ def idle(rate: float = 1000.0, seconds: float = 20.0) -> dict:
   )
 
 
-_LOG_FIELDS = (  # every tick's log: name, shape, dtype
-  ("t", (), np.float64),
-  ("q", (4,), np.float32),
-  ("dq", (4,), np.float32),
-  ("contact", (2,), bool),
-  ("tau", (4,), np.float32),
-  ("q_des", (4,), np.float32),
-  ("phi_ref", (), np.float32),
-  ("safe", (), bool),
-  ("compute_us", (), np.float32),
-  ("jitter_us", (), np.float32),
-  ("strike", (2,), bool),
-)
+def _log_fields(nj: int = 4, nl: int = 2):
+  """Every tick's log for nj joints and nl legs: name, shape, dtype."""
+  return (
+    ("t", (), np.float64),
+    ("q", (nj,), np.float32),
+    ("dq", (nj,), np.float32),
+    ("contact", (nl,), bool),
+    ("tau", (nj,), np.float32),
+    ("q_des", (nj,), np.float32),
+    ("phi_ref", (), np.float32),
+    ("safe", (), bool),
+    ("compute_us", (), np.float32),
+    ("jitter_us", (), np.float32),
+    ("strike", (nl,), bool),
+  )
 
 
 class _Guard:
@@ -160,7 +184,9 @@ def _log_tick(log, k, reading, tau, safe, out, compute_s, late_s):
   if reading is not None:
     log["t"][k], log["q"][k], log["dq"][k], log["contact"][k] = reading
   log["tau"][k], log["safe"][k] = tau, safe
-  log["q_des"][k], log["phi_ref"][k], log["strike"][k] = out[4:8], out[8], out[9:11] > 0.5
+  nj, nl = log["q"].shape[1], log["strike"].shape[1]
+  log["q_des"][k], log["phi_ref"][k] = out[nj : 2 * nj], out[2 * nj]
+  log["strike"][k] = out[2 * nj + 1 : 2 * nj + 1 + nl] > 0.5
   log["compute_us"][k] = compute_s * 1e6
   log["jitter_us"][k] = late_s * 1e6
 
@@ -168,8 +194,8 @@ def _log_tick(log, k, reading, tau, safe, out, compute_s, late_s):
 def _safe_torque(safety: Safety, reading, tau_max):
   """The safe output: zero torque, or damping against the last joint rates read."""
   if safety.safe == "zero":
-    return np.zeros(4)
-  dq = reading[2] if reading is not None else np.zeros(4)
+    return np.zeros_like(tau_max)
+  dq = reading[2] if reading is not None else np.zeros_like(tau_max)
   return np.clip(-safety.damping * np.asarray(dq), -tau_max, tau_max)
 
 
@@ -239,14 +265,24 @@ def run(
       f"{type(robot).__name__} reports no torso pitch, and this robot's controller holds its posture on it "
       "(its card's [posture]); the UDP link carries none yet: run it against MuJoCo C (hw --backend mujoco)"
     )
+  nj, nl = sum(p.cpg.legs), len(p.cpg.legs)
+  if len(safety.joint_limits) != nj:
+    raise ValueError(f"safety.joint_limits gives {len(safety.joint_limits)} joints' limits; this robot has {nj} joints")
+  legs = tuple(getattr(robot, "legs", p.cpg.legs))  # the layout the robot's link carries
+  if legs != tuple(p.cpg.legs):
+    raise LinkError(
+      f"{type(robot).__name__} carries joints per leg {legs}, and this robot's controller has {tuple(p.cpg.legs)} "
+      "(its card's legs); the UDP link carries the shipped biped's layout only: "
+      "run it against MuJoCo C (hw --backend mujoco)"
+    )
   step, flat, unravel = make_step(p, cs)
   tau_max = np.asarray(p.tau_max, np.float64)
   period, n = 1.0 / rate, int(round(seconds * rate))
-  x = np.zeros(SENSORS, np.float32)  # the controller's input
+  x = np.zeros(sensor_size(p.cpg.legs), np.float32)  # the controller's input
   for _ in range(3):  # compile and warm up before the robot is contacted: no compile in the loop
     jax.block_until_ready(step(flat, x))
-  out, compute, jitter, stop_reason = np.zeros(12), [], [], None
-  log = {k: np.zeros((n,) + sh, dt) for k, sh, dt in _LOG_FIELDS}
+  out, compute, jitter, stop_reason = np.zeros(2 * nj + nl + 2), [], [], None
+  log = {k: np.zeros((n,) + sh, dt) for k, sh, dt in _log_fields(nj, nl)}
   gc.collect()
   gc.disable()  # no collector pauses inside the loop
   reading = _first_reading(robot, connect_s, on_wait)
@@ -269,12 +305,12 @@ def run(
       safe, stop_reason = guard.check(reading, time.perf_counter(), robot)
       if not safe:
         tc = time.perf_counter()
-        x[0], x[1:5], x[5:9], x[9:11] = reading
+        x[0], x[1 : 1 + nj], x[1 + nj : 1 + 2 * nj], x[1 + 2 * nj : 1 + 2 * nj + nl] = reading
         if p.posture:
-          x[11:13] = attitude()
+          x[-2:] = attitude()
         flat, out_j = step(flat, x)
         out = np.asarray(out_j)
-        tau = np.clip(out[:4].astype(np.float64), -tau_max, tau_max)
+        tau = np.clip(out[:nj].astype(np.float64), -tau_max, tau_max)
         compute.append(time.perf_counter() - tc)
       else:
         tau = _safe_torque(safety, reading, tau_max)
@@ -284,7 +320,7 @@ def run(
         break
   except KeyboardInterrupt:
     stop_reason = "interrupted"
-    robot.write(np.zeros(4), safe=True)
+    robot.write(np.zeros(nj), safe=True)
   gc.enable()
   ticks = k + 1
   log = {key: v[:ticks] for key, v in log.items()}

@@ -26,6 +26,7 @@ class MujocoRobot:
     self.d.qpos[:], self.d.qvel[:] = qpos, qvel
     mujoco.mj_forward(self.m, self.d)
     self._q, self._dq, self._touch = list(self.ix.q), list(self.ix.dq), list(self.ix.touch)
+    self.legs = self.ix.legs
     self.gear = np.array(self.ix.gear)
     self.stats = dict(rejected=0)
 
@@ -33,6 +34,15 @@ class MujocoRobot:
     """(t, q, dq, contact) now; never late."""
     d = self.d
     return float(d.time), d.qpos[self._q].copy(), d.qvel[self._dq].copy(), d.sensordata[self._touch] > 0
+
+  def joint_ranges(self):
+    """(J, 2) each joint's range, rad (-pi, pi for a joint without one)."""
+    by_q = {int(self.m.jnt_qposadr[i]): i for i in range(self.m.njnt)}
+    out = []
+    for a in self._q:
+      i = by_q[a]
+      out.append(tuple(self.m.jnt_range[i]) if self.m.jnt_limited[i] else (-np.pi, np.pi))
+    return np.array(out, float)
 
   def write(self, tau, safe: bool = False):
     self.d.ctrl[:] = 0.0 if safe else np.asarray(tau) / self.gear
@@ -64,6 +74,7 @@ class UdpRobot:
   """
 
   self_paced = True
+  legs = (2, 2)  # the link's layout (hardware/protocol.py): 4 joints, 2 foot switches
 
   def __init__(self, host: str = "127.0.0.1", port: int = 47010, bind_port: int = 0):
     self.addr = (host, port)

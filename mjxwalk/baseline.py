@@ -96,12 +96,12 @@ def _baseline_worker(args):
   d = mujoco.MjData(m)
   d.qpos[:], d.qvel[:] = qpos, qvel
   ctl = NumpyController(p, cs)
-  q_i, dq_i, touch, gear = list(ix.q), list(ix.dq), list(ix.touch), np.array(ix.gear)
+  q_i, dq_i, touch = list(ix.q), list(ix.dq), list(ix.touch)
   steps, t0 = 0, time.perf_counter()
   while time.perf_counter() - t0 < seconds:
     for _ in range(1000):
       tau = ctl.step(d.time, d.qpos[q_i], d.qvel[dq_i], d.sensordata[touch] > 0)
-      d.ctrl[:] = tau / gear
+      biped.set_ctrl(ix, d, tau)
       mujoco.mj_step(m, d)
     steps += 1000
   return steps, time.perf_counter() - t0, float(d.qpos[ix.root_x])

@@ -158,6 +158,8 @@ class Index:
   fall_hip_height: float = FALL_HIP_HEIGHT  # m: the robot's fall limits (a card's [fall])
   fall_pitch: float = FALL_PITCH  # rad
   legs: tuple = (2, 2)  # joints per leg (cpg.CPGParams.legs): the robot's layout
+  actuators: tuple = (0, 1, 2, 3)  # (J,) the actuator of each joint (its ctrl index)
+  n_ctrl: int = 4  # the model's actuators
 
   @classmethod
   def of(cls, m: mujoco.MjModel) -> "Index":
@@ -189,6 +191,8 @@ class Index:
       fall_hip_height=facts.get("fall_hip_height", (FALL_HIP_HEIGHT,))[0],
       fall_pitch=facts.get("fall_pitch", (FALL_PITCH,))[0],
       legs=robot_legs(facts),
+      actuators=tuple(int(a.id) for a in act),
+      n_ctrl=int(m.nu),
     )
 
 
@@ -223,8 +227,18 @@ def foot_contact(ix: Index, sensordata):
 
 
 def ctrl_from_torque(ix: Index, tau):
-  """Actuator commands (motor side) for (J,) joint torques."""
-  return tau / jnp.asarray(ix.gear, dtype=tau.dtype)
+  """Actuator commands (motor side, (nu,) in the model's actuator order) for (J,) joint torques
+  in the joints' order."""
+  ctrl = tau / jnp.asarray(ix.gear, dtype=tau.dtype)
+  if ix.actuators == tuple(range(ix.n_ctrl)):  # static: the actuators in the joints' order
+    return ctrl
+  return jnp.zeros(ix.n_ctrl, tau.dtype).at[jnp.array(ix.actuators)].set(ctrl)
+
+
+def set_ctrl(ix: Index, d, tau):
+  """Writes (J,) joint torques into MuJoCo C data's ctrl (motor side, in the actuators' order)."""
+  d.ctrl[:] = 0.0
+  d.ctrl[list(ix.actuators)] = np.asarray(tau, np.float64) / np.asarray(ix.gear)
 
 
 def fall_cause(ix: Index, qpos):

@@ -155,7 +155,7 @@ def scan_c(m, ix, lay, p, template, c: float, x, direction, t, basis):
       att = [d.qpos[ix.pitch], d.qvel[ix.dpitch]]  # the torso's pitch and rate: a posture robot reads them
       sens = np.concatenate([[d.time], d.qpos[list(ix.q)], d.qvel[list(ix.dq)], touch, att])
       flat, out = step(flat, jnp.asarray(sens, jnp.float32))
-      d.ctrl[:] = np.asarray(out[:4], np.float64) / np.asarray(ix.gear)
+      biped.set_ctrl(ix, d, out[: len(ix.q)])
       mujoco.mj_step(m, d)
       cur = state(flat)
       g0, g1 = gap(prev[-1]), gap(cur[-1])

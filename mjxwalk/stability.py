@@ -61,8 +61,8 @@ def layout(m, ix: biped.Index, with_frequency: bool = False) -> Layout:
   names = [f"qpos[{i}]" for i in keep] + [f"qvel[{i}]" for i in range(m.nv)] + ["phi_ref"]
   kinds = ["qpos"] * len(keep) + ["qvel"] * m.nv + ["phase"]
   for field, kind in (("phi", "phase"), ("omega", "freq"), ("r", "amp"), ("y", "qpos"), ("z", "dmp_z")):
-    names += [f"{field}[{j}]" for j in range(4)]
-    kinds += [kind] * 4
+    names += [f"{field}[{j}]" for j in range(len(ix.q))]  # one per joint
+    kinds += [kind] * len(ix.q)
   if with_frequency:
     names.append("omega_hat")
     kinds.append("freq")

@@ -211,12 +211,13 @@ def test_a_walk_is_judged_from_its_heel_strikes():
   assert stop["why"] == "falls at step 2, 3.00 s (stopped stepping)"
 
 
-@pytest.mark.slow  # 2 min: two tiny sweeps and RABBIT's; the leaf-for-leaf test above is the default set's
+@pytest.mark.slow  # 3 min: two tiny sweeps, RABBIT's and biped7's; the leaf-for-leaf test above is the default set's
 def test_both_cards_run_a_tiny_sweep_and_the_shipped_one_is_the_default_robot(tmp_path, capsys):
   import json
 
   outs = {}
-  for name, robot in (("default", "fitted"), ("card", str(BIPED)), ("rabbit", str(RABBIT))):
+  biped7 = str(ROOT / "robots" / "biped7" / "card.toml")  # three joints per leg
+  for name, robot in (("default", "fitted"), ("card", str(BIPED)), ("rabbit", str(RABBIT)), ("biped7", biped7)):
     out = tmp_path / name
     assert cli.main(["sweep", "sweeps/tiny.toml", "--robot", robot, "--out", str(out), "--quiet"]) == 0
     outs[name] = out
@@ -225,6 +226,8 @@ def test_both_cards_run_a_tiny_sweep_and_the_shipped_one_is_the_default_robot(tm
   man = json.loads((outs["rabbit"] / "manifest.json").read_text())
   assert man["robot"].startswith("rabbit sha256:") and all(g["steady"] for g in man["gaits"])
   assert cli.main(["figure", "fig3", str(outs["rabbit"])]) == 0 and (outs["rabbit"] / "fig3.png").exists()
+  man = json.loads((outs["biped7"] / "manifest.json").read_text())
+  assert man["robot"].startswith("biped7 sha256:") and all(g["steady"] for g in man["gaits"])
 
 
 def test_the_api_takes_a_card_and_refuses_a_bad_one(tmp_path):

@@ -45,7 +45,10 @@ class MujocoRobot:
     return np.array(out, float)
 
   def write(self, tau, safe: bool = False):
-    self.d.ctrl[:] = 0.0 if safe else np.asarray(tau) / self.gear
+    if safe:
+      self.d.ctrl[:] = 0.0
+    else:
+      biped.set_ctrl(self.ix, self.d, tau)
     mujoco.mj_step(self.m, self.d)
 
   def attitude(self):

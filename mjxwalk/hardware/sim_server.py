@@ -44,7 +44,7 @@ def serve(
   mujoco.mj_forward(m, d)
   sock, client = _wait_for_client(host, port, wait_s, on_bind)
   stats = dict(ticks=0, commands=0, rejected=0, watchdog_ticks=0, fell=False)
-  gear, tau_max = np.array(ix.gear), np.array(ix.tau_max)
+  tau_max = np.array(ix.tau_max)
   q_i, dq_i, touch = list(ix.q), list(ix.dq), list(ix.touch)
   cmd = dict(tau=np.zeros(4), t=time.perf_counter())  # the newest valid command and when it came
   period, t0, seq = 1.0 / rate, time.perf_counter(), 0
@@ -65,7 +65,7 @@ def serve(
       if time.perf_counter() - cmd["t"] > watchdog_s:
         tau = np.zeros(4)
         stats["watchdog_ticks"] += 1
-      d.ctrl[:] = tau / gear
+      biped.set_ctrl(ix, d, tau)
       mujoco.mj_step(m, d)
       seq += 1
       stats["ticks"] = seq

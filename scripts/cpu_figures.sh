@@ -3,7 +3,7 @@
 # (figures/README.md lists them, the GPU ones and each folder's command). Every folder records the
 # command, commit, device, date and wall time that made it (provenance.json).
 # Usage: bash scripts/cpu_figures.sh [NAME ...]   (default: all but calibration, scorer and calibration16; about 3 hours on 2 cores)
-# Names: quick robots rabbit walk response ground_courses ground_sweep hw study fig3_paper kappa_ref sensitivity
+# Names: quick robots rabbit biped7 walk response ground_courses ground_sweep hw study fig3_paper kappa_ref sensitivity
 #        limit_cycle bench calibration scorer calibration16
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -123,6 +123,16 @@ calibration() {  # the search that found the default robot, run again by today's
   rm -rf "$d"
   mjxwalk calibrate sweeps/calibrate_k0_cpu.toml --out "$d" --rescore 2 --no-sensitivity --quiet
 }
+biped7() {  # a leg of three joints (robots/biped7/card.toml): its demonstration, gait check, walk and quick Fig. 3
+  mjxwalk demo --robot robots/biped7/card.toml --out-dir robots/biped7  # deterministic: the committed CSV again
+  rm -rf figures/gait_biped7
+  mjxwalk gait --robot robots/biped7/card.toml --out figures/gait_biped7
+  rm -rf figures/walk_biped7 && mkdir -p figures/walk_biped7
+  mjxwalk walk --robot robots/biped7/card.toml --seconds 30 --out figures/walk_biped7/reset --json figures/walk_biped7/reset.json
+  mjxwalk walk --robot robots/biped7/card.toml --seconds 30 --no-reset --out figures/walk_biped7/no_reset \
+    --json figures/walk_biped7/no_reset.json
+  fig3_folder sweeps/quick.toml figures/quick_biped7 --robot robots/biped7/card.toml
+}
 scorer() {  # the calibration's three scorers side by side on 8 candidates (30 min)
   mjxwalk bench-scorer sweeps/calibrate_k0.toml --out figures/calibration_scorer --candidates 8 --repeat 2
 }
@@ -131,6 +141,6 @@ calibration16() {  # the 16-axis search from the default robot at CPU size (bise
   rm -rf "$d"
   mjxwalk calibrate sweeps/calibrate16_cpu.toml --out "$d" --no-sensitivity --slices 6 --quiet
 }
-for job in "${@:-quick robots rabbit walk response ground_courses ground_sweep hw study fig3_paper kappa_ref sensitivity limit_cycle bench}"; do
+for job in "${@:-quick robots rabbit biped7 walk response ground_courses ground_sweep hw study fig3_paper kappa_ref sensitivity limit_cycle bench}"; do
   for j in $job; do echo "== $j"; ( time "$j" ) 2>&1 | tail -3; done
 done

@@ -15,6 +15,10 @@
 #                                               phase resolution (sweeps/fig3_rabbit.toml), its Fig. 3 and map
 #   bash scripts/gpu_figures.sh rabbit_study OUTDIR
 #                                               the K0 x alpha study on RABBIT (sweeps/k0_alpha_rabbit.toml), fast preset
+#   bash scripts/gpu_figures.sh biped7 OUTDIR   a leg of three joints (robots/biped7/card.toml): Fig. 3 at the
+#                                               paper's phase resolution (sweeps/fig3.toml), its Fig. 3 and map
+#   bash scripts/gpu_figures.sh biped7_study OUTDIR
+#                                               the K0 x alpha study on biped7 (sweeps/k0_alpha.toml), fast preset
 #   bash scripts/gpu_figures.sh rabbit_midswing OUTDIR
 #                                               RABBIT's return map on the mid-stance section (docs/stability.md), as
 #                                               figures/stability_midswing is made for the default robot (27 min on 2 CPU cores)
@@ -23,8 +27,8 @@
 #                                               the paper's resolution: sweeps/fig3.toml on it
 # Each folder records its command, commit, card, date and wall time (provenance.json, manifest.json).
 set -euo pipefail
-stage=${1:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16|rabbit|rabbit_study|rabbit_midswing|best OUTDIR [MODEL.xml]}
-out=${2:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16|rabbit|rabbit_study|rabbit_midswing|best OUTDIR [MODEL.xml]}
+stage=${1:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16|rabbit|rabbit_study|rabbit_midswing|biped7|biped7_study|best OUTDIR [MODEL.xml]}
+out=${2:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16|rabbit|rabbit_study|rabbit_midswing|biped7|biped7_study|best OUTDIR [MODEL.xml]}
 mkdir -p "$out"
 export PYTHONUNBUFFERED=1
 nvidia-smi --query-gpu=name,memory.total --format=csv,noheader 2>/dev/null || echo "no nvidia-smi"
@@ -55,9 +59,16 @@ case $stage in
   rabbit_midswing)
     mjxwalk stability --robot robots/rabbit/card.toml --section midswing --condition both \
       --out "$out/stability_midswing_rabbit" --pairs 256 --settles 5 --repeats 8 --strides 12 ;;
+  biped7)
+    mjxwalk sweep sweeps/fig3.toml --robot robots/biped7/card.toml --out "$out/fig3_biped7" --quiet \
+      $(resume "$out/fig3_biped7")
+    mjxwalk figure fig3 "$out/fig3_biped7" && mjxwalk figure map "$out/fig3_biped7" ;;
+  biped7_study)
+    mjxwalk study sweeps/k0_alpha.toml --robot robots/biped7/card.toml --out "$out/study_biped7" --preset fast \
+      --protocol chunk=4096 --quiet $(resume "$out/study_biped7") ;;
   best)
     model=${3:?usage: bash scripts/gpu_figures.sh best OUTDIR MODEL.xml}
     mjxwalk sweep sweeps/fig3.toml --model "$model" --out "$out/best" --quiet $(resume "$out/best")
     mjxwalk figure fig3 "$out/best" && mjxwalk figure map "$out/best" ;;
-  *) echo "unknown stage '$stage': fig3, million, study, calibration16, rabbit, rabbit_study, rabbit_midswing or best" >&2; exit 2 ;;
+  *) echo "unknown stage '$stage': fig3, million, study, calibration16, rabbit, rabbit_study, rabbit_midswing, biped7, biped7_study or best" >&2; exit 2 ;;
 esac

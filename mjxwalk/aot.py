@@ -193,10 +193,12 @@ def _jit_program(fn, args, kw):
 def laid_out(compiled):
   """compiled (a jax.stages.Compiled), its arguments first moved where it was compiled to take
   them: an array whose sharding differs (an empty one's can, between callers) is copied."""
-  want = jax.tree.leaves(compiled.input_shardings[0], is_leaf=lambda w: w is None)  # None: an argument it drops
 
   def call(*a):
     leaves, tree = jax.tree.flatten(a)
+    # the shardings leaf by leaf of the arguments (None: an argument it drops), read through the
+    # arguments' own tree: a None field of theirs (no posture gains, say) is no leaf, not a dropped one
+    want = tree.flatten_up_to(compiled.input_shardings[0])
     return compiled(
       *jax.tree.unflatten(
         tree, [x if w is None or x.sharding == w else jax.device_put(x, w) for x, w in zip(leaves, want, strict=True)]

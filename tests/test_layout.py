@@ -130,3 +130,16 @@ def test_the_udp_link_refuses_another_layout():
   udp = robots.UdpRobot.__new__(robots.UdpRobot)  # its layout only: no socket
   with pytest.raises(loop.LinkError, match=r"carries joints per leg \(2, 2\)"):
     loop.run(udp, p, cs, seconds=0.01, realtime=False, safety=loop.for_robot(loop.Safety(), [(-3, 3)] * 6))
+
+
+def test_a_compiled_program_takes_parameters_with_a_none_field():
+  """A robot without posture feedback has ControllerParams.posture_gain None: no leaf. The
+  compiled programs' argument layout (aot.laid_out) reads the shardings through the arguments'
+  tree, so such parameters reach a jit-compiled sweep program (a Fig. 3 on one GPU fell here)."""
+  from mjxwalk import aot
+
+  p = controller.make_params(generator="pattern")
+  assert p.posture_gain is None
+  fn = jax.jit(lambda p, x: p.kp * x)
+  call = aot.laid_out(fn.trace(p, jnp.float32(2.0)).lower().compile())
+  np.testing.assert_allclose(np.asarray(call(p, jnp.float32(2.0))), 2.0 * np.asarray(p.kp))

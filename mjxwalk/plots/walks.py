@@ -294,7 +294,7 @@ def course_figure(m, results: dict, path_png: str, ground: str):
       fontsize=9,
     )
     ax = axes[2, col]
-    for j, name in enumerate(biped.JOINTS):
+    for j, name in enumerate(biped.robot_facts(m).get("joints", biped.JOINTS)):  # the robot's joints
       ax.plot(ts, tr["tau"][sel, j], lw=0.8, label=name)
     shade(ax)
     ax.set_ylabel("torque command [N m]")

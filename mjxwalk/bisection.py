@@ -24,7 +24,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from mjxwalk import biped, gait, host, programs, scoring
+from mjxwalk import biped, gait, host, programs, rollout, scoring
 from mjxwalk.status import Status
 
 METHODS = ("bisect", "ladder")
@@ -116,6 +116,8 @@ def evaluate_gaits(
   window_s: float = 0.25,
   converge_strikes: int = 4,
   method: str = "bisect",
+  rates_free: bool = True,
+  repeat_bands: float = 1.0,
 ) -> dict:
   """scoring.evaluate_gaits's result (forward, backward, visited, steady, extra_fell, period_s)
   by bisection through the stream, plus "cost": the physics steps spent (settle_steps: the
@@ -124,7 +126,11 @@ def evaluate_gaits(
   walked on to the horizon and fell), the pushes run and the windows. method:
   "bisect" halves each line's levels; "ladder" climbs them from the smallest and stops at the
   first fall (the grid scorer's tolerance, the largest force before the first fall, whatever the
-  outcomes above it; about as many pushes as levels below the threshold)."""
+  outcomes above it; about as many pushes as levels below the threshold). rates_free: the
+  converged test leaves the joint rates at the heel strike out (rollout.rates_free); False: the
+  sweeps' test, every component. repeat_bands: a strike repeating its leg's previous one within
+  this many bands counts as back on a steady gait too (rollout.Summary), for a searched gait
+  that still drifts when the settle ends (docs/performance.md); 0: the sweeps' test."""
   if method not in METHODS:
     raise ValueError(f"method: {method!r} is not one of {', '.join(METHODS)}")
   m, ix, gp, mx, steps, (ok, snap_cs, snap_d, visited, ref, _) = scoring.settled(plist, proto, models, name)
@@ -166,13 +172,15 @@ def evaluate_gaits(
   sizes = [n_slots, tail] if n_slots >= TAIL_FROM else [n_slots]
   put = lambda a: jax.device_put(jnp.asarray(a), case_sh)
   mxd, gpd, snaps = jax.device_put((mx, gp, snaps), repl)
+  scale = rollout.rates_free(ix, m.nq, m.nv) if rates_free else np.ones(ref.shape[-1], np.float32)
+  scale = jax.device_put(jnp.asarray(scale), repl)
 
   def refill(slots, retire, take, idx, src):
     c = cases
     return programs.refill(
       snaps, slots, put(retire), put(idx.astype(np.int32)), put(c.gait[src]), put(c.phase[src]),
       put(np.where(take, c.force[src], 0.0).astype(np.float32)), put(np.full(idx.size, proto.duration_s, np.float32)),
-      put(c.stop[src]), jnp.int32(converge_strikes),
+      put(c.stop[src]), jnp.int32(converge_strikes), scale, jnp.float32(repeat_bands),
     )  # fmt: skip
 
   def take_from_queue(free):

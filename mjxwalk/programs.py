@@ -50,18 +50,32 @@ class Snapshots:
 
 @jax.jit
 def refill(
-  snaps: Snapshots, slots: Slots, take, case, gait, phase, force, duration, steps_after, converge_after
+  snaps: Snapshots,
+  slots: Slots,
+  take,
+  case,
+  gait,
+  phase,
+  force,
+  duration,
+  steps_after,
+  converge_after,
+  band_scale=None,
+  repeat_bands=0.0,
 ) -> Slots:
   """Starts new cases in the slots where take (C,) is set, each from its (gait, phase) snapshot.
 
   The push of force (N, signed) for duration (s) starts at the snapshot's time. A case is done
   after steps_after heel strikes (a scalar, or one count per slot), or after converge_after (> 0)
-  consecutive ones back on its gait's steady band (rollout.Summary).
+  consecutive ones back on its gait's steady band (rollout.Summary; band_scale (D,): a factor on
+  the band per component, None: ones; repeat_bands: see rollout.Summary).
   """
   cs = tree_index(snaps.cs, gait, phase)
   d = tree_index(snaps.d, gait, phase)
   stop = jnp.broadcast_to(steps_after, case.shape)  # one count for all, or one per slot
-  sm = jax.vmap(lambda t0, ref, n: rollout.init_summary(1, t0, n, ref, converge_after))(d.time, snaps.ref[gait], stop)
+  sm = jax.vmap(lambda t0, ref, n: rollout.init_summary(1, t0, n, ref, converge_after, band_scale, repeat_bands))(
+    d.time, snaps.ref[gait], stop
+  )
   fresh = Slots(
     case=case,
     gait=gait,

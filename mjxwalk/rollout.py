@@ -56,7 +56,11 @@ class Summary:
   gait's strike_state after each leg's heel strike (left 0, right 1), or (L, 0) for none; last:
   (L, D) the strike_state at each leg's last counted strike (NaN before the first); band:
   consecutive heel strikes so far near the steady gait (`near_steady`); converge_after: this many
-  such strikes also make the summary final, as converged back to a steady gait (0: never)."""
+  such strikes also make the summary final, as converged back to a steady gait (0: never);
+  band_scale: (D,) a factor on each component's band in that test (ones: the band; inf: a
+  component the test ignores); repeat_bands: > 0, a strike that repeats its leg's previous one
+  within this many bands passes the test too (a steady gait, not necessarily the one of ref: ref
+  may be a gait still drifting when it was taken; 0: near_steady alone)."""
 
   steps: jax.Array
   fell: jax.Array
@@ -74,6 +78,8 @@ class Summary:
   last: jax.Array
   band: jax.Array
   converge_after: jax.Array
+  band_scale: jax.Array
+  repeat_bands: jax.Array
 
   def converged(self):
     """Back on the steady gait: converge_after consecutive heel strikes within its band."""
@@ -106,10 +112,14 @@ def push_wrench(ix: biped.Index, push: Push, d):
   return jnp.zeros_like(d.xfrc_applied).at[ix.torso_body, 0].set(f).at[ix.torso_body, 4].set(arm_z * f)
 
 
-def init_summary(max_strikes: int, t0, stop_after=2**30, ref=None, converge_after=0) -> Summary:
-  """An empty summary for a rollout starting at time t0 (ref, converge_after: see Summary)."""
+def init_summary(
+  max_strikes: int, t0, stop_after=2**30, ref=None, converge_after=0, band_scale=None, repeat_bands=0.0
+) -> Summary:
+  """An empty summary for a rollout starting at time t0 (ref, converge_after, band_scale,
+  repeat_bands: see Summary; band_scale None: ones)."""
   f = float
   ref = jnp.zeros((2, 0), f) if ref is None else jnp.asarray(ref, f)  # no ref: its leg count is not used
+  band_scale = jnp.ones(ref.shape[-1], f) if band_scale is None else jnp.asarray(band_scale, f)
   return Summary(
     steps=jnp.int32(0),
     fell=jnp.bool_(False),
@@ -127,6 +137,8 @@ def init_summary(max_strikes: int, t0, stop_after=2**30, ref=None, converge_afte
     last=jnp.full_like(ref, jnp.nan),
     band=jnp.int32(0),
     converge_after=jnp.asarray(converge_after, jnp.int32),
+    band_scale=band_scale,
+    repeat_bands=jnp.asarray(repeat_bands, f),
   )
 
 
@@ -135,6 +147,15 @@ def strike_state(ix: biped.Index, cs: ControllerState, d):
   position, qvel, phi_ref (nq - 1 + nv + 1,)."""
   keep = np.array([i for i in range(d.qpos.shape[-1]) if i != ix.root_x])
   return jnp.concatenate([d.qpos[keep], d.qvel, cs.cpg.phi_ref[None]])
+
+
+def rates_free(ix: biped.Index, nq: int, nv: int):
+  """A band_scale (Summary) that leaves the joint rates out of the converged test: at the tick a
+  heel strike is counted they are sampled inside the impact, and a steady gait's repeat from one
+  stride to the next by up to several bands there (docs/performance.md, the scorer)."""
+  scale = np.ones(nq - 1 + nv + 1, np.float32)
+  scale[nq - 1 + np.asarray(ix.dq)] = np.inf
+  return scale
 
 
 def strike_band(d):
@@ -156,6 +177,15 @@ def near_steady(x, ref, last, band):
   gait's ref, or within BAND_WIDE bands of it while repeating last (the same leg's previous
   strike) within BAND_REPEAT bands."""
   return in_band(x, ref, band) | (in_band(x, ref, BAND_WIDE * band) & in_band(x, last, BAND_REPEAT * band))
+
+
+def on_gait(sm: Summary, x, leg, band):
+  """Whether leg's heel strike at strike_state x is back on a steady gait: near_steady with the
+  band scaled by sm.band_scale, or (sm.repeat_bands > 0) repeating the leg's previous strike
+  within that many bands."""
+  b = band * sm.band_scale
+  near = near_steady(x, sm.ref[leg], sm.last[leg], b)
+  return near | ((sm.repeat_bands > 0) & in_band(x, sm.last[leg], sm.repeat_bands * b))
 
 
 def counted_strike(cs_old: ControllerState, cs: ControllerState):
@@ -185,7 +215,7 @@ def bookkeep(ix, sm: Summary, cs_old: ControllerState, cs: ControllerState, d) -
   band, last = sm.band, sm.last
   if sm.ref.shape[-1]:  # a steady gait to converge to (static shape: no branch on values)
     state = strike_state(ix, cs, d)
-    near = near_steady(state, sm.ref[leg], sm.last[leg], strike_band(d))
+    near = on_gait(sm, state, leg, strike_band(d))
     band = jnp.where(counts, jnp.where(near & ~falls, band + 1, 0), band)
     last = jnp.where(counts, sm.last.at[leg].set(state), sm.last)
   return Summary(
@@ -205,6 +235,8 @@ def bookkeep(ix, sm: Summary, cs_old: ControllerState, cs: ControllerState, d) -
     last=last,
     band=band,
     converge_after=sm.converge_after,
+    band_scale=sm.band_scale,
+    repeat_bands=sm.repeat_bands,
   )
 
 

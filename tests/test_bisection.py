@@ -47,3 +47,23 @@ def test_any_outcomes(rows):
 def test_a_bad_method_is_named():
   with pytest.raises(ValueError, match=r"method: 'halve' is not one of bisect, ladder"):
     bisection.Lines([3], "halve")
+
+
+def test_the_scorers_converged_test_takes_a_drifting_gait():
+  """rollout.on_gait, the converged test per heel strike: the sweeps' test (ones, repeat_bands 0)
+  is near_steady; a strike 3 bands off the settle's steady strike that repeats its leg's previous
+  one within a band counts only with repeat_bands; a component whose band_scale is inf is left out."""
+  import jax.numpy as jnp
+
+  from mjxwalk import rollout
+
+  band = jnp.full(5, 0.1)
+  ref = jnp.zeros((2, 5))
+  x = jnp.array([0.3, 0.0, 0.0, 0.0, 0.0])  # 3 bands off ref, leg 1
+  last = jnp.stack([jnp.zeros(5), x + 0.05])  # its previous strike: half a band away
+  sm = lambda **kw: rollout.init_summary(1, 0.0, ref=ref, converge_after=4, **kw).replace(last=last)
+  assert not bool(rollout.on_gait(sm(), x, 1, band))
+  assert bool(rollout.on_gait(sm(repeat_bands=1.0), x, 1, band))
+  assert not bool(rollout.on_gait(sm(repeat_bands=0.4), x, 1, band))
+  assert bool(rollout.on_gait(sm(band_scale=jnp.array([jnp.inf, 1, 1, 1, 1])), x, 1, band))
+  assert bool(rollout.on_gait(sm(), jnp.full(5, 0.09), 1, band))  # within the band of ref

@@ -116,8 +116,8 @@ def evaluate_gaits(
   window_s: float = 0.25,
   converge_strikes: int = 4,
   method: str = "bisect",
-  rates_free: bool = True,
-  repeat_bands: float = 1.0,
+  rates_free: bool = False,
+  repeat_bands: float = 0.0,
 ) -> dict:
   """scoring.evaluate_gaits's result (forward, backward, visited, steady, extra_fell, period_s)
   by bisection through the stream, plus "cost": the physics steps spent (settle_steps: the
@@ -127,10 +127,12 @@ def evaluate_gaits(
   "bisect" halves each line's levels; "ladder" climbs them from the smallest and stops at the
   first fall (the grid scorer's tolerance, the largest force before the first fall, whatever the
   outcomes above it; about as many pushes as levels below the threshold). rates_free: the
-  converged test leaves the joint rates at the heel strike out (rollout.rates_free); False: the
-  sweeps' test, every component. repeat_bands: a strike repeating its leg's previous one within
-  this many bands counts as back on a steady gait too (rollout.Summary), for a searched gait
-  that still drifts when the settle ends (docs/performance.md); 0: the sweeps' test."""
+  converged test leaves the joint rates at the heel strike out (rollout.rates_free); False (the
+  default): the sweeps' test, every component. repeat_bands: a strike repeating its leg's previous
+  one within this many bands counts as back on a steady gait too (rollout.Summary), for a searched
+  gait that still drifts when the settle ends; 0 (the default): the sweeps' test. The looser test
+  (True, 1.0) spends fewer steps and changes some outcomes (docs/performance.md, the scorer), so
+  it is not the default."""
   if method not in METHODS:
     raise ValueError(f"method: {method!r} is not one of {', '.join(METHODS)}")
   m, ix, gp, mx, steps, (ok, snap_cs, snap_d, visited, ref, _) = scoring.settled(plist, proto, models, name)

@@ -96,19 +96,15 @@ def study_heatmaps(rows, path_png: str, title: str = ""):
 
 
 def period_vs_alpha(rows, path_png: str, title: str = ""):
-  """Step period (and mean tolerated forces) against alpha, one line per K0 (reset, anneal 1)."""
-  sel = [
-    r
-    for r in rows
-    if r["condition"] == "reset" and abs(r.get("anneal", 1.0) - 1.0) < 1e-9 and abs(r.get("omega0", 5.71) - 5.71) < 1e-6
-  ]
-  noreset = [
-    r
-    for r in rows
-    if r["condition"] == "no_reset"
-    and abs(r.get("anneal", 1.0) - 1.0) < 1e-9
-    and abs(r.get("omega0", 5.71) - 5.71) < 1e-6
-  ]
+  """Step period (and mean tolerated forces) against alpha, one line per K0 (reset, anneal 1), at
+  the study's most common omega0 (its robot's own when the study does not vary it)."""
+  omegas = [round(float(r.get("omega0", 5.71)), 6) for r in rows]
+  omega0 = max(set(omegas), key=omegas.count) if omegas else 5.71
+  at = lambda r, cond: (
+    r["condition"] == cond and abs(r.get("anneal", 1.0) - 1.0) < 1e-9 and abs(r.get("omega0", 5.71) - omega0) < 1e-6
+  )
+  sel = [r for r in rows if at(r, "reset")]
+  noreset = [r for r in rows if at(r, "no_reset")]
   k0s = sorted({r.get("K0", PAPER_CHOICE["K0"]) for r in sel})
   fig, axes = plt.subplots(1, 3, figsize=(13, 3.8), constrained_layout=True)
   colors = plt.cm.viridis(np.linspace(0, 0.9, max(len(k0s), 1)))

@@ -63,9 +63,7 @@ def layout(m, ix: biped.Index, with_frequency: bool = False) -> Layout:
   for field, kind in (("phi", "phase"), ("omega", "freq"), ("r", "amp"), ("y", "qpos"), ("z", "dmp_z")):
     names += [f"{field}[{j}]" for j in range(len(ix.q))]  # one per joint
     kinds += [kind] * len(ix.q)
-  if with_frequency:
-    names.append("omega_hat")
-    kinds.append("freq")
+  names, kinds = names + ["omega_hat"] * with_frequency, kinds + ["freq"] * with_frequency
   return Layout(tuple(names), tuple(kinds), keep, with_frequency)
 
 

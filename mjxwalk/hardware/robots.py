@@ -27,7 +27,6 @@ class MujocoRobot:
     mujoco.mj_forward(self.m, self.d)
     self._q, self._dq, self._touch = list(self.ix.q), list(self.ix.dq), list(self.ix.touch)
     self.legs = self.ix.legs
-    self.gear = np.array(self.ix.gear)
     self.stats = dict(rejected=0)
 
   def read(self, timeout: float):

@@ -47,22 +47,37 @@ class Lines:
   """The bounds of each line's tolerance over its ascending levels (n_levels (L,)): lo, the
   largest level seen tolerated (-1: none yet), and hi, the smallest seen to fall (n_levels: none
   yet), and the level each line pushes next ("bisect": the middle of the bounds; "ladder": the
-  level above lo) until the bounds meet (hi = lo + 1)."""
+  level above lo) until the bounds meet (hi = lo + 1).
 
-  def __init__(self, n_levels, method: str = "bisect"):
+  guess (L,), "bisect" only: each line's expected lo (-1 .. n - 1; below -1: none, the line is
+  bisected from its whole range). Such a line pushes its guess first, then steps away from it by
+  1, 2, 4 ... levels (an exponential search) until a push lands on the other side, then bisects
+  the bracket: 2 pushes where the guess is right, against about log2(levels + 1) without one, and
+  the same bounds on outcomes monotone in force."""
+
+  def __init__(self, n_levels, method: str = "bisect", guess=None):
     if method not in METHODS:
       raise ValueError(f"method: {method!r} is not one of {', '.join(METHODS)}")
     self.n = np.asarray(n_levels, np.int64)
     self.lo, self.hi, self.method = np.full(self.n.size, -1), self.n.copy(), method
+    g = np.full(self.n.size, -2) if guess is None or method != "bisect" else np.asarray(guess, np.int64)
+    self.guess, self.pushes = np.where(g >= -1, np.clip(g, 0, self.n - 1), -1), np.zeros(self.n.size, np.int64)
 
   def next(self, k: int):
     """Line k's next level to push, or None once it is decided."""
-    if self.hi[k] - self.lo[k] <= 1:
+    lo, hi, n, g = self.lo[k], self.hi[k], self.n[k], self.guess[k]
+    if hi - lo <= 1:
       return None
-    return int((self.lo[k] + self.hi[k]) // 2 if self.method == "bisect" else self.lo[k] + 1)
+    if self.method == "ladder":
+      return int(lo + 1)
+    if g >= 0 and (hi == n or lo == -1):  # the guess, then away from it until the bracket closes
+      step = 1 << max(int(self.pushes[k]) - 1, 0)
+      return int(g if self.pushes[k] == 0 else min(lo + step, n - 1) if hi == n else max(hi - step, 0))
+    return int((lo + hi) // 2)
 
   def tell(self, k: int, level: int, fell: bool):
     """Line k's push at `level` fell, or not."""
+    self.pushes[k] += 1
     if fell:
       self.hi[k] = min(self.hi[k], level)
     else:
@@ -73,12 +88,21 @@ class Lines:
     return np.arange(self.n[k]) > self.lo[k]
 
 
-def solve(fell, method: str = "bisect"):
-  """Lines run against known outcomes fell (L, F) (True: that level falls): (the monotone
-  outcomes they imply (L, F), pushes per line (L,)). With "ladder", scoring.tolerances of the
-  result is that of fell; with "bisect" too wherever fell is monotone in force."""
+def guess_levels(tol, forces):
+  """The level (an index into ascending |forces|) a guessed tolerance tol (N, NaN: none) implies as
+  a line's lo: the largest level whose force is at most |tol|, -1 below the smallest; -2 for NaN.
+  The inverse of scoring.tolerances, with or without its midpoint."""
+  tol = np.asarray(tol, float)
+  lv = np.searchsorted(np.abs(np.asarray(forces, float)), np.abs(np.nan_to_num(tol, nan=0.0)) + 1e-9, side="right") - 1
+  return np.where(np.isfinite(tol), lv, -2)
+
+
+def solve(fell, method: str = "bisect", guess=None):
+  """Lines run against known outcomes fell (L, F) (True: that level falls), from guess (L,) (Lines):
+  (the monotone outcomes they imply (L, F), pushes per line (L,)). With "ladder", scoring.tolerances
+  of the result is that of fell; with "bisect" too wherever fell is monotone in force."""
   fell = np.asarray(fell, bool)
-  lines, pushes = Lines(np.full(fell.shape[0], fell.shape[1]), method), np.zeros(fell.shape[0], int)
+  lines, pushes = Lines(np.full(fell.shape[0], fell.shape[1]), method, guess), np.zeros(fell.shape[0], int)
   for k in range(fell.shape[0]):
     while (level := lines.next(k)) is not None:
       lines.tell(k, level, bool(fell[k, level]))
@@ -118,6 +142,8 @@ def evaluate_gaits(
   method: str = "bisect",
   rates_free: bool = False,
   repeat_bands: float = 0.0,
+  guess=None,
+  groups=None,
 ) -> dict:
   """scoring.evaluate_gaits's result (forward, backward, visited, steady, extra_fell, period_s)
   by bisection through the stream, plus "cost": the physics steps spent (settle_steps: the
@@ -132,7 +158,12 @@ def evaluate_gaits(
   one within this many bands counts as back on a steady gait too (rollout.Summary), for a searched
   gait that still drifts when the settle ends; 0 (the default): the sweeps' test. The looser test
   (True, 1.0) spends fewer steps and changes some outcomes (docs/performance.md, the scorer), so
-  it is not the default."""
+  it is not the default. guess: (forward, backward) tolerances in N, each broadcast to (pushed
+  gaits, phases), NaN where none: each line's search starts from it (Lines), e.g. the previous
+  generation's median in a search (calibration.line_guess). groups: (gaits,) ints, -1 for none:
+  gaits of a group (a candidate's, scored only if all of them walk) whose unpushed walk falls lose
+  the pushes not yet run of every gait of the group (their tolerances NaN, their showcases fallen;
+  cost's dropped_cases)."""
   if method not in METHODS:
     raise ValueError(f"method: {method!r} is not one of {', '.join(METHODS)}")
   m, ix, gp, mx, steps, (ok, snap_cs, snap_d, visited, ref, _) = scoring.settled(plist, proto, models, name)
@@ -143,10 +174,18 @@ def evaluate_gaits(
   snaps = programs.Snapshots(cs=snap_cs, d=snap_d, ref=ref)
   levels = (np.asarray(proto.forward, float), -np.asarray(proto.backward, float))
   lg, lp, ld, nl = _lines(visited, n_u, n_p, len(levels[0]), len(levels[1]))
-  lines = Lines(nl, method)
+  if guess is not None:
+    gl = [guess_levels(np.broadcast_to(np.asarray(t, float), (n_u, n_p)), lv) for t, lv in zip(guess, levels)]
+    guess = np.where(ld == 0, gl[0][lg, lp], gl[1][lg, lp])
+  lines = Lines(nl, method, guess)
 
   cases = _Cases(lg.size * (int(nl.max(initial=1)) + 1) + n_g * (n_e + 1))
   queue = collections.deque()
+  walk_from = visited.argmax(axis=1)  # the first phase each gait visits
+  walk_case = np.full(n_g, -1)
+  for g in np.flatnonzero(ok):  # the unpushed walks first: a group whose walk falls is dropped early
+    walk_case[g] = cases.add(g, walk_from[g], 0.0, -3, stop=WALK_STRIKES)
+    queue.append(walk_case[g])
   for k in range(lg.size):  # each line's first push
     mid = lines.next(k)
     queue.append(cases.add(lg[k], lp[k], levels[ld[k]][mid], k, mid))
@@ -155,17 +194,17 @@ def evaluate_gaits(
     for g in np.flatnonzero(visited[:n_u, n_p + e]):
       extra_case[g, e] = cases.add(g, n_p + e, f, -2)
       queue.append(extra_case[g, e])
-  walk_from = visited.argmax(axis=1)  # the first phase each gait visits
-  walk_case = np.full(n_g, -1)
-  for g in np.flatnonzero(ok):
-    walk_case[g] = cases.add(g, walk_from[g], 0.0, -3, stop=WALK_STRIKES)
-    queue.append(walk_case[g])
+  group = np.full(n_g, -1) if groups is None else np.asarray(groups, np.int64)
+  dead = np.zeros(n_g, bool)  # gaits whose group lost a walk (or a settle): their pushes are not run
+  for g in np.flatnonzero(~ok & (group >= 0)):
+    dead |= group == group[g]
 
   status = {}  # case -> (status, heel strikes, time it was decided, its first strike's time)
   win = steps(window_s)
   max_windows = int(np.ceil(steps(proto.after_s) / win))
   cost = dict(settle_steps=n_g * (steps(proto.settle_s) + steps(gait.SNAPSHOT_WINDOW_S)), case_steps=0, slot_steps=0)
   cost.update({f"{how}_{k}": 0 for how in ("converged", "walked_on", "fell") for k in ("steps", "cases")})
+  cost["dropped_cases"] = 0
   case_sh, repl, n_dev = programs.sharding()
   n_slots = host.batch_slots(chunk, n_dev)
   # the batch, and with nothing left to start a tail an eighth its size (for a batch of 128 or more:
@@ -186,7 +225,13 @@ def evaluate_gaits(
     )  # fmt: skip
 
   def take_from_queue(free):
-    new = [queue.popleft() for _ in range(min(int(free.sum()), len(queue)))]
+    new = []
+    while queue and len(new) < int(free.sum()):
+      c = queue.popleft()
+      if cases.line[c] == -3 or not dead[cases.gait[c]]:
+        new.append(c)
+      else:
+        cost["dropped_cases"] += 1
     idx = np.full(free.size, -1, np.int64)
     idx[np.flatnonzero(free)[: len(new)]] = new
     take = idx >= 0
@@ -218,9 +263,11 @@ def evaluate_gaits(
       cost[f"{how}_steps"] += int(wins[s]) * win
       cost[f"{how}_cases"] += 1
       k = cases.line[c]
+      if k == -3 and group[cases.gait[c]] >= 0 and status[c][0] not in (Status.TOLERATED, Status.TIMEOUT):
+        dead |= group == group[cases.gait[c]]
       if k >= 0:  # a line's push: narrow its bounds, queue its next push
         lines.tell(k, int(cases.level[c]), status[c][0] not in (Status.TOLERATED, Status.TIMEOUT))
-        if (mid := lines.next(k)) is not None:
+        if not dead[lg[k]] and (mid := lines.next(k)) is not None:
           queue.append(cases.add(lg[k], lp[k], levels[ld[k]][mid], k, mid))
     if done_np.any() or not queue:
       retire = done_np | (case_np < 0)
@@ -229,9 +276,9 @@ def evaluate_gaits(
       idx = np.where(take, new_idx, keep_idx)
       slots = refill(slots.replace(case=put(keep_idx.astype(np.int32))), retire, take, idx, src)
 
-  fell_of = lambda c: c < 0 or status[c][0] not in (Status.TOLERATED, Status.TIMEOUT)
+  fell_of = lambda c: c < 0 or c not in status or status[c][0] not in (Status.TOLERATED, Status.TIMEOUT)
   out_f, out_b = np.full((n_g, n_p), np.nan), np.full((n_g, n_p), np.nan)
-  for k in range(lg.size):
+  for k in np.flatnonzero(~dead[lg]):
     forces = np.abs(levels[ld[k]])
     tol = scoring.tolerances(lines.outcomes(k), forces, proto.midpoint)
     (out_f if ld[k] == 0 else out_b)[lg[k], lp[k]] = tol
@@ -246,7 +293,7 @@ def evaluate_gaits(
       period[g] = (t_end - t_first) / (n_st - 1)
   vis = visited[:, :n_p].copy()
   vis[n_u:] = False
-  cost.update(pushes=int(cases.n), windows=windows)
+  cost.update(pushes=int(cases.n) - cost["dropped_cases"], windows=windows)
   return dict(
     forward=np.where(vis, out_f, np.nan),
     backward=np.where(vis, out_b, np.nan),

@@ -23,6 +23,7 @@ is the pure-ish part (a function of the config and an evaluate function); the co
 
 import dataclasses
 import math
+import warnings
 
 import numpy as np
 
@@ -100,6 +101,7 @@ def evaluate(
   name: str = biped.DEFAULT_MODEL,
   scorer: str = "grid",
   solver: str = "fast",
+  guess=None,
 ):
   """The metrics (dict of (N,) arrays, METRICS) of each candidate's values over base: model
   values (spec.MODEL) build its variant, controller values (spec.PARAMS) its gaits; and "cost",
@@ -107,7 +109,8 @@ def evaluate(
   walked for the whole horizon, scoring.evaluate_gaits; "bisect" or "ladder": each tolerance found
   by bisection or by climbing the grid, every push walked until it is decided,
   bisection.evaluate_gaits). solver: SOLVERS ("fast": the searches' scoring.SOLVER; "default":
-  MuJoCo's own, as the paper-resolution sweeps run)."""
+  MuJoCo's own, as the paper-resolution sweeps run). guess: the bisection scorer's starting tolerances
+  (bisection.evaluate_gaits), broadcast over the reset and the no-reset gaits (2n, phases)."""
   if scorer not in SCORERS:
     raise ValueError(f"scorer: {scorer!r} is not one of {', '.join(SCORERS)}")
   if solver not in SOLVERS:
@@ -123,7 +126,11 @@ def evaluate(
   if scorer == "grid":
     ev = scoring.evaluate_gaits(plist, proto, models * 3, chunk, pushed=2 * n)
   else:
-    ev = bisection.evaluate_gaits(plist, proto, models * 3, chunk, pushed=2 * n, method=scorer)
+    groups = np.concatenate([np.arange(n), np.arange(n), np.full(n, -1)])  # a candidate scores only if both walk
+    method = "bisect" if scorer == "bisect-warm" else scorer  # its guess is the caller's (search: line_guess)
+    ev = bisection.evaluate_gaits(
+      plist, proto, models * 3, chunk, pushed=2 * n, method=method, guess=guess, groups=groups
+    )
   out = {k: np.full(n, np.nan) for k in METRICS}
   mean = lambda key: scoring.phase_mean(ev[key], ev["visited"])
   fwd, bwd = mean("forward"), mean("backward")
@@ -135,7 +142,7 @@ def evaluate(
   ph = np.asarray(proto.phases)
   for i in range(n):
     t, v = ev["forward"][i], ev["visited"][i]
-    if v.any():
+    if np.isfinite(np.where(v, t, np.nan)).any():
       tv = np.where(v, t, np.nan)
       lo = max(np.nanmin(tv), FLOOR_N)
       out["forward_ratio"][i] = np.nanmax(tv) / lo
@@ -148,6 +155,20 @@ def evaluate(
   out["steady"] = (ev["steady"][:n] & ev["steady"][n : 2 * n]).astype(float)
   out["cost"], out["scored"] = ev["cost"], ev  # and the scorer's own result (tolerances per phase)
   return out
+
+
+def line_guess(mt: dict):
+  """The next generation's guess for the "bisect-warm" scorer from evaluate's metrics: per
+  condition (reset, no reset), phase and direction, the median tolerance over the candidates that
+  walk; (forward (2, P), backward (2, P)) in N, NaN where none walks; None if no candidate walks."""
+  ev, steady = mt["scored"], np.asarray(mt["steady"]) > 0
+  n = steady.size
+  if not steady.any():
+    return None
+  with np.errstate(all="ignore"), warnings.catch_warnings():
+    warnings.simplefilter("ignore", RuntimeWarning)  # an all-NaN phase: no guess there
+    med = lambda t: np.stack([np.nanmedian(t[c * n : (c + 1) * n][steady], axis=0) for c in (0, 1)])
+    return med(ev["forward"]), med(ev["backward"])
 
 
 def loss_terms(mt: dict) -> dict:
@@ -172,16 +193,20 @@ def loss_terms(mt: dict) -> dict:
 
 
 def search(
-  sp, done=(), on_generation=None, evaluate_fn=None, chunk: int = 256, name: str = "", spent: dict = None, final=None
-):
+  sp, done=(), on_generation=None, evaluate_fn=None, chunk: int = 256, name: str = "", spent: dict = None, final=None,
+  warm: dict = None,
+):  # fmt: skip
   """CMA-ES over sp.search's axes from the shipped model's values (clipped into the box),
   minimising the loss of each candidate's reduced Fig. 3 (evaluate on protocol(sp), over the
   config's fixed [model] values). evaluate_fn(values_list) -> metrics dict replaces evaluate.
   Rows: gen, index, genes, the values, the metrics, the loss terms (loss_<term>, loss_loss the
   sum), fitness. Resumes from done. spent: a dict the scorer's cost (evaluate's "cost") is added
   into, over the candidates this call evaluates. final: given the search distribution at its end
-  (scoring.cma_search)."""
+  (scoring.cma_search). warm: the "bisect-warm" scorer's state, {"guess": line_guess of the last
+  evaluated generation, as lists}, read before and updated after each generation (a resumed
+  search passes the one its last run saved)."""
   axes, s = sp.search["axes"], sp.search
+  warm = {} if warm is None else warm
   name = name or sp.model_file or biped.DEFAULT_MODEL
   base = fixed_values(sp)
   x0 = encode({**variants.shipped(name), **controller_defaults(), **base}, axes)
@@ -189,7 +214,21 @@ def search(
 
   def fitness_of(pop):
     vals = decode(pop, axes)
-    mt = evaluate_fn(vals) if evaluate_fn is not None else evaluate(vals, proto, base, chunk, name, s["scorer"])
+    if evaluate_fn is not None:
+      mt = evaluate_fn(vals)
+    else:
+      g = warm.get("guess") if s["scorer"] == "bisect-warm" else None
+      mt = evaluate(
+        vals,
+        proto,
+        base,
+        chunk,
+        name,
+        s["scorer"],
+        guess=None if g is None else [np.asarray(a, float).repeat(len(vals), axis=0) for a in g],
+      )
+      if s["scorer"] == "bisect-warm" and (new := line_guess(mt)) is not None:
+        warm["guess"] = [[[None if np.isnan(x) else float(x) for x in row] for row in a] for a in new]
     terms = loss_terms(mt)
     for k, v in (mt.get("cost") or {}).items() if spent is not None else ():
       spent[k] = spent.get(k, 0) + v

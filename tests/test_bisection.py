@@ -44,6 +44,35 @@ def test_any_outcomes(rows):
     assert lo + 1 >= FORCES.size or g[lo + 1]
 
 
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, FORCES.size), st.integers(-3, FORCES.size)), min_size=1, max_size=20))
+def test_a_guess_keeps_the_tolerance_and_a_right_one_takes_two_pushes(rows):
+  """Lines falling from level first_fall on, each searched from a guessed lo (below -1: none): the
+  same outcomes as without a guess; a right guess of a threshold inside the grid decides its line
+  in 2 pushes, and no guess costs more than the exponential search's bound."""
+  first_fall, guess = (np.asarray(c) for c in zip(*rows))
+  fell = np.arange(FORCES.size)[None, :] >= first_fall[:, None]
+  found, pushes = bisection.solve(fell, "bisect", guess)
+  np.testing.assert_array_equal(found, fell)
+  right = (guess == first_fall - 1) & (first_fall >= 1) & (first_fall < FORCES.size)
+  assert (pushes[right] == 2).all()
+  assert pushes.max() <= 2 * math.ceil(math.log2(FORCES.size + 1)) + 1
+  cold, cold_pushes = bisection.solve(fell, "bisect", np.full(guess.size, -2))
+  np.testing.assert_array_equal(cold, fell)
+  np.testing.assert_array_equal(cold_pushes, bisection.solve(fell, "bisect")[1])
+
+
+def test_a_guessed_tolerance_maps_back_to_its_level():
+  """guess_levels inverts scoring.tolerances, with and without the midpoint, NaN to none."""
+  for first in range(FORCES.size + 1):
+    fell = np.arange(FORCES.size) >= first
+    for mid in (False, True):
+      tol = scoring.tolerances(fell, FORCES, mid)
+      assert bisection.guess_levels(tol, FORCES) == first - 1
+      assert bisection.guess_levels(-tol, -FORCES) == first - 1  # backward: signed
+  assert bisection.guess_levels(np.nan, FORCES) == -2
+
+
 def test_a_bad_method_is_named():
   with pytest.raises(ValueError, match=r"method: 'halve' is not one of bisect, ladder"):
     bisection.Lines([3], "halve")
@@ -67,3 +96,24 @@ def test_the_scorers_converged_test_takes_a_drifting_gait():
   assert not bool(rollout.on_gait(sm(repeat_bands=0.4), x, 1, band))
   assert bool(rollout.on_gait(sm(band_scale=jnp.array([jnp.inf, 1, 1, 1, 1])), x, 1, band))
   assert bool(rollout.on_gait(sm(), jnp.full(5, 0.09), 1, band))  # within the band of ref
+
+
+def test_the_benchs_warm_guess_leaves_each_candidate_out():
+  """scorer_bench.loo_guess: each candidate's guess per line is the median over the other walking
+  candidates of the reference's tolerance, per condition; a candidate that does not walk gives none."""
+  from mjxwalk.cli import scorer_bench
+
+  n, fwd = 3, np.array([[1.0, 2.0], [3.0, 4.0], [9.0, 9.0], [5.0, 6.0], [7.0, 8.0], [0.0, 0.0], [0, 0], [0, 0], [0, 0]])
+  ref = dict(steady=np.array([1.0, 1.0, 0.0]), scored=dict(forward=fwd, backward=-fwd))
+  g_f, g_b = scorer_bench.loo_guess(ref)
+  np.testing.assert_array_equal(g_f[:n], [[3.0, 4.0], [1.0, 2.0], [2.0, 3.0]])  # reset rows
+  np.testing.assert_array_equal(g_f[n:], [[7.0, 8.0], [5.0, 6.0], [6.0, 7.0]])  # no-reset rows
+  np.testing.assert_array_equal(g_b, -g_f)
+  assert g_f.shape == (2 * n, 2)
+
+
+def test_the_warm_scorer_cannot_be_the_benchs_reference(capsys):
+  from mjxwalk import cli
+
+  assert cli.main(["bench-scorer", "sweeps/calibrate_k0.toml", "--out", "unused", "--scorers", "bisect-warm,grid"]) == 2
+  assert "bisect-warm cannot be the reference" in capsys.readouterr().err

@@ -223,3 +223,50 @@ def test_the_rescoring_solver_is_mujocos_own_or_the_searchs():
   assert own.opt.iterations == biped.load_model(biped.DEFAULT_MODEL).opt.iterations != fast.opt.iterations
   with pytest.raises(ValueError, match="solver: 'exact' is not one of fast, default"):
     calibration.evaluate([{}], scoring.Protocol(), solver="exact")
+
+
+def test_the_warm_scorer_starts_each_generation_from_the_last_ones_median(monkeypatch):
+  """scorer "bisect-warm": the first generation is bisected without a guess; each later one from
+  the median, per condition and line, of the tolerances of the previous generation's walking
+  candidates (calibration.line_guess), kept in `warm` as a resumed search reads it."""
+  import dataclasses
+
+  seen = []
+
+  def fake_evaluate(values, proto, base, chunk, name, scorer="grid", guess=None):
+    n, k = len(values), len(seen)
+    seen.append((scorer, guess))
+    mt = _paper_metrics(n)
+    mt["steady"] = np.array([1.0] * (n - 1) + [0.0])  # the last candidate does not walk
+    fwd = np.arange(2 * n * 2, dtype=float).reshape(2 * n, 2) + 10 * k
+    fwd[n - 1] = fwd[2 * n - 1] = 1e3  # the non-walking candidate's lines: left out of the median
+    mt["scored"] = dict(forward=fwd, backward=-fwd)
+    return mt
+
+  monkeypatch.setattr(calibration, "evaluate", fake_evaluate)
+  sp = spec.load(TINY)
+  sp = dataclasses.replace(sp, search=dict(sp.search, population=4, generations=2, scorer="bisect-warm"))
+  warm = {}
+  calibration.search(sp, warm=warm)
+  assert [s for s, _ in seen] == ["bisect-warm"] * 2 and seen[0][1] is None
+  n, g_f, g_b = 4, *seen[1][1]
+  gen0 = np.arange(16, dtype=float).reshape(8, 2)
+  np.testing.assert_array_equal(g_f[:n], np.repeat(np.median(gen0[:3], axis=0)[None], n, axis=0))  # reset
+  np.testing.assert_array_equal(g_f[n:], np.repeat(np.median(gen0[4:7], axis=0)[None], n, axis=0))  # no reset
+  np.testing.assert_array_equal(g_b, -g_f)
+  assert warm["guess"][0][0] == list(np.median(gen0[:3], axis=0) + 10)  # the second generation's, for a resume
+
+
+@pytest.mark.slow  # 1 min
+def test_a_group_that_cannot_walk_is_not_pushed():
+  """bisection.evaluate_gaits(groups=...): a gait grouped with one that falls in its settle (here a
+  frequency it cannot walk at) runs none of its pushes; ungrouped, the same gait is scored."""
+  from mjxwalk import bisection, gait
+
+  proto = scoring.Protocol(phases=(1.1,), forward=(2.0, 30.0), backward=(1.0, 14.0), settle_s=3.0, after_s=1.5)
+  with gait.on_host():
+    plist = [gait.default_params(), gait.default_params(omega0=30.0)]
+  alone = bisection.evaluate_gaits(plist, proto, chunk=16, name="biped.xml")
+  grouped = bisection.evaluate_gaits(plist, proto, chunk=16, name="biped.xml", groups=[0, 0])
+  assert np.isfinite(alone["forward"][0, 0]) and not alone["steady"][1]
+  assert np.isnan(grouped["forward"][0, 0]) and grouped["cost"]["pushes"] < alone["cost"]["pushes"]

@@ -102,7 +102,7 @@ def _open(a, sp):
   os.makedirs(a.out, exist_ok=True)
   meta, table = os.path.join(a.out, "search.json"), os.path.join(a.out, TABLE)
   h = _config_hash(sp)
-  old, before = None, 0.0
+  old, before, doc = None, 0.0, {}
   if os.path.exists(meta):
     try:
       with open(meta, encoding="utf-8") as f:
@@ -110,20 +110,24 @@ def _open(a, sp):
       old = doc.get("config_hash")
       before = float(doc.get("search_s", (doc.get("cost") or {}).get("search_s", 0.0)))
     except (ValueError, TypeError, UnicodeDecodeError, AttributeError):
-      pass
+      doc = {}
     if old is not None and old != h:
       raise ValueError(f"{a.out} holds a search of another config or loss; choose another --out")
   if os.path.exists(table) and not a.resume:
     raise ValueError(f"{a.out} already holds a search ({TABLE}); pass --resume to continue it, or choose another --out")
   done = read_rows(table, sp.search["axes"]) if a.resume and os.path.exists(table) else []
   before = before if done else 0.0
-  _write_running(a.out, sp, before)
-  return done, before
+  warm = dict(guess=doc.get("line_guess")) if done and old is not None and doc.get("line_guess") else {}
+  _write_running(a.out, sp, before, warm)
+  return done, before, warm
 
 
-def _write_running(out, sp, seconds):
-  """search.json while the search runs: its identity and its seconds so far (over every run)."""
+def _write_running(out, sp, seconds, warm=None):
+  """search.json while the search runs: its identity, its seconds so far (over every run) and the
+  "bisect-warm" scorer's guess for the next generation (calibration.search's warm)."""
   doc = dict(config_hash=_config_hash(sp), config=sp.to_dict(), status="running", search_s=seconds)
+  if (warm or {}).get("guess") is not None:
+    doc["line_guess"] = warm["guess"]
   files.write_json(os.path.join(out, "search.json"), doc)
 
 
@@ -152,7 +156,7 @@ def cmd_calibrate(a):
   largest = max((("search.population", pop), ("grid.phase_rad", len(sp.phases))), key=lambda kv: kv[1])
   guards.run(f"calibrate {sp.name!r}", pop * _cases(sp), 3 * pop, n_ph, a.chunk, largest, sp.model_file, a.force)
   try:
-    done, before = _open(a, sp)
+    done, before, warm = _open(a, sp)
   except (ValueError, UnicodeDecodeError) as e:
     print(f"mjxwalk calibrate: error: {e}", file=sys.stderr)
     return 2
@@ -163,12 +167,12 @@ def cmd_calibrate(a):
 
   def save(rows):  # the table, and the search's seconds so far (a resumed search adds to them)
     _write_rows(os.path.join(a.out, TABLE), rows, axes)
-    _write_running(a.out, sp, before + time.time() - t0)
+    _write_running(a.out, sp, before + time.time() - t0, warm)
     bar.update(len(rows) - bar.n)
     bar.set_postfix(best=f"{_best(rows)['fitness']:.3f}")
 
   spent, final = {}, {}
-  rows = calibration.search(sp, done, save, chunk=a.chunk, spent=spent, final=final)
+  rows = calibration.search(sp, done, save, chunk=a.chunk, spent=spent, final=final, warm=warm)
   bar.close()
   t_search = before + time.time() - t0  # over every run of this search
   best = _best(rows)

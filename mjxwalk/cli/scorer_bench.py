@@ -22,7 +22,12 @@ def add_parser(sub):
   s.add_argument("config", help="a sweep config with a [search] table (sweeps/calibrate*.toml)")
   s.add_argument("--out", required=True, metavar="DIR")
   s.add_argument("--candidates", type=count("--candidates", 1, 4096), default=8, help="candidates scored by each")
-  s.add_argument("--scorers", default="grid,ladder,bisect", help="comma-separated, the first the reference")
+  s.add_argument(
+    "--scorers",
+    default="grid,ladder,bisect,bisect-warm",
+    help="comma-separated, the first the reference; bisect-warm starts each line from the median of the"
+    " reference's tolerances over the other candidates (a search's previous generation)",
+  )
   s.add_argument("--seed", type=count("--seed", 0), default=0)
   s.add_argument(
     "--model", "--robot", type=robot, default=None, help="the robot the candidates are drawn around: " + MODEL_HELP
@@ -48,28 +53,55 @@ def candidates(sp, n: int, seed: int, name: str) -> list:
   return calibration.decode(x, axes)
 
 
+def loo_guess(ref: dict):
+  """The "bisect-warm" scorer's guess per candidate for the bench: per line, the median of the
+  reference scorer's tolerance over the other candidates that walk (in a search, the previous
+  generation's median, calibration.line_guess; here candidates drawn from the same spread).
+  (forward, backward), each (2n, phases), NaN where no other candidate walks."""
+  import warnings
+
+  ev, steady = ref["scored"], np.asarray(ref["steady"]) > 0
+  n = steady.size
+  out = []
+  for key in ("forward", "backward"):
+    t, g = ev[key][: 2 * n], np.full(ev[key][: 2 * n].shape, np.nan)
+    with warnings.catch_warnings():
+      warnings.simplefilter("ignore", RuntimeWarning)  # no other walking candidate at a phase
+      for i in range(n):
+        others = steady & (np.arange(n) != i)
+        for c in (0, 1):
+          g[c * n + i] = np.nanmedian(t[c * n : (c + 1) * n][others], axis=0) if others.any() else np.nan
+    out.append(g)
+  return out
+
+
 def agreement(ref: dict, other: dict) -> dict:
-  """How other's metrics (calibration.evaluate) lie from ref's: per-line tolerances (fraction
-  equal, mean |difference|), the four means (max |difference|), the showcase outcomes (fraction
-  equal), the losses (max |difference|, Spearman rank correlation)."""
+  """How other's metrics (calibration.evaluate) lie from ref's, over the candidates that walk in
+  ref (a candidate that does not scores 100 whatever its tolerances, and the bisection scorers
+  skip its pushes): per-line tolerances (fraction equal, mean |difference|), the four means (max
+  |difference|), the showcase outcomes (fraction equal); and over every candidate, the losses (max
+  |difference|, Spearman rank correlation)."""
   from mjxwalk import calibration
 
-  out = {}
+  out, walk = {}, np.asarray(ref["steady"]) > 0
+  rows = np.concatenate([walk, walk, np.zeros_like(walk)])  # the reset and no-reset gaits of each
   for d in ("forward", "backward"):
     a, b = ref["scored"][d], other["scored"][d]
-    both = np.isfinite(a) & np.isfinite(b)
+    both = np.isfinite(a) & np.isfinite(b) & rows[: a.shape[0], None]
     out[f"{d}_lines"] = int(both.sum())
     out[f"{d}_equal"] = float((a[both] == b[both]).mean()) if both.any() else None
     out[f"{d}_mean_abs_diff_N"] = float(np.abs(a[both] - b[both]).mean()) if both.any() else None
   means = calibration.METRICS[:4]
-  out["means_max_abs_diff_N"] = float(np.nanmax([np.abs(ref[k] - other[k]) for k in means]))
+  diffs = [np.abs(ref[k] - other[k])[walk] for k in means]
+  out["means_max_abs_diff_N"] = float(np.nanmax(diffs)) if walk.any() else None
   shows = [k for k in calibration.METRICS if k.endswith("_fell")]
-  out["showcases_equal"] = float(np.mean([ref[k] == other[k] for k in shows]))
+  out["showcases_equal"] = float(np.mean([ref[k][walk] == other[k][walk] for k in shows])) if walk.any() else None
   la, lb = calibration.loss_terms(ref)["loss"], calibration.loss_terms(other)["loss"]
   out["loss_max_abs_diff"] = float(np.max(np.abs(la - lb)))
   rank = lambda v: np.argsort(np.argsort(v))
   out["loss_spearman"] = float(np.corrcoef(rank(la), rank(lb))[0, 1]) if la.size > 2 else None
   out["losses"] = [float(x) for x in lb]
+  out["walking_candidates"] = int(walk.sum())
   return out
 
 
@@ -83,6 +115,13 @@ def cmd_bench_scorer(a):
     raise spec.SpecError(f"{a.config}: [search] is missing (population, generations, axes)")
   scorers = [s.strip() for s in a.scorers.split(",") if s.strip()]
   bad = [s for s in scorers if s not in calibration.SCORERS]
+  if scorers and scorers[0] == "bisect-warm":
+    print(
+      f"mjxwalk bench-scorer: error: --scorers {a.scorers!r}: bisect-warm cannot be the reference (the first):"
+      " its guesses come from the reference's tolerances",
+      file=sys.stderr,
+    )
+    return 2
   if bad or not scorers:
     print(
       f"mjxwalk bench-scorer: error: --scorers {a.scorers!r}: each must be one of {', '.join(calibration.SCORERS)}",
@@ -98,7 +137,8 @@ def cmd_bench_scorer(a):
     walls = []
     for _ in range(a.repeat):
       t0 = time.perf_counter()
-      mt = calibration.evaluate(vals, proto, base, a.chunk, name, scorer=s)
+      guess = loo_guess(metrics[scorers[0]]) if s == "bisect-warm" and metrics else None
+      mt = calibration.evaluate(vals, proto, base, a.chunk, name, scorer=s, guess=guess)
       walls.append(time.perf_counter() - t0)
     wall, c, n = walls[-1], mt["cost"], len(vals)
     runs[s] = dict(

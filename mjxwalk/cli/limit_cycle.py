@@ -24,10 +24,8 @@ def _jsonable(x):
     return {k: _jsonable(v) for k, v in x.items()}
   if isinstance(x, (list, tuple)):
     return [_jsonable(v) for v in x]
-  if isinstance(x, np.ndarray):
-    return _jsonable(x.tolist())
-  if isinstance(x, (np.floating, np.integer, np.bool_)):
-    return x.item()
+  if isinstance(x, (np.ndarray, np.floating, np.integer, np.bool_)):
+    return _jsonable(x.tolist()) if isinstance(x, np.ndarray) else x.item()
   return x
 
 
@@ -129,6 +127,9 @@ def cmd_stability(a):
 
   if a.section == "midswing":
     return _midswing(a)
+  if a.timestep:
+    print("mjxwalk stability: error: --timestep: only with --section midswing", file=os.sys.stderr)
+    return 2
 
   def report(r):
     jf = r.get("jacfwd", {}).get("spectral_radius_off_orbit", float("nan"))
@@ -168,7 +169,7 @@ def _midswing(a):
   sigmas = tuple(a.sigmas)
   run = functools.partial(
     midswing.analyse, settle_s=a.settle, pairs=a.pairs, repeats=a.repeats, strides=a.strides, seed=a.seed,
-    sigmas=sigmas, settles=a.settles,
+    sigmas=sigmas, settles=a.settles, timestep=a.timestep,
   )  # fmt: skip
   return _each_condition(a, run, report, "stability_midswing.json")
 

@@ -298,6 +298,11 @@ def _stability(sub):
   s.add_argument("--sigmas", type=number_list("--sigmas", positive=True), help="sizes, band units (per section)")
   s.add_argument("--section", choices=("strike", "midswing"), default="strike", help="left heel strike, or mid-stance")
   s.add_argument(
+    "--timestep",
+    type=positive_float("--timestep"),
+    help="s: the physics step and the control period together (midswing only; default the MJCF's, 0.001)",
+  )
+  s.add_argument(
     "--decay-forces", type=number_list("--decay-forces"), default=[3.0, -1.0], help="N: the decay's 2 pushes"
   )
   s.set_defaults(fn=limit_cycle.cmd_stability)

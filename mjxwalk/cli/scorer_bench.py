@@ -36,6 +36,13 @@ def add_parser(sub):
   s.add_argument(
     "--repeat", type=count("--repeat", 1, 10), default=1, help="runs of each scorer; seconds are the last's"
   )
+  s.add_argument(
+    "--from-search",
+    metavar="DIR",
+    help="instead: replay the first --generations of the search in DIR (run with CONFIG) with bisect and"
+    " bisect-warm, each generation's guess from bisect's previous one (replay.json)",
+  )
+  s.add_argument("--generations", type=count("--generations", 2, 64), default=3, help="with --from-search")
   s.set_defaults(fn=cmd_bench_scorer)
 
 
@@ -130,6 +137,8 @@ def cmd_bench_scorer(a):
     return 2
   sp = gait.with_model(sp, spec.robot_file(a.model) if a.model else "")
   name = sp.model_file or DEFAULT_MODEL
+  if a.from_search:
+    return replay(a, sp, name)
   vals = candidates(sp, a.candidates, a.seed, name)
   proto, base = calibration.protocol(sp), calibration.fixed_values(sp)
   runs, metrics = {}, {}
@@ -182,4 +191,54 @@ def cmd_bench_scorer(a):
     json.dumps({s: {k: runs[s][k] for k in ("env_steps_ratio", "slot_steps_ratio", "seconds_ratio")} for s in scorers})
   )
   print(f"wrote {a.out}/bench.json, bench.png")
+  return 0
+
+
+def _cost(mt, n):
+  c = mt["cost"]
+  return dict(env_steps_per_candidate=(c["settle_steps"] + c["case_steps"]) / n, pushes_per_candidate=c["pushes"] / n)
+
+
+def replay(a, sp, name) -> int:
+  """`--from-search DIR`: a search's own candidates, generation by generation, scored by bisect
+  and by bisect-warm side by side in one run, warm's guess for generation g the line medians
+  (calibration.line_guess) of bisect's result for generation g - 1, as the search would have had
+  them: the env-steps each spends per candidate from generation 1 on, and their agreement."""
+  from mjxwalk import calibration, host
+  from mjxwalk.cli.calibrate import TABLE, read_rows
+
+  try:
+    rows = read_rows(os.path.join(a.from_search, TABLE), sp.search["axes"])
+  except (OSError, ValueError) as e:
+    print(f"mjxwalk bench-scorer: error: --from-search {a.from_search!r}: {e}", file=sys.stderr)
+    return 2
+  gens = sorted({r["gen"] for r in rows})[: a.generations]
+  proto, base = calibration.protocol(sp), calibration.fixed_values(sp)
+  out, prev, t0 = [], None, time.perf_counter()
+  for g in gens:
+    vals = [r["values"] for r in sorted((r for r in rows if r["gen"] == g), key=lambda r: r["index"])]
+    n, cold = len(vals), calibration.evaluate(vals, proto, base, a.chunk, name, scorer="bisect")
+    doc = dict(gen=g, candidates=n, walking=int((np.asarray(cold["steady"]) > 0).sum()), bisect=_cost(cold, n))
+    guess = None if prev is None else calibration.line_guess(prev)
+    if guess is not None:
+      guess = [np.asarray(x, float).repeat(n, axis=0) for x in guess]
+      warm = calibration.evaluate(vals, proto, base, a.chunk, name, scorer="bisect-warm", guess=guess)
+      doc["bisect-warm"] = dict(_cost(warm, n), agreement=agreement(cold, warm))
+    out.append(doc)
+    prev = cold
+    print(json.dumps({k: v for k, v in doc.items() if k != "bisect-warm"} | {"warm": doc.get("bisect-warm", {})}))
+  warmed = [d for d in out if "bisect-warm" in d]
+  steps = {s: sum(d[s]["env_steps_per_candidate"] * d["candidates"] for d in warmed) for s in ("bisect", "bisect-warm")}
+  summary = dict(
+    env_steps_ratio=steps["bisect"] / steps["bisect-warm"] if warmed else None,
+    generations_compared=[d["gen"] for d in warmed],
+  )
+  doc = dict(
+    config=a.config, search=a.from_search, model=name, chunk=a.chunk, device=host.device_name(),
+    seconds=time.perf_counter() - t0, generations=out, summary=summary,
+  )  # fmt: skip
+  os.makedirs(a.out, exist_ok=True)
+  files.write_json(os.path.join(a.out, "replay.json"), doc)
+  print(json.dumps(summary))
+  print(f"wrote {a.out}/replay.json")
   return 0

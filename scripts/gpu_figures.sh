@@ -22,17 +22,13 @@
 #   bash scripts/gpu_figures.sh rabbit_midswing OUTDIR
 #                                               RABBIT's return map on the mid-stance section (docs/stability.md), as
 #                                               figures/stability_midswing is made for the default robot (27 min on 2 CPU cores)
-#   bash scripts/gpu_figures.sh midswing_dt OUTDIR
-#                                               the default robot's mid-stance return map with the physics step and the
-#                                               control period at 0.25 ms, then a smaller run at 0.125 ms: does the
-#                                               map's noise floor shrink with the step? (docs/stability.md)
 #   bash scripts/gpu_figures.sh best OUTDIR MODEL.xml
 #                                               a robot (a search's best, written by mjxwalk model) at
 #                                               the paper's resolution: sweeps/fig3.toml on it
 # Each folder records its command, commit, card, date and wall time (provenance.json, manifest.json).
 set -euo pipefail
-stage=${1:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16|rabbit|rabbit_study|rabbit_midswing|midswing_dt|biped7|biped7_study|best OUTDIR [MODEL.xml]}
-out=${2:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16|rabbit|rabbit_study|rabbit_midswing|midswing_dt|biped7|biped7_study|best OUTDIR [MODEL.xml]}
+stage=${1:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16|rabbit|rabbit_study|rabbit_midswing|biped7|biped7_study|best OUTDIR [MODEL.xml]}
+out=${2:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16|rabbit|rabbit_study|rabbit_midswing|biped7|biped7_study|best OUTDIR [MODEL.xml]}
 mkdir -p "$out"
 export PYTHONUNBUFFERED=1
 nvidia-smi --query-gpu=name,memory.total --format=csv,noheader 2>/dev/null || echo "no nvidia-smi"
@@ -63,11 +59,6 @@ case $stage in
   rabbit_midswing)
     mjxwalk stability --robot robots/rabbit/card.toml --section midswing --condition both \
       --out "$out/stability_midswing_rabbit" --pairs 256 --settles 5 --repeats 8 --strides 12 ;;
-  midswing_dt)
-    timeout 400 mjxwalk stability --section midswing --condition both --timestep 0.00025 \
-      --out "$out/stability_midswing_dt250us" --pairs 256 --settles 3 --repeats 8 --strides 12 || true
-    timeout 170 mjxwalk stability --section midswing --condition both --timestep 0.000125 --settle 12 \
-      --out "$out/stability_midswing_dt125us" --pairs 128 --settles 1 --repeats 4 --strides 8 --sigmas 0.1,0.4 ;;
   biped7)
     mjxwalk sweep sweeps/fig3.toml --robot robots/biped7/card.toml --out "$out/fig3_biped7" --quiet \
       $(resume "$out/fig3_biped7")

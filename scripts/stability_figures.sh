@@ -5,8 +5,10 @@
 # GPU (more difference pairs, repeats, phases and a longer search). PART: stability (return map,
 # multipliers, measured decay), prc (phase response curves, GSN), basins, design (the searched
 # resetting curve), map (the spectral radius over K0 x alpha beside figures/study_quick), midswing
-# (the return map on the mid-stance section, about 30 minutes). No PART: all of them, in that order.
-# OUTDIR/stability, OUTDIR/reset_design, OUTDIR/stability_map, OUTDIR/stability_midswing.
+# (the return map on the mid-stance section, about 30 minutes), midswing_dt (the same at a 0.25 ms step,
+# smaller, about 25 minutes: a single walk's 80,000 sequential steps run slower on a GPU than on 2 CPU
+# cores, so it stays a CPU part). No PART: all but midswing_dt, in that order.
+# OUTDIR/stability, OUTDIR/reset_design, OUTDIR/stability_map, OUTDIR/stability_midswing(_dt250us).
 set -euo pipefail
 out=${1:?usage: bash scripts/stability_figures.sh OUTDIR [cpu|gpu] [PART ...]}
 size=${2:-cpu}
@@ -32,6 +34,8 @@ for part in $parts; do
     basins) mjxwalk basins $basins --spans 0.5,5 --out "$out/stability" ;;
     design) mjxwalk design-reset $design --quiet --out "$out/reset_design" ;;
     midswing) mjxwalk stability --section midswing --condition both $mid --out "$out/stability_midswing" ;;
+    midswing_dt) mjxwalk stability --section midswing --condition both --timestep 0.00025 --pairs 128 --settles 1 \
+      --repeats 4 --strides 8 --sigmas 0.1,0.4 --out "$out/stability_midswing_dt250us" ;;
     map) mjxwalk stability-map $map --study figures/study_quick --out "$out/stability_map" ;;
     *) echo "unknown part $part" >&2; exit 2 ;;
   esac

@@ -158,15 +158,12 @@ MAX_AXIS_VALUES = 100_000  # values on one axis of a config (a range's count is 
 def _axis(path, key, v, lo=None, hi=None, lo_open=False, hi_open=False):
   """A list of numbers, or a {start, stop, step} range (stop included), as a sorted tuple."""
   if isinstance(v, dict):
-    unknown = set(v) - {"start", "stop", "step"}
-    if unknown:
+    if unknown := set(v) - {"start", "stop", "step"}:
       raise SpecError(f"{_where(path, key)}: unknown key {sorted(unknown)[0]!r}; allowed: start, stop, step")
     for k in ("start", "stop", "step"):
       if k not in v:
         raise SpecError(f"{_where(path, key)}.{k} is missing (a range needs start, stop, step)")
-      _number(path, f"{key}.{k}", v[k])
-    if v["step"] <= 0:
-      raise SpecError(f"{_where(path, key)}.step must be > 0, got {v['step']!r}")
+      _number(path, f"{key}.{k}", v[k], **(dict(lo=0, lo_open=True) if k == "step" else {}))  # a step > 0
     if v["stop"] < v["start"]:
       raise SpecError(f"{_where(path, key)} is empty: stop {v['stop']!r} < start {v['start']!r}")
     n = int(math.floor((v["stop"] - v["start"]) / v["step"] + 1e-9)) + 1
@@ -201,9 +198,8 @@ def _names(path, key, v, allowed):
     v = [v]
   if not isinstance(v, list) or not v:
     raise SpecError(f"{_where(path, key)} must be a non-empty list of {', '.join(allowed)}; got {v!r}")
-  for x in v:
-    if x not in allowed:
-      raise SpecError(f"{_where(path, key)} value {x!r} is not allowed; allowed: {', '.join(allowed)}")
+  if bad := [x for x in v if x not in allowed]:
+    raise SpecError(f"{_where(path, key)} value {bad[0]!r} is not allowed; allowed: {', '.join(allowed)}")
   if len(set(v)) != len(v):
     raise SpecError(f"{_where(path, key)} has repeated values")
   return tuple(v)
@@ -212,10 +208,9 @@ def _names(path, key, v, allowed):
 def _check_keys(path, section, table, allowed):
   if not isinstance(table, dict):
     raise SpecError(f"{path}: [{section}] must be a table, got {type(table).__name__}")
-  for k in table:
-    if k not in allowed:
-      where = f"{section}.{k}" if section else k
-      raise SpecError(f"{path}: unknown key {where!r}; allowed: {', '.join(sorted(allowed))}")
+  if unknown := [k for k in table if k not in allowed]:
+    where = f"{section}.{unknown[0]}" if section else unknown[0]
+    raise SpecError(f"{path}: unknown key {where!r}; allowed: {', '.join(sorted(allowed))}")
 
 
 # [protocol]'s numbers: (lower bound, upper bound, lower bound open, integer); choices: the allowed values.

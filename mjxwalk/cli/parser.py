@@ -3,6 +3,7 @@
 import argparse
 
 import mjxwalk.cli.calibrate as calibrate
+import mjxwalk.cli.gsn_map as gsn_map
 import mjxwalk.cli.limit_cycle as limit_cycle
 import mjxwalk.cli.model as model
 import mjxwalk.cli.report as report
@@ -379,6 +380,7 @@ def build_parser() -> argparse.ArgumentParser:
     _stability_map,
     calibrate.add_parser,
     scorer_bench.add_parser,
+    gsn_map.add_parser,
     model.add_parser,
     robots.add_parser,
     robots.add_gait,

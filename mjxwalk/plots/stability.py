@@ -247,3 +247,21 @@ def midswing_figure(results: dict, path: str):
   fig.suptitle("return map on the mid-stance section (phi_ref crossing mid-way through the left stance)", fontsize=10)
   fig.tight_layout()
   save(fig, path)
+
+
+def gsn_map_figure(res: dict, path: str):
+  """Each walking gait's mean tolerated push, forward and backward, against its small-impulse
+  GSN, coloured by alpha, with Spearman's rho and its bootstrap interval."""
+  rows = [r for r in res["rows"] if r["steady"] and np.isfinite(r["gsn"])]
+  fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
+  for ax, d in zip(axes, ("forward", "backward")):
+    c = res["correlation"][d]["all"]
+    sc = ax.scatter([r["gsn"] for r in rows], [r[f"mean_{d}_N"] for r in rows], c=[r["alpha"] for r in rows],
+                    cmap="viridis", s=24, vmin=0.0, vmax=1.2)  # fmt: skip
+    ax.set_xlabel("gait sensitivity norm, small-impulse slope [1 / (N s)]")
+    ax.set_ylabel(f"mean tolerated {d} push [N]")
+    ax.set_title(f"{d}: Spearman {c['rho']:+.2f} [{c['ci95'][0]:+.2f}, {c['ci95'][1]:+.2f}], n = {c['n']}", fontsize=9)
+  fig.colorbar(sc, ax=axes, label="alpha [rad]", shrink=0.85)
+  n, walk = res["design"]["n"], res["walking"]
+  fig.suptitle(f"with reset, {walk} of {n} gaits of a Latin hypercube over K0, alpha, kappa_ref", fontsize=10)
+  save(fig, path)

@@ -1,0 +1,43 @@
+"""`mjxwalk gsn-map --out DIR`: the gait sensitivity norm against the tolerated push over a Latin
+hypercube of gaits (gsn_map.py): gsn_map.json, gsn_map.csv and gsn_map.png."""
+
+import os
+import time
+
+from mjxwalk import files
+from mjxwalk.cli.args import MODEL_HELP, count, robot
+
+
+def add_parser(sub):
+  """The `gsn-map` subcommand on the parser's subparsers."""
+  s = sub.add_parser("gsn-map", help="the gait sensitivity norm against the tolerated push over a design of gaits")
+  s.add_argument("--out", required=True, metavar="DIR")
+  s.add_argument("--gaits", type=count("--gaits", 4, 4096), default=48, help="gaits of the Latin hypercube")
+  s.add_argument("--seed", type=count("--seed", 0), default=0)
+  s.add_argument("--chunk", type=count("--chunk"), default=256, help="slots (rollouts per batch)")
+  s.add_argument("--robot", "--model", dest="model", type=robot, default=None, help=MODEL_HELP)
+  s.set_defaults(fn=cmd_gsn_map)
+
+
+def cmd_gsn_map(a):
+  from mjxwalk import gsn_map
+  from mjxwalk.axes import DEFAULT_MODEL
+  from mjxwalk.cli.limit_cycle import _header, _write
+  from mjxwalk.plots import stability as plot
+  from mjxwalk.spec import robot_file
+
+  t0 = time.time()
+  res = gsn_map.analyse(a.gaits, a.seed, a.chunk, robot_file(a.model) if a.model else DEFAULT_MODEL)
+  _write(a.out, "gsn_map.json", dict(res, **_header(t0)))
+  keys = list(res["rows"][0])
+  lines = [",".join(keys)] + [",".join(str(r[k]) for k in keys) for r in res["rows"]]
+  files.write_text(os.path.join(a.out, "gsn_map.csv"), "\n".join(lines) + "\n")
+  plot.gsn_map_figure(res, os.path.join(a.out, "gsn_map.png"))
+  for d, c in res["correlation"].items():
+    al = c["all"]
+    print(
+      f"GSN vs mean {d} tolerance: rho {al['rho']:+.2f} [{al['ci95'][0]:+.2f}, {al['ci95'][1]:+.2f}], n {al['n']},"
+      f" permutation p {al['p_permutation']:.3f}"
+    )
+  print(f"{res['walking']} of {a.gaits} gaits walk; wrote {a.out}/gsn_map.json, gsn_map.csv, gsn_map.png")
+  return 0

@@ -140,10 +140,11 @@ def correlate(x, y, n_boot: int = 2000, seed: int = 0) -> dict:
   )  # fmt: skip
 
 
-def analyse(n: int = 48, seed: int = 0, chunk: int = 256, name: str = biped.DEFAULT_MODEL) -> dict:
-  """The design's gaits with reset: each one's values, tolerance and GSN (rows), and the GSN's
-  correlation with the mean forward and backward tolerance over every gait that walks, and within
-  the lower and upper half of alpha. A JSON-able dict."""
+def analyse(n: int = 64, seed: int = 0, chunk: int = 256, name: str = biped.DEFAULT_MODEL) -> dict:
+  """The design's gaits with reset: each one's values, tolerance and GSN (rows; the backward
+  tolerance signed, negative), and the GSN's rank correlation with the size of the mean forward
+  and backward tolerance over every gait that walks, and within the lower and upper half of
+  alpha. A JSON-able dict."""
   gaits = design(n, seed)
   m = biped.load_model(name)
   with gait.on_host():
@@ -165,7 +166,7 @@ def analyse(n: int = 48, seed: int = 0, chunk: int = 256, name: str = biped.DEFA
   mid = float(np.median([r["alpha"] for r in walk])) if walk else float("nan")
   corr = {}
   for d in ("forward", "backward"):
-    pick = lambda rs: correlate([r["gsn"] for r in rs], [r[f"mean_{d}_N"] for r in rs], seed=seed)
+    pick = lambda rs: correlate([r["gsn"] for r in rs], [abs(r[f"mean_{d}_N"]) for r in rs], seed=seed)  # its size
     corr[d] = dict(
       all=pick(walk), alpha_low=pick([r for r in walk if r["alpha"] < mid]),
       alpha_high=pick([r for r in walk if r["alpha"] >= mid]),

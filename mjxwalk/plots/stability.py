@@ -256,10 +256,10 @@ def gsn_map_figure(res: dict, path: str):
   fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
   for ax, d in zip(axes, ("forward", "backward")):
     c = res["correlation"][d]["all"]
-    sc = ax.scatter([r["gsn"] for r in rows], [r[f"mean_{d}_N"] for r in rows], c=[r["alpha"] for r in rows],
+    sc = ax.scatter([r["gsn"] for r in rows], [abs(r[f"mean_{d}_N"]) for r in rows], c=[r["alpha"] for r in rows],
                     cmap="viridis", s=24, vmin=0.0, vmax=1.2)  # fmt: skip
     ax.set_xlabel("gait sensitivity norm, small-impulse slope [1 / (N s)]")
-    ax.set_ylabel(f"mean tolerated {d} push [N]")
+    ax.set_ylabel(f"mean tolerated {d} push, its size [N]")
     ax.set_title(f"{d}: Spearman {c['rho']:+.2f} [{c['ci95'][0]:+.2f}, {c['ci95'][1]:+.2f}], n = {c['n']}", fontsize=9)
   fig.colorbar(sc, ax=axes, label="alpha [rad]", shrink=0.85)
   n, walk = res["design"]["n"], res["walking"]

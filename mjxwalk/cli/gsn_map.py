@@ -1,7 +1,9 @@
 """`mjxwalk gsn-map --out DIR`: the gait sensitivity norm against the tolerated push over a Latin
 hypercube of gaits (gsn_map.py): gsn_map.json, gsn_map.csv and gsn_map.png."""
 
+import json
 import os
+import sys
 import time
 
 from mjxwalk import files
@@ -16,6 +18,7 @@ def add_parser(sub):
   s.add_argument("--seed", type=count("--seed", 0), default=0)
   s.add_argument("--chunk", type=count("--chunk"), default=256, help="slots (rollouts per batch)")
   s.add_argument("--robot", "--model", dest="model", type=robot, default=None, help=MODEL_HELP)
+  s.add_argument("--figure-only", action="store_true", help="redraw DIR/gsn_map.png from DIR/gsn_map.json")
   s.set_defaults(fn=cmd_gsn_map)
 
 
@@ -26,6 +29,16 @@ def cmd_gsn_map(a):
   from mjxwalk.plots import stability as plot
   from mjxwalk.spec import robot_file
 
+  if a.figure_only:
+    try:
+      with open(os.path.join(a.out, "gsn_map.json"), encoding="utf-8") as f:
+        res = json.load(f)
+    except (OSError, ValueError) as e:
+      print(f"mjxwalk gsn-map: error: --figure-only: {e}", file=sys.stderr)
+      return 2
+    plot.gsn_map_figure(res, os.path.join(a.out, "gsn_map.png"))
+    print(f"wrote {a.out}/gsn_map.png")
+    return 0
   t0 = time.time()
   res = gsn_map.analyse(a.gaits, a.seed, a.chunk, robot_file(a.model) if a.model else DEFAULT_MODEL)
   _write(a.out, "gsn_map.json", dict(res, **_header(t0)))

@@ -258,7 +258,7 @@ def gsn_map_figure(res: dict, path: str):
     c = res["correlation"][d]["all"]
     sc = ax.scatter([r["gsn"] for r in rows], [abs(r[f"mean_{d}_N"]) for r in rows], c=[r["alpha"] for r in rows],
                     cmap="viridis", s=24, vmin=0.0, vmax=1.2)  # fmt: skip
-    ax.set_xlabel("gait sensitivity norm, small-impulse slope [1 / (N s)]")
+    ax.set_xlabel("GSN, small-impulse slope [1 / (N s)]")
     ax.set_ylabel(f"mean tolerated {d} push, its size [N]")
     ax.set_title(f"{d}: Spearman {c['rho']:+.2f} [{c['ci95'][0]:+.2f}, {c['ci95'][1]:+.2f}], n = {c['n']}", fontsize=9)
   fig.colorbar(sc, ax=axes, label="alpha [rad]", shrink=0.85)

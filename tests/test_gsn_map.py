@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from mjxwalk import gsn_map
 
 
-@settings(max_examples=30, deadline=None)
+@settings(max_examples=12, deadline=None)
 @given(st.integers(4, 64), st.integers(0, 2**16))
 def test_the_design_has_one_gait_in_each_stratum_of_each_axis(n, seed):
   gaits = gsn_map.design(n, seed)

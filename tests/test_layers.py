@@ -26,6 +26,7 @@ LAYERS = (
       "stability",
       "midswing",
       "phase_response",
+      "gsn_map",
       "reset_design",
       "scoring",
       "bisection",

@@ -6,14 +6,15 @@
 # multipliers, measured decay), prc (phase response curves, GSN), basins, design (the searched
 # resetting curve), map (the spectral radius over K0 x alpha beside figures/study_quick), midswing
 # (the return map on the mid-stance section, about 30 minutes), midswing_dt (the same at a 0.25 ms step,
-# smaller, about 25 minutes: a single walk's 80,000 sequential steps run slower on a GPU than on 2 CPU
-# cores, so it stays a CPU part). No PART: all but midswing_dt, in that order.
-# OUTDIR/stability, OUTDIR/reset_design, OUTDIR/stability_map, OUTDIR/stability_midswing(_dt250us).
+# smaller, about 40 minutes: a single walk's 80,000 sequential steps run slower on a GPU than on 2 CPU
+# cores, so it stays a CPU part), gsn (the GSN against the tolerated push over 64 gaits, about 15 minutes).
+# No PART: all but midswing_dt, in that order.
+# OUTDIR/stability, OUTDIR/reset_design, OUTDIR/stability_map, OUTDIR/stability_midswing(_dt250us), OUTDIR/gsn_map.
 set -euo pipefail
 out=${1:?usage: bash scripts/stability_figures.sh OUTDIR [cpu|gpu] [PART ...]}
 size=${2:-cpu}
 shift $(( $# >= 2 ? 2 : 1 ))
-parts=${*:-stability prc basins design map midswing}
+parts=${*:-stability prc basins design map midswing gsn}
 mkdir -p "$out"
 export PYTHONUNBUFFERED=1
 if [ "$size" = gpu ]; then
@@ -34,6 +35,7 @@ for part in $parts; do
     basins) mjxwalk basins $basins --spans 0.5,5 --out "$out/stability" ;;
     design) mjxwalk design-reset $design --quiet --out "$out/reset_design" ;;
     midswing) mjxwalk stability --section midswing --condition both $mid --out "$out/stability_midswing" ;;
+    gsn) mjxwalk gsn-map --out "$out/gsn_map" ;;
     midswing_dt) mjxwalk stability --section midswing --condition both --timestep 0.00025 --pairs 128 --settles 1 \
       --repeats 4 --strides 8 --sigmas 0.1,0.4 --out "$out/stability_midswing_dt250us" ;;
     map) mjxwalk stability-map $map --study figures/study_quick --out "$out/stability_map" ;;

@@ -112,11 +112,11 @@ def tolerance(plist, phases=PHASES, settle_s: float = 8.0, after_s: float = 6.0,
   )  # fmt: skip
 
 
-def spearman(x, y) -> float:
-  """Spearman's rank correlation (NaN pairs dropped; NaN below 4 pairs)."""
+def spearman(x, y, min_pairs: int = 4) -> float:
+  """Spearman's rank correlation (NaN pairs dropped; NaN below min_pairs pairs)."""
   x, y = np.asarray(x, float), np.asarray(y, float)
   ok = np.isfinite(x) & np.isfinite(y)
-  if ok.sum() < 4:
+  if ok.sum() < min_pairs:
     return float("nan")
   rank = lambda v: np.argsort(np.argsort(v)).astype(float)
   return float(np.corrcoef(rank(x[ok]), rank(y[ok]))[0, 1])

@@ -339,20 +339,11 @@ def cmd_design_reset(a):
   return 0
 
 
-def spearman(x, y):
-  """Spearman's rank correlation of two equal-length sequences (NaN pairs dropped; NaN if < 3)."""
-  x, y = np.asarray(x, float), np.asarray(y, float)
-  ok = np.isfinite(x) & np.isfinite(y)
-  if ok.sum() < 3:
-    return float("nan")
-  rank = lambda v: np.argsort(np.argsort(v)).astype(float)
-  return float(np.corrcoef(rank(x[ok]), rank(y[ok]))[0, 1])
-
-
 def cmd_stability_map(a):
   import csv
 
   from mjxwalk import files, stability
+  from mjxwalk.gsn_map import spearman
 
   t0 = time.time()
   study = []
@@ -381,7 +372,7 @@ def cmd_stability_map(a):
       f"decay {r['measured_decay_per_stride']:.3f}"
     )
   corr = {
-    k: spearman([r["spectral_radius"] for r in rows], [abs(r[k]) for r in rows])
+    k: spearman([r["spectral_radius"] for r in rows], [abs(r[k]) for r in rows], min_pairs=3)
     for k in ("mean_forward_N", "mean_backward_N")
   }
   os.makedirs(a.out, exist_ok=True)

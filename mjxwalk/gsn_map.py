@@ -140,7 +140,7 @@ def correlate(x, y, n_boot: int = 2000, seed: int = 0) -> dict:
   )  # fmt: skip
 
 
-def analyse(n: int = 64, seed: int = 0, chunk: int = 256, name: str = biped.DEFAULT_MODEL) -> dict:
+def analyse(n: int = 96, seed: int = 0, chunk: int = 256, name: str = biped.DEFAULT_MODEL) -> dict:
   """The design's gaits with reset: each one's values, tolerance and GSN (rows; the backward
   tolerance signed, negative), and the GSN's rank correlation with the size of the mean forward
   and backward tolerance over every gait that walks, and within the lower and upper half of

@@ -14,7 +14,7 @@ def add_parser(sub):
   """The `gsn-map` subcommand on the parser's subparsers."""
   s = sub.add_parser("gsn-map", help="the gait sensitivity norm against the tolerated push over a design of gaits")
   s.add_argument("--out", required=True, metavar="DIR")
-  s.add_argument("--gaits", type=count("--gaits", 4, 4096), default=64, help="gaits of the Latin hypercube")
+  s.add_argument("--gaits", type=count("--gaits", 4, 4096), default=96, help="gaits of the Latin hypercube")
   s.add_argument("--seed", type=count("--seed", 0), default=0)
   s.add_argument("--chunk", type=count("--chunk"), default=256, help="slots (rollouts per batch)")
   s.add_argument("--robot", "--model", dest="model", type=robot, default=None, help=MODEL_HELP)

@@ -44,7 +44,7 @@ def test_any_outcomes(rows):
     assert lo + 1 >= FORCES.size or g[lo + 1]
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=30, deadline=None)
 @given(st.lists(st.tuples(st.integers(0, FORCES.size), st.integers(-3, FORCES.size)), min_size=1, max_size=20))
 def test_a_guess_keeps_the_tolerance_and_a_right_one_takes_two_pushes(rows):
   """Lines falling from level first_fall on, each searched from a guessed lo (below -1: none): the

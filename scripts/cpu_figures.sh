@@ -107,7 +107,7 @@ sensitivity() {  # one value at a time around the default robot, about 10 % each
   sweep_set figures/sensitivity_fitted K0=0.481,0.588 knee_kp=17.6,21.6 hip_kp=15.3,18.7 torso_iyy=0.0072,0.0088 \
     sole_radius=0.0397,0.0485 push_z=0.287,0.350 torso_com_z=-0.126,-0.103
 }
-limit_cycle() {  # after study: the radius map reads figures/study_quick (about 85 min)
+limit_cycle() {  # after study: the radius map reads figures/study_quick (about 90 min)
   rm -rf figures/stability figures/reset_design figures/stability_map figures/gsn_map
   bash scripts/stability_figures.sh figures cpu
 }

@@ -7,7 +7,7 @@
 # resetting curve), map (the spectral radius over K0 x alpha beside figures/study_quick), midswing
 # (the return map on the mid-stance section, about 30 minutes), midswing_dt (the same at a 0.25 ms step,
 # smaller, about 40 minutes: a single walk's 80,000 sequential steps run slower on a GPU than on 2 CPU
-# cores, so it stays a CPU part), gsn (the GSN against the tolerated push over 64 gaits, about 15 minutes).
+# cores, so it stays a CPU part), gsn (the GSN against the tolerated push over 96 gaits, about 20 minutes).
 # No PART: all but midswing_dt, in that order.
 # OUTDIR/stability, OUTDIR/reset_design, OUTDIR/stability_map, OUTDIR/stability_midswing(_dt250us), OUTDIR/gsn_map.
 set -euo pipefail

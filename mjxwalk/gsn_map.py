@@ -19,8 +19,6 @@ reset, over gaits drawn from a Latin hypercube over K0, alpha and kappa_ref (DES
 
 All runs use the searches' fast solver (scoring.SOLVER), batched over every gait at once."""
 
-import functools
-
 import jax
 import jax.numpy as jnp
 import numpy as np
@@ -45,15 +43,6 @@ def design(n: int, seed: int = 0, box: dict = DESIGN) -> list:
   return [{k: float(box[k][0] + u[k][i] * (box[k][1] - box[k][0])) for k in sorted(box)} for i in range(n)]
 
 
-@functools.partial(jax.jit, static_argnames=("ix", "n_steps", "max_strikes"))
-def _strikes(mx, ix, gp, v, cs, d, push, n_steps: int, max_strikes: int):
-  def run(p, v, cs, d, pu):
-    sm = rollout.rollout(variants.model_of(mx, v), ix, p, cs, d, pu, n_steps=n_steps, max_strikes=max_strikes)[0]
-    return sm.fell, sm.strike_t, sm.strike_x
-
-  return jax.vmap(run)(gp, v, cs, d, push)
-
-
 def gsn(plist, phases=GSN_PHASES, forces=GSN_FORCES, settle_s: float = 10.0, after_s: float = GSN_AFTER_S,
         duration_s: float = 0.1, chunk: int = 256, name: str = biped.DEFAULT_MODEL) -> dict:  # fmt: skip
   """The small-impulse GSN of each gait (G,) at each phase (G, P) and its median over the phases
@@ -72,7 +61,7 @@ def gsn(plist, phases=GSN_PHASES, forces=GSN_FORCES, settle_s: float = 10.0, aft
     g_, p_ = jnp.asarray(gi[k]), jnp.asarray(pi[k])
     cases, per_gait = (lambda t: jax.tree.map(lambda a: a[g_, p_], t)), (lambda t: jax.tree.map(lambda a: a[g_], t))
     push = rollout.Push(force=jnp.asarray(fs[fi[k]]), t_start=jnp.asarray(t0[k]), duration=jnp.full(k.size, duration_s))
-    res = _strikes(mx, ix, per_gait(gp), per_gait(mv), cases(snap_cs), cases(snap_d), push, steps(after_s),
+    res = scoring.pushed_cases(mx, ix, per_gait(gp), per_gait(mv), cases(snap_cs), cases(snap_d), push, steps(after_s),
                    strike_capacity(after_s))  # fmt: skip
     for o, r in zip(out, res):
       o.append(np.asarray(r))

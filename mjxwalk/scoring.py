@@ -45,12 +45,13 @@ class Protocol:
 
 
 @functools.partial(jax.jit, static_argnames=("ix", "n_steps", "max_strikes"))
-def _pushed(mx, ix, gp, v, cs, d, push, n_steps: int, max_strikes: int):
-  """(fell, strike times (S,)) of each pushed case, everything batched (model values v included)."""
+def pushed_cases(mx, ix, gp, v, cs, d, push, n_steps: int, max_strikes: int):
+  """(fell, strike times (S,), strike hip x (S,)) of each pushed case, everything batched (model
+  values v included)."""
 
   def run(p, v, cs, d, pu):
     sm = rollout.rollout(variants.model_of(mx, v), ix, p, cs, d, pu, n_steps=n_steps, max_strikes=max_strikes)[0]
-    return sm.fell, sm.strike_t
+    return sm.fell, sm.strike_t, sm.strike_x
 
   return jax.vmap(run)(gp, v, cs, d, push)
 
@@ -125,7 +126,7 @@ def evaluate_gaits(
       force=jnp.asarray(force[k]), t_start=jnp.asarray(t0[k]), duration=jnp.full(k.size, proto.duration_s)
     )
     per_gait = lambda tree: jax.tree.map(lambda a: a[g_], tree)
-    f_, s_ = _pushed(
+    f_, s_, _ = pushed_cases(
       mx,
       ix,
       per_gait(gp),

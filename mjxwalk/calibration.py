@@ -209,25 +209,29 @@ def search(
   warm = {} if warm is None else warm
   name = name or sp.model_file or biped.DEFAULT_MODEL
   base = fixed_values(sp)
-  x0 = encode({**variants.shipped(name), **controller_defaults(), **base}, axes)
-  proto = protocol(sp)
+  x0 = encode(start_values(sp, name), axes)
+  score = scorer_fn(protocol(sp), base, chunk, name, s["scorer"], warm, spent, evaluate_fn)
+  fitness_of = lambda pop: score(decode(pop, axes))
+  return scoring.cma_search(
+    x0, s["generations"], s["population"], fitness_of, s["seed"], s["sigma"], done, on_generation, final
+  )
 
-  def fitness_of(pop):
-    vals = decode(pop, axes)
+
+def scorer_fn(proto, base, chunk, name, scorer, warm=None, spent=None, evaluate_fn=None):
+  """fitness(values_list) -> (loss (N,), rows: a dict per candidate with values, the metrics and
+  the loss terms as loss_<term>): evaluate (or evaluate_fn(values_list) -> metrics) on proto.
+  warm: the "bisect-warm" scorer's state ({"guess": line_guess of the last batch, as lists}), read
+  before and updated after each call. spent: a dict the scorer's cost is added into."""
+  warm = {} if warm is None else warm
+
+  def fitness(vals):
     if evaluate_fn is not None:
       mt = evaluate_fn(vals)
     else:
-      g = warm.get("guess") if s["scorer"] == "bisect-warm" else None
-      mt = evaluate(
-        vals,
-        proto,
-        base,
-        chunk,
-        name,
-        s["scorer"],
-        guess=None if g is None else [np.asarray(a, float).repeat(len(vals), axis=0) for a in g],
-      )
-      if s["scorer"] == "bisect-warm" and (new := line_guess(mt)) is not None:
+      g = warm.get("guess") if scorer == "bisect-warm" else None
+      guess = None if g is None else [np.asarray(a, float).repeat(len(vals), axis=0) for a in g]
+      mt = evaluate(vals, proto, base, chunk, name, scorer, guess=guess)
+      if scorer == "bisect-warm" and (new := line_guess(mt)) is not None:
         warm["guess"] = [[[None if np.isnan(x) else float(x) for x in row] for row in a] for a in new]
     terms = loss_terms(mt)
     for k, v in (mt.get("cost") or {}).items() if spent is not None else ():
@@ -238,9 +242,7 @@ def search(
     ]
     return terms["loss"], rows
 
-  return scoring.cma_search(
-    x0, s["generations"], s["population"], fitness_of, s["seed"], s["sigma"], done, on_generation, final
-  )
+  return fitness
 
 
 def distribution(final: dict, axes: dict) -> dict:
@@ -300,6 +302,12 @@ def rescore(
     for i, r in enumerate(top)
   ]
   return sorted(out, key=lambda d: d["mean_loss"])
+
+
+def start_values(sp, name: str) -> dict:
+  """A search's start: the model's shipped values, the controller's defaults and the config's
+  fixed values, of every axis (the search clips them into its box)."""
+  return {**variants.shipped(name), **controller_defaults(), **fixed_values(sp)}
 
 
 def fixed_values(sp) -> dict:

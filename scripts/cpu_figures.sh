@@ -2,9 +2,9 @@
 # Remakes every figure folder a CPU can make, on the default robot unless the folder compares robots
 # (figures/README.md lists them, the GPU ones and each folder's command). Every folder records the
 # command, commit, device, date and wall time that made it (provenance.json).
-# Usage: bash scripts/cpu_figures.sh [NAME ...]   (default: all but calibration, scorer and calibration16; about 3 hours on 2 cores)
+# Usage: bash scripts/cpu_figures.sh [NAME ...]   (default: all but calibration, scorer, calibration16 and profiles; about 3 hours on 2 cores)
 # Names: quick robots rabbit biped7 walk response ground_courses ground_sweep hw study fig3_paper kappa_ref sensitivity
-#        limit_cycle bench calibration scorer calibration16
+#        limit_cycle bench calibration scorer calibration16 profiles
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tmp=$(mktemp -d)
@@ -143,6 +143,12 @@ calibration16() {  # the 16-axis search from the default robot at CPU size (bise
   local d=figures/calibration_16axes
   rm -rf "$d"
   mjxwalk calibrate sweeps/calibrate16_cpu.toml --out "$d" --no-sensitivity --slices 6 --quiet
+}
+profiles() {  # the calibration loss's profiles along 4 axes around the default robot (3 values, a 4 x 1 search each)
+  local d=figures/calibration_profiles
+  rm -rf "$d"
+  mjxwalk profile sweeps/calibrate16_cpu.toml --out "$d" --axes K0,hip_kp,sole_radius,torso_com_z --values 3 \
+    --population 4 --generations 1 --quiet
 }
 for job in "${@:-quick robots rabbit biped7 walk response ground_courses ground_sweep hw study fig3_paper kappa_ref sensitivity limit_cycle bench}"; do
   for j in $job; do echo "== $j"; ( time "$j" ) 2>&1 | tail -3; done

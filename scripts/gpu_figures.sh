@@ -11,6 +11,9 @@
 #                                               generation's time is the bisection's sequential rounds, nearly
 #                                               the same for 64 candidates or 128 on one GPU; a call that is
 #                                               stopped leaves OUTDIR/calibration16_gpu to resume)
+#   bash scripts/gpu_figures.sh profiles OUTDIR
+#                                               the calibration loss's profiles along all 16 axes around the
+#                                               default robot (5 values each, a 6 x 2 search per value; resumes)
 #   bash scripts/gpu_figures.sh rabbit OUTDIR   the second robot, RABBIT (robots/rabbit/card.toml), at the paper's
 #                                               phase resolution (sweeps/fig3_rabbit.toml), its Fig. 3 and map
 #   bash scripts/gpu_figures.sh rabbit_study OUTDIR
@@ -27,12 +30,12 @@
 #                                               the paper's resolution: sweeps/fig3.toml on it
 # Each folder records its command, commit, card, date and wall time (provenance.json, manifest.json).
 set -euo pipefail
-stage=${1:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16|rabbit|rabbit_study|rabbit_midswing|biped7|biped7_study|best OUTDIR [MODEL.xml]}
-out=${2:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16|rabbit|rabbit_study|rabbit_midswing|biped7|biped7_study|best OUTDIR [MODEL.xml]}
+stage=${1:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16|profiles|rabbit|rabbit_study|rabbit_midswing|biped7|biped7_study|best OUTDIR [MODEL.xml]}
+out=${2:?usage: bash scripts/gpu_figures.sh fig3|million|study|calibration16|profiles|rabbit|rabbit_study|rabbit_midswing|biped7|biped7_study|best OUTDIR [MODEL.xml]}
 mkdir -p "$out"
 export PYTHONUNBUFFERED=1
 nvidia-smi --query-gpu=name,memory.total --format=csv,noheader 2>/dev/null || echo "no nvidia-smi"
-resume() { [[ -f $1/manifest.json || -f $1/study.json || -d $1/pushes || -f $1/candidates.csv ]] && echo --resume || true; }
+resume() { [[ -f $1/manifest.json || -f $1/study.json || -d $1/pushes || -f $1/candidates.csv || -f $1/profile_rows.json ]] && echo --resume || true; }
 case $stage in
   fig3)
     mjxwalk sweep sweeps/fig3.toml --out "$out/fig3" --quiet $(resume "$out/fig3")
@@ -49,6 +52,9 @@ case $stage in
   calibration16)
     mjxwalk calibrate sweeps/calibrate16_cpu.toml --out "$out/calibration16_gpu" --population 128 --generations 8 \
       --chunk 8192 --no-sensitivity --slices 6 --quiet $(resume "$out/calibration16_gpu") ;;
+  profiles)
+    mjxwalk profile sweeps/calibrate16_cpu.toml --out "$out/calibration_profiles_gpu" --values 5 --population 6 \
+      --generations 2 --chunk 8192 --quiet $(resume "$out/calibration_profiles_gpu") ;;
   rabbit)
     mjxwalk sweep sweeps/fig3_rabbit.toml --robot robots/rabbit/card.toml --out "$out/fig3_rabbit" --quiet \
       $(resume "$out/fig3_rabbit")
@@ -70,5 +76,5 @@ case $stage in
     model=${3:?usage: bash scripts/gpu_figures.sh best OUTDIR MODEL.xml}
     mjxwalk sweep sweeps/fig3.toml --model "$model" --out "$out/best" --quiet $(resume "$out/best")
     mjxwalk figure fig3 "$out/best" && mjxwalk figure map "$out/best" ;;
-  *) echo "unknown stage '$stage': fig3, million, study, calibration16, rabbit, rabbit_study, rabbit_midswing, biped7, biped7_study or best" >&2; exit 2 ;;
+  *) echo "unknown stage '$stage': fig3, million, study, calibration16, profiles, rabbit, rabbit_study, rabbit_midswing, biped7, biped7_study or best" >&2; exit 2 ;;
 esac

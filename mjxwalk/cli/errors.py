@@ -20,7 +20,7 @@ from mjxwalk.sweep import Interrupted, SweepError
 from mjxwalk.variants import VariantError
 
 INPUT_ERRORS = (DemoError, SpecError, SweepError, GroundError, CompareError, StoreError, VariantError, ResourceError)
-RESUMABLE = ("sweep", "study", "calibrate")  # commands whose finished work a --resume keeps
+RESUMABLE = ("sweep", "study", "calibrate", "profile")  # commands whose finished work a --resume keeps
 
 
 def _say(args, text):

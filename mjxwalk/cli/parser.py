@@ -6,6 +6,7 @@ import mjxwalk.cli.calibrate as calibrate
 import mjxwalk.cli.gsn_map as gsn_map
 import mjxwalk.cli.limit_cycle as limit_cycle
 import mjxwalk.cli.model as model
+import mjxwalk.cli.profile as profile
 import mjxwalk.cli.report as report
 import mjxwalk.cli.robots as robots
 import mjxwalk.cli.scorer_bench as scorer_bench
@@ -379,6 +380,7 @@ def build_parser() -> argparse.ArgumentParser:
     limit_cycle.add_design_reset,
     _stability_map,
     calibrate.add_parser,
+    profile.add_parser,
     scorer_bench.add_parser,
     gsn_map.add_parser,
     model.add_parser,

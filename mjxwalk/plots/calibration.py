@@ -122,3 +122,43 @@ def pareto(rows, path_png: str):
   )
   ax.legend(fontsize=8)
   save(fig, path_png)
+
+
+def profiles(doc: dict, axes: dict, path_png: str):
+  """profile.png (+ .pdf): per profiled axis, the profile (each point's best scored again), its
+  search's own lowest loss and the slice through the centre (others held), the centre's value
+  dotted, the band of the profile's minimum plus 3 noise sd shaded; a loss at or above the no-gait
+  score drawn at the top (20), with a cross."""
+  names = sorted({q["axis"] for q in doc["points"]})
+  cols = min(4, len(names))
+  rows_n = -(-len(names) // cols)
+  fig, axs = plt.subplots(rows_n, cols, figsize=(3 * cols, 2.4 * rows_n), layout="constrained", squeeze=False)
+  cap = lambda x: min(x, 20.0)
+  sd = doc["noise"]["sd"]
+  for ax, n in zip(np.ravel(axs), names):
+    pts = sorted((q for q in doc["points"] if q["axis"] == n), key=lambda q: q["value"])
+    x = [q["value"] for q in pts]
+    ax.plot(x, [cap(q["slice_loss"]) for q in pts], "s:", color="grey", ms=3, lw=0.8, label="slice")
+    ax.plot(x, [cap(q["search_loss"]) for q in pts], "^--", color="tab:orange", ms=3, lw=0.8, label="search's lowest")
+    ax.plot(x, [cap(q["loss"]) for q in pts], "o-", color="tab:blue", ms=4, label="profile (scored again)")
+    for q in pts:
+      if q["search_loss"] >= 100.0:
+        ax.plot(q["value"], 20.0, "x", color="tab:red", ms=7)
+    v = doc["verdicts"][n]
+    walk = [q["loss"] for q in pts if max(q["loss"], q["search_loss"]) < 100.0]
+    if walk and np.isfinite(sd):
+      ax.axhspan(min(walk), min(walk) + 3 * sd, color="tab:blue", alpha=0.12, lw=0)
+    ax.axvline(doc["identity"]["centre"][n], color="k", lw=0.8, ls=":")
+    ax.set_title(f"{n}: {v['verdict']}", fontsize=9)
+    ax.set_yscale("log")
+    ax.set_xlim(*axes[n])
+    ax.tick_params(labelsize=7)
+  np.ravel(axs)[0].legend(fontsize=6)
+  for ax in np.ravel(axs)[len(names) :]:
+    ax.axis("off")
+  fig.suptitle(
+    f"calibration loss profiles (dotted: the centre; shaded: the profile's minimum + 3 noise sd, sd {sd:.2f};"
+    " x: no gait at that value)",
+    fontsize=9,
+  )
+  save(fig, path_png)

@@ -1,0 +1,176 @@
+"""`mjxwalk profile CONFIG --out DIR`: the calibration loss's profile along each of a search's axes
+around its start (profiles.py): profile_rows.json (every candidate, resumable), profile.json (each
+point's profile value, the noise, a verdict per axis), profile.csv and profile.png."""
+
+import dataclasses
+import json
+import os
+import sys
+import time
+
+from mjxwalk import files
+from mjxwalk.cli.args import MODEL_HELP, count, positive_float, robot
+
+ROWS = "profile_rows.json"
+SHIFT = 0.05  # rad: the second score's phase shift (calibration.rescore's)
+
+
+def add_parser(sub):
+  """The `profile` subcommand on the parser's subparsers."""
+  s = sub.add_parser(
+    "profile", help="the calibration loss profiled along each searched axis (each point re-optimised by a short search)"
+  )
+  s.add_argument("config", help="a sweep config with a [search] table (sweeps/calibrate*.toml)")
+  s.add_argument("--out", required=True, metavar="DIR")
+  s.add_argument("--model", "--robot", type=robot, default=None, help="the centre: " + MODEL_HELP)
+  s.add_argument("--axes", default=None, metavar="A,B", help="the axes to profile (default: every searched axis)")
+  s.add_argument("--values", type=count("--values", 2, 64), default=5, help="points per axis, evenly over its box")
+  s.add_argument("--population", type=count("--population", 2, 4096), default=8, help="each point's search")
+  s.add_argument("--generations", type=count("--generations", 0, 1000), default=2, help="each point's search")
+  s.add_argument("--sigma", type=positive_float("--sigma"), default=0.15, help="initial step, a share of each box")
+  s.add_argument("--seed", type=count("--seed", 0), default=0)
+  s.add_argument("--chunk", type=count("--chunk"), default=256, help="rollouts per batch")
+  s.add_argument("--resume", action="store_true", help="continue the profiles in DIR from its " + ROWS)
+  s.add_argument("--quiet", action="store_true", help="no progress bar")
+  s.add_argument("--force", action="store_true", help="run even past the size guard (docs/config.md)")
+  s.set_defaults(fn=cmd_profile)
+
+
+def _axes(a, sp) -> list:
+  """The profiled axes, checked against the config's."""
+  have = sorted(sp.search["axes"])
+  if len(have) < 2:
+    raise ValueError(f"{a.config}: [search.axes] has {len(have)} axis; a profile needs 2 or more")
+  if a.axes is None:
+    return have
+  names = [n.strip() for n in a.axes.split(",") if n.strip()]
+  bad = [n for n in names if n not in have]
+  if bad or not names:
+    raise ValueError(f"--axes: {a.axes!r} names {', '.join(bad) or 'no axis'}; allowed: {', '.join(have)}")
+  return sorted(set(names))
+
+
+def _identity(a, sp, names, centre) -> dict:
+  from mjxwalk.cli.calibrate import _config_hash
+
+  return dict(
+    config_hash=_config_hash(sp),
+    axes=names,
+    values=a.values,
+    population=a.population,
+    generations=a.generations,
+    sigma=a.sigma,
+    seed=a.seed,
+    centre={k: round(v, 9) for k, v in centre.items()},
+  )
+
+
+def _open(a, ident) -> list:
+  """The rows done so far (with --resume), after checking DIR may take these profiles."""
+  os.makedirs(a.out, exist_ok=True)
+  path = os.path.join(a.out, ROWS)
+  if not os.path.exists(path):
+    return []
+  if not a.resume:
+    raise ValueError(f"{a.out} already holds profiles ({ROWS}); pass --resume to continue, or choose another --out")
+  try:
+    with open(path, encoding="utf-8") as f:
+      doc = json.load(f)
+  except (OSError, ValueError, UnicodeDecodeError) as e:
+    raise ValueError(f"{path}: unreadable ({e}); choose another --out") from None
+  if doc.get("identity") != ident:
+    raise ValueError(f"{a.out} holds profiles of another config, centre or settings; choose another --out")
+  return doc["rows"]
+
+
+def cmd_profile(a):
+  from tqdm import tqdm
+
+  from mjxwalk import calibration, gait, guards, host, profiles, spec
+  from mjxwalk.axes import DEFAULT_MODEL
+  from mjxwalk.plots import calibration as plot
+
+  sp = spec.load(a.config)
+  if not sp.search:
+    raise spec.SpecError(f"{a.config}: [search] is missing (population, generations, axes)")
+  sp = gait.with_model(sp, spec.robot_file(a.model) if a.model else "")
+  axes, name = sp.search["axes"], sp.model_file or DEFAULT_MODEL
+  try:
+    names = _axes(a, sp)
+  except ValueError as e:
+    print(f"mjxwalk profile: error: {e}", file=sys.stderr)
+    return 2
+  centre = calibration.decode(calibration.encode(calibration.start_values(sp, name), axes), axes)[0]
+  pts = profiles.points(axes, names, a.values)
+  batch = len(pts) * a.population
+  from mjxwalk.cli.calibrate import _cases
+
+  guards.run(f"profile {sp.name!r}", batch * _cases(sp), 3 * batch, len(sp.phases) + 2, a.chunk,
+             ("--values x --population", batch), sp.model_file, a.force)  # fmt: skip
+  ident = _identity(a, sp, names, centre)
+  try:
+    done = _open(a, ident)
+  except ValueError as e:
+    print(f"mjxwalk profile: error: {e}", file=sys.stderr)
+    return 2
+  base, proto = calibration.fixed_values(sp), calibration.protocol(sp)
+  spent, warm, t0 = {}, {}, time.time()
+  score = calibration.scorer_fn(proto, base, a.chunk, name, sp.search["scorer"], warm, spent)
+  total = len(pts) * (1 + a.population * a.generations)
+  bar = tqdm(total=total, initial=len(done), desc="profile", unit="candidate", disable=a.quiet, file=sys.stderr)
+
+  def save(rows):
+    files.write_json(os.path.join(a.out, ROWS), dict(identity=ident, rows=rows))
+    bar.update(len(rows) - bar.n)
+
+  rows = profiles.run(centre, axes, pts, score, a.population, a.generations, a.seed, a.sigma, done, save)
+  bar.close()
+  t_search = time.time() - t0
+  best = profiles.bests(rows, len(pts))
+  slice_rows = sorted((r for r in rows if r["gen"] == -1), key=lambda r: r["point"])
+  # the second score, phases shifted: each point's best and each slice point (the noise's pairs)
+  again = [best[p] for p in range(len(pts))] + [r for r in slice_rows if r is not best[r["point"]]]
+  shifted = dataclasses.replace(proto, phases=tuple(p + SHIFT for p in proto.phases))
+  loss2, _ = calibration.scorer_fn(shifted, base, a.chunk, name, sp.search["scorer"], spent=spent)(
+    [r["values"] for r in again]
+  )
+  second = {(r["point"], r["gen"], r["index"]): float(x) for r, x in zip(again, loss2)}
+  key = lambda r: (r["point"], r["gen"], r["index"])
+  pairs = [(r["fitness"], second[key(r)]) for r in slice_rows]
+  pairs = [q for q in pairs if max(q) < calibration.NO_GAIT]
+  noise = profiles.noise(pairs)
+  table = []
+  for p, (ax, v) in enumerate(pts):
+    b, s = best[p], slice_rows[p]
+    table.append(dict(
+      axis=ax, value=v, loss=second[key(b)], search_loss=b["fitness"], slice_loss=s["fitness"],
+      slice_again=second[key(s)], best_gen=b["gen"], best_values=b["values"],
+    ))  # fmt: skip
+  doc = dict(
+    identity=ident,
+    config=a.config,
+    model=name,
+    shift_rad=SHIFT,
+    points=table,
+    noise=dict(sd=noise, pairs=len(pairs)),
+    verdicts=profiles.verdicts(table, noise, names),
+    trade=profiles.trade([best[p] for p in range(len(pts))], axes),
+    cost=dict(device=host.device_name(), search_s=t_search, total_s=time.time() - t0, candidates=len(rows) + len(again),
+              scorer=sp.search["scorer"], steps_this_run=spent),  # fmt: skip
+  )
+  files.write_json(os.path.join(a.out, "profile.json"), doc)
+  _write_csv(os.path.join(a.out, "profile.csv"), table)
+  plot.profiles(doc, axes, os.path.join(a.out, "profile.png"))
+  print(f"mjxwalk profile {a.config}: {len(pts)} points, {len(rows)} candidates")
+  print(f"  noise sd {noise:.3f} ({len(pairs)} pairs)")
+  for n, v in doc["verdicts"].items():
+    print(f"  {n}: {v['verdict']} (relief {v['relief']:.3f}, lowest at {v['argmin']:.4g})")
+  print(f"-> {a.out}")
+  return 0
+
+
+def _write_csv(path, table):
+  keys = ["axis", "value", "loss", "search_loss", "slice_loss", "slice_again", "best_gen"]
+  cell = lambda x: f"{x:.6g}" if isinstance(x, float) else str(x)
+  lines = [",".join(keys)] + [",".join(cell(r[k]) for k in keys) for r in table]
+  files.write_text(path, "\n".join(lines) + "\n")

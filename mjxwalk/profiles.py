@@ -5,9 +5,9 @@ point (a, v) gets a short CMA-ES (evosax) of its own over the other axes, in the
 search's, calibration.decode), started at the centre's values; generation -1 is the slice point
 itself (the others at the centre's), so a profile never lies above the slice through the centre.
 Genes outside the box are told to CMA-ES with a penalty (OUTSIDE), since the clip leaves the loss
-flat there and a search would drift out. Every point's generation is scored in one batch (evaluate_fn over all of them), and a point's
-search does not depend on which others share its batch: each has its own key (the seed folded
-with the point's index) and its own state.
+flat there and a search would drift out. Every point's generation is scored in one batch
+(evaluate_fn over all of them), and a point's search does not depend on which others share its
+batch: each has its own key (the seed folded with the point's index) and its own state.
 
 The lowest of a search's noisy losses is biased low (the luckiest draw wins), so the shell scores
 each point's best again with every phase shifted (calibration.rescore's protocol): that second
@@ -101,6 +101,12 @@ def bests(rows, n_points: int) -> list:
   return out
 
 
+def differences(profile: list) -> list:
+  """The slice points' second score minus their first, where both walk: the noise's pool."""
+  ok = lambda q: max(q["slice_loss"], q["slice_again"]) < calibration.NO_GAIT
+  return [q["slice_again"] - q["slice_loss"] for q in profile if ok(q)]
+
+
 def noise(pairs) -> float:
   """The standard deviation of one loss sample from pairs of scores of the same candidates (the
   phases shifted between them): the pair differences' standard deviation over sqrt 2."""
@@ -108,32 +114,49 @@ def noise(pairs) -> float:
   return float(np.std(d, ddof=1) / np.sqrt(2.0)) if d.size >= 2 else float("nan")
 
 
-def verdicts(profile: list, noise: float, names, factor: float = 3.0) -> dict:
+def range_p(relief: float, k: int, noise: float, pool=None, draws: int = 200_000, seed: int = 0) -> float:
+  """P(the range of k independent noise samples >= relief): how often a flat profile of k points
+  would span relief by noise alone (Monte Carlo, a fixed seed). The samples are normal of sd
+  noise, or, with pool (pair differences of repeated scores), drawn from pool / sqrt 2 with
+  replacement: the noise's own shape, whose tails a normal may understate."""
+  if k < 2 or not np.isfinite(relief) or not noise > 0:
+    return float("nan")
+  rng = np.random.default_rng(seed)
+  if pool is not None and len(pool) >= 2:
+    z = rng.choice(np.asarray(pool, float) / np.sqrt(2.0), size=(draws, k))
+    return float(np.mean(np.ptp(z, axis=1) >= relief))
+  z = rng.standard_normal((draws, k))
+  return float(np.mean(np.ptp(z, axis=1) >= relief / noise))
+
+
+def verdicts(profile: list, noise: float, names, alpha: float = 0.01, pool=None) -> dict:
   """Per axis, what the profile shows. profile: dicts with axis, value, search_loss (the point's
   best loss in its search) and loss (that best scored again; calibration.NO_GAIT where it did not
-  walk). noise: the standard deviation of one loss sample. A point is walking where both scores
-  are below NO_GAIT. An axis whose box holds a value where no candidate walks, even re-optimised,
-  is pinned by walking ("walking", unless its relief is sharp too); one whose walking points'
-  losses span more than factor x noise is pinned by Fig. 3 ("sharp"); else "flat" (Fig. 3 does
-  not tell its values apart within the noise). Returns {axis: dict(verdict, relief, argmin,
-  no_gait: the values where nothing walked, fell_again: where the best fell when scored again)}."""
+  walk). noise: the standard deviation of one loss sample; pool: range_p's. A point is walking where both scores
+  are below NO_GAIT. An axis whose walking points' losses span more than a flat profile's would
+  by noise alone, at level alpha (range_p), is pinned by Fig. 3 ("sharp"); one whose box holds a
+  value where no candidate walks, even re-optimised, is pinned by walking ("walking"); else it is
+  "flat" (Fig. 3 does not tell its values apart within the noise). Returns {axis: dict(verdict,
+  relief, p: range_p's, argmin, no_gait: the values where nothing walked, fell_again: where the
+  best fell when scored again)}."""
   out = {}
   for n in names:
     pts = [q for q in profile if q["axis"] == n]
     walk = [q for q in pts if max(q["search_loss"], q["loss"]) < calibration.NO_GAIT]
     relief = max(q["loss"] for q in walk) - min(q["loss"] for q in walk) if walk else float("nan")
+    p = range_p(relief, len(walk), noise, pool)
     no_gait = [q["value"] for q in pts if q["search_loss"] >= calibration.NO_GAIT]
     fell = [q["value"] for q in pts if q["search_loss"] < calibration.NO_GAIT <= q["loss"]]
     if not walk:
       v = "no gait"
-    elif relief > factor * noise:
+    elif p < alpha:
       v = "sharp"
     elif no_gait:
       v = "walking"
     else:
       v = "flat"
     best = min(walk, key=lambda q: q["loss"])["value"] if walk else float("nan")
-    out[n] = dict(verdict=v, relief=float(relief), argmin=float(best), no_gait=no_gait, fell_again=fell)
+    out[n] = dict(verdict=v, relief=float(relief), p=p, argmin=float(best), no_gait=no_gait, fell_again=fell)
   return out
 
 

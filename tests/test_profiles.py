@@ -90,6 +90,17 @@ def test_noise_from_pairs():
   assert np.isnan(profiles.noise(pairs[:1]))
 
 
+def test_range_p_known_values():
+  """The range of 2 normals is |N(0, 2)|: P(range >= 2 sd) = 2 (1 - Phi(sqrt 2)) = 0.1573; the
+  range of 5 exceeds 4.6 sd about 1 % of the time (tables of the studentised range: 4.60 at 0.99)."""
+  assert profiles.range_p(2.0, 2, 1.0) == pytest.approx(0.1573, abs=0.003)
+  assert profiles.range_p(4.6, 5, 1.0) == pytest.approx(0.01, abs=0.0015)
+  assert np.isnan(profiles.range_p(1.0, 1, 1.0)) and np.isnan(profiles.range_p(1.0, 3, float("nan")))
+  # from a pool: differences of two normal samples, the same answer as the normal's
+  pool = np.random.default_rng(1).normal(0, np.sqrt(2.0), 20000)
+  assert profiles.range_p(4.6, 5, 1.0, pool=pool) == pytest.approx(0.01, abs=0.002)
+
+
 def test_verdicts():
   ng = calibration.NO_GAIT
   q = lambda ax, v, s, loss: dict(axis=ax, value=v, search_loss=s, loss=loss)
@@ -97,6 +108,7 @@ def test_verdicts():
   prof += [q("z", 0, ng, ng), q("z", 1, 1.0, 1.05), q("z", 2, 1.0, ng)]
   v = profiles.verdicts(prof, noise=0.1, names=["x", "y", "z"])
   assert v["x"]["verdict"] == "sharp" and v["x"]["relief"] == pytest.approx(1.5) and v["x"]["argmin"] == 0
+  assert v["x"]["p"] < 1e-4 and v["y"]["p"] > 0.3
   assert v["y"]["verdict"] == "flat"
   assert v["z"]["verdict"] == "walking" and v["z"]["no_gait"] == [0] and v["z"]["fell_again"] == [2]
 

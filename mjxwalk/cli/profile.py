@@ -32,6 +32,9 @@ def add_parser(sub):
   s.add_argument("--chunk", type=count("--chunk"), default=256, help="rollouts per batch")
   s.add_argument("--resume", action="store_true", help="continue the profiles in DIR from its " + ROWS)
   s.add_argument("--quiet", action="store_true", help="no progress bar")
+  s.add_argument(
+    "--figure-only", action="store_true", help="the verdicts and profile.png again from DIR/profile.json (no scoring)"
+  )
   s.add_argument("--force", action="store_true", help="run even past the size guard (docs/config.md)")
   s.set_defaults(fn=cmd_profile)
 
@@ -65,12 +68,13 @@ def _identity(a, sp, names, centre) -> dict:
   )
 
 
-def _open(a, ident) -> list:
-  """The rows done so far (with --resume), after checking DIR may take these profiles."""
+def _open(a, ident):
+  """(the rows done so far with --resume, the seconds their runs took), after checking DIR may
+  take these profiles."""
   os.makedirs(a.out, exist_ok=True)
   path = os.path.join(a.out, ROWS)
   if not os.path.exists(path):
-    return []
+    return [], 0.0
   if not a.resume:
     raise ValueError(f"{a.out} already holds profiles ({ROWS}); pass --resume to continue, or choose another --out")
   try:
@@ -80,7 +84,36 @@ def _open(a, ident) -> list:
     raise ValueError(f"{path}: unreadable ({e}); choose another --out") from None
   if doc.get("identity") != ident:
     raise ValueError(f"{a.out} holds profiles of another config, centre or settings; choose another --out")
-  return doc["rows"]
+  return doc["rows"], float(doc.get("search_s", 0.0))
+
+
+def _redraw(a) -> int:
+  """--figure-only: the verdicts recomputed from profile.json's points and noise, and the plot."""
+  from mjxwalk import profiles, spec
+  from mjxwalk.plots import calibration as plot
+
+  path = os.path.join(a.out, "profile.json")
+  try:
+    with open(path, encoding="utf-8") as f:
+      doc = json.load(f)
+    names = doc["identity"]["axes"]
+  except (OSError, ValueError, KeyError, TypeError) as e:
+    print(f"mjxwalk profile: error: --figure-only: {path}: {e}", file=sys.stderr)
+    return 2
+  doc["verdicts"] = profiles.verdicts(
+    doc["points"], doc["noise"]["sd"], names, pool=profiles.differences(doc["points"])
+  )
+  files.write_json(path, doc)
+  plot.profiles(doc, spec.load(a.config).search["axes"], os.path.join(a.out, "profile.png"))
+  _say(doc)
+  return 0
+
+
+def _say(doc):
+  print(f"mjxwalk profile {doc['config']}: {len(doc['points'])} points, {doc['cost']['candidates']} candidates")
+  print(f"  noise sd {doc['noise']['sd']:.3f} ({doc['noise']['pairs']} pairs)")
+  for n, v in doc["verdicts"].items():
+    print(f"  {n}: {v['verdict']} (relief {v['relief']:.3f}, p {v['p']:.3g}, lowest at {v['argmin']:.4g})")
 
 
 def cmd_profile(a):
@@ -90,6 +123,8 @@ def cmd_profile(a):
   from mjxwalk.axes import DEFAULT_MODEL
   from mjxwalk.plots import calibration as plot
 
+  if a.figure_only:
+    return _redraw(a)
   sp = spec.load(a.config)
   if not sp.search:
     raise spec.SpecError(f"{a.config}: [search] is missing (population, generations, axes)")
@@ -109,7 +144,7 @@ def cmd_profile(a):
              ("--values x --population", batch), sp.model_file, a.force)  # fmt: skip
   ident = _identity(a, sp, names, centre)
   try:
-    done = _open(a, ident)
+    done, before = _open(a, ident)
   except ValueError as e:
     print(f"mjxwalk profile: error: {e}", file=sys.stderr)
     return 2
@@ -120,12 +155,12 @@ def cmd_profile(a):
   bar = tqdm(total=total, initial=len(done), desc="profile", unit="candidate", disable=a.quiet, file=sys.stderr)
 
   def save(rows):
-    files.write_json(os.path.join(a.out, ROWS), dict(identity=ident, rows=rows))
+    files.write_json(os.path.join(a.out, ROWS), dict(identity=ident, rows=rows, search_s=before + time.time() - t0))
     bar.update(len(rows) - bar.n)
 
   rows = profiles.run(centre, axes, pts, score, a.population, a.generations, a.seed, a.sigma, done, save)
   bar.close()
-  t_search = time.time() - t0
+  t_search = before + time.time() - t0  # over every run of these profiles
   best = profiles.bests(rows, len(pts))
   slice_rows = sorted((r for r in rows if r["gen"] == -1), key=lambda r: r["point"])
   # the second score, phases shifted: each point's best and each slice point (the noise's pairs)
@@ -153,18 +188,21 @@ def cmd_profile(a):
     shift_rad=SHIFT,
     points=table,
     noise=dict(sd=noise, pairs=len(pairs)),
-    verdicts=profiles.verdicts(table, noise, names),
+    verdicts=profiles.verdicts(table, noise, names, pool=profiles.differences(table)),
     trade=profiles.trade([best[p] for p in range(len(pts))], axes),
-    cost=dict(device=host.device_name(), search_s=t_search, total_s=time.time() - t0, candidates=len(rows) + len(again),
-              scorer=sp.search["scorer"], steps_this_run=spent),  # fmt: skip
+    cost=dict(
+      device=host.device_name(),
+      search_s=t_search,
+      total_s=before + time.time() - t0,
+      candidates=len(rows) + len(again),
+      scorer=sp.search["scorer"],
+      steps_this_run=spent,
+    ),  # fmt: skip
   )
   files.write_json(os.path.join(a.out, "profile.json"), doc)
   _write_csv(os.path.join(a.out, "profile.csv"), table)
   plot.profiles(doc, axes, os.path.join(a.out, "profile.png"))
-  print(f"mjxwalk profile {a.config}: {len(pts)} points, {len(rows)} candidates")
-  print(f"  noise sd {noise:.3f} ({len(pairs)} pairs)")
-  for n, v in doc["verdicts"].items():
-    print(f"  {n}: {v['verdict']} (relief {v['relief']:.3f}, lowest at {v['argmin']:.4g})")
+  _say(doc)
   print(f"-> {a.out}")
   return 0
 

@@ -128,7 +128,7 @@ def profiles(doc: dict, axes: dict, path_png: str):
   """profile.png (+ .pdf): per profiled axis, the profile (each point's best scored again), its
   search's own lowest loss and the slice through the centre (others held), the centre's value
   dotted, the band of the profile's minimum plus 3 noise sd shaded; a loss at or above the no-gait
-  score drawn at the top (20), with a cross."""
+  score in either score drawn at the top (20), with a cross."""
   names = sorted({q["axis"] for q in doc["points"]})
   cols = min(4, len(names))
   rows_n = -(-len(names) // cols)
@@ -140,9 +140,10 @@ def profiles(doc: dict, axes: dict, path_png: str):
     x = [q["value"] for q in pts]
     ax.plot(x, [cap(q["slice_loss"]) for q in pts], "s:", color="grey", ms=3, lw=0.8, label="slice")
     ax.plot(x, [cap(q["search_loss"]) for q in pts], "^--", color="tab:orange", ms=3, lw=0.8, label="search's lowest")
-    ax.plot(x, [cap(q["loss"]) for q in pts], "o-", color="tab:blue", ms=4, label="profile (scored again)")
+    prof = [cap(q["loss"]) if max(q["loss"], q["search_loss"]) < 100.0 else 20.0 for q in pts]
+    ax.plot(x, prof, "o-", color="tab:blue", ms=4, label="profile (scored again)")
     for q in pts:
-      if q["search_loss"] >= 100.0:
+      if max(q["search_loss"], q["loss"]) >= 100.0:
         ax.plot(q["value"], 20.0, "x", color="tab:red", ms=7)
     v = doc["verdicts"][n]
     walk = [q["loss"] for q in pts if max(q["loss"], q["search_loss"]) < 100.0]

@@ -132,13 +132,14 @@ def range_p(relief: float, k: int, noise: float, pool=None, draws: int = 200_000
 def verdicts(profile: list, noise: float, names, alpha: float = 0.01, pool=None) -> dict:
   """Per axis, what the profile shows. profile: dicts with axis, value, search_loss (the point's
   best loss in its search) and loss (that best scored again; calibration.NO_GAIT where it did not
-  walk). noise: the standard deviation of one loss sample; pool: range_p's. A point is walking where both scores
-  are below NO_GAIT. An axis whose walking points' losses span more than a flat profile's would
-  by noise alone, at level alpha (range_p), is pinned by Fig. 3 ("sharp"); one whose box holds a
-  value where no candidate walks, even re-optimised, is pinned by walking ("walking"); else it is
-  "flat" (Fig. 3 does not tell its values apart within the noise). Returns {axis: dict(verdict,
-  relief, p: range_p's, argmin, no_gait: the values where nothing walked, fell_again: where the
-  best fell when scored again)}."""
+  walk). noise: the standard deviation of one loss sample; pool: range_p's. A point is walking
+  where both scores are below NO_GAIT. An axis whose walking points' losses span more than a flat
+  profile's would by noise alone, at level alpha (range_p), is pinned by Fig. 3 ("sharp"); one
+  whose box holds a value where no candidate walks, even re-optimised, is pinned by walking
+  ("walking"); else it is "flat" (Fig. 3 does not tell its values apart within the noise).
+  Returns {axis: dict(verdict, relief, p: range_p's, search_relief: the relief of the searches'
+  own lowest losses, argmin, no_gait: the values where nothing walked, fell_again: where the best
+  fell when scored again)}."""
   out = {}
   for n in names:
     pts = [q for q in profile if q["axis"] == n]
@@ -156,7 +157,16 @@ def verdicts(profile: list, noise: float, names, alpha: float = 0.01, pool=None)
     else:
       v = "flat"
     best = min(walk, key=lambda q: q["loss"])["value"] if walk else float("nan")
-    out[n] = dict(verdict=v, relief=float(relief), p=p, argmin=float(best), no_gait=no_gait, fell_again=fell)
+    low = [q["search_loss"] for q in walk]  # the searches' own lowest losses, biased low, as a check
+    out[n] = dict(
+      verdict=v,
+      relief=float(relief),
+      p=p,
+      search_relief=float(max(low) - min(low)) if low else float("nan"),
+      argmin=float(best),
+      no_gait=no_gait,
+      fell_again=fell,
+    )
   return out
 
 

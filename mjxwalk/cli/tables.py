@@ -283,7 +283,25 @@ def table_study_pairs(root, cache, *folders):
   return "\n".join(rows)
 
 
+def table_profiles(root, cache, folder):
+  """A `mjxwalk profile` folder's verdict per axis: the relief of its profile against the noise."""
+  d = lookup(root, f"{folder}/profile.json", cache)
+  rows = [
+    "| axis | verdict | relief of the profile | p (flat by noise) | relief of the searches' lowest | lowest at "
+    "| no gait at |",
+    "| --- | --- | --- | --- | --- | --- | --- |",
+  ]
+  for n, v in sorted(d["verdicts"].items(), key=lambda kv: kv[1]["p"]):
+    ng = ", ".join(f"{x:.4g}" for x in v["no_gait"]) or "-"
+    rows.append(
+      f"| {n} | {v['verdict']} | {v['relief']:.2f} | {v['p']:.3f} | {v['search_relief']:.2f} "
+      f"| {v['argmin']:.4g} | {ng} |"
+    )
+  return "\n".join(rows)
+
+
 TABLES = dict(
+  profiles=table_profiles,
   study_pairs=table_study_pairs,
   fig3=table_fig3,
   robots=table_robots,

@@ -117,3 +117,16 @@ def test_the_warm_scorer_cannot_be_the_benchs_reference(capsys):
 
   assert cli.main(["bench-scorer", "sweeps/calibrate_k0.toml", "--out", "unused", "--scorers", "bisect-warm,grid"]) == 2
   assert "bisect-warm cannot be the reference" in capsys.readouterr().err
+
+
+def test_the_oracle_guess_is_the_references_own_lines(capsys):
+  from mjxwalk import cli
+  from mjxwalk.cli import scorer_bench
+
+  n, fwd = 2, np.arange(12.0).reshape(6, 2)
+  ref = dict(steady=np.array([1.0, 0.0]), scored=dict(forward=fwd, backward=-fwd))
+  g_f, g_b = scorer_bench.own_guess(ref)
+  np.testing.assert_array_equal(g_f, fwd[: 2 * n])
+  np.testing.assert_array_equal(g_b, -fwd[: 2 * n])
+  code = cli.main(["bench-scorer", "sweeps/calibrate_k0.toml", "--out", "unused", "--scorers", "bisect,grid", "--oracle"])
+  assert code == 2 and "with --oracle it must be grid" in capsys.readouterr().err

@@ -43,6 +43,12 @@ def add_parser(sub):
     " bisect-warm, each generation's guess from bisect's previous one (replay.json)",
   )
   s.add_argument("--generations", type=count("--generations", 2, 64), default=3, help="with --from-search")
+  s.add_argument(
+    "--oracle",
+    action="store_true",
+    help="also bisect-oracle: bisect-warm guessing each line's own tolerance from the reference, the fewest"
+    " steps a bracketing scorer can spend on this protocol",
+  )
   s.set_defaults(fn=cmd_bench_scorer)
 
 
@@ -112,6 +118,12 @@ def agreement(ref: dict, other: dict) -> dict:
   return out
 
 
+def own_guess(ref: dict):
+  """bisect-oracle's guess: each line's own tolerance in the reference, (forward, backward) (2n, phases)."""
+  ev, n = ref["scored"], np.asarray(ref["steady"]).size
+  return [np.asarray(ev[k][: 2 * n], float) for k in ("forward", "backward")]
+
+
 def cmd_bench_scorer(a):
   from mjxwalk import calibration, gait, host, spec
   from mjxwalk.axes import DEFAULT_MODEL
@@ -122,10 +134,10 @@ def cmd_bench_scorer(a):
     raise spec.SpecError(f"{a.config}: [search] is missing (population, generations, axes)")
   scorers = [s.strip() for s in a.scorers.split(",") if s.strip()]
   bad = [s for s in scorers if s not in calibration.SCORERS]
-  if scorers and scorers[0] == "bisect-warm":
+  if scorers and (scorers[0] == "bisect-warm" or a.oracle and scorers[0] != "grid"):
     print(
-      f"mjxwalk bench-scorer: error: --scorers {a.scorers!r}: bisect-warm cannot be the reference (the first):"
-      " its guesses come from the reference's tolerances",
+      f"mjxwalk bench-scorer: error: --scorers {a.scorers!r}: bisect-warm cannot be the reference (the first),"
+      " and with --oracle it must be grid: their guesses come from the reference's tolerances",
       file=sys.stderr,
     )
     return 2
@@ -142,12 +154,14 @@ def cmd_bench_scorer(a):
   vals = candidates(sp, a.candidates, a.seed, name)
   proto, base = calibration.protocol(sp), calibration.fixed_values(sp)
   runs, metrics = {}, {}
-  for s in scorers:
+  for s in scorers + (["bisect-oracle"] if a.oracle else []):
     walls = []
     for _ in range(a.repeat):
       t0 = time.perf_counter()
       guess = loo_guess(metrics[scorers[0]]) if s == "bisect-warm" and metrics else None
-      mt = calibration.evaluate(vals, proto, base, a.chunk, name, scorer=s, guess=guess)
+      guess = own_guess(metrics[scorers[0]]) if s == "bisect-oracle" else guess
+      scorer = "bisect-warm" if s == "bisect-oracle" else s
+      mt = calibration.evaluate(vals, proto, base, a.chunk, name, scorer=scorer, guess=guess)
       walls.append(time.perf_counter() - t0)
     wall, c, n = walls[-1], mt["cost"], len(vals)
     runs[s] = dict(
@@ -164,6 +178,7 @@ def cmd_bench_scorer(a):
     per = f"{r['env_steps_per_candidate']:.3g} env-steps, {r['pushes_per_candidate']:.0f} rollouts"
     print(f"{s}: {wall:.1f} s; per candidate {per}")
   ref = scorers[0]
+  scorers = list(runs)
   for s in scorers:
     r = runs[s]
     r["env_steps_ratio"] = runs[ref]["env_steps_per_candidate"] / r["env_steps_per_candidate"]

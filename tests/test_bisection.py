@@ -128,5 +128,7 @@ def test_the_oracle_guess_is_the_references_own_lines(capsys):
   g_f, g_b = scorer_bench.own_guess(ref)
   np.testing.assert_array_equal(g_f, fwd[: 2 * n])
   np.testing.assert_array_equal(g_b, -fwd[: 2 * n])
-  code = cli.main(["bench-scorer", "sweeps/calibrate_k0.toml", "--out", "unused", "--scorers", "bisect,grid", "--oracle"])
+  code = cli.main(
+    ["bench-scorer", "sweeps/calibrate_k0.toml", "--out", "unused", "--scorers", "bisect,grid", "--oracle"]
+  )
   assert code == 2 and "with --oracle it must be grid" in capsys.readouterr().err

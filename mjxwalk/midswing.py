@@ -22,6 +22,7 @@ from mjxwalk.constants import TWO_PI
 SIGMAS = (0.05, 0.1, 0.2, 0.4)  # difference sizes, in band units (stability.SCALE)
 PAIR_COUNTS = (64, 128, 256)  # the headline fit refitted on its first n pairs: has it converged?
 R2_HEADLINE = 0.8  # the headline fit: the smallest size whose R^2 over the fitted subspace reaches this
+TRIM = (5.0, 0.1)  # a pair is an outlier past median + 5 MAD of the residual norms; at most 10 % of pairs go
 SCAN = (3, 81, 0.4)  # the smoothness scan: random directions, points along each, and its half-width (band units)
 
 
@@ -174,16 +175,43 @@ def scan_c(m, ix, lay, p, template, c: float, x, direction, t, basis):
   return np.array(rows)
 
 
-def _fit(A, B, seed):
-  J, res = poincare.fit_jacobian(A, B, np.ones(A.shape[1]))
-  r2 = poincare.r_squared(A, B, J, np.ones(A.shape[1]))
-  tot = 1.0 - np.sum((A @ J.T - B) ** 2) / np.sum(B**2)
+def outliers(A, B, k: float = TRIM[0], share: float = TRIM[1], rounds: int = 5):
+  """The pairs (rows of A -> B) a linear map does not carry: a pair whose residual norm lies past
+  median + k MAD of the kept pairs' (the MAD scaled to a normal's sd) is left out and the map
+  refitted, until nothing changes; if more than share of the pairs would go, none does (the map
+  itself is not linear there, and no pair is an outlier). Returns the boolean mask of outliers."""
+  n = len(A)
+  out = np.zeros(n, bool)
+  for _ in range(rounds):
+    J, _ = poincare.fit_jacobian(A[~out], B[~out], np.ones(A.shape[1]))
+    r = np.linalg.norm(A @ J.T - B, axis=1)
+    med = np.median(r[~out])
+    new = r > med + k * 1.4826 * np.median(np.abs(r[~out] - med))
+    if new.sum() > share * n:
+      return np.zeros(n, bool)
+    if (new == out).all():
+      break
+    out = new
+  return out
+
+
+def _fit(A, B, seed, trim: bool = True):
+  """The map fitted on the pairs but the outliers (trim), with the fit on every pair beside it."""
+  drop = outliers(A, B) if trim else np.zeros(len(A), bool)
+  J, res = poincare.fit_jacobian(A[~drop], B[~drop], np.ones(A.shape[1]))
+  r2 = poincare.r_squared(A[~drop], B[~drop], J, np.ones(A.shape[1]))
+  tot = lambda J_, a, b: float(1.0 - np.sum((a @ J_.T - b) ** 2) / np.sum(b**2))
   mult, rad = stability.spectrum(J)
-  std, p5, p95 = poincare.bootstrap_radius(A, B, 200, seed)
-  return dict(
-    residual=res, r2_overall=float(tot), r2_min=float(np.min(r2)), r2=[float(v) for v in r2],
+  std, p5, p95 = poincare.bootstrap_radius(A[~drop], B[~drop], 200, seed)
+  out = dict(
+    residual=res, r2_overall=tot(J, A[~drop], B[~drop]), r2_min=float(np.min(r2)), r2=[float(v) for v in r2],
     spectral_radius=rad, radius_p5_p95=[p5, p95], radius_std=std, multipliers=mult, J=J,
+    outliers=int(drop.sum()),
   )  # fmt: skip
+  if drop.any():  # every pair's fit, for comparison
+    J_all, _ = poincare.fit_jacobian(A, B, np.ones(A.shape[1]))
+    out["all_pairs"] = dict(r2_overall=tot(J_all, A, B), spectral_radius=stability.spectrum(J_all)[1])
+  return out
 
 
 def analyse(reset: bool = True, settle_s: float = 20.0, sigmas=SIGMAS, pairs: int = 256, settles: int = 5,
@@ -235,7 +263,8 @@ def analyse(reset: bool = True, settle_s: float = 20.0, sigmas=SIGMAS, pairs: in
     )
     f = _fit(A[ok], B[ok], seed + i)
     f.update(sigma=sigma, pairs=int(ok.sum()), off_basis_rms=float(np.sqrt(np.mean(off[ok] ** 2))))
-    keep = ("pairs", "spectral_radius", "r2_overall")
+    f["data"] = dict(A=np.round(A[ok], 6).tolist(), B=np.round(B[ok], 6).tolist())  # for a refit without a rerun
+    keep = ("pairs", "spectral_radius", "r2_overall", "outliers")
     f["by_pairs"] = [
       {k: v for k, v in dict(_fit(A[ok][:n], B[ok][:n], seed), pairs=n).items() if k in keep}
       for n in PAIR_COUNTS if n <= ok.sum()
@@ -274,11 +303,13 @@ def analyse(reset: bool = True, settle_s: float = 20.0, sigmas=SIGMAS, pairs: in
     fitted=[n for n, k in zip(lay.names, mask) if k], fixed_point=[float(v) for v in x_star],
     fixed_point_residual=fp, jitter=float(np.sqrt(np.mean(np.sum(jitter[:, mask] ** 2, axis=1)))),
     stride_s=s0["ticks"] * m.opt.timestep, difference_size=head["sigma"], r2=head["r2"],
-    r2_overall=head["r2_overall"], multipliers=head["multipliers"], spectral_radius=head["spectral_radius"],
+    r2_overall=head["r2_overall"], outliers=head["outliers"], all_pairs=head.get("all_pairs"),
+    multipliers=head["multipliers"], spectral_radius=head["spectral_radius"],
     radius_p5_p95=head["radius_p5_p95"],
     settle_spread=dict(settles=settles, spectral_radius=spread, std=float(np.nanstd(spread))),
     zero_amplitude_decay=ladder.pop("zero_amplitude_decay"), amplitude_ladder=ladder,
-    differences=[{k: v for k, v in f.items() if k != "J"} for f in fits],
+    differences=[{k: v for k, v in f.items() if k not in ("J", "data")} for f in fits],
+    pairs_data=[dict(sigma=f["sigma"], **f["data"]) for f in fits],
     smoothness=dict(smooth, t=t.tolist(), returns=ys.tolist()),
     settings=dict(pairs=pairs, seed=seed, strides=strides, repeats=repeats, scale=dict(stability.SCALE)),
   )  # fmt: skip

@@ -130,3 +130,33 @@ def test_the_contact_basis_keeps_the_stance_sole_on_the_ground():
   along = max(abs(sole_z(h * basis[:, j]) - z0) for j in range(basis.shape[1]))
   free = abs(sole_z(h * np.eye(len(lay.names))[ix.root_z - 1]) - z0)  # the root's height, a band's half
   assert free > 5e-3 and along < 0.05 * free
+
+
+def _linear_pairs(n=128, d=10, noise=0.01, seed=0):
+  rng = np.random.default_rng(seed)
+  J = rng.normal(0, 0.3, (d, d))
+  A = rng.normal(0, 1, (n, d))
+  return J, A, A @ J.T + rng.normal(0, noise, (n, d))
+
+
+def test_outliers_finds_pairs_off_the_linear_map():
+  """A known map with 6 pairs moved off it: those are left out, and the refit recovers the map."""
+  from mjxwalk import midswing
+
+  J, A, B = _linear_pairs()
+  bad = np.array([3, 17, 40, 77, 90, 120])
+  B[bad] += np.random.default_rng(1).normal(0, 1.0, (bad.size, B.shape[1]))
+  drop = midswing.outliers(A, B)
+  np.testing.assert_array_equal(np.flatnonzero(drop), bad)
+  f = midswing._fit(A, B, 0)
+  assert f["outliers"] == bad.size and f["r2_overall"] > 0.99 > f["all_pairs"]["r2_overall"]
+  np.testing.assert_allclose(f["J"], J, atol=0.01)
+
+
+def test_outliers_leaves_clean_and_nonlinear_maps_whole():
+  from mjxwalk import midswing
+
+  _, A, B = _linear_pairs(noise=0.05)
+  assert not midswing.outliers(A, B).any()  # noise alone: no outlier
+  B2 = B + 0.5 * A**2  # not linear anywhere: more than 10 % would go, so none does
+  assert not midswing.outliers(A, B2).any()

@@ -97,6 +97,19 @@ def guess_levels(tol, forces):
   return np.where(np.isfinite(tol), lv, -2)
 
 
+def relayed_guess(phase: int, own: dict, pop=None) -> float:
+  """A line's guessed tolerance (N, NaN: none) from its gait's own decided tolerances at other
+  phases (own: {phase index: N}): without a population guess (pop (phases,) N), their mean; with
+  one, pop at this phase scaled by the mean ratio own / pop over those phases (where both are
+  finite and pop is not 0), pop alone where none is."""
+  vals = {q: v for q, v in own.items() if np.isfinite(v)}
+  here = np.nan if pop is None else float(pop[phase])
+  if pop is None or not np.isfinite(here):
+    return float(np.mean(list(vals.values()))) if vals else here
+  ratios = [v / pop[q] for q, v in vals.items() if np.isfinite(pop[q]) and pop[q] != 0]
+  return here * float(np.mean(ratios)) if ratios else here
+
+
 def solve(fell, method: str = "bisect", guess=None):
   """Lines run against known outcomes fell (L, F) (True: that level falls), from guess (L,) (Lines):
   (the monotone outcomes they imply (L, F), pushes per line (L,)). With "ladder", scoring.tolerances
@@ -144,6 +157,7 @@ def evaluate_gaits(
   repeat_bands: float = 0.0,
   guess=None,
   groups=None,
+  relay: bool = False,
 ) -> dict:
   """scoring.evaluate_gaits's result (forward, backward, visited, steady, extra_fell, period_s)
   by bisection through the stream, plus "cost": the physics steps spent (settle_steps: the
@@ -163,7 +177,10 @@ def evaluate_gaits(
   generation's median in a search (calibration.line_guess). groups: (gaits,) ints, -1 for none:
   gaits of a group (a candidate's, scored only if all of them walk) whose unpushed walk falls lose
   the pushes not yet run of every gait of the group (their tolerances NaN, their showcases fallen;
-  cost's dropped_cases)."""
+  cost's dropped_cases). relay ("bisect" only): the lines at odd phase indices wait for their two
+  neighbours' (the phases on either side, on the circle) and start from a guess relayed from them
+  (relayed_guess): a gait's own curve, where the population's median misses a robot that tolerates
+  more or less everywhere."""
   if method not in METHODS:
     raise ValueError(f"method: {method!r} is not one of {', '.join(METHODS)}")
   m, ix, gp, mx, steps, (ok, snap_cs, snap_d, visited, ref, _) = scoring.settled(plist, proto, models, name)
@@ -178,6 +195,21 @@ def evaluate_gaits(
     gl = [guess_levels(np.broadcast_to(np.asarray(t, float), (n_u, n_p)), lv) for t, lv in zip(guess, levels)]
     guess = np.where(ld == 0, gl[0][lg, lp], gl[1][lg, lp])
   lines = Lines(nl, method, guess)
+  guess_n = None
+  if guess is not None:
+    guess_n = [np.broadcast_to(np.asarray(t, float), (n_u, n_p)) for t in guess]
+  line_of = {(int(g), int(d), int(q)): k for k, (g, q, d) in enumerate(zip(lg, lp, ld))}
+  waits = {}  # a held line -> the neighbour lines it waits for
+  if relay and method == "bisect" and n_p >= 3:
+    for k in range(lg.size):
+      if lp[k] % 2 == 1:
+        nb = {line_of.get((int(lg[k]), int(ld[k]), int((lp[k] + j) % n_p))) for j in (-1, 1)} - {None}
+        if nb:
+          waits[k] = nb
+  held_by = collections.defaultdict(list)
+  for h, nb in waits.items():
+    for k in nb:
+      held_by[k].append(h)
 
   cases = _Cases(lg.size * (int(nl.max(initial=1)) + 1) + n_g * (n_e + 1))
   queue = collections.deque()
@@ -186,9 +218,30 @@ def evaluate_gaits(
   for g in np.flatnonzero(ok):  # the unpushed walks first: a group whose walk falls is dropped early
     walk_case[g] = cases.add(g, walk_from[g], 0.0, -3, stop=WALK_STRIKES)
     queue.append(walk_case[g])
-  for k in range(lg.size):  # each line's first push
-    mid = lines.next(k)
-    queue.append(cases.add(lg[k], lp[k], levels[ld[k]][mid], k, mid))
+  for k in range(lg.size):  # each line's first push (a held line's once its neighbours are decided)
+    if k not in waits:
+      mid = lines.next(k)
+      queue.append(cases.add(lg[k], lp[k], levels[ld[k]][mid], k, mid))
+
+  def tolerance(k):
+    return scoring.tolerances(lines.outcomes(k), np.abs(levels[ld[k]]), proto.midpoint)
+
+  def release(k):  # line k is decided: start the held lines that waited for it alone
+    for h in held_by.pop(k, ()):
+      waits[h].discard(k)
+      if waits[h]:
+        continue
+      own = {j: tolerance(j) for j in line_of_neighbours(h)}
+      pg = None if guess_n is None else guess_n[ld[h]]
+      t = relayed_guess(lp[h], {int(lp[j]): v for j, v in own.items()}, None if pg is None else pg[lg[h]])
+      g = guess_levels(t, levels[ld[h]])
+      lines.guess[h] = -1 if g < -1 else int(np.clip(g, 0, lines.n[h] - 1))
+      if not dead[lg[h]] and (mid := lines.next(h)) is not None:
+        queue.append(cases.add(lg[h], lp[h], levels[ld[h]][mid], h, mid))
+
+  def line_of_neighbours(h):
+    return [line_of[key] for j in (-1, 1) if (key := (int(lg[h]), int(ld[h]), int((lp[h] + j) % n_p))) in line_of]
+
   extra_case = np.full((n_g, n_e), -1)
   for e, (_, f) in enumerate(proto.extra):
     for g in np.flatnonzero(visited[:n_u, n_p + e]):
@@ -267,7 +320,9 @@ def evaluate_gaits(
         dead |= group == group[cases.gait[c]]
       if k >= 0:  # a line's push: narrow its bounds, queue its next push
         lines.tell(k, int(cases.level[c]), status[c][0] not in (Status.TOLERATED, Status.TIMEOUT))
-        if not dead[lg[k]] and (mid := lines.next(k)) is not None:
+        if (mid := lines.next(k)) is None:
+          release(k)
+        elif not dead[lg[k]]:
           queue.append(cases.add(lg[k], lp[k], levels[ld[k]][mid], k, mid))
     if done_np.any() or not queue:
       retire = done_np | (case_np < 0)

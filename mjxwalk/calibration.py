@@ -36,6 +36,7 @@ PAPER_PEAK, PAPER_TROUGH = 1.1, 2.7  # rad: Fig. 3's forward max and min with re
 FLOOR_N = 0.05  # means below this count as this in the loss (a log of 0 has no gradient)
 SOLVERS = dict(fast=scoring.SOLVER, default={})  # evaluate's solvers: the searches', MuJoCo's own
 SCORERS = spec.SCORERS  # "grid" (scoring.py), and bisection.METHODS
+WARM = ("bisect-warm", "bisect-relay")  # the scorers that start from the last generation's line medians
 LOSS_VERSION = 4  # part of a search's identity: a folder scored by another loss is not resumed
 NO_GAIT = 100.0  # the loss of a candidate without a steady gait (walking ones stay below it)
 NO_ROBOT_GAIT = 2.0  # the period term of one that falls at the robot's settings (a period e^1.4 off)
@@ -127,10 +128,11 @@ def evaluate(
     ev = scoring.evaluate_gaits(plist, proto, models * 3, chunk, pushed=2 * n)
   else:
     groups = np.concatenate([np.arange(n), np.arange(n), np.full(n, -1)])  # a candidate scores only if both walk
-    method = "bisect" if scorer == "bisect-warm" else scorer  # its guess is the caller's (search: line_guess)
+    method = "bisect" if scorer in WARM else scorer  # its guess is the caller's (search: line_guess)
     ev = bisection.evaluate_gaits(
-      plist, proto, models * 3, chunk, pushed=2 * n, method=method, guess=guess, groups=groups
-    )
+      plist, proto, models * 3, chunk, pushed=2 * n, method=method, guess=guess, groups=groups,
+      relay=scorer == "bisect-relay",
+    )  # fmt: skip
   out = {k: np.full(n, np.nan) for k in METRICS}
   mean = lambda key: scoring.phase_mean(ev[key], ev["visited"])
   fwd, bwd = mean("forward"), mean("backward")
@@ -228,10 +230,10 @@ def scorer_fn(proto, base, chunk, name, scorer, warm=None, spent=None, evaluate_
     if evaluate_fn is not None:
       mt = evaluate_fn(vals)
     else:
-      g = warm.get("guess") if scorer == "bisect-warm" else None
+      g = warm.get("guess") if scorer in WARM else None
       guess = None if g is None else [np.asarray(a, float).repeat(len(vals), axis=0) for a in g]
       mt = evaluate(vals, proto, base, chunk, name, scorer, guess=guess)
-      if scorer == "bisect-warm" and (new := line_guess(mt)) is not None:
+      if scorer in WARM and (new := line_guess(mt)) is not None:
         warm["guess"] = [[[None if np.isnan(x) else float(x) for x in row] for row in a] for a in new]
     terms = loss_terms(mt)
     for k, v in (mt.get("cost") or {}).items() if spent is not None else ():

@@ -132,3 +132,33 @@ def test_the_oracle_guess_is_the_references_own_lines(capsys):
     ["bench-scorer", "sweeps/calibrate_k0.toml", "--out", "unused", "--scorers", "bisect,grid", "--oracle"]
   )
   assert code == 2 and "with --oracle it must be grid" in capsys.readouterr().err
+
+
+def test_a_relayed_guess_scales_the_population_by_the_gaits_own_neighbours():
+  from mjxwalk.bisection import relayed_guess
+
+  pop = np.array([2.0, 4.0, 6.0, 8.0])
+  assert relayed_guess(1, {0: 3.0, 2: 9.0}, pop) == pytest.approx(4.0 * 1.5)  # both neighbours 1.5x the median
+  assert relayed_guess(1, {0: 3.0, 2: np.nan}, pop) == pytest.approx(6.0)  # one decided neighbour
+  assert relayed_guess(1, {0: 3.0, 2: 5.0}) == pytest.approx(4.0)  # no population guess: their mean
+  assert relayed_guess(3, {}, pop) == 8.0 and np.isnan(relayed_guess(3, {}, None))
+  assert relayed_guess(1, {0: 3.0}, np.array([np.nan, 4.0, 6.0, 8.0])) == 4.0  # no ratio: the median alone
+
+
+@pytest.mark.slow  # 1-2 min
+def test_the_relay_finds_the_cold_bisections_tolerances():
+  """On one gait's 4 phases, the lines at odd phases start from their neighbours' results and
+  reach the same tolerances as cold bisection (this gait's lines are monotone in force)."""
+  from mjxwalk import bisection, gait, scoring
+
+  proto = scoring.Protocol(
+    phases=(0.5, 2.0, 3.5, 5.0), forward=(1.0, 2.0, 4.0, 6.0, 9.0, 13.0), backward=(0.5, 1.0, 2.0, 3.0),
+    settle_s=4.0, after_s=3.0,
+  )  # fmt: skip
+  with gait.on_host():
+    plist = [gait.default_params()]
+  cold = bisection.evaluate_gaits(plist, proto, chunk=16)
+  relay = bisection.evaluate_gaits(plist, proto, chunk=16, relay=True)
+  np.testing.assert_array_equal(relay["forward"], cold["forward"])
+  np.testing.assert_array_equal(relay["backward"], cold["backward"])
+  assert relay["cost"]["windows"] > cold["cost"]["windows"]  # the odd phases waited

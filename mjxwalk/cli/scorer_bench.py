@@ -134,10 +134,10 @@ def cmd_bench_scorer(a):
     raise spec.SpecError(f"{a.config}: [search] is missing (population, generations, axes)")
   scorers = [s.strip() for s in a.scorers.split(",") if s.strip()]
   bad = [s for s in scorers if s not in calibration.SCORERS]
-  if scorers and (scorers[0] == "bisect-warm" or a.oracle and scorers[0] != "grid"):
+  if scorers and (scorers[0] in calibration.WARM or a.oracle and scorers[0] != "grid"):
     print(
       f"mjxwalk bench-scorer: error: --scorers {a.scorers!r}: bisect-warm cannot be the reference (the first),"
-      " and with --oracle it must be grid: their guesses come from the reference's tolerances",
+      " nor bisect-relay, and with --oracle it must be grid: their guesses come from the reference's tolerances",
       file=sys.stderr,
     )
     return 2
@@ -158,7 +158,7 @@ def cmd_bench_scorer(a):
     walls = []
     for _ in range(a.repeat):
       t0 = time.perf_counter()
-      guess = loo_guess(metrics[scorers[0]]) if s == "bisect-warm" and metrics else None
+      guess = loo_guess(metrics[scorers[0]]) if s in calibration.WARM and metrics else None
       guess = own_guess(metrics[scorers[0]]) if s == "bisect-oracle" else guess
       scorer = "bisect-warm" if s == "bisect-oracle" else s
       mt = calibration.evaluate(vals, proto, base, a.chunk, name, scorer=scorer, guess=guess)

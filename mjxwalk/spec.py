@@ -46,13 +46,7 @@ LOOP = ("unrolled", "scan")  # physics.LOOP: solver_loop's and line_search's val
 KERNEL_OPT_LEVELS = ("auto", "default", 0, 1, 2, 3)  # sweep.kernel_compiler_options
 # `mjxwalk calibrate` only: the CMA-ES search over [search.axes] (name = [lo, hi], spec.MODEL's
 # names within their ranges), scored on the config's [grid] (calibration.py).
-SCORERS = (
-  "grid",
-  "bisect",
-  "ladder",
-  "bisect-warm",
-  "bisect-relay",
-)  # calibration.SCORERS: how a candidate's tolerances are found
+SCORERS = ("grid", "bisect", "ladder", "bisect-warm", "bisect-relay")  # calibration.SCORERS: how tolerances are found
 SEARCH_DEFAULTS = dict(population=16, generations=4, seed=0, sigma=0.25, scorer="ladder", axes={})
 # `mjxwalk study` only: the unpushed walk each grid point's gait metrics come from.
 STUDY_DEFAULTS = dict(walk_s=20.0, steady_tol=0.05, converge_tol=0.02)

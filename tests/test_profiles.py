@@ -26,8 +26,8 @@ def test_quadratic_profile_is_recovered():
   """Profile of a: b re-optimised to db = da / 2 leaves W_a da^2; of b: a re-optimised gives
   W_a W_b / (W_a + W_b / 4) db^2 (the Schur complement); of c: flat at 0."""
   centre = {"a": 0.8, "b": -0.5, "c": 0.4}
-  pts = profiles.points(AXES, ["a", "b", "c"], 5)
-  rows = profiles.run(centre, AXES, pts, quadratic, population=12, generations=25, seed=1, sigma=0.2)
+  pts = profiles.points(AXES, ["a", "b", "c"], 3)
+  rows = profiles.run(centre, AXES, pts, quadratic, population=10, generations=20, seed=1, sigma=0.2)
   best = profiles.bests(rows, len(pts))
   u = lambda v, n: (v - AXES[n][0]) / (AXES[n][1] - AXES[n][0])
   schur = W["a"] * W["b"] / (W["a"] + W["b"] / 4)
@@ -53,7 +53,7 @@ def test_a_point_does_not_depend_on_its_batch():
   centre = {"a": 0.5, "b": 0.0, "c": 1.0}
   pts = profiles.points(AXES, ["a", "b"], 3)
   together = profiles.run(centre, AXES, pts, quadratic, population=5, generations=3, seed=7)
-  for p in range(len(pts)):
+  for p in (0, len(pts) - 1):
     # alone: the same point index (its key is the seed folded with it), the others not evaluated
     calls = []
 

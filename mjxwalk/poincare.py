@@ -122,8 +122,15 @@ def decay_per_stride(dev, floor, skip: int = 1):
   return float(np.exp(slope)), k[use]
 
 
+# Pairs per vmapped batch (twice as many lanes). On the CPU, lanes past about 320 of a 512-lane
+# batch of a crossing map with reset were measured to return states up to 1.6 band units away from
+# the same starts run alone or in a 256-lane batch (which agree to 1e-5); 128 pairs keep a batch
+# at 256 lanes.
+PAIR_CHUNK = 128
+
+
 def random_differences(
-  P, x, scale, sigma: float, n_pairs: int, key, periodic, ticks=None, tick_tol: float = 0.2, mask=None, chunk=256
+  P, x, scale, sigma: float, n_pairs: int, key, periodic, ticks=None, tick_tol: float = 0.2, mask=None, chunk=PAIR_CHUNK
 ):
   """Central differences along n_pairs random directions: for each u (standard normal per
   component), d = sigma * scale * u and the half-difference (P(x + d) - P(x - d)) / 2, both in
@@ -144,7 +151,7 @@ def random_differences(
 
 
 def basis_differences(
-  P, x, scale, basis, sigma: float, n_pairs: int, key, periodic, ticks=None, tick_tol=0.2, chunk=256
+  P, x, scale, basis, sigma: float, n_pairs: int, key, periodic, ticks=None, tick_tol=0.2, chunk=PAIR_CHUNK
 ):
   """random_differences along the columns of `basis` (D, k), orthonormal in units of scale (e.g.
   the directions a contact allows): d = sigma * scale * (basis @ u), u standard normal (k,).

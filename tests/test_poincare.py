@@ -160,3 +160,35 @@ def test_outliers_leaves_clean_and_nonlinear_maps_whole():
   assert not midswing.outliers(A, B).any()  # noise alone: no outlier
   B2 = B + 0.5 * A**2  # not linear anywhere: more than 10 % would go, so none does
   assert not midswing.outliers(A, B2).any()
+
+
+@pytest.mark.slow  # 2-3 min: a 20 s settle and three batches of the mid-stance map
+def test_difference_pairs_do_not_depend_on_their_batch():
+  """The mid-stance map with reset: each pair's returns in basis_differences' batches equal the
+  same starts run one by one (the loop reference), to float32 rounding; in one 512-lane batch the
+  lanes past about 320 did not (the reason for PAIR_CHUNK)."""
+  import functools
+
+  from mjxwalk import biped, gait, midswing, rollout, stability
+
+  model = biped.DEFAULT_MODEL
+  m = biped.load_model(model)
+  ix, mx = biped.Index.of(m), rollout.put_model(m)
+  p = gait.model_params(m, model, reset=1.0, dt=float(m.opt.timestep))
+  lay = stability.layout(m, ix)
+  mask = lay.slow & (np.array(lay.names) != "phi_ref")
+  p_map, n_max = stability.frozen(p), int(round(stability.NO_STRIDE_S / m.opt.timestep))
+  carry, fell = stability.settled_section(m, mx, ix, p, 20.0)
+  assert not fell
+  template, c, _ = midswing.section(m, mx, ix, p_map, carry)
+  P = functools.partial(midswing._crossing, mx, ix, lay, n_max, n_max // 4, p_map, template, jnp.float32(c))
+  Pn = lambda x: P(x, rollout.no_push())
+  x = stability.get_state(lay, template)
+  basis, _ = midswing.contact_basis(m, ix, lay, template, mask)
+  A, B, ok, _ = poincare.basis_differences(Pn, x, lay.scale, basis, 0.1, 160, jax.random.PRNGKey(0), lay.periodic)
+  b = np.asarray(basis, np.float64)
+  for i in (0, 100, 159):  # the first batch, and the second's
+    dx = jnp.asarray(A[i] @ b.T, jnp.float32) * lay.scale
+    yp, ym = Pn(x + dx)[0], Pn(x - dx)[0]
+    alone = np.asarray(poincare.wrap(yp - ym, lay.periodic) / 2.0 / lay.scale, np.float64) @ b
+    np.testing.assert_allclose(B[i], alone, atol=2e-3)

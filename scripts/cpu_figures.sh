@@ -133,11 +133,13 @@ biped7() {  # a leg of three joints (robots/biped7/card.toml): its demonstration
     --json figures/walk_biped7/no_reset.json
   fig3_folder sweeps/quick.toml figures/quick_biped7 --robot robots/biped7/card.toml
 }
-scorer() {  # the scorers side by side on 8 candidates (27 min), then on a search's own generations (15 min)
+scorer() {  # the scorers side by side on 8 candidates (27 min), on a search's own generations (15 min), relayed (15 min)
   mjxwalk bench-scorer sweeps/calibrate_k0.toml --out figures/calibration_scorer_warm --candidates 8 --repeat 2 \
     --scorers grid,bisect,bisect-warm
   mjxwalk bench-scorer sweeps/calibrate16_cpu.toml --from-search figures/calibration_16axes --generations 3 \
     --out figures/calibration_scorer_replay
+  mjxwalk bench-scorer sweeps/calibrate_k0.toml --out figures/calibration_scorer_relay --candidates 8 --repeat 1 \
+    --scorers grid,bisect-warm,bisect-relay --oracle
 }
 calibration16() {  # the 16-axis search from the default robot at CPU size (bisect scorer, 20 min), its slices (12 min)
   local d=figures/calibration_16axes

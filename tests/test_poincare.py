@@ -162,11 +162,12 @@ def test_outliers_leaves_clean_and_nonlinear_maps_whole():
   assert not midswing.outliers(A, B2).any()
 
 
-@pytest.mark.slow  # 2-3 min: a 20 s settle and three batches of the mid-stance map
-def test_difference_pairs_do_not_depend_on_their_batch():
-  """The mid-stance map with reset: each pair's returns in basis_differences' batches equal the
-  same starts run one by one (the loop reference), to float32 rounding; in one 512-lane batch the
-  lanes past about 320 did not (the reason for PAIR_CHUNK)."""
+@pytest.mark.slow  # 3 min: a 20 s settle and four batches of the mid-stance map
+def test_difference_pairs_do_not_depend_on_their_place_in_the_batch():
+  """The mid-stance map with reset: the same pairs in reverse order give the same half-differences
+  (the loop over positions as reference). With 256 pairs to a batch (512 lanes) they did not: the
+  pairs whose runs lay past about lane 320 came back up to 3 band units off (the reason for
+  PAIR_CHUNK)."""
   import functools
 
   from mjxwalk import biped, gait, midswing, rollout, stability
@@ -185,10 +186,9 @@ def test_difference_pairs_do_not_depend_on_their_batch():
   Pn = lambda x: P(x, rollout.no_push())
   x = stability.get_state(lay, template)
   basis, _ = midswing.contact_basis(m, ix, lay, template, mask)
-  A, B, ok, _ = poincare.basis_differences(Pn, x, lay.scale, basis, 0.1, 160, jax.random.PRNGKey(0), lay.periodic)
-  b = np.asarray(basis, np.float64)
-  for i in (0, 100, 159):  # the first batch, and the second's
-    dx = jnp.asarray(A[i] @ b.T, jnp.float32) * lay.scale
-    yp, ym = Pn(x + dx)[0], Pn(x - dx)[0]
-    alone = np.asarray(poincare.wrap(yp - ym, lay.periodic) / 2.0 / lay.scale, np.float64) @ b
-    np.testing.assert_allclose(B[i], alone, atol=2e-3)
+  u = jax.random.normal(jax.random.PRNGKey(0), (200, basis.shape[1]))
+  dx = 0.1 * (u @ jnp.asarray(np.asarray(basis).T, jnp.float32)) * lay.scale
+  dy, ok = poincare._pair_returns(Pn, x, dx, lay.periodic, None, 0.2, poincare.PAIR_CHUNK)
+  dy2, ok2 = poincare._pair_returns(Pn, x, dx[::-1], lay.periodic, None, 0.2, poincare.PAIR_CHUNK)
+  assert ok.all() and ok2.all()
+  np.testing.assert_allclose(np.asarray(dy) / lay.scale, np.asarray(dy2)[::-1] / lay.scale, atol=2e-3)

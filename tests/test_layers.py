@@ -32,6 +32,7 @@ LAYERS = (
       "bisection",
       "guards",
       "calibration",
+      "profiles",
       "find_gait",
     },
   ),

@@ -36,7 +36,7 @@ for part in $parts; do
     design) mjxwalk design-reset $design --quiet --out "$out/reset_design" ;;
     midswing) mjxwalk stability --section midswing --condition both $mid --out "$out/stability_midswing" ;;
     gsn) mjxwalk gsn-map --out "$out/gsn_map" ;;
-    midswing_dt) mjxwalk stability --section midswing --condition both --timestep 0.00025 --pairs 128 --settles 1 \
+    midswing_dt) mjxwalk stability --section midswing --condition both --timestep 0.00025 --pairs 128 --settles 3 \
       --repeats 4 --strides 8 --sigmas 0.1,0.4 --out "$out/stability_midswing_dt250us" ;;
     map) mjxwalk stability-map $map --study figures/study_quick --out "$out/stability_map" ;;
     *) echo "unknown part $part" >&2; exit 2 ;;

@@ -199,13 +199,16 @@ def evaluate_gaits(
   if guess is not None:
     guess_n = [np.broadcast_to(np.asarray(t, float), (n_u, n_p)) for t in guess]
   line_of = {(int(g), int(d), int(q)): k for k, (g, q, d) in enumerate(zip(lg, lp, ld))}
+
+  def neighbours(h):  # the lines of h's gait and direction at the phases on either side (on the circle)
+    keys = ((int(lg[h]), int(ld[h]), int((lp[h] + j) % n_p)) for j in (-1, 1))
+    return [line_of[key] for key in keys if key in line_of]
+
   waits = {}  # a held line -> the neighbour lines it waits for
   if relay and method == "bisect" and n_p >= 3:
     for k in range(lg.size):
-      if lp[k] % 2 == 1:
-        nb = {line_of.get((int(lg[k]), int(ld[k]), int((lp[k] + j) % n_p))) for j in (-1, 1)} - {None}
-        if nb:
-          waits[k] = nb
+      if lp[k] % 2 == 1 and (nb := set(neighbours(k))):
+        waits[k] = nb
   held_by = collections.defaultdict(list)
   for h, nb in waits.items():
     for k in nb:
@@ -231,16 +234,13 @@ def evaluate_gaits(
       waits[h].discard(k)
       if waits[h]:
         continue
-      own = {j: tolerance(j) for j in line_of_neighbours(h)}
+      own = {j: tolerance(j) for j in neighbours(h)}
       pg = None if guess_n is None else guess_n[ld[h]]
       t = relayed_guess(lp[h], {int(lp[j]): v for j, v in own.items()}, None if pg is None else pg[lg[h]])
       g = guess_levels(t, levels[ld[h]])
       lines.guess[h] = -1 if g < -1 else int(np.clip(g, 0, lines.n[h] - 1))
       if not dead[lg[h]] and (mid := lines.next(h)) is not None:
         queue.append(cases.add(lg[h], lp[h], levels[ld[h]][mid], h, mid))
-
-  def line_of_neighbours(h):
-    return [line_of[key] for j in (-1, 1) if (key := (int(lg[h]), int(ld[h]), int((lp[h] + j) % n_p))) in line_of]
 
   extra_case = np.full((n_g, n_e), -1)
   for e, (_, f) in enumerate(proto.extra):
@@ -334,9 +334,7 @@ def evaluate_gaits(
   fell_of = lambda c: c < 0 or c not in status or status[c][0] not in (Status.TOLERATED, Status.TIMEOUT)
   out_f, out_b = np.full((n_g, n_p), np.nan), np.full((n_g, n_p), np.nan)
   for k in np.flatnonzero(~dead[lg]):
-    forces = np.abs(levels[ld[k]])
-    tol = scoring.tolerances(lines.outcomes(k), forces, proto.midpoint)
-    (out_f if ld[k] == 0 else out_b)[lg[k], lp[k]] = tol
+    (out_f if ld[k] == 0 else out_b)[lg[k], lp[k]] = tolerance(k)
   extra = np.ones((n_g, n_e), bool)
   for g, e in zip(*np.nonzero(extra_case >= 0)):
     extra[g, e] = fell_of(int(extra_case[g, e]))

@@ -287,7 +287,7 @@ def rescore(
   if not top:
     return []
   vals = [r["values"] for r in top]
-  proto = dataclasses.replace(proto, phases=tuple(p + shift for p in proto.phases))
+  proto = shifted(proto, shift)
   mt = evaluate(
     vals + [vals[0]] * (-len(vals) % pad_to), proto, base, chunk, name or biped.DEFAULT_MODEL, scorer, solver
   )
@@ -310,6 +310,11 @@ def start_values(sp, name: str) -> dict:
   """A search's start: the model's shipped values, the controller's defaults and the config's
   fixed values, of every axis (the search clips them into its box)."""
   return {**variants.shipped(name), **controller_defaults(), **fixed_values(sp)}
+
+
+def shifted(proto, shift: float):
+  """proto with every grid phase `shift` rad later (a second sample of the phase axis)."""
+  return dataclasses.replace(proto, phases=tuple(p + shift for p in proto.phases))
 
 
 def fixed_values(sp) -> dict:

@@ -2,7 +2,6 @@
 around its start (profiles.py): profile_rows.json (every candidate, resumable), profile.json (each
 point's profile value, the noise, a verdict per axis), profile.csv and profile.png."""
 
-import dataclasses
 import json
 import os
 import sys
@@ -164,13 +163,12 @@ def cmd_profile(a):
   best = profiles.bests(rows, len(pts))
   slice_rows = sorted((r for r in rows if r["gen"] == -1), key=lambda r: r["point"])
   # the second score, phases shifted: each point's best and each slice point (the noise's pairs)
-  again = [best[p] for p in range(len(pts))] + [r for r in slice_rows if r is not best[r["point"]]]
-  shifted = dataclasses.replace(proto, phases=tuple(p + SHIFT for p in proto.phases))
-  loss2, _ = calibration.scorer_fn(shifted, base, a.chunk, name, sp.search["scorer"], spent=spent)(
-    [r["values"] for r in again]
-  )
-  second = {(r["point"], r["gen"], r["index"]): float(x) for r, x in zip(again, loss2)}
+  again = list(best) + [r for r in slice_rows if r is not best[r["point"]]]
+  loss2, _ = calibration.scorer_fn(
+    calibration.shifted(proto, SHIFT), base, a.chunk, name, sp.search["scorer"], spent=spent
+  )([r["values"] for r in again])
   key = lambda r: (r["point"], r["gen"], r["index"])
+  second = {key(r): float(x) for r, x in zip(again, loss2)}
   pairs = [(r["fitness"], second[key(r)]) for r in slice_rows]
   pairs = [q for q in pairs if max(q) < calibration.NO_GAIT]
   noise = profiles.noise(pairs)
@@ -189,7 +187,7 @@ def cmd_profile(a):
     points=table,
     noise=dict(sd=noise, pairs=len(pairs)),
     verdicts=profiles.verdicts(table, noise, names, pool=profiles.differences(table)),
-    trade=profiles.trade([best[p] for p in range(len(pts))], axes),
+    trade=profiles.trade(best, axes),
     cost=dict(
       device=host.device_name(),
       search_s=t_search,

@@ -23,7 +23,7 @@ if [ "$size" = gpu ]; then
   map="--K0 0,0.05,0.2 --alpha 0,0.4,0.8,1.2 --pairs 1024 --repeats 64 --strides 16"
   mid="--pairs 2048 --settles 5 --repeats 64 --strides 16"
 else
-  stab="--pairs 1024 --sigmas 0.1,0.2 --repeats 32 --strides 12"; prc="--phases 16 --forces=-2,-1,-0.5,0.5,1,2,4,6"
+  stab="--pairs 512 --sigmas 0.1,0.2 --repeats 32 --strides 12 --settles 5"; prc="--phases 16 --forces=-2,-1,-0.5,0.5,1,2,4,6"
   basins="--n 17 --seconds 6"; design="--generations 5 --population 8 --phases 4 --settle 8 --after 4"
   map="--K0 0,0.05,0.2 --alpha 0,0.4,0.8,1.2 --pairs 128 --repeats 16 --strides 8 --settle 12"
   mid="--pairs 256 --settles 5 --repeats 8 --strides 12"

@@ -24,7 +24,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from mjxwalk import biped, gait, host, programs, rollout, scoring
+from mjxwalk import biped, host, programs, rollout, scoring
 from mjxwalk.status import Status
 
 METHODS = ("bisect", "ladder")
@@ -186,7 +186,7 @@ def evaluate_gaits(
   m, ix, gp, mx, steps, (ok, snap_cs, snap_d, visited, ref, _) = scoring.settled(plist, proto, models, name)
   n_g = len(plist)
   n_u = n_g if pushed is None else int(pushed)
-  n_p, n_e = len(proto.phases), len(proto.extra)
+  n_p, n_e = scoring.n_lines(proto), len(proto.extra)
   ok, visited = np.asarray(ok), np.asarray(visited) & np.asarray(ok)[:, None]
   snaps = programs.Snapshots(cs=snap_cs, d=snap_d, ref=ref)
   levels = (np.asarray(proto.forward, float), -np.asarray(proto.backward, float))
@@ -255,7 +255,7 @@ def evaluate_gaits(
   status = {}  # case -> (status, heel strikes, time it was decided, its first strike's time)
   win = steps(window_s)
   max_windows = int(np.ceil(steps(proto.after_s) / win))
-  cost = dict(settle_steps=n_g * (steps(proto.settle_s) + steps(gait.SNAPSHOT_WINDOW_S)), case_steps=0, slot_steps=0)
+  cost = dict(settle_steps=n_g * (steps(proto.settle_s) + steps(scoring.entries(proto)[2])), case_steps=0, slot_steps=0)
   cost.update({f"{how}_{k}": 0 for how in ("converged", "walked_on", "fell") for k in ("steps", "cases")})
   cost["dropped_cases"] = 0
   case_sh, repl, n_dev = programs.sharding()

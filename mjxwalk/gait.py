@@ -87,26 +87,41 @@ def _settle(
   linalg: str,
   loops: physics.Loops,
   lift,
+  strides=None,
 ):
   """settle's loop for one gait (lift: the identity) or a batch of them (lift: jax.vmap, each
   array a (G,) batch): one scan whose body steps the batch (lift(...) inside the loop, so that
-  the loop's trace is one pass: rollout.tick)."""
+  the loop's trace is one pass: rollout.tick). strides: None (phases are phi_ref's) or (P,) int,
+  phases on the strike clock (the time since the last left heel strike as a fraction of the last
+  stride, times 2 pi), each snapshot taken on stride strides[j] of the window (0: the first stride
+  the clock has a period for, i.e. after the window's second left heel strike)."""
   n_p = phases.shape[0]
   stack = lambda x: jax.tree.map(lambda a: jnp.broadcast_to(a, (n_p,) + a.shape), x)
 
   def observe(p, cs, cs2, d2, obs):  # in the window: snapshots and the steady strike states
-    snap_cs, snap_d, visited, ref = obs
+    snap_cs, snap_d, visited, ref, clk = obs
     ref = jnp.where(
       rollout.counted_strike(cs, cs2), ref.at[cs2.cpg.last_leg].set(rollout.strike_state(ix, cs2, d2)), ref
     )
-    prev, cur = cs.cpg.phi_ref, cs2.cpg.phi_ref
-    delta = jnp.mod(cur - prev, TWO_PI)
-    smooth = jnp.abs(delta - cs.cpg.omega_hat * p.dt) < 1e-3  # no reset jump on this tick
-    hit = ~visited & smooth & (jnp.mod(phases - prev, TWO_PI) < delta) & (jnp.mod(phases - prev, TWO_PI) > 0)
+    if strides is None:  # phi_ref's phases, crossed without a reset jump
+      prev, cur = cs.cpg.phi_ref, cs2.cpg.phi_ref
+      delta = jnp.mod(cur - prev, TWO_PI)
+      smooth = jnp.abs(delta - cs.cpg.omega_hat * p.dt) < 1e-3  # no reset jump on this tick
+      hit = ~visited & smooth & (jnp.mod(phases - prev, TWO_PI) < delta) & (jnp.mod(phases - prev, TWO_PI) > 0)
+    else:  # the strike clock: 2 pi (t - the last left heel strike) / the last stride, on stride `strides`
+      t_left, stride, n_left = clk
+      left = rollout.counted_strike(cs, cs2) & (cs2.cpg.last_leg == 0)
+      t = d2.time
+      stride = jnp.where(left, t - t_left, stride)
+      t_left, n_left = jnp.where(left, t, t_left), n_left + left.astype(jnp.int32)
+      u, u_prev = (t - t_left) / stride, (t - p.dt - t_left) / stride
+      f = phases / TWO_PI
+      hit = ~visited & ~left & (n_left - 2 == strides) & (u_prev < f) & (f <= u) & jnp.isfinite(stride)
+      clk = (t_left, stride, n_left)
     take = lambda new, old: jnp.where(hit.reshape((n_p,) + (1,) * (old.ndim - 1)), new, old)
     snap_cs = jax.tree.map(lambda o, n: take(jnp.broadcast_to(n, o.shape), o), snap_cs, cs2)
     snap_d = jax.tree.map(lambda o, n: take(jnp.broadcast_to(n, o.shape), o), snap_d, d2)
-    return snap_cs, snap_d, visited | hit, ref
+    return snap_cs, snap_d, visited | hit, ref, clk
 
   def walk_on(p, v, cs, d, sm):  # v: the gait's model values (variants.values_at)
     (cs2, d2, sm), _ = rollout.tick(variants.model_of(m, v), ix, p, rollout.no_push(), (cs, d, sm), linalg, loops)
@@ -123,10 +138,11 @@ def _settle(
   def begin(cs, d):
     ss = rollout.strike_state(ix, cs, d)
     ref = jnp.zeros((len(ix.legs),) + ss.shape, ss.dtype)
-    return (stack(cs), stack(d), jnp.zeros(n_p, bool), ref), rollout.init_summary(8, d.time)
+    clk = (jnp.asarray(-jnp.inf, d.time.dtype), jnp.asarray(jnp.nan, d.time.dtype), jnp.int32(0))
+    return (stack(cs), stack(d), jnp.zeros(n_p, bool), ref, clk), rollout.init_summary(8, d.time)
 
   obs, sm = lift(begin)(cs, d)
-  (_, _, (snap_cs, snap_d, visited, ref), sm), _ = jax.lax.scan(
+  (_, _, (snap_cs, snap_d, visited, ref, _), sm), _ = jax.lax.scan(
     tick, (cs, d, obs, sm), jnp.arange(settle_steps + window_steps)
   )
   return ~sm.fell, snap_cs, snap_d, visited, ref, sm
@@ -167,10 +183,12 @@ def settle_gaits(
   window_steps: int,
   linalg: str = "mjx",
   loops: physics.Loops = physics.UNROLLED,
+  strides=None,
 ):
   """settle for every gait (G,) of gp, cs, d at once (each output with a leading (G,) axis); m
-  may be a variants.Batched model of G variants, gait g walking variant g."""
-  return _settle(m, ix, gp, cs, d, phases, settle_steps, window_steps, linalg, loops, jax.vmap)
+  may be a variants.Batched model of G variants, gait g walking variant g; strides: _settle's
+  (None: phi_ref's phases)."""
+  return _settle(m, ix, gp, cs, d, phases, settle_steps, window_steps, linalg, loops, jax.vmap, strides)
 
 
 def on_host():

@@ -32,7 +32,10 @@ class Protocol:
   force magnitudes (N), push duration (s), settle (s), walk after the push (s), extra cases
   ((phase rad, signed force N), ...), and whether a tolerance is the midpoint between the largest
   force tolerated and the first that fell (an estimate of the threshold a coarse grid brackets)
-  rather than the largest tolerated (a bound below it)."""
+  rather than the largest tolerated (a bound below it). clock: "phi_ref" (the phases are phi_ref's)
+  or "strike" (each phase is the time since the left heel strike as a share of the stride, times
+  2 pi: a clock the reset itself does not move), with `starts` snapshots per phase on successive
+  strides; a gait's tolerances then run over phases x starts (phase-major, see entries)."""
 
   phases: tuple = tuple(np.arange(8) * (TWO_PI / 8) + 0.2)
   forward: tuple = (4.0, 8.0, 12.0, 16.0, 20.0, 25.0, 30.0, 36.0)
@@ -42,6 +45,30 @@ class Protocol:
   after_s: float = 6.0
   extra: tuple = ()
   midpoint: bool = False
+  clock: str = "phi_ref"
+  starts: int = 1
+
+
+CLOCKS = ("phi_ref", "strike")
+
+
+def n_lines(proto: Protocol) -> int:
+  """The pushed snapshots per gait and direction: phases, times starts on the strike clock."""
+  return len(proto.phases) * (proto.starts if proto.clock == "strike" else 1)
+
+
+def entries(proto: Protocol):
+  """The snapshot entries of a protocol: (phases (N,), strides (N,) int or None, window s). On the
+  strike clock each phase is taken on `starts` successive strides (entry p * starts + s), with a
+  window of starts + 2 strides of the slowest gait; extra cases take stride 0."""
+  if proto.clock not in CLOCKS:
+    raise ValueError(f"clock {proto.clock!r} is not allowed; allowed: {', '.join(CLOCKS)}")
+  if proto.clock == "phi_ref":
+    return np.asarray(tuple(proto.phases) + tuple(p for p, _ in proto.extra), float), None, gait.SNAPSHOT_WINDOW_S
+  ph = np.repeat(np.asarray(proto.phases, float), proto.starts)
+  st = np.tile(np.arange(proto.starts), len(proto.phases))
+  ph, st = np.r_[ph, [p for p, _ in proto.extra]], np.r_[st, np.zeros(len(proto.extra), int)]
+  return ph, st.astype(np.int32), (proto.starts + 2) * gait.SNAPSHOT_WINDOW_S
 
 
 @functools.partial(jax.jit, static_argnames=("ix", "n_steps", "max_strikes"))
@@ -83,14 +110,15 @@ def settled(plist, proto: Protocol, models=None, name: str = biped.DEFAULT_MODEL
   (MuJoCo model, Index, stacked params, mjx model, seconds -> steps, settle_gaits's outputs)."""
   m = biped.load_model(name, **SOLVER) if models is None else models[0]
   ix = biped.Index.of(m)
-  phases = tuple(proto.phases) + tuple(p for p, _ in proto.extra)
+  phases, strides, window_s = entries(proto)
   with gait.on_host():
     gp = gait.stack(plist)
   mx, cs0, d0 = gait.gait_starts(m, plist, models)
   steps = lambda s: int(round(s / m.opt.timestep))
   out = gait.settle_gaits(
-    mx, ix, gp, cs0, d0, jnp.asarray(phases, float), steps(proto.settle_s), steps(gait.SNAPSHOT_WINDOW_S)
-  )
+    mx, ix, gp, cs0, d0, jnp.asarray(phases, float), steps(proto.settle_s), steps(window_s),
+    strides=None if strides is None else jnp.asarray(strides),
+  )  # fmt: skip
   return m, ix, gp, mx, steps, out
 
 
@@ -106,7 +134,7 @@ def evaluate_gaits(
   m, ix, gp, mx, steps, (ok, snap_cs, snap_d, visited, _, _) = settled(plist, proto, models, name)
   n_g = len(plist)
   forces = np.concatenate([np.asarray(proto.forward, float), -np.asarray(proto.backward, float)])
-  n_p, n_f = len(proto.phases), forces.size
+  n_p, n_f = n_lines(proto), forces.size
   n_u = n_g if pushed is None else int(pushed)  # the pushed gaits: the first n_u
   gi, pi, fi = (a.ravel() for a in np.meshgrid(np.arange(n_u), np.arange(n_p), np.arange(n_f), indexing="ij"))
   force = forces[fi]
@@ -152,7 +180,7 @@ def evaluate_gaits(
   fwd = tolerances(grid[..., :nf], proto.forward, proto.midpoint)
   bwd = tolerances(grid[..., nf:], proto.backward, proto.midpoint)
   cost = dict(
-    settle_steps=n_g * (steps(proto.settle_s) + steps(gait.SNAPSHOT_WINDOW_S)),
+    settle_steps=n_g * (steps(proto.settle_s) + steps(entries(proto)[2])),
     case_steps=gi.size * steps(proto.after_s),  # every rollout runs the whole walk after its push
     slot_steps=-(-gi.size // chunk) * chunk * steps(proto.after_s),
     pushes=int(gi.size),

@@ -28,6 +28,7 @@ LAYERS = (
       "phase_response",
       "gsn_map",
       "reset_design",
+      "reset_trial",
       "scoring",
       "bisection",
       "guards",

@@ -8,6 +8,7 @@ import mjxwalk.cli.limit_cycle as limit_cycle
 import mjxwalk.cli.model as model
 import mjxwalk.cli.profile as profile
 import mjxwalk.cli.report as report
+import mjxwalk.cli.reset_trial as reset_trial
 import mjxwalk.cli.robots as robots
 import mjxwalk.cli.scorer_bench as scorer_bench
 import mjxwalk.cli.sweeps as sweeps
@@ -378,6 +379,7 @@ def build_parser() -> argparse.ArgumentParser:
     _prc,
     _basins,
     limit_cycle.add_design_reset,
+    reset_trial.add_parser,
     _stability_map,
     calibrate.add_parser,
     profile.add_parser,

@@ -7,9 +7,11 @@
 # resetting curve), map (the spectral radius over K0 x alpha beside figures/study_quick), midswing
 # (the return map on the mid-stance section, about 30 minutes), midswing_dt (the same at a 0.25 ms step,
 # smaller, about 40 minutes: a single walk's 80,000 sequential steps run slower on a GPU than on 2 CPU
-# cores, so it stays a CPU part), gsn (the GSN against the tolerated push over 96 gaits, about 20 minutes).
+# cores, so it stays a CPU part), gsn (the GSN against the tolerated push over 96 gaits, about 20 minutes),
+# trial (the designed resetting curve against the best alpha at equal budget, about 20 minutes; gpu: 3 seeds,
+# 8 phases x 8 starts, 40 evaluations a search, into OUTDIR/reset_trial_gpu).
 # No PART: all but midswing_dt, in that order.
-# OUTDIR/stability, OUTDIR/reset_design, OUTDIR/stability_map, OUTDIR/stability_midswing(_dt250us), OUTDIR/gsn_map.
+# OUTDIR/stability, OUTDIR/reset_design, OUTDIR/reset_trial(_gpu), OUTDIR/stability_map, OUTDIR/stability_midswing(_dt250us), OUTDIR/gsn_map.
 set -euo pipefail
 out=${1:?usage: bash scripts/stability_figures.sh OUTDIR [cpu|gpu] [PART ...]}
 size=${2:-cpu}
@@ -22,11 +24,13 @@ if [ "$size" = gpu ]; then
   basins="--n 41 --seconds 8 --chunk 2048"; design="--generations 24 --population 16 --chunk 4096"
   map="--K0 0,0.05,0.2 --alpha 0,0.4,0.8,1.2 --pairs 1024 --repeats 64 --strides 16"
   mid="--pairs 2048 --settles 5 --repeats 64 --strides 16"
+  trial="--seeds 3 --phases 8 --starts 8 --generations 5 --population 8 --chunk 16384"; trial_out=reset_trial_gpu
 else
   stab="--pairs 512 --sigmas 0.1,0.2 --repeats 32 --strides 12 --settles 5"; prc="--phases 16 --forces=-2,-1,-0.5,0.5,1,2,4,6"
   basins="--n 17 --seconds 6"; design="--generations 5 --population 8 --phases 4 --settle 8 --after 4"
   map="--K0 0,0.05,0.2 --alpha 0,0.4,0.8,1.2 --pairs 128 --repeats 16 --strides 8 --settle 12"
   mid="--pairs 256 --settles 5 --repeats 8 --strides 12"
+  trial="--seeds 1 --phases 8 --starts 1 --generations 3 --population 4"; trial_out=reset_trial
 fi
 for part in $parts; do
   case $part in
@@ -36,6 +40,7 @@ for part in $parts; do
     design) mjxwalk design-reset $design --quiet --out "$out/reset_design" ;;
     midswing) mjxwalk stability --section midswing --condition both $mid --out "$out/stability_midswing" ;;
     gsn) mjxwalk gsn-map --out "$out/gsn_map" ;;
+    trial) mjxwalk reset-trial $trial --resume --quiet --out "$out/$trial_out" ;;
     midswing_dt) mjxwalk stability --section midswing --condition both --timestep 0.00025 --pairs 128 --settles 3 \
       --repeats 4 --strides 8 --sigmas 0.1,0.4 --out "$out/stability_midswing_dt250us" ;;
     map) mjxwalk stability-map $map --study figures/study_quick --out "$out/stability_map" ;;

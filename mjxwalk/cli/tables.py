@@ -300,7 +300,27 @@ def table_profiles(root, cache, folder):
   return "\n".join(rows)
 
 
+def table_trial(root, cache, path):
+  """`mjxwalk reset-trial`'s held-out gaits: each arm's best per seed and the references, with each
+  arm's score against the alpha arm of its seed (paired bootstrap 95 % over the held-out lines)."""
+  d = lookup(root, path, cache)
+  out = [
+    "| gait | held out: mean fwd / bwd [N] | score | against the best alpha: score [95 %] | lines at the grid's top |",
+    "| --- | --- | --- | --- | --- |",
+  ]
+  for g in d["held_out"]:
+    c = d["against_alpha"].get(g["name"])
+    vs = f"{c['score_difference']:+.3f} [{c['score_ci95'][0]:+.3f}, {c['score_ci95'][1]:+.3f}]" if c else "-"
+    n = sum(g["visited"])
+    out.append(
+      f"| {g['name']} | {g['mean_forward']:+.2f} / {-g['mean_backward']:+.2f} | {g['score']:.3f} | {vs} "
+      f"| {g['lines_at_ceiling']} of {n} |"
+    )
+  return "\n".join(out)
+
+
 TABLES = dict(
+  trial=table_trial,
   profiles=table_profiles,
   study_pairs=table_study_pairs,
   fig3=table_fig3,

@@ -16,7 +16,7 @@ set -euo pipefail
 out=${1:?usage: bash scripts/stability_figures.sh OUTDIR [cpu|gpu] [PART ...]}
 size=${2:-cpu}
 shift $(( $# >= 2 ? 2 : 1 ))
-parts=${*:-stability prc basins design map midswing gsn}
+parts=${*:-stability prc basins design map midswing gsn trial}
 mkdir -p "$out"
 export PYTHONUNBUFFERED=1
 if [ "$size" = gpu ]; then

@@ -260,7 +260,8 @@ def amplitude_ladder(P, x, direction, amplitudes, strides: int, repeats: int, ke
   paired deviations (band units) projected on u (leading_mode's left eigenvector) and averaged
   over the draws, so that the map's own jitter, shared by a pair up to where their events part,
   mostly cancels and the rest shrinks by sqrt(repeats). Per amplitude (rate, turn, strides used,
-  runs used) from mode_decay above three standard errors; and zero_amplitude over them."""
+  runs used, |mean coefficient| per stride, its floor per stride) from mode_decay above three
+  standard errors; and zero_amplitude over them."""
   scale, d = np.asarray(scale, np.float64), x.shape[0]
   n = spread * np.asarray(jax.random.normal(key, (repeats, d)))
   offs = np.asarray(direction, np.float64)[None, :] * np.asarray(amplitudes, np.float64)[:, None]  # (K, D)
@@ -278,12 +279,13 @@ def amplitude_ladder(P, x, direction, amplitudes, strides: int, repeats: int, ke
     use = ok[i * repeats : (i + 1) * repeats] & ok[-repeats:]
     c = (np.asarray(wrap(runs - base, periodic)) / scale) @ np.asarray(u)  # (R, strides + 1)
     if use.sum() < 2:
-      out.append((float("nan"), float("nan"), np.array([], int), int(use.sum())))
+      nan = np.full(strides + 1, np.nan)
+      out.append((float("nan"), float("nan"), np.array([], int), int(use.sum()), nan, nan))
       continue
     c = c[use]
     floor = 3.0 * np.std(np.abs(c), axis=0, ddof=1) / np.sqrt(c.shape[0])
     rate, turn, used = mode_decay(c.mean(axis=0), floor)
-    out.append((rate, turn, used, int(use.sum())))
+    out.append((rate, turn, used, int(use.sum()), np.abs(c.mean(axis=0)), floor))
   return out, zero_amplitude(amplitudes, [r[0] if r[2].size >= 5 else np.nan for r in out])  # 5+ strides
 
 
@@ -308,7 +310,15 @@ def leading_mode_ladder(
     zero_amplitude_decay=zero,
     leading_multiplier=[float(abs(lam)), float(np.angle(lam))],
     rows=[
-      dict(amplitude=float(a), rate=r, turn_rad=t, strides_used=int(used.size), runs=n)
-      for a, (r, t, used, n) in zip(amplitudes, rows)
+      dict(
+        amplitude=float(a),
+        rate=r,
+        turn_rad=t,
+        strides_used=int(used.size),
+        runs=n,
+        modulus=[float(v) for v in mod],
+        floor=[float(v) for v in fl],
+      )  # fmt: skip
+      for a, (r, t, used, n, mod, fl) in zip(amplitudes, rows)
     ],
   )

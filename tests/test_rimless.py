@@ -153,7 +153,7 @@ def test_the_leading_modes_decay_extrapolates_to_its_multiplier():
     rows, zero = poincare.amplitude_ladder(
       P, x, [1.0, 0.0], amps, 8, 32, jax.random.PRNGKey(1), PERIODIC, [0.05] * 2, u
     )
-    for rate, turn, used, runs in rows:
+    for rate, turn, used, runs, *_ in rows:
       assert runs == 32 and used.size >= 5 and abs(turn) < 0.1 and abs(rate - KNOWN) < 0.03 * KNOWN, rows
     assert abs(zero - KNOWN) < 0.03 * KNOWN, (zero, rows)
     # the stability command's wrapper: the same numbers from the same starts

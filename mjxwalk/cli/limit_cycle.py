@@ -121,6 +121,7 @@ def cmd_stability(a):
   # two conditions: +- pairs per size, and the decay's starts, which run in one vmap keeping each stride's state
   # and the amplitude ladder's starts and their pairs, and each further settle's fit
   a.sigmas = a.sigmas or (stability.SIGMAS if a.section == "strike" else midswing.SIGMAS)
+  a.amplitudes = tuple(a.amplitudes or stability.AMPLITUDES)
   rollouts = 2 * (2 * a.pairs * len(a.sigmas) + 2 * a.repeats + 6 * a.repeats + 2 * a.pairs * (a.settles - 1))
   big = max((("--pairs", a.pairs), ("--repeats", a.repeats), ("--sigmas", len(a.sigmas))), key=lambda kv: kv[1])
   guards.run("stability", rollouts, 2, 1, 2 * a.repeats * a.strides, big, force=a.force, batched=False)
@@ -150,6 +151,7 @@ def cmd_stability(a):
     subspace=a.subspace,
     sigmas=tuple(a.sigmas),
     settles=a.settles,
+    amplitudes=a.amplitudes,
   )
   return _each_condition(a, run, report, "stability.json")
 
@@ -169,7 +171,7 @@ def _midswing(a):
   sigmas = tuple(a.sigmas)
   run = functools.partial(
     midswing.analyse, settle_s=a.settle, pairs=a.pairs, repeats=a.repeats, strides=a.strides, seed=a.seed,
-    sigmas=sigmas, settles=a.settles, timestep=a.timestep,
+    sigmas=sigmas, settles=a.settles, timestep=a.timestep, amplitudes=a.amplitudes,
   )  # fmt: skip
   return _each_condition(a, run, report, "stability_midswing.json")
 

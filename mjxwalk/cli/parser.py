@@ -299,15 +299,16 @@ def _stability(sub):
   s.add_argument("--subspace", choices=("slow", "full"), default="slow", help="the state the Jacobian is fitted on")
   s.add_argument("--settles", type=count("--settles", 1, 50), default=1, help="settles (and seeds) fitted from")
   s.add_argument("--sigmas", type=number_list("--sigmas", positive=True), help="sizes, band units (per section)")
+  s.add_argument(
+    "--amplitudes", type=number_list("--amplitudes", positive=True), help="the ladder's start sizes, band units"
+  )
   s.add_argument("--section", choices=("strike", "midswing"), default="strike", help="left heel strike, or mid-stance")
   s.add_argument(
     "--timestep",
     type=positive_float("--timestep"),
     help="s: the physics step and the control period together (midswing only; default the MJCF's, 0.001)",
   )
-  s.add_argument(
-    "--decay-forces", type=number_list("--decay-forces"), default=[3.0, -1.0], help="N: the decay's 2 pushes"
-  )
+  s.add_argument("--decay-forces", type=number_list("--decay-forces"), default=[3.0, -1.0], help="N: 2 pushes")
   s.set_defaults(fn=limit_cycle.cmd_stability)
 
 

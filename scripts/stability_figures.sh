@@ -6,7 +6,7 @@
 # multipliers, measured decay), prc (phase response curves, GSN), basins, design (the searched
 # resetting curve), map (the spectral radius over K0 x alpha beside figures/study_quick), midswing
 # (the return map on the mid-stance section, about 30 minutes), midswing_dt (the same at a 0.25 ms step,
-# smaller, about 40 minutes: a single walk's 80,000 sequential steps run slower on a GPU than on 2 CPU
+# smaller, about 60 minutes: a single walk's 80,000 sequential steps run slower on a GPU than on 2 CPU
 # cores, so it stays a CPU part), gsn (the GSN against the tolerated push over 96 gaits, about 20 minutes),
 # trial (the designed resetting curve against the best alpha at equal budget, about 20 minutes; gpu: 3 seeds,
 # 8 phases x 8 starts, 40 evaluations a search, into OUTDIR/reset_trial_gpu).
@@ -42,7 +42,7 @@ for part in $parts; do
     gsn) mjxwalk gsn-map --out "$out/gsn_map" ;;
     trial) mjxwalk reset-trial $trial --resume --quiet --out "$out/$trial_out" ;;
     midswing_dt) mjxwalk stability --section midswing --condition both --timestep 0.00025 --pairs 128 --settles 3 \
-      --repeats 4 --strides 8 --sigmas 0.1,0.4 --out "$out/stability_midswing_dt250us" ;;
+      --repeats 16 --strides 12 --sigmas 0.1,0.4 --amplitudes 0.5,1,2,4 --out "$out/stability_midswing_dt250us" ;;
     map) mjxwalk stability-map $map --study figures/study_quick --out "$out/stability_map" ;;
     *) echo "unknown part $part" >&2; exit 2 ;;
   esac

@@ -12,11 +12,14 @@ def multipliers_figure(results: dict, path: str):
   fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4.2))
   t = np.linspace(0, 2 * np.pi, 200)
   ax.plot(np.cos(t), np.sin(t), color="0.6", lw=0.8)
+  lim = 1.1  # the unit circle, or every multiplier where some lie outside it
+  seen = []  # the measured deviations: the right panel's range (a rho above 1 would dwarf them)
   for cond, r in results.items():
     if not r.get("steady"):
       continue
     st = COND_STYLE[cond]
     z = np.array(r["multipliers"])
+    lim = max(lim, 1.05 * float(np.abs(z).max()))
     ax.scatter(
       z[:, 0],
       z[:, 1],
@@ -27,6 +30,7 @@ def multipliers_figure(results: dict, path: str):
     )
     for k, pu in enumerate(r["decay_pushes"]):
       dev = np.array(pu["deviation"], float)
+      seen += [v for v in dev[1:] if np.isfinite(v) and v > 0]
       lab = f"{st['label']}: {pu['force_N']:+g} N, decay {pu['rate']:.2f} / stride"
       bx.semilogy(np.arange(1, dev.size), dev[1:], color=st["color"], alpha=1.0 - 0.45 * k, lw=1, marker=".", label=lab)
     rho = r["spectral_radius"]
@@ -36,12 +40,14 @@ def multipliers_figure(results: dict, path: str):
     floor = np.nanmean([pu["floor"] for pu in r["decay_pushes"]], axis=0)
     bx.semilogy(k[1:], floor[1:], color=st["color"], ls=":", lw=1)
   ax.set_aspect("equal")
-  ax.set_xlim(-1.1, 1.1)
-  ax.set_ylim(-1.1, 1.1)
+  ax.set_xlim(-lim, lim)
+  ax.set_ylim(-lim, lim)
   ax.set_xlabel("Re")
   ax.set_ylabel("Im")
   ax.set_title("multipliers of the return map at left heel strike")
   ax.legend(fontsize=7, loc="lower left")
+  if seen:
+    bx.set_ylim(min(seen) / 3, max(seen) * 10)
   bx.set_xlabel("stride after the push")
   bx.set_ylabel("deviation from the unpushed run [band units]")
   bx.set_title("mean push transients (dotted: their noise floor)")

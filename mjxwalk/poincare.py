@@ -253,7 +253,12 @@ def zero_amplitude(amplitudes, rates):
   return float(np.polyfit(a[ok], r[ok], 1)[1])
 
 
-def amplitude_ladder(P, x, direction, amplitudes, strides: int, repeats: int, key, periodic, scale, u, spread=0.05):
+LADDER_BOUND = 30.0  # band units: a ladder run this far from x has left the cycle (its starts: 8 at most)
+
+
+def amplitude_ladder(
+  P, x, direction, amplitudes, strides: int, repeats: int, key, periodic, scale, u, spread=0.05, bound=LADDER_BOUND
+):
   """The leading mode's decay from starts of growing size: for each amplitude a (band units), the
   starts x + scale (a direction + spread n) for `repeats` draws n, each paired with the start
   x + scale spread n (the same draw, no offset), all iterated `strides` strides in one batch; the
@@ -261,16 +266,20 @@ def amplitude_ladder(P, x, direction, amplitudes, strides: int, repeats: int, ke
   over the draws, so that the map's own jitter, shared by a pair up to where their events part,
   mostly cancels and the rest shrinks by sqrt(repeats). Per amplitude (rate, turn, strides used,
   runs used, |mean coefficient| per stride, its floor per stride) from mode_decay above three
-  standard errors; and zero_amplitude over them."""
+  standard errors; and zero_amplitude over them. A run that strays more than `bound` band units
+  from x on the mode's components (a fall: where the section is a clock's, as phi_ref's without
+  reset, a fallen robot still crosses it) is left out, with its pair."""
   scale, d = np.asarray(scale, np.float64), x.shape[0]
   n = spread * np.asarray(jax.random.normal(key, (repeats, d)))
   offs = np.asarray(direction, np.float64)[None, :] * np.asarray(amplitudes, np.float64)[:, None]  # (K, D)
   starts = np.concatenate([(offs[:, None, :] + n[None]).reshape(-1, d), n]) * scale  # K R runs, then R bases
   xs, ok = [jnp.asarray(x) + jnp.asarray(starts)], np.ones(starts.shape[0], bool)
+  on = np.abs(np.asarray(u)) > 0  # the components the mode is read on
   for _ in range(strides):
     y, _, found = jax.vmap(P)(xs[-1])
     xs.append(xs[-1] + wrap(y - xs[-1], periodic))
-    ok &= np.asarray(found)
+    far = np.linalg.norm((np.asarray(wrap(xs[-1] - x, periodic)) / scale)[:, on], axis=1)
+    ok &= np.asarray(found) & (far <= bound)  # a fall or another branch is no transient of this cycle
   xs = np.asarray(jnp.stack(xs, axis=1))  # (runs, strides + 1, D)
   k, base = len(amplitudes), xs[-repeats:]
   out = []

@@ -166,3 +166,32 @@ def test_the_leading_modes_decay_extrapolates_to_its_multiplier():
   amps = [0.5, 1.0, 2.0]
   quad = [(L * a + B * a * a) / a for a in amps]  # the first stride's rate from a start of size a
   assert quad[-1] > L + 0.09 and poincare.zero_amplitude(amps, quad) == pytest.approx(L, abs=1e-9)
+
+
+def test_the_ladder_leaves_out_runs_that_leave_the_cycle():
+  """A linear map with multiplier 0.6 whose starts beyond 5 units "fall" (jump to 1000, still
+  crossing the section, as a fallen biped crosses a clock's section): those runs and their pairs
+  are left out, and the rungs that stay read 0.6."""
+
+  def P(x):
+    y = jnp.where(jnp.abs(x[0]) > 5.0, jnp.array([1000.0, 0.0]), 0.6 * x)
+    return y, jnp.int32(100), jnp.bool_(True)
+
+  with jax.enable_x64(True):
+    u = np.array([1.0, 0.0])
+    rows, _ = poincare.amplitude_ladder(
+      P,
+      jnp.zeros(2),
+      [1.0, 0.0],
+      [2.0, 4.0, 8.0],
+      6,
+      8,
+      jax.random.PRNGKey(0),
+      np.array([False, False]),
+      np.ones(2),
+      u,
+      0.01,
+    )
+  (r2, *_), (r4, *_), (r8, _, used8, runs8, *_) = rows
+  assert r2 == pytest.approx(0.6, abs=1e-6) and r4 == pytest.approx(0.6, abs=1e-6)
+  assert runs8 == 0 and np.isnan(r8) and used8.size == 0

@@ -42,7 +42,7 @@ for part in $parts; do
     gsn) mjxwalk gsn-map --out "$out/gsn_map" ;;
     trial) mjxwalk reset-trial $trial --resume --quiet --out "$out/$trial_out" ;;
     midswing_dt) mjxwalk stability --section midswing --condition both --timestep 0.00025 --pairs 128 --settles 3 \
-      --repeats 16 --strides 12 --sigmas 0.1,0.4 --amplitudes 0.5,1,2,4 --out "$out/stability_midswing_dt250us" ;;
+      --repeats 16 --strides 12 --sigmas 0.05,0.1,0.4 --amplitudes 0.5,1,2,4,6,8 --out "$out/stability_midswing_dt250us" ;;
     map) mjxwalk stability-map $map --study figures/study_quick --out "$out/stability_map" ;;
     *) echo "unknown part $part" >&2; exit 2 ;;
   esac

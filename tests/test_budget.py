@@ -71,7 +71,7 @@ def test_the_shipped_configs_pass_the_guard_and_their_count_is_their_table():
 
 
 def test_every_search_and_limit_cycle_command_refuses_before_it_starts(tmp_path, capsys, monkeypatch):
-  """calibrate and design-reset past the case limit; prc, basins and stability past the free memory (a
+  """calibrate, design-reset and reset-trial past the case limit; prc, basins and stability past the free memory (a
   machine with 2 MB free, stood in); each exits 2 in one line and writes nothing."""
   from mjxwalk import host
 
@@ -82,6 +82,7 @@ def test_every_search_and_limit_cycle_command_refuses_before_it_starts(tmp_path,
       "53,500,000 cases (largest axis search.population",
     ),
     (["design-reset", "--population", "4096", "--phases", "720"], "50,135,040 cases (largest axis --population"),
+    (["reset-trial", "--population", "4096", "--phases", "720"], "168,099,840 cases (largest axis --population"),
   ]
   for argv, why in cmds:
     assert cli.main([*argv, "--out", out]) == 2

@@ -216,7 +216,8 @@ def _fit(A, B, seed, trim: bool = True):
 
 def analyse(reset: bool = True, settle_s: float = 20.0, sigmas=SIGMAS, pairs: int = 256, settles: int = 5,
             seed: int = 0, amplitudes=stability.AMPLITUDES, strides: int = 16, repeats: int = 16,
-            model: str = biped.DEFAULT_MODEL, timestep: float = None, **params) -> dict:  # fmt: skip
+            model: str = biped.DEFAULT_MODEL, timestep: float = None, subspace: str = "slow",
+            **params) -> dict:  # fmt: skip
   """The limit cycle of one gait on the mid-stance section (module docstring): the fixed point and
   |P(x*) - x*|, the fits at each difference size (R^2 overall and per basis direction, residual,
   radius with its bootstrap interval, multipliers) and the headline fit's convergence in pair
@@ -224,16 +225,19 @@ def analyse(reset: bool = True, settle_s: float = 20.0, sigmas=SIGMAS, pairs: in
   leading mode's amplitude ladder (poincare.leading_mode_ladder) with its zero-amplitude decay.
   The frequency adaptation is frozen after the settle (stability.frozen). timestep: the physics
   step and the controller's period together, s (None: the MJCF's): whether the map's noise floor
-  shrinks with the step. A JSON-able dict."""
+  shrinks with the step. subspace: "slow" fits the mechanics (Layout.slow), "full" every state
+  component but phi_ref, the controller's too (are its states slaved?). A JSON-able dict."""
+  if subspace not in ("slow", "full"):
+    raise ValueError(f"subspace {subspace!r} is not allowed; allowed: slow, full")
   m = biped.load_model(model)
   if timestep:
     m.opt.timestep = timestep
   ix, mx = biped.Index.of(m), rollout.put_model(m)
   p = gait.model_params(m, model, reset=1.0 if reset else 0.0, dt=float(m.opt.timestep), **params)
   out = dict(condition="reset" if reset else "no_reset", params=params, settle_s=settle_s, section="midswing")
-  out["timestep_s"] = float(m.opt.timestep)
+  out["timestep_s"], out["subspace"] = float(m.opt.timestep), subspace
   lay = stability.layout(m, ix)
-  mask = lay.slow & (np.array(lay.names) != "phi_ref")
+  mask = (lay.slow if subspace == "slow" else np.ones(len(lay.names), bool)) & (np.array(lay.names) != "phi_ref")
   p_map = stability.frozen(p)
   n_max = int(round(stability.NO_STRIDE_S / m.opt.timestep))
 

@@ -171,7 +171,7 @@ def _midswing(a):
   sigmas = tuple(a.sigmas)
   run = functools.partial(
     midswing.analyse, settle_s=a.settle, pairs=a.pairs, repeats=a.repeats, strides=a.strides, seed=a.seed,
-    sigmas=sigmas, settles=a.settles, timestep=a.timestep, amplitudes=a.amplitudes,
+    sigmas=sigmas, settles=a.settles, timestep=a.timestep, amplitudes=a.amplitudes, subspace=a.subspace,
   )  # fmt: skip
   return _each_condition(a, run, report, "stability_midswing.json")
 

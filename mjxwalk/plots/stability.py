@@ -221,8 +221,13 @@ def midswing_figure(results: dict, path: str):
   contact-consistent direction (each basis direction's return against the start's size), and,
   right, R^2 of the least-squares fit against the difference size."""
   conds = [c for c, r in results.items() if r.get("steady")]
-  fig, axes = plt.subplots(1, len(conds) + 1, figsize=(4.6 * (len(conds) + 1), 4.0), squeeze=False)
+  ladder = [c for c in conds if "modulus" in (results[c]["amplitude_ladder"]["rows"] or [{}])[0]]
+  n = len(conds) + 1 + bool(ladder)
+  fig, axes = plt.subplots(1, n, figsize=(4.6 * n, 4.0), squeeze=False)
   axes = axes[0]
+  if ladder:
+    _ladder_panel(axes[-1], {c: results[c] for c in ladder})
+    axes = axes[:-1]
   for i, (ax, cond) in enumerate(zip(axes, conds)):
     sm = results[cond]["smoothness"]
     t, y = np.array(sm["t"]), np.array(sm["returns"])[0]
@@ -253,6 +258,29 @@ def midswing_figure(results: dict, path: str):
   fig.suptitle("return map on the mid-stance section (phi_ref crossing mid-way through the left stance)", fontsize=10)
   fig.tight_layout()
   save(fig, path)
+
+
+def _ladder_panel(ax, results: dict):
+  """The amplitude ladder: each rung's mean coefficient of the leading mode per stride (solid where
+  above its floor, thin below) beside |lambda_1|^k from the rung's start (dashed)."""
+  for cond, r in results.items():
+    st = COND_STYLE[cond]
+    lam = r["amplitude_ladder"]["leading_multiplier"][0]
+    for k, row in enumerate(r["amplitude_ladder"]["rows"]):
+      m, fl = np.array(row["modulus"], float), np.array(row["floor"], float)
+      if not np.isfinite(m).any():
+        continue
+      s = np.arange(m.size)
+      alpha = 0.4 + 0.6 * k / max(1, len(r["amplitude_ladder"]["rows"]) - 1)
+      ax.semilogy(s, np.where(m > fl, m, np.nan), color=st["color"], alpha=alpha, marker=st["marker"], ms=3, lw=1.2)
+      ax.semilogy(s, m, color=st["color"], alpha=alpha, lw=0.5)
+      ax.semilogy(s, m[0] * lam**s, color=st["color"], alpha=alpha, ls="--", lw=0.8)
+    ax.plot([], [], color=st["color"], marker=st["marker"], label=f"{st['label']}: the ladder's rungs")
+    ax.plot([], [], color=st["color"], ls="--", label=f"|lambda_1|^k, |lambda_1| = {lam:.2f} (the fit)")
+  ax.set_xlabel("stride")
+  ax.set_ylabel("|mean coefficient| of the leading mode [band units]")
+  ax.set_title("amplitude ladder (thin: below the floor)", fontsize=9)
+  ax.legend(fontsize=7)
 
 
 def gsn_map_figure(res: dict, path: str):

@@ -64,3 +64,24 @@ def read_numbers(path: str):
       except ValueError:
         raise ValueError(f"{path}:{n}: not a number in {line.strip()[:80]!r}") from None
   return head, rows
+
+
+def resume_rows(folder: str, name: str, identity: dict, resume: bool, what: str, other: str = "other settings"):
+  """(rows, seconds spent) of a resumable run's rows file folder/name ({identity, rows, search_s}),
+  after checking the folder may take this run: none yet (the folder made), or resume with the
+  same identity. ValueError (what: the run's noun, e.g. "profiles"; other: what a different
+  identity is) names why not."""
+  os.makedirs(folder, exist_ok=True)
+  path = os.path.join(folder, name)
+  if not os.path.exists(path):
+    return [], 0.0
+  if not resume:
+    raise ValueError(f"{folder} already holds {what} ({name}); pass --resume to continue, or choose another --out")
+  try:
+    with open(path, encoding="utf-8") as f:
+      doc = json.load(f)
+  except (OSError, ValueError, UnicodeDecodeError) as e:
+    raise ValueError(f"{path}: unreadable ({e}); choose another --out") from None
+  if doc.get("identity") != identity:
+    raise ValueError(f"{folder} holds {what} of {other}; choose another --out")
+  return doc["rows"], float(doc.get("search_s", 0.0))

@@ -147,3 +147,20 @@ def test_strike_clock_snapshots_follow_the_left_heel_strike():
 def test_cli_refuses_bad_input_before_running(tmp_path, capsys, args, says):
   assert main(["reset-trial", "--out", str(tmp_path / "t")] + args) == 2
   assert says in capsys.readouterr().err
+
+
+def test_resume_rows_refuses_a_folder_of_another_run(tmp_path):
+  from mjxwalk import files
+
+  out = str(tmp_path / "t")
+  assert files.resume_rows(out, "rows.json", {"a": 1}, False, "a trial") == ([], 0.0)
+  files.write_json(f"{out}/rows.json", dict(identity={"a": 1}, rows=[{"gen": 0}], search_s=3.0))
+  with pytest.raises(ValueError, match="already holds a trial"):
+    files.resume_rows(out, "rows.json", {"a": 1}, False, "a trial")
+  with pytest.raises(ValueError, match="holds a trial of other settings"):
+    files.resume_rows(out, "rows.json", {"a": 2}, True, "a trial")
+  assert files.resume_rows(out, "rows.json", {"a": 1}, True, "a trial") == ([{"gen": 0}], 3.0)
+  with open(f"{out}/rows.json", "w") as f:
+    f.write("{not json")
+  with pytest.raises(ValueError, match="unreadable"):
+    files.resume_rows(out, "rows.json", {"a": 1}, True, "a trial")

@@ -68,22 +68,8 @@ def _identity(a, sp, names, centre) -> dict:
 
 
 def _open(a, ident):
-  """(the rows done so far with --resume, the seconds their runs took), after checking DIR may
-  take these profiles."""
-  os.makedirs(a.out, exist_ok=True)
-  path = os.path.join(a.out, ROWS)
-  if not os.path.exists(path):
-    return [], 0.0
-  if not a.resume:
-    raise ValueError(f"{a.out} already holds profiles ({ROWS}); pass --resume to continue, or choose another --out")
-  try:
-    with open(path, encoding="utf-8") as f:
-      doc = json.load(f)
-  except (OSError, ValueError, UnicodeDecodeError) as e:
-    raise ValueError(f"{path}: unreadable ({e}); choose another --out") from None
-  if doc.get("identity") != ident:
-    raise ValueError(f"{a.out} holds profiles of another config, centre or settings; choose another --out")
-  return doc["rows"], float(doc.get("search_s", 0.0))
+  """The rows done so far (--resume), after checking DIR may take this run (files.resume_rows)."""
+  return files.resume_rows(a.out, ROWS, ident, a.resume, "profiles", "another config, centre or settings")
 
 
 def _redraw(a) -> int:

@@ -36,9 +36,8 @@ def evaluate(genes, proto: Protocol = None, chunk: int = 256, weights=None, mode
     m = biped.load_model(model)
     plist = [gait.model_params(m, model, "dmp", weights, reset=1.0, **curve_params(g)) for g in genes]
   ev = scoring.evaluate_gaits(plist, proto, chunk=chunk, name=model)
-  mf, mb = scoring.phase_mean(ev["forward"], ev["visited"]), scoring.phase_mean(ev["backward"], ev["visited"])
-  ok = np.isfinite(mf) & np.isfinite(mb) & ev["steady"]
-  score = np.where(ok, np.log(np.maximum(mf, 1e-3)) + np.log(np.maximum(mb, 1e-3)), -np.inf)
+  score, mf, mb = scoring.both_ways(ev["forward"], ev["backward"], ev["visited"])
+  score = np.where(ev["steady"], score, -np.inf)
   return dict(
     forward=ev["forward"],
     backward=ev["backward"],

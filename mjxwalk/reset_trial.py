@@ -78,13 +78,6 @@ def held_out(proto: scoring.Protocol) -> scoring.Protocol:
   )  # fmt: skip
 
 
-def score_of(forward, backward, visited):
-  """log(mean forward) + log(mean backward) over the visited lines of each row (-inf where none)."""
-  mf, mb = scoring.phase_mean(forward, visited), scoring.phase_mean(backward, visited)
-  ok = np.isfinite(mf) & np.isfinite(mb)
-  return np.where(ok, np.log(np.maximum(mf, 1e-3)) + np.log(np.maximum(mb, 1e-3)), -np.inf), mf, mb
-
-
 def evaluate(change_sets, proto: scoring.Protocol, chunk: int = 256, model: str = biped.DEFAULT_MODEL) -> dict:
   """The reduced Fig. 3 of each change set, reset on, in one batch (scoring.evaluate_gaits): per
   gait its lines' forward and backward tolerances (G, L) (NaN unvisited), visited, steady, the
@@ -93,7 +86,7 @@ def evaluate(change_sets, proto: scoring.Protocol, chunk: int = 256, model: str 
     m = biped.load_model(model)
     plist = [gait.model_params(m, model, reset=1.0, **ch) for ch in change_sets]
   ev = scoring.evaluate_gaits(plist, proto, chunk=chunk, name=model)
-  score, mf, mb = score_of(ev["forward"], ev["backward"], ev["visited"])
+  score, mf, mb = scoring.both_ways(ev["forward"], ev["backward"], ev["visited"])
   score = np.where(ev["steady"], score, -np.inf)
   return dict(ev, score=score, mean_forward=mf, mean_backward=mb)
 

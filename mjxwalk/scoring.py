@@ -196,6 +196,15 @@ def evaluate_gaits(
   )
 
 
+def both_ways(forward, backward, visited):
+  """(score, mean forward, mean backward) per row: log(mean forward) + log(mean backward) over the
+  visited lines (each mean floored at 1e-3 N), -inf where a row has none, so neither direction is
+  traded away."""
+  mf, mb = phase_mean(forward, visited), phase_mean(backward, visited)
+  ok = np.isfinite(mf) & np.isfinite(mb)
+  return np.where(ok, np.log(np.maximum(mf, 1e-3)) + np.log(np.maximum(mb, 1e-3)), -np.inf), mf, mb
+
+
 def phase_mean(tol, visited):
   """Mean of each row of tol (G, P) over its visited phases (NaN where none)."""
   return np.array([t[v].mean() if v.any() else np.nan for t, v in zip(tol, visited)])

@@ -68,6 +68,39 @@ def section(m, mx, ix, p, strike_carry):
   return carry, float(c), bool(found)
 
 
+def settled(m, mx, ix, lay: stability.Layout, p, settle_s: float, mask):
+  """Gait p's map on the section after settle_s of walking, its adaptation frozen: a dict of P
+  (a partial of _crossing: P(x, push)), Pn (unpushed), the fixed point x (the mean of
+  JITTER_STRIDES unpushed returns, xs), the stride's ticks, the contact basis over `mask` and its
+  info, the section's phi_ref c and the carry on it (template); None where the gait fell."""
+  carry, fell = stability.settled_section(m, mx, ix, p, settle_s)
+  if fell:
+    return None
+  p_map, n_max = stability.frozen(p), int(round(stability.NO_STRIDE_S / m.opt.timestep))
+  template, c, found = section(m, mx, ix, p_map, carry)
+  if not found:
+    return None
+  P = functools.partial(_crossing, mx, ix, lay, n_max, n_max // 4, p_map, template, jnp.float32(c))
+  Pn = lambda x: P(x, rollout.no_push())
+  xs, _ = poincare.iterate(Pn, stability.get_state(lay, template), stability.JITTER_STRIDES, lay.periodic)
+  x_star = xs[1:].mean(axis=0)
+  ticks = float(np.mean(np.asarray(jax.vmap(Pn)(xs[1:])[1])))
+  basis, info = contact_basis(m, ix, lay, template, mask)
+  return dict(P=P, Pn=Pn, x=x_star, xs=xs, ticks=ticks, basis=basis, info=info, c=c, template=template)
+
+
+@functools.partial(jax.jit, static_argnames=("ix", "lay", "max_ticks", "min_ticks", "strides"))
+def _transients_jit(mx, ix, lay, max_ticks, min_ticks, p, template, c, starts, push, strides):
+  P = lambda x, pu: _crossing(mx, ix, lay, max_ticks, min_ticks, p, template, c, x, pu)
+  return jax.vmap(lambda x0, pu: stability.stride_iterates(P, x0, pu, strides, lay.periodic))(starts, push)
+
+
+def transients(P, starts, push, strides: int):
+  """stability.stride_iterates on this section from each start with each push (batched alike; P:
+  a `settled` map), for stability.measured_decay."""
+  return _transients_jit(*P.args, starts, push, strides)
+
+
 def contact_basis(m, ix: biped.Index, lay: stability.Layout, carry, mask):
   """An orthonormal basis (D, k), in units of lay.scale, of the directions among `mask`'s
   components that keep the stance sole (the lower one) on the ground to first order: its centre's
@@ -239,23 +272,7 @@ def analyse(reset: bool = True, settle_s: float = 20.0, sigmas=SIGMAS, pairs: in
   lay = stability.layout(m, ix)
   mask = (lay.slow if subspace == "slow" else np.ones(len(lay.names), bool)) & (np.array(lay.names) != "phi_ref")
   p_map = stability.frozen(p)
-  n_max = int(round(stability.NO_STRIDE_S / m.opt.timestep))
-
-  def settle(extra_s):
-    carry, fell = stability.settled_section(m, mx, ix, p, settle_s + extra_s)
-    if fell:
-      return None
-    template, c, found = section(m, mx, ix, p_map, carry)
-    if not found:
-      return None
-    P = functools.partial(_crossing, mx, ix, lay, n_max, n_max // 4, p_map, template, jnp.float32(c))
-    Pn = lambda x: P(x, rollout.no_push())
-    xs, _ = poincare.iterate(Pn, stability.get_state(lay, template), stability.JITTER_STRIDES, lay.periodic)
-    x_star = xs[1:].mean(axis=0)
-    ticks = float(np.mean(np.asarray(jax.vmap(Pn)(xs[1:])[1])))
-    basis, info = contact_basis(m, ix, lay, template, mask)
-    return dict(P=P, Pn=Pn, x=x_star, xs=xs, ticks=ticks, basis=basis, info=info, c=c, template=template)
-
+  settle = lambda extra_s: settled(m, mx, ix, lay, p, settle_s + extra_s, mask)
   s0 = settle(0.0)
   if s0 is None:
     return dict(out, steady=False)

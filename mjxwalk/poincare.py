@@ -184,17 +184,21 @@ def _pair_returns(P, x, dx, periodic, ticks, tick_tol, chunk):
   return dy, ok[:n_pairs] & ok[n_pairs:]
 
 
-def bootstrap_radius(A, B, draws: int, seed: int):
-  """The spread of the fitted spectral radius over bootstrap resamples of the difference pairs:
-  (A, B) the scaled inputs and half-differences of fit_jacobian. Returns (std, 5th and
-  95th percentiles)."""
+def bootstrap_radii(A, B, draws: int, seed: int):
+  """The fitted spectral radius of each of `draws` bootstrap resamples of the difference pairs:
+  (A, B) the scaled inputs and half-differences of fit_jacobian. (draws,)."""
   rng = np.random.default_rng(seed)
   radii = []
   for _ in range(draws):
     k = rng.integers(0, A.shape[0], A.shape[0])
     J, _ = fit_jacobian(A[k], B[k], np.ones(A.shape[1]))
     radii.append(np.abs(multipliers(J)[0]))
-  radii = np.array(radii)
+  return np.array(radii)
+
+
+def bootstrap_radius(A, B, draws: int, seed: int):
+  """The spread of bootstrap_radii: (std, 5th and 95th percentiles)."""
+  radii = bootstrap_radii(A, B, draws, seed)
   return float(radii.std()), float(np.percentile(radii, 5)), float(np.percentile(radii, 95))
 
 

@@ -173,21 +173,22 @@ def _transients_jit(mx, ix, lay, max_ticks, p, template, starts, push, strides):
   return jax.vmap(lambda x0, pu: stride_iterates(P, x0, pu, strides, lay.periodic))(starts, push)
 
 
-def measured_decay(P, lay: Layout, x, pushes, strides: int, repeats: int, key, ticks: float, spread: float = 0.05):
+def measured_decay(P, lay: Layout, x, pushes, strides: int, repeats: int, key, ticks: float, spread: float = 0.05,
+                   transients=None):  # fmt: skip
   """The per-stride decay of each push's transient (pushes: a list of rollout.Push), measured
   directly and averaged over `repeats` starts a little apart (x plus spread * SCALE noise): each
   pushed run is compared with the unpushed run from its own start, the (D,) deviations (in SCALE
   units) are averaged over the starts, and the geometric rate of the mean's norm is fitted while
   it stays above three standard errors (the gait's own jitter, which the average shrinks by
   sqrt(repeats)). A run with a stride more than TICK_TOL off the unperturbed one's `ticks` (a
-  skipped or an extra heel strike: another branch of the map) is left out, with its pair. Every
-  run goes in one batch. Returns a list, per push, of (rate, mean deviation norm (strides + 1,),
-  its floor (strides + 1,), runs used)."""
+  skipped or an extra heel strike: another branch of the map) is left out, with its pair. One
+  batch runs all (transients: its runner; None: _transients, for P a section_map). A list, per
+  push, of (rate, mean deviation norm (strides + 1,), its floor (strides + 1,), runs used)."""
   scale = jnp.asarray(lay.scale)
   starts = x + spread * scale * jax.random.normal(key, (repeats, x.shape[0]))
   k = len(pushes)
   batch = jax.tree.map(lambda *a: jnp.repeat(jnp.stack(a), repeats, 0), *pushes, pushes[0].replace(force=jnp.zeros(())))
-  xs, found, n_ticks = _transients(P, jnp.tile(starts, (k + 1, 1)), batch, strides)
+  xs, found, n_ticks = (transients or _transients)(P, jnp.tile(starts, (k + 1, 1)), batch, strides)
   xs = np.asarray(xs).reshape((k + 1, repeats) + xs.shape[1:])
   regular = np.abs(np.asarray(n_ticks) - ticks) <= TICK_TOL * ticks
   ok = (np.asarray(found) & regular).all(axis=1).reshape(k + 1, repeats)

@@ -27,6 +27,7 @@ LAYERS = (
       "midswing",
       "phase_response",
       "gsn_map",
+      "cycle_map",
       "reset_design",
       "reset_trial",
       "scoring",

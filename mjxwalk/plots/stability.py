@@ -300,3 +300,31 @@ def gsn_map_figure(res: dict, path: str):
   n, walk = res["design"]["n"], res["walking"]
   fig.suptitle(f"with reset, {walk} of {n} gaits of a Latin hypercube over K0, alpha, kappa_ref", fontsize=10)
   save(fig, path)
+
+
+def cycle_map_figure(doc: dict, path: str):
+  """Each fitted gait's mean tolerated push, forward and backward, against its spectral radius
+  (bars: the bootstrap's 5-95 %), its measured decay and its GSN, coloured by alpha, each panel
+  titled with Spearman's rho and its bootstrap interval (the radius's with its own uncertainty)."""
+  rows = [r for r in doc["rows"] if r.get("steady") and r.get("r2_overall", 0.0) >= doc["r2_min"]]
+  labels = dict(spectral_radius="spectral radius, mid-stance map", decay_per_stride="measured decay [a stride]",
+                gsn="GSN, small-impulse slope [1 / (N s)]")  # fmt: skip
+  fig, axes = plt.subplots(2, 3, figsize=(13, 7.2))
+  for j, metric in enumerate(labels):
+    for i, d in enumerate(("forward", "backward")):
+      ax, c = axes[i, j], doc["correlation"][metric][d]["all"]
+      x, y = np.array([r[metric] for r in rows]), np.array([abs(r[f"mean_{d}_N"]) for r in rows])
+      if metric == "spectral_radius":
+        lo, hi = (np.array([r["radius_p5_p95"][k] for r in rows]) for k in (0, 1))
+        ax.errorbar(x, y, xerr=[np.maximum(x - lo, 0), np.maximum(hi - x, 0)], fmt="none", ecolor="0.75", lw=0.7)
+        ci = c.get("ci95_with_radius_uncertainty", c["ci95"])
+      else:
+        ci = c["ci95"]
+      sc = ax.scatter(x, y, c=[r["alpha"] for r in rows], cmap="viridis", s=20, vmin=0.0, vmax=1.2, zorder=3)
+      ax.set_title(f"Spearman {c['rho']:+.2f} [{ci[0]:+.2f}, {ci[1]:+.2f}], n = {c['n']}", fontsize=9)
+      ax.set_xlabel(labels[metric])
+      ax.set_ylabel(f"mean tolerated {d} push [N]")
+  fig.colorbar(sc, ax=axes, label="alpha [rad]", shrink=0.8)
+  fig.suptitle(f"with reset: {doc['fitted']} of {len(doc['rows'])} walking gaits of the GSN design with a fit of "
+               f"R^2 >= {doc['r2_min']}", fontsize=10)  # fmt: skip
+  save(fig, path)

@@ -185,13 +185,19 @@ def compare(a: dict, b: dict, seed: int = 0, draws: int = BOOTSTRAP) -> dict:
 
 
 def pooled(pairs, seed: int = 0, draws: int = BOOTSTRAP) -> dict:
-  """compare's score difference averaged over several (a, b) pairs (one per seed), with a bootstrap
-  interval that resamples each pair's lines independently: the arm's mean gain over the seeds."""
+  """compare's score difference averaged over several (a, b) pairs (one per seed): the arm's mean
+  gain over the seeds, with two bootstrap intervals: score_ci95 resamples each pair's lines with
+  the searches fixed (the lines' noise only); score_ci95_over_seeds resamples the seeds too, then
+  each drawn seed's lines (the spread from search to search as well: with few seeds, rough)."""
   rng = np.random.default_rng(seed)
   lines = [_lines(a, b) for a, b in pairs]
   lines = [q for q in lines if q[0].size]
+  nan = [float("nan")] * 2
   if not lines:
-    return dict(seeds=0, score_difference=float("nan"), score_ci95=[float("nan")] * 2, per_seed=[])
+    return dict(seeds=0, score_difference=float("nan"), score_ci95=nan, score_ci95_over_seeds=nan, per_seed=[])
   per = [_stats(*q, np.arange(q[0].size))[0] for q in lines]
-  boot = [np.mean([_stats(*q, rng.integers(0, q[0].size, q[0].size))[0] for q in lines]) for _ in range(draws)]
-  return dict(seeds=len(lines), score_difference=float(np.mean(per)), score_ci95=_interval(boot), per_seed=per)
+  one = lambda q: _stats(*q, rng.integers(0, q[0].size, q[0].size))[0]
+  boot = [np.mean([one(q) for q in lines]) for _ in range(draws)]
+  both = [np.mean([one(lines[k]) for k in rng.integers(0, len(lines), len(lines))]) for _ in range(draws)]
+  return dict(seeds=len(lines), score_difference=float(np.mean(per)), score_ci95=_interval(boot),
+              score_ci95_over_seeds=_interval(both) if len(lines) > 1 else nan, per_seed=per)  # fmt: skip

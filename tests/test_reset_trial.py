@@ -105,6 +105,9 @@ def test_compare_recovers_known_differences():
   pool = reset_trial.pooled([(a, b), (b, b)])
   assert pool["score_difference"] == pytest.approx(np.log(2.0) / 2)
   assert pool["score_ci95"][0] <= pool["score_difference"] <= pool["score_ci95"][1]
+  exact = reset_trial.pooled([(dict(b, forward=2 * b["forward"]), b), (b, b)])  # no noise in the lines
+  assert exact["score_ci95"] == pytest.approx([np.log(2.0) / 2] * 2)  # the lines alone: no spread
+  assert exact["score_ci95_over_seeds"] == pytest.approx([0.0, np.log(2.0)])  # the seeds' spread: 0 or log 2
 
 
 def test_entries_expand_phases_by_starts():

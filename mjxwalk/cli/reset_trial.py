@@ -37,6 +37,8 @@ def add_parser(sub):
   s.add_argument("--chunk", type=count("--chunk"), default=256, help="rollouts per batch")
   s.add_argument("--resume", action="store_true", help="continue the trial in DIR from its " + ROWS)
   s.add_argument("--figure-only", action="store_true", help="trial.png again from DIR/trial.json")
+  s.add_argument("--reanalyse", action="store_true", help="the comparisons and trial.png again from DIR/trial.json's "
+                 "held-out lines (no new runs)")  # fmt: skip
   s.add_argument("--quiet", action="store_true", help="no progress bar")
   s.add_argument("--force", action="store_true", help="run even past the size guard (docs/config.md)")
   s.set_defaults(fn=cmd_reset_trial)
@@ -63,8 +65,9 @@ def _open(a, ident):
 
 def _say(doc):
   for arm, c in doc["pooled"].items():
-    lo, hi = c["score_ci95"]
-    print(f"{arm} against alpha: score {c['score_difference']:+.3f} [{lo:+.3f}, {hi:+.3f}] over {c['seeds']} seed(s)")
+    (lo, hi), (slo, shi) = c["score_ci95"], c.get("score_ci95_over_seeds", [float("nan")] * 2)
+    print(f"{arm} against alpha: score {c['score_difference']:+.3f} [{lo:+.3f}, {hi:+.3f}] over {c['seeds']} seed(s),"
+          f" seeds resampled too [{slo:+.3f}, {shi:+.3f}]")  # fmt: skip
   for g in doc["held_out"]:
     print(f"  {g['name']}: held out {g['mean_forward']:+.2f} / -{g['mean_backward']:.2f} N, score {g['score']:.3f}")
 
@@ -81,19 +84,40 @@ def _held(named, ev, i: int, top) -> dict:
   )  # fmt: skip
 
 
+def _statistics(held, arms, seeds: int) -> dict:
+  """The held-out comparisons: each arm against its seed's best alpha (per seed and pooled) and
+  each best alpha against the paper's reset at the robot's alpha."""
+  from mjxwalk import reset_trial
+
+  by = {(h["arm"], h["seed"]): h for h in held}
+  alphas = "alpha" in arms
+  pairs = {arm: [(by[(arm, s)], by[("alpha", s)]) for s in range(seeds)] for arm in arms if arm != "alpha" and alphas}
+  return dict(
+    against_alpha={f"{arm} seed {s}": reset_trial.compare(p[0], p[1], seed=s) for arm, ps in pairs.items()
+                   for s, p in enumerate(ps)},
+    pooled={arm: reset_trial.pooled(ps) for arm, ps in pairs.items()},
+    alpha_against_paper=[reset_trial.compare(by[("alpha", s)], by[("paper", -1)], seed=s)
+                         for s in range(seeds) if alphas],
+  )  # fmt: skip
+
+
 def cmd_reset_trial(a):
   from tqdm import tqdm
 
   from mjxwalk import guards, host, reset_trial
   from mjxwalk.plots import trial as plot
 
-  if a.figure_only:
+  if a.figure_only or a.reanalyse:
     try:
       with open(os.path.join(a.out, "trial.json"), encoding="utf-8") as f:
         doc = json.load(f)
+      if a.reanalyse:
+        doc.update(_statistics(doc["held_out"], doc["identity"]["arms"], doc["identity"]["seeds"]))
+        files.write_json(os.path.join(a.out, "trial.json"), doc)
       plot.trial(doc, os.path.join(a.out, "trial.png"))
     except (OSError, ValueError, KeyError, TypeError) as e:
-      print(f"mjxwalk reset-trial: error: --figure-only: {a.out}/trial.json: {e}", file=sys.stderr)
+      flag = "--reanalyse" if a.reanalyse else "--figure-only"
+      print(f"mjxwalk reset-trial: error: {flag}: {a.out}/trial.json: {e}", file=sys.stderr)
       return 2
     _say(doc)
     return 0
@@ -150,9 +174,6 @@ def cmd_reset_trial(a):
   check_proto = reset_trial.held_out(proto)
   ev = reset_trial.evaluate([n[3] for n in named], check_proto, a.chunk)
   held = [_held(n, ev, i, (check_proto.forward[-1], check_proto.backward[-1])) for i, n in enumerate(named)]
-  by = {(h["arm"], h["seed"]): h for h in held}
-  alphas = "alpha" in arms
-  pairs = {arm: [(by[(arm, s)], by[("alpha", s)]) for s in range(a.seeds)] for arm in arms if arm != "alpha" and alphas}
   doc = dict(
     identity=ident,
     protocol=dict(phases=list(proto.phases), starts=proto.starts, clock=proto.clock, settle_s=proto.settle_s,
@@ -163,11 +184,7 @@ def cmd_reset_trial(a):
     searches=[dict(arm=arm, seed=s, best=b) for (arm, s), b in zip(searches, bests)],
     trace=[dict(search=r["search"], gen=r["gen"], index=r["index"], score=r["score"]) for r in rows],
     held_out=held,
-    against_alpha={f"{arm} seed {s}": reset_trial.compare(p[0], p[1], seed=s) for arm, ps in pairs.items()
-                   for s, p in enumerate(ps)},
-    pooled={arm: reset_trial.pooled(ps) for arm, ps in pairs.items()},
-    alpha_against_paper=[reset_trial.compare(by[("alpha", s)], by[("paper", -1)], seed=s)
-                         for s in range(a.seeds) if alphas],
+    **_statistics(held, arms, a.seeds),
     device=host.device_name(), commit=host.git_revision(), search_s=t_search, seconds=before + time.time() - t0,
   )  # fmt: skip
   files.write_json(os.path.join(a.out, "trial.json"), doc)

@@ -7,9 +7,10 @@ reset, its tolerance bisected far above any tolerance of the robot, its small-im
 for each gait that walks with a GSN, with the solver its tolerance was bisected with
 (scoring.SOLVER) and at the robot's own step:
 
-- the mid-stance section after SETTLE_S (midswing.settled) and the map fitted there at one
-  difference size on the contact basis (midswing's fit, outliers trimmed): the spectral radius,
-  the fit's R^2 and RADIUS_DRAWS bootstrap radii over the pairs;
+- the mid-stance section after SETTLE_S (midswing.settled) and the map fitted there on the contact
+  basis (midswing's fit, outliers trimmed) at the first of SIGMAS whose fit reaches
+  midswing.R2_HEADLINE (midswing.analyse's headline rule; else the best): the spectral radius, the
+  fit's R^2 and RADIUS_DRAWS bootstrap radii over the pairs;
 - the measured decay: stability.measured_decay on this section for PUSHES (the GSN's largest
   impulses, each paired with the unpushed run from its own start), the median of their rates;
 - Spearman's rho of the radius, the decay and the GSN with the size of the mean tolerated push,
@@ -23,7 +24,7 @@ import numpy as np
 
 from mjxwalk import biped, gait, gsn_map, midswing, poincare, rollout, scoring, stability
 
-SIGMA = 0.2  # band units: the smallest size whose fit reaches R^2 0.8 on the default gait at 1 kHz
+SIGMAS = (0.2, 0.4)  # band units, tried in turn: at 1 kHz the default gait's fit reaches R^2 0.8 from 0.2
 PAIRS = 256  # difference pairs a gait (two batches of poincare.PAIR_CHUNK)
 PUSHES = ((1.0, 0.1), (-1.0, 0.1))  # (force N, s after the section), 0.1 s long: the GSN's largest
 REPEATS = 16  # starts per push of the measured decay
@@ -33,7 +34,7 @@ RADIUS_DRAWS = 200  # bootstrap radii kept per gait
 METRICS = ("spectral_radius", "decay_per_stride", "gsn")
 
 
-def gait_cycle(m, mx, ix, lay, p, sigma: float = SIGMA, pairs: int = PAIRS, pushes=PUSHES, repeats: int = REPEATS,
+def gait_cycle(m, mx, ix, lay, p, sigmas=SIGMAS, pairs: int = PAIRS, pushes=PUSHES, repeats: int = REPEATS,
                strides: int = STRIDES, settle_s: float = SETTLE_S, seed: int = 0) -> dict:  # fmt: skip
   """One gait's (controller params p) radius, its fit's R^2 and bootstrap, and its measured decay
   on the mid-stance section (module docstring). A JSON-able dict; steady False where it fell."""
@@ -41,11 +42,18 @@ def gait_cycle(m, mx, ix, lay, p, sigma: float = SIGMA, pairs: int = PAIRS, push
   s = midswing.settled(m, mx, ix, lay, p, settle_s, mask)
   if s is None:
     return dict(steady=False)
-  A, B, ok, _ = poincare.basis_differences(
-    s["Pn"], s["x"], lay.scale, s["basis"], sigma, pairs, jax.random.PRNGKey(seed), lay.periodic, s["ticks"]
+  tried = []
+  for k, sigma in enumerate(sigmas):
+    A, B, ok, _ = poincare.basis_differences(
+      s["Pn"], s["x"], lay.scale, s["basis"], sigma, pairs, jax.random.PRNGKey(seed + k), lay.periodic, s["ticks"]
+    )
+    fit = midswing._fit(A[ok], B[ok], seed + k)
+    tried.append((fit, A[ok], B[ok], sigma))
+    if fit["r2_overall"] >= midswing.R2_HEADLINE:
+      break
+  fit, A, B, sigma = next((t for t in tried if t[0]["r2_overall"] >= midswing.R2_HEADLINE), None) or max(
+    tried, key=lambda t: t[0]["r2_overall"]
   )
-  A, B = A[ok], B[ok]
-  fit = midswing._fit(A, B, seed)
   keep = ~midswing.outliers(A, B)
   draws = poincare.bootstrap_radii(A[keep], B[keep], RADIUS_DRAWS, seed)
   t0 = float(s["template"][1].time)
@@ -55,7 +63,8 @@ def gait_cycle(m, mx, ix, lay, p, sigma: float = SIGMA, pairs: int = PAIRS, push
                                       s["ticks"], transients=midswing.transients)  # fmt: skip
   rates = np.array([r[0] for r in measured])
   return dict(
-    steady=True, stride_s=s["ticks"] * float(m.opt.timestep), pairs=int(ok.sum()), outliers=fit["outliers"],
+    steady=True, stride_s=s["ticks"] * float(m.opt.timestep), sigma=sigma, pairs=len(A), outliers=fit["outliers"],
+    fits=[dict(sigma=t[3], r2_overall=t[0]["r2_overall"], spectral_radius=t[0]["spectral_radius"]) for t in tried],
     spectral_radius=fit["spectral_radius"], r2_overall=fit["r2_overall"], radius_p5_p95=fit["radius_p5_p95"],
     radius_draws=[round(float(v), 5) for v in draws],
     decay_per_stride=float(np.median(rates[np.isfinite(rates)])) if np.isfinite(rates).any() else float("nan"),

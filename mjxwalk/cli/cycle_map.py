@@ -8,7 +8,7 @@ import sys
 import time
 
 from mjxwalk import files
-from mjxwalk.cli.args import count, positive_float
+from mjxwalk.cli.args import count, number_list, positive_float
 
 ROWS = "cycle_rows.json"
 
@@ -22,7 +22,8 @@ def add_parser(sub):
   )
   s.add_argument("--gaits", required=True, metavar="GSN_DIR", help="a gsn-map result folder (its gsn_map.json)")
   s.add_argument("--out", required=True, metavar="DIR")
-  s.add_argument("--sigma", type=positive_float("--sigma"), default=cm.SIGMA, help="difference size, band units")
+  s.add_argument("--sigmas", type=number_list("--sigmas", positive=True), default=list(cm.SIGMAS),
+                 help="difference sizes tried in turn until a fit reaches R^2 0.8, band units")  # fmt: skip
   s.add_argument("--pairs", type=count("--pairs", 16, 65536), default=cm.PAIRS, help="difference pairs a gait")
   s.add_argument("--repeats", type=count("--repeats", 2, 4096), default=cm.REPEATS, help="starts per decay push")
   s.add_argument("--strides", type=count("--strides", 3, 200), default=cm.STRIDES, help="strides a transient runs")
@@ -81,7 +82,7 @@ def cmd_cycle_map(a):
     return _fail(f"--gaits: {a.gaits}/gsn_map.json has no gait that walks with a GSN")
   gaits = gaits[: a.limit] if a.limit else gaits
   model = gsn_doc.get("model", biped.DEFAULT_MODEL)
-  ident = dict(gaits=os.path.normpath(a.gaits), gsn_commit=gsn_doc.get("commit"), n=len(gaits), sigma=a.sigma,
+  ident = dict(gaits=os.path.normpath(a.gaits), gsn_commit=gsn_doc.get("commit"), n=len(gaits), sigmas=list(a.sigmas),
                pairs=a.pairs, repeats=a.repeats, strides=a.strides, settle=a.settle, seed=a.seed)  # fmt: skip
   try:
     done, before = files.resume_rows(a.out, ROWS, ident, a.resume, "a cycle map")
@@ -94,8 +95,8 @@ def cmd_cycle_map(a):
   rows = list(done)
   for g in tqdm(gaits[len(done) :], desc="cycle-map", unit="gait", disable=a.quiet, file=sys.stderr):
     _, p = cycle_map.params(g, model)
-    res = cycle_map.gait_cycle(m, mx, ix, lay, p, a.sigma, a.pairs, cycle_map.PUSHES, a.repeats, a.strides, a.settle,
-                               a.seed + g["index"])  # fmt: skip
+    res = cycle_map.gait_cycle(m, mx, ix, lay, p, tuple(a.sigmas), a.pairs, cycle_map.PUSHES, a.repeats,
+                               a.strides, a.settle, a.seed + g["index"])  # fmt: skip
     keep = ("index", "K0", "alpha", "kappa_ref", "mean_forward_N", "mean_backward_N", "lines_at_ceiling", "gsn")
     rows.append(dict({k: g[k] for k in keep}, **res))
     files.write_json(os.path.join(a.out, ROWS), dict(identity=ident, rows=rows, search_s=before + time.time() - t0))
@@ -106,7 +107,7 @@ def cmd_cycle_map(a):
   )  # fmt: skip
   doc.update(_header(t0), seconds=before + time.time() - t0, device=host.device_name())
   files.write_json(os.path.join(a.out, "cycle_map.json"), doc)
-  skip = ("radius_draws", "radius_p5_p95", "decay_rates", "decay_runs")
+  skip = ("radius_draws", "radius_p5_p95", "decay_rates", "decay_runs", "fits")
   keys = [k for k in dict.fromkeys(k for r in rows for k in r) if k not in skip]  # every row's keys, in order
   lines = [",".join(keys)] + [",".join(str(r.get(k, "")) for k in keys) for r in rows]
   files.write_text(os.path.join(a.out, "cycle_map.csv"), "\n".join(lines) + "\n")

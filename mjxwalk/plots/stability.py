@@ -309,7 +309,7 @@ def cycle_map_figure(doc: dict, path: str):
   rows = [r for r in doc["rows"] if r.get("steady") and r.get("r2_overall", 0.0) >= doc["r2_min"]]
   labels = dict(spectral_radius="spectral radius, mid-stance map", decay_per_stride="measured decay [a stride]",
                 gsn="GSN, small-impulse slope [1 / (N s)]")  # fmt: skip
-  fig, axes = plt.subplots(2, 3, figsize=(13, 7.2))
+  fig, axes = plt.subplots(2, 3, figsize=(14, 8), layout="constrained")
   for j, metric in enumerate(labels):
     for i, d in enumerate(("forward", "backward")):
       ax, c = axes[i, j], doc["correlation"][metric][d]["all"]
@@ -324,6 +324,8 @@ def cycle_map_figure(doc: dict, path: str):
       ax.set_title(f"Spearman {c['rho']:+.2f} [{ci[0]:+.2f}, {ci[1]:+.2f}], n = {c['n']}", fontsize=9)
       ax.set_xlabel(labels[metric])
       ax.set_ylabel(f"mean tolerated {d} push [N]")
+      if metric != "decay_per_stride":
+        ax.set_xscale("log")  # a gait far out would squeeze the rest
   fig.colorbar(sc, ax=axes, label="alpha [rad]", shrink=0.8)
   fig.suptitle(f"with reset: {doc['fitted']} of {len(doc['rows'])} walking gaits of the GSN design with a fit of "
                f"R^2 >= {doc['r2_min']}", fontsize=10)  # fmt: skip

@@ -7,16 +7,18 @@
 # resetting curve), map (the spectral radius over K0 x alpha beside figures/study_quick), midswing
 # (the return map on the mid-stance section, about 30 minutes), midswing_dt (the same at a 0.25 ms step,
 # smaller, about 60 minutes: a single walk's 80,000 sequential steps run slower on a GPU than on 2 CPU
-# cores, so it stays a CPU part), gsn (the GSN against the tolerated push over 96 gaits, about 20 minutes),
+# cores, so it stays a CPU part), full_ladder (the same with reset on the full state, its ladder at 192 repeats,
+# about 25 minutes), gsn (the GSN against the tolerated push over 96 gaits, about 20 minutes), cycle (the
+# spectral radius and measured decay of gsn's walking gaits against their tolerance, about 25 minutes),
 # trial (the designed resetting curve against the best alpha at equal budget, about 20 minutes; gpu: 3 seeds,
 # 8 phases x 8 starts, 40 evaluations a search, into OUTDIR/reset_trial_gpu).
-# No PART: all but midswing_dt, in that order.
-# OUTDIR/stability, OUTDIR/reset_design, OUTDIR/reset_trial(_gpu), OUTDIR/stability_map, OUTDIR/stability_midswing(_dt250us), OUTDIR/gsn_map.
+# No PART: all but midswing_dt and full_ladder, in that order.
+# OUTDIR/stability, OUTDIR/reset_design, OUTDIR/reset_trial(_gpu), OUTDIR/stability_map, OUTDIR/stability_midswing(_dt250us, _dt250us_full_ladder), OUTDIR/gsn_map, OUTDIR/cycle_map.
 set -euo pipefail
 out=${1:?usage: bash scripts/stability_figures.sh OUTDIR [cpu|gpu] [PART ...]}
 size=${2:-cpu}
 shift $(( $# >= 2 ? 2 : 1 ))
-parts=${*:-stability prc basins design map midswing gsn trial}
+parts=${*:-stability prc basins design map midswing gsn cycle trial}
 mkdir -p "$out"
 export PYTHONUNBUFFERED=1
 if [ "$size" = gpu ]; then
@@ -40,6 +42,9 @@ for part in $parts; do
     design) mjxwalk design-reset $design --quiet --out "$out/reset_design" ;;
     midswing) mjxwalk stability --section midswing --condition both $mid --out "$out/stability_midswing" ;;
     gsn) mjxwalk gsn-map --out "$out/gsn_map" ;;
+    cycle) mjxwalk cycle-map --gaits "$out/gsn_map" --quiet --out "$out/cycle_map" ;;
+    full_ladder) mjxwalk stability --section midswing --condition reset --timestep 0.00025 --pairs 256 --sigmas 0.05 \
+      --settles 1 --repeats 192 --strides 6 --amplitudes 0.5,1,2 --subspace full --out "$out/stability_midswing_dt250us_full_ladder" ;;
     trial) mjxwalk reset-trial $trial --resume --quiet --out "$out/$trial_out" ;;
     midswing_dt) mjxwalk stability --section midswing --condition both --timestep 0.00025 --pairs 128 --settles 3 \
       --repeats 16 --strides 12 --sigmas 0.05,0.1,0.4 --amplitudes 0.5,1,2,4,6,8 --out "$out/stability_midswing_dt250us" ;;

@@ -6,8 +6,8 @@ import os
 import sys
 import time
 
+import mjxwalk.cli.cycle_map as cycle_map
 from mjxwalk import files
-from mjxwalk.cli import cycle_map
 from mjxwalk.cli.args import MODEL_HELP, count, robot
 
 

@@ -2,6 +2,7 @@
 the gait sensitivity norm, designed resetting curves and the multiplier over K0 x alpha."""
 
 import numpy as np
+from matplotlib import ticker
 
 from mjxwalk.plots.common import COND_STYLE, plt, save
 
@@ -324,8 +325,11 @@ def cycle_map_figure(doc: dict, path: str):
       ax.set_title(f"Spearman {c['rho']:+.2f} [{ci[0]:+.2f}, {ci[1]:+.2f}], n = {c['n']}", fontsize=9)
       ax.set_xlabel(labels[metric])
       ax.set_ylabel(f"mean tolerated {d} push [N]")
-      if metric != "decay_per_stride":
-        ax.set_xscale("log")  # a gait far out would squeeze the rest
+      if metric == "gsn":  # a gait far out would squeeze the rest
+        ax.set_xscale("log")
+        ax.set_xticks([t for t in (1, 2, 3, 5, 10, 20, 50, 100) if x.min() / 1.5 <= t <= 1.5 * x.max()])
+        ax.xaxis.set_major_formatter(ticker.ScalarFormatter())
+        ax.xaxis.set_minor_formatter(ticker.NullFormatter())
   fig.colorbar(sc, ax=axes, label="alpha [rad]", shrink=0.8)
   fig.suptitle(f"with reset: {doc['fitted']} of {len(doc['rows'])} walking gaits of the GSN design with a fit of "
                f"R^2 >= {doc['r2_min']}", fontsize=10)  # fmt: skip

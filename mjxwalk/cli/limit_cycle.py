@@ -98,15 +98,16 @@ def draw(folder, kinds) -> int:
 
 def _each_condition(a, analyse, report, name: str) -> int:
   """analyse(reset=..., **--param) for each of --condition's conditions, a line of report(result)
-  each; the results (and where they ran) written to OUT/name and their figures drawn."""
+  each; the results (and where they ran) written to OUT/name after each condition, before its
+  line (so that a later failure loses nothing done), and their figures drawn."""
   from mjxwalk import sweep
 
   t0 = time.time()
   res = {}
   for cond in CONDITIONS[a.condition]:
     res[cond] = r = analyse(reset=cond == "reset", model=robot_file(a.model), **dict(a.param))
+    _write(a.out, name, dict(res, robot=sweep.robot_identity(robot_file(a.model)), **_header(t0)))
     print(f"{cond}: {report(r)}" if r["steady"] else f"{cond}: no steady gait (the robot fell while settling)")
-  _write(a.out, name, dict(res, robot=sweep.robot_identity(robot_file(a.model)), **_header(t0)))
   return draw(a.out, (next(k for k, v in FIGURES.items() if v[0] == name),))
 
 
@@ -162,10 +163,11 @@ def _midswing(a):
 
   def report(r):
     sm = r["smoothness"]
+    ratio = sm["second_difference"] / sm["first_difference"] if sm["first_difference"] else float("nan")
     return (
       f"spectral radius {r['spectral_radius']:.3f} at difference size {r['difference_size']:g}, R^2 "
       f"{r['r2_overall']:.2f}; zero-amplitude decay {r['zero_amplitude_decay']:.3f}; second / first differences "
-      f"along a scan {sm['second_difference'] / sm['first_difference']:.1f}"
+      f"along a scan {ratio:.1f}"
     )
 
   sigmas = tuple(a.sigmas)

@@ -264,7 +264,9 @@ def midswing_figure(results: dict, path: str):
 
 def _ladder_panel(ax, results: dict):
   """The amplitude ladder: each rung's mean coefficient of the leading mode per stride (solid where
-  above its floor, thin below) beside |lambda_1|^k from the rung's start (dashed)."""
+  above its floor, thin below) beside |lambda_1|^k from the rung's start (dashed), the axis down to
+  the smallest coefficient measured (a small |lambda_1| would otherwise squeeze the data)."""
+  low = []
   for cond, r in results.items():
     st = COND_STYLE[cond]
     lam = r["amplitude_ladder"]["leading_multiplier"][0]
@@ -276,9 +278,12 @@ def _ladder_panel(ax, results: dict):
       alpha = 0.4 + 0.6 * k / max(1, len(r["amplitude_ladder"]["rows"]) - 1)
       ax.semilogy(s, np.where(m > fl, m, np.nan), color=st["color"], alpha=alpha, marker=st["marker"], ms=3, lw=1.2)
       ax.semilogy(s, m, color=st["color"], alpha=alpha, lw=0.5)
+      low.extend(m[np.isfinite(m) & (m > 0)])
       ax.semilogy(s, m[0] * lam**s, color=st["color"], alpha=alpha, ls="--", lw=0.8)
     ax.plot([], [], color=st["color"], marker=st["marker"], label=f"{st['label']}: the ladder's rungs")
     ax.plot([], [], color=st["color"], ls="--", label=f"|lambda_1|^k, |lambda_1| = {lam:.2f} (the fit)")
+  if low:
+    ax.set_ylim(bottom=0.3 * min(low))
   ax.set_xlabel("stride")
   ax.set_ylabel("|mean coefficient| of the leading mode [band units]")
   ax.set_title("amplitude ladder (thin: below the floor)", fontsize=9)

@@ -233,11 +233,11 @@ def midswing_figure(results: dict, path: str):
     sm = results[cond]["smoothness"]
     t, y = np.array(sm["t"]), np.array(sm["returns"])[0]
     ax.plot(t, y, lw=0.8)
-    ratio = sm["second_difference"] / sm["first_difference"]
     c = sm.get("mujoco_c")
     c_ok = c and c["first_difference"] > 0  # a scan along controller states alone: C's returns do not move
     c_ratio = f", MuJoCo C {c['second_difference'] / c['first_difference']:.1f}" if c_ok else ""
-    ax.set_title(f"{COND_STYLE[cond]['label']}: |2nd diff| / |1st diff| = {ratio:.1f} (MJX){c_ratio}", fontsize=9)
+    ratio = f"{sm['second_difference'] / sm['first_difference']:.1f}" if sm["first_difference"] > 0 else "- (flat)"
+    ax.set_title(f"{COND_STYLE[cond]['label']}: |2nd diff| / |1st diff| = {ratio} (MJX){c_ratio}", fontsize=9)
     ax.set_xlabel("start along a random direction [band units]", fontsize=9)
     if i == 0:
       ax.set_ylabel("return - x*, per basis direction [band units]", fontsize=9)

@@ -153,12 +153,14 @@ def scan(Pn, x, basis, scale, periodic, seed: int, dirs: int = SCAN[0], points: 
 
 def differences(ys):
   """The median sizes of the first and second differences between neighbouring points of scans
-  (dirs, points, k)."""
+  (dirs, points, k), over the components the scans move (on the full state the controller's
+  states a gait forgets within a stride return unmoved, and would make the medians 0)."""
   ys = np.asarray(ys, np.float64)
-  return dict(
-    first_difference=float(np.nanmedian(np.abs(np.diff(ys, axis=1)))),
-    second_difference=float(np.nanmedian(np.abs(np.diff(ys, 2, axis=1)))),
-  )
+  d1, d2 = np.abs(np.diff(ys, axis=1)), np.abs(np.diff(ys, 2, axis=1))
+  live = np.nanmax(d1, axis=(0, 1)) > 0
+  if live.any():
+    d1, d2 = d1[..., live], d2[..., live]
+  return dict(first_difference=float(np.nanmedian(d1)), second_difference=float(np.nanmedian(d2)))
 
 
 def scan_c(m, ix, lay, p, template, c: float, x, direction, t, basis):

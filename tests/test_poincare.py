@@ -192,3 +192,18 @@ def test_difference_pairs_do_not_depend_on_their_place_in_the_batch():
   dy2, ok2 = poincare._pair_returns(Pn, x, dx[::-1], lay.periodic, None, 0.2, poincare.PAIR_CHUNK)
   assert ok.all() and ok2.all()
   np.testing.assert_allclose(np.asarray(dy) / lay.scale, np.asarray(dy2)[::-1] / lay.scale, atol=2e-3)
+
+
+def test_scan_differences_skip_components_the_scan_does_not_move():
+  """midswing.differences on known scans: a straight line has first differences of its step and
+  second differences of 0; components that do not move (controller states a gait forgets) are
+  left out of the medians rather than pulling them to 0; a scan that moves nothing reads 0."""
+  from mjxwalk import midswing
+
+  ys = np.zeros((2, 5, 3))
+  ys[..., 0] = 0.5 * np.arange(5)
+  assert midswing.differences(ys) == dict(first_difference=0.5, second_difference=0.0)
+  ys[1, :, 0] = [0.0, 1.0, 0.0, 1.0, 0.0]  # a jagged scan: second differences twice the first
+  d = midswing.differences(ys)
+  assert d["second_difference"] > d["first_difference"] > 0
+  assert midswing.differences(np.zeros((1, 4, 2))) == dict(first_difference=0.0, second_difference=0.0)

@@ -236,7 +236,7 @@ def midswing_figure(results: dict, path: str):
     c = sm.get("mujoco_c")
     c_ok = c and c["first_difference"] > 0  # a scan along controller states alone: C's returns do not move
     c_ratio = f", MuJoCo C {c['second_difference'] / c['first_difference']:.1f}" if c_ok else ""
-    ratio = f"{sm['second_difference'] / sm['first_difference']:.1f}" if sm["first_difference"] > 0 else "- (flat)"
+    ratio = f"{sm['second_difference'] / sm['first_difference']:.1f}" if sm["first_difference"] > 0 else "n/a"
     ax.set_title(f"{COND_STYLE[cond]['label']}: |2nd diff| / |1st diff| = {ratio} (MJX){c_ratio}", fontsize=9)
     ax.set_xlabel("start along a random direction [band units]", fontsize=9)
     if i == 0:

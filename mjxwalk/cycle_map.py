@@ -101,7 +101,7 @@ def with_draws(draws, y, n_boot: int = 2000, seed: int = 0):
   return [float(v) for v in np.nanpercentile(boot, [2.5, 97.5])]
 
 
-def correlations(rows: list, seed: int = 0, r2_min: float = midswing.R2_HEADLINE) -> dict:
+def correlations(rows: list, seed: int = 0, r2_min: float = midswing.R2_HEADLINE, n_boot: int = 2000) -> dict:
   """Spearman's rho of each of METRICS with the size of the mean forward and backward tolerated
   push (gsn_map.correlate: the bootstrap over gaits and the permutation p), over the rows that
   walk with a fit of R^2 r2_min or more, and within the lower and upper half of their alpha; the
@@ -116,9 +116,9 @@ def correlations(rows: list, seed: int = 0, r2_min: float = midswing.R2_HEADLINE
     for d in ("forward", "backward"):
       for name, rs in strata.items():
         y = [abs(r[f"mean_{d}_N"]) for r in rs]
-        c = gsn_map.correlate([r[metric] for r in rs], y, seed=seed)
+        c = gsn_map.correlate([r[metric] for r in rs], y, n_boot, seed)
         if metric == "spectral_radius" and rs:
-          c["ci95_with_radius_uncertainty"] = with_draws([r["radius_draws"] for r in rs], y, seed=seed)
+          c["ci95_with_radius_uncertainty"] = with_draws([r["radius_draws"] for r in rs], y, n_boot, seed)
         out.setdefault(metric, {}).setdefault(d, {})[name] = c
-  radius_gsn = gsn_map.correlate([r["spectral_radius"] for r in use], [r["gsn"] for r in use], seed=seed)
+  radius_gsn = gsn_map.correlate([r["spectral_radius"] for r in use], [r["gsn"] for r in use], n_boot, seed)
   return dict(correlation=out, radius_vs_gsn=radius_gsn, alpha_split=mid, fitted=len(use), r2_min=r2_min)

@@ -41,7 +41,7 @@ def _rows(n=30, seed=0):
 
 def test_the_correlations_use_the_fitted_gaits_and_split_them_at_alpha_s_median():
   rows = _rows()
-  doc = cycle_map.correlations(rows, seed=0)
+  doc = cycle_map.correlations(rows, seed=0, n_boot=200)
   use = [r for r in rows if r.get("steady") and r["r2_overall"] >= 0.8]
   assert doc["fitted"] == len(use) == 24
   assert doc["alpha_split"] == float(np.median([r["alpha"] for r in use]))

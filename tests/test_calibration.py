@@ -122,7 +122,9 @@ def test_search_config_errors_name_the_field(tmp_path):
 @pytest.mark.parametrize(
   "rescore",
   [
-    "0",  # the default set: the rescore's phases, shifted, are another compile (its ranking: the test above)
+    # about 2 min on 2 cores, so in the slow set: the default set keeps the command's pieces (the
+    # loss, the unit box, the rescore's ranking, the config's errors, the scorers) in the tests here
+    pytest.param("0", marks=pytest.mark.slow),  # without the rescore (its phases, shifted, are another compile)
     pytest.param(None, marks=pytest.mark.slow),  # the command's default rescore, wired into search.json
   ],
 )

@@ -17,9 +17,16 @@ from mjxwalk import biped, cli, rollout, walk  # noqa: E402
 @pytest.fixture(scope="session", autouse=True)
 def own_cache(tmp_path_factory):
   """The run's commands and subprocesses keep their XLA cache and traced programs in one fresh
-  folder: a run neither reads the user's cache nor depends on what an earlier run left there."""
+  folder: a run neither reads the user's cache nor depends on what an earlier run left there. Under
+  xdist the run's workers share it (the parent of their temporary folders is the run's), so that a
+  program one worker compiled, another loads."""
   old = os.environ.get("MJXWALK_CACHE")
-  os.environ["MJXWALK_CACHE"] = str(tmp_path_factory.mktemp("mjxwalk_cache"))
+  if os.environ.get("PYTEST_XDIST_WORKER"):
+    where = tmp_path_factory.getbasetemp().parent / "mjxwalk_cache"
+    where.mkdir(exist_ok=True)
+  else:
+    where = tmp_path_factory.mktemp("mjxwalk_cache")
+  os.environ["MJXWALK_CACHE"] = str(where)
   cli.use_compilation_cache()  # in this process too, as every command does: a program compiles once a run
   yield
   if old is None:

@@ -47,7 +47,7 @@ def gait_cycle(m, mx, ix, lay, p, sigmas=SIGMAS, pairs: int = PAIRS, pushes=PUSH
     A, B, ok, _ = poincare.basis_differences(
       s["Pn"], s["x"], lay.scale, s["basis"], sigma, pairs, jax.random.PRNGKey(seed + k), lay.periodic, s["ticks"]
     )
-    fit = midswing._fit(A[ok], B[ok], seed + k)
+    fit = midswing.fit(A[ok], B[ok], seed + k)
     tried.append((fit, A[ok], B[ok], sigma))
     if fit["r2_overall"] >= midswing.R2_HEADLINE:
       break

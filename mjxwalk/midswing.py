@@ -230,7 +230,7 @@ def outliers(A, B, k: float = TRIM[0], share: float = TRIM[1], rounds: int = 5):
   return out
 
 
-def _fit(A, B, seed, trim: bool = True):
+def fit(A, B, seed, trim: bool = True):
   """The map fitted on the pairs but the outliers (trim), with the fit on every pair beside it."""
   drop = outliers(A, B) if trim else np.zeros(len(A), bool)
   J, res = poincare.fit_jacobian(A[~drop], B[~drop], np.ones(A.shape[1]))
@@ -284,12 +284,12 @@ def analyse(reset: bool = True, settle_s: float = 20.0, sigmas=SIGMAS, pairs: in
     A, B, ok, off = poincare.basis_differences(
       Pn, x_star, lay.scale, basis, sigma, pairs, jax.random.PRNGKey(seed + i), lay.periodic, s0["ticks"]
     )
-    f = _fit(A[ok], B[ok], seed + i)
+    f = fit(A[ok], B[ok], seed + i)
     f.update(sigma=sigma, pairs=int(ok.sum()), off_basis_rms=float(np.sqrt(np.mean(off[ok] ** 2))))
     f["data"] = dict(A=np.round(A[ok], 6).tolist(), B=np.round(B[ok], 6).tolist())  # for a refit without a rerun
     keep = ("pairs", "spectral_radius", "r2_overall", "outliers")
     f["by_pairs"] = [
-      {k: v for k, v in dict(_fit(A[ok][:n], B[ok][:n], seed), pairs=n).items() if k in keep}
+      {k: v for k, v in dict(fit(A[ok][:n], B[ok][:n], seed), pairs=n).items() if k in keep}
       for n in PAIR_COUNTS if n <= ok.sum()
     ]  # fmt: skip
     fits.append(f)
@@ -305,7 +305,7 @@ def analyse(reset: bool = True, settle_s: float = 20.0, sigmas=SIGMAS, pairs: in
       sk["Pn"], sk["x"], lay.scale, sk["basis"], head["sigma"], pairs, jax.random.PRNGKey(seed + 1000 * k),
       lay.periodic, sk["ticks"],
     )  # fmt: skip
-    spread.append(_fit(A[ok], B[ok], seed + k)["spectral_radius"])
+    spread.append(fit(A[ok], B[ok], seed + k)["spectral_radius"])
   # the fit on the masked components in the state's units, for the leading mode's ladder
   s = np.asarray(lay.scale, np.float64)[mask]
   Jb = basis[mask] @ head["J"] @ basis[mask].T

@@ -148,7 +148,7 @@ def test_outliers_finds_pairs_off_the_linear_map():
   B[bad] += np.random.default_rng(1).normal(0, 1.0, (bad.size, B.shape[1]))
   drop = midswing.outliers(A, B)
   np.testing.assert_array_equal(np.flatnonzero(drop), bad)
-  f = midswing._fit(A, B, 0)
+  f = midswing.fit(A, B, 0)
   assert f["outliers"] == bad.size and f["r2_overall"] > 0.99 > f["all_pairs"]["r2_overall"]
   np.testing.assert_allclose(f["J"], J, atol=0.01)
 

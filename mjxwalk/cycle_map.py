@@ -10,7 +10,7 @@ for each gait that walks with a GSN, with the solver its tolerance was bisected 
 - the mid-stance section after SETTLE_S (midswing.settled) and the map fitted there on the contact
   basis (midswing's fit, outliers trimmed) at the first of SIGMAS whose fit reaches
   midswing.R2_HEADLINE (midswing.analyse's headline rule; else the best): the spectral radius, the
-  fit's R^2 and RADIUS_DRAWS bootstrap radii over the pairs;
+  fit's R^2 and its bootstrap radii over the pairs (midswing.fit's);
 - the measured decay: stability.measured_decay on this section for PUSHES (the GSN's largest
   impulses, each paired with the unpushed run from its own start), the median of their rates;
 - Spearman's rho of the radius, the decay and the GSN with the size of the mean tolerated push,
@@ -30,7 +30,6 @@ PUSHES = ((1.0, 0.1), (-1.0, 0.1))  # (force N, s after the section), 0.1 s long
 REPEATS = 16  # starts per push of the measured decay
 STRIDES = 8  # strides each transient is followed
 SETTLE_S = 20.0  # s walked before the section
-RADIUS_DRAWS = 200  # bootstrap radii kept per gait
 METRICS = ("spectral_radius", "decay_per_stride", "gsn")
 
 
@@ -48,14 +47,11 @@ def gait_cycle(m, mx, ix, lay, p, sigmas=SIGMAS, pairs: int = PAIRS, pushes=PUSH
       s["Pn"], s["x"], lay.scale, s["basis"], sigma, pairs, jax.random.PRNGKey(seed + k), lay.periodic, s["ticks"]
     )
     fit = midswing.fit(A[ok], B[ok], seed + k)
-    tried.append((fit, A[ok], B[ok], sigma))
+    tried.append((fit, A[ok], sigma))
     if fit["r2_overall"] >= midswing.R2_HEADLINE:
       break
-  fit, A, B, sigma = next((t for t in tried if t[0]["r2_overall"] >= midswing.R2_HEADLINE), None) or max(
-    tried, key=lambda t: t[0]["r2_overall"]
-  )
-  keep = ~midswing.outliers(A, B)
-  draws = poincare.bootstrap_radii(A[keep], B[keep], RADIUS_DRAWS, seed)
+  passed = tried[-1][0]["r2_overall"] >= midswing.R2_HEADLINE  # the loop stops at the first that passes
+  fit, A, sigma = tried[-1] if passed else max(tried, key=lambda t: t[0]["r2_overall"])
   t0 = float(s["template"][1].time)
   f32 = lambda v: jnp.asarray(v, jnp.float32)
   push = [rollout.Push(force=f32(f), t_start=f32(t0 + off), duration=f32(0.1)) for f, off in pushes]
@@ -64,9 +60,9 @@ def gait_cycle(m, mx, ix, lay, p, sigmas=SIGMAS, pairs: int = PAIRS, pushes=PUSH
   rates = np.array([r[0] for r in measured])
   return dict(
     steady=True, stride_s=s["ticks"] * float(m.opt.timestep), sigma=sigma, pairs=len(A), outliers=fit["outliers"],
-    fits=[dict(sigma=t[3], r2_overall=t[0]["r2_overall"], spectral_radius=t[0]["spectral_radius"]) for t in tried],
+    fits=[dict(sigma=t[2], r2_overall=t[0]["r2_overall"], spectral_radius=t[0]["spectral_radius"]) for t in tried],
     spectral_radius=fit["spectral_radius"], r2_overall=fit["r2_overall"], radius_p5_p95=fit["radius_p5_p95"],
-    radius_draws=[round(float(v), 5) for v in draws],
+    radius_draws=[round(float(v), 5) for v in fit["radius_draws"]],
     decay_per_stride=float(np.median(rates[np.isfinite(rates)])) if np.isfinite(rates).any() else float("nan"),
     decay_rates=[float(v) for v in rates], decay_runs=[int(r[3]) for r in measured],
   )  # fmt: skip

@@ -237,10 +237,11 @@ def fit(A, B, seed, trim: bool = True):
   r2 = poincare.r_squared(A[~drop], B[~drop], J, np.ones(A.shape[1]))
   tot = lambda J_, a, b: float(1.0 - np.sum((a @ J_.T - b) ** 2) / np.sum(b**2))
   mult, rad = stability.spectrum(J)
-  std, p5, p95 = poincare.bootstrap_radius(A[~drop], B[~drop], 200, seed)
+  radii = poincare.bootstrap_radii(A[~drop], B[~drop], 200, seed)
+  std, p5, p95 = float(radii.std()), float(np.percentile(radii, 5)), float(np.percentile(radii, 95))
   out = dict(
     residual=res, r2_overall=tot(J, A[~drop], B[~drop]), r2_min=float(np.min(r2)), r2=[float(v) for v in r2],
-    spectral_radius=rad, radius_p5_p95=[p5, p95], radius_std=std, multipliers=mult, J=J,
+    spectral_radius=rad, radius_p5_p95=[p5, p95], radius_std=std, radius_draws=radii, multipliers=mult, J=J,
     outliers=int(drop.sum()),
   )  # fmt: skip
   if drop.any():  # every pair's fit, for comparison
@@ -331,7 +332,7 @@ def analyse(reset: bool = True, settle_s: float = 20.0, sigmas=SIGMAS, pairs: in
     radius_p5_p95=head["radius_p5_p95"],
     settle_spread=dict(settles=settles, spectral_radius=spread, std=float(np.nanstd(spread))),
     zero_amplitude_decay=ladder.pop("zero_amplitude_decay"), amplitude_ladder=ladder,
-    differences=[{k: v for k, v in f.items() if k not in ("J", "data")} for f in fits],
+    differences=[{k: v for k, v in f.items() if k not in ("J", "data", "radius_draws")} for f in fits],
     pairs_data=[dict(sigma=f["sigma"], **f["data"]) for f in fits],
     smoothness=dict(smooth, t=t.tolist(), returns=ys.tolist()),
     settings=dict(pairs=pairs, seed=seed, strides=strides, repeats=repeats, scale=dict(stability.SCALE)),

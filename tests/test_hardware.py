@@ -219,15 +219,39 @@ def test_safety_config_is_validated():
     loop.Safety(on_fault="ignore")
 
 
+class _Clock:
+  """A wall clock that moves 10 us a reading, and jumps when told: the pacer's arithmetic without
+  the scheduler (a loaded CI core can make any real sleep late by a period)."""
+
+  def __init__(self):
+    self.t = 0.0
+
+  def __call__(self):
+    self.t += 1e-5
+    return self.t
+
+
 def test_pacer_counts_the_ticks_an_overrun_loses_and_rephases():
   """A tick 3.5 periods late loses 3 ticks and restarts the clock from now; the next one is on time."""
-  pacer = loop.Pacer(0.001)
-  pacer.wait(0)
-  time.sleep(0.0045)  # tick 1 is due at 1 ms: now ~3.5 ms late
+  clock = _Clock()
+  pacer = loop.Pacer(0.001, clock=clock)
+  _, late0 = pacer.wait(0)
+  assert 0 <= late0 < 1e-4 and pacer.missed == 0
+  clock.t += 0.0045  # tick 1 is due at 1 ms: now ~3.5 ms late
   _, late = pacer.wait(1)
-  assert 0.003 <= late < 0.010 and pacer.missed == int(late // 0.001) >= 3
+  assert late == pytest.approx(0.0035, abs=1e-4) and pacer.missed == 3
   _, late2 = pacer.wait(2)  # due one period after the late tick, not 2 ms after t0
-  assert late2 < 0.001 and pacer.missed == int(late // 0.001)
+  assert 0 <= late2 < 1e-4 and pacer.missed == 3
+  t_before = clock.t
+  pacer.wait(3)  # on time: the pacer spins to its target, 1 ms after tick 2's target
+  assert clock.t - t_before == pytest.approx(0.001, abs=1e-4) and pacer.missed == 3
+
+
+def test_pacer_on_the_real_clock_spins_to_its_ticks():
+  """On the real clock the pacer never returns a tick early."""
+  pacer = loop.Pacer(0.001)
+  for k in range(5):
+    assert pacer.wait(k)[1] >= 0
 
 
 def test_idle_loop_reports_the_machine_jitter(tmp_path):

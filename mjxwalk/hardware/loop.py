@@ -95,16 +95,16 @@ class Pacer:
   core idle, and waking costs ~150 us); a tick later than a period counts the ticks it lost and
   re-phases the clock from now."""
 
-  def __init__(self, period: float):
-    self.period, self.missed = period, 0
-    self.t0 = time.perf_counter()
+  def __init__(self, period: float, clock=time.perf_counter):
+    self.period, self.missed, self.clock = period, 0, clock
+    self.t0 = clock()
 
   def wait(self, k: int, spin: bool = True):
     """Waits for tick k (without spin: only measures); returns (start time, lateness), s."""
     target = self.t0 + k * self.period
-    while spin and time.perf_counter() < target:
+    while spin and self.clock() < target:
       pass
-    start = time.perf_counter()
+    start = self.clock()
     late = start - target
     if late > self.period:
       self.missed += int(late // self.period)

@@ -167,6 +167,31 @@ def basis_differences(
   return sigma * np.asarray(u, np.float64), B, ok, off
 
 
+def paired_batches(groups: int, repeats: int, lanes: int = 2 * PAIR_CHUNK):
+  """Batches over runs laid out group-major (groups x repeats: a run's pair is the same repeat of
+  another group), each batch the same `r` repeats of every group, groups * r <= lanes: a run and
+  its pair share a batch and their offset in it, as the pairs of _pair_returns do. Yields (index
+  array (groups * r,), which of them to keep): the last batch is padded to the same size (one
+  program) with repeats from the start."""
+  r = max(1, min(repeats, lanes // groups))
+  for lo in range(0, repeats, r):
+    j = np.arange(lo, lo + r)
+    keep = np.tile(j < repeats, groups)
+    yield (np.arange(groups)[:, None] * repeats + (j % repeats)[None]).ravel(), keep
+
+
+def in_paired_batches(fn, groups: int, repeats: int, *batched, lanes: int = 2 * PAIR_CHUNK):
+  """fn over runs laid out group-major (each argument's leaves with groups * repeats rows), one
+  paired_batches batch at a time: its outputs (a tuple of arrays, a row per run) as numpy, back in
+  the runs' order."""
+  parts = []
+  for idx, keep in paired_batches(groups, repeats, lanes):
+    out = fn(*(jax.tree.map(lambda a: a[idx], b) for b in batched))
+    parts.append((idx[keep], [np.asarray(a)[keep] for a in out]))
+  order = np.argsort(np.concatenate([i for i, _ in parts]))
+  return tuple(np.concatenate([o[j] for _, o in parts])[order] for j in range(len(parts[0][1])))
+
+
 def _pair_returns(P, x, dx, periodic, ticks, tick_tol, chunk):
   """(P(x + dx) - P(x - dx)) / 2 per row of dx (n, D), and where both runs returned regularly."""
   n_pairs = dx.shape[0]
@@ -261,7 +286,19 @@ LADDER_BOUND = 30.0  # band units: a ladder run this far from x has left the cyc
 
 
 def amplitude_ladder(
-  P, x, direction, amplitudes, strides: int, repeats: int, key, periodic, scale, u, spread=0.05, bound=LADDER_BOUND
+  P,
+  x,
+  direction,
+  amplitudes,
+  strides: int,
+  repeats: int,
+  key,
+  periodic,
+  scale,
+  u,
+  spread=0.05,
+  bound=LADDER_BOUND,
+  lanes=2 * PAIR_CHUNK,
 ):
   """The leading mode's decay from starts of growing size: for each amplitude a (band units), the
   starts x + scale (a direction + spread n) for `repeats` draws n, each paired with the start
@@ -272,19 +309,23 @@ def amplitude_ladder(
   runs used, |mean coefficient| per stride, its floor per stride) from mode_decay above three
   standard errors; and zero_amplitude over them. A run that strays more than `bound` band units
   from x on the mode's components (a fall: where the section is a clock's, as phi_ref's without
-  reset, a fallen robot still crosses it) is left out, with its pair."""
+  reset, a fallen robot still crosses it) is left out, with its pair. The runs go `lanes` to a
+  batch, each beside its pair (paired_batches)."""
   scale, d = np.asarray(scale, np.float64), x.shape[0]
   n = spread * np.asarray(jax.random.normal(key, (repeats, d)))
   offs = np.asarray(direction, np.float64)[None, :] * np.asarray(amplitudes, np.float64)[:, None]  # (K, D)
   starts = np.concatenate([(offs[:, None, :] + n[None]).reshape(-1, d), n]) * scale  # K R runs, then R bases
-  xs, ok = [jnp.asarray(x) + jnp.asarray(starts)], np.ones(starts.shape[0], bool)
   on = np.abs(np.asarray(u)) > 0  # the components the mode is read on
-  for _ in range(strides):
-    y, _, found = jax.vmap(P)(xs[-1])
-    xs.append(xs[-1] + wrap(y - xs[-1], periodic))
-    far = np.linalg.norm((np.asarray(wrap(xs[-1] - x, periodic)) / scale)[:, on], axis=1)
-    ok &= np.asarray(found) & (far <= bound)  # a fall or another branch is no transient of this cycle
-  xs = np.asarray(jnp.stack(xs, axis=1))  # (runs, strides + 1, D)
+  xs, ok = np.zeros((starts.shape[0], strides + 1, d), np.float32), np.ones(starts.shape[0], bool)
+  for idx, keep in paired_batches(len(amplitudes) + 1, repeats, lanes):
+    run = [jnp.asarray(x) + jnp.asarray(starts[idx])]
+    good = np.ones(idx.size, bool)
+    for _ in range(strides):
+      y, _, found = jax.vmap(P)(run[-1])
+      run.append(run[-1] + wrap(y - run[-1], periodic))
+      far = np.linalg.norm((np.asarray(wrap(run[-1] - x, periodic)) / scale)[:, on], axis=1)
+      good &= np.asarray(found) & (far <= bound)  # a fall or another branch is no transient of this cycle
+    xs[idx[keep]], ok[idx[keep]] = np.asarray(jnp.stack(run, axis=1))[keep], good[keep]
   k, base = len(amplitudes), xs[-repeats:]
   out = []
   for i in range(k):

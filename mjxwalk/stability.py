@@ -181,17 +181,17 @@ def measured_decay(P, lay: Layout, x, pushes, strides: int, repeats: int, key, t
   units) are averaged over the starts, and the geometric rate of the mean's norm is fitted while
   it stays above three standard errors (the gait's own jitter, which the average shrinks by
   sqrt(repeats)). A run with a stride more than TICK_TOL off the unperturbed one's `ticks` (a
-  skipped or an extra heel strike: another branch of the map) is left out, with its pair. One
-  batch runs all (transients: its runner; None: _transients, for P a section_map). A list, per
-  push, of (rate, mean deviation norm (strides + 1,), its floor (strides + 1,), runs used)."""
-  scale = jnp.asarray(lay.scale)
+  skipped or an extra heel strike: another branch of the map) is left out, with its pair. Each
+  pushed run shares a batch with its pair (poincare.in_paired_batches; transients: the runner;
+  None: _transients, for P a section_map). A list, per push, of (rate, mean deviation norm
+  (strides + 1,), its floor (strides + 1,), runs used)."""
+  scale, k = jnp.asarray(lay.scale), len(pushes)
   starts = x + spread * scale * jax.random.normal(key, (repeats, x.shape[0]))
-  k = len(pushes)
   batch = jax.tree.map(lambda *a: jnp.repeat(jnp.stack(a), repeats, 0), *pushes, pushes[0].replace(force=jnp.zeros(())))
-  xs, found, n_ticks = (transients or _transients)(P, jnp.tile(starts, (k + 1, 1)), batch, strides)
-  xs = np.asarray(xs).reshape((k + 1, repeats) + xs.shape[1:])
-  regular = np.abs(np.asarray(n_ticks) - ticks) <= TICK_TOL * ticks
-  ok = (np.asarray(found) & regular).all(axis=1).reshape(k + 1, repeats)
+  run = lambda s, pu: (transients or _transients)(P, s, pu, strides)
+  xs, found, n_ticks = poincare.in_paired_batches(run, k + 1, repeats, jnp.tile(starts, (k + 1, 1)), batch)
+  xs = xs.reshape((k + 1, repeats) + xs.shape[1:])
+  ok = (found & (np.abs(n_ticks - ticks) <= TICK_TOL * ticks)).all(axis=1).reshape(k + 1, repeats)
   out = []
   for i in range(k):
     use = ok[i] & ok[k]

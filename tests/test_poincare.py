@@ -194,6 +194,38 @@ def test_difference_pairs_do_not_depend_on_their_place_in_the_batch():
   np.testing.assert_allclose(np.asarray(dy) / lay.scale, np.asarray(dy2)[::-1] / lay.scale, atol=2e-3)
 
 
+def test_paired_batches_keep_each_run_beside_its_pair():
+  """Every run once, each batch the same repeats of every group at the same offset, the last batch
+  padded to the same size (a loop over the layout as reference)."""
+  groups, repeats, lanes = 4, 11, 12
+  seen = []
+  for idx, keep in poincare.paired_batches(groups, repeats, lanes):
+    assert idx.size == 12 and keep.size == 12  # 3 repeats of 4 groups, the last batch padded
+    r = idx.reshape(groups, -1) % repeats  # the repeat of each lane, per group
+    assert (r == r[0]).all()  # the same repeats in every group, at the same offset
+    seen += idx[keep].tolist()
+  assert sorted(seen) == list(range(groups * repeats))
+  assert [i.size for i, _ in poincare.paired_batches(3, 5, 1000)] == [15]  # one batch when they fit
+  assert [i.size for i, _ in poincare.paired_batches(3, 5, 2)] == [3] * 5  # one repeat a batch at least
+
+
+def test_the_ladder_does_not_depend_on_its_batches():
+  """A nonlinear map's ladder in batches of 4 lanes and of all: the same rows."""
+
+  def P(x):
+    return 0.6 * x + 0.05 * x**2, jnp.int32(100), jnp.bool_(True)
+
+  args = (jnp.zeros(2), [1.0, 0.0], [0.5, 1.0, 2.0], 6, 10, jax.random.PRNGKey(0), np.zeros(2, bool), np.ones(2),
+          np.array([1.0, 0.0]), 0.01)  # fmt: skip
+  with jax.enable_x64(True):
+    small, z_small = poincare.amplitude_ladder(P, *args, lanes=4)
+    whole, z_whole = poincare.amplitude_ladder(P, *args, lanes=10_000)
+  assert z_small == pytest.approx(z_whole, rel=1e-6) and z_small == pytest.approx(0.6, abs=0.01)
+  for a, b in zip(small, whole):
+    np.testing.assert_allclose(a[4], b[4], rtol=1e-6)  # |mean coefficient| per stride
+    assert a[3] == b[3] == 10
+
+
 def test_scan_differences_skip_components_the_scan_does_not_move():
   """midswing.differences on known scans: a straight line has first differences of its step and
   second differences of 0; components that do not move (controller states a gait forgets) are
@@ -207,3 +239,30 @@ def test_scan_differences_skip_components_the_scan_does_not_move():
   d = midswing.differences(ys)
   assert d["second_difference"] > d["first_difference"] > 0
   assert midswing.differences(np.zeros((1, 4, 2))) == dict(first_difference=0.0, second_difference=0.0)
+
+
+def test_measured_decay_runs_each_push_beside_its_unpushed_pair():
+  """stability.measured_decay over 3 x 200 runs: batches of at most 256 lanes, each holding the
+  same starts for every push, and a transient that halves each stride reads 0.5."""
+  import types
+
+  from mjxwalk import rollout, stability
+
+  sizes = []
+
+  def runner(P, starts, push, strides):
+    sizes.append(starts.shape[0])
+    third = starts.shape[0] // 3
+    np.testing.assert_array_equal(starts[:third], starts[-third:])  # the same starts for each push
+    kick = jnp.stack([push.force, jnp.zeros_like(push.force)], axis=1)
+    xs = jnp.stack([starts + kick * 0.5**k * (k > 0) for k in range(strides + 1)], axis=1)
+    n = starts.shape[0]
+    return xs, jnp.ones((n, strides), bool), jnp.full((n, strides), 100.0)
+
+  lay = types.SimpleNamespace(scale=np.ones(2), periodic=np.zeros(2, bool))
+  pushes = [rollout.Push(*(jnp.asarray(v) for v in (f, 0.0, 0.1))) for f in (1.0, -1.0)]
+  out = stability.measured_decay(None, lay, jnp.zeros(2), pushes, 6, 200, jax.random.PRNGKey(0), 100.0,
+                                 transients=runner)  # fmt: skip
+  assert sizes == [255, 255, 255]  # 85 starts a push and the unpushed pair, the last batch padded
+  for rate, mean, _, runs in out:
+    assert runs == 200 and rate == pytest.approx(0.5, rel=1e-5) and mean[1] == pytest.approx(0.5, rel=1e-5)

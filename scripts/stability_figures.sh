@@ -7,13 +7,17 @@
 # resetting curve), map (the spectral radius over K0 x alpha beside figures/study_quick), midswing
 # (the return map on the mid-stance section, about 30 minutes), midswing_dt (the same at a 0.25 ms step,
 # smaller, about 60 minutes: a single walk's 80,000 sequential steps run slower on a GPU than on 2 CPU
-# cores, so it stays a CPU part), full_ladder (the same with reset on the full state, its ladder at 192 repeats,
-# about 25 minutes), gsn (the GSN against the tolerated push over 96 gaits, about 20 minutes), cycle (the
-# spectral radius and measured decay of gsn's walking gaits against their tolerance, about 25 minutes),
+# cores, so it stays a CPU part), ladder (with reset on the 10 mechanical directions, its ladder at 192
+# repeats, about 30 minutes), full_ladder (the same on the full state, about 25 minutes), full_no_reset
+# (without reset on the full state, about 25 minutes), gsn (the GSN against the tolerated push over 96
+# gaits, about 20 minutes), cycle (the spectral radius and measured decay of gsn's walking gaits against
+# their tolerance, about 25 minutes),
 # trial (the designed resetting curve against the best alpha at equal budget, about 20 minutes; gpu: 3 seeds,
 # 8 phases x 8 starts, 40 evaluations a search, into OUTDIR/reset_trial_gpu).
-# No PART: all but midswing_dt and full_ladder, in that order.
-# OUTDIR/stability, OUTDIR/reset_design, OUTDIR/reset_trial(_gpu), OUTDIR/stability_map, OUTDIR/stability_midswing(_dt250us, _dt250us_full_ladder), OUTDIR/gsn_map, OUTDIR/cycle_map.
+# No PART: all but midswing_dt, ladder, full_ladder and full_no_reset, in that order.
+# OUTDIR/stability, OUTDIR/reset_design, OUTDIR/reset_trial(_gpu), OUTDIR/stability_map,
+# OUTDIR/stability_midswing(_dt250us, _dt250us_ladder, _dt250us_full_ladder, _dt250us_full_no_reset),
+# OUTDIR/gsn_map, OUTDIR/cycle_map.
 set -euo pipefail
 out=${1:?usage: bash scripts/stability_figures.sh OUTDIR [cpu|gpu] [PART ...]}
 size=${2:-cpu}
@@ -43,6 +47,11 @@ for part in $parts; do
     midswing) mjxwalk stability --section midswing --condition both $mid --out "$out/stability_midswing" ;;
     gsn) mjxwalk gsn-map --out "$out/gsn_map" ;;
     cycle) mjxwalk cycle-map --gaits "$out/gsn_map" --quiet --out "$out/cycle_map" ;;
+    ladder) mjxwalk stability --section midswing --condition reset --timestep 0.00025 --pairs 128 --sigmas 0.05 \
+      --settles 1 --repeats 192 --strides 6 --amplitudes 0.5,1,2 --out "$out/stability_midswing_dt250us_ladder" ;;
+    full_no_reset) mjxwalk stability --section midswing --condition no_reset --timestep 0.00025 --pairs 256 \
+      --sigmas 0.1 --settles 1 --repeats 24 --strides 10 --amplitudes 0.5,1,2 --subspace full \
+      --out "$out/stability_midswing_dt250us_full_no_reset" ;;
     full_ladder) mjxwalk stability --section midswing --condition reset --timestep 0.00025 --pairs 256 --sigmas 0.05 \
       --settles 1 --repeats 192 --strides 6 --amplitudes 0.5,1,2 --subspace full --out "$out/stability_midswing_dt250us_full_ladder" ;;
     trial) mjxwalk reset-trial $trial --resume --quiet --out "$out/$trial_out" ;;

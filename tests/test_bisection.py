@@ -162,3 +162,29 @@ def test_the_relay_finds_the_cold_bisections_tolerances():
   np.testing.assert_array_equal(relay["forward"], cold["forward"])
   np.testing.assert_array_equal(relay["backward"], cold["backward"])
   assert relay["cost"]["windows"] > cold["cost"]["windows"]  # the odd phases waited
+
+
+@pytest.mark.slow  # about 1 min
+def test_bisection_on_the_strike_clock_finds_the_grids_tolerances():
+  """The strike clock (2 phases x 2 starts, scoring.entries) through the bisection scorer: one line
+  per phase and start, each with the grid scorer's tolerance (the reference, which pushes every
+  force; this gait's lines are monotone in force, so the boundary bisection finds is the first
+  fall)."""
+  from mjxwalk import biped, bisection, gait, scoring
+
+  proto = scoring.Protocol(
+    phases=(1.0, 4.0), forward=(1.0, 3.0, 6.0, 10.0), backward=(0.5, 1.0, 2.0), settle_s=3.0, after_s=2.0,
+    clock="strike", starts=2,
+  )  # fmt: skip
+  m = biped.load_model(biped.DEFAULT_MODEL, **scoring.SOLVER)
+  with gait.on_host():
+    plist = [gait.model_params(m, reset=1.0)]
+  grid = scoring.evaluate_gaits(plist, proto, chunk=16)
+  bis = bisection.evaluate_gaits(plist, proto, chunk=16)
+  assert grid["forward"].shape == bis["forward"].shape == (1, 4)
+  np.testing.assert_array_equal(bis["visited"], grid["visited"])
+  assert np.asarray(grid["visited"]).all()
+  np.testing.assert_array_equal(bis["forward"], grid["forward"])
+  np.testing.assert_array_equal(bis["backward"], grid["backward"])
+  assert 0 < bis["forward"].min() and bis["forward"].max() < 10.0  # inside the grid: the search had work to do
+  assert bis["cost"]["pushes"] < grid["cost"]["pushes"]  # and it pushed fewer times than the grid

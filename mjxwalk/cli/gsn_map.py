@@ -6,7 +6,6 @@ import os
 import sys
 import time
 
-import mjxwalk.cli.cycle_map as cycle_map
 from mjxwalk import files
 from mjxwalk.cli.args import MODEL_HELP, count, robot
 
@@ -21,7 +20,6 @@ def add_parser(sub):
   s.add_argument("--robot", "--model", dest="model", type=robot, default=None, help=MODEL_HELP)
   s.add_argument("--figure-only", action="store_true", help="redraw DIR/gsn_map.png from DIR/gsn_map.json")
   s.set_defaults(fn=cmd_gsn_map)
-  cycle_map.add_parser(sub)  # its companion over the same gaits: the radius and decay beside the GSN
 
 
 def cmd_gsn_map(a):

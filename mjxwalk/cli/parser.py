@@ -3,6 +3,7 @@
 import argparse
 
 import mjxwalk.cli.calibrate as calibrate
+import mjxwalk.cli.cycle_map as cycle_map
 import mjxwalk.cli.gsn_map as gsn_map
 import mjxwalk.cli.limit_cycle as limit_cycle
 import mjxwalk.cli.model as model
@@ -342,9 +343,7 @@ def _basins(sub):
 
 
 def _stability_map(sub):
-  s = sub.add_parser(
-    "stability-map", help="the spectral radius (reset on) over K0 x alpha, beside a study's robustness"
-  )
+  s = sub.add_parser("stability-map", help="the spectral radius (reset on) over K0 x alpha beside a study's robustness")
   s.add_argument("--K0", type=number_list("--K0"), default=[0.0, 0.05, 0.2])
   s.add_argument("--alpha", type=number_list("--alpha"), default=[0.0, 0.4, 0.8, 1.2])
   s.add_argument("--anneal", type=finite_float("--anneal"), default=1.0, help="1: K = K0 / n; 0: constant K = K0")
@@ -386,6 +385,7 @@ def build_parser() -> argparse.ArgumentParser:
     profile.add_parser,
     scorer_bench.add_parser,
     gsn_map.add_parser,
+    cycle_map.add_parser,
     model.add_parser,
     robots.add_parser,
     robots.add_gait,

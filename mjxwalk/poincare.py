@@ -316,16 +316,17 @@ def amplitude_ladder(
   offs = np.asarray(direction, np.float64)[None, :] * np.asarray(amplitudes, np.float64)[:, None]  # (K, D)
   starts = np.concatenate([(offs[:, None, :] + n[None]).reshape(-1, d), n]) * scale  # K R runs, then R bases
   on = np.abs(np.asarray(u)) > 0  # the components the mode is read on
-  xs, ok = np.zeros((starts.shape[0], strides + 1, d), np.float32), np.ones(starts.shape[0], bool)
-  for idx, keep in paired_batches(len(amplitudes) + 1, repeats, lanes):
-    run = [jnp.asarray(x) + jnp.asarray(starts[idx])]
-    good = np.ones(idx.size, bool)
+
+  def iterate(batch):  # (runs, strides + 1, D) and which runs stayed on this cycle
+    run, good = [jnp.asarray(x) + jnp.asarray(batch)], np.ones(batch.shape[0], bool)
     for _ in range(strides):
       y, _, found = jax.vmap(P)(run[-1])
       run.append(run[-1] + wrap(y - run[-1], periodic))
       far = np.linalg.norm((np.asarray(wrap(run[-1] - x, periodic)) / scale)[:, on], axis=1)
       good &= np.asarray(found) & (far <= bound)  # a fall or another branch is no transient of this cycle
-    xs[idx[keep]], ok[idx[keep]] = np.asarray(jnp.stack(run, axis=1))[keep], good[keep]
+    return jnp.stack(run, axis=1), good
+
+  xs, ok = in_paired_batches(iterate, len(amplitudes) + 1, repeats, starts, lanes=lanes)
   k, base = len(amplitudes), xs[-repeats:]
   out = []
   for i in range(k):

@@ -250,6 +250,16 @@ def fit(A, B, seed, trim: bool = True):
   return out
 
 
+def gait_at(model: str = biped.DEFAULT_MODEL, timestep: float = None, reset: bool = True, **params):
+  """(MuJoCo model, Index, MJX model, ControllerParams) of `model`'s gait at a physics step and
+  control period of `timestep` s (None: the MJCF's), with or without reset."""
+  m = biped.load_model(model)
+  if timestep:
+    m.opt.timestep = timestep
+  ix, mx = biped.Index.of(m), rollout.put_model(m)
+  return m, ix, mx, gait.model_params(m, model, reset=1.0 if reset else 0.0, dt=float(m.opt.timestep), **params)
+
+
 def analyse(reset: bool = True, settle_s: float = 20.0, sigmas=SIGMAS, pairs: int = 256, settles: int = 5,
             seed: int = 0, amplitudes=stability.AMPLITUDES, strides: int = 16, repeats: int = 16,
             model: str = biped.DEFAULT_MODEL, timestep: float = None, subspace: str = "slow",
@@ -265,11 +275,7 @@ def analyse(reset: bool = True, settle_s: float = 20.0, sigmas=SIGMAS, pairs: in
   component but phi_ref, the controller's too (are its states slaved?). A JSON-able dict."""
   if subspace not in ("slow", "full"):
     raise ValueError(f"subspace {subspace!r} is not allowed; allowed: slow, full")
-  m = biped.load_model(model)
-  if timestep:
-    m.opt.timestep = timestep
-  ix, mx = biped.Index.of(m), rollout.put_model(m)
-  p = gait.model_params(m, model, reset=1.0 if reset else 0.0, dt=float(m.opt.timestep), **params)
+  m, ix, mx, p = gait_at(model, timestep, reset, **params)
   out = dict(condition="reset" if reset else "no_reset", params=params, settle_s=settle_s, section="midswing")
   out["timestep_s"], out["subspace"] = float(m.opt.timestep), subspace
   lay = stability.layout(m, ix)

@@ -18,7 +18,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from mjxwalk import biped, files, gait, host, midswing, poincare, rollout, stability
+from mjxwalk import biped, files, host, midswing, poincare, stability
 from mjxwalk.cli import provenance
 
 
@@ -35,10 +35,7 @@ def main(argv=None) -> int:
   if a.n > 2 * poincare.PAIR_CHUNK:
     ap.error(f"--n {a.n}: must be at most {2 * poincare.PAIR_CHUNK} (a batch of 2 * PAIR_CHUNK holds them)")
   state, t0 = provenance.code_state(), time.time()
-  m = biped.load_model(biped.DEFAULT_MODEL)
-  m.opt.timestep = a.timestep
-  ix, mx = biped.Index.of(m), rollout.put_model(m)
-  p = gait.model_params(m, biped.DEFAULT_MODEL, reset=1.0, dt=float(m.opt.timestep))
+  m, ix, mx, p = midswing.gait_at(biped.DEFAULT_MODEL, a.timestep, reset=True)
   lay = stability.layout(m, ix)
   mask = np.array(lay.names) != "phi_ref"
   s0 = midswing.settled(m, mx, ix, lay, p, a.settle, mask)

@@ -10,6 +10,9 @@ import contextlib as _contextlib
 import io as _io
 
 from mjxwalk.constants import VERSION as __version__  # noqa: F401
+from mjxwalk.xla_guard import apply_or_warn as _guard
+
+_guard()  # before any JAX backend starts: a known CPU miscompile off (mjxwalk.xla_guard)
 
 with _contextlib.redirect_stdout(_io.StringIO()):  # mujoco.mjx prints "Failed to import warp" without warp
   from mujoco import mjx as _mjx  # noqa: F401

@@ -54,11 +54,17 @@ def amplitude_signal(phi, r):
 
 
 def forcing(p: DMPParams, phi, r):
-  """f(v~, phi) of Eq. (5) for each joint. phi, r: (J,) -> (J,)."""
+  """f(v~, phi) of Eq. (5) for each joint. phi, r: (J,) -> (J,).
+
+  Written as (sum_k Psi_k w_k) . v~ / sum_k Psi_k, one contraction over the kernels and then one
+  over v~'s two components, rather than sum_k Psi_k (w_k . v~): the same f, and no sum inside a
+  sum. jaxlib 0.10.2's XLA:CPU fused that nested sum into one YNNPACK fusion which, vmapped over
+  more than 326 lanes with shared weights, gave lanes 327 and up the inner sums of lane b mod 327
+  (docs/numerics.md; `tests/test_compiler.py` holds the minimal case as a canary)."""
   psi = kernels(phi, p.c, p.h)  # (J, N)
   v = amplitude_signal(phi, r)  # (J, 2)
-  local = jnp.sum(p.w * v[:, None, :], axis=-1)  # (J, N); elementwise, so XLA CPU fuses it
-  return jnp.sum(psi * local, axis=-1) / jnp.sum(psi, axis=-1)
+  weighted = jnp.einsum("jn,jnk->jk", psi, p.w)  # (J, 2): sum_k Psi_k w_k, a dot rather than a fused reduce
+  return jnp.sum(weighted * v, axis=-1) / jnp.sum(psi, axis=-1)
 
 
 def velocity(p: DMPParams, s: DMPState, phi, r, omega):

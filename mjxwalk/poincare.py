@@ -122,10 +122,10 @@ def decay_per_stride(dev, floor, skip: int = 1):
   return float(np.exp(slope)), k[use]
 
 
-# Pairs per vmapped batch (twice as many lanes). On the CPU, lanes past about 320 of a 512-lane
-# batch of a crossing map with reset were measured to return states up to 1.6 band units away from
-# the same starts run alone or in a 256-lane batch (which agree to 1e-5); 128 pairs keep a batch
-# at 256 lanes.
+# Pairs per vmapped batch (twice as many lanes): one compiled program's size, and what holds a
+# map's batch in memory. It was first chosen to stay under 327 lanes, where jaxlib 0.10.2's CPU
+# miscompile of the DMP forcing began (the "lane artifact": mjxwalk.xla_guard, docs/numerics.md);
+# with the forcing rewritten and the guard in force a batch's size no longer changes a lane's result.
 PAIR_CHUNK = 128
 
 

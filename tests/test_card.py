@@ -96,17 +96,22 @@ RABBIT = ROOT / "robots" / "rabbit" / "card.toml"
 
 def test_the_shipped_card_runs_the_shipped_controller_leaf_for_leaf():
   """--robot robots/biped5/card.toml: the same addresses, fall limits and controller (every leaf
-  of its parameters, its static fields) as the default robot, so its sweeps are the default's."""
+  of its parameters, its static fields) as the default robot. The card's DMP weights are learned
+  at run time from the shipped demonstration while the default robot's are the shipped ones: equal
+  to float32 rounding, not bit for bit (the learning's sums over a period's ~1,000 samples round
+  differently on another CPU: up to 1.3e-5 was seen against weights of O(1), so 1e-4 of the
+  largest weight is the bound). Every other leaf is a value copied, so it is bit-equal."""
   import jax
 
   path = card.runtime_model(card.load(str(BIPED)))
   m, m0 = biped.load_model(path), biped.load_model(biped.DEFAULT_MODEL)
   assert biped.Index.of(m) == biped.Index.of(m0)
   p, p0 = gait.model_params(m, path), gait.model_params(m0, biped.DEFAULT_MODEL)
-  leaves, tree = jax.tree.flatten(p)
-  leaves0, tree0 = jax.tree.flatten(p0)
-  assert tree == tree0
-  for a, b in zip(leaves, leaves0):
+  assert jax.tree.structure(p) == jax.tree.structure(p0)
+  w, w0 = np.asarray(p.dmp.w), np.asarray(p0.dmp.w)
+  np.testing.assert_allclose(w, w0, rtol=0, atol=1e-4 * np.abs(w0).max())
+  rest = lambda q: jax.tree.leaves(q.replace(dmp=q.dmp.replace(w=0.0)))
+  for a, b in zip(rest(p), rest(p0)):
     np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
 
 

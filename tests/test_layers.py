@@ -8,7 +8,7 @@ PKG = pathlib.Path(__file__).resolve().parent.parent / "mjxwalk"
 
 # Bottom to top. A module may import its own layer's modules (without a cycle) and lower ones.
 LAYERS = (
-  ("facts", {"_pytree", "axes", "constants", "status", "files", "paper", "spec", "checks"}),
+  ("facts", {"_pytree", "axes", "constants", "status", "files", "paper", "spec", "checks", "xla_guard"}),
   ("core", {"biped", "dmp", "cpg", "controller", "physics", "rollout", "poincare"}),
   ("gait", {"demo", "gait", "ground", "aot", "host", "variants", "card"}),
   ("results", {"cases", "store", "analysis", "budget"}),

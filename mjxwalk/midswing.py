@@ -165,13 +165,13 @@ def differences(ys):
 
 def scan_c(m, ix, lay, p, template, c: float, x, direction, t, basis):
   """The first of `scan`'s lines again in MuJoCo C (float64, its own solver) with the same
-  controller ticked beside it as the 1 kHz loop ticks it (hardware.loop.make_step): each start
+  controller ticked beside it as the 1 kHz loop ticks it (tick.make_step): each start
   x + t_i * direction (direction in the state's units) walked from the template's time and
   controller state to phi_ref's next rise through c, interpolated between ticks. Returns the
   returns' deviation from x projected on the basis (points, k); NaN rows where none returned."""
-  from mjxwalk.hardware import loop
+  from mjxwalk import tick
 
-  step, flat0, unravel = loop.make_step(p, jax.device_get(template[0]))
+  step, flat0, unravel = tick.make_step(p, jax.device_get(template[0]))
   keep, nk, scale = list(lay.keep_qpos), len(lay.keep_qpos), np.asarray(lay.scale, np.float64)
   n_max = int(round(stability.NO_STRIDE_S / m.opt.timestep))
   gap = lambda phi: (phi - c + np.pi) % TWO_PI - np.pi

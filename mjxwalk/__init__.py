@@ -9,18 +9,18 @@ The pure core (re-exported here) is jittable and does no I/O: `dmp`, `cpg`, `con
 import contextlib as _contextlib
 import io as _io
 
-from mjxwalk.constants import VERSION as __version__  # noqa: F401
-from mjxwalk.xla_guard import apply_or_warn as _guard
+from mjxwalk.base.constants import VERSION as __version__  # noqa: F401
+from mjxwalk.base.xla_guard import apply_or_warn as _guard
 
-_guard()  # before any JAX backend starts: a known CPU miscompile off (mjxwalk.xla_guard)
+_guard()  # before any JAX backend starts: a known CPU miscompile off (mjxwalk.base.xla_guard)
 
 with _contextlib.redirect_stdout(_io.StringIO()):  # mujoco.mjx prints "Failed to import warp" without warp
   from mujoco import mjx as _mjx  # noqa: F401
 
-from mjxwalk.controller import ControllerParams, ControllerState, Sensors, controller_step  # noqa: F401, E402
-from mjxwalk.cpg import CPGParams, CPGState, cpg_step  # noqa: F401, E402
-from mjxwalk.dmp import DMPParams, DMPState, dmp_step  # noqa: F401, E402
-from mjxwalk.rollout import Push, Summary  # noqa: F401, E402  (the function is mjxwalk.rollout.rollout)
+from mjxwalk.core.controller import ControllerParams, ControllerState, Sensors, controller_step  # noqa: F401, E402
+from mjxwalk.core.cpg import CPGParams, CPGState, cpg_step  # noqa: F401, E402
+from mjxwalk.core.dmp import DMPParams, DMPState, dmp_step  # noqa: F401, E402
+from mjxwalk.core.rollout import Push, Summary  # noqa: F401, E402  (the function is mjxwalk.core.rollout.rollout)
 
 _API = ("run_sweep", "load_results", "run_study", "run_walk", "Results")
 

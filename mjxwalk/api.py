@@ -16,7 +16,11 @@ import dataclasses
 import json
 import os
 
-from mjxwalk import analysis, checks, ground, rollout, spec, store, study, sweep, walk
+from mjxwalk.base import checks, spec
+from mjxwalk.core import rollout
+from mjxwalk.engine import study, sweep
+from mjxwalk.results import analysis, store
+from mjxwalk.robot import ground, walk
 
 
 @dataclasses.dataclass(frozen=True)
@@ -193,7 +197,7 @@ def _model_file(model: str) -> str:
   """A shipped robot's file, the absolute path of an MJCF file, or a robot card's (.toml) runtime
   MJCF (card.runtime_model); spec.SpecError naming what is wrong."""
   if str(model).endswith(".toml"):
-    from mjxwalk import card
+    from mjxwalk.robot import card
 
     return card.runtime_model(card.load(str(model)))
   return spec.robot_path(model)

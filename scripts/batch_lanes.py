@@ -18,8 +18,10 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from mjxwalk import biped, files, host, midswing, poincare, stability
+from mjxwalk.base import files, host
 from mjxwalk.cli import provenance
+from mjxwalk.core import biped
+from mjxwalk.cycle import midswing, poincare, stability
 
 
 def main(argv=None) -> int:

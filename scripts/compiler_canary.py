@@ -1,7 +1,7 @@
 """Is this machine's XLA:CPU right on the nested sum that jaxlib 0.10.2 miscompiled? The minimal
 case (`sum_n p * (sum_k w * v)`, w shared by every lane) at several batch sizes, each in a fresh
 process: as JAX runs it alone (YNNPACK fusions as the jaxlib has them) and as mjxwalk runs it (its
-import applies mjxwalk.xla_guard first). Also `dmp.forcing` itself, vmapped with shared weights.
+import applies mjxwalk.base.xla_guard first). Also `dmp.forcing` itself, vmapped with shared weights.
 Writes OUT/canary.json (wrong lanes and the first wrong lane per batch size and setting) with
 provenance.json, and prints a line per setting.
 
@@ -68,7 +68,7 @@ def main(argv=None) -> int:
   ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
   ap.add_argument("--out", required=True)
   a = ap.parse_args(argv)
-  from mjxwalk import files, host
+  from mjxwalk.base import files, host
   from mjxwalk.cli import provenance
 
   state, t0 = provenance.code_state(), time.time()

@@ -11,7 +11,9 @@ import jax  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from mjxwalk import biped, cli, rollout, walk  # noqa: E402
+from mjxwalk import cli  # noqa: E402
+from mjxwalk.core import biped, rollout  # noqa: E402
+from mjxwalk.robot import walk  # noqa: E402
 
 
 @pytest.fixture(scope="session", autouse=True)

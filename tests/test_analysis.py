@@ -4,8 +4,9 @@ import math
 
 import numpy as np
 
-from mjxwalk import analysis, cases, spec
-from mjxwalk.status import Status
+from mjxwalk.base import spec
+from mjxwalk.base.status import Status
+from mjxwalk.results import analysis, cases
 
 
 def test_monotone_table():

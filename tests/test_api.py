@@ -8,7 +8,11 @@ import numpy as np
 import pytest
 
 import mjxwalk
-from mjxwalk import api, cli, spec, store, sweep, walk
+from mjxwalk import api, cli
+from mjxwalk.base import spec
+from mjxwalk.engine import sweep
+from mjxwalk.results import store
+from mjxwalk.robot import walk
 
 TINY = os.path.join(os.path.dirname(__file__), "..", "sweeps", "tiny.toml")
 

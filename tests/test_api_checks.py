@@ -11,7 +11,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import mjxwalk
-from mjxwalk import api, budget, checks, spec, sweep
+from mjxwalk import api
+from mjxwalk.base import checks, spec
+from mjxwalk.engine import sweep
+from mjxwalk.results import budget
 
 JUNK = st.one_of(
   st.none(),
@@ -52,16 +55,16 @@ def stubs(monkeypatch):
     assert isinstance(seconds, float) and 0 < seconds <= api.MAX_WALK_S
     assert model in spec.MODELS.values() or os.path.isfile(model)
     for k, v in options.items():
-      assert v is None or isinstance(v, (str, int, float, mjxwalk.rollout.Push)), (k, v)
+      assert v is None or isinstance(v, (str, int, float, mjxwalk.core.rollout.Push)), (k, v)
       if isinstance(v, float):
         assert math.isfinite(v)
     return "walked"
 
   monkeypatch.setattr(sweep, "run", fake_sweep)
-  monkeypatch.setattr(mjxwalk.study, "run", fake_study)
-  monkeypatch.setattr(mjxwalk.study, "read_rows", lambda path: [])
+  monkeypatch.setattr(mjxwalk.engine.study, "run", fake_study)
+  monkeypatch.setattr(mjxwalk.engine.study, "read_rows", lambda path: [])
   monkeypatch.setattr(api, "load_results", lambda out: "results")
-  monkeypatch.setattr(mjxwalk.walk, "walk", fake_walk)
+  monkeypatch.setattr(mjxwalk.robot.walk, "walk", fake_walk)
 
 
 TINY = "sweeps/tiny.toml"

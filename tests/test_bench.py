@@ -7,8 +7,11 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjxwalk import baseline, bench, programs, rollout, walk
-from mjxwalk.controller import controller_step
+from mjxwalk.core import rollout
+from mjxwalk.core.controller import controller_step
+from mjxwalk.engine import programs
+from mjxwalk.perf import baseline, bench
+from mjxwalk.robot import walk
 
 
 def _side_by_side(model, ix, params, ticks=3000):
@@ -61,7 +64,7 @@ def test_run_emits_after_each_measurement(monkeypatch):
   import os
   import types
 
-  from mjxwalk import physics
+  from mjxwalk.core import physics
 
   monkeypatch.delenv("JAX_PLATFORMS", raising=False)
   lowered, advance = [], programs.advance

@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from mjxwalk import bisection, scoring
+from mjxwalk.search import bisection, scoring
 
 FORCES = np.array([0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.5, 8.0, 10.0, 13.0])  # sweeps/calibrate_k0.toml's
 
@@ -84,7 +84,7 @@ def test_the_scorers_converged_test_takes_a_drifting_gait():
   one within a band counts only with repeat_bands; a component whose band_scale is inf is left out."""
   import jax.numpy as jnp
 
-  from mjxwalk import rollout
+  from mjxwalk.core import rollout
 
   band = jnp.full(5, 0.1)
   ref = jnp.zeros((2, 5))
@@ -135,7 +135,7 @@ def test_the_oracle_guess_is_the_references_own_lines(capsys):
 
 
 def test_a_relayed_guess_scales_the_population_by_the_gaits_own_neighbours():
-  from mjxwalk.bisection import relayed_guess
+  from mjxwalk.search.bisection import relayed_guess
 
   pop = np.array([2.0, 4.0, 6.0, 8.0])
   assert relayed_guess(1, {0: 3.0, 2: 9.0}, pop) == pytest.approx(4.0 * 1.5)  # both neighbours 1.5x the median
@@ -149,7 +149,8 @@ def test_a_relayed_guess_scales_the_population_by_the_gaits_own_neighbours():
 def test_the_relay_finds_the_cold_bisections_tolerances():
   """On one gait's 4 phases, the lines at odd phases start from their neighbours' results and
   reach the same tolerances as cold bisection (this gait's lines are monotone in force)."""
-  from mjxwalk import bisection, gait, scoring
+  from mjxwalk.robot import gait
+  from mjxwalk.search import bisection, scoring
 
   proto = scoring.Protocol(
     phases=(0.5, 2.0, 3.5, 5.0), forward=(1.0, 2.0, 4.0, 6.0, 9.0, 13.0), backward=(0.5, 1.0, 2.0, 3.0),
@@ -170,7 +171,9 @@ def test_bisection_on_the_strike_clock_finds_the_grids_tolerances():
   per phase and start, each with the grid scorer's tolerance (the reference, which pushes every
   force; this gait's lines are monotone in force, so the boundary bisection finds is the first
   fall)."""
-  from mjxwalk import biped, bisection, gait, scoring
+  from mjxwalk.core import biped
+  from mjxwalk.robot import gait
+  from mjxwalk.search import bisection, scoring
 
   proto = scoring.Protocol(
     phases=(1.0, 4.0), forward=(1.0, 3.0, 6.0, 10.0), backward=(0.5, 1.0, 2.0), settle_s=3.0, after_s=2.0,

@@ -6,8 +6,10 @@ import time
 
 import pytest
 
-from mjxwalk import budget, cli, spec
-from mjxwalk.cases import case_count, case_table
+from mjxwalk import cli
+from mjxwalk.base import spec
+from mjxwalk.results import budget
+from mjxwalk.results.cases import case_count, case_table
 
 GRID = """name = "g"
 [grid]
@@ -61,7 +63,7 @@ def test_refusal_weighs_the_estimate_against_the_free_memory():
 
 
 def test_the_shipped_configs_pass_the_guard_and_their_count_is_their_table():
-  from mjxwalk import guards
+  from mjxwalk.engine import guards
 
   for name in ("quick", "fig3_paper_cpu", "million"):
     sp = spec.load(f"sweeps/{name}.toml")
@@ -73,7 +75,7 @@ def test_the_shipped_configs_pass_the_guard_and_their_count_is_their_table():
 def test_every_search_and_limit_cycle_command_refuses_before_it_starts(tmp_path, capsys, monkeypatch):
   """calibrate, design-reset and reset-trial past the case limit; prc, basins and stability past the free memory (a
   machine with 2 MB free, stood in); each exits 2 in one line and writes nothing."""
-  from mjxwalk import host
+  from mjxwalk.base import host
 
   out = str(tmp_path / "o")
   cmds = [
@@ -89,7 +91,7 @@ def test_every_search_and_limit_cycle_command_refuses_before_it_starts(tmp_path,
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and why in err[0] and "--force" in err[0] and not os.path.exists(out)
   monkeypatch.setattr(host, "free_memory", lambda: (2 * 2**20, None))
-  from mjxwalk import phase_response, stability
+  from mjxwalk.cycle import phase_response, stability
 
   def never(*a, **k):
     raise AssertionError("the run started past its guard")

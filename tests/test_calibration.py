@@ -9,8 +9,11 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjxwalk import biped, calibration, cli, paper, scoring, spec
+from mjxwalk import cli
+from mjxwalk.base import paper, spec
 from mjxwalk.cli import calibrate
+from mjxwalk.core import biped
+from mjxwalk.search import calibration, scoring
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TINY = os.path.join(ROOT, "sweeps", "calibrate_tiny.toml")
@@ -176,7 +179,8 @@ def test_tiny_calibration_through_the_command(tmp_path, capsys, monkeypatch, res
 def test_walk_only_gaits_are_not_pushed_and_leave_the_pushed_ones_unchanged():
   """evaluate_gaits(pushed=1): the first gait scored as when both are pushed, the second only walked
   (its period as when pushed too, no tolerances), here the robot's alpha = 0.8 beside alpha = 0."""
-  from mjxwalk import gait, scoring
+  from mjxwalk.robot import gait
+  from mjxwalk.search import scoring
 
   proto = scoring.Protocol(
     phases=(1.1, 3.9), forward=(2.0, 30.0), backward=(1.0, 14.0), settle_s=3.0, after_s=1.5, extra=((2.0, -2.0),)
@@ -218,7 +222,8 @@ def test_slices_move_one_axis_at_a_time_over_its_box(monkeypatch):
 def test_the_rescoring_solver_is_mujocos_own_or_the_searchs():
   """evaluate's solvers: "fast" the searches' (scoring.SOLVER), "default" the model's own options,
   as the paper-resolution sweeps run it; another name is refused before any work."""
-  from mjxwalk import biped, variants
+  from mjxwalk.core import biped
+  from mjxwalk.robot import variants
 
   assert calibration.SOLVERS == dict(fast=scoring.SOLVER, default={})
   own, fast = variants.load({}, biped.DEFAULT_MODEL), variants.load({}, biped.DEFAULT_MODEL, **scoring.SOLVER)
@@ -263,7 +268,8 @@ def test_the_warm_scorer_starts_each_generation_from_the_last_ones_median(monkey
 def test_a_group_that_cannot_walk_is_not_pushed():
   """bisection.evaluate_gaits(groups=...): a gait grouped with one that falls in its settle (here a
   frequency it cannot walk at) runs none of its pushes; ungrouped, the same gait is scored."""
-  from mjxwalk import bisection, gait
+  from mjxwalk.robot import gait
+  from mjxwalk.search import bisection
 
   proto = scoring.Protocol(phases=(1.1,), forward=(2.0, 30.0), backward=(1.0, 14.0), settle_s=3.0, after_s=1.5)
   with gait.on_host():

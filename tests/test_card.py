@@ -8,8 +8,10 @@ import pathlib
 import numpy as np
 import pytest
 
-from mjxwalk import biped, card, cli, demo, gait
-from mjxwalk.spec import SpecError
+from mjxwalk import cli
+from mjxwalk.base.spec import SpecError
+from mjxwalk.core import biped
+from mjxwalk.robot import card, demo, gait
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 BIPED = ROOT / "robots" / "biped5" / "card.toml"
@@ -119,7 +121,7 @@ def test_posture_feedback_is_shared_by_the_stance_hips():
   """-(kp pitch + kd rate) on the hips of the legs in contact, halved for two: a known answer."""
   import jax.numpy as jnp
 
-  from mjxwalk import controller
+  from mjxwalk.core import controller
 
   big = (100.0,) * 4
   p = controller.make_params(generator="pattern", gains=((0.0,) * 4, (0.0,) * 4, big), posture=(100.0, 10.0))
@@ -189,7 +191,7 @@ def test_a_malformed_rabbit_card_names_the_field(tmp_path, old, new, message):
 
 
 def _walked(strike_t, strike_leg, fell=False, fall_time=np.inf, cause="none"):
-  from mjxwalk import walk
+  from mjxwalk.robot import walk
 
   t = np.asarray(strike_t, float)
   return walk.WalkResult(
@@ -201,7 +203,7 @@ def _walked(strike_t, strike_leg, fell=False, fall_time=np.inf, cause="none"):
 def test_a_walk_is_judged_from_its_heel_strikes():
   """Known answers: a fall names its step, time and cause; step periods alternating 0.4 / 0.6 s
   vary by 20 % (std / mean), above the steady limit; even ones walk steadily."""
-  from mjxwalk import find_gait
+  from mjxwalk.robot import find_gait
 
   legs = [k % 2 for k in range(20)]
   even = find_gait.judge(_walked(np.arange(20) * 0.5, legs), 10.0)
@@ -268,7 +270,7 @@ def test_parsing_a_card_leaves_jax_unstarted():
 def test_the_loop_step_takes_the_pitch_and_refuses_another_layout():
   """The 1 kHz step's sensor vector carries the torso's pitch and rate (13 entries); one without
   them is refused, not read past its end (JAX clamps an index out of range)."""
-  from mjxwalk import controller
+  from mjxwalk.core import controller
   from mjxwalk.hardware import loop
 
   p = controller.make_params(generator="pattern", posture=(100.0, 0.0))

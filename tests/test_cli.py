@@ -10,7 +10,8 @@ import sys
 import numpy as np
 import pytest
 
-from mjxwalk import cli, demo
+from mjxwalk import cli
+from mjxwalk.robot import demo
 
 
 def run_cli(args, capsys):
@@ -169,7 +170,7 @@ def test_bench_bad_kernel_opt_level_is_named(tmp_path, capsys, level):
 
 
 def test_scaling_environment_sets_the_device_count():
-  from mjxwalk import scaling
+  from mjxwalk.perf import scaling
 
   env = scaling.device_env(3, gpus=False)
   assert (

@@ -3,7 +3,7 @@ controller vmapped over many lanes against the same lanes in small batches (docs
 
 jaxlib 0.10.2 fused a sum inside a sum into one YNNPACK fusion that, vmapped over more than 326
 lanes with an unbatched operand, gave lanes 327 and up the inner sums of lane b mod 327. mjxwalk
-guards against it in two ways: `mjxwalk.xla_guard` turns YNNPACK fusions off before the CPU backend
+guards against it in two ways: `mjxwalk.base.xla_guard` turns YNNPACK fusions off before the CPU backend
 starts on that jaxlib, and `dmp.forcing` is written without the nested sum. The canary checks the
 first (it fails on a broken compiler that the guard missed), the lanes tests the whole controller.
 """
@@ -13,7 +13,9 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from mjxwalk import controller, dmp, gait, xla_guard
+from mjxwalk.base import xla_guard
+from mjxwalk.core import controller, dmp
+from mjxwalk.robot import gait
 
 # The float32 rounding of sums of 25-50 products of O(1) numbers: a few ulps of the result's size.
 ROUNDING = 1e-5

@@ -4,7 +4,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from mjxwalk import cpg
+from mjxwalk.core import cpg
 
 DT = 1e-3
 

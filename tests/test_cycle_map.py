@@ -9,7 +9,8 @@ import os
 import numpy as np
 import pytest
 
-from mjxwalk import cli, cycle_map, gsn_map
+from mjxwalk import cli
+from mjxwalk.cycle import cycle_map, gsn_map
 
 
 def test_draws_of_no_spread_keep_the_plain_interval_and_wide_ones_widen_it():
@@ -85,7 +86,8 @@ def test_the_batched_transients_push_where_asked_and_do_not_depend_on_their_lane
   import jax
   import jax.numpy as jnp
 
-  from mjxwalk import biped, midswing, poincare, rollout, stability
+  from mjxwalk.core import biped, rollout
+  from mjxwalk.cycle import midswing, poincare, stability
 
   doc = json.load(open("figures/gsn_map/gsn_map.json"))
   m, p = cycle_map.params(cycle_map.walking(doc)[0], doc["model"])

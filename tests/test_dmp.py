@@ -5,7 +5,8 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from mjxwalk import cpg, demo, dmp
+from mjxwalk.core import cpg, dmp
+from mjxwalk.robot import demo
 
 DT = 1e-3
 

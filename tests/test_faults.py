@@ -16,9 +16,12 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from mjxwalk import cli, files, spec, store, sweep
+from mjxwalk import cli
+from mjxwalk.base import files, spec
+from mjxwalk.base.status import Status
+from mjxwalk.engine import sweep
 from mjxwalk.hardware import protocol, robots
-from mjxwalk.status import Status
+from mjxwalk.results import store
 
 ROOT = os.path.join(os.path.dirname(__file__), "..")
 TINY = os.path.join(ROOT, "sweeps", "tiny.toml")

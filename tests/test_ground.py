@@ -6,7 +6,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjxwalk import biped, ground, ground_sweep, rollout, walk
+from mjxwalk.core import biped, rollout
+from mjxwalk.engine import ground_sweep
+from mjxwalk.robot import ground, walk
 
 SEESAW_TOL = 5e-3  # max |qpos| difference, MJX vs C, over 0.4 s of replayed torques on the plate
 
@@ -132,7 +134,8 @@ def test_ground_cli_errors_are_named(tmp_path, capsys, argv, msg):
 def test_survival_csv_rows_and_figure(tmp_path):
   """survival()'s result as CSV: one row per (condition, sample), falls with their time and cause,
   and the ground-sweep figure reads it back."""
-  from mjxwalk import biped, plots
+  from mjxwalk import plots
+  from mjxwalk.core import biped
 
   r = dict(
     conditions=("reset", "no_reset"),

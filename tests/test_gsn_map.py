@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from mjxwalk import gsn_map
+from mjxwalk.cycle import gsn_map
 
 
 @settings(max_examples=12, deadline=None)

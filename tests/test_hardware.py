@@ -9,8 +9,9 @@ import time
 import numpy as np
 import pytest
 
-from mjxwalk import cli, walk
+from mjxwalk import cli
 from mjxwalk.hardware import loop, protocol, robots, sim_server
+from mjxwalk.robot import walk
 
 IN_PROCESS_Q_TOL = 2e-3  # rad: in-process MuJoCo C loop against the MJX rollout over 0.5 s
 STRIKE_TOL = 0.003  # s: heel-strike times of the two over the first 2.3 s (float32 vs float64 physics)

@@ -6,41 +6,20 @@ import pathlib
 
 PKG = pathlib.Path(__file__).resolve().parent.parent / "mjxwalk"
 
-# Bottom to top. A module may import its own layer's modules (without a cycle) and lower ones.
+# Bottom to top: the package's folders (and its one top-level module, api). A module may import
+# modules of its own layer (without a cycle) and of lower ones. A module's layer is its folder's.
 LAYERS = (
-  ("facts", {"_pytree", "axes", "constants", "status", "files", "paper", "spec", "checks", "xla_guard"}),
-  ("core", {"biped", "dmp", "cpg", "controller", "physics", "rollout", "poincare"}),
-  ("gait", {"demo", "gait", "ground", "aot", "host", "variants", "card"}),
-  ("results", {"cases", "store", "analysis", "budget"}),
-  (
-    "engines",
-    {
-      "walk",
-      "programs",
-      "stream",
-      "sweep",
-      "study",
-      "ground_sweep",
-      "baseline",
-      "hardware",
-      "stability",
-      "midswing",
-      "phase_response",
-      "gsn_map",
-      "cycle_map",
-      "reset_design",
-      "reset_trial",
-      "scoring",
-      "bisection",
-      "guards",
-      "calibration",
-      "profiles",
-      "find_gait",
-    },
-  ),
-  ("shells", {"plots", "bench", "scaling", "api"}),
+  ("facts", {"base"}),
+  ("core", {"core"}),
+  ("robot", {"robot"}),
+  ("results", {"results"}),
+  ("engines", {"engine", "hardware"}),
+  ("searches", {"search"}),
+  ("limit cycle", {"cycle"}),
+  ("shells", {"perf", "plots", "api"}),
   ("cli", {"cli"}),
 )
+DATA = {"assets", "data"}  # the package's data folders: no modules
 
 
 def modules():
@@ -83,10 +62,24 @@ def import_graph(mods):
 
 def layer_of(module):
   top = module.split(".")[1]
-  for k, (_, names) in enumerate(LAYERS):
-    if top in names:
+  for k, (_, folders) in enumerate(LAYERS):
+    if top in folders:
       return k
-  raise AssertionError(f"{module} is in no layer of tests/test_layers.py: place it there")
+  raise AssertionError(f"{module} is in no layer: put it in a layer's folder (tests/test_layers.py LAYERS)")
+
+
+def test_the_package_is_its_layers():
+  """ls mjxwalk: the layers' folders, api.py and __init__.py, the data folders; nothing else, and at
+  most 16 entries. Every folder of modules is a package (its __init__ says what the layer holds)."""
+  entries = {p.name for p in PKG.iterdir() if p.name != "__pycache__" and not p.name.endswith(".egg-info")}
+  placed = set().union(*(f for _, f in LAYERS))
+  stray = {e for e in entries if e.removesuffix(".py") not in placed | DATA | {"__init__"}}
+  assert not stray, f"these are in no layer: {sorted(stray)}"
+  assert len(entries) <= 16, sorted(entries)
+  for f in placed - {"api"}:
+    assert (PKG / f / "__init__.py").read_text(encoding="utf-8").startswith('"""'), (
+      f"{f}/__init__.py: say what it holds"
+    )
 
 
 def find_cycle(edges):
@@ -117,7 +110,7 @@ def find_cycle(edges):
 
 def test_the_import_graph_has_no_cycle():
   edges = import_graph(modules())
-  assert "mjxwalk.stream" in edges["mjxwalk.sweep"]  # the graph sees the package's imports
+  assert "mjxwalk.engine.stream" in edges["mjxwalk.engine.sweep"]  # the graph sees the package's imports
   assert "mjxwalk.plots" in edges["mjxwalk.cli.sweeps"]  # function-local ones too
   assert find_cycle(edges) is None, " -> ".join(find_cycle(edges))
 

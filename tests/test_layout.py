@@ -9,8 +9,9 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from mjxwalk import biped, card, controller, cpg, gait
-from mjxwalk.constants import TWO_PI
+from mjxwalk.base.constants import TWO_PI
+from mjxwalk.core import biped, controller, cpg
+from mjxwalk.robot import card, gait
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 BIPED7 = ROOT / "robots" / "biped7" / "card.toml"
@@ -136,7 +137,7 @@ def test_a_compiled_program_takes_parameters_with_a_none_field():
   """A robot without posture feedback has ControllerParams.posture_gain None: no leaf. The
   compiled programs' argument layout (aot.laid_out) reads the shardings through the arguments'
   tree, so such parameters reach a jit-compiled sweep program (a Fig. 3 on one GPU fell here)."""
-  from mjxwalk import aot
+  from mjxwalk.base import aot
 
   p = controller.make_params(generator="pattern")
   assert p.posture_gain is None

@@ -5,8 +5,10 @@ and its resume; and the commands' usage errors."""
 import numpy as np
 import pytest
 
-from mjxwalk import biped, gait, phase_response, reset_design, stability
 from mjxwalk.cli import main
+from mjxwalk.core import biped
+from mjxwalk.cycle import phase_response, reset_design, stability
+from mjxwalk.robot import gait
 
 
 def test_schedule_shift_recovers_a_known_delay():
@@ -72,7 +74,7 @@ def test_section_state_round_trips(with_frequency):
   ix = biped.Index.of(m)
   p = gait.default_params()
   cs, qpos, qvel = gait.start(m, p)
-  from mjxwalk import rollout
+  from mjxwalk.core import rollout
 
   d = rollout.put_data(m, qpos, qvel)
   lay = stability.layout(m, ix, with_frequency)
@@ -131,7 +133,7 @@ def test_biped_return_map_batch_equals_loop_and_reset_contracts():
   multipliers lie inside the unit circle and match the measured decay of push transients."""
   import jax
 
-  from mjxwalk import rollout
+  from mjxwalk.core import rollout
 
   m = biped.load_model()
   ix = biped.Index.of(m)

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 from mujoco import mjx
 
-from mjxwalk import biped, physics, rollout, walk
+from mjxwalk.core import biped, physics, rollout
+from mjxwalk.robot import walk
 
 # float32 rounding only: the same arithmetic in another order (in float64 the two agree to 1e-14)
 UNROLLED_QPOS_TOL = 1e-5  # m or rad, after STEPS steps

@@ -5,7 +5,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from mjxwalk import poincare
+from mjxwalk.cycle import poincare
 
 DT, OMEGA, LAM = 0.001, 2 * np.pi, 3.0
 N = 1000  # ticks per revolution: OMEGA * DT * N = 2 pi
@@ -104,7 +104,9 @@ def test_the_contact_basis_keeps_the_stance_sole_on_the_ground():
 
   import mujoco
 
-  from mjxwalk import biped, gait, midswing, stability
+  from mjxwalk.core import biped
+  from mjxwalk.cycle import midswing, stability
+  from mjxwalk.robot import gait
 
   m = biped.load_model(biped.DEFAULT_MODEL)
   ix = biped.Index.of(m)
@@ -141,7 +143,7 @@ def _linear_pairs(n=128, d=10, noise=0.01, seed=0):
 
 def test_outliers_finds_pairs_off_the_linear_map():
   """A known map with 6 pairs moved off it: those are left out, and the refit recovers the map."""
-  from mjxwalk import midswing
+  from mjxwalk.cycle import midswing
 
   J, A, B = _linear_pairs()
   bad = np.array([3, 17, 40, 77, 90, 120])
@@ -154,7 +156,7 @@ def test_outliers_finds_pairs_off_the_linear_map():
 
 
 def test_outliers_leaves_clean_and_nonlinear_maps_whole():
-  from mjxwalk import midswing
+  from mjxwalk.cycle import midswing
 
   _, A, B = _linear_pairs(noise=0.05)
   assert not midswing.outliers(A, B).any()  # noise alone: no outlier
@@ -170,7 +172,9 @@ def test_difference_pairs_do_not_depend_on_their_place_in_the_batch():
   PAIR_CHUNK)."""
   import functools
 
-  from mjxwalk import biped, gait, midswing, rollout, stability
+  from mjxwalk.core import biped, rollout
+  from mjxwalk.cycle import midswing, stability
+  from mjxwalk.robot import gait
 
   model = biped.DEFAULT_MODEL
   m = biped.load_model(model)
@@ -230,7 +234,7 @@ def test_scan_differences_skip_components_the_scan_does_not_move():
   """midswing.differences on known scans: a straight line has first differences of its step and
   second differences of 0; components that do not move (controller states a gait forgets) are
   left out of the medians rather than pulling them to 0; a scan that moves nothing reads 0."""
-  from mjxwalk import midswing
+  from mjxwalk.cycle import midswing
 
   ys = np.zeros((2, 5, 3))
   ys[..., 0] = 0.5 * np.arange(5)
@@ -246,7 +250,8 @@ def test_measured_decay_runs_each_push_beside_its_unpushed_pair():
   same starts for every push, and a transient that halves each stride reads 0.5."""
   import types
 
-  from mjxwalk import rollout, stability
+  from mjxwalk.core import rollout
+  from mjxwalk.cycle import stability
 
   sizes = []
 

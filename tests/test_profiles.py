@@ -4,7 +4,7 @@ a resumed run the same as one run, the noise and verdict rules."""
 import numpy as np
 import pytest
 
-from mjxwalk import calibration, profiles
+from mjxwalk.search import calibration, profiles
 
 AXES = {"a": (0.0, 1.0), "b": (-1.0, 1.0), "c": (0.0, 2.0)}
 C = {"a": 0.3, "b": 0.2, "c": 1.5}  # the quadratic's minimum, in values

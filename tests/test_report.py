@@ -115,7 +115,7 @@ def test_a_command_records_what_made_its_folder(tmp_path):
 def test_a_commit_named_for_a_copied_tree_wins_over_its_checkout(monkeypatch):
   """On another machine the tree travels with a .git that may be an older commit's: MJXWALK_COMMIT
   and MJXWALK_DIRTY, where set, are what the records name."""
-  from mjxwalk import host
+  from mjxwalk.base import host
 
   monkeypatch.setenv("MJXWALK_COMMIT", "0123abc")
   monkeypatch.setenv("MJXWALK_DIRTY", "0")

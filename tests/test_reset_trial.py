@@ -6,9 +6,11 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from mjxwalk import cpg, reset_trial, scoring
+from mjxwalk.base.constants import TWO_PI
 from mjxwalk.cli import main
-from mjxwalk.constants import TWO_PI
+from mjxwalk.core import cpg
+from mjxwalk.cycle import reset_trial
+from mjxwalk.search import scoring
 
 
 def _reset_phase(**changes):
@@ -125,7 +127,8 @@ def test_entries_expand_phases_by_starts():
 def test_strike_clock_snapshots_follow_the_left_heel_strike():
   """Each snapshot lies its phase's share of a stride after the last left heel strike, and a
   phase's starts lie one stride apart."""
-  from mjxwalk import biped, gait
+  from mjxwalk.core import biped
+  from mjxwalk.robot import gait
 
   fr = np.array([0.12, 0.3])  # before the right heel strike, so the last strike is the left one
   proto = scoring.Protocol(phases=tuple(fr * TWO_PI), clock="strike", starts=2, settle_s=2.0)
@@ -153,7 +156,7 @@ def test_cli_refuses_bad_input_before_running(tmp_path, capsys, args, says):
 
 
 def test_resume_rows_refuses_a_folder_of_another_run(tmp_path):
-  from mjxwalk import files
+  from mjxwalk.base import files
 
   out = str(tmp_path / "t")
   assert files.resume_rows(out, "rows.json", {"a": 1}, False, "a trial") == ([], 0.0)

@@ -17,7 +17,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from mjxwalk import poincare
+from mjxwalk.cycle import poincare
 
 G, L, A, GAMMA, DT = 9.81, 1.0, 0.3, 0.08, 1e-3
 OMEGA0, ALPHA = 2.0 * np.pi * 2.0, 0.5

@@ -5,7 +5,8 @@ import jax.numpy as jnp
 import mujoco
 import numpy as np
 
-from mjxwalk import rollout, walk
+from mjxwalk.core import rollout
+from mjxwalk.robot import walk
 
 # Named tolerances for MJX (float32) against MuJoCo C (float64) on the same model and torques.
 ONE_STEP_TOL = 1e-6  # max |qpos| difference after one step from the same state, m or rad
@@ -36,7 +37,7 @@ def test_mjx_matches_mujoco_c_step_by_step(model, ix, short_trace):
 
 
 def _start_state(model, ix):
-  from mjxwalk import walk
+  from mjxwalk.robot import walk
 
   _, qpos, qvel = walk.start(model, walk.default_params())
   return qpos, qvel

@@ -5,8 +5,9 @@ import os
 
 import pytest
 
-from mjxwalk import cases, spec
-from mjxwalk.spec import SpecError
+from mjxwalk.base import spec
+from mjxwalk.base.spec import SpecError
+from mjxwalk.results import cases
 
 SWEEPS = os.path.join(os.path.dirname(__file__), "..", "sweeps")
 
@@ -133,7 +134,7 @@ def test_gain_axes_set_both_legs_and_the_pd_torque():
   """hip_kp ... knee_kd of [params] reach controller.ControllerParams and the PD law's torque."""
   import numpy as np
 
-  from mjxwalk import controller
+  from mjxwalk.core import controller
 
   sp = spec.parse({**base(), "params": {"hip_kp": [30.0], "knee_kd": [1.5]}})
   p = controller.make_params(generator="pattern", **sp.split(sp.gaits()[0][1])[0])

@@ -7,7 +7,11 @@ import os
 import numpy as np
 import pytest
 
-from mjxwalk import cli, spec, store, study, sweep, walk
+from mjxwalk import cli
+from mjxwalk.base import spec
+from mjxwalk.engine import study, sweep
+from mjxwalk.results import store
+from mjxwalk.robot import walk
 
 TINY_STUDY = """
 name = "study_test"

@@ -11,7 +11,11 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from mjxwalk import aot, cases, cli, gait, host, plots, programs, spec, store, sweep
+from mjxwalk import cli, plots
+from mjxwalk.base import aot, host, spec
+from mjxwalk.engine import programs, sweep
+from mjxwalk.results import cases, store
+from mjxwalk.robot import gait
 
 ROOT = os.path.join(os.path.dirname(__file__), "..")
 TINY = os.path.join(ROOT, "sweeps", "tiny.toml")
@@ -113,7 +117,7 @@ def test_gpu_levers_and_layout(full_run, tmp_path, monkeypatch):
   the settle on the CPU: each program (the settle, the stream's kernel, the tail's, all kept)
   traces MJX's step once, batched inside its loop, so physics.forward runs in Python three times
   in the whole sweep."""
-  from mjxwalk import physics
+  from mjxwalk.core import physics
 
   with open(os.path.join(ROOT, "tests", "data", "spec_hashes.json")) as f:  # the committed runs' identities
     for name, h in json.load(f).items():
@@ -587,7 +591,8 @@ def test_a_full_disk_ends_in_one_line_and_resumes_identically(full_run, tmp_path
   first part intact, no temporary file left; once there is space, --resume completes the same."""
   import errno
 
-  from mjxwalk import cli, files
+  from mjxwalk import cli
+  from mjxwalk.base import files
 
   out, calls, savez = tmp_path / "full", [], np.savez
 

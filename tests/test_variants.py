@@ -10,7 +10,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjxwalk import biped, gait, rollout, spec, sweep, variants
+from mjxwalk.base import spec
+from mjxwalk.core import biped, rollout
+from mjxwalk.engine import sweep
+from mjxwalk.robot import gait, variants
 
 VALUES = dict(
   torso_com_z=0.06,

@@ -9,7 +9,7 @@ import mjxwalk.cli.errors as errors
 import mjxwalk.cli.provenance as provenance
 from mjxwalk.cli.parser import build_parser  # noqa: F401  (re-exported)
 from mjxwalk.cli.runtime import pin_to_one_core, start_backends, use_all_cpu_cores, use_compilation_cache  # noqa: F401
-from mjxwalk.sweep import signals_interrupt
+from mjxwalk.engine.sweep import signals_interrupt
 
 
 def main(argv=None) -> int:

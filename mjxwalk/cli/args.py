@@ -3,7 +3,7 @@
 import argparse
 import math
 
-from mjxwalk import checks, spec
+from mjxwalk.base import checks, spec
 
 MODEL_HELP = (
   "the robot: fitted (the default: calibrated to the paper's Fig. 3, with its K0 and kappa_ref) or nominal"
@@ -129,7 +129,7 @@ def robot(text: str, need_demo: bool = True) -> str:
   if text in spec.MODELS:
     return text
   if text.endswith(".toml"):  # a robot card: the runtime MJCF it makes (card.runtime_model)
-    from mjxwalk import card
+    from mjxwalk.robot import card
 
     try:
       return card.runtime_model(card.load(text, need_demo))
@@ -143,7 +143,8 @@ def robot(text: str, need_demo: bool = True) -> str:
     names = ", ".join(spec.MODELS)
     why = f"{text!r} is neither a robot ({names}) nor an MJCF file (.xml) that exists"
     raise argparse.ArgumentTypeError(why) from None
-  from mjxwalk import biped, variants
+  from mjxwalk.core import biped
+  from mjxwalk.robot import variants
 
   try:
     variants.shipped(path)  # compiles it and reads the bodies, sites and motors the robot needs

@@ -9,8 +9,8 @@ import os
 import sys
 import time
 
-from mjxwalk import files, paper
-from mjxwalk.axes import DEFAULT_MODEL
+from mjxwalk.base import files, paper
+from mjxwalk.base.axes import DEFAULT_MODEL
 from mjxwalk.cli.args import MODEL_HELP, count, robot
 
 TABLE = "candidates.csv"
@@ -58,7 +58,8 @@ def add_parser(sub):
 def _config_hash(sp) -> str:
   """Identifies a search: its config as it runs (the search, the grid, the protocol, the model)
   and the loss's version."""
-  from mjxwalk import biped, calibration
+  from mjxwalk.core import biped
+  from mjxwalk.search import calibration
 
   doc = dict(sp.to_dict(), loss_version=calibration.LOSS_VERSION)
   if doc.get("model_file"):  # a shipped name as it is, a file of one's own by its content
@@ -68,7 +69,7 @@ def _config_hash(sp) -> str:
 
 def _write_rows(path, rows, axes):
   """Every candidate, one line each (gen, index, genes, values, metrics, loss terms, fitness)."""
-  from mjxwalk import calibration
+  from mjxwalk.search import calibration
 
   names = sorted(axes)
   terms = sorted(k for k in rows[0] if k.startswith("loss_"))
@@ -140,8 +141,10 @@ def cmd_calibrate(a):
 
   from tqdm import tqdm
 
-  from mjxwalk import calibration, gait, host, spec, variants
+  from mjxwalk.base import host, spec
   from mjxwalk.plots import calibration as plot
+  from mjxwalk.robot import gait, variants
+  from mjxwalk.search import calibration
 
   sp = spec.load(a.config)
   if not sp.search:
@@ -150,7 +153,7 @@ def cmd_calibrate(a):
     s = dict(sp.search, generations=a.generations or sp.search["generations"])
     sp = dataclasses.replace(sp, search=dict(s, population=a.population or s["population"]))
   sp = gait.with_model(sp, spec.robot_file(a.model) if a.model else "")  # with the controller values it carries
-  from mjxwalk import guards
+  from mjxwalk.engine import guards
 
   pop, n_ph = sp.search["population"], len(sp.phases) + len(calibration.SHOWCASES)
   largest = max((("search.population", pop), ("grid.phase_rad", len(sp.phases))), key=lambda kv: kv[1])
@@ -260,7 +263,7 @@ def draw(folder, out=None) -> int:
 def _cases(sp) -> int:
   """Rollouts per candidate: 2 conditions x (phases x forces, the showcases, one unpushed walk), and
   the unpushed walk at the robot's settings."""
-  from mjxwalk import calibration
+  from mjxwalk.search import calibration
 
   n_f = len(sp.forces["forward"]) + len(sp.forces["backward"])
   return 2 * (len(sp.phases) * n_f + len(calibration.SHOWCASES) + 1) + 1
@@ -268,7 +271,7 @@ def _cases(sp) -> int:
 
 def _write_sensitivity(path, rows, centre):
   """sensitivity.csv: per axis and direction, each metric's change from the best's."""
-  from mjxwalk import calibration
+  from mjxwalk.search import calibration
 
   keys = [*calibration.METRICS[:7], "loss"]
   lines = ["axis,value," + ",".join(f"d_{k}" for k in keys)]
@@ -280,7 +283,7 @@ def _write_sensitivity(path, rows, centre):
 
 def _write_slices(path, rows):
   """slices.csv: axis, value, the metrics and the loss of every point of every slice."""
-  from mjxwalk import calibration
+  from mjxwalk.search import calibration
 
   keys = [*calibration.METRICS, "loss"]
   lines = ["axis,value," + ",".join(keys)] + [

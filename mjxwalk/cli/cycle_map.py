@@ -7,7 +7,7 @@ import os
 import sys
 import time
 
-from mjxwalk import files
+from mjxwalk.base import files
 from mjxwalk.cli.args import count, number_list, positive_float
 
 ROWS = "cycle_rows.json"
@@ -15,7 +15,7 @@ ROWS = "cycle_rows.json"
 
 def add_parser(sub):
   """The `cycle-map` subcommand on the parser's subparsers."""
-  from mjxwalk import cycle_map as cm
+  from mjxwalk.cycle import cycle_map as cm
 
   s = sub.add_parser(
     "cycle-map", help="the spectral radius and measured decay against the tolerated push over gsn-map's gaits"
@@ -60,8 +60,10 @@ def _say(doc):
 def cmd_cycle_map(a):
   from tqdm import tqdm
 
-  from mjxwalk import biped, cycle_map, host, rollout, stability
+  from mjxwalk.base import host
   from mjxwalk.cli.limit_cycle import _header
+  from mjxwalk.core import biped, rollout
+  from mjxwalk.cycle import cycle_map, stability
   from mjxwalk.plots import stability as plot
 
   png = os.path.join(a.out, "cycle_map.png")

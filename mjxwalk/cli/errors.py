@@ -10,14 +10,14 @@ import sys
 import tempfile
 import traceback
 
-from mjxwalk.analysis import CompareError
-from mjxwalk.budget import ResourceError
-from mjxwalk.demo import DemoError
-from mjxwalk.ground import GroundError
-from mjxwalk.spec import SpecError
-from mjxwalk.store import StoreError
-from mjxwalk.sweep import Interrupted, SweepError
-from mjxwalk.variants import VariantError
+from mjxwalk.base.spec import SpecError
+from mjxwalk.engine.sweep import Interrupted, SweepError
+from mjxwalk.results.analysis import CompareError
+from mjxwalk.results.budget import ResourceError
+from mjxwalk.results.store import StoreError
+from mjxwalk.robot.demo import DemoError
+from mjxwalk.robot.ground import GroundError
+from mjxwalk.robot.variants import VariantError
 
 INPUT_ERRORS = (DemoError, SpecError, SweepError, GroundError, CompareError, StoreError, VariantError, ResourceError)
 RESUMABLE = ("sweep", "study", "calibrate", "profile")  # commands whose finished work a --resume keeps

@@ -6,7 +6,7 @@ import os
 import sys
 import time
 
-from mjxwalk import files
+from mjxwalk.base import files
 from mjxwalk.cli.args import MODEL_HELP, count, robot
 
 
@@ -23,11 +23,11 @@ def add_parser(sub):
 
 
 def cmd_gsn_map(a):
-  from mjxwalk import gsn_map
-  from mjxwalk.axes import DEFAULT_MODEL
+  from mjxwalk.base.axes import DEFAULT_MODEL
+  from mjxwalk.base.spec import robot_file
   from mjxwalk.cli.limit_cycle import _header, _write
+  from mjxwalk.cycle import gsn_map
   from mjxwalk.plots import stability as plot
-  from mjxwalk.spec import robot_file
 
   if a.figure_only:
     try:

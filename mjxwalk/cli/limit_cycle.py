@@ -8,9 +8,9 @@ import time
 
 import numpy as np
 
-from mjxwalk import files
+from mjxwalk.base import files
+from mjxwalk.base.spec import robot_file
 from mjxwalk.cli.args import count, number_list, positive_float
-from mjxwalk.spec import robot_file
 
 # design-reset's reduced Fig. 3 forces, N, sized for the default robot (its tolerances lie at 0.5-10 N)
 DESIGN_FORWARD = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0)
@@ -30,7 +30,7 @@ def _jsonable(x):
 
 
 def _header(t0):
-  from mjxwalk import host
+  from mjxwalk.base import host
 
   return dict(device=host.device_name(), versions=host.versions(), commit=host.git_revision(), seconds=time.time() - t0)
 
@@ -100,7 +100,7 @@ def _each_condition(a, analyse, report, name: str) -> int:
   """analyse(reset=..., **--param) for each of --condition's conditions, a line of report(result)
   each; the results (and where they ran) written to OUT/name after each condition, before its
   line (so that a later failure loses nothing done), and their figures drawn."""
-  from mjxwalk import sweep
+  from mjxwalk.engine import sweep
 
   t0 = time.time()
   res = {}
@@ -112,7 +112,8 @@ def _each_condition(a, analyse, report, name: str) -> int:
 
 
 def cmd_stability(a):
-  from mjxwalk import guards, midswing, stability
+  from mjxwalk.cycle import midswing, stability
+  from mjxwalk.engine import guards
 
   if len(a.decay_forces) != len(stability.DECAY_PUSHES):  # a usage error: before anything runs
     n = len(stability.DECAY_PUSHES)
@@ -159,7 +160,7 @@ def cmd_stability(a):
 
 def _midswing(a):
   """`stability --section midswing`: the return map on the mid-stance section (midswing.py)."""
-  from mjxwalk import midswing
+  from mjxwalk.cycle import midswing
 
   def report(r):
     sm = r["smoothness"]
@@ -179,7 +180,8 @@ def _midswing(a):
 
 
 def cmd_prc(a):
-  from mjxwalk import guards, phase_response
+  from mjxwalk.cycle import phase_response
+  from mjxwalk.engine import guards
 
   big = max((("--phases", a.phases), ("--forces", len(a.forces))), key=lambda kv: kv[1])
   guards.run("prc", a.phases * len(a.forces) * 2, 2, a.phases, a.chunk, big, force=a.force)
@@ -201,7 +203,8 @@ def cmd_prc(a):
 
 
 def cmd_basins(a):
-  from mjxwalk import guards, phase_response
+  from mjxwalk.cycle import phase_response
+  from mjxwalk.engine import guards
 
   guards.run("basins", 2 * a.n * a.n, 2, 1, a.chunk, ("--n", a.n), force=a.force)
 
@@ -219,7 +222,8 @@ def cmd_basins(a):
 
 
 def _rows_csv(path, rows):
-  from mjxwalk import cpg, files
+  from mjxwalk.base import files
+  from mjxwalk.core import cpg
 
   genes = ["prc_gain"] + [f"prc_c{k}" for k in range(cpg.PRC_KNOTS)]
   lines = [",".join(["gen", "index", *genes, "mean_forward_N", "mean_backward_N", "score"])]
@@ -270,7 +274,8 @@ def add_design_reset(sub):
 def cmd_design_reset(a):
   from tqdm import tqdm
 
-  from mjxwalk import guards, reset_design
+  from mjxwalk.cycle import reset_design
+  from mjxwalk.engine import guards
 
   n_f, big = (
     len(a.forward) + len(a.backward),
@@ -346,8 +351,9 @@ def cmd_design_reset(a):
 def cmd_stability_map(a):
   import csv
 
-  from mjxwalk import files, stability
-  from mjxwalk.gsn_map import spearman
+  from mjxwalk.base import files
+  from mjxwalk.cycle import stability
+  from mjxwalk.cycle.gsn_map import spearman
 
   t0 = time.time()
   study = []

@@ -7,8 +7,8 @@ before it is written; nothing is written on an error."""
 import json
 import os
 
-from mjxwalk import files
-from mjxwalk.spec import DEFAULT_MODEL, DEFAULT_ROBOT, MODEL, MODELS, PARAMS, STAGE_MODELS, SpecError
+from mjxwalk.base import files
+from mjxwalk.base.spec import DEFAULT_MODEL, DEFAULT_ROBOT, MODEL, MODELS, PARAMS, STAGE_MODELS, SpecError
 
 SEARCH = "search.json"
 
@@ -69,7 +69,8 @@ def variant_text(name: str, values: dict, controller: dict, origin: str, sets: d
   it carries) set, under a comment naming its origin and what was set; compiled once to check it."""
   import mujoco
 
-  from mjxwalk import biped, variants
+  from mjxwalk.core import biped
+  from mjxwalk.robot import variants
 
   values = {**values, **{k: v for k, v in sets.items() if k in MODEL}}
   carried = biped.controller_values(biped.load_model(name), name)

@@ -5,6 +5,7 @@ import argparse
 import mjxwalk.cli.calibrate as calibrate
 import mjxwalk.cli.cycle_map as cycle_map
 import mjxwalk.cli.gsn_map as gsn_map
+import mjxwalk.cli.hw as hw
 import mjxwalk.cli.limit_cycle as limit_cycle
 import mjxwalk.cli.model as model
 import mjxwalk.cli.profile as profile
@@ -14,6 +15,9 @@ import mjxwalk.cli.robots as robots
 import mjxwalk.cli.scorer_bench as scorer_bench
 import mjxwalk.cli.sweeps as sweeps
 import mjxwalk.cli.walking as walking
+from mjxwalk.base.spec import DEFAULT_ROBOT, PRESETS
+from mjxwalk.base.spec import LINALG as LINALG_CHOICES
+from mjxwalk.base.spec import LOOP as LOOP_CHOICES
 from mjxwalk.cli.args import (
   MODEL_HELP,
   count,
@@ -24,10 +28,7 @@ from mjxwalk.cli.args import (
   positive_float,
   robot,
 )
-from mjxwalk.phase_response import BASIN_AXES
-from mjxwalk.spec import DEFAULT_ROBOT, PRESETS
-from mjxwalk.spec import LINALG as LINALG_CHOICES
-from mjxwalk.spec import LOOP as LOOP_CHOICES
+from mjxwalk.cycle.phase_response import BASIN_AXES
 
 AXIS_HELP = "a [params] or [model] axis in place of the config's, e.g. kappa_ref=10,20 or torso_com_z=-0.1,0"
 
@@ -240,44 +241,6 @@ def _scaling(sub):
   sc.set_defaults(fn=sweeps.cmd_scaling)
 
 
-def _hw(sub):
-  hw = sub.add_parser("hw", help="run the controller tick by tick against a robot (1 kHz, CPU jit)")
-  hw.add_argument(
-    "--backend",
-    choices=("mujoco", "udp", "idle"),
-    default="mujoco",
-    help="idle: the pacing loop alone, no controller or robot (is this machine quiet enough?)",
-  )
-  hw.add_argument("--rate", type=positive_float("--rate"), default=1000.0, help="Hz")
-  hw.add_argument("--seconds", type=positive_float("--seconds"), default=20.0)
-  hw.add_argument("--host", default="127.0.0.1", help="UDP robot address")
-  hw.add_argument("--port", type=int, default=47010)
-  hw.add_argument("--watchdog-ms", type=positive_float("--watchdog-ms"), default=20.0)
-  hw.add_argument(
-    "--connect-s", type=positive_float("--connect-s"), default=10.0, help="wait for the robot's first packet"
-  )
-  hw.add_argument("--safe", choices=("zero", "damping"), default="damping", help="the safe output")
-  hw.add_argument("--on-fault", choices=("stop", "recover"), default="recover")
-  hw.add_argument("--no-reset", action="store_true")
-  hw.add_argument("--weights", default=None)
-  hw.add_argument("--model", "--robot", type=robot, default=DEFAULT_ROBOT, help=MODEL_HELP)
-  hw.add_argument("--log", default=None, metavar="NPZ", help="every tick's sensors, commands and timing")
-  hw.add_argument("--json", default=None, metavar="FILE")
-  hw.add_argument("--cpu", type=int, default=None, help="core to pin the loop to (default: the last)")
-  hw.set_defaults(fn=walking.cmd_hw)
-
-
-def _robot_sim(sub):
-  rs = sub.add_parser("robot-sim", help="a simulated robot (MuJoCo C, 1 kHz) behind the UDP robot link")
-  rs.add_argument("--port", type=int, default=47010)
-  rs.add_argument("--host", default="127.0.0.1", help="bind address (default: loopback only)")
-  rs.add_argument("--rate", type=positive_float("--rate"), default=1000.0)
-  rs.add_argument("--seconds", type=positive_float("--seconds"), default=None, help="robot time, then exit")
-  rs.add_argument("--watchdog-ms", type=positive_float("--watchdog-ms"), default=50.0)
-  rs.add_argument("--wait", type=positive_float("--wait"), default=60.0, help="s to wait for a client")
-  rs.set_defaults(fn=walking.cmd_robot_sim)
-
-
 def _limit_cycle_common(p, settle: float):
   p.add_argument("--condition", choices=tuple(limit_cycle.CONDITIONS), default="both")
   p.add_argument(
@@ -391,8 +354,8 @@ def build_parser() -> argparse.ArgumentParser:
     robots.add_gait,
     _bench,
     _scaling,
-    _hw,
-    _robot_sim,
+    hw.add_hw,
+    hw.add_robot_sim,
     report.add_parser,
   ):
     add(sub)

@@ -7,7 +7,7 @@ import os
 import sys
 import time
 
-from mjxwalk import files
+from mjxwalk.base import files
 from mjxwalk.cli.args import MODEL_HELP, count, positive_float, robot
 
 ROWS = "profile_rows.json"
@@ -74,8 +74,9 @@ def _open(a, ident):
 
 def _redraw(a) -> int:
   """--figure-only: the verdicts recomputed from profile.json's points and noise, and the plot."""
-  from mjxwalk import profiles, spec
+  from mjxwalk.base import spec
   from mjxwalk.plots import calibration as plot
+  from mjxwalk.search import profiles
 
   path = os.path.join(a.out, "profile.json")
   try:
@@ -104,9 +105,12 @@ def _say(doc):
 def cmd_profile(a):
   from tqdm import tqdm
 
-  from mjxwalk import calibration, gait, guards, host, profiles, spec
-  from mjxwalk.axes import DEFAULT_MODEL
+  from mjxwalk.base import host, spec
+  from mjxwalk.base.axes import DEFAULT_MODEL
+  from mjxwalk.engine import guards
   from mjxwalk.plots import calibration as plot
+  from mjxwalk.robot import gait
+  from mjxwalk.search import calibration, profiles
 
   if a.figure_only:
     return _redraw(a)

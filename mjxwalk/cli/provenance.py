@@ -11,7 +11,7 @@ import os
 import subprocess
 import sys
 
-from mjxwalk import files
+from mjxwalk.base import files
 
 NAME = "provenance.json"
 CODE_PATHS = ("mjxwalk", "sweeps", "scripts", "pyproject.toml")
@@ -63,7 +63,7 @@ def folders(args) -> list:
 
 def record(argv, code: int, wall_s: float, state: dict) -> dict:
   """One command's record (state: code_state() taken when the command started)."""
-  from mjxwalk import host  # imports jax: only once the command has run
+  from mjxwalk.base import host  # imports jax: only once the command has run
 
   try:
     device = host.device_name()

@@ -9,7 +9,7 @@ import time
 
 import numpy as np
 
-from mjxwalk import files
+from mjxwalk.base import files
 from mjxwalk.cli.args import count, number_list, positive_float
 
 ROWS = "trial_rows.json"
@@ -46,7 +46,7 @@ def add_parser(sub):
 
 def _check(a):
   """The arms, after checking them and the force grids (ValueError names the field)."""
-  from mjxwalk import reset_trial
+  from mjxwalk.cycle import reset_trial
 
   arms = [x.strip() for x in a.arms.split(",") if x.strip()]
   bad = [x for x in arms if x not in reset_trial.ARMS]
@@ -87,7 +87,7 @@ def _held(named, ev, i: int, top) -> dict:
 def _statistics(held, arms, seeds: int) -> dict:
   """The held-out comparisons: each arm against its seed's best alpha (per seed and pooled) and
   each best alpha against the paper's reset at the robot's alpha."""
-  from mjxwalk import reset_trial
+  from mjxwalk.cycle import reset_trial
 
   by = {(h["arm"], h["seed"]): h for h in held}
   alphas = "alpha" in arms
@@ -104,7 +104,9 @@ def _statistics(held, arms, seeds: int) -> dict:
 def cmd_reset_trial(a):
   from tqdm import tqdm
 
-  from mjxwalk import guards, host, reset_trial
+  from mjxwalk.base import host
+  from mjxwalk.cycle import reset_trial
+  from mjxwalk.engine import guards
   from mjxwalk.plots import trial as plot
 
   if a.figure_only or a.reanalyse:

@@ -5,9 +5,10 @@ from a demonstration CSV)."""
 import os
 
 import mjxwalk.cli.walking as walking
-from mjxwalk import card, files
+from mjxwalk.base import files
+from mjxwalk.base.spec import DEFAULT_ROBOT
 from mjxwalk.cli.args import MODEL_HELP, finite_float, positive_float, robot, robot_demo
-from mjxwalk.spec import DEFAULT_ROBOT
+from mjxwalk.robot import card
 
 
 def add_parser(sub):
@@ -28,8 +29,9 @@ def add_gait(sub):
 
 
 def cmd_gait(a) -> int:
-  from mjxwalk import find_gait, sweep
-  from mjxwalk.spec import robot_file
+  from mjxwalk.base.spec import robot_file
+  from mjxwalk.engine import sweep
+  from mjxwalk.robot import find_gait
 
   def on_walk(settings, cond, o):
     print(

@@ -12,7 +12,7 @@ import time
 
 import numpy as np
 
-from mjxwalk import files
+from mjxwalk.base import files
 from mjxwalk.cli.args import MODEL_HELP, count, robot
 
 
@@ -54,7 +54,8 @@ def add_parser(sub):
 
 def candidates(sp, n: int, seed: int, name: str) -> list:
   """n model-values dicts: the search's start, then draws around it (module docstring)."""
-  from mjxwalk import calibration, variants
+  from mjxwalk.robot import variants
+  from mjxwalk.search import calibration
 
   axes = sp.search["axes"]
   x0 = calibration.encode(
@@ -94,7 +95,7 @@ def agreement(ref: dict, other: dict) -> dict:
   skip its pushes): per-line tolerances (fraction equal, mean |difference|), the four means (max
   |difference|), the showcase outcomes (fraction equal); and over every candidate, the losses (max
   |difference|, Spearman rank correlation)."""
-  from mjxwalk import calibration
+  from mjxwalk.search import calibration
 
   out, walk = {}, np.asarray(ref["steady"]) > 0
   rows = np.concatenate([walk, walk, np.zeros_like(walk)])  # the reset and no-reset gaits of each
@@ -125,9 +126,11 @@ def own_guess(ref: dict):
 
 
 def cmd_bench_scorer(a):
-  from mjxwalk import calibration, gait, host, spec
-  from mjxwalk.axes import DEFAULT_MODEL
+  from mjxwalk.base import host, spec
+  from mjxwalk.base.axes import DEFAULT_MODEL
   from mjxwalk.plots import calibration as plot
+  from mjxwalk.robot import gait
+  from mjxwalk.search import calibration
 
   sp = spec.load(a.config)
   if not sp.search:
@@ -219,8 +222,9 @@ def replay(a, sp, name) -> int:
   and by bisect-warm side by side in one run, warm's guess for generation g the line medians
   (calibration.line_guess) of bisect's result for generation g - 1, as the search would have had
   them: the env-steps each spends per candidate from generation 1 on, and their agreement."""
-  from mjxwalk import calibration, host
+  from mjxwalk.base import host
   from mjxwalk.cli.calibrate import TABLE, read_rows
+  from mjxwalk.search import calibration
 
   try:
     rows = read_rows(os.path.join(a.from_search, TABLE), sp.search["axes"])

@@ -8,21 +8,22 @@ import time
 import mjxwalk.cli.calibrate as calibrate
 import mjxwalk.cli.limit_cycle as limit_cycle
 import mjxwalk.cli.runtime as runtime
-from mjxwalk import files, host
-from mjxwalk.cases import case_count
+from mjxwalk.base import files, host
 from mjxwalk.cli.args import axis_override, protocol_override, value_range
+from mjxwalk.results.cases import case_count
 
 
 def _load(a):
   """The config of a sweep or study command with its --preset, --protocol and --axis settings."""
-  from mjxwalk import spec
+  from mjxwalk.base import spec
 
   protocol, axes = dict(protocol_override(t) for t in a.protocol), dict(axis_override(t) for t in a.axis)
   return spec.load(a.config, protocol, preset=a.preset, axes=axes)
 
 
 def cmd_sweep(a):
-  from mjxwalk import spec, sweep
+  from mjxwalk.base import spec
+  from mjxwalk.engine import sweep
 
   if a.num_processes < 1:
     raise sweep.SweepError(f"--num-processes must be at least 1, got {a.num_processes}")
@@ -60,7 +61,8 @@ def cmd_sweep(a):
 
 
 def cmd_study(a):
-  from mjxwalk import spec, study
+  from mjxwalk.base import spec
+  from mjxwalk.engine import study
 
   sp = _load(a)
   if not sp.params:
@@ -106,7 +108,9 @@ def _study_figures(out, rows):
 def cmd_ground_sweep(a):
   import numpy as np
 
-  from mjxwalk import ground, ground_sweep, plots
+  from mjxwalk import plots
+  from mjxwalk.engine import ground_sweep
+  from mjxwalk.robot import ground
 
   try:
     f_lo, f_hi = value_range("--friction", a.friction, 0.01, 5.0)
@@ -155,7 +159,8 @@ def cmd_ground_sweep(a):
 
 
 def cmd_figure(a):
-  from mjxwalk import plots, store
+  from mjxwalk import plots
+  from mjxwalk.results import store
 
   if a.kind == "means":
     return _means_figure(a)
@@ -180,7 +185,7 @@ def cmd_figure(a):
   if a.kind == "calibration":
     return calibrate.draw(a.dir, a.out)
   if a.kind == "study":
-    from mjxwalk import study
+    from mjxwalk.engine import study
 
     if not os.path.exists(os.path.join(a.dir, "study.csv")):
       print(f"mjxwalk figure: error: {a.dir} has no study.csv (run `mjxwalk study` to the end first)", file=sys.stderr)
@@ -206,7 +211,8 @@ def _means_figure(a) -> int:
   value of each parameter); the numbers drawn in means.csv beside the PNG."""
   import json
 
-  from mjxwalk import plots, study
+  from mjxwalk import plots
+  from mjxwalk.engine import study
   from mjxwalk.plots.studies import swept_parameter
 
   def groups_of(folder, one=True):
@@ -255,7 +261,9 @@ def _robot_values(folder) -> dict:
   controller values, the controller's defaults, and the sweep's own one-valued axes)."""
   import json
 
-  from mjxwalk import biped, calibration, variants
+  from mjxwalk.core import biped
+  from mjxwalk.robot import variants
+  from mjxwalk.search import calibration
 
   with open(os.path.join(folder, "manifest.json"), encoding="utf-8") as f:
     sp = json.load(f)["spec"]
@@ -267,7 +275,7 @@ def _robot_values(folder) -> dict:
 
 
 def cmd_compare(a):
-  from mjxwalk import analysis, store
+  from mjxwalk.results import analysis, store
 
   loaded = []
   for d in (a.a, a.b, *a.rounding):
@@ -325,7 +333,8 @@ def cmd_compare(a):
 
 
 def cmd_bench(a):
-  from mjxwalk import bench, physics
+  from mjxwalk.core import physics
+  from mjxwalk.perf import bench
 
   batches = [int(x) for x in a.batches.split(",")]
   try:
@@ -355,7 +364,8 @@ def cmd_bench(a):
 
 
 def cmd_scaling(a):
-  from mjxwalk import scaling, spec
+  from mjxwalk.base import spec
+  from mjxwalk.perf import scaling
 
   spec.load(a.config)  # a bad config is named here, before any sweep starts
   try:

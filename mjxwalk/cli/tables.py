@@ -319,7 +319,27 @@ def table_trial(root, cache, path):
   return "\n".join(out)
 
 
+def table_layers(root, cache):
+  """The package's layers, bottom to top, as tests/test_layers.py checks them: each folder of
+  mjxwalk/, what its __init__ says it holds, and its modules (read from the tree, never typed)."""
+  import ast
+
+  pkg = os.path.join(root, "mjxwalk")
+  if not os.path.isdir(pkg):  # a copy of the documents alone: the installed package's folders
+    pkg = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+  order = ("base", "core", "robot", "results", "engine", "hardware", "search", "cycle", "perf", "plots", "cli")
+  out = ["| folder | what it holds | modules |", "| --- | --- | --- |"]
+  for f in order:
+    doc = ast.get_docstring(ast.parse(open(os.path.join(pkg, f, "__init__.py"), encoding="utf-8").read())) or ""
+    mods = sorted(n[:-3] for n in os.listdir(os.path.join(pkg, f)) if n.endswith(".py") and n != "__init__.py")
+    first = " ".join(doc.split("\n\n")[0].split())
+    out.append(f"| `mjxwalk/{f}/` | {first} | {', '.join(f'`{m}`' for m in mods)} |")
+  out.append("| `mjxwalk/api.py` | the Python API: `run_sweep`, `load_results`, `run_study`, `run_walk` | |")
+  return "\n".join(out)
+
+
 TABLES = dict(
+  layers=table_layers,
   trial=table_trial,
   profiles=table_profiles,
   study_pairs=table_study_pairs,

@@ -1,10 +1,10 @@
-"""The commands that walk the robot: walk, demo, learn, response, hw, robot-sim."""
+"""The commands that walk the robot: walk, demo, learn, response."""
 
 import os
 import sys
 
-from mjxwalk import files, paper
-from mjxwalk.spec import robot_file
+from mjxwalk.base import files, paper
+from mjxwalk.base.spec import robot_file
 
 
 def _print_walk(label, res, a):
@@ -22,7 +22,8 @@ def _print_walk(label, res, a):
 
 
 def cmd_walk(a):
-  from mjxwalk import ground, plots, walk
+  from mjxwalk import plots
+  from mjxwalk.robot import ground, walk
 
   name = robot_file(a.model)
   try:
@@ -86,14 +87,14 @@ def cmd_walk(a):
 
 def robot_layout(model: str):
   """(joints, legs) of a --robot's value: its joints leg by leg, and joints per leg."""
-  from mjxwalk import biped
+  from mjxwalk.core import biped
 
   facts = biped.robot_facts(biped.load_model(robot_file(model)))
   return facts.get("joints", biped.JOINTS), biped.robot_legs(facts)
 
 
 def cmd_demo(a):
-  from mjxwalk import demo, walk
+  from mjxwalk.robot import demo, walk
 
   joints, legs = robot_layout(a.model)
   t, q, info = walk.record_demo(seconds=a.seconds, model=robot_file(a.model))
@@ -120,7 +121,7 @@ def cmd_demo(a):
 
 
 def cmd_learn(a):
-  from mjxwalk import demo
+  from mjxwalk.robot import demo
 
   joints, legs = robot_layout(a.model)
   t, q = demo.read_csv(a.csv, joints)
@@ -140,7 +141,7 @@ def demo_rms(p, t, q, period, phase0, legs=(2, 2)):
   """RMS error (J,) of the learned primitives run open loop over one period of the demo."""
   import numpy as np
 
-  from mjxwalk import demo
+  from mjxwalk.robot import demo
 
   return np.asarray(demo.reproduction_error(p, t, q, period, phase0, legs=legs))
 
@@ -148,7 +149,9 @@ def demo_rms(p, t, q, period, phase0, legs=(2, 2)):
 def cmd_response(a):
   import jax.numpy as jnp
 
-  from mjxwalk import biped, plots, rollout, walk
+  from mjxwalk import plots
+  from mjxwalk.core import biped, rollout
+  from mjxwalk.robot import walk
 
   conds = {"both": ("reset", "no_reset"), "reset": ("reset",), "no_reset": ("no_reset",)}[
     "no_reset" if a.no_reset else a.condition
@@ -190,70 +193,4 @@ def cmd_response(a):
     doc = dict(force_N=a.force, phase_rad=a.phase, duration_s=a.duration, settle_s=a.settle, after_s=a.after)
     files.write_json(a.json, dict(doc, model=a.model, conditions=outcomes))
     print(f"wrote {a.json}")
-  return 0
-
-
-def _jitter_line(rep, extra):
-  return (
-    f"  loop jitter: p50 {rep['jitter_p50_us']:.1f} us, p99 {rep['jitter_p99_us']:.1f} us, "
-    f"max {rep['jitter_max_us']:.1f} us; missed ticks {rep['missed_ticks']}; {extra}"
-  )
-
-
-def cmd_hw(a):
-  from mjxwalk import biped, walk
-  from mjxwalk.hardware import loop, robots
-
-  if a.backend == "idle":
-    rep = loop.idle(a.rate, a.seconds)
-    print(f"mjxwalk hw --backend idle: the pacing loop alone, {rep['ticks']} ticks at {a.rate:g} Hz")
-    print(_jitter_line(rep, f"{rep['ticks_late_100us']} ticks late by > 100 us"))
-    if a.json:
-      files.write_json(a.json, rep)
-    return 0
-  name = robot_file(a.model)
-  m = biped.load_model(name)
-  p = walk.model_params(m, name, weights=a.weights, reset=0.0 if a.no_reset else 1.0)
-  cs, qpos, qvel = walk.start(m, p)
-  safety = loop.Safety(watchdog_s=a.watchdog_ms / 1000.0, safe=a.safe, on_fault=a.on_fault)
-  if a.backend == "mujoco":
-    robot = robots.MujocoRobot(qpos, qvel, name)
-    if robot.legs != (2, 2):  # the default limits are the shipped biped's: another robot's own ranges
-      safety = loop.for_robot(safety, robot.joint_ranges())
-  else:
-    robot = robots.UdpRobot(a.host, a.port)
-  try:
-    wait = lambda s: print(f"mjxwalk hw: waiting for the robot at {a.host}:{a.port} ({s:.0f} s)", file=sys.stderr)
-    run = dict(rate=a.rate, seconds=a.seconds, safety=safety, log_path=a.log, connect_s=a.connect_s, on_wait=wait)
-    rep = loop.run(robot, p, cs, **run)
-  except loop.LinkError as e:
-    print(f"mjxwalk hw: error: {e}", file=sys.stderr)
-    return 1
-  finally:
-    robot.close()
-  print(
-    f"mjxwalk hw --backend {a.backend}: {rep['ticks']} ticks at {a.rate:g} Hz, {rep['steps']} heel strikes, "
-    f"stop: {rep['stop_reason'] or 'time'}"
-  )
-  print(
-    f"  controller tick (CPU jit): p50 {rep['tick_p50_us']:.1f} us, p99 {rep['tick_p99_us']:.1f} us, "
-    f"max {rep['tick_max_us']:.1f} us"
-  )
-  print(_jitter_line(rep, f"watchdog trips {rep['watchdog_trips']}"))
-  if rep["link"]:
-    print(f"  link: {rep['link']}")
-  if a.json:
-    files.write_json(a.json, rep)
-  return 0 if not rep["fell"] else 1
-
-
-def cmd_robot_sim(a):
-  from mjxwalk import biped, walk
-  from mjxwalk.hardware import sim_server
-
-  m = biped.load_model()
-  _, qpos, qvel = walk.start(m, walk.model_params(m, biped.DEFAULT_MODEL))
-  print(f"robot-sim: MuJoCo C biped at {a.rate:g} Hz on udp://{a.host}:{a.port}, waiting for a client", flush=True)
-  stats = sim_server.serve(a.port, a.host, a.rate, a.seconds, a.watchdog_ms / 1000.0, qpos, qvel, wait_s=a.wait)
-  print(f"robot-sim: {stats}")
   return 0

@@ -9,8 +9,9 @@ import time
 import jax
 import numpy as np
 
-from mjxwalk import controller, files
-from mjxwalk.tick import SENSORS, make_step, sensor_size  # noqa: F401  (the loop's API)
+from mjxwalk.base import files
+from mjxwalk.core import controller
+from mjxwalk.core.tick import SENSORS, make_step, sensor_size  # noqa: F401  (the loop's API)
 
 
 @dataclasses.dataclass(frozen=True)

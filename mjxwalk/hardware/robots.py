@@ -6,7 +6,7 @@ import time
 import mujoco
 import numpy as np
 
-from mjxwalk import biped
+from mjxwalk.core import biped
 from mjxwalk.hardware import protocol
 
 

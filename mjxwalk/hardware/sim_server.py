@@ -11,7 +11,7 @@ import time
 import mujoco
 import numpy as np
 
-from mjxwalk import biped
+from mjxwalk.core import biped
 from mjxwalk.hardware import protocol
 
 

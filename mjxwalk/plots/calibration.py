@@ -3,7 +3,7 @@ and the best-so-far candidate's four mean tolerances beside the paper's."""
 
 import numpy as np
 
-from mjxwalk import paper
+from mjxwalk.base import paper
 from mjxwalk.plots.common import COND_STYLE, plt, save
 
 

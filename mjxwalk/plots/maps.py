@@ -3,9 +3,10 @@ every push duration, and the randomised-ground survival map."""
 
 import numpy as np
 
-from mjxwalk import analysis, paper, store
+from mjxwalk.base import paper
+from mjxwalk.base.status import NOT_RUN, Status
 from mjxwalk.plots.common import COND_STYLE, matplotlib, plt, save
-from mjxwalk.status import NOT_RUN, Status
+from mjxwalk.results import analysis, store
 
 TOLERATED = Status.TOLERATED.label
 

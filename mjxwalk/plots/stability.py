@@ -124,8 +124,8 @@ def design_figure(rows, doc, path: str):
   """The resetting-curve search: (a) every candidate's score by generation and the best so far;
   (b) the found curve g(e) beside the paper's reset (g = 0) and no reset (g = e); (c) Fig. 3 of the
   three, tolerance against push phase, on the searched phases (filled) and the held-out ones (open)."""
-  from mjxwalk import cpg
-  from mjxwalk.reset_design import curve_params
+  from mjxwalk.core import cpg
+  from mjxwalk.cycle.reset_design import curve_params
 
   fig, (ax, bx, cx) = plt.subplots(1, 3, figsize=(15, 4.2))
   gens = np.array([r["gen"] for r in rows])

@@ -3,7 +3,7 @@ and robustness against alpha."""
 
 import numpy as np
 
-from mjxwalk.paper import CHOICE as PAPER_CHOICE
+from mjxwalk.base.paper import CHOICE as PAPER_CHOICE
 from mjxwalk.plots.common import plt, save
 
 STUDY_PANELS = (
@@ -148,7 +148,7 @@ def means_vs_param(sweeps, path_png: str, title: str = ""):
   (sweeps: a list of summary.json groups lists, each group with params, condition, direction,
   mean_tolerated_N; one column each, e.g. one axis each around a robot), the paper's means dotted;
   forward above, backward below. ValueError unless each sweep varies exactly one parameter."""
-  from mjxwalk import paper
+  from mjxwalk.base import paper
   from mjxwalk.plots.common import COND_STYLE
 
   names = [swept_parameter(groups) for groups in sweeps]

@@ -5,7 +5,7 @@ import warnings
 
 import numpy as np
 
-from mjxwalk import reset_trial
+from mjxwalk.cycle import reset_trial
 from mjxwalk.plots.common import plt, save
 
 ARM_COLORS = {"alpha": "tab:blue", "linear": "tab:green", "curve": "tab:red", "paper": "k", "no_reset": "tab:gray"}

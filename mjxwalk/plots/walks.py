@@ -7,9 +7,10 @@ import os
 import mujoco
 import numpy as np
 
-from mjxwalk import biped, paper
-from mjxwalk import ground as ground_mod
+from mjxwalk.base import paper
+from mjxwalk.core import biped
 from mjxwalk.plots.common import LEG_COLORS, plt, save
+from mjxwalk.robot import ground as ground_mod
 
 
 def stick_points(m: mujoco.MjModel, qpos_rows):

@@ -1,0 +1,1 @@
+"""Speed: the benchmark, the MuJoCo C + numpy baseline, the scaling runs."""

@@ -13,12 +13,12 @@ work=$(mktemp -d)
 export MJXWALK_CACHE="$work/cache"
 nvidia-smi --query-gpu=name,memory.total --format=csv,noheader 2>/dev/null || echo "no nvidia-smi"
 
-mjxwalk bench --batches 4096,16384,32768 --baseline-seconds 10 --json "$out/bench.json" --plot "$out/bench.png"
+mjxwalk bench kernel --batches 4096,16384,32768 --baseline-seconds 10 --json "$out/bench.json" --plot "$out/bench.png"
 
 run_fig3() {  # NAME: one Fig. 3 sweep with the fast preset; its manifest's timings and its agreement with figures/fig3
   local name=$1
-  ( time mjxwalk sweep sweeps/fig3.toml --out "$work/$name" --preset fast --quiet ) 2> "$work/$name.time"
-  mjxwalk compare "$ref" "$work/$name" --json "$out/${name}_compare.json" > /dev/null
+  ( time mjxwalk sweep run sweeps/fig3.toml --out "$work/$name" --preset fast --quiet ) 2> "$work/$name.time"
+  mjxwalk sweep compare "$ref" "$work/$name" --json "$out/${name}_compare.json" > /dev/null
   python3 - "$work/$name/manifest.json" "$work/$name.time" "$out/$name.json" <<'PY'
 import json, re, sys
 man = json.load(open(sys.argv[1]))

@@ -40,24 +40,24 @@ else
 fi
 for part in $parts; do
   case $part in
-    stability) mjxwalk stability $stab --out "$out/stability" ;;
-    prc) mjxwalk prc $prc --out "$out/stability" ;;
-    basins) mjxwalk basins $basins --spans 0.5,5 --out "$out/stability" ;;
-    design) mjxwalk design-reset $design --quiet --out "$out/reset_design" ;;
-    midswing) mjxwalk stability --section midswing --condition both $mid --out "$out/stability_midswing" ;;
-    gsn) mjxwalk gsn-map --out "$out/gsn_map" ;;
-    cycle) mjxwalk cycle-map --gaits "$out/gsn_map" --quiet --out "$out/cycle_map" ;;
-    ladder) mjxwalk stability --section midswing --condition reset --timestep 0.00025 --pairs 128 --sigmas 0.05 \
+    stability) mjxwalk cycle stability $stab --out "$out/stability" ;;
+    prc) mjxwalk cycle prc $prc --out "$out/stability" ;;
+    basins) mjxwalk cycle basins $basins --spans 0.5,5 --out "$out/stability" ;;
+    design) mjxwalk reset design $design --quiet --out "$out/reset_design" ;;
+    midswing) mjxwalk cycle stability --section midswing --condition both $mid --out "$out/stability_midswing" ;;
+    gsn) mjxwalk cycle gsn --out "$out/gsn_map" ;;
+    cycle) mjxwalk cycle gaits --gaits "$out/gsn_map" --quiet --out "$out/cycle_map" ;;
+    ladder) mjxwalk cycle stability --section midswing --condition reset --timestep 0.00025 --pairs 128 --sigmas 0.05 \
       --settles 1 --repeats 192 --strides 6 --amplitudes 0.5,1,2 --out "$out/stability_midswing_dt250us_ladder" ;;
-    full_no_reset) mjxwalk stability --section midswing --condition no_reset --timestep 0.00025 --pairs 256 \
+    full_no_reset) mjxwalk cycle stability --section midswing --condition no_reset --timestep 0.00025 --pairs 256 \
       --sigmas 0.1 --settles 1 --repeats 24 --strides 10 --amplitudes 0.5,1,2 --subspace full \
       --out "$out/stability_midswing_dt250us_full_no_reset" ;;
-    full_ladder) mjxwalk stability --section midswing --condition reset --timestep 0.00025 --pairs 256 --sigmas 0.05 \
+    full_ladder) mjxwalk cycle stability --section midswing --condition reset --timestep 0.00025 --pairs 256 --sigmas 0.05 \
       --settles 1 --repeats 192 --strides 6 --amplitudes 0.5,1,2 --subspace full --out "$out/stability_midswing_dt250us_full_ladder" ;;
-    trial) mjxwalk reset-trial $trial --resume --quiet --out "$out/$trial_out" ;;
-    midswing_dt) mjxwalk stability --section midswing --condition both --timestep 0.00025 --pairs 128 --settles 3 \
+    trial) mjxwalk reset trial $trial --resume --quiet --out "$out/$trial_out" ;;
+    midswing_dt) mjxwalk cycle stability --section midswing --condition both --timestep 0.00025 --pairs 128 --settles 3 \
       --repeats 16 --strides 12 --sigmas 0.05,0.1,0.4 --amplitudes 0.5,1,2,4,6,8 --out "$out/stability_midswing_dt250us" ;;
-    map) mjxwalk stability-map $map --study figures/study_quick --out "$out/stability_map" ;;
+    map) mjxwalk cycle map $map --study figures/study_quick --out "$out/stability_map" ;;
     *) echo "unknown part $part" >&2; exit 2 ;;
   esac
 done

@@ -285,3 +285,74 @@ def test_sigterm_ends_any_command_with_its_line_code_and_provenance(monkeypatch,
   rec = json.loads((out / "provenance.json").read_text())
   assert rec["runs"][-1]["exit_code"] == 143
   assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL  # the handler is put back
+
+
+def test_the_command_line_is_a_dozen_nouns():
+  """`mjxwalk --help` lists at most 12 commands; every earlier flat command is a verb of one."""
+  from mjxwalk.cli import nouns, parser
+
+  top = next(a for a in parser.build_parser()._actions if a.dest == "cmd")  # noqa: SLF001
+  assert list(top.choices) and len(top.choices) <= 12
+  assert set(top.choices) == set(nouns.NOUNS)
+  for flat, (noun, verb) in nouns.COMMANDS.items():
+    assert noun in top.choices, flat
+    if verb is not None:
+      assert verb in top.choices[noun]._subparsers._group_actions[0].choices, flat  # noqa: SLF001
+
+
+@pytest.mark.parametrize(
+  "old, new",
+  [
+    (["sweep", "sweeps/quick.toml", "--out", "o"], ["sweep", "run", "sweeps/quick.toml", "--out", "o"]),
+    (["sweep", "run", "c.toml"], ["sweep", "run", "c.toml"]),
+    (["sweep", "--help"], ["sweep", "--help"]),
+    (["stability", "--out", "o"], ["cycle", "stability", "--out", "o"]),
+    (["robot-sim"], ["hw", "sim"]),
+    (["hw", "--backend", "idle"], ["hw", "run", "--backend", "idle"]),
+    (["hw"], ["hw", "run"]),
+    (["card", "x.toml"], ["robot", "check", "x.toml"]),
+    (["response", "--force", "2"], ["push", "--force", "2"]),
+    (["walk", "--seconds", "2"], ["walk", "--seconds", "2"]),
+  ],
+)
+def test_old_command_lines_become_noun_verb(old, new):
+  from mjxwalk.cli import nouns
+
+  assert nouns.canonical(old) == new
+
+
+def _recorded_argvs():
+  root = pathlib.Path(__file__).resolve().parent.parent / "figures"
+  out = []
+  for path in sorted(root.rglob("provenance.json")):
+    for run in json.loads(path.read_text(encoding="utf-8")).get("runs", []):
+      if str(run.get("command", "")).startswith("mjxwalk ") and run.get("argv"):
+        out.append((str(path.relative_to(root)), run["argv"]))
+  return out
+
+
+def test_every_recorded_command_line_still_parses(capsys):
+  """Each `mjxwalk ...` argv in a committed provenance.json is still a command line of mjxwalk's
+  grammar and names the command that ran it. (Its values may not check out here: a recorded
+  --model in another machine's /tmp is refused as the file it names is gone, as before.)"""
+  from mjxwalk.cli import nouns, parser
+
+  argvs = _recorded_argvs()
+  assert len(argvs) > 50
+  ap = parser.build_parser()
+  grammar = ("invalid choice", "unrecognized arguments", "the following arguments are required", "expected one")
+  checked = 0
+  for where, argv in argvs:
+    try:
+      args = ap.parse_args(argv)
+    except SystemExit:
+      err = capsys.readouterr().err
+      assert not any(g in err for g in grammar), f"{where}: {argv}: {err}"
+      assert argv[0] in nouns.COMMANDS or argv[0] in nouns.NOUNS, (where, argv)
+      continue
+    checked += 1
+    can = nouns.canonical(argv)
+    vs = nouns.verbs(can[0])
+    flat = vs[can[1]] if vs else next(f for f, (n, v) in nouns.COMMANDS.items() if n == can[0] and v is None)
+    assert args.cmd == flat, (where, argv, args.cmd)
+  assert checked > 0.9 * len(argvs)

@@ -20,7 +20,14 @@ def add_parser(sub):
   s = sub.add_parser(
     "cycle-map", help="the spectral radius and measured decay against the tolerated push over gsn-map's gaits"
   )
-  s.add_argument("--gaits", required=True, metavar="GSN_DIR", help="a gsn-map result folder (its gsn_map.json)")
+  s.add_argument(
+    "--from",
+    "--gaits",
+    dest="gaits",
+    required=True,
+    metavar="GSN_DIR",
+    help="a `cycle gsn` result folder (its gsn_map.json)",
+  )  # --gaits: the earlier name (a count in `cycle gsn`, so the folder has its own name here)
   s.add_argument("--out", required=True, metavar="DIR")
   s.add_argument("--sigmas", type=number_list("--sigmas", positive=True), default=list(cm.SIGMAS),
                  help="difference sizes tried in turn until a fit reaches R^2 0.8, band units")  # fmt: skip

@@ -8,6 +8,7 @@ import mjxwalk.cli.gsn_map as gsn_map
 import mjxwalk.cli.hw as hw
 import mjxwalk.cli.limit_cycle as limit_cycle
 import mjxwalk.cli.model as model
+import mjxwalk.cli.nouns as nouns
 import mjxwalk.cli.profile as profile
 import mjxwalk.cli.report as report
 import mjxwalk.cli.reset_trial as reset_trial
@@ -323,40 +324,37 @@ def _stability_map(sub):
 
 
 def build_parser() -> argparse.ArgumentParser:
-  """The `mjxwalk` parser: one subparser per command, each with its command function as `fn`."""
-  ap = argparse.ArgumentParser(
-    prog="mjxwalk", description="mjxwalk: a DMP-CPG biped with phase resetting, swept in MuJoCo MJX"
+  """The `mjxwalk` parser: its nouns and verbs (cli.nouns), each command with its function as `fn`
+  and its flat name as `cmd`; the flat names of earlier versions parse as hidden aliases."""
+  return nouns.build(
+    (
+      _walk,
+      robots.add_demo,
+      robots.add_learn,
+      _sweep,
+      _study,
+      _ground_sweep,
+      _figure,
+      _compare,
+      _response,
+      _stability,
+      _prc,
+      _basins,
+      limit_cycle.add_design_reset,
+      reset_trial.add_parser,
+      _stability_map,
+      calibrate.add_parser,
+      profile.add_parser,
+      scorer_bench.add_parser,
+      gsn_map.add_parser,
+      cycle_map.add_parser,
+      model.add_parser,
+      robots.add_parser,
+      robots.add_gait,
+      _bench,
+      _scaling,
+      hw.add_hw,
+      hw.add_robot_sim,
+      report.add_parser,
+    )
   )
-  sub = ap.add_subparsers(dest="cmd", required=True)
-  for add in (
-    _walk,
-    robots.add_demo,
-    robots.add_learn,
-    _sweep,
-    _study,
-    _ground_sweep,
-    _figure,
-    _compare,
-    _response,
-    _stability,
-    _prc,
-    _basins,
-    limit_cycle.add_design_reset,
-    reset_trial.add_parser,
-    _stability_map,
-    calibrate.add_parser,
-    profile.add_parser,
-    scorer_bench.add_parser,
-    gsn_map.add_parser,
-    cycle_map.add_parser,
-    model.add_parser,
-    robots.add_parser,
-    robots.add_gait,
-    _bench,
-    _scaling,
-    hw.add_hw,
-    hw.add_robot_sim,
-    report.add_parser,
-  ):
-    add(sub)
-  return ap

@@ -24,9 +24,24 @@ def test_every_quoted_number_matches_its_file():
   assert sum(len(report.MARK.findall(open(p, encoding="utf-8").read())) for p in report.documents(ROOT)) >= 20
 
 
+QUOTES = """
+from mjxwalk.cli.quoting import F, X, pct, v
+
+QUOTES = {
+  "run.b1": F("figures/run/summary.json#a.b.1", ".2f"),
+  "run.n": F("figures/run/summary.json#n"),
+  "run.ratio": X(lambda: v("figures/run/summary.json#a.b.1") / v("figures/run/summary.json#a.b.0"), ".1f"),
+  "run.pct": X(lambda: pct(v("figures/run/summary.json#a.b.1"), 2.0), "+.0f"),
+  "run.nope": F("figures/run/summary.json#a.nope"),
+}
+"""
+
+
 def _tree(tmp_path, text):
   (tmp_path / "figures" / "run").mkdir(parents=True)
   (tmp_path / "figures" / "run" / "summary.json").write_text(json.dumps({"a": {"b": [1.25, 2.5]}, "n": 7}))
+  (tmp_path / "docs").mkdir()
+  (tmp_path / "docs" / "quotes.py").write_text(QUOTES)
   (tmp_path / "README.md").write_text(text)
   return str(tmp_path)
 
@@ -35,10 +50,8 @@ def test_check_fails_on_an_edited_number_and_write_repairs_it(tmp_path, capsys):
   """A number typed over its marker's value is found (exit 1, the line in a diff); --write puts the
   file's value back, and the check passes again."""
   good = (
-    "mean <!-- r: figures/run/summary.json#a.b.1 :.2f -->2.50<!-- /r --> N, n = "
-    "<!-- r: figures/run/summary.json#n -->7<!-- /r -->, ratio <!-- r: = v('figures/run/summary.json#a.b.1')"
-    " / v('figures/run/summary.json#a.b.0') :.1f -->2.0<!-- /r -->, "
-    "<!-- r: = pct(v('figures/run/summary.json#a.b.1'), 2.0) :+.0f -->+25<!-- /r --> %\n"
+    "mean <!-- r: run.b1 -->2.50<!-- /r --> N, n = <!-- r: run.n -->7<!-- /r -->, ratio "
+    "<!-- r: run.ratio -->2.0<!-- /r -->, <!-- r: run.pct -->+25<!-- /r --> %\n"
   )
   root = _tree(tmp_path, good)
   assert cli.main(["report", "--root", root]) == 0
@@ -49,6 +62,18 @@ def test_check_fails_on_an_edited_number_and_write_repairs_it(tmp_path, capsys):
   assert (tmp_path / "README.md").read_text() == good
 
 
+def test_report_checks_the_folder_it_runs_in_and_fails_on_an_empty_one(tmp_path, monkeypatch, capsys):
+  """No --root: the current folder's documents, not the installed checkout's; a folder with no
+  README.md is an error (exit 2), never a pass."""
+  root = _tree(tmp_path / "repo", "n = <!-- r: run.n -->8<!-- /r -->\n")
+  monkeypatch.chdir(root)
+  assert cli.main(["report"]) == 1
+  (tmp_path / "empty").mkdir()
+  monkeypatch.chdir(tmp_path / "empty")
+  assert cli.main(["report"]) == 2
+  assert "no README.md" in capsys.readouterr().err
+
+
 def test_the_repositorys_check_fails_when_one_quoted_number_is_edited(tmp_path):
   """The same on a copy of this repository's README and the files it quotes: one digit changed fails."""
   text = open(os.path.join(ROOT, "README.md"), encoding="utf-8").read()
@@ -56,19 +81,40 @@ def test_the_repositorys_check_fails_when_one_quoted_number_is_edited(tmp_path):
   body = m.group("body")
   i = max(i for i, c in enumerate(body) if c.isdigit())
   edited = body[:i] + str((int(body[i]) + 1) % 10) + body[i + 1 :]
-  shutil.copytree(os.path.join(ROOT, "figures"), tmp_path / "figures")
+  for folder in ("figures", "robots"):
+    shutil.copytree(os.path.join(ROOT, folder), tmp_path / folder)
+  (tmp_path / "docs").mkdir()
+  shutil.copy(os.path.join(ROOT, "docs", "quotes.py"), tmp_path / "docs" / "quotes.py")
   (tmp_path / "README.md").write_text(text[: m.start("body")] + edited + text[m.end("body") :], encoding="utf-8")
   assert report.run(str(tmp_path), out=open(os.devnull, "w")) == 1
 
 
 def test_a_bad_marker_is_named_with_its_line(tmp_path, capsys):
-  root = _tree(tmp_path, "x\n<!-- r: figures/run/summary.json#a.nope -->1<!-- /r -->\n")
+  root = _tree(tmp_path, "x\n<!-- r: run.nope -->1<!-- /r -->\n")
   assert cli.main(["report", "--root", root]) == 2
   err = capsys.readouterr().err
   assert "README.md:2" in err and "'a.nope'" in err
-  _tree(tmp_path / "t", "<!-- r: table nosuch figures/run --><!-- /r -->")
+  _tree(tmp_path / "t", "<!-- r: table nosuch -->\n<!-- /r -->")
   with pytest.raises(report.ReportError, match="no table 'nosuch'"):
     report.run(str(tmp_path / "t"), out=open(os.devnull, "w"))
+  _tree(tmp_path / "u", "<!-- r: no.such.quote -->1<!-- /r -->")
+  with pytest.raises(report.ReportError, match="no quote 'no.such.quote'"):
+    report.run(str(tmp_path / "u"), out=open(os.devnull, "w"))
+  _tree(tmp_path / "i", "<!-- r: figures/run/summary.json#n -->7<!-- /r -->")  # the inline form, retired
+  with pytest.raises(report.ReportError, match="an inline source"):
+    report.run(str(tmp_path / "i"), out=open(os.devnull, "w"))
+
+
+def test_every_marker_is_a_short_name():
+  """A marker names its quote (at most 60 characters); the numbers' sources and expressions live in
+  docs/quotes.py, where ruff reads them."""
+  long = [
+    (os.path.relpath(p, ROOT), m.group(0)[: m.start("body") - m.start()])
+    for p in report.documents(ROOT)
+    for m in report.MARK.finditer(open(p, encoding="utf-8").read())
+    if m.start("body") - m.start() > 60
+  ]
+  assert not long, long
 
 
 def test_the_targets_table_reads_means_extremes_and_the_fig5_phase(tmp_path):

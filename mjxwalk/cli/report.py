@@ -1,20 +1,15 @@
 """`mjxwalk report`: the numbers and tables quoted in README.md and docs/*.md, filled in from the
 committed files that hold them (`--write`), or checked against them (`--check`, the default).
 
-A quoted number sits between two HTML comments, which markdown does not show:
+A quoted number sits between two HTML comments, which markdown does not show, and the opening one
+names a quote of the registry `docs/quotes.py` (cli.quoting: a file's value, or a function of the
+files, with its format):
 
-    <!-- r: figures/fig3_paper_cpu/summary.json#reset.forward.mean_tolerated_N :+.2f -->+5.76<!-- /r -->
+    <!-- r: fig3_paper_cpu.reset.fwd.mean -->+5.76<!-- /r -->
 
-The opening comment names the source and the format: `FILE#KEY` (a JSON file and a dotted key into
-it; list items by index, `-1` the last), or `= EXPR`, a Python expression over `v("FILE#KEY")` and
-the helpers below (`pct(a, b)`: a's difference from b in per cent); after the last ` :` a format
-spec (Python's, `:.2f`; none: str()). A generated table is a block:
-
-    <!-- r: table fig3 figures/fig3_paper_cpu -->
-    ...
-    <!-- /r -->
-
-whose generators (TABLES) read the same files. Paths are relative to the repository's root."""
+A generated table is a block, `<!-- r: table NAME ARGS -->...<!-- /r -->`, whose generators
+(cli.tables TABLES) read the same files. Paths are relative to the root reported on: the current
+folder unless --root names another."""
 
 import argparse
 import difflib
@@ -25,6 +20,7 @@ import re
 import statistics
 import sys
 
+from mjxwalk.cli import quoting
 from mjxwalk.cli.tables import TABLES, _load, _row, lookup, pct, wilson  # noqa: F401  (the API of markers)
 
 MARK = re.compile(r"<!-- r: (?P<src>.*?) -->(?P<body>.*?)<!-- /r -->", re.S)
@@ -33,10 +29,6 @@ DOCS = ("README.md", "docs/*.md", "figures/README.md")
 
 class ReportError(ValueError):
   """A marker whose source cannot be read; the message names the document, the marker and why."""
-
-
-def _root():
-  return os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
 HELPERS = dict(
@@ -76,6 +68,8 @@ def _split_format(src: str):
 
 
 def _value(root, src: str, cache) -> str:
+  """An inline source (`FILE#KEY :FMT` or `= EXPR :FMT`), the form markers had before the registry:
+  read only by `fill(..., inline=True)`, for a document being converted."""
   expr, spec = _split_format(src.strip())
   expr = expr.strip()
   if expr.startswith("="):
@@ -87,24 +81,43 @@ def _value(root, src: str, cache) -> str:
   return _fmt(value, spec)
 
 
+def _quote(root, name: str, cache, quotes, inline: bool) -> str:
+  if name in quotes:
+    return quoting.render(quotes[name], root, cache)
+  if inline and ("#" in name or name.startswith("=")):
+    return _value(root, name, cache)
+  if "#" in name or name.startswith("="):
+    raise KeyError(f"an inline source: name a quote of {quoting.REGISTRY} instead")
+  raise KeyError(f"no quote {name!r} in {quoting.REGISTRY}")
+
+
 # -- tables ------------------------------------------------------------------------------------------------
 
 
-def _block(root, src: str, cache) -> str:
+def _block(root, src: str, cache, quotes=None) -> str:
+  """A table block: `table QUOTE` (a T of the registry) or `table NAME` (a table of no arguments)."""
   name, *args = src.split()[1:]
+  q = (quotes or {}).get(name)
+  if isinstance(q, quoting.T):
+    name, args = q.table, list(q.args)
   if name not in TABLES:
     raise KeyError(f"no table {name!r}; tables: {', '.join(TABLES)}")
   return "\n" + TABLES[name](root, cache, *args) + "\n"
 
 
-def fill(text: str, root: str, where: str = "", cache=None) -> str:
-  """text with every marker's body remade from its source; ReportError naming a marker that fails."""
+def fill(text: str, root: str, where: str = "", cache=None, quotes=None, inline: bool = True) -> str:
+  """text with every marker's body remade from its quote (root's registry unless `quotes` is given);
+  ReportError naming a marker that fails. inline: also read markers that carry their own source."""
   cache = {} if cache is None else cache
+  quotes = quoting.load(root) if quotes is None else quotes
 
   def one(m):
     src = m.group("src")
     try:
-      body = _block(root, src, cache) if src.startswith("table ") else _value(root, src, cache)
+      if src.startswith("table "):
+        body = _block(root, src, cache, quotes)
+      else:
+        body = _quote(root, src.strip(), cache, quotes, inline)
     except Exception as e:  # noqa: BLE001 (any failure of a source is the marker's error)
       line = text.count("\n", 0, m.start()) + 1
       raise ReportError(f"{where}:{line}: marker {src!r}: {type(e).__name__}: {e}") from None
@@ -121,14 +134,18 @@ def documents(root: str) -> list:
 
 
 def run(root: str = None, write: bool = False, out=None) -> int:
-  """Checks (or with write, fills) every document; the number of documents that differ."""
-  root, out = root or _root(), out or sys.stdout
-  cache, stale, markers = {}, 0, 0
-  for path in documents(root):
+  """Checks (or with write, fills) every document under root (default: the current folder); the
+  number of documents that differ. A root with no documents is an error, not a pass."""
+  root, out = os.path.abspath(root or os.getcwd()), out or sys.stdout
+  docs = documents(root)
+  if not os.path.exists(os.path.join(root, "README.md")) or not docs:
+    raise ReportError(f"{root}: no README.md there: run report in a checkout's root, or give --root")
+  cache, stale, markers, quotes = {}, 0, 0, quoting.load(root)
+  for path in docs:
     with open(path, encoding="utf-8") as f:
       text = f.read()
     rel = os.path.relpath(path, root)
-    new = fill(text, root, rel, cache)
+    new = fill(text, root, rel, cache, quotes, inline=False)
     markers += len(MARK.findall(text))
     if new == text:
       continue
@@ -149,7 +166,7 @@ def add_parser(sub):
   r = sub.add_parser("report", help="check (or --write) the numbers README.md and docs/ quote against their files")
   r.add_argument("--write", action="store_true", help="fill every marker in from its file")
   r.add_argument("--check", action="store_true", help="exit 1 if a quoted number differs from its file (default)")
-  r.add_argument("--root", default=None, help="the repository's root (default: this checkout's)")
+  r.add_argument("--root", default=None, help="the repository's root (default: the current folder)")
   r.set_defaults(fn=cmd_report)
 
 

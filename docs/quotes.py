@@ -2960,4 +2960,351 @@ QUOTES = {
   "trial.trial_3": T("trial", "figures/reset_trial_gpu/trial.json"),
   "fig3.quick": T("fig3", "figures/quick"),
   "robots.quick_nominal": T("robots", "figures/quick", "figures/quick_nominal"),
+  "quick.cases_2": F("figures/quick/manifest.json#cases", ","),
+  "quick.total_s_2": F("figures/quick/manifest.json#timings.total_s", ".0f"),
+  "quick.steps_per_s": F("figures/quick/manifest.json#timings.env_steps_per_s", ",.0f"),
+  "quick.device_2": F("figures/quick/manifest.json#device", ""),
+  "quick.git_revision.x1": X(lambda: v("figures/quick/manifest.json#git_revision")[:7], ""),
+  "fig3_paper_cpu.cases_2": F("figures/fig3_paper_cpu/manifest.json#cases", ","),
+  "fig3_paper_cpu.total_s_2": F("figures/fig3_paper_cpu/manifest.json#timings.total_s", ".0f"),
+  "fig3_paper_cpu.git_revision.x1": X(lambda: v("figures/fig3_paper_cpu/manifest.json#git_revision")[:7], ""),
+  "bench.best_steps_per_s": F("figures/bench/cpu_2core.json#best_env_steps_per_s", ",.0f"),
+  "bench.best_batch": F("figures/bench/cpu_2core.json#best_batch", ""),
+  "bench.ratio_2": F("figures/bench/cpu_2core.json#ratio", ".1f"),
+  "cal_scorer_relay.scorers.bisect_relay.e.fe510f_2": F(
+    "figures/calibration_scorer_relay/bench.json#scorers.bisect-relay.env_steps_ratio", ".1f"
+  ),
+  "cal_scorer_relay.git_revision.x1": X(
+    lambda: v("figures/calibration_scorer_relay/provenance.json#git_revision")[:7], ""
+  ),
+  "fig3.cases": F("figures/fig3/manifest.json#cases", ","),
+  "fig3.total_s_2": F("figures/fig3/manifest.json#timings.total_s", ".0f"),
+  "fig3.same_outcome.x1_2": X(lambda: 100 * v("figures/fig3/compare_cpu.json#same_outcome"), ".2f"),
+  "fig3.device_2": F("figures/fig3/manifest.json#device", ""),
+  "fig3.git_revision.x1_2": X(lambda: v("figures/fig3/manifest.json#git_revision")[:7], ""),
+  "bench_gpu.fig3_cold.command_s_2": F("figures/bench_gpu/suite.json#fig3_cold.command_s", ".1f"),
+  "bench_gpu.fig3_warm.command_s_2": F("figures/bench_gpu/suite.json#fig3_warm.command_s", ".1f"),
+  "bench_gpu.steps_per_s.x1": X(lambda: v("figures/bench_gpu/suite.json#fig3_warm.env_steps_per_s") / 1e6, ".1f"),
+  "bench_gpu.fig3_warm.x1_2": X(lambda: 100 * v("figures/bench_gpu/suite.json#fig3_same_outcome.fig3_warm"), ".2f"),
+  "bench_gpu.fig3_warm.device": F("figures/bench_gpu/suite.json#fig3_warm.device", ""),
+  "bench_gpu.git_revision.x1": X(lambda: v("figures/bench_gpu/suite.json#fig3_warm.git_revision")[:7], ""),
+  "bench_gpu.best_steps_per_s.x1_2": X(lambda: v("figures/bench_gpu/bench.json#best_env_steps_per_s") / 1e6, ".2f"),
+  "bench_gpu.best_batch": F("figures/bench_gpu/bench.json#best_batch", ","),
+  "bench_gpu.ratio_2": F("figures/bench_gpu/bench.json#ratio", ".1f"),
+  "bench_gpu.baseline.procs_2": F("figures/bench_gpu/bench.json#baseline.procs", ""),
+  "bench_gpu.device": F("figures/bench_gpu/bench.json#device", ""),
+  "million.cases_2": F("figures/million/manifest.json#cases", ","),
+  "million.total_s_2": F("figures/million/manifest.json#timings.total_s", ".1f"),
+  "million.device": F("figures/million/manifest.json#device", ""),
+  "million.git_revision.x1": X(lambda: v("figures/million/manifest.json#git_revision")[:7], ""),
+  "study_k0_alpha.gaits_2": F("figures/study_k0_alpha/study.json#gaits", ""),
+  "study_k0_alpha.push_cases_2": F("figures/study_k0_alpha/study.json#push_cases", ","),
+  "study_k0_alpha.total_s_2": F("figures/study_k0_alpha/study.json#timings.total_s", ".0f"),
+  "study_k0_alpha.device_2": F("figures/study_k0_alpha/study.json#device", ""),
+  "fig3.total_s_3": F("figures/fig3/manifest.json#timings.total_s", ".1f"),
+  "fig3.settle_s": F("figures/fig3/manifest.json#timings.settle_s", ".1f"),
+  "fig3.advance_compile_s": F("figures/fig3/manifest.json#timings.advance_compile_s", ".1f"),
+  "fig3.stream_s": F("figures/fig3/manifest.json#timings.stream_s", ".1f"),
+  "fig3.slot_utilisation": F("figures/fig3/manifest.json#timings.slot_utilisation", ".2f"),
+  "bench_gpu.device_2": F("figures/bench_gpu/fig3_cold.json#device", ""),
+  "bench_gpu.total_s": F("figures/bench_gpu/fig3_cold.json#total_s", ".1f"),
+  "bench_gpu.settle_s": F("figures/bench_gpu/fig3_cold.json#settle_s", ".1f"),
+  "bench_gpu.advance_compile_s": F("figures/bench_gpu/fig3_cold.json#advance_compile_s", ".1f"),
+  "bench_gpu.stream_s": F("figures/bench_gpu/fig3_cold.json#stream_s", ".1f"),
+  "bench_gpu.device_3": F("figures/bench_gpu/fig3_warm.json#device", ""),
+  "bench_gpu.total_s_2": F("figures/bench_gpu/fig3_warm.json#total_s", ".1f"),
+  "bench_gpu.settle_s_2": F("figures/bench_gpu/fig3_warm.json#settle_s", ".1f"),
+  "bench_gpu.advance_compile_s_2": F("figures/bench_gpu/fig3_warm.json#advance_compile_s", ".1f"),
+  "bench_gpu.stream_s_2": F("figures/bench_gpu/fig3_warm.json#stream_s", ".1f"),
+  "million.settle_s": F("figures/million/manifest.json#timings.settle_s", ".1f"),
+  "million.advance_compile_s": F("figures/million/manifest.json#timings.advance_compile_s", ".1f"),
+  "million.stream_s": F("figures/million/manifest.json#timings.stream_s", ".1f"),
+  "million.slot_utilisation": F("figures/million/manifest.json#timings.slot_utilisation", ".2f"),
+  "fig3_paper_cpu.device_2": F("figures/fig3_paper_cpu/manifest.json#device", ""),
+  "fig3_paper_cpu.settle_s": F("figures/fig3_paper_cpu/manifest.json#timings.settle_s", ".1f"),
+  "fig3_paper_cpu.advance_compile_s": F("figures/fig3_paper_cpu/manifest.json#timings.advance_compile_s", ".1f"),
+  "fig3_paper_cpu.stream_s": F("figures/fig3_paper_cpu/manifest.json#timings.stream_s", ".0f"),
+  "fig3_paper_cpu.slot_utilisation": F("figures/fig3_paper_cpu/manifest.json#timings.slot_utilisation", ".2f"),
+  "quick.total_s_3": F("figures/quick/manifest.json#timings.total_s", ".1f"),
+  "quick.settle_s": F("figures/quick/manifest.json#timings.settle_s", ".1f"),
+  "quick.advance_compile_s": F("figures/quick/manifest.json#timings.advance_compile_s", ".1f"),
+  "quick.stream_s": F("figures/quick/manifest.json#timings.stream_s", ".1f"),
+  "quick.slot_utilisation": F("figures/quick/manifest.json#timings.slot_utilisation", ".2f"),
+  "bench.rows.0.steps_per_s": F("figures/bench/cpu_2core.json#rows.0.env_steps_per_s", ",.0f"),
+  "bench.rows.0.batch": F("figures/bench/cpu_2core.json#rows.0.batch", ""),
+  "bench.rows.1.steps_per_s": F("figures/bench/cpu_2core.json#rows.1.env_steps_per_s", ",.0f"),
+  "bench.rows.1.batch": F("figures/bench/cpu_2core.json#rows.1.batch", ""),
+  "quick_chunk546.same_outcome": F("figures/quick_chunk546/compare.json#same_outcome", ".1%"),
+  "quick_chunk546.cases_run_in_both": F("figures/quick_chunk546/compare.json#cases_run_in_both", ""),
+  "quick_chunk546.cases_differing": F("figures/quick_chunk546/compare.json#cases_differing", ""),
+  "bench_gpu.cases_run_in_both": F("figures/bench_gpu/fig3_warm_compare.json#cases_run_in_both", ","),
+  "bench_gpu.same_outcome": F("figures/bench_gpu/fig3_warm_compare.json#same_outcome", ".2%"),
+  "bench_gpu.boundary_band.outside.0.same_outcome": F(
+    "figures/bench_gpu/fig3_warm_compare.json#boundary_band.outside.0.same_outcome", ".2%"
+  ),
+  "bench_gpu.curves_within_one_step": F("figures/bench_gpu/fig3_warm_compare.json#curves_within_one_step", ""),
+  "bench_gpu.curves": F("figures/bench_gpu/fig3_warm_compare.json#curves", ""),
+  "fig3.cases_run_in_both": F("figures/fig3/compare_cpu.json#cases_run_in_both", ","),
+  "fig3.same_outcome": F("figures/fig3/compare_cpu.json#same_outcome", ".2%"),
+  "fig3.boundary_band.outside.0.same_outcome": F(
+    "figures/fig3/compare_cpu.json#boundary_band.outside.0.same_outcome", ".2%"
+  ),
+  "fig3.curves_within_one_step": F("figures/fig3/compare_cpu.json#curves_within_one_step", ""),
+  "fig3.curves": F("figures/fig3/compare_cpu.json#curves", ""),
+  "quick_rerun.cases_run_in_both": F("figures/quick_rerun/compare.json#cases_run_in_both", ","),
+  "quick_rerun.same_outcome": F("figures/quick_rerun/compare.json#same_outcome", ".2%"),
+  "quick_rerun.boundary_band.outside.0.sam.0afa97": F(
+    "figures/quick_rerun/compare.json#boundary_band.outside.0.same_outcome", ".2%"
+  ),
+  "quick_rerun.curves_within_one_step": F("figures/quick_rerun/compare.json#curves_within_one_step", ""),
+  "quick_rerun.curves": F("figures/quick_rerun/compare.json#curves", ""),
+  "fig3.cases_converged": F("figures/fig3/manifest.json#cases_converged", ","),
+  "fig3.cases_run": F("figures/fig3/manifest.json#cases_run", ","),
+  "quick.effective_steps_per_s": F("figures/quick/manifest.json#timings.effective_env_steps_per_s", ",.0f"),
+  "million.effective_steps_per_s": F("figures/million/manifest.json#timings.effective_env_steps_per_s", ",.0f"),
+  "million.steps_per_s": F("figures/million/manifest.json#timings.env_steps_per_s", ",.0f"),
+  "fig3.windows": F("figures/fig3/manifest.json#timings.windows", ""),
+  "fig3.chunk": F("figures/fig3/manifest.json#chunk", ","),
+  "million.windows": F("figures/million/manifest.json#timings.windows", ""),
+  "million.chunk": F("figures/million/manifest.json#chunk", ","),
+  "million.tail_slots": F("figures/million/manifest.json#timings.tail_slots", ","),
+  "bench_gpu.rows.0.steps_per_s": F("figures/bench_gpu/bench.json#rows.0.env_steps_per_s", ",.0f"),
+  "bench_gpu.rows.0.batch": F("figures/bench_gpu/bench.json#rows.0.batch", ","),
+  "bench_gpu.rows.2.peak_bytes_per_case": F("figures/bench_gpu/bench.json#rows.2.peak_bytes_per_case", ",.0f"),
+  "cal_scorer_warm.device": F("figures/calibration_scorer_warm/bench.json#device", ""),
+  "cal_scorer_warm.git_revision.x1": X(
+    lambda: v("figures/calibration_scorer_warm/provenance.json#git_revision")[:7], ""
+  ),
+  "cal_scorer_warm.scorers.grid.env_steps.7063ed": F(
+    "figures/calibration_scorer_warm/bench.json#scorers.grid.env_steps_per_candidate", ",.0f"
+  ),
+  "cal_scorer_warm.scorers.grid.env_steps_ratio": F(
+    "figures/calibration_scorer_warm/bench.json#scorers.grid.env_steps_ratio", ".1f"
+  ),
+  "cal_scorer_warm.scorers.grid.pushes_per.866d19": F(
+    "figures/calibration_scorer_warm/bench.json#scorers.grid.pushes_per_candidate", ".0f"
+  ),
+  "cal_scorer_warm.scorers.grid.seconds": F("figures/calibration_scorer_warm/bench.json#scorers.grid.seconds", ".0f"),
+  "cal_scorer_warm.scorers.grid.seconds_ratio": F(
+    "figures/calibration_scorer_warm/bench.json#scorers.grid.seconds_ratio", ".1f"
+  ),
+  "cal_scorer_warm.fwd_equal.x1": X(
+    lambda: 100 * v("figures/calibration_scorer_warm/bench.json#scorers.grid.agreement.forward_equal"), ".1f"
+  ),
+  "cal_scorer_warm.scorers.grid.agreement.3261d5": F(
+    "figures/calibration_scorer_warm/bench.json#scorers.grid.agreement.forward_lines", ""
+  ),
+  "cal_scorer_warm.showcases_equal.x1": X(
+    lambda: 100 * v("figures/calibration_scorer_warm/bench.json#scorers.grid.agreement.showcases_equal"), ".1f"
+  ),
+  "cal_scorer_warm.scorers.grid.agreement.26d92f": F(
+    "figures/calibration_scorer_warm/bench.json#scorers.grid.agreement.loss_spearman", ".2f"
+  ),
+  "cal_scorer_warm.scorers.grid.agreement.fd0ed9": F(
+    "figures/calibration_scorer_warm/bench.json#scorers.grid.agreement.loss_max_abs_diff", ".3f"
+  ),
+  "cal_scorer_warm.scorers.bisect.env_step.259c43": F(
+    "figures/calibration_scorer_warm/bench.json#scorers.bisect.env_steps_per_candidate", ",.0f"
+  ),
+  "cal_scorer_warm.scorers.bisect.env_steps_ratio": F(
+    "figures/calibration_scorer_warm/bench.json#scorers.bisect.env_steps_ratio", ".1f"
+  ),
+  "cal_scorer_warm.scorers.bisect.pushes_p.ba87a6": F(
+    "figures/calibration_scorer_warm/bench.json#scorers.bisect.pushes_per_candidate", ".0f"
+  ),
+  "cal_scorer_warm.scorers.bisect.seconds": F(
+    "figures/calibration_scorer_warm/bench.json#scorers.bisect.seconds", ".0f"
+  ),
+  "cal_scorer_warm.scorers.bisect.seconds_ratio": F(
+    "figures/calibration_scorer_warm/bench.json#scorers.bisect.seconds_ratio", ".1f"
+  ),
+  "cal_scorer_warm.fwd_equal.x2": X(
+    lambda: 100 * v("figures/calibration_scorer_warm/bench.json#scorers.bisect.agreement.forward_equal"), ".1f"
+  ),
+  "cal_scorer_warm.scorers.bisect.agreemen.2a4a30": F(
+    "figures/calibration_scorer_warm/bench.json#scorers.bisect.agreement.forward_lines", ""
+  ),
+  "cal_scorer_warm.showcases_equal.x2": X(
+    lambda: 100 * v("figures/calibration_scorer_warm/bench.json#scorers.bisect.agreement.showcases_equal"), ".1f"
+  ),
+  "cal_scorer_warm.scorers.bisect.agreemen.b43032": F(
+    "figures/calibration_scorer_warm/bench.json#scorers.bisect.agreement.loss_spearman", ".2f"
+  ),
+  "cal_scorer_warm.scorers.bisect.agreemen.4964ac": F(
+    "figures/calibration_scorer_warm/bench.json#scorers.bisect.agreement.loss_max_abs_diff", ".3f"
+  ),
+  "cal_scorer_warm.scorers.bisect_warm.env.c5b8a3": F(
+    "figures/calibration_scorer_warm/bench.json#scorers.bisect-warm.env_steps_per_candidate", ",.0f"
+  ),
+  "cal_scorer_warm.scorers.bisect_warm.env.ef11bf": F(
+    "figures/calibration_scorer_warm/bench.json#scorers.bisect-warm.env_steps_ratio", ".1f"
+  ),
+  "cal_scorer_warm.scorers.bisect_warm.pus.2b3a38": F(
+    "figures/calibration_scorer_warm/bench.json#scorers.bisect-warm.pushes_per_candidate", ".0f"
+  ),
+  "cal_scorer_warm.scorers.bisect_warm.seconds": F(
+    "figures/calibration_scorer_warm/bench.json#scorers.bisect-warm.seconds", ".0f"
+  ),
+  "cal_scorer_warm.scorers.bisect_warm.sec.9ae283": F(
+    "figures/calibration_scorer_warm/bench.json#scorers.bisect-warm.seconds_ratio", ".1f"
+  ),
+  "cal_scorer_warm.fwd_equal.x3": X(
+    lambda: 100 * v("figures/calibration_scorer_warm/bench.json#scorers.bisect-warm.agreement.forward_equal"), ".1f"
+  ),
+  "cal_scorer_warm.scorers.bisect_warm.agr.164a75": F(
+    "figures/calibration_scorer_warm/bench.json#scorers.bisect-warm.agreement.forward_lines", ""
+  ),
+  "cal_scorer_warm.showcases_equal.x3": X(
+    lambda: 100 * v("figures/calibration_scorer_warm/bench.json#scorers.bisect-warm.agreement.showcases_equal"), ".1f"
+  ),
+  "cal_scorer_warm.scorers.bisect_warm.agr.2a7ab9": F(
+    "figures/calibration_scorer_warm/bench.json#scorers.bisect-warm.agreement.loss_spearman", ".2f"
+  ),
+  "cal_scorer_warm.scorers.bisect_warm.agr.8337a3": F(
+    "figures/calibration_scorer_warm/bench.json#scorers.bisect-warm.agreement.loss_max_abs_diff", ".3f"
+  ),
+  "cal_scorer_relay.device": F("figures/calibration_scorer_relay/bench.json#device", ""),
+  "cal_scorer_relay.scorers.bisect_warm.en.912d99": F(
+    "figures/calibration_scorer_relay/bench.json#scorers.bisect-warm.env_steps_per_candidate", ",.0f"
+  ),
+  "cal_scorer_relay.scorers.bisect_warm.en.df4521": F(
+    "figures/calibration_scorer_relay/bench.json#scorers.bisect-warm.env_steps_ratio", ".1f"
+  ),
+  "cal_scorer_relay.scorers.bisect_warm.pu.835fe7": F(
+    "figures/calibration_scorer_relay/bench.json#scorers.bisect-warm.pushes_per_candidate", ".0f"
+  ),
+  "cal_scorer_relay.scorers.bisect_warm.co.56c596": F(
+    "figures/calibration_scorer_relay/bench.json#scorers.bisect-warm.cost.windows", ""
+  ),
+  "cal_scorer_relay.scorers.bisect_warm.sl.a56a5c": F(
+    "figures/calibration_scorer_relay/bench.json#scorers.bisect-warm.slot_steps_per_candidate", ",.0f"
+  ),
+  "cal_scorer_relay.scorers.bisect_warm.seconds": F(
+    "figures/calibration_scorer_relay/bench.json#scorers.bisect-warm.seconds", ".0f"
+  ),
+  "cal_scorer_relay.fwd_equal.x1": X(
+    lambda: 100 * v("figures/calibration_scorer_relay/bench.json#scorers.bisect-warm.agreement.forward_equal"), ".1f"
+  ),
+  "cal_scorer_relay.showcases_equal.x1": X(
+    lambda: 100 * v("figures/calibration_scorer_relay/bench.json#scorers.bisect-warm.agreement.showcases_equal"), ".0f"
+  ),
+  "cal_scorer_relay.scorers.bisect_warm.ag.2ab736": F(
+    "figures/calibration_scorer_relay/bench.json#scorers.bisect-warm.agreement.loss_spearman", ".2f"
+  ),
+  "cal_scorer_relay.scorers.bisect_warm.ag.d6c51a": F(
+    "figures/calibration_scorer_relay/bench.json#scorers.bisect-warm.agreement.loss_max_abs_diff", ".2f"
+  ),
+  "cal_scorer_relay.scorers.bisect_relay.e.055cd0": F(
+    "figures/calibration_scorer_relay/bench.json#scorers.bisect-relay.env_steps_per_candidate", ",.0f"
+  ),
+  "cal_scorer_relay.scorers.bisect_relay.p.f27230": F(
+    "figures/calibration_scorer_relay/bench.json#scorers.bisect-relay.pushes_per_candidate", ".0f"
+  ),
+  "cal_scorer_relay.scorers.bisect_relay.c.36608c": F(
+    "figures/calibration_scorer_relay/bench.json#scorers.bisect-relay.cost.windows", ""
+  ),
+  "cal_scorer_relay.scorers.bisect_relay.s.2fa0cf": F(
+    "figures/calibration_scorer_relay/bench.json#scorers.bisect-relay.slot_steps_per_candidate", ",.0f"
+  ),
+  "cal_scorer_relay.scorers.bisect_relay.seconds": F(
+    "figures/calibration_scorer_relay/bench.json#scorers.bisect-relay.seconds", ".0f"
+  ),
+  "cal_scorer_relay.fwd_equal.x2": X(
+    lambda: 100 * v("figures/calibration_scorer_relay/bench.json#scorers.bisect-relay.agreement.forward_equal"), ".1f"
+  ),
+  "cal_scorer_relay.showcases_equal.x2": X(
+    lambda: 100 * v("figures/calibration_scorer_relay/bench.json#scorers.bisect-relay.agreement.showcases_equal"), ".0f"
+  ),
+  "cal_scorer_relay.scorers.bisect_relay.a.9f1931": F(
+    "figures/calibration_scorer_relay/bench.json#scorers.bisect-relay.agreement.loss_spearman", ".2f"
+  ),
+  "cal_scorer_relay.scorers.bisect_relay.a.bb4b29": F(
+    "figures/calibration_scorer_relay/bench.json#scorers.bisect-relay.agreement.loss_max_abs_diff", ".2f"
+  ),
+  "cal_scorer_relay.scorers.bisect_oracle.14ec42": F(
+    "figures/calibration_scorer_relay/bench.json#scorers.bisect-oracle.env_steps_per_candidate", ",.0f"
+  ),
+  "cal_scorer_relay.scorers.bisect_oracle.83bb61": F(
+    "figures/calibration_scorer_relay/bench.json#scorers.bisect-oracle.env_steps_ratio", ".1f"
+  ),
+  "cal_scorer_relay.scorers.bisect_oracle.cb4519": F(
+    "figures/calibration_scorer_relay/bench.json#scorers.bisect-oracle.pushes_per_candidate", ".0f"
+  ),
+  "cal_scorer_relay.scorers.bisect_oracle.66a2af": F(
+    "figures/calibration_scorer_relay/bench.json#scorers.bisect-oracle.cost.windows", ""
+  ),
+  "cal_scorer_relay.scorers.bisect_oracle.1848f8": F(
+    "figures/calibration_scorer_relay/bench.json#scorers.bisect-oracle.slot_steps_per_candidate", ",.0f"
+  ),
+  "cal_scorer_relay.scorers.bisect_oracle.seconds": F(
+    "figures/calibration_scorer_relay/bench.json#scorers.bisect-oracle.seconds", ".0f"
+  ),
+  "cal_scorer_relay.fwd_equal.x3": X(
+    lambda: 100 * v("figures/calibration_scorer_relay/bench.json#scorers.bisect-oracle.agreement.forward_equal"), ".1f"
+  ),
+  "cal_scorer_relay.showcases_equal.x3": X(
+    lambda: 100 * v("figures/calibration_scorer_relay/bench.json#scorers.bisect-oracle.agreement.showcases_equal"),
+    ".0f",
+  ),
+  "cal_scorer_relay.scorers.bisect_oracle.afa189": F(
+    "figures/calibration_scorer_relay/bench.json#scorers.bisect-oracle.agreement.loss_spearman", ".2f"
+  ),
+  "cal_scorer_relay.scorers.bisect_oracle.43c330": F(
+    "figures/calibration_scorer_relay/bench.json#scorers.bisect-oracle.agreement.loss_max_abs_diff", ".2f"
+  ),
+  "cal_scorer.scorers.ladder.agreement.fwd_equal": F(
+    "figures/calibration_scorer/bench.json#scorers.ladder.agreement.forward_equal", ".1%"
+  ),
+  "cal_scorer.scorers.ladder.agreement.fwd_lines": F(
+    "figures/calibration_scorer/bench.json#scorers.ladder.agreement.forward_lines", ""
+  ),
+  "cal_scorer.scorers.ladder.env_steps_ratio": F(
+    "figures/calibration_scorer/bench.json#scorers.ladder.env_steps_ratio", ".1f"
+  ),
+  "cal_scorer.git_revision.x1": X(lambda: v("figures/calibration_scorer/provenance.json#git_revision")[:7], ""),
+  "cal_scorer.scorers.bisect.env_steps_ratio": F(
+    "figures/calibration_scorer/bench.json#scorers.bisect.env_steps_ratio", ".1f"
+  ),
+  "cal_scorer_warm.scorers.bisect_warm.cos.1e830c": F(
+    "figures/calibration_scorer_warm/bench.json#scorers.bisect-warm.cost.walked_on_cases", ""
+  ),
+  "cal_scorer_warm.walked_on_steps.x1": X(
+    lambda: (
+      v("figures/calibration_scorer_warm/bench.json#scorers.bisect-warm.cost.walked_on_steps")
+      / v("figures/calibration_scorer_warm/bench.json#scorers.bisect-warm.cost.case_steps")
+    ),
+    ".0%",
+  ),
+  "cal16_gpu.cost.steps_this_run.slot_steps": F(
+    "figures/calibration16_gpu/search.json#cost.steps_this_run.slot_steps", ","
+  ),
+  "cal16_gpu.cost.search_s": F("figures/calibration16_gpu/search.json#cost.search_s", ".0f"),
+  "cal_scorer_replay.device": F("figures/calibration_scorer_replay/replay.json#device", ""),
+  "cal_scorer_replay.git_revision.x1": X(
+    lambda: v("figures/calibration_scorer_replay/provenance.json#git_revision")[:7], ""
+  ),
+  "cal_scorer_replay.summary.env_steps_ratio": F(
+    "figures/calibration_scorer_replay/replay.json#summary.env_steps_ratio", ".2f"
+  ),
+  "cal_scorer_replay.generations.1.bisect.e8c366": F(
+    "figures/calibration_scorer_replay/replay.json#generations.1.bisect-warm.agreement.loss_spearman", ".2f"
+  ),
+  "cal_scorer_replay.generations.2.bisect.70e7e5": F(
+    "figures/calibration_scorer_replay/replay.json#generations.2.bisect-warm.agreement.loss_spearman", ".2f"
+  ),
+  "cal_scorer_replay.generations.0.walking": F(
+    "figures/calibration_scorer_replay/replay.json#generations.0.walking", ""
+  ),
+  "cal_scorer_replay.generations.2.walking": F(
+    "figures/calibration_scorer_replay/replay.json#generations.2.walking", ""
+  ),
+  "cal_scorer_loose.git_revision.x1": X(
+    lambda: v("figures/calibration_scorer_loose/provenance.json#git_revision")[:7], ""
+  ),
+  "cal_scorer_loose.scorers.bisect.env_ste.37179a": F(
+    "figures/calibration_scorer_loose/bench.json#scorers.bisect.env_steps_ratio", ".1f"
+  ),
+  "cal_scorer_loose.scorers.ladder.agreeme.4b05b6": F(
+    "figures/calibration_scorer_loose/bench.json#scorers.ladder.agreement.forward_equal", ".1%"
+  ),
 }

@@ -42,6 +42,7 @@ def _tree(tmp_path, text):
   (tmp_path / "figures" / "run" / "summary.json").write_text(json.dumps({"a": {"b": [1.25, 2.5]}, "n": 7}))
   (tmp_path / "docs").mkdir()
   (tmp_path / "docs" / "quotes.py").write_text(QUOTES)
+  (tmp_path / "figures" / "README.md").write_text("| folder | command |\n| --- | --- |\n| `run/` | x |\n")
   (tmp_path / "README.md").write_text(text)
   return str(tmp_path)
 
@@ -228,3 +229,16 @@ def test_the_reset_tables_on_known_numbers(tmp_path):
   assert table[2] == f"| `r.toml` | `figures/s` | forward | 4 | 3 | 0.75 [{lo:.2f}, {hi:.2f}] | 1.75 |"
   lo, hi = report.wilson(1, 4)
   assert table[3] == f"| `r.toml` | `figures/s` | backward | 4 | 1 | 0.25 [{lo:.2f}, {hi:.2f}] | 0.50 |"
+
+
+def test_the_figures_index_is_checked_against_the_tree(tmp_path):
+  """figures/README.md names every results folder, and only folders that are there."""
+  root = _tree(tmp_path, "n = <!-- r: run.n -->7<!-- /r -->\n")
+  assert report.index_problems(root) == [] and report.run(root, out=open(os.devnull, "w")) == 0
+  (tmp_path / "figures" / "new").mkdir()
+  (tmp_path / "figures" / "README.md").write_text("| `run/`, `gone/summary.json` | x |\n")
+  assert report.index_problems(root) == [
+    "figures/README.md: figures/new/ has no row",
+    "figures/README.md: a row names figures/gone/, which is not there",
+  ]
+  assert report.run(root, out=open(os.devnull, "w")) == 2

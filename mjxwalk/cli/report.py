@@ -133,6 +133,26 @@ def documents(root: str) -> list:
   return out
 
 
+INDEX = os.path.join("figures", "README.md")
+
+
+def index_problems(root: str) -> list:
+  """figures/README.md is the index of figures/: each folder of results there has a row (its first
+  cell names it, `name/` or `name/file`), and each folder a row names exists. One line per miss."""
+  path, figures = os.path.join(root, INDEX), os.path.join(root, "figures")
+  if not os.path.isdir(figures):
+    return []
+  tree = {d for d in os.listdir(figures) if os.path.isdir(os.path.join(figures, d))}
+  named = set()
+  if os.path.exists(path):
+    for line in open(path, encoding="utf-8").read().splitlines():
+      if line.startswith("| `"):
+        named |= {n.split("/")[0] for n in re.findall(r"`([^`]+/[^`]*)`", line.split(" | ")[0])}
+  return [f"{INDEX}: figures/{d}/ has no row" for d in sorted(tree - named)] + [
+    f"{INDEX}: a row names figures/{d}/, which is not there" for d in sorted(named - tree)
+  ]
+
+
 def run(root: str = None, write: bool = False, out=None) -> int:
   """Checks (or with write, fills) every document under root (default: the current folder); the
   number of documents that differ. A root with no documents is an error, not a pass."""
@@ -157,6 +177,10 @@ def run(root: str = None, write: bool = False, out=None) -> int:
     else:
       diff = difflib.unified_diff(text.splitlines(), new.splitlines(), rel, rel + " (from its files)", lineterm="", n=0)
       print("\n".join(list(diff)[:40]), file=out)
+  problems = index_problems(root)
+  for p in problems:
+    print(f"report: {p}", file=out)
+  stale += len(problems)
   verb = "updated" if write else "differ from their files"
   print(f"report: {markers} quoted numbers and tables; {stale} documents {verb}", file=out)
   return stale

@@ -7,7 +7,7 @@ value (`F("FILE#dotted.key", format)`), or what a function of the committed file
 
 import math  # noqa: F401  (for the quotes' expressions)
 
-from mjxwalk.cli.quoting import F, T, X, median, pct, row, v, wilson  # noqa: F401
+from mjxwalk.cli.quoting import F, T, X, largest_mean, median, pct, row, v, wilson  # noqa: F401
 
 QUOTES = {
   "quick.total_s": F("figures/quick/manifest.json#timings.total_s", ".0f"),
@@ -3306,5 +3306,27 @@ QUOTES = {
   ),
   "cal_scorer_loose.scorers.ladder.agreeme.4b05b6": F(
     "figures/calibration_scorer_loose/bench.json#scorers.ladder.agreement.forward_equal", ".1%"
+  ),
+  "fig3_paper_cpu.largest.reset.fwd": X(lambda: largest_mean("figures/fig3_paper_cpu", "reset", "forward"), "+.2f"),
+  "fig3_paper_cpu.largest.reset.bwd": X(lambda: largest_mean("figures/fig3_paper_cpu", "reset", "backward"), "+.2f"),
+  "fig3_paper_cpu.largest.noreset.fwd": X(
+    lambda: largest_mean("figures/fig3_paper_cpu", "no_reset", "forward"), "+.2f"
+  ),
+  "fig3_paper_cpu.largest.noreset.bwd": X(
+    lambda: largest_mean("figures/fig3_paper_cpu", "no_reset", "backward"), "+.2f"
+  ),
+  "fig3_paper_cpu.largest.ratio.fwd": X(
+    lambda: (
+      largest_mean("figures/fig3_paper_cpu", "reset", "forward")
+      / largest_mean("figures/fig3_paper_cpu", "no_reset", "forward")
+    ),
+    ".2f",
+  ),
+  "fig3_paper_cpu.largest.ratio.bwd": X(
+    lambda: (
+      largest_mean("figures/fig3_paper_cpu", "reset", "backward")
+      / largest_mean("figures/fig3_paper_cpu", "no_reset", "backward")
+    ),
+    ".2f",
   ),
 }

@@ -56,6 +56,9 @@ def test_table_with_unvisited_phase():
   s = {e["direction"]: e for e in analysis.summarize(sp, rows)}
   assert s["forward"]["mean_tolerated_N"] == 2.5 and s["forward"]["phases_visited"] == 2
   assert s["backward"]["mean_tolerated_N"] == -2.0
+  # the second reading, the largest force tolerated at all: backward at 0.5 is -3 (not -1), so -3
+  # and -3 average to -3 where the first fall gives -2; forward is monotone, so both read 2.5
+  assert s["backward"]["max_tolerated_mean_N"] == -3.0 and s["forward"]["max_tolerated_mean_N"] == 2.5
 
 
 def test_headline_is_at_the_duration_nearest_the_papers():

@@ -5,7 +5,7 @@ the root being reported on (set for the evaluation by `evaluating`)."""
 import contextlib
 import contextvars
 import importlib.util
-import math  # noqa: F401  (re-exported for the quotes)
+import math
 import os
 import statistics
 from collections.abc import Callable
@@ -62,6 +62,27 @@ def row(path: str, **match):
   """The row of a committed CSV whose columns equal `match`."""
   root, cache = _WHERE.get()
   return _row(lookup(root, path, cache), path, match)
+
+
+def largest_mean(folder: str, condition: str, direction: str) -> float:
+  """The second reading of a sweep's headline from its tolerance.csv: the mean over visited phases
+  of the largest grid force tolerated at all (a phase that tolerated none: 0), at the first
+  parameter set and the shortest push duration (results.analysis.summarize's max_tolerated_mean_N,
+  for folders made before summaries carried it)."""
+  rows = v(f"{folder}/tolerance.csv")
+  params = sorted({r["params"] for r in rows})[0]
+  dur = min(float(r["duration_s"]) for r in rows)
+  sel = [
+    r
+    for r in rows
+    if r["condition"] == condition
+    and r["direction"] == direction
+    and r["params"] == params
+    and float(r["duration_s"]) == dur
+    and r["state"] == "ok"
+  ]
+  vals = [0.0 if math.isnan(float(r["max_tolerated_N"])) else float(r["max_tolerated_N"]) for r in sel]
+  return sum(vals) / len(vals)
 
 
 @contextlib.contextmanager

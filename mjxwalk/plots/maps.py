@@ -12,8 +12,10 @@ TOLERATED = Status.TOLERATED.label
 
 
 def fig3(results_dir: str, path_png: str, duration: float = None, params: str = None):
-  """Paper Fig. 3: the largest tolerated force (every smaller grid force tolerated too) against
-  phi_ref, forward (> 0) and backward (< 0), with and without reset. Unvisited phases: x marks."""
+  """Paper Fig. 3: the largest tolerated force against phi_ref, forward (> 0) and backward (< 0),
+  with and without reset, in both readings: the first fall (every smaller grid force tolerated
+  too; solid) and the largest grid force tolerated at all (dashed, where it is larger). Unvisited
+  phases: x marks."""
   rows = analysis.read_tolerance(results_dir)
   durs = sorted({float(r["duration_s"]) for r in rows})
   dur = durs[0] if duration is None else duration
@@ -36,6 +38,18 @@ def fig3(results_dir: str, path_png: str, duration: float = None, params: str = 
         marker=style["marker"],
         label=f"{style['label']}" if dname == "forward" else None,
       )
+      largest = np.array([float(r["max_tolerated_N"]) if r["state"] == "ok" else np.nan for r in sel])
+      largest = np.where(np.isnan(largest) & ~np.isnan(v), 0.0, largest)
+      if np.any(np.abs(largest) > np.abs(v) + 1e-9):
+        ax.plot(
+          ph,
+          largest,
+          lw=0.9,
+          ls="--",
+          color=style["color"],
+          alpha=0.7,
+          label=f"{style['label']}: largest tolerated at all" if dname == "forward" else None,
+        )
       un = np.array([r["state"] != "ok" for r in sel])
       if un.any():
         ax.plot(

@@ -76,7 +76,10 @@ def tolerance_table(sp, table):
 
 
 def summarize(sp, rows):
-  """Per (gait, duration, direction): mean / max / min of the monotone tolerance over visited phases."""
+  """Per (gait, duration, direction): mean / max / min of the monotone tolerance over visited
+  phases (the first fall: every smaller grid force tolerated too; `mean_tolerated_N`), and the mean
+  of the other reading, the largest grid force tolerated at all (`max_tolerated_mean_N`; a phase
+  that tolerated none counts 0)."""
   out = []
   keys = sorted({(r["gait"], r["duration_s"], r["direction"]) for r in rows})
   for g, dur, dname in keys:
@@ -95,15 +98,17 @@ def summarize(sp, rows):
       v = np.array([r["monotone_N"] for r in sel])
       ph = np.array([r["phase_rad"] for r in sel])
       mag = np.abs(v)
+      largest = np.nan_to_num(np.array([r["max_tolerated_N"] for r in sel], float), nan=0.0)
       entry.update(
         mean_tolerated_N=float(v.mean()),
+        max_tolerated_mean_N=float(largest.mean()),
         max_N=float(v[mag.argmax()]),
         max_at_rad=float(ph[mag.argmax()]),
         min_N=float(v[mag.argmin()]),
         min_at_rad=float(ph[mag.argmin()]),
       )
     else:
-      entry.update(mean_tolerated_N=None)
+      entry.update(mean_tolerated_N=None, max_tolerated_mean_N=None)
     out.append(entry)
   return out
 
@@ -149,7 +154,16 @@ def headline(groups, conditions, durations):
         and e["duration_s"] == dur
       ):
         doc[cond][e["direction"]] = {
-          k: e.get(k) for k in ("mean_tolerated_N", "max_N", "max_at_rad", "min_N", "min_at_rad", "phases_visited")
+          k: e.get(k)
+          for k in (
+            "mean_tolerated_N",
+            "max_tolerated_mean_N",
+            "max_N",
+            "max_at_rad",
+            "min_N",
+            "min_at_rad",
+            "phases_visited",
+          )
         }
   return doc
 
@@ -163,9 +177,9 @@ def summary_markdown(doc):
     "",
     f"{doc['cases']} cases ({doc['cases_run']} run) in {doc['wall_s']:.1f} s on {doc['device']}",
     "",
-    "| condition | direction | mjxwalk mean [N] | paper mean [N] | max [N] @ phase | min [N] @ phase "
-    "| phases visited |",
-    "| --- | --- | --- | --- | --- | --- | --- |",
+    "| condition | direction | first fall, mean [N] | largest tolerated, mean [N] | paper mean [N] | max [N] @ phase "
+    "| min [N] @ phase | phases visited |",
+    "| --- | --- | --- | --- | --- | --- | --- | --- |",
   ]
   for cond in ("reset", "no_reset"):
     for dname in ("forward", "backward"):
@@ -174,22 +188,30 @@ def summary_markdown(doc):
         continue
       ref = PAPER[cond][dname]
       if e["mean_tolerated_N"] is None:
-        lines.append(f"| {cond} | {dname} | no visited phase | {ref:+.2f} | | | 0 |")
+        lines.append(f"| {cond} | {dname} | no visited phase | | {ref:+.2f} | | | 0 |")
         continue
       lines.append(
-        f"| {cond} | {dname} | {e['mean_tolerated_N']:+.2f} | {ref:+.2f} | {e['max_N']:+.1f} @ "
+        f"| {cond} | {dname} | {e['mean_tolerated_N']:+.2f} | {_signed(e.get('max_tolerated_mean_N'))} | {ref:+.2f} "
+        f"| {e['max_N']:+.1f} @ "
         f"{e['max_at_rad']:.1f} | {e['min_N']:+.1f} @ {e['min_at_rad']:.1f} | {e['phases_visited']} |"
       )
   for dname in ("forward", "backward"):
     a, b = doc.get("reset", {}).get(dname), doc.get("no_reset", {}).get(dname)
     if a and b and a["mean_tolerated_N"] and b["mean_tolerated_N"]:
+      second = ""
+      if a.get("max_tolerated_mean_N") and b.get("max_tolerated_mean_N"):
+        second = f"; largest tolerated: {a['max_tolerated_mean_N'] / b['max_tolerated_mean_N']:.2f}"
       lines.append(
-        f"\nratio with / without reset, {dname}: {a['mean_tolerated_N'] / b['mean_tolerated_N']:.2f} "
-        f"(paper {PAPER['reset'][dname] / PAPER['no_reset'][dname]:.2f})"
+        f"\nratio with / without reset, {dname}: {a['mean_tolerated_N'] / b['mean_tolerated_N']:.2f} (first fall)"
+        f"{second} (paper {PAPER['reset'][dname] / PAPER['no_reset'][dname]:.2f})"
       )
   lines.append(f"\npaper extremes: {paper.EXTREMES}")
   lines += _per_parameter_set(doc)
   return "\n".join(lines) + "\n"
+
+
+def _signed(x) -> str:
+  return "" if x is None else f"{x:+.2f}"
 
 
 def _per_parameter_set(doc) -> list:

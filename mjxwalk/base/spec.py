@@ -33,6 +33,8 @@ PROTOCOL_DEFAULTS = dict(
   solver_loop="unrolled",  # "scan": the solver's iterations kept as a loop (compiles sooner, runs slower)
   line_search="unrolled",  # "scan": MJX's line-search loop (compiles sooner, runs slower)
   dtype="float32",  # "float64": the whole loop in double precision (jax.enable_x64), for fidelity checks
+  replicates=1,  # > 1: the cases near a tolerance boundary run this many times in all (docs/numerics.md)
+  replicate_eps=1e-3,  # a replicate's push is (1 + k eps) times its force, k = +1, -1, +2, ...: far below a grid step
   preset="",
 )  # a name from PRESETS: its settings under the file's own (docs/config.md)
 # Named sets of protocol settings. "fast": the GPU settings whose outcomes match MuJoCo's default
@@ -91,6 +93,8 @@ class SweepSpec:
   solver_loop: str  # one of LOOP
   line_search: str  # one of LOOP
   dtype: str  # one of DTYPES
+  replicates: int
+  replicate_eps: float
   preset: str  # "" or a name from PRESETS (its settings are in the fields above)
   forces: dict  # direction -> tuple of force magnitudes, N (>= 0)
   phases: tuple  # rad, in [0, 2pi)
@@ -223,6 +227,8 @@ _NUMBERS = dict(
   window_s=(0.0, None, True, False),
   solver_iterations=(0, 1000, False, True),
   ls_iterations=(0, 1000, False, True),
+  replicates=(1, 64, False, True),
+  replicate_eps=(0.0, 1e-2, True, False),
 )
 _CHOICES = dict(
   solver=("", "newton", "cg"),

@@ -28,8 +28,8 @@ from tqdm import tqdm
 from mjxwalk.base import files, host
 from mjxwalk.base.status import Status
 from mjxwalk.core import biped, rollout
-from mjxwalk.engine import guards, programs, stream
-from mjxwalk.results import analysis, store
+from mjxwalk.engine import guards, programs, replicates, stream
+from mjxwalk.results import store, summary
 from mjxwalk.results.cases import case_table, queue_order
 from mjxwalk.robot import gait, variants
 
@@ -223,9 +223,10 @@ def _stream_for(sp, m, chunks_dir, cases, chunk, layout, setup, snaps, part_name
   )
 
 
-def _finish(sp, m, out, man_path, manifest, cases, ok, visited, run_idx, t_all):
-  """Once every run case is on disk: results.csv, the summaries and the manifest marked done;
-  else the manifest marked interrupted."""
+def _finish(sp, m, out, man_path, manifest, cases, ok, visited, run_idx, t_all, rerun=None):
+  """Once every run case is on disk: the replicates pass where there is one (rerun(table) -> its
+  outcomes), results.csv, the summaries and the manifest marked done; else the manifest marked
+  interrupted."""
   parts = store.load_parts(os.path.join(out, "chunks"), manifest["spec_hash"], int(cases["force"].size), _warn)
   if not {int(c) for c in run_idx} <= store.finished_cases(parts):
     manifest["status"] = "interrupted"
@@ -235,13 +236,16 @@ def _finish(sp, m, out, man_path, manifest, cases, ok, visited, run_idx, t_all):
   tolerated = (table["status"] == Status.TOLERATED) & (table["steps"] < sp.steps_after)
   manifest["cases_converged"] = int(tolerated.sum())
   store.write_results_csv(os.path.join(out, "results.csv"), sp, table)
+  rep = rerun(table) if rerun is not None else None
+  if rep is not None:
+    replicates.write_csv(os.path.join(out, "replicates.csv"), rep)
   manifest["status"] = "done"
   manifest["timings"]["total_s"] = total = time.perf_counter() - t_all
   # Early exit's worth: the steps every run case would cost without it (its whole horizon), per second.
   full = int(run_idx.size) * int(np.ceil(sp.horizon_s / sp.window_s)) * int(round(sp.window_s / m.opt.timestep))
   manifest["timings"].update(full_length_steps=full, effective_env_steps_per_s=full / total if total > 0 else None)
   files.write_json(man_path, manifest)
-  analysis.write_summary(out, sp, table, manifest)
+  summary.write_summary(out, sp, table, manifest, replicates.statuses(table, rep, sp.replicates))
   return manifest
 
 
@@ -348,7 +352,16 @@ def _sweep_cases(w: _Sweep, manifest, progress, stop_after_parts, traces):
     _barrier(f"mjxwalk-sweep-{h}")  # every process has written its share
   if not lead:
     return dict(manifest, status="share_done", share=int(share.size))
-  return _finish(sp, m, out, w.man_path, manifest, cases, ok, visited, run_idx, w.t_all)
+
+  def rerun(table):  # the replicates pass (engine.replicates), on this process's devices
+    make = lambda d, rep, hr: dataclasses.replace(
+      _stream_for(sp, m, d, rep, chunk, layout, setup, snaps, store.PART.format), spec_hash=hr
+    )
+    run = lambda s, todo, part0: stream.run(s, queue_order(s.cases, todo), part0, None, None)
+    return replicates.run_pass(sp, out, h, cases, table, make, run, manifest, _warn)
+
+  rerun = rerun if sp.replicates > 1 and p_count == 1 else None
+  return _finish(sp, m, out, w.man_path, manifest, cases, ok, visited, run_idx, w.t_all, rerun)
 
 
 def _mark_interrupted(man_path, manifest):
@@ -377,7 +390,8 @@ def spec_hash(sp) -> str:
     model_file="",
     search={},
   )
-  layout = ("chunk", "tail_chunk", "kernel_opt_level", "solver_loop", "line_search", "preset")
+  layout = ("chunk", "tail_chunk", "kernel_opt_level", "solver_loop", "line_search", "preset", "replicates")
+  layout += ("replicate_eps",)  # the replicates' pass has its own record (engine.replicates): the first pass's stands
   doc = {k: v for k, v in sp.to_dict().items() if k not in layout and not (k in later and v == later[k])}
   if "model_file" in doc:
     doc["model_file"] = biped.model_identity(doc["model_file"])

@@ -14,8 +14,8 @@ TOLERATED = Status.TOLERATED.label
 def fig3(results_dir: str, path_png: str, duration: float = None, params: str = None):
   """Paper Fig. 3: the largest tolerated force against phi_ref, forward (> 0) and backward (< 0),
   with and without reset, in both readings: the first fall (every smaller grid force tolerated
-  too; solid) and the largest grid force tolerated at all (dashed, where it is larger). Unvisited
-  phases: x marks."""
+  too; solid) and the largest grid force tolerated at all (dashed, where it is larger); with
+  numerical replicates, the first fall's range over them shaded. Unvisited phases: x marks."""
   rows = analysis.read_tolerance(results_dir)
   durs = sorted({float(r["duration_s"]) for r in rows})
   dur = durs[0] if duration is None else duration
@@ -38,6 +38,14 @@ def fig3(results_dir: str, path_png: str, duration: float = None, params: str = 
         marker=style["marker"],
         label=f"{style['label']}" if dname == "forward" else None,
       )
+      if "monotone_lo_N" in sel[0]:  # numerical replicates: the first fall's range over them, shaded
+        lo = np.array([float(r["monotone_lo_N"]) if r["state"] == "ok" else np.nan for r in sel])
+        hi = np.array([float(r["monotone_hi_N"]) if r["state"] == "ok" else np.nan for r in sel])
+        if np.nanmax(np.abs(hi - lo), initial=0.0) > 0:
+          ax.fill_between(
+            ph, lo, hi, color=style["color"], alpha=0.2, lw=0,
+            label=f"{style['label']}: range over numerical replicates" if dname == "forward" else None,
+          )  # fmt: skip
       largest = np.array([float(r["max_tolerated_N"]) if r["state"] == "ok" else np.nan for r in sel])
       largest = np.where(np.isnan(largest) & ~np.isnan(v), 0.0, largest)
       if np.any(np.abs(largest) > np.abs(v) + 1e-9):

@@ -5,7 +5,7 @@ import os
 
 import numpy as np
 
-from mjxwalk.base import files, paper
+from mjxwalk.base import paper
 from mjxwalk.base.status import NOT_RUN, Status
 
 PAPER = paper.TOLERANCE
@@ -113,33 +113,6 @@ def summarize(sp, rows):
   return out
 
 
-def write_summary(out_dir, sp, table, manifest):
-  """Writes summary.json, summary.md and tolerance.csv into the results folder."""
-  rows = tolerance_table(sp, table)
-  groups = summarize(sp, rows)
-  doc = dict(
-    name=sp.name,
-    cases=manifest["cases"],
-    cases_run=manifest.get("cases_run"),
-    wall_s=manifest["timings"]["total_s"],
-    device=manifest["device"],
-    paper=PAPER,
-    groups=groups,
-  )
-  doc.update(headline(groups, sp.conditions, sp.durations))
-  files.write_json(os.path.join(out_dir, "summary.json"), doc)
-  files.write_text(os.path.join(out_dir, "summary.md"), summary_markdown(doc))
-  lines = ["condition,params,duration_s,direction,phase_rad,state,monotone_N,max_tolerated_N"]
-  for r in rows:
-    params = ";".join(f"{k}={v:g}" for k, v in sorted(r["params"].items()))
-    lines.append(
-      f"{r['condition']},{params},{r['duration_s']:.4f},{r['direction']},{r['phase_rad']:.4f},"
-      f"{r['state']},{r['monotone_N']:.4f},{r['max_tolerated_N']:.4f}"
-    )
-  files.write_text(os.path.join(out_dir, "tolerance.csv"), "\n".join(lines) + "\n")
-  return doc
-
-
 def headline(groups, conditions, durations):
   """The summary's headline: per condition and direction, the first gait's group (default
   parameters) at the swept duration nearest the paper's 0.1 s (headline_duration_s)."""
@@ -191,23 +164,37 @@ def summary_markdown(doc):
         lines.append(f"| {cond} | {dname} | no visited phase | | {ref:+.2f} | | | 0 |")
         continue
       lines.append(
-        f"| {cond} | {dname} | {e['mean_tolerated_N']:+.2f} | {_signed(e.get('max_tolerated_mean_N'))} | {ref:+.2f} "
+        f"| {cond} | {dname} | {e['mean_tolerated_N']:+.2f}{_within(e.get('mean_tolerated_N_interval'))} "
+        f"| {_signed(e.get('max_tolerated_mean_N'))}{_within(e.get('max_tolerated_mean_N_interval'))} | {ref:+.2f} "
         f"| {e['max_N']:+.1f} @ "
         f"{e['max_at_rad']:.1f} | {e['min_N']:+.1f} @ {e['min_at_rad']:.1f} | {e['phases_visited']} |"
       )
   for dname in ("forward", "backward"):
     a, b = doc.get("reset", {}).get(dname), doc.get("no_reset", {}).get(dname)
     if a and b and a["mean_tolerated_N"] and b["mean_tolerated_N"]:
+      r = doc.get("ratios", {}).get(dname, {})
       second = ""
       if a.get("max_tolerated_mean_N") and b.get("max_tolerated_mean_N"):
         second = f"; largest tolerated: {a['max_tolerated_mean_N'] / b['max_tolerated_mean_N']:.2f}"
+        second += _within(r.get("largest_interval"), "")
       lines.append(
-        f"\nratio with / without reset, {dname}: {a['mean_tolerated_N'] / b['mean_tolerated_N']:.2f} (first fall)"
-        f"{second} (paper {PAPER['reset'][dname] / PAPER['no_reset'][dname]:.2f})"
+        f"\nratio with / without reset, {dname}: {a['mean_tolerated_N'] / b['mean_tolerated_N']:.2f}"
+        f"{_within(r.get('first_fall_interval'), '')} (first fall){second}"
+        f" (paper {PAPER['reset'][dname] / PAPER['no_reset'][dname]:.2f})"
       )
+  rep = doc.get("replicates") or {}
+  if rep.get("replicates", 1) > 1:
+    lines.append(
+      f"\n[intervals]: {rep['replicates']} numerical replicates of the {rep.get('boundary_cases')} cases near a"
+      f" boundary (pushes (1 + k {rep.get('eps'):g}) times the force); {rep.get('method')}"
+    )
   lines.append(f"\npaper extremes: {paper.EXTREMES}")
   lines += _per_parameter_set(doc)
   return "\n".join(lines) + "\n"
+
+
+def _within(iv, fmt="+") -> str:
+  return "" if not iv else f" [{iv[0]:{fmt}.2f}, {iv[1]:{fmt}.2f}]"
 
 
 def _signed(x) -> str:
@@ -234,7 +221,7 @@ def _per_parameter_set(doc) -> list:
 
 
 def read_tolerance(results_dir):
-  """The rows of a results folder's tolerance.csv (write_summary), as dicts of strings."""
+  """The rows of a results folder's tolerance.csv (results.summary.write_summary), as dicts of strings."""
   with open(os.path.join(results_dir, "tolerance.csv")) as f:
     return list(csv.DictReader(f))
 

@@ -21,7 +21,7 @@ def fig3(results_dir: str, path_png: str, duration: float = None, params: str = 
   dur = durs[0] if duration is None else duration
   prm = sorted({r["params"] for r in rows})[0] if params is None else params
   rows = [r for r in rows if np.isclose(float(r["duration_s"]), dur) and r["params"] == prm]
-  fig, ax = plt.subplots(figsize=(9, 5), constrained_layout=True)
+  fig, ax = plt.subplots(figsize=(11.5, 5), constrained_layout=True)
   for cond, style in COND_STYLE.items():
     for dname in ("forward", "backward"):
       sel = [r for r in rows if r["condition"] == cond and r["direction"] == dname]
@@ -78,7 +78,7 @@ def fig3(results_dir: str, path_png: str, duration: float = None, params: str = 
   extra = f", {prm}" if prm else ""
   who = f"{robot}: " if robot not in ("", "biped5") else ""
   ax.set_title(f"{who}Tolerated pushes of {dur:g} s (survive the push and walk on; cf. paper Fig. 3){extra}")
-  ax.legend(fontsize=8, loc="upper right")
+  ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))  # beside the axes: the curves stay clear
   ax.grid(alpha=0.3)
   save(fig, path_png)
 

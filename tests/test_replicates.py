@@ -107,3 +107,9 @@ def test_the_tiny_sweep_with_replicates(tmp_path):
       assert len(e["mean_tolerated_N_replicates"]) == 3 and e["mean_tolerated_N_replicates"][0] == e["mean_tolerated_N"]
       assert all(lo <= x <= hi for x in e["mean_tolerated_N_replicates"])
   assert doc["ratios"]["forward"]["first_fall_interval"] is not None
+
+
+def test_a_ratios_interval_divides_its_means_intervals():
+  assert summary.ratio_interval([4.0, 6.0], [1.0, 2.0]) == [2.0, 6.0]
+  assert summary.ratio_interval([-2.0, -1.0], [-1.0, -0.5]) == [1.0, 4.0]
+  assert summary.ratio_interval([4.0, 6.0], [-1.0, 1.0]) is None and summary.ratio_interval(None, [1.0, 2.0]) is None

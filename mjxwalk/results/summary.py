@@ -5,7 +5,8 @@ With R replicates (engine.replicates) each case near a boundary has R outcomes. 
 status column gives its own tolerance curves and headline; a mean's interval is the 95 %
 prediction interval for one more replicate (mean +- t(0.975, R-1) sd sqrt(1 + 1/R) over the R
 headlines), widened to hold every replicate's value: how far another processor's rounding may
-move the number. One replicate: no interval (`null`)."""
+move the number. A ratio's interval is its two means' intervals divided (interval arithmetic: the
+two conditions' roundings are independent). One replicate: no interval (`null`)."""
 
 import math
 import os
@@ -56,10 +57,21 @@ def replicate_spread(sp, table, statuses) -> tuple:
   ratios = {}
   for d in sp.directions:
     for reading, name in zip(READINGS, ("first_fall", "largest")):
-      vals = [_ratio(h, d, reading) for h in heads]
-      ratios.setdefault(d, {})[name] = vals[0]
-      ratios[d][f"{name}_interval"] = interval(vals)
+      ratios.setdefault(d, {})[name] = _ratio(heads[0], d, reading)
+      num = means.get("reset", {}).get(d, {}).get(f"{reading}_interval")
+      den = means.get("no_reset", {}).get(d, {}).get(f"{reading}_interval")
+      ratios[d][f"{name}_interval"] = ratio_interval(num, den)
   return rows, means, ratios
+
+
+def ratio_interval(num, den):
+  """The ratio's interval from its two means' intervals (interval arithmetic): rounding moves the
+  two conditions' means independently, so a replicate's own ratio is not one draw of it. None
+  where either is missing or the denominator's interval holds 0."""
+  if not num or not den or den[0] * den[1] <= 0:
+    return None
+  q = [a / b for a in num for b in den]
+  return [min(q), max(q)]
 
 
 def write_summary(out_dir, sp, table, manifest, statuses=None):

@@ -7,7 +7,7 @@ value (`F("FILE#dotted.key", format)`), or what a function of the committed file
 
 import math  # noqa: F401  (for the quotes' expressions)
 
-from mjxwalk.cli.quoting import F, T, X, largest_mean, median, pct, row, v, wilson  # noqa: F401
+from mjxwalk.cli.quoting import F, T, X, inside, largest_mean, median, pct, row, v, wilson  # noqa: F401
 
 QUOTES = {
   "quick.total_s": F("figures/quick/manifest.json#timings.total_s", ".0f"),
@@ -3329,4 +3329,81 @@ QUOTES = {
     ),
     ".2f",
   ),
+  "quick.reset.fwd.iv": X(
+    lambda: "[%+.2f, %+.2f]" % tuple(v("figures/quick/summary.json#reset.forward.mean_tolerated_N_interval")), ""
+  ),
+  "quick.reset.bwd.iv": X(
+    lambda: "[%+.2f, %+.2f]" % tuple(v("figures/quick/summary.json#reset.backward.mean_tolerated_N_interval")), ""
+  ),
+  "quick.noreset.fwd.iv": X(
+    lambda: "[%+.2f, %+.2f]" % tuple(v("figures/quick/summary.json#no_reset.forward.mean_tolerated_N_interval")), ""
+  ),
+  "quick.noreset.bwd.iv": X(
+    lambda: "[%+.2f, %+.2f]" % tuple(v("figures/quick/summary.json#no_reset.backward.mean_tolerated_N_interval")), ""
+  ),
+  "quick.ratio.fwd": F("figures/quick/summary.json#ratios.forward.first_fall", ".2f"),
+  "quick.ratio.fwd.iv": X(
+    lambda: "[%.2f, %.2f]" % tuple(v("figures/quick/summary.json#ratios.forward.first_fall_interval")), ""
+  ),
+  "quick.ratio.bwd": F("figures/quick/summary.json#ratios.backward.first_fall", ".2f"),
+  "quick.ratio.bwd.iv": X(
+    lambda: "[%.2f, %.2f]" % tuple(v("figures/quick/summary.json#ratios.backward.first_fall_interval")), ""
+  ),
+  "eps5.reset.fwd.iv": X(
+    lambda: (
+      "[%+.2f, %+.2f]" % tuple(v("figures/replicate_eps_1e-5/summary.json#reset.forward.mean_tolerated_N_interval"))
+    ),
+    "",
+  ),
+  "eps5.reset.bwd.iv": X(
+    lambda: (
+      "[%+.2f, %+.2f]" % tuple(v("figures/replicate_eps_1e-5/summary.json#reset.backward.mean_tolerated_N_interval"))
+    ),
+    "",
+  ),
+  "eps5.noreset.fwd.iv": X(
+    lambda: (
+      "[%+.2f, %+.2f]" % tuple(v("figures/replicate_eps_1e-5/summary.json#no_reset.forward.mean_tolerated_N_interval"))
+    ),
+    "",
+  ),
+  "eps5.noreset.bwd.iv": X(
+    lambda: (
+      "[%+.2f, %+.2f]" % tuple(v("figures/replicate_eps_1e-5/summary.json#no_reset.backward.mean_tolerated_N_interval"))
+    ),
+    "",
+  ),
+  "eps5.ratio.fwd": F("figures/replicate_eps_1e-5/summary.json#ratios.forward.first_fall", ".2f"),
+  "eps5.ratio.fwd.iv": X(
+    lambda: "[%.2f, %.2f]" % tuple(v("figures/replicate_eps_1e-5/summary.json#ratios.forward.first_fall_interval")), ""
+  ),
+  "eps5.ratio.bwd": F("figures/replicate_eps_1e-5/summary.json#ratios.backward.first_fall", ".2f"),
+  "eps5.ratio.bwd.iv": X(
+    lambda: "[%.2f, %.2f]" % tuple(v("figures/replicate_eps_1e-5/summary.json#ratios.backward.first_fall_interval")), ""
+  ),
+  "quick.rep.boundary": F("figures/quick/summary.json#replicates.boundary_cases", ""),
+  "quick.rep.cases": F("figures/quick/summary.json#replicates.cases", ""),
+  "quick.rep.n": F("figures/quick/summary.json#replicates.replicates", ""),
+  "quick.reset.fwd.mean": F("figures/quick/summary.json#reset.forward.mean_tolerated_N", "+.2f"),
+  "xeon.reset.fwd.mean": F("figures/quick_xeon/summary.json#reset.forward.mean_tolerated_N", "+.2f"),
+  "xeon.reset.fwd.in": X(lambda: inside("figures/quick_xeon", "figures/quick", "reset.forward.mean_tolerated_N"), ""),
+  "quick.reset.bwd.mean": F("figures/quick/summary.json#reset.backward.mean_tolerated_N", "+.2f"),
+  "xeon.reset.bwd.mean": F("figures/quick_xeon/summary.json#reset.backward.mean_tolerated_N", "+.2f"),
+  "xeon.reset.bwd.in": X(lambda: inside("figures/quick_xeon", "figures/quick", "reset.backward.mean_tolerated_N"), ""),
+  "quick.noreset.fwd.mean": F("figures/quick/summary.json#no_reset.forward.mean_tolerated_N", "+.2f"),
+  "xeon.noreset.fwd.mean": F("figures/quick_xeon/summary.json#no_reset.forward.mean_tolerated_N", "+.2f"),
+  "xeon.noreset.fwd.in": X(
+    lambda: inside("figures/quick_xeon", "figures/quick", "no_reset.forward.mean_tolerated_N"), ""
+  ),
+  "quick.noreset.bwd.mean": F("figures/quick/summary.json#no_reset.backward.mean_tolerated_N", "+.2f"),
+  "xeon.noreset.bwd.mean": F("figures/quick_xeon/summary.json#no_reset.backward.mean_tolerated_N", "+.2f"),
+  "xeon.noreset.bwd.in": X(
+    lambda: inside("figures/quick_xeon", "figures/quick", "no_reset.backward.mean_tolerated_N"), ""
+  ),
+  "xeon.ratio.fwd": F("figures/quick_xeon/summary.json#ratios.forward.first_fall", ".2f"),
+  "xeon.ratio.fwd.in": X(lambda: inside("figures/quick_xeon", "figures/quick", "ratios.forward.first_fall"), ""),
+  "xeon.ratio.bwd": F("figures/quick_xeon/summary.json#ratios.backward.first_fall", ".2f"),
+  "xeon.ratio.bwd.in": X(lambda: inside("figures/quick_xeon", "figures/quick", "ratios.backward.first_fall"), ""),
+  "xeon.processor": X(lambda: v("figures/quick_xeon/provenance.json#runs.0.processor"), ""),
+  "xeon.jax": F("figures/quick_xeon/provenance.json#runs.0.versions.jax", ""),
 }

@@ -85,6 +85,14 @@ def largest_mean(folder: str, condition: str, direction: str) -> float:
   return sum(vals) / len(vals)
 
 
+def inside(run: str, ref: str, key: str) -> str:
+  """ "inside" or "outside": whether run's summary value at key lies in ref's interval for it
+  (`KEY_interval`, or for a ratio `..._interval` beside it)."""
+  value = v(f"{run}/summary.json#{key}")
+  lo, hi = v(f"{ref}/summary.json#{key}_interval")
+  return "inside" if lo <= value <= hi else "outside"
+
+
 @contextlib.contextmanager
 def evaluating(root: str, cache: dict):
   token = _WHERE.set((root, cache))

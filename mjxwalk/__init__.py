@@ -25,9 +25,18 @@ from mjxwalk.core.rollout import Push, Summary  # noqa: F401, E402  (the functio
 _API = ("run_sweep", "load_results", "run_study", "run_walk", "Results")
 
 
+_LAYERS = ("base", "core", "robot", "results", "engine", "search", "cycle", "perf")
+
+
 def __getattr__(name):  # PEP 562: the API's engines are imported when first asked for
   if name in _API:
     from mjxwalk import api
 
     return getattr(api, name)
+  import importlib
+  import importlib.util
+
+  for layer in _LAYERS:  # a module by its name before the house moved into folders (`from mjxwalk import sweep`)
+    if importlib.util.find_spec(f"mjxwalk.{layer}.{name}") is not None:
+      return importlib.import_module(f"mjxwalk.{layer}.{name}")
   raise AttributeError(f"module 'mjxwalk' has no attribute {name!r}")

@@ -136,3 +136,18 @@ def test_no_module_is_much_over_400_lines():
   assert len(sizes) > 30
   too_long = {m: n for m, n in sizes.items() if n > 420}
   assert not too_long, f"split these by concern: {too_long}"
+
+
+def test_a_module_keeps_its_name_from_before_the_folders():
+  """`from mjxwalk import sweep` (a notebook's import from before the layers' folders) is the
+  module in its folder; a name that is no module is still an AttributeError."""
+  import pytest
+
+  import mjxwalk
+  from mjxwalk import biped, sweep
+  from mjxwalk.core import biped as biped_now
+  from mjxwalk.engine import sweep as sweep_now
+
+  assert sweep is sweep_now and biped is biped_now
+  with pytest.raises(AttributeError):
+    mjxwalk.no_such_module

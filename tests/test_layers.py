@@ -150,4 +150,4 @@ def test_a_module_keeps_its_name_from_before_the_folders():
 
   assert sweep is sweep_now and biped is biped_now
   with pytest.raises(AttributeError):
-    mjxwalk.no_such_module
+    getattr(mjxwalk, "no_such_module")  # noqa: B009

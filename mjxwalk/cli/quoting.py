@@ -85,6 +85,18 @@ def largest_mean(folder: str, condition: str, direction: str) -> float:
   return sum(vals) / len(vals)
 
 
+_T975 = (12.71, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262)
+
+
+def t_interval(values) -> list:
+  """The 95 % t-interval of the mean of a few values (n - 1 degrees of freedom; n at most 10)."""
+  n = len(values)
+  mean = sum(values) / n
+  sd = math.sqrt(sum((x - mean) ** 2 for x in values) / (n - 1))
+  half = _T975[n - 2] * sd / math.sqrt(n)
+  return [mean - half, mean + half]
+
+
 def inside(run: str, ref: str, key: str) -> str:
   """ "inside" or "outside": whether run's summary value at key lies in ref's interval for it
   (`KEY_interval`, or for a ratio `..._interval` beside it)."""

@@ -356,3 +356,12 @@ def test_every_recorded_command_line_still_parses(capsys):
     flat = vs[can[1]] if vs else next(f for f, (n, v) in nouns.COMMANDS.items() if n == can[0] and v is None)
     assert args.cmd == flat, (where, argv, args.cmd)
   assert checked > 0.9 * len(argvs)
+
+
+@pytest.mark.parametrize("kind, name", [("gsn-map", "gsn_map"), ("cycle-map", "cycle_map")])
+def test_figure_redraws_what_figure_only_drew(tmp_path, capsys, kind, name):
+  """`figure gsn-map|cycle-map DIR` draws DIR's PNG from its committed JSON, as `--figure-only` did."""
+  root = pathlib.Path(__file__).resolve().parent.parent / "figures" / name
+  (tmp_path / f"{name}.json").write_text((root / f"{name}.json").read_text())
+  code, _ = run_cli(["figure", kind, str(tmp_path)], capsys)
+  assert code == 0 and (tmp_path / f"{name}.png").stat().st_size > 10_000

@@ -2,6 +2,7 @@
 radius (mid-stance section) and measured decay, correlated with its tolerated push beside its GSN
 (cycle_map.py): cycle_rows.json (a row a gait, resumable), cycle_map.json, .csv and .png."""
 
+import argparse
 import json
 import os
 import sys
@@ -38,7 +39,7 @@ def add_parser(sub):
   s.add_argument("--limit", type=count("--limit", 1), default=None, help="only the first N walking gaits")
   s.add_argument("--seed", type=count("--seed", 0), default=0)
   s.add_argument("--resume", action="store_true", help="continue in DIR from its " + ROWS)
-  s.add_argument("--figure-only", action="store_true", help="redraw DIR/cycle_map.png from DIR/cycle_map.json")
+  s.add_argument("--figure-only", action="store_true", help=argparse.SUPPRESS)  # `mjxwalk figure` redraws
   s.add_argument("--quiet", action="store_true", help="no progress bar")
   s.set_defaults(fn=cmd_cycle_map)
 

@@ -1,6 +1,7 @@
 """`mjxwalk gsn-map --out DIR`: the gait sensitivity norm against the tolerated push over a Latin
 hypercube of gaits (gsn_map.py): gsn_map.json, gsn_map.csv and gsn_map.png."""
 
+import argparse
 import json
 import os
 import sys
@@ -18,7 +19,7 @@ def add_parser(sub):
   s.add_argument("--seed", type=count("--seed", 0), default=0)
   s.add_argument("--chunk", type=count("--chunk"), default=256, help="slots (rollouts per batch)")
   s.add_argument("--robot", "--model", dest="model", type=robot, default=None, help=MODEL_HELP)
-  s.add_argument("--figure-only", action="store_true", help="redraw DIR/gsn_map.png from DIR/gsn_map.json")
+  s.add_argument("--figure-only", action="store_true", help=argparse.SUPPRESS)  # `mjxwalk figure` redraws
   s.set_defaults(fn=cmd_gsn_map)
 
 

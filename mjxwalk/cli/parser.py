@@ -133,7 +133,9 @@ def _ground_sweep(sub):
 def _figure(sub):
   fg = sub.add_parser("figure", help="draw a figure from a sweep's results folder")
   fg.add_argument(
-    "kind", choices=("fig3", "map", "impulse", "durations", "means", "hwlog", "study", "limit-cycle", "calibration")
+    "kind",
+    choices=("fig3", "map", "impulse", "durations", "means", "hwlog", "study", "limit-cycle", "calibration")
+    + ("gsn-map", "cycle-map", "profile"),
   )
   fg.add_argument(
     "dir",

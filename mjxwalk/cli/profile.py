@@ -2,6 +2,7 @@
 around its start (profiles.py): profile_rows.json (every candidate, resumable), profile.json (each
 point's profile value, the noise, a verdict per axis), profile.csv and profile.png."""
 
+import argparse
 import json
 import os
 import sys
@@ -32,7 +33,9 @@ def add_parser(sub):
   s.add_argument("--resume", action="store_true", help="continue the profiles in DIR from its " + ROWS)
   s.add_argument("--quiet", action="store_true", help="no progress bar")
   s.add_argument(
-    "--figure-only", action="store_true", help="the verdicts and profile.png again from DIR/profile.json (no scoring)"
+    "--figure-only",
+    action="store_true",
+    help=argparse.SUPPRESS,  # `mjxwalk figure profile DIR` redraws
   )
   s.add_argument("--force", action="store_true", help="run even past the size guard (docs/config.md)")
   s.set_defaults(fn=cmd_profile)

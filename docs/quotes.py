@@ -3410,4 +3410,13 @@ QUOTES = {
     lambda: "[%+.2f, %+.2f]" % tuple(t_interval(v("figures/reset_trial_gpu/trial.json#pooled.curve.per_seed"))), ""
   ),
   "reset_trial_gpu.curve.seeds": X(lambda: len(v("figures/reset_trial_gpu/trial.json#pooled.curve.per_seed")), ""),
+  "hw.steps": F("figures/hw/mujoco_20s.json#steps", ""),
+  "hw.fell": F("figures/hw/mujoco_20s.json#fell", ""),
+  "hw.tick_p50_us": F("figures/hw/mujoco_20s.json#tick_p50_us", ".0f"),
+  "hw.tick_p99_us": F("figures/hw/mujoco_20s.json#tick_p99_us", ".0f"),
+  "hw.missed_ticks": F("figures/hw/mujoco_20s.json#missed_ticks", ""),
+  "hw.ticks": F("figures/hw/udp_20s.json#ticks", ""),
+  "hw.stop_reason": F("figures/hw/udp_20s.json#stop_reason", ""),
+  "hw.jitter_p99_us": F("figures/hw/udp_20s.json#jitter_p99_us", ".0f"),
+  "hw.missed_ticks_2": F("figures/hw/idle_20s.json#missed_ticks", ""),
 }

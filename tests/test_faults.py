@@ -194,7 +194,7 @@ def test_random_config_bytes_give_a_spec_or_a_named_error(tmp_path_factory, data
 def _udp_pair():
   robot = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
   robot.bind(("127.0.0.1", 0))
-  link = robots.UdpRobot("127.0.0.1", robot.getsockname()[1])
+  link = robots.UdpRobot("127.0.0.1", robot.getsockname()[1], max_age_s=1.0)
   return robot, link
 
 
@@ -207,9 +207,11 @@ _SENSOR_PKT = protocol.pack_sensors(1, 0.0, np.zeros(4), np.zeros(4), [0, 0])
 _PACKETS = st.one_of(
   st.binary(max_size=120),  # noise
   st.binary(min_size=protocol.SENSOR_SIZE, max_size=protocol.SENSOR_SIZE),  # the right length, noise
-  st.builds(lambda v: _sealed(_SENSOR_PKT[:4] + bytes([v]) + _SENSOR_PKT[5:-4]), st.integers(2, 255)),  # version
   st.builds(
-    lambda q: _sealed(_SENSOR_PKT[:20] + np.full(4, q, "<f4").tobytes() + _SENSOR_PKT[36:-4]),
+    lambda v: _sealed(_SENSOR_PKT[:4] + bytes([v]) + _SENSOR_PKT[5:-4]), st.sampled_from([0, 1, *range(3, 256)])
+  ),
+  st.builds(
+    lambda q: _sealed(_SENSOR_PKT[:32] + np.full(4, q, "<f4").tobytes() + _SENSOR_PKT[48:-4]),
     st.sampled_from([np.nan, np.inf, -np.inf]),
   ),  # non-finite angles
 )
@@ -220,12 +222,13 @@ _PACKETS = st.one_of(
 def test_random_datagrams_to_the_link_are_counted_and_never_acted_on(packets):
   robot, link = _udp_pair()
   try:
-    link.read(0.0)  # the hello
+    link.write(np.zeros(4))  # the hello
     for p in packets:
       robot.sendto(p, link.sock.getsockname())
     time.sleep(0.01)
     assert link.read(0.02) is None  # nothing valid came: the loop's watchdog would trip
-    assert link.stats["rejected"] == len(packets) == link.stats["corrupt"] and link.stats["received"] == 0
+    bad = link.stats["corrupt"] + link.stats["version"]
+    assert link.stats["rejected"] == len(packets) == bad and link.stats["received"] == 0
   finally:
     robot.close()
     link.close()
@@ -234,18 +237,20 @@ def test_random_datagrams_to_the_link_are_counted_and_never_acted_on(packets):
 def test_replays_and_floods_are_dropped_and_the_newest_packet_wins():
   robot, link = _udp_pair()
   try:
-    link.read(0.0)
+    link.write(np.zeros(4))  # the hello: session link.session, command seq 1
     dest = link.sock.getsockname()
-    pkt = lambda seq: protocol.pack_sensors(seq, seq * 1e-3, np.full(4, seq * 1e-3), np.zeros(4), [1, 0])
+    pkt = lambda seq: protocol.pack_sensors(
+      seq, seq * 1e-3, np.full(4, seq * 1e-3), np.zeros(4), [1, 0], session=link.session, ack=1
+    )
     robot.sendto(pkt(10), dest)
-    assert link.read(0.5)[0] == pytest.approx(0.010)
+    assert link.read(0.5).t == 0.0  # the session's first reading starts the controller's timeline
     for _ in range(50):  # replays of an old packet, then a flood of 2,000 datagrams, noise and packets
       robot.sendto(pkt(10), dest)
     for k in range(2000):
       robot.sendto(pkt(11 + k // 2) if k % 2 else os.urandom(protocol.SENSOR_SIZE), dest)
     time.sleep(0.05)
     got = link.read(0.5)
-    assert got is not None and got[0] > 0.010  # the newest valid one the socket held
+    assert got is not None and got.fault is None and got.t > 0.0  # the newest valid one the socket held
     assert link.stats["stale"] >= 50 and link.stats["corrupt"] > 0
     assert link.stats["received"] + link.stats["rejected"] <= 1 + 50 + 2000
   finally:
@@ -287,12 +292,13 @@ def test_robot_sim_counts_bad_commands_and_its_watchdog_holds():
   th.start()
   assert bound.wait(10)
   client = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-  good = protocol.pack_command(0, 0.0, np.ones(4))
+  hello = protocol.pack_command(1, 0.0, np.zeros(4), protocol.FLAG_HELLO | protocol.FLAG_SAFE, session=7)
+  good = protocol.pack_command(2, 0.0, np.ones(4), 0, session=7, ack=1)
   bad = [rng.bytes(int(n)) for n in rng.integers(0, 100, 40)] + [good[:-1], good + b"x"]
   bad += [_sealed(good[:4] + bytes([9]) + good[5:-4])]  # version 9, its checksum right
-  bad += [_sealed(good[:20] + np.full(4, np.nan, "<f4").tobytes())]  # non-finite torques, checksum right
+  bad += [_sealed(good[:32] + np.full(4, np.nan, "<f4").tobytes())]  # non-finite torques, checksum right
   try:
-    client.sendto(b"hello", out["a"])  # any datagram is the hello
+    client.sendto(hello, out["a"])  # a hello opens the session (link version 2)
     for _ in range(3):
       for b in bad:
         client.sendto(b, out["a"])
@@ -301,5 +307,5 @@ def test_robot_sim_counts_bad_commands_and_its_watchdog_holds():
   finally:
     client.close()
   assert not th.is_alive() and out["ticks"] == 400
-  assert out["commands"] == 0 and out["rejected"] > 0  # none applied
+  assert out["commands"] == 1 and out["rejected"] > 0  # the hello; none of the bad ones applied
   assert out["watchdog_ticks"] >= 400 - 60  # zero torque from the watchdog's 50 ms on

@@ -24,24 +24,28 @@ def free_port():
 
 
 def test_protocol_round_trip_and_rejects():
-  pkt = protocol.pack_sensors(7, 1.25, [0.1, 0.2, 0.3, 0.4], [1, 2, 3, 4], [True, False], protocol.FLAG_FALLEN)
-  seq, t, q, dq, c, flags = protocol.unpack_sensors(pkt)
-  assert (seq, t, flags) == (7, 1.25, protocol.FLAG_FALLEN) and list(c) == [True, False]
-  np.testing.assert_allclose(q, [0.1, 0.2, 0.3, 0.4], rtol=1e-6)
+  pkt = protocol.pack_sensors(7, 1.25, [0.1, 0.2, 0.3, 0.4], [1, 2, 3, 4], [True, False], protocol.FLAG_FALLEN, 11, 3)
+  s = protocol.unpack_sensors(pkt)
+  assert (s.session, s.seq, s.ack, s.t, s.flags) == (11, 7, 3, 1.25, protocol.FLAG_FALLEN) and list(s.contact) == [
+    True,
+    False,
+  ]
+  np.testing.assert_allclose(s.q, [0.1, 0.2, 0.3, 0.4], rtol=1e-6)
   bad = bytearray(pkt)
-  bad[20] ^= 0x40
+  bad[30] ^= 0x40
   with pytest.raises(protocol.PacketError, match="checksum"):
     protocol.unpack_sensors(bytes(bad))
   with pytest.raises(protocol.PacketError, match="bytes, expected"):
     protocol.unpack_sensors(pkt[:-1])
   with pytest.raises(protocol.PacketError, match="magic"):
     protocol.unpack_sensors(protocol._seal(b"XXXX" + pkt[4:-4]))
-  assert protocol.SENSOR_SIZE == 60 and protocol.COMMAND_SIZE == 40
-  cmd = protocol.pack_command(9, 2.0, [1.0, -2.0, 3.0, -4.0], safe=True)
-  assert protocol.unpack_command(cmd)[0] == 9 and protocol.unpack_command(cmd)[3] is True
-  nan = protocol.pack_command(9, 2.0, [np.nan, 0, 0, 0])
+  assert protocol.SENSOR_SIZE == 72 and protocol.COMMAND_SIZE == 52
+  cmd = protocol.unpack_command(protocol.pack_command(9, 2.0, [1.0, -2.0, 3.0, -4.0], protocol.FLAG_SAFE, 11, 7))
+  assert (cmd.session, cmd.seq, cmd.ack, cmd.safe, cmd.hello, cmd.goodbye) == (11, 9, 7, True, False, False)
+  nan = protocol.pack_command(9, 2.0, [np.nan, 0, 0, 0], 0, 11, 7)
   with pytest.raises(protocol.PacketError, match="non-finite"):
     protocol.unpack_command(nan)
+  assert protocol.newer(0, 0xFFFFFFFF) and not protocol.newer(5, 5) and not protocol.newer(4, 5)
 
 
 @pytest.fixture(scope="module")
@@ -172,7 +176,8 @@ def test_udp_faults_never_crash_and_are_counted(controller_and_start):
 
 @pytest.mark.slow
 def test_watchdog_trips_and_recovers(controller_and_start):
-  """100 ms without sensor data: the safe command within the watchdog bound, then control resumes."""
+  """100 ms without sensor data: the safe command within the watchdog bound, then control resumes
+  (in a new session: the link says hello again once the robot has been silent past the watchdog)."""
   p, cs, qpos, qvel = controller_and_start
   gap = range(1500, 1600)
 
@@ -185,18 +190,19 @@ def test_watchdog_trips_and_recovers(controller_and_start):
   rep, _, log = run_udp(
     p, cs, qpos, qvel, 2.0, faults, safety=loop.Safety(watchdog_s=0.03, safe="zero", on_fault="recover")
   )
-  assert rep["watchdog_trips"] >= 1
-  before = int(np.flatnonzero(np.abs(log["t"] - 1.499) < 5e-4)[0])  # the tick of the last reading before the gap
-  after = int(np.flatnonzero(np.abs(log["t"] - 1.600) < 5e-4)[0])  # the first reading after it
-  assert log["safe"][before + 1 : after].all()  # every tick in between got the safe command ...
-  assert np.all(log["tau"][before + 1 : after] == 0.0)  # ... zero torque
-  assert not log["safe"][after]  # control resumed with the data
+  assert rep["watchdog_trips"] >= 1 and rep["link"]["sessions"] >= 2
+  tripped = np.flatnonzero(log["mode"] == 1)
+  first, last = int(tripped[0]), int(tripped[-1])
+  silent = np.flatnonzero(log["new"][:first])[-1]  # the last reading before the gap
+  assert 0.02 <= (first - silent) * 1e-3 <= 0.04  # the safe output within the watchdog bound
+  assert log["safe"][first : last + 1].all() and np.all(log["tau"][first : last + 1] == 0.0)  # zero torque
+  assert not log["safe"][last + 1 :].any() and log["new"][last + 1]  # control resumed with the data
   assert rep["stop_reason"] is None and rep["ticks"] == 2000
 
 
 def test_watchdog_stop_policy(controller_and_start):
   p, cs, qpos, qvel = controller_and_start
-  rep, _, _ = run_udp(
+  rep, _, log = run_udp(
     p,
     cs,
     qpos,
@@ -205,7 +211,12 @@ def test_watchdog_stop_policy(controller_and_start):
     lambda seq, pkt: [] if seq >= 1000 else [pkt],
     safety=loop.Safety(watchdog_s=0.02, on_fault="stop"),
   )
-  assert rep["stop_reason"] == "watchdog" and rep["ticks"] < 1100
+  assert rep["stop_reason"] == "watchdog" and rep["exit_code"] == 5 and rep["ticks"] < 3000
+  last_new = int(np.flatnonzero(log["new"])[-1])  # the robot's last packet (its seq 999)
+  stop = rep["ticks"] - 1
+  # tick k starts at t0 + k ms + its lateness
+  wall = (stop - last_new) * 1e-3 + (log["jitter_us"][stop] - log["jitter_us"][last_new]) * 1e-6
+  assert 0.019 <= wall <= 0.045, wall  # the stop one watchdog (20 ms) after the last reading
 
 
 def test_robot_sim_binds_loopback_by_default():
@@ -246,6 +257,24 @@ def test_pacer_counts_the_ticks_an_overrun_loses_and_rephases():
   t_before = clock.t
   pacer.wait(3)  # on time: the pacer spins to its target, 1 ms after tick 2's target
   assert clock.t - t_before == pytest.approx(0.001, abs=1e-4) and pacer.missed == 3
+
+
+def test_pacer_catches_up_below_its_bound():
+  """With catch_up_s, a tick 3.5 periods late loses none: the ticks due run at once, then on time;
+  later than the bound, the ticks are lost and counted."""
+  clock = _Clock()
+  pacer = loop.Pacer(0.001, clock=clock, catch_up_s=0.1)
+  pacer.wait(0)
+  clock.t += 0.0045
+  assert pacer.wait(1)[1] == pytest.approx(0.0035, abs=1e-4) and pacer.missed == 0 and pacer.late_ticks == 1
+  lates = [pacer.wait(k)[1] for k in range(2, 6)]  # due at 2..5 ms, run at once from ~4.5 ms
+  assert lates[0] > lates[-1] and pacer.missed == 0
+  t_before = clock.t
+  pacer.wait(6)  # on time again: it spins to its target, t0 + 6 ms
+  assert clock.t == pytest.approx(pacer.t0 + 0.006, abs=1e-4) and clock.t > t_before
+  clock.t += 0.2  # behind by more than the bound: the ticks are lost, the clock re-phases
+  pacer.wait(7)
+  assert pacer.missed >= 190 and pacer.late_ticks >= 2
 
 
 def test_pacer_on_the_real_clock_spins_to_its_ticks():

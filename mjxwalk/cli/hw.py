@@ -2,48 +2,125 @@
 against a robot: MuJoCo C, a UDP robot, or the pacing loop alone) and `robot-sim` (a simulated
 robot behind the UDP link)."""
 
+import argparse
 import sys
 
 from mjxwalk.base import files
 from mjxwalk.base.spec import DEFAULT_ROBOT, robot_file
-from mjxwalk.cli.args import MODEL_HELP, positive_float, robot
+from mjxwalk.cli.args import MODEL_HELP, count, number, positive_float, robot
+
+
+def nonnegative_float(name: str):
+  """argparse type: a finite number >= 0, the error naming the option."""
+  parse = number(name)
+
+  def check(text):
+    v = parse(text)
+    if v < 0:
+      raise argparse.ArgumentTypeError(f"{name} must be >= 0, got {text!r}")
+    return v
+
+  return check
+
+
+EXIT_HELP = """exit codes: 0 the run's --seconds ran out; 3 fall; 4 joint limit; 5 watchdog or stale data
+(--on-fault stop); 6 range fault (a sensor value or robot time out of its bounds); 7 link lost (a fault
+past --give-up-ms); 1 no robot answered (--connect-s) or an internal error; 2 a usage error; 130 / 143
+Ctrl-C / SIGTERM. Every end sends the safe command 5 times over 20 ms, then the link's goodbye
+(docs/hardware.md)."""
+
+
+class _Help(argparse.ArgumentDefaultsHelpFormatter, argparse.RawDescriptionHelpFormatter):
+  """--help shows every option's default, and the epilog as written."""
 
 
 def add_hw(sub):
-  hw = sub.add_parser("hw", help="run the controller tick by tick against a robot (1 kHz, CPU jit)")
+  hw = sub.add_parser(
+    "hw",
+    help="run the controller tick by tick against a robot (1 kHz, CPU jit)",
+    formatter_class=_Help,
+    epilog=EXIT_HELP,
+  )
   hw.add_argument(
     "--backend",
     choices=("mujoco", "udp", "idle"),
     default="mujoco",
-    help="idle: the pacing loop alone, no controller or robot (is this machine quiet enough?)",
+    help="mujoco: MuJoCo C in process; udp: a robot behind the link (docs/hardware.md v2); "
+    "idle: the pacing loop alone, no controller or robot (is this machine quiet enough?)",
   )
-  hw.add_argument("--rate", type=positive_float("--rate"), default=1000.0, help="Hz")
-  hw.add_argument("--seconds", type=positive_float("--seconds"), default=20.0)
+  hw.add_argument("--rate", type=positive_float("--rate"), default=1000.0, help="loop rate, Hz (its own clock)")
+  hw.add_argument("--seconds", type=positive_float("--seconds"), default=20.0, help="run length, s")
   hw.add_argument("--host", default="127.0.0.1", help="UDP robot address")
-  hw.add_argument("--port", type=int, default=47010)
-  hw.add_argument("--watchdog-ms", type=positive_float("--watchdog-ms"), default=20.0)
+  hw.add_argument("--port", type=count("--port", 1, 65535), default=47010, help="UDP robot port")
   hw.add_argument(
-    "--connect-s", type=positive_float("--connect-s"), default=10.0, help="wait for the robot's first packet"
+    "--watchdog-ms",
+    type=positive_float("--watchdog-ms"),
+    default=20.0,
+    help="safe output when the newest valid reading is older than this (by arrival, or by the link's round trip)",
+  )
+  hw.add_argument(
+    "--connect-s", type=positive_float("--connect-s"), default=10.0, help="wait for the robot's first packet, s"
   )
   hw.add_argument("--safe", choices=("zero", "damping"), default="damping", help="the safe output")
-  hw.add_argument("--on-fault", choices=("stop", "recover"), default="recover")
-  hw.add_argument("--no-reset", action="store_true")
-  hw.add_argument("--weights", default=None)
+  hw.add_argument(
+    "--on-fault",
+    choices=("stop", "recover"),
+    default="recover",
+    help="at a watchdog trip or a range fault: stop the run, or give the safe output until data is good again",
+  )
+  hw.add_argument(
+    "--give-up-ms",
+    type=positive_float("--give-up-ms"),
+    default=1000.0,
+    help="with --on-fault recover: a fault lasting this long ends the run (link lost, for the watchdog)",
+  )
+  hw.add_argument(
+    "--max-rate", type=positive_float("--max-rate"), default=30.0, help="range check: largest joint rate, rad/s"
+  )
+  hw.add_argument(
+    "--angle-margin",
+    type=nonnegative_float("--angle-margin"),
+    default=0.5,
+    help="range check: a joint angle beyond its limit by more than this (rad) is a sensor fault",
+  )
+  hw.add_argument("--no-reset", action="store_true", help="the controller without its phase reset")
+  hw.add_argument("--weights", default=None, help="the DMP weights file (None: the robot's own)")
   hw.add_argument("--model", "--robot", type=robot, default=DEFAULT_ROBOT, help=MODEL_HELP)
   hw.add_argument("--log", default=None, metavar="NPZ", help="every tick's sensors, commands and timing")
-  hw.add_argument("--json", default=None, metavar="FILE")
-  hw.add_argument("--cpu", type=int, default=None, help="core to pin the loop to (default: the last)")
+  hw.add_argument("--json", default=None, metavar="FILE", help="the run's report")
+  hw.add_argument("--cpu", type=int, default=None, help="core to pin the loop to (None: the last)")
   hw.set_defaults(fn=cmd_hw)
 
 
 def add_robot_sim(sub):
-  rs = sub.add_parser("robot-sim", help="a simulated robot (MuJoCo C, 1 kHz) behind the UDP robot link")
-  rs.add_argument("--port", type=int, default=47010)
-  rs.add_argument("--host", default="127.0.0.1", help="bind address (default: loopback only)")
-  rs.add_argument("--rate", type=positive_float("--rate"), default=1000.0)
+  rs = sub.add_parser(
+    "robot-sim",
+    help="a simulated robot (MuJoCo C, 1 kHz) behind the UDP robot link",
+    formatter_class=_Help,
+    epilog="exit codes: 0 served its session (or --seconds); 1 no controller within --wait, or its port in use; "
+    "2 a usage error.",
+  )
+  rs.add_argument("--port", type=count("--port", 1, 65535), default=47010, help="UDP port")
+  rs.add_argument("--host", default="127.0.0.1", help="bind address (loopback only unless told otherwise)")
+  rs.add_argument("--rate", type=positive_float("--rate"), default=1000.0, help="physics and sensor rate, Hz")
   rs.add_argument("--seconds", type=positive_float("--seconds"), default=None, help="robot time, then exit")
-  rs.add_argument("--watchdog-ms", type=positive_float("--watchdog-ms"), default=50.0)
-  rs.add_argument("--wait", type=positive_float("--wait"), default=60.0, help="s to wait for a client")
+  rs.add_argument(
+    "--watchdog-ms",
+    type=positive_float("--watchdog-ms"),
+    default=50.0,
+    help="zero torque and the safe-mode flag after this long without a valid command",
+  )
+  rs.add_argument(
+    "--max-age-ms",
+    type=positive_float("--max-age-ms"),
+    default=20.0,
+    help="a command answering a sensor packet sent longer ago than this is not applied",
+  )
+  rs.add_argument("--wait", type=positive_float("--wait"), default=60.0, help="s to wait for a controller's hello")
+  rs.add_argument(
+    "--after-goodbye", choices=("exit", "wait"), default="exit", help="at a goodbye: exit, or wait for a new hello"
+  )
+  rs.add_argument("--model", "--robot", type=robot, default=DEFAULT_ROBOT, help=MODEL_HELP)
   rs.set_defaults(fn=cmd_robot_sim)
 
 
@@ -70,36 +147,57 @@ def cmd_hw(a):
   m = biped.load_model(name)
   p = walk.model_params(m, name, weights=a.weights, reset=0.0 if a.no_reset else 1.0)
   cs, qpos, qvel = walk.start(m, p)
-  safety = loop.Safety(watchdog_s=a.watchdog_ms / 1000.0, safe=a.safe, on_fault=a.on_fault)
-  if a.backend == "mujoco":
-    robot = robots.MujocoRobot(qpos, qvel, name)
-    if robot.legs != (2, 2):  # the default limits are the shipped biped's: another robot's own ranges
-      safety = loop.for_robot(safety, robot.joint_ranges())
-  else:
-    robot = robots.UdpRobot(a.host, a.port)
+  safety = loop.Safety(
+    watchdog_s=a.watchdog_ms / 1000.0,
+    safe=a.safe,
+    on_fault=a.on_fault,
+    max_rate=a.max_rate,
+    angle_margin=a.angle_margin,
+    give_up_s=a.give_up_ms / 1000.0,
+  )
+  ix = biped.Index.of(m)
+  if ix.legs != (2, 2):  # the default limits are the shipped biped's: another robot's own ranges
+    safety = loop.for_robot(safety, robots.joint_ranges(m, ix.q))
+  try:
+    if a.backend == "mujoco":
+      robot_ = robots.MujocoRobot(qpos, qvel, name)
+    else:
+      robot_ = robots.UdpRobot(a.host, a.port, max_age_s=safety.watchdog_s)
+  except loop.LinkError as e:
+    print(f"mjxwalk hw: error: {e}", file=sys.stderr)
+    return 1
   try:
     wait = lambda s: print(f"mjxwalk hw: waiting for the robot at {a.host}:{a.port} ({s:.0f} s)", file=sys.stderr)
     run = dict(rate=a.rate, seconds=a.seconds, safety=safety, log_path=a.log, connect_s=a.connect_s, on_wait=wait)
-    rep = loop.run(robot, p, cs, **run)
+    rep = loop.run(robot_, p, cs, **run)
   except loop.LinkError as e:
     print(f"mjxwalk hw: error: {e}", file=sys.stderr)
     return 1
   finally:
-    robot.close()
+    robot_.close()
   print(
-    f"mjxwalk hw --backend {a.backend}: {rep['ticks']} ticks at {a.rate:g} Hz, {rep['steps']} heel strikes, "
-    f"stop: {rep['stop_reason'] or 'time'}"
+    f"mjxwalk hw --backend {a.backend}: {rep['ticks']} ticks at {a.rate:g} Hz "
+    f"(achieved {rep['achieved_rate_hz']:.0f} Hz), {rep['steps']} heel strikes, stop: {rep['stop_reason'] or 'time'}"
   )
   print(
     f"  controller tick (CPU jit): p50 {rep['tick_p50_us']:.1f} us, p99 {rep['tick_p99_us']:.1f} us, "
     f"max {rep['tick_max_us']:.1f} us"
   )
-  print(_jitter_line(rep, f"watchdog trips {rep['watchdog_trips']}"))
+  print(_jitter_line(rep, f"{rep['late_ticks']} ticks late and caught up; watchdog trips {rep['watchdog_trips']}"))
+  print(
+    f"  inputs: {rep['new_inputs']} new, {rep['late_inputs']} ticks late (no new valid reading; "
+    f"{rep['held_ticks']} of them on the last one); safe output {rep['safe_ticks']} ticks "
+    f"(robot's safe mode {rep['robot_safe_mode_ticks']}); faults {rep['faults'] or 'none'}"
+  )
   if rep["link"]:
     print(f"  link: {rep['link']}")
   if a.json:
     files.write_json(a.json, rep)
-  return 0 if not rep["fell"] else 1
+  if rep["stop_reason"] not in (None, "interrupted"):
+    print(f"mjxwalk hw: safety stop: {rep['stop_reason']}: {rep['stop_detail']}", file=sys.stderr)
+  elif rep["stop_reason"] == "interrupted":
+    print("mjxwalk hw: interrupted (the safe command sent)", file=sys.stderr)
+  return rep["exit_code"]
 
 
 def cmd_robot_sim(a):
@@ -107,9 +205,34 @@ def cmd_robot_sim(a):
   from mjxwalk.hardware import sim_server
   from mjxwalk.robot import walk
 
-  m = biped.load_model()
-  _, qpos, qvel = walk.start(m, walk.model_params(m, biped.DEFAULT_MODEL))
-  print(f"robot-sim: MuJoCo C biped at {a.rate:g} Hz on udp://{a.host}:{a.port}, waiting for a client", flush=True)
-  stats = sim_server.serve(a.port, a.host, a.rate, a.seconds, a.watchdog_ms / 1000.0, qpos, qvel, wait_s=a.wait)
-  print(f"robot-sim: {stats}")
+  name = robot_file(a.model)
+  m = biped.load_model(name)
+  ix = biped.Index.of(m)
+  if tuple(ix.legs) != (2, 2):
+    print(
+      f"mjxwalk robot-sim: error: --model {a.model!r} has joints per leg {tuple(ix.legs)}; "
+      "the link carries the shipped biped's layout (2, 2) only",
+      file=sys.stderr,
+    )
+    return 2
+  _, qpos, qvel = walk.start(m, walk.model_params(m, name))
+  print(f"robot-sim: {name} in MuJoCo C at {a.rate:g} Hz on udp://{a.host}:{a.port}, waiting for a hello", flush=True)
+  try:
+    stats = sim_server.serve(
+      a.port,
+      a.host,
+      a.rate,
+      a.seconds,
+      a.watchdog_ms / 1000.0,
+      qpos,
+      qvel,
+      model=name,
+      wait_s=a.wait,
+      max_age_s=a.max_age_ms / 1000.0,
+      after_goodbye=a.after_goodbye,
+    )
+  except RuntimeError as e:
+    print(f"mjxwalk {e}", file=sys.stderr)
+    return 1
+  print(f"robot-sim: {stats}", flush=True)
   return 0

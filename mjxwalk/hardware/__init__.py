@@ -1,7 +1,9 @@
 """Hardware adapter: the same jitted `controller_step` tick by tick against a robot.
 
-`loop.run` paces ticks (default 1 kHz), reads a `Robot`'s sensors, calls the controller jitted for
-the CPU, and writes torques, with torque clamps, joint-limit and fall stops and a watchdog.
-Backends: `MujocoRobot` (MuJoCo C in process) and `UdpRobot` (a robot process over UDP, see
-`protocol`; `mjxwalk robot-sim` is one, simulated with MuJoCo C).
+`loop.run` ticks on its own clock (default 1 kHz), takes a robot's newest sensor reading without
+waiting for it, checks it (watchdog, freshness, ranges, the robot's safe mode), calls the controller
+jitted for the CPU, and writes torques, with torque clamps, joint-limit and fall stops, and a safe
+end. Backends: `MujocoRobot` (MuJoCo C in process) and `UdpRobot` (a robot process over UDP, link
+version 2 with sessions, see `protocol` and docs/hardware.md; `mjxwalk robot-sim` is one,
+simulated with MuJoCo C).
 """

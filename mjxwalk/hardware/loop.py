@@ -1,6 +1,5 @@
 """The 1 kHz control loop: the same `controller_step` as the MJX rollouts, jitted for the CPU."""
 
-import dataclasses
 import gc
 import json
 import os
@@ -12,58 +11,38 @@ import numpy as np
 from mjxwalk.base import files
 from mjxwalk.core import controller
 from mjxwalk.core.tick import SENSORS, make_step, sensor_size  # noqa: F401  (the loop's API)
+from mjxwalk.hardware.protocol import LinkError  # noqa: F401  (the loop's API)
+from mjxwalk.hardware.safety import EXIT_CODES, JOINTS, Safety, _Guard, _safe_torque, fault_kind, for_robot  # noqa: F401
 
-
-@dataclasses.dataclass(frozen=True)
-class Safety:
-  """Safety settings.
-
-  watchdog_s: sensor data older than this (none valid since) trips the watchdog; safe: the safe
-  output, "zero" (zero torque) or "damping" (tau = -damping * dq); on_fault: "stop" ends the run
-  at a watchdog trip, "recover" resumes control when valid data returns; joint_limits: (J, 2)
-  rad, one (low, high) per joint, leaving them stops the run (the default: the shipped biped's;
-  `for_robot` takes a robot's own joint ranges); damping: N m s/rad.
-  """
-
-  watchdog_s: float = 0.02
-  safe: str = "damping"
-  on_fault: str = "recover"
-  joint_limits: tuple = ((-1.5, 1.5), (-0.1, 2.2), (-1.5, 1.5), (-0.1, 2.2))
-  damping: float = 0.5
-
-  def __post_init__(self):
-    if self.safe not in ("zero", "damping"):
-      raise ValueError(f"safe must be 'zero' or 'damping', got {self.safe!r}")
-    if self.on_fault not in ("stop", "recover"):
-      raise ValueError(f"on_fault must be 'stop' or 'recover', got {self.on_fault!r}")
-    if not self.watchdog_s > 0:
-      raise ValueError(f"watchdog_s must be > 0, got {self.watchdog_s!r}")
-
-
-def for_robot(safety: Safety, ranges) -> Safety:
-  """safety with a robot's own joint ranges (J, 2) as its joint limits."""
-  return dataclasses.replace(safety, joint_limits=tuple((float(lo), float(hi)) for lo, hi in ranges))
+DEFAULT_SAFETY = Safety()
+CATCH_UP_S = 0.1  # s: a loop behind by less runs its due ticks back to back; by more, it loses them
+SAFE_END = (5, 0.02)  # every run ends with this many safe commands over this many seconds
 
 
 class Pacer:
   """Paces ticks k = 0, 1, ... at t0 + k * period on the wall clock by spinning (sleeping lets the
-  core idle, and waking costs ~150 us); a tick later than a period counts the ticks it lost and
-  re-phases the clock from now."""
+  core idle, and waking costs ~150 us). A tick later than a period is counted (late_ticks); if it is
+  later than catch_up_s too, the ticks it lost are counted (missed) and the clock re-phases from
+  now. Below catch_up_s the ticks due run back to back until the loop is on time again: a loop
+  against a robot on its own clock keeps the robot's time (the controller's dt is fixed)."""
 
-  def __init__(self, period: float, clock=time.perf_counter):
-    self.period, self.missed, self.clock = period, 0, clock
+  def __init__(self, period: float, clock=time.perf_counter, catch_up_s: float = 0.0):
+    self.period, self.missed, self.late_ticks, self.clock, self.catch_up_s = period, 0, 0, clock, catch_up_s
     self.t0 = clock()
 
   def wait(self, k: int, spin: bool = True):
-    """Waits for tick k (without spin: only measures); returns (start time, lateness), s."""
+    """Waits for tick k (without spin: only measures); returns (start time, lateness), s. The spin
+    yields the GIL (time.sleep(0)) so that a thread beside it (a simulator in tests) runs."""
     target = self.t0 + k * self.period
     while spin and self.clock() < target:
-      pass
+      time.sleep(0)
     start = self.clock()
     late = start - target
     if late > self.period:
-      self.missed += int(late // self.period)
-      self.t0 += late
+      self.late_ticks += 1
+      if late > self.catch_up_s:
+        self.missed += int(late // self.period)
+        self.t0 += late
     return start, late
 
 
@@ -94,51 +73,31 @@ def idle(rate: float = 1000.0, seconds: float = 20.0) -> dict:
 
 
 def _log_fields(nj: int = 4, nl: int = 2):
-  """Every tick's log for nj joints and nl legs: name, shape, dtype."""
+  """Every tick's log for nj joints and nl legs: name, shape, dtype. t, q, dq, contact: the reading
+  the tick acted on (new: it came this tick; else held from an earlier tick); mode: 0 control,
+  1 the safe output for a fault or the watchdog, 2 the safe output for the robot's own safe mode."""
   return (
     ("t", (), np.float64),
     ("q", (nj,), np.float32),
     ("dq", (nj,), np.float32),
     ("contact", (nl,), bool),
+    ("new", (), bool),
     ("tau", (nj,), np.float32),
     ("q_des", (nj,), np.float32),
     ("phi_ref", (), np.float32),
     ("safe", (), bool),
+    ("mode", (), np.int8),
     ("compute_us", (), np.float32),
     ("jitter_us", (), np.float32),
     ("strike", (nl,), bool),
   )
 
 
-class _Guard:
-  """The safety checks of one tick: the watchdog (no valid reading for safety.watchdog_s), the
-  joint limits and a fall the robot reports. check() -> (safe, stop_reason or None)."""
-
-  def __init__(self, safety: Safety, t0: float):
-    self.safety, self.lim = safety, np.asarray(safety.joint_limits, np.float64)
-    self.last_good, self.tripped, self.trips = t0, False, 0
-
-  def check(self, reading, now, robot):
-    if reading is None:
-      if now - self.last_good <= self.safety.watchdog_s:
-        return False, None
-      self.trips += not self.tripped
-      self.tripped = True
-      return True, "watchdog" if self.safety.on_fault == "stop" else None
-    self.last_good, self.tripped = now, False
-    q = reading[1]
-    if np.any(q < self.lim[:, 0]) or np.any(q > self.lim[:, 1]):
-      return True, "joint_limit"
-    if robot.fallen:
-      return True, "fall"
-    return False, None
-
-
-def _log_tick(log, k, reading, tau, safe, out, compute_s, late_s):
-  """Tick k's row of the log: the reading (if any), the torques, the controller's outputs, timing."""
-  if reading is not None:
-    log["t"][k], log["q"][k], log["dq"][k], log["contact"][k] = reading
-  log["tau"][k], log["safe"][k] = tau, safe
+def _log_tick(log, k, r, new, tau, mode, out, compute_s, late_s):
+  """Tick k's row of the log: the reading acted on (if any), the torques, the controller's outputs, timing."""
+  if r is not None:
+    log["t"][k], log["q"][k], log["dq"][k], log["contact"][k] = r.t, r.q, r.dq, r.contact
+  log["new"][k], log["tau"][k], log["safe"][k], log["mode"][k] = new, tau, mode != 0, mode
   nj, nl = log["q"].shape[1], log["strike"].shape[1]
   log["q_des"][k], log["phi_ref"][k] = out[nj : 2 * nj], out[2 * nj]
   log["strike"][k] = out[2 * nj + 1 : 2 * nj + 1 + nl] > 0.5
@@ -146,52 +105,78 @@ def _log_tick(log, k, reading, tau, safe, out, compute_s, late_s):
   log["jitter_us"][k] = late_s * 1e6
 
 
-def _safe_torque(safety: Safety, reading, tau_max):
-  """The safe output: zero torque, or damping against the last joint rates read."""
-  if safety.safe == "zero":
-    return np.zeros_like(tau_max)
-  dq = reading[2] if reading is not None else np.zeros_like(tau_max)
-  return np.clip(-safety.damping * np.asarray(dq), -tau_max, tau_max)
-
-
-def _report(robot, rate, seconds, ticks, steps, stop_reason, trips, log, compute, jitter, missed) -> dict:
+def _report(
+  robot, rate, seconds, ticks, wall, steps, stop_reason, guard, log, compute, jitter, missed, late_ticks, signum
+):
   c_us, j_us = np.array(compute) * 1e6, np.array(jitter) * 1e6
   pct = lambda a, q: float(np.percentile(a, q)) if a.size else float("nan")
+  new = int(log["new"].sum())
   return dict(
     backend=type(robot).__name__,
     rate_hz=rate,
     seconds=seconds,
     ticks=ticks,
+    achieved_rate_hz=ticks / wall if wall > 0 else float("nan"),
     steps=steps,
     fell=stop_reason == "fall",
     stop_reason=stop_reason,
-    watchdog_trips=trips,
+    stop_detail=guard.detail if stop_reason not in (None, "interrupted") else None,
+    exit_code=128 + signum if stop_reason == "interrupted" else EXIT_CODES[stop_reason or "time"],
+    watchdog_trips=guard.trips,
     safe_ticks=int(log["safe"].sum()),
+    new_inputs=new,
+    late_inputs=ticks - new,  # ticks that found no new valid reading
+    held_ticks=guard.held,  # of those, the ticks controlled on the last reading (within the watchdog)
+    faults=dict(guard.faults),  # onsets by name
+    fault_ticks=dict(guard.fault_ticks),
+    robot_safe_mode_ticks=guard.robot_safe_ticks,
+    safe_end=SAFE_END[0],
     tick_p50_us=pct(c_us, 50),
     tick_p99_us=pct(c_us, 99),
     tick_max_us=pct(c_us, 100),
-    jitter_p50_us=float(np.percentile(j_us, 50)),
-    jitter_p99_us=float(np.percentile(j_us, 99)),
-    jitter_max_us=float(j_us.max()),
-    missed_ticks=int(missed),
+    jitter_p50_us=pct(j_us, 50),
+    jitter_p99_us=pct(j_us, 99),
+    jitter_max_us=pct(j_us, 100),
+    missed_ticks=int(missed),  # ticks lost (the loop re-phased: behind by more than CATCH_UP_S)
+    late_ticks=int(late_ticks),  # ticks started more than a period late (caught up)
     link=dict(getattr(robot, "stats", {})),
   )
 
 
-class LinkError(RuntimeError):
-  """No valid reading came from the robot before the loop's connect timeout."""
-
-
 def _first_reading(robot, connect_s: float, on_wait):
-  """The robot's first valid reading, waited for up to connect_s (None if none came)."""
+  """The robot's first valid reading (no fault), waited for up to connect_s (None if none came)."""
   t0 = time.perf_counter()
   while (left := connect_s - (time.perf_counter() - t0)) > 0:
     reading = robot.read(timeout=min(1.0, left))
-    if reading is not None:
+    if reading is not None and not getattr(reading, "fault", None):
       return reading
-    if on_wait is not None and time.perf_counter() - t0 < connect_s:
+    if reading is None and on_wait is not None and time.perf_counter() - t0 < connect_s:
       on_wait(time.perf_counter() - t0)
   return None
+
+
+def _no_robot(robot, connect_s):
+  """The LinkError for a robot that gave no valid reading within connect_s: what came instead."""
+  version = getattr(robot, "version_error", None)
+  if version:
+    return LinkError(f"the robot answered in another link version ({version}); update it to docs/hardware.md v2")
+  stats = {k: v for k, v in getattr(robot, "stats", {}).items() if v and k not in ("hellos", "sessions")}
+  came = f"; what came: {stats}" if stats else ""
+  return LinkError(f"no valid sensor data from the robot within {connect_s:g} s (--connect-s to wait longer){came}")
+
+
+def _safe_end(robot, tau, realtime):
+  """SAFE_END[0] safe commands over SAFE_END[1] s, then the robot's goodbye if its link has one."""
+  n, span = SAFE_END
+  for i in range(n):
+    try:
+      robot.write(tau, safe=True)
+    except OSError:
+      pass
+    if realtime and i < n - 1:
+      time.sleep(span / (n - 1))
+  if hasattr(robot, "goodbye"):
+    robot.goodbye()
 
 
 def run(
@@ -200,7 +185,7 @@ def run(
   cs: controller.ControllerState,
   rate: float = 1000.0,
   seconds: float = 20.0,
-  safety: Safety = Safety(),
+  safety: Safety = DEFAULT_SAFETY,
   log_path: str = None,
   realtime: bool = True,
   connect_s: float = 1.0,
@@ -208,11 +193,14 @@ def run(
 ) -> dict:
   """Runs the loop for `seconds` (ticks = rate * seconds) and returns its report.
 
-  Each tick: read the sensors (waiting at most the watchdog for a self-paced robot), call the
-  jitted controller, clamp, write the torques. Without fresh data past the watchdog, or beyond a
-  joint limit, or after a fall, the robot gets the safe output. Ctrl-C stops with a safe command.
-  Before the first tick it waits up to connect_s for the robot's first valid reading, calling
-  on_wait(seconds waited) once a second meanwhile; LinkError past it.
+  The loop ticks on its own clock (a `Pacer`; realtime=False: as fast as it goes, for a robot
+  simulated in process). Each tick: take the newest reading if one came (never waiting for it), check
+  it (`_Guard`: watchdog, the link's faults, ranges, the robot's safe mode, joint limits, a fall),
+  call the jitted controller on it (or on the last reading, within the watchdog), clamp, write the
+  torques; or write the safe output. A stop (a fall, a joint limit, a fault under on_fault "stop",
+  a fault past give_up_s) ends the run; every end, Ctrl-C and errors included, sends SAFE_END's
+  safe commands and the link's goodbye. Before the first tick it waits up to connect_s for the
+  robot's first valid reading, calling on_wait(seconds waited) once a second meanwhile; LinkError past it.
   """
   attitude = getattr(robot, "attitude", None)  # (torso pitch, rate): what posture feedback reads
   if p.posture and attitude is None:
@@ -236,31 +224,27 @@ def run(
   x = np.zeros(sensor_size(p.cpg.legs), np.float32)  # the controller's input
   for _ in range(3):  # compile and warm up before the robot is contacted: no compile in the loop
     jax.block_until_ready(step(flat, x))
-  out, compute, jitter, stop_reason = np.zeros(2 * nj + nl + 2), [], [], None
+  out, compute, jitter, stop_reason, signum = np.zeros(2 * nj + nl + 2), [], [], None, 0
   log = {k: np.zeros((n,) + sh, dt) for k, sh, dt in _log_fields(nj, nl)}
   gc.collect()
-  gc.disable()  # no collector pauses inside the loop
+  gc.disable()  # no collector pauses inside the loop (nor between the first reading and it)
   reading = _first_reading(robot, connect_s, on_wait)
   if reading is None:
     gc.enable()
-    raise LinkError(f"no sensor data from the robot within {connect_s:g} s (--connect-s to wait longer)")
-  pacer = Pacer(period)
-  guard, prev_start, k = _Guard(safety, pacer.t0), pacer.t0, 0
+    raise _no_robot(robot, connect_s)
+  pacer = Pacer(period, catch_up_s=CATCH_UP_S)
+  t_start = pacer.t0
+  guard, k, safe_tau = _Guard(safety, pacer.t0, nj), 0, np.zeros(nj)
   try:
     for k in range(n):
-      if robot.self_paced:  # paced by the robot's packets: jitter is the arrival interval's error
-        start = time.perf_counter()
-        late = (start - prev_start - period) if k > 0 else 0.0
-      else:
-        start, late = pacer.wait(k, spin=realtime)
-      prev_start = start
+      start, late = pacer.wait(k, spin=realtime)
       jitter.append(late)
-      if k > 0:
-        reading = robot.read(timeout=safety.watchdog_s if robot.self_paced else 0.0)
-      safe, stop_reason = guard.check(reading, time.perf_counter(), robot)
-      if not safe:
+      new = reading if k == 0 else robot.read(0.0)  # never waits: a missing packet is a late input
+      reading = None
+      mode, stop_reason, r = guard.check(new, time.perf_counter())
+      if mode == 0:
         tc = time.perf_counter()
-        x[0], x[1 : 1 + nj], x[1 + nj : 1 + 2 * nj], x[1 + 2 * nj : 1 + 2 * nj + nl] = reading
+        x[0], x[1 : 1 + nj], x[1 + nj : 1 + 2 * nj], x[1 + 2 * nj : 1 + 2 * nj + nl] = r.t, r.q, r.dq, r.contact
         if p.posture:
           x[-2:] = attitude()
         flat, out_j = step(flat, x)
@@ -268,19 +252,37 @@ def run(
         tau = np.clip(out[:nj].astype(np.float64), -tau_max, tau_max)
         compute.append(time.perf_counter() - tc)
       else:
-        tau = _safe_torque(safety, reading, tau_max)
-      robot.write(tau, safe=safe)
-      _log_tick(log, k, reading, tau, safe, out, compute[-1] if not safe and compute else np.nan, late)
+        trusted = r if r is not None and guard.last_fault[0] is None else None
+        tau = safe_tau = _safe_torque(safety, trusted, tau_max)
+      robot.write(tau, safe=mode != 0)
+      _log_tick(log, k, r, new is not None, tau, mode, out, compute[-1] if mode == 0 else np.nan, late)
       if stop_reason:
         break
-  except KeyboardInterrupt:
-    stop_reason = "interrupted"
-    robot.write(np.zeros(nj), safe=True)
-  gc.enable()
+  except KeyboardInterrupt as e:  # Ctrl-C, or a signal the CLI turned into one (SIGTERM)
+    stop_reason, signum = "interrupted", int(getattr(e, "signum", 2))
+  finally:
+    _safe_end(robot, safe_tau if stop_reason else np.zeros(nj), realtime)
+    gc.enable()
+  wall = time.perf_counter() - t_start
   ticks = k + 1
   log = {key: v[:ticks] for key, v in log.items()}
   steps = int(np.asarray(unravel(flat).cpg.n))
-  report = _report(robot, rate, seconds, ticks, steps, stop_reason, guard.trips, log, compute, jitter, pacer.missed)
+  args = (
+    rate,
+    seconds,
+    ticks,
+    wall,
+    steps,
+    stop_reason,
+    guard,
+    log,
+    compute,
+    jitter,
+    pacer.missed,
+    pacer.late_ticks,
+    signum,
+  )
+  report = _report(robot, *args)
   if log_path:
     os.makedirs(os.path.dirname(os.path.abspath(log_path)) or ".", exist_ok=True)
     with files.atomic_path(log_path) as tmp:

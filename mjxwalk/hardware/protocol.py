@@ -1,34 +1,99 @@
-"""The mjxwalk robot link, version 1: two fixed-size little-endian UDP datagrams.
+"""The mjxwalk robot link, version 2: two fixed-size little-endian UDP datagrams in a session.
 
-Sensor packet, robot -> controller (60 bytes):
-  magic b"MJXS" | version u8 = 1 | flags u8 (bit 0: robot in safe mode, bit 1: fallen) | reserved u16 |
-  seq u32 (increments by 1 per robot tick) | t f64 (robot clock, s) | q 4 x f32 (rad) |
-  dq 4 x f32 (rad/s) | contact u8 (bit 0 left sole, bit 1 right) | pad 3 bytes | crc32 u32
-Command packet, controller -> robot (40 bytes):
-  magic b"MJXC" | version u8 = 1 | flags u8 (bit 0: safe command) | reserved u16 |
-  seq u32 (the sensor seq this answers) | t f64 (controller clock, s) | tau 4 x f32 (N m, joint
-  side, joint order L-HIP, L-KNEE, R-HIP, R-KNEE) | crc32 u32
-crc32 (zlib) covers every byte before it. A receiver drops packets of the wrong size, magic,
-version or checksum, and sensor packets whose seq is not newer than the last one accepted.
+Sensor packet, robot -> controller (72 bytes):
+  magic b"MJXS" | version u8 = 2 | flags u8 (bit 0: robot in safe mode, bit 1: fallen) | reserved u16 |
+  session u32 (the controller's, echoed) | seq u32 (1, 2, ... per session) | ack u32 (the newest
+  command seq the robot accepted, 0 none) | reserved u32 | t f64 (robot clock, s) | q 4 x f32 (rad) |
+  dq 4 x f32 (rad/s) | contact u8 (bit 0 left sole, bit 1 right) | reserved 3 bytes | crc32 u32
+Command packet, controller -> robot (52 bytes):
+  magic b"MJXC" | version u8 = 2 | flags u8 (bit 0: safe, bit 1: hello, bit 2: goodbye) | reserved u16 |
+  session u32 | seq u32 (1, 2, ... per session) | ack u32 (the sensor seq this answers, 0 none) |
+  reserved u32 | t f64 (controller clock, s) | tau 4 x f32 (N m, joint side, L-HIP, L-KNEE, R-HIP,
+  R-KNEE) | crc32 u32
+crc32 (zlib) covers every byte before it. Reserved fields and bits are 0; a receiver drops a packet
+whose reserved bits are set, as it drops one of the wrong size, magic, version or checksum, or with
+a non-finite number. docs/hardware.md is the specification (the session's rules among them).
 """
 
+import secrets
 import struct
 import zlib
+from typing import NamedTuple
 
 import numpy as np
 
-VERSION = 1
+VERSION = 2
 SENSOR_MAGIC, COMMAND_MAGIC = b"MJXS", b"MJXC"
-_SENSOR = struct.Struct("<4sBBHId4f4fB3x")
-_COMMAND = struct.Struct("<4sBBHId4f")
-SENSOR_SIZE = _SENSOR.size + 4
-COMMAND_SIZE = _COMMAND.size + 4
+_SENSOR = struct.Struct("<4sBBHIIIId4f4fB3s")
+_COMMAND = struct.Struct("<4sBBHIIIId4f")
+SENSOR_SIZE = _SENSOR.size + 4  # 72
+COMMAND_SIZE = _COMMAND.size + 4  # 52
+V1_SIZES = {SENSOR_MAGIC: 60, COMMAND_MAGIC: 40}  # version 1's, to name it when one comes
+
 FLAG_SAFE = 1  # command: safe output; sensor: the robot is in safe mode
 FLAG_FALLEN = 2  # sensor: the robot detected a fall (a simulator knows; a real robot may not)
+FLAG_HELLO = 2  # command: open (or keep) this session
+FLAG_GOODBYE = 4  # command: the session ends; the robot applies its safe output
+SENSOR_FLAGS = FLAG_SAFE | FLAG_FALLEN  # every other bit is reserved
+COMMAND_FLAGS = FLAG_SAFE | FLAG_HELLO | FLAG_GOODBYE
+CONTACT_BITS = 3
+NO_SESSION = 0
+SEQ_MOD = 1 << 32
+
+
+class LinkError(RuntimeError):
+  """The link cannot run: no robot answered, its address does not resolve, it speaks another version."""
 
 
 class PacketError(ValueError):
-  """A datagram that is not a valid packet; the message says why."""
+  """A datagram that is not a valid packet; the message says why, kind names the check
+  ("size", "checksum", "magic", "version", "reserved", "nonfinite")."""
+
+  def __init__(self, message: str, kind: str):
+    super().__init__(message)
+    self.kind = kind
+
+
+class Sensor(NamedTuple):
+  session: int
+  seq: int
+  ack: int
+  t: float
+  q: np.ndarray  # (4,) rad
+  dq: np.ndarray  # (4,) rad/s
+  contact: np.ndarray  # (2,) bool
+  flags: int
+
+
+class Command(NamedTuple):
+  session: int
+  seq: int
+  ack: int
+  t: float
+  tau: np.ndarray  # (4,) N m
+  flags: int
+
+  @property
+  def safe(self) -> bool:
+    return bool(self.flags & FLAG_SAFE)
+
+  @property
+  def hello(self) -> bool:
+    return bool(self.flags & FLAG_HELLO)
+
+  @property
+  def goodbye(self) -> bool:
+    return bool(self.flags & FLAG_GOODBYE)
+
+
+def new_session() -> int:
+  """A random session id, never 0 (no session)."""
+  return secrets.randbits(32) or 1
+
+
+def newer(seq: int, last: int) -> bool:
+  """seq comes after last (mod 2^32): 0 < (seq - last) mod 2^32 < 2^31."""
+  return 0 < ((seq - last) % SEQ_MOD) < (SEQ_MOD >> 1)
 
 
 def _seal(body: bytes) -> bytes:
@@ -36,45 +101,60 @@ def _seal(body: bytes) -> bytes:
 
 
 def _open(data: bytes, size: int, magic: bytes, what: str) -> bytes:
+  if len(data) >= 5 and data[:4] == magic and data[4] != VERSION:
+    raise PacketError(f"{what}: link version {data[4]}; this end speaks version {VERSION} only", "version")
   if len(data) != size:
-    raise PacketError(f"{what}: {len(data)} bytes, expected {size}")
+    raise PacketError(f"{what}: {len(data)} bytes, expected {size}", "size")
   body, (crc,) = data[:-4], struct.unpack("<I", data[-4:])
   if zlib.crc32(body) != crc:
-    raise PacketError(f"{what}: bad checksum")
+    raise PacketError(f"{what}: bad checksum", "checksum")
   if body[:4] != magic:
-    raise PacketError(f"{what}: bad magic {body[:4]!r}")
-  if body[4] != VERSION:
-    raise PacketError(f"{what}: version {body[4]}, expected {VERSION}")
+    raise PacketError(f"{what}: bad magic {body[:4]!r}", "magic")
   return body
 
 
-def pack_sensors(seq: int, t: float, q, dq, contact, flags: int = 0) -> bytes:
+def pack_sensors(seq: int, t: float, q, dq, contact, flags: int = 0, session: int = NO_SESSION, ack: int = 0) -> bytes:
   bits = int(bool(contact[0])) | (int(bool(contact[1])) << 1)
-  return _seal(
-    _SENSOR.pack(SENSOR_MAGIC, VERSION, flags, 0, seq & 0xFFFFFFFF, t, *map(float, q), *map(float, dq), bits)
+  body = _SENSOR.pack(
+    SENSOR_MAGIC,
+    VERSION,
+    flags,
+    0,
+    session,
+    seq % SEQ_MOD,
+    ack % SEQ_MOD,
+    0,
+    t,
+    *map(float, q),
+    *map(float, dq),
+    bits,
+    b"\0\0\0",
   )
+  return _seal(body)
 
 
-def unpack_sensors(data: bytes):
-  """(seq, t, q (4,), dq (4,), contact (2,) bool, flags)."""
+def unpack_sensors(data: bytes) -> Sensor:
   v = _SENSOR.unpack(_open(data, SENSOR_SIZE, SENSOR_MAGIC, "sensor packet"))
-  seq, t, bits = v[4], v[5], v[14]
-  q, dq = np.array(v[6:10], np.float32), np.array(v[10:14], np.float32)
+  flags, res16, session, seq, ack, res32, t, bits, res3 = v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[17], v[18]
+  if flags & ~SENSOR_FLAGS or bits & ~CONTACT_BITS or res16 or res32 or res3 != b"\0\0\0":
+    raise PacketError("sensor packet: reserved bits set", "reserved")
+  q, dq = np.array(v[9:13], np.float32), np.array(v[13:17], np.float32)
   if not (np.all(np.isfinite(q)) and np.all(np.isfinite(dq)) and np.isfinite(t)):
-    raise PacketError("sensor packet: non-finite value")
-  return seq, t, q, dq, np.array([bits & 1, bits & 2], bool), v[2]
+    raise PacketError("sensor packet: non-finite value", "nonfinite")
+  return Sensor(session, seq, ack, t, q, dq, np.array([bits & 1, bits & 2], bool), flags)
 
 
-def pack_command(seq: int, t: float, tau, safe: bool = False) -> bytes:
-  return _seal(
-    _COMMAND.pack(COMMAND_MAGIC, VERSION, FLAG_SAFE if safe else 0, 0, seq & 0xFFFFFFFF, t, *map(float, tau))
-  )
+def pack_command(seq: int, t: float, tau, flags: int = 0, session: int = NO_SESSION, ack: int = 0) -> bytes:
+  body = _COMMAND.pack(COMMAND_MAGIC, VERSION, flags, 0, session, seq % SEQ_MOD, ack % SEQ_MOD, 0, t, *map(float, tau))
+  return _seal(body)
 
 
-def unpack_command(data: bytes):
-  """(seq, t, tau (4,), safe)."""
+def unpack_command(data: bytes) -> Command:
   v = _COMMAND.unpack(_open(data, COMMAND_SIZE, COMMAND_MAGIC, "command packet"))
-  tau = np.array(v[6:10], np.float64)
-  if not np.all(np.isfinite(tau)):
-    raise PacketError("command packet: non-finite torque")
-  return v[4], v[5], tau, bool(v[2] & FLAG_SAFE)
+  flags, res16, res32 = v[2], v[3], v[7]
+  if flags & ~COMMAND_FLAGS or res16 or res32:
+    raise PacketError("command packet: reserved bits set", "reserved")
+  tau = np.array(v[9:13], np.float64)
+  if not (np.all(np.isfinite(tau)) and np.isfinite(v[8])):
+    raise PacketError("command packet: non-finite value", "nonfinite")
+  return Command(v[4], v[5], v[6], v[8], tau, flags)

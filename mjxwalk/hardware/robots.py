@@ -1,13 +1,38 @@
-"""Robot backends: MuJoCo C in process, and a robot process over UDP."""
+"""Robot backends: MuJoCo C in process, and a robot process over UDP (link version 2)."""
 
 import socket
 import time
+from typing import NamedTuple
 
 import mujoco
 import numpy as np
 
 from mjxwalk.core import biped
 from mjxwalk.hardware import protocol
+
+
+def joint_ranges(m, q_addr):
+  """(J, 2) the range of the joints at qpos addresses q_addr, rad (-pi, pi for a joint without one)."""
+  by_q = {int(m.jnt_qposadr[i]): i for i in range(m.njnt)}
+  out = []
+  for a in q_addr:
+    i = by_q[int(a)]
+    out.append(tuple(m.jnt_range[i]) if m.jnt_limited[i] else (-np.pi, np.pi))
+  return np.array(out, float)
+
+
+class Reading(NamedTuple):
+  """One sensor reading as the loop sees it: t (s, the controller's timeline), q (J,) rad, dq (J,)
+  rad/s, contact (L,) bool; the robot's own flags (safe mode, fallen); fault: the name of the check
+  this reading failed in the link (robot time, freshness), None if it passed."""
+
+  t: float
+  q: np.ndarray
+  dq: np.ndarray
+  contact: np.ndarray
+  safe_mode: bool = False
+  fallen: bool = False
+  fault: str = None
 
 
 class MujocoRobot:
@@ -30,18 +55,14 @@ class MujocoRobot:
     self.stats = dict(rejected=0)
 
   def read(self, timeout: float):
-    """(t, q, dq, contact) now; never late."""
+    """The reading now (t, q, dq, contact); never late."""
     d = self.d
-    return float(d.time), d.qpos[self._q].copy(), d.qvel[self._dq].copy(), d.sensordata[self._touch] > 0
+    q, dq, touch = d.qpos[self._q].copy(), d.qvel[self._dq].copy(), d.sensordata[self._touch] > 0
+    return Reading(float(d.time), q, dq, touch, fallen=bool(self.fallen))
 
   def joint_ranges(self):
     """(J, 2) each joint's range, rad (-pi, pi for a joint without one)."""
-    by_q = {int(self.m.jnt_qposadr[i]): i for i in range(self.m.njnt)}
-    out = []
-    for a in self._q:
-      i = by_q[a]
-      out.append(tuple(self.m.jnt_range[i]) if self.m.jnt_limited[i] else (-np.pi, np.pi))
-    return np.array(out, float)
+    return joint_ranges(self.m, self._q)
 
   def write(self, tau, safe: bool = False):
     if safe:
@@ -68,76 +89,181 @@ class MujocoRobot:
 
 
 class UdpRobot:
-  """A robot process speaking the mjxwalk link (hardware/protocol.py) on UDP.
+  """The controller's end of the mjxwalk link, version 2 (hardware/protocol.py, docs/hardware.md).
 
-  `read` waits up to `timeout` s for the next valid sensor packet and returns None if none came;
-  bad packets (size, magic, version, checksum, non-finite) and stale ones (duplicate or older
-  seq) are dropped and counted in `stats`. The robot's sensor stream paces the loop.
+  The socket is connected to the robot's address and port: the kernel drops datagrams from any
+  other source, and one that reaches it all the same (queued before the connect) is dropped and
+  counted (`foreign`). A session: until the robot echoes this end's random session id, every
+  command is a hello; a robot silent for `max_age_s` gets a new session (its reboot, or a lost
+  link, is re-established by the next answer). Sequence numbers are per session.
+
+  `read` never blocks past its timeout (the loop's own clock paces it: timeout 0) and returns the
+  newest valid reading (a `Reading`) or None. Dropped and counted in `stats`: bad packets (size,
+  magic, checksum, reserved bits, non-finite: `corrupt`; another link version: `version`), another
+  session's (`other_session`), not newer than the last (`stale`), from another source (`foreign`),
+  and valid ones superseded by a newer one in the same read (`superseded`). A packet that fails a
+  check of its robot time (not increasing, beyond 1e9 s, or ahead of the arrival clock by more than
+  max_age_s) or of its freshness (the command it acknowledges was sent more than max_age_s before
+  it arrived) comes back with its fault named (`Reading.fault`): the loop gives the safe output.
   """
 
-  self_paced = True
+  self_paced = False
   legs = (2, 2)  # the link's layout (hardware/protocol.py): 4 joints, 2 foot switches
+  MAX_TIME = 1e9  # s: a robot time beyond this (31 years) is not a clock's
+  HELLO_S = 0.02  # s between hellos while a read waits for the robot to answer
+  SENT = 1024  # commands remembered for their send times (1 s at 1 kHz)
 
-  def __init__(self, host: str = "127.0.0.1", port: int = 47010, bind_port: int = 0):
-    self.addr = (host, port)
+  def __init__(self, host: str = "127.0.0.1", port: int = 47010, bind_port: int = 0, max_age_s: float = 0.02):
+    try:
+      ip = socket.gethostbyname(host)
+    except OSError as e:
+      raise protocol.LinkError(f"--host {host!r} does not resolve to an IPv4 address ({e})") from None
+    if not 0 < int(port) < 65536:
+      raise protocol.LinkError(f"--port {port!r} is not a UDP port: 1 to 65535")
+    self.peer, self.max_age_s, self.clock = (ip, int(port)), max_age_s, time.perf_counter
     self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    self.sock.bind(("127.0.0.1" if host in ("127.0.0.1", "localhost") else "0.0.0.0", bind_port))
-    self.last_seq = None
-    self.fallen = False
-    self.stats = dict(received=0, rejected=0, stale=0, corrupt=0)
-    self.connected = False
+    if bind_port:
+      self.sock.bind(("127.0.0.1" if ip.startswith("127.") else "0.0.0.0", bind_port))
+    self.sock.connect(self.peer)  # pinned: datagrams from any other source never reach this socket
     self.sock.setblocking(False)
+    self.t0 = self.clock()
+    self.stats = dict(
+      received=0,
+      rejected=0,
+      corrupt=0,
+      version=0,
+      other_session=0,
+      stale=0,
+      foreign=0,
+      superseded=0,
+      time_faults=0,
+      old=0,
+      sessions=0,
+      hellos=0,
+      commands=0,
+      send_errors=0,
+    )
+    self.version_error = None  # the message of the last packet of another link version
+    self.fallen = self.safe_mode = False
+    self._base, self._last_out = 0.0, None  # the controller's timeline: (t, arrival) of the last reading
+    self._hello_at = -1.0
+    self._new_session()
 
-  def read(self, timeout: float):
-    """The newest valid sensor reading, waiting up to `timeout` s for one; None if none came.
+  def _new_session(self):
+    self.session, self.cmd_seq, self.last_seq, self.established = protocol.new_session(), 0, None, False
+    self._sent = [(0, 0.0)] * self.SENT  # (seq, send time) of the newest commands, by seq % SENT
+    self._first_t = self._last_t = self._last_arrival = None
+    self.stats["sessions"] += 1
 
-    Until the first valid packet every call says hello (a safe command), so that a robot that
-    comes up later starts streaming. Packets queued behind the newest are read and dropped: the
-    controller acts on the freshest data.
-    """
-    if not self.stats["received"]:
-      try:
-        self.sock.sendto(protocol.pack_command(0, time.monotonic(), np.zeros(4), safe=True), self.addr)
-      except OSError:  # no route yet (the robot's network is not up): the next call tries again
-        pass
-      self.connected = True
-    got = self._recv(timeout)
-    while got is not None:
-      newer = self._recv(0.0)
-      if newer is None:
-        break
-      got = newer
-    return got
+  def read(self, timeout: float = 0.0):
+    """The newest valid reading, polling up to `timeout` s for one (saying hello every 20 ms while
+    no session is open); None if none came."""
+    now = self.clock()
+    if self.established and now - self._last_arrival > self.max_age_s:
+      self._new_session()  # the robot went silent (a reboot, a lost link): a new session
+    deadline, got = now + timeout, None
+    while True:
+      r = self._recv_one()
+      if r is not None:
+        if got is not None:
+          self.stats["superseded"] += 1
+        got = r
+        continue
+      if got is not None or self.clock() >= deadline:
+        return got
+      if not self.established and self.clock() - self._hello_at >= self.HELLO_S:
+        self.write(np.zeros(4), safe=True)
+      time.sleep(0)  # yield the GIL (a simulator thread in the same process) without idling
 
-  def _recv(self, timeout: float):
-    """Polls (spins) for a valid packet until the deadline: a core kept busy answers in
-    microseconds, while one woken from a blocking wait costs ~150 us (docs/hardware.md)."""
-    deadline = time.perf_counter() + timeout
+  def _drop(self, what: str):
+    self.stats["rejected"] += 1
+    self.stats[what] += 1
+
+  def _recv_one(self):
+    """The next valid packet as a Reading; None when the socket holds none (invalid ones are
+    dropped and counted on the way)."""
     while True:
       try:
-        data, _ = self.sock.recvfrom(256)
-      except (BlockingIOError, ConnectionRefusedError):  # nothing yet; refused: a hello reached no robot
-        if time.perf_counter() >= deadline:
-          return None
-        time.sleep(0)  # yield the GIL (a simulator thread in the same process) without idling
+        data, addr = self.sock.recvfrom(256)
+      except (BlockingIOError, InterruptedError):
+        return None
+      except ConnectionRefusedError:  # an ICMP answer to a hello: no robot on that port yet
+        continue
+      if addr != self.peer:
+        self._drop("foreign")
         continue
       try:
-        seq, t, q, dq, contact, flags = protocol.unpack_sensors(data)
-      except protocol.PacketError:
-        self.stats["rejected"] += 1
-        self.stats["corrupt"] += 1
+        s = protocol.unpack_sensors(data)
+      except protocol.PacketError as e:
+        if e.kind == "version":
+          self.version_error = str(e)
+        self._drop("version" if e.kind == "version" else "corrupt")
         continue
-      if self.last_seq is not None and not 0 < ((seq - self.last_seq) & 0xFFFFFFFF) < 0x80000000:
-        self.stats["rejected"] += 1
-        self.stats["stale"] += 1
+      if s.session != self.session:
+        self._drop("other_session")
         continue
-      self.last_seq = seq
-      self.stats["received"] += 1
-      self.fallen = bool(flags & protocol.FLAG_FALLEN)
-      return t, q, dq, contact
+      if self.last_seq is not None and not protocol.newer(s.seq, self.last_seq):
+        self._drop("stale")
+        continue
+      return self._accept(s)
+
+  def _accept(self, s):
+    arrival = self.clock()
+    self.last_seq = s.seq
+    self.stats["received"] += 1
+    fault = None
+    if not 0.0 <= s.t < self.MAX_TIME:
+      fault = "robot_time_insane"
+    elif self._last_t is not None and s.t <= self._last_t:
+      fault = "robot_time_not_increasing"
+    elif self._last_t is not None and s.t - self._last_t > arrival - self._last_arrival + self.max_age_s:
+      fault = "robot_time_ahead"
+    if fault:
+      self.stats["time_faults"] += 1
+    else:
+      seq, sent = self._sent[s.ack % self.SENT]
+      if s.ack == 0 or seq != s.ack or sent > arrival:
+        fault = "ack_unknown"  # it acknowledges no command of this session that this end remembers
+      elif arrival - sent > self.max_age_s:
+        fault = "stale"  # the newest command the robot had taken was older than max_age_s: old data
+      if fault:
+        self.stats["old"] += 1
+    if fault:
+      return Reading(np.nan, s.q, s.dq, s.contact, fault=fault)
+    if not self.established:  # the session's first reading: its time continues the timeline
+      self.established = True
+      self._base = 0.0 if self._last_out is None else self._last_out[0] + (arrival - self._last_out[1])
+      self._first_t = s.t
+    self._last_t, self._last_arrival = s.t, arrival
+    t = self._base + (s.t - self._first_t)
+    self._last_out = (t, arrival)
+    self.fallen, self.safe_mode = bool(s.flags & protocol.FLAG_FALLEN), bool(s.flags & protocol.FLAG_SAFE)
+    return Reading(t, s.q, s.dq, s.contact, safe_mode=self.safe_mode, fallen=self.fallen)
+
+  def _send(self, flags: int, tau):
+    now = self.clock()
+    self.cmd_seq += 1
+    self._sent[self.cmd_seq % self.SENT] = (self.cmd_seq, now)
+    pkt = protocol.pack_command(self.cmd_seq, now - self.t0, tau, flags, self.session, self.last_seq or 0)
+    try:
+      self.sock.send(pkt)
+    except OSError:  # refused (no robot on that port yet) or no route: counted; the next tick tries again
+      self.stats["send_errors"] += 1
 
   def write(self, tau, safe: bool = False):
-    self.sock.sendto(protocol.pack_command(self.last_seq or 0, time.monotonic(), tau, safe), self.addr)
+    """A command answering the newest reading; a hello (safe) while no session is open."""
+    if not self.established:
+      self._hello_at = self.clock()
+      self.stats["hellos"] += 1
+      self._send(protocol.FLAG_HELLO | protocol.FLAG_SAFE, np.zeros(4))
+    else:
+      self.stats["commands"] += 1
+      self._send(protocol.FLAG_SAFE if safe else 0, tau)
+
+  def goodbye(self, repeat: int = 3):
+    """Ends the session: `repeat` goodbyes (a safe command the robot ends its session on)."""
+    for _ in range(repeat):
+      self._send(protocol.FLAG_GOODBYE | protocol.FLAG_SAFE, np.zeros(4))
 
   def pose(self):
     """The link carries no pose; the robot reports a fall in its flags instead."""

@@ -1,11 +1,19 @@
-"""`mjxwalk robot-sim`: the biped simulated with MuJoCo C at 1 kHz behind the UDP robot link.
+"""`mjxwalk robot-sim`: the biped simulated with MuJoCo C at 1 kHz behind the UDP robot link, version 2.
 
-Each tick it sends a sensor packet to the client (the address of the first command packet it
-got), collects commands until the tick's deadline, applies the newest valid one (clamped to the
-torque limits), and steps the physics. No valid command for `watchdog_s` means zero torque.
+A robot as docs/hardware.md asks one to be. It waits for a hello; the hello's source becomes the
+session's peer, and its session id is echoed in every sensor packet (seq 1, 2, ... per session).
+Each tick it sends a sensor packet to the peer, collects commands until the tick's deadline,
+applies the newest valid one (clamped to the torque limits) and steps the physics. A command is
+valid only from the peer, in the session, and newer than the last; its torques are applied only
+if it answers a sensor packet sent at most `max_age_s` ago (a safe command always is). No valid
+command for `watchdog_s` means zero torque and the safe-mode flag; then (and only then, or after
+a goodbye) a hello from another source may take the session over: a restarted controller. A
+goodbye ends the session: zero torque, and (after_goodbye "exit") the end of serve.
 """
 
+import errno
 import socket
+import sys
 import time
 
 import mujoco
@@ -13,6 +21,20 @@ import numpy as np
 
 from mjxwalk.core import biped
 from mjxwalk.hardware import protocol
+
+
+class _Session:
+  """The robot's side of one session: its peer, id, sequence numbers and recent send times."""
+
+  RING = 256
+
+  def __init__(self, peer, sid, cmd_seq):
+    self.peer, self.id, self.seq, self.cmd_seq = peer, sid, 0, cmd_seq
+    self.sent = [(0, 0.0)] * self.RING  # (sensor seq, send time) by seq % RING
+
+  def sent_at(self, seq):
+    s, t = self.sent[seq % self.RING]
+    return t if s == seq and seq else None
 
 
 def serve(
@@ -28,47 +50,88 @@ def serve(
   wait_s: float = 30.0,
   faults=None,
   on_bind=None,
+  max_age_s: float = 0.02,
+  after_goodbye: str = "exit",
 ):
-  """Serves until `seconds` of robot time pass (None: forever) or Ctrl-C. Returns its stats.
+  """Serves until `seconds` of robot time pass (None: forever), a goodbye (after_goodbye "exit")
+  or Ctrl-C. Returns its stats.
 
   faults: optional callable(seq, packet bytes) -> list of datagrams to send instead (tests use it
   to drop, delay, duplicate, reorder and corrupt packets). on_bind: called with the bound
   (host, port) once the socket listens. realtime=False runs in lockstep: each tick waits (up to
   50 ms) for the command answering its sensor packet instead of for the wall clock.
   """
+  if after_goodbye not in ("exit", "wait"):
+    raise ValueError(f"after_goodbye must be 'exit' or 'wait', got {after_goodbye!r}")
   m = biped.load_model(model)
   ix = biped.Index.of(m)
+  if tuple(ix.legs) != (2, 2):
+    raise ValueError(f"robot-sim: the link carries 2 legs of 2 joints; {model} has joints per leg {tuple(ix.legs)}")
   d = mujoco.MjData(m)
   if qpos is not None:
     d.qpos[:], d.qvel[:] = qpos, qvel
   mujoco.mj_forward(m, d)
-  sock, client = _wait_for_client(host, port, wait_s, on_bind)
-  stats = dict(ticks=0, commands=0, rejected=0, watchdog_ticks=0, fell=False)
+  sock = _bind(host, port)
+  if on_bind:
+    on_bind(sock.getsockname())
+  stats = dict(
+    ticks=0,
+    commands=0,
+    rejected=0,
+    corrupt=0,
+    version=0,
+    foreign=0,
+    other_session=0,
+    stale=0,
+    old=0,
+    watchdog_ticks=0,
+    sessions=0,
+    goodbyes=0,
+    fell=False,
+  )
   tau_max = np.array(ix.tau_max)
   q_i, dq_i, touch = list(ix.q), list(ix.dq), list(ix.touch)
-  cmd = dict(tau=np.zeros(4), t=time.perf_counter())  # the newest valid command and when it came
-  period, t0, seq = 1.0 / rate, time.perf_counter(), 0
+  state = dict(session=None, tau=np.zeros(4), t=-np.inf, ended=False)  # the newest valid command and when
+  period, k = 1.0 / rate, 0
   try:
+    if not _wait_for_hello(sock, wait_s, state, stats, watchdog_s):
+      raise RuntimeError(f"robot-sim: no controller said hello within {wait_s:g} s")
+    t0 = time.perf_counter()
     while seconds is None or d.time < seconds:
       fallen = biped.fallen(ix, d.qpos)
       stats["fell"] |= fallen
-      flags = protocol.FLAG_FALLEN if fallen else 0
-      pkt = protocol.pack_sensors(seq, d.time, d.qpos[q_i], d.qvel[dq_i], d.sensordata[touch] > 0, flags)
-      outs = faults(seq, pkt) if faults else [pkt]
-      for out in outs:
-        sock.sendto(out, client)
-      # realtime: collect commands until the tick's wall-clock deadline; lockstep: wait (at most
-      # 50 ms) for the answer to this tick's packet, if it was sent at all.
-      deadline = t0 + (seq + 1) * period if realtime else time.perf_counter() + (0.05 if pkt in outs else 0.0)
-      _collect_commands(sock, deadline, None if realtime else seq, tau_max, cmd, stats)
-      tau = cmd["tau"]
-      if time.perf_counter() - cmd["t"] > watchdog_s:
+      now = time.perf_counter()
+      idle = now - state["t"] > watchdog_s
+      sess = state["session"]
+      sent = []
+      if sess is not None:
+        sess.seq += 1
+        flags = (protocol.FLAG_FALLEN if fallen else 0) | (protocol.FLAG_SAFE if idle else 0)
+        pkt = protocol.pack_sensors(
+          sess.seq, d.time, d.qpos[q_i], d.qvel[dq_i], d.sensordata[touch] > 0, flags, sess.id, sess.cmd_seq
+        )
+        sent = faults(sess.seq, pkt) if faults else [pkt]
+        sess.sent[sess.seq % sess.RING] = (sess.seq, now)
+        for out in sent:
+          sock.sendto(out, sess.peer)
+      # realtime: collect commands until the tick's wall-clock deadline (a late robot catches up);
+      # lockstep: wait (at most 50 ms) for the answer to this tick's packet, if it was sent at all.
+      if realtime:
+        deadline = t0 + (k + 1) * period
+      else:
+        deadline = time.perf_counter() + (0.05 if sess is not None and pkt in sent else 0.0)
+      answer = None if realtime or sess is None else sess.seq
+      _collect(sock, deadline, answer, tau_max, state, stats, watchdog_s, max_age_s)
+      if state["ended"] and after_goodbye == "exit":
+        break
+      tau = state["tau"]
+      if time.perf_counter() - state["t"] > watchdog_s:
         tau = np.zeros(4)
         stats["watchdog_ticks"] += 1
       biped.set_ctrl(ix, d, tau)
       mujoco.mj_step(m, d)
-      seq += 1
-      stats["ticks"] = seq
+      k += 1
+      stats["ticks"] = k
   except KeyboardInterrupt:
     pass
   finally:
@@ -77,40 +140,100 @@ def serve(
   return stats
 
 
-def _wait_for_client(host, port, wait_s, on_bind):
-  """(socket, client address): bound to (host, port), after the first command packet (hello)."""
+def _bind(host, port):
+  """The robot's socket, bound to (host, port) alone: no SO_REUSEADDR, so a second robot on the
+  port is an error rather than a silent sharer."""
   sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-  sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-  sock.bind((host, port))
-  if on_bind:
-    on_bind(sock.getsockname())
-  sock.settimeout(wait_s)
   try:
-    _, client = sock.recvfrom(256)  # hello: any command packet
-  except TimeoutError:
+    sock.bind((host, port))
+  except OSError as e:
     sock.close()
-    raise RuntimeError(f"robot-sim: no client within {wait_s} s") from None
-  return sock, client
+    if e.errno == errno.EADDRINUSE:
+      raise RuntimeError(f"robot-sim: udp {host}:{port} is in use (another robot on this port?)") from None
+    raise RuntimeError(f"robot-sim: cannot bind udp {host}:{port}: {e.strerror or e}") from None
+  return sock
 
 
-def _collect_commands(sock, deadline, answer_to, tau_max, cmd, stats):
-  """Reads command packets until the deadline, keeping the newest valid one in cmd (safe: zero
-  torque; else clamped to tau_max); stops early at the answer to sensor packet answer_to."""
+def _wait_for_hello(sock, wait_s, state, stats, watchdog_s):
+  """Blocks (up to wait_s) until a hello opens a session; True if one did."""
+  deadline = time.perf_counter() + wait_s
+  while state["session"] is None:
+    if time.perf_counter() >= deadline:
+      return False
+    _collect(sock, min(deadline, time.perf_counter() + 0.1), None, None, state, stats, watchdog_s, 0.0)
+  return True
+
+
+_told_version = set()
+
+
+def _collect(sock, deadline, answer_to, tau_max, state, stats, watchdog_s, max_age_s):
+  """Reads command packets until the deadline, applying the session rules (docs/hardware.md);
+  keeps the newest valid command's torque in state (safe: zero; else clamped to tau_max); stops
+  early at the answer to sensor packet answer_to, or at a goodbye."""
   while True:
     left = deadline - time.perf_counter()
     if left <= 0:
       return
     sock.settimeout(left)
     try:
-      data, _ = sock.recvfrom(256)
-    except (TimeoutError, BlockingIOError):
+      data, addr = sock.recvfrom(256)
+    except (TimeoutError, BlockingIOError, InterruptedError):
       return
+    except ConnectionRefusedError:  # an ICMP answer to a packet sent to a controller that is gone
+      continue
+    now = time.perf_counter()
     try:
-      cseq, _, ctau, safe = protocol.unpack_command(data)
-    except protocol.PacketError:
+      c = protocol.unpack_command(data)
+    except protocol.PacketError as e:
       stats["rejected"] += 1
+      stats["version" if e.kind == "version" else "corrupt"] += 1
+      if e.kind == "version" and addr not in _told_version:
+        _told_version.add(addr)
+        print(f"robot-sim: {addr[0]}:{addr[1]} sent a {e}: ignored (docs/hardware.md)", file=sys.stderr)
+      continue
+    sess = state["session"]
+    if c.hello:
+      idle = now - state["t"] > watchdog_s or sess is None
+      if sess is not None and addr != sess.peer and not idle:
+        stats["rejected"] += 1
+        stats["foreign"] += 1  # a live session belongs to its peer
+        continue
+      if sess is None or addr != sess.peer or c.session != sess.id:
+        state["session"] = sess = _Session(addr, c.session, c.seq)
+        state["ended"] = False
+        stats["sessions"] += 1
+      elif protocol.newer(c.seq, sess.cmd_seq):
+        sess.cmd_seq = c.seq
+      state["tau"], state["t"] = np.zeros(4), now  # a hello is a safe command
+      stats["commands"] += 1
+      continue
+    if sess is None or addr != sess.peer:
+      stats["rejected"] += 1
+      stats["foreign"] += 1
+      continue
+    if c.session != sess.id:
+      stats["rejected"] += 1
+      stats["other_session"] += 1
+      continue
+    if not protocol.newer(c.seq, sess.cmd_seq):
+      stats["rejected"] += 1
+      stats["stale"] += 1
+      continue
+    sess.cmd_seq = c.seq
+    if c.goodbye:
+      stats["goodbyes"] += 1
+      state["session"], state["ended"], state["tau"], state["t"] = None, True, np.zeros(4), -np.inf
+      return
+    sent = sess.sent_at(c.ack)
+    if not c.safe and (sent is None or now - sent > max_age_s):
+      stats["rejected"] += 1
+      stats["old"] += 1  # torques answering a sensor packet too old (or never sent): not applied
       continue
     stats["commands"] += 1
-    cmd["tau"], cmd["t"] = (np.zeros(4) if safe else np.clip(ctau, -tau_max, tau_max)), time.perf_counter()
-    if answer_to is not None and cseq == answer_to:
+    if not c.safe:
+      stats.setdefault("first_torque_at", now)  # perf_counter: when the first torque command came
+    state["tau"] = np.zeros(4) if c.safe else np.clip(c.tau, -tau_max, tau_max)
+    state["t"] = now
+    if answer_to is not None and c.ack == answer_to:
       return

@@ -1,0 +1,518 @@
+"""The robot link, version 2, against the real loop and real loopback sockets: the session (hello,
+echo, per-session seq, a reboot and a restart re-established within 0.2 s, goodbye), the pinned
+peer, the loop's own clock, the range checks and the robot's safe mode, the safe end, the exit codes."""
+
+import socket
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from mjxwalk import cli
+from mjxwalk.hardware import loop, protocol, robots, sim_server
+from mjxwalk.robot import walk
+
+Q0 = np.array([0.1, 0.3, -0.1, 0.3], np.float32)  # a standing pose within every limit
+
+
+class FakeRobot:
+  """A robot written from docs/hardware.md v2 in a few lines (no physics): it waits for a hello,
+  echoes its session, streams a sensor packet every `period` s (seq 1, 2, ... per session) and
+  records every command. shape(seq, t) may return overrides of the packet's fields (q, dq, t,
+  flags, contact) and "send": False to drop it; delay_s holds each packet back before it is sent;
+  stream_for_s: it goes silent after that long."""
+
+  def __init__(self, period=0.001, shape=None, delay_s=0.0, stream_for_s=None):
+    self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    self.sock.bind(("127.0.0.1", 0))
+    self.sock.settimeout(0.0002)
+    self.addr, self.period, self.shape, self.delay_s, self.stream_for_s = (
+      self.sock.getsockname(),
+      period,
+      shape,
+      delay_s,
+      stream_for_s,
+    )
+    self.cmds, self.sessions, self.sent = [], [], {}  # cmds: (arrival, Command); sent: seq -> fields
+    self.peer = self.session = None
+    self.done = threading.Event()
+    self.th = threading.Thread(target=self._run, daemon=True)
+    self.th.start()
+
+  def _run(self):
+    seq, ack, t0, nxt, queue = 0, 0, None, None, []
+    while not self.done.is_set():
+      now = time.perf_counter()
+      if self.session is not None and now >= nxt and (self.stream_for_s is None or now - t0 < self.stream_for_s):
+        seq += 1
+        f = dict(q=Q0, dq=np.zeros(4), t=now - t0, flags=0, contact=(1, 0), send=True, seq=seq)
+        f.update(self.shape(seq, now - t0) if self.shape else {})
+        self.sent[(self.session, seq)] = f
+        pkt = protocol.pack_sensors(seq, f["t"], f["q"], f["dq"], f["contact"], f["flags"], self.session, ack)
+        if f["send"]:
+          queue.append((now + (self.delay_s(now - t0) if callable(self.delay_s) else self.delay_s), pkt))
+        nxt += self.period
+      while queue and queue[0][0] <= now:
+        self.sock.sendto(queue.pop(0)[1], self.peer)
+      try:
+        data, addr = self.sock.recvfrom(256)
+      except (TimeoutError, BlockingIOError):
+        continue
+      try:
+        c = protocol.unpack_command(data)
+      except protocol.PacketError:
+        continue
+      self.cmds.append((time.perf_counter(), c, addr))
+      if c.hello and (self.session is None or c.session != self.session):
+        self.peer, self.session, seq, t0 = addr, c.session, 0, t0 if t0 is not None else time.perf_counter()
+        self.sessions.append(c.session)
+        nxt = time.perf_counter()
+      if addr == self.peer and c.session == self.session:
+        ack = c.seq
+        if c.goodbye:
+          self.session = None
+
+  def torque_answers(self):
+    """The sensor fields each torque (non-safe) command answered."""
+    return [self.sent[(c.session, c.ack)] for _, c, _ in self.cmds if not c.flags]
+
+  def close(self):
+    self.done.set()
+    self.th.join(5)
+    self.sock.close()
+
+
+@pytest.fixture(scope="module")
+def ctl():
+  """The nominal robot's controller and start, as the loop's other tests take it."""
+  from mjxwalk.core import biped
+
+  m = biped.load_model("biped.xml")
+  p = walk.default_params()
+  cs, qpos, qvel = walk.start(m, p)
+  return p, cs, qpos, qvel
+
+
+def _run(ctl, robot_addr, seconds, **safety):
+  p, cs, _, _ = ctl
+  link = robots.UdpRobot(*robot_addr, max_age_s=safety.get("watchdog_s", 0.02))
+  t0 = time.perf_counter()
+  try:
+    rep = loop.run(link, p, cs, seconds=seconds, safety=loop.Safety(**safety), connect_s=5.0)
+  finally:
+    link.close()
+  return rep, time.perf_counter() - t0, link
+
+
+def test_v1_packets_are_refused_in_one_line():
+  """A version-1 packet (the old 60-byte sensor packet) is not read as version 2: its message
+  names the version, and the connect error says what came."""
+  v1 = bytearray(60)
+  v1[:5] = b"MJXS\x01"
+  with pytest.raises(protocol.PacketError, match="link version 1; this end speaks version 2 only") as e:
+    protocol.unpack_sensors(bytes(v1))
+  assert e.value.kind == "version"
+  robot = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+  robot.bind(("127.0.0.1", 0))
+  robot.settimeout(5)
+  link = robots.UdpRobot(*robot.getsockname())
+  try:
+    link.write(np.zeros(4))  # no session yet: a hello
+    _, peer = robot.recvfrom(256)  # the hello
+    robot.sendto(bytes(v1), peer)
+    assert link.read(0.2) is None and link.stats["version"] == 1
+    err = str(loop._no_robot(link, 0.2))
+    assert "another link version" in err and "version 1" in err and "\n" not in err
+  finally:
+    robot.close()
+    link.close()
+
+
+def test_reserved_bits_are_refused():
+  pkt = protocol.pack_sensors(1, 0.1, Q0, np.zeros(4), (1, 0), 0, session=5, ack=1)
+  assert len(pkt) == protocol.SENSOR_SIZE == 72 and protocol.COMMAND_SIZE == 52
+  s = protocol.unpack_sensors(pkt)
+  assert (s.session, s.seq, s.ack, list(s.contact)) == (5, 1, 1, [True, False])
+  for offset, value in ((5, 0x80), (6, 1), (20, 1), (64, 0x04), (65, 1)):  # flags, u16, u32, contact, pad
+    bad = bytearray(pkt[:-4])
+    bad[offset] |= value
+    with pytest.raises(protocol.PacketError, match="reserved") as e:
+      protocol.unpack_sensors(protocol._seal(bytes(bad)))
+    assert e.value.kind == "reserved"
+  cmd = bytearray(protocol.pack_command(1, 0.0, np.zeros(4), session=5)[:-4])
+  cmd[5] |= 0x08
+  with pytest.raises(protocol.PacketError, match="reserved"):
+    protocol.unpack_command(protocol._seal(bytes(cmd)))
+
+
+def test_session_hello_echo_and_sequence(ctl):
+  """The controller says hello with a random session id, acts only on packets echoing it, numbers
+  its commands 1, 2, ... without a gap, and ends with a goodbye; another session's packets are
+  dropped and never answered with torque."""
+  robot = FakeRobot()
+  try:
+    rep, _, link = _run(ctl, robot.addr, 0.3)
+    assert rep["stop_reason"] is None and rep["exit_code"] == 0
+  finally:
+    robot.close()
+  cmds = [c for _, c, _ in robot.cmds]
+  assert len(robot.sessions) == 1 and robot.sessions[0] == link.session != protocol.NO_SESSION
+  assert {c.session for c in cmds} == {link.session}
+  assert [c.seq for c in cmds] == list(range(1, len(cmds) + 1))  # per session, from 1, no gap
+  assert cmds[0].hello and cmds[-1].goodbye
+  assert sum(not c.flags for c in cmds) >= 250  # torque commands, each answering a reading
+  # two links never share a session id (32 random bits)
+  a, b = robots.UdpRobot(*robot.addr), robots.UdpRobot(*robot.addr)
+  assert a.session != b.session
+  a.close()
+  b.close()
+
+
+def test_other_sessions_and_other_ports_are_dropped_and_never_acted_on(ctl):
+  """While the loop runs, a second sender on another port sends valid packets of the live session
+  (a seq 2^30 ahead, a joint at 1 rad off the robot's), and the robot itself sends packets of an old
+  session: neither reaches the controller's readings, neither locks the robot out."""
+  robot = FakeRobot()
+  spoofer = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+  spoofer.bind(("127.0.0.1", 0))
+  p, cs, _, _ = ctl
+  link = robots.UdpRobot(*robot.addr)
+  seen = []
+  real_read = link.read
+
+  def read(timeout=0.0):
+    r = real_read(timeout)
+    if r is not None:
+      seen.append(np.asarray(r.q).copy())
+    if len(seen) == 50:  # mid-run: the spoof and the old session's packets
+      dest = link.sock.getsockname()
+      for k in range(200):
+        pkt = protocol.pack_sensors(
+          (1 << 30) + k, 100.0 + k, Q0 + 1.0, np.zeros(4), (1, 1), 0, link.session, link.cmd_seq
+        )
+        spoofer.sendto(pkt, dest)
+        robot.sock.sendto(protocol.pack_sensors(10**6 + k, 0.0, Q0 + 1, np.zeros(4), (0, 0), 0, link.session ^ 1), dest)
+    return r
+
+  link.read = read
+  try:
+    rep = loop.run(link, p, cs, seconds=0.4, connect_s=5.0)
+  finally:
+    link.close()
+    robot.close()
+    spoofer.close()
+  assert rep["stop_reason"] is None
+  assert all(np.allclose(q, Q0) for q in seen) and len(seen) >= 200  # only the robot's, and it kept control
+  assert rep["link"]["other_session"] >= 150  # the old session's: dropped and counted
+  assert rep["link"]["received"] <= len(robot.sent)  # nothing from the spoofer's port was received
+  assert all(np.allclose(f["q"], Q0) for f in robot.torque_answers())
+
+
+def test_robot_sim_takes_commands_from_its_peer_only_and_its_port_is_its_own():
+  """robot-sim: a second robot cannot bind its port (no SO_REUSEADDR); during a live session a
+  hello or a command from another port is dropped and counted, and the session's peer keeps it."""
+  bound, out = threading.Event(), {}
+  th = threading.Thread(
+    target=lambda: out.update(
+      sim_server.serve(0, seconds=0.6, wait_s=10, model="biped.xml", on_bind=lambda a: (out.update(a=a), bound.set()))
+    ),
+    daemon=True,
+  )
+  th.start()
+  assert bound.wait(10)
+  with pytest.raises(RuntimeError, match="in use"):
+    sim_server._bind("127.0.0.1", out["a"][1])
+  link = robots.UdpRobot(*out["a"])
+  intruder = robots.UdpRobot(*out["a"])
+  try:
+    assert link.read(2.0) is not None  # its session is open
+    for _ in range(300):
+      if link.read(0.002) is not None:
+        link.write(np.zeros(4))
+        intruder.write(np.zeros(4))  # a hello from another port: refused while the session is live
+        intruder.established, intruder.session, intruder.cmd_seq = True, link.session, link.cmd_seq + 1000
+        intruder.last_seq = link.last_seq
+        intruder.write(np.full(4, 3.0))  # a torque command of the live session, from another port
+        intruder.established = False
+    th.join(10)
+  finally:
+    link.close()
+    intruder.close()
+  assert out["foreign"] >= 200 and out["sessions"] == 1 and intruder.stats["received"] == 0
+
+
+def test_robot_reboot_regains_control_within_0_2_s(ctl):
+  """robot-sim stops (a reboot) and a fresh one comes up on the same port: the loop, silent robot
+  meanwhile, opens a new session and has torque on the new robot within 0.2 s of its start."""
+  p, cs, qpos, qvel = ctl
+  port = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+  port.bind(("127.0.0.1", 0))
+  addr = port.getsockname()
+  port.close()
+  first, second = {}, {}
+
+  def robots_in_turn():
+    first.update(sim_server.serve(addr[1], seconds=0.5, qpos=qpos, qvel=qvel, model="biped.xml", wait_s=20))
+    time.sleep(0.1)  # the reboot
+    second["bound"] = time.perf_counter()
+    second.update(sim_server.serve(addr[1], seconds=0.6, qpos=qpos, qvel=qvel, model="biped.xml", wait_s=5))
+
+  th = threading.Thread(target=robots_in_turn, daemon=True)
+  th.start()
+  link = robots.UdpRobot(*addr)
+  try:
+    rep = loop.run(link, p, cs, seconds=1.5, safety=loop.Safety(give_up_s=2.0), connect_s=20.0)
+  finally:
+    link.close()
+  th.join(20)
+  assert first["sessions"] == 1 and second["sessions"] == 1 and rep["watchdog_trips"] >= 1
+  assert second["first_torque_at"] - second["bound"] < 0.2, second
+  assert rep["link"]["sessions"] >= 2
+
+
+def test_controller_restart_is_followed_within_0_2_s():
+  """A controller that dies (no goodbye) and a new one from another port: robot-sim refuses the new
+  hello while the old session is live, and takes it once its watchdog says the session is idle,
+  within 0.2 s of the new controller's first hello."""
+  bound, out = threading.Event(), {}
+  th = threading.Thread(
+    target=lambda: out.update(
+      sim_server.serve(0, seconds=1.0, wait_s=10, model="biped.xml", on_bind=lambda a: (out.update(a=a), bound.set()))
+    ),
+    daemon=True,
+  )
+  th.start()
+  assert bound.wait(10)
+  old = robots.UdpRobot(*out["a"])
+  assert old.read(2.0) is not None
+  for _ in range(50):
+    if old.read(0.002) is not None:
+      old.write(np.zeros(4))
+  old.close()  # dies: no goodbye
+  new = robots.UdpRobot(*out["a"])
+  t0 = time.perf_counter()
+  got = new.read(1.0)
+  dt = time.perf_counter() - t0
+  new.close()
+  th.join(10)
+  assert got is not None and dt < 0.2, dt
+  assert out["sessions"] == 2 and out["foreign"] >= 1  # its first hellos came while the old session was live
+
+
+def test_the_loop_keeps_its_clock_when_the_robot_is_slow_or_gone(ctl):
+  """A robot at 250 Hz: the loop still ticks at 1 kHz, its late inputs said (3 in 4 ticks), none
+  a watchdog trip. A robot gone after 0.2 s: the loop does not slow (1 s still takes about 1 s),
+  the safe output from the watchdog on, and past --give-up-ms the run stops: link lost, code 7.
+  The robot here is a Python thread: on a loaded machine it may stall, so the counts are bounds."""
+  robot = FakeRobot(period=0.004)
+  try:
+    rep, wall, _ = _run(ctl, robot.addr, 0.5)
+  finally:
+    robot.close()
+  assert rep["ticks"] == 500 and rep["achieved_rate_hz"] > 800
+  # late inputs, most acted on the last reading (a thread stalled past 20 ms by a loaded machine trips the watchdog)
+  assert 0.6 * 500 < rep["late_inputs"] and rep["held_ticks"] >= 0.9 * rep["late_inputs"] and rep["new_inputs"] < 200
+  robot = FakeRobot(stream_for_s=0.2)
+  try:
+    rep, wall, _ = _run(ctl, robot.addr, 1.0, give_up_s=5.0)
+    assert rep["ticks"] == 1000 and rep["stop_reason"] is None and rep["watchdog_trips"] >= 1
+    assert rep["safe_ticks"] >= 700 and rep["achieved_rate_hz"] > 800
+  finally:
+    robot.close()
+  robot = FakeRobot(stream_for_s=0.2)
+  try:
+    rep, wall, _ = _run(ctl, robot.addr, 2.0, give_up_s=0.3)
+  finally:
+    robot.close()
+  assert rep["stop_reason"] == "link_lost" and rep["exit_code"] == 7 and 400 < rep["ticks"] < 700
+  assert all(c.flags & protocol.FLAG_SAFE for t, c, _ in robot.cmds if t > robot.cmds[0][0] + 0.25)
+
+
+def test_delayed_packets_are_stale_and_get_no_torque(ctl):
+  """Every sensor packet held back 100 ms (fresh seq numbers, fresh robot time): the round trip
+  says the data is old; no torque command, and with --on-fault stop the run ends: stale, code 5."""
+  robot = FakeRobot(delay_s=0.1)
+  p, cs, _, _ = ctl
+  link = robots.UdpRobot(*robot.addr)
+  try:
+    with pytest.raises(loop.LinkError, match="old"):  # never one fresh reading: no start
+      loop.run(link, p, cs, seconds=0.3, connect_s=0.5)
+  finally:
+    link.close()
+  assert robot.torque_answers() == []
+  robot.close()
+  # fresh at first, then 100 ms late: the watchdog trips in the gap, then every packet is stale
+  robot = FakeRobot(delay_s=lambda t: 0.0 if t < 0.15 else 0.1)
+  try:
+    rep, _, _ = _run(ctl, robot.addr, 0.5, give_up_s=5.0)
+  finally:
+    robot.close()
+  assert rep["faults"].get("stale", 0) >= 1 and rep["link"]["old"] >= 100, rep["faults"]
+  answers = robot.torque_answers()
+  assert answers and all(a["t"] < 0.15 for a in answers)
+
+
+def test_out_of_range_values_and_robot_time_get_the_safe_output(ctl):
+  """Rates of 3e38 rad/s, an angle 3 rad past its limit, robot time 1e12 s, back 0.1 s or 1 s ahead: each a
+  named, counted fault; no torque answers such a packet; control resumes on good data."""
+
+  def shape(seq, t):
+    if 100 <= seq < 110:
+      return dict(dq=np.array([0, 0, 3e38, 0]))
+    if 150 <= seq < 160:
+      return dict(q=Q0 + np.array([0, 0, 0, 3.0]))
+    if 200 <= seq < 210:
+      return dict(t=1e12)
+    if 250 <= seq < 260:
+      return dict(t=t - 0.1)
+    if 300 <= seq < 305:
+      return dict(t=t + 1.0)
+    return {}
+
+  robot = FakeRobot(shape=shape)
+  try:
+    rep, _, _ = _run(ctl, robot.addr, 0.45)
+  finally:
+    robot.close()
+  faults = rep["faults"]
+  assert faults.get("range_dq_R-HIP", 0) >= 1 and faults.get("range_q_R-KNEE", 0) >= 1, faults
+  for name in ("robot_time_insane", "robot_time_not_increasing", "robot_time_ahead"):
+    assert faults.get(name, 0) >= 1, faults
+  answers = robot.torque_answers()
+  assert len(answers) > 200 and rep["stop_reason"] is None
+  bad = set(range(100, 110)) | set(range(150, 160)) | set(range(200, 210)) | set(range(250, 260)) | set(range(300, 305))
+  assert not bad & {a["seq"] for a in answers}
+  # the robot's safe mode: no torque command while it is set
+  robot = FakeRobot(shape=lambda seq, t: dict(flags=protocol.FLAG_SAFE) if 100 <= seq < 200 else {})
+  try:
+    rep, _, _ = _run(ctl, robot.addr, 0.3)
+  finally:
+    robot.close()
+  assert rep["robot_safe_mode_ticks"] >= 50 and rep["stop_reason"] is None
+  answers = robot.torque_answers()
+  assert len(answers) > 100 and not any(a["flags"] & protocol.FLAG_SAFE for a in answers)
+
+
+def test_range_fault_stop_and_every_end_is_safe(ctl):
+  """With --on-fault stop a range fault ends the run (code 6) and its reason is named; this end, a
+  timed end and an interrupt all send the safe command 5 times over about 20 ms, then goodbye."""
+
+  def ends(robot):
+    cmds = [(t, c) for t, c, _ in robot.cmds]
+    bye = [i for i, (_, c) in enumerate(cmds) if c.goodbye]
+    assert bye, "no goodbye"
+    tail = cmds[bye[0] - 5 : bye[0]]
+    assert all(c.safe and not c.hello for _, c in tail)
+    assert tail[-1][0] - tail[0][0] >= 0.015
+    return tail
+
+  robot = FakeRobot(shape=lambda seq, t: dict(dq=np.full(4, 50.0)) if seq >= 100 else {})
+  try:
+    rep, _, _ = _run(ctl, robot.addr, 1.0, on_fault="stop")
+  finally:
+    robot.close()
+  assert rep["stop_reason"] == "range" and rep["exit_code"] == 6 and "rate 50 rad/s" in rep["stop_detail"]
+  ends(robot)
+  robot = FakeRobot()
+  try:
+    rep, _, _ = _run(ctl, robot.addr, 0.1)
+  finally:
+    robot.close()
+  assert rep["stop_reason"] is None and rep["exit_code"] == 0
+  ends(robot)
+  robot = FakeRobot()
+  p, cs, _, _ = ctl
+  link = robots.UdpRobot(*robot.addr)
+  real_read, n = link.read, {"k": 0}
+
+  def read(timeout=0.0):
+    n["k"] += 1
+    if n["k"] == 100:
+      raise KeyboardInterrupt
+    return real_read(timeout)
+
+  link.read = read
+  try:
+    rep = loop.run(link, p, cs, seconds=1.0, connect_s=5.0)
+  finally:
+    link.close()
+    robot.close()
+  assert rep["stop_reason"] == "interrupted" and rep["exit_code"] == 130
+  ends(robot)
+
+
+def test_hw_help_shows_every_default():
+  parser = cli.build_parser()
+  for argv in (["hw", "run"], ["hw", "sim"]):
+    sub = parser._subparsers._group_actions[0].choices[argv[0]]  # noqa: SLF001
+    sub = sub._subparsers._group_actions[0].choices[argv[1]]  # noqa: SLF001
+    text = sub.format_help()
+    for action in sub._actions:  # noqa: SLF001
+      if action.option_strings and action.dest != "help":
+        assert action.help and "%(default)" not in action.help, action.dest
+    assert text.count("(default:") == len([a for a in sub._actions if a.option_strings]) - 1  # noqa: SLF001
+    assert "exit codes" in text
+
+
+def test_hw_exits_non_zero_naming_the_stop_in_one_line(tmp_path):
+  """`mjxwalk hw --backend udp --on-fault stop` against a robot that falls silent: exit 5, its
+  reason on one line; the JSON says the same."""
+  robot = FakeRobot(stream_for_s=0.3)
+  out = tmp_path / "hw.json"
+  try:
+    r = subprocess.run(
+      [
+        sys.executable,
+        "-m",
+        "mjxwalk.cli",
+        "hw",
+        "--backend",
+        "udp",
+        "--port",
+        str(robot.addr[1]),
+        "--model",
+        "nominal",
+      ]
+      + ["--seconds", "3", "--on-fault", "stop", "--connect-s", "20", "--json", str(out)],
+      capture_output=True,
+      text=True,
+      timeout=120,
+    )
+  finally:
+    robot.close()
+  assert r.returncode == 5, r.stderr[-2000:]
+  lines = [x for x in r.stderr.splitlines() if "safety stop" in x]
+  assert len(lines) == 1 and lines[0].startswith("mjxwalk hw: safety stop: watchdog: no valid sensor reading")
+  import json
+
+  rep = json.loads(out.read_text())
+  assert rep["stop_reason"] == "watchdog" and rep["exit_code"] == 5 and rep["ticks"] < 500
+
+
+@pytest.mark.parametrize(
+  "argv, says",
+  [
+    (["hw", "--backend", "udp", "--port", "0"], "--port must lie in 1..65535, got 0"),
+    (["hw", "--angle-margin", "-1"], "--angle-margin must be >= 0"),
+    (["hw", "--max-rate", "0"], "--max-rate"),
+    (["robot-sim", "--port", "70000"], "--port must lie in 1..65535"),
+    (["robot-sim", "--model", "no-such-robot"], "--model"),
+  ],
+)
+def test_bad_link_options_name_the_option_and_exit_2(argv, says, capsys):
+  with pytest.raises(SystemExit) as e:
+    cli.build_parser().parse_args(argv)
+  assert e.value.code == 2 and says in capsys.readouterr().err
+
+
+def test_robot_sim_takes_model_like_hw():
+  """robot-sim's --model/--robot is hw's: the same names, the same robot file."""
+  from mjxwalk.base.spec import robot_file
+
+  a = cli.build_parser().parse_args(["robot-sim", "--robot", "nominal"])
+  b = cli.build_parser().parse_args(["hw", "--model", "nominal"])
+  assert a.model == b.model == "nominal" and robot_file(a.model) == "biped.xml"
+  assert cli.build_parser().parse_args(["robot-sim"]).model == cli.build_parser().parse_args(["hw"]).model

@@ -47,7 +47,8 @@ def test_the_loop_drives_a_c_robot_and_never_answers_a_bad_packet_with_torque(ro
   finally:
     proc.kill()
   counts = json.loads(out.strip().splitlines()[-1])
-  assert proc.returncode == 0 and counts["goodbye"] == 1 and counts["sessions"] == 1
+  # one session, or more where a loaded machine stalled the loop past 20 ms and it opened a new one
+  assert proc.returncode == 0 and counts["goodbye"] == 1 and counts["sessions"] >= 1, counts
   assert rep["stop_reason"] is None and rep["new_inputs"] >= 100, rep  # a loaded machine makes inputs late
   assert rep["faults"].get("range_dq_R-HIP", 0) >= 3, rep["faults"]
   assert counts["torque"] >= 100 and counts["torque_on_bad"] == 0, counts

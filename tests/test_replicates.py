@@ -2,17 +2,14 @@
 pushes differ, how replicate outcomes make each replicate's tolerances, the interval's arithmetic
 against known numbers, and the pass through the real engine on the tiny sweep."""
 
-import dataclasses
 import math
 import os
 
 import numpy as np
 
-from mjxwalk import cli
-from mjxwalk.base import spec
 from mjxwalk.base.status import Status
-from mjxwalk.engine import replicates, sweep
-from mjxwalk.results import cases, store, summary
+from mjxwalk.engine import replicates
+from mjxwalk.results import summary
 
 ROOT = os.path.join(os.path.dirname(__file__), "..")
 T, F = int(Status.TOLERATED), int(Status.FELL)
@@ -72,41 +69,6 @@ def test_the_interval_on_known_numbers():
   assert math.isclose(lo, 2 - half) and math.isclose(hi, 2 + half)
   assert summary.interval([5.0, 5.0]) == [5.0, 5.0]
   assert summary.interval([5.0]) is None and summary.interval([5.0, None]) is None
-
-
-def test_the_tiny_sweep_with_replicates(tmp_path):
-  """Through the engine: the first pass's results.csv is that of a run without replicates (byte
-  for byte); replicates.csv holds R-1 rows per boundary case, each push (1 + k eps) times its case's;
-  summary.json carries an interval on every mean and ratio that holds each replicate's value."""
-  tiny = spec.load(os.path.join(ROOT, "sweeps", "tiny.toml"))
-  plain, rep = str(tmp_path / "plain"), str(tmp_path / "rep")
-  traces = cli.runtime.trace_folder()
-  assert sweep.run(tiny, plain, progress=False, traces=traces)["status"] == "done"
-  with_rep = dataclasses.replace(tiny, replicates=3)
-  man = sweep.run(with_rep, rep, progress=False, traces=traces)
-  assert man["status"] == "done" and man["replicates"]["replicates"] == 3
-  assert open(os.path.join(plain, "results.csv")).read() == open(os.path.join(rep, "results.csv")).read()
-  assert not os.path.exists(os.path.join(plain, "replicates.csv"))
-  res = store.read_results_csv(os.path.join(rep, "results.csv"))
-  table = dict(cases.case_table(tiny), status=np.array([int(Status.of(s)) for s in res["status"]]))
-  base = replicates.boundary_cases(table)
-  assert man["replicates"]["boundary_cases"] == base.size > 0
-  lines = open(os.path.join(rep, "replicates.csv")).read().splitlines()
-  assert lines[0] == "case,k,force_N,status,steps_after" and len(lines) == 1 + 2 * base.size
-  for line in lines[1:]:
-    c, k, f = line.split(",")[:3]
-    assert math.isclose(float(f), float(res["force_N"][int(c)]) * (1 + int(k) * 1e-3), rel_tol=1e-6, abs_tol=1e-6)
-  import json
-
-  doc = json.load(open(os.path.join(rep, "summary.json")))
-  assert doc["replicates"]["replicates"] == 3 and doc["replicates"]["method"]
-  for cond in ("reset", "no_reset"):
-    for d in ("forward", "backward"):
-      e = doc[cond][d]
-      lo, hi = e["mean_tolerated_N_interval"]
-      assert len(e["mean_tolerated_N_replicates"]) == 3 and e["mean_tolerated_N_replicates"][0] == e["mean_tolerated_N"]
-      assert all(lo <= x <= hi for x in e["mean_tolerated_N_replicates"])
-  assert doc["ratios"]["forward"]["first_fall_interval"] is not None
 
 
 def test_a_ratios_interval_divides_its_means_intervals():

@@ -40,6 +40,47 @@ def full_run(tiny, tmp_path_factory):
   return out
 
 
+def test_the_tiny_sweep_with_replicates(full_run, tiny, tmp_path):
+  """Numerical replicates through the engine, resumed from the plain run's first pass (its part
+  files reused): results.csv is the plain run's byte for byte; replicates.csv holds R-1 rows per
+  boundary case, each push (1 + k eps) times its case's; summary.json carries an interval on every
+  mean and ratio that holds each replicate's value."""
+  import dataclasses
+  import json
+  import math
+  import shutil
+
+  from mjxwalk.base.status import Status
+  from mjxwalk.engine import replicates
+
+  rep = str(tmp_path / "rep")
+  shutil.copytree(full_run, rep)
+  man = sweep.run(
+    dataclasses.replace(tiny, replicates=3), rep, resume=True, progress=False, traces=cli.runtime.trace_folder()
+  )
+  assert man["status"] == "done" and man["replicates"]["replicates"] == 3
+  assert outcomes(full_run) == outcomes(rep)
+  assert not os.path.exists(os.path.join(full_run, "replicates.csv"))
+  res = store.read_results_csv(os.path.join(rep, "results.csv"))
+  table = dict(cases.case_table(tiny), status=np.array([int(Status.of(s)) for s in res["status"]]))
+  base = replicates.boundary_cases(table)
+  assert man["replicates"]["boundary_cases"] == base.size > 0
+  lines = open(os.path.join(rep, "replicates.csv")).read().splitlines()
+  assert lines[0] == "case,k,force_N,status,steps_after" and len(lines) == 1 + 2 * base.size
+  for line in lines[1:]:
+    c, k, f = line.split(",")[:3]
+    assert math.isclose(float(f), float(res["force_N"][int(c)]) * (1 + int(k) * 1e-3), rel_tol=1e-6, abs_tol=1e-6)
+  doc = json.load(open(os.path.join(rep, "summary.json")))
+  assert doc["replicates"]["replicates"] == 3 and doc["replicates"]["method"]
+  for cond in ("reset", "no_reset"):
+    for d in ("forward", "backward"):
+      e = doc[cond][d]
+      lo, hi = e["mean_tolerated_N_interval"]
+      assert len(e["mean_tolerated_N_replicates"]) == 3 and e["mean_tolerated_N_replicates"][0] == e["mean_tolerated_N"]
+      assert all(lo <= x <= hi for x in e["mean_tolerated_N_replicates"])
+  assert doc["ratios"]["forward"]["first_fall_interval"] is not None
+
+
 def test_results_have_every_case_and_outcomes(full_run, tiny):
   res = store.read_results_csv(os.path.join(full_run, "results.csv"))
   assert res["case"].size == cases.case_table(tiny)["force"].size

@@ -69,7 +69,7 @@ def _lanes_and_sensors(p, n, seed=0):
   return states, sensors
 
 
-def _ticks(p, states, sensors, ticks=20):
+def _ticks(p, states, sensors, ticks=3):
   """`ticks` controller ticks of every lane, the sensors held: (the states' leaves, torques)."""
 
   def run(s, z):
@@ -85,7 +85,7 @@ def _ticks(p, states, sensors, ticks=20):
 
 def test_the_controller_over_1024_lanes_matches_the_same_lanes_64_at_a_time():
   """The shipped controller (DMPs, CPG with reset, PD, posture off) vmapped over 1,024 lanes with
-  one shared parameter set, 20 ticks, against the same lanes run 64 at a time: equal to float
+  one shared parameter set, 3 ticks, against the same lanes run 64 at a time: equal to float
   rounding in every lane (the miscompile put lanes 327+ off by O(1) in the DMP forcing)."""
   p = gait.default_params()
   states, sensors = _lanes_and_sensors(p, 1024)

@@ -99,6 +99,7 @@ def _walk_variants(values_list, n_steps=400):
   return np.asarray(batched), np.stack([np.asarray(a) for a in alone])
 
 
+@pytest.mark.slow  # 56 s on 2 cores; the default set keeps the vmap-against-a-loop check in test_rollout
 def test_batched_variants_step_as_each_alone():
   vals = [{}, {"torso_com_z": 0.05, "push_z": 0.1}, {"sole_radius": 0.05, "knee_armature": 0.001, "friction": 0.7}]
   batched, alone = _walk_variants(vals)

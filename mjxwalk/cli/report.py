@@ -20,7 +20,7 @@ import re
 import statistics
 import sys
 
-from mjxwalk.cli import quoting
+import mjxwalk.cli.quoting as quoting
 from mjxwalk.cli.tables import TABLES, _load, _row, lookup, pct, wilson  # noqa: F401  (the API of markers)
 
 MARK = re.compile(r"<!-- r: (?P<src>.*?) -->(?P<body>.*?)<!-- /r -->", re.S)

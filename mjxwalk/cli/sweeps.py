@@ -167,7 +167,9 @@ def _redraw(a) -> int:
   import argparse
   import json
 
-  from mjxwalk.cli import cycle_map, gsn_map, profile
+  import mjxwalk.cli.cycle_map as cycle_map
+  import mjxwalk.cli.gsn_map as gsn_map
+  import mjxwalk.cli.profile as profile
 
   ns = argparse.Namespace(**{**vars(a), "out": a.dir, "figure_only": True})
   if a.kind == "gsn-map":

@@ -512,16 +512,6 @@ QUOTES = {
   "response.fell.x2": X(
     lambda: "fell" if v("figures/response/fig4.json#conditions.no_reset.fell") else "tolerated", ""
   ),
-  "cal.expr.x4": X(
-    lambda: (
-      -float(
-        row("figures/fig3_paper_cpu/tolerance.csv", condition="reset", direction="backward", phase_rad=2.0)[
-          "max_tolerated_N"
-        ]
-      )
-    ),
-    ".1f",
-  ),
   "cal.expr.x5": X(
     lambda: (
       -float(
@@ -1255,16 +1245,6 @@ QUOTES = {
   ),
   "stance_rabbit.radius.x3": X(
     lambda: v("figures/stability_midswing_rabbit/stability_midswing.json#reset.spectral_radius"), ".2f"
-  ),
-  "stance_rabbit.radius.x4": X(
-    lambda: (
-      "%.2f-%.2f"
-      % (
-        min(v("figures/stability_midswing_rabbit/stability_midswing.json#reset.settle_spread.spectral_radius")),
-        max(v("figures/stability_midswing_rabbit/stability_midswing.json#reset.settle_spread.spectral_radius")),
-      )
-    ),
-    "",
   ),
   "stance_rabbit.differences.x5": X(
     lambda: max(
@@ -2678,38 +2658,6 @@ QUOTES = {
   "fig3_paper_cpu.cases_run": F("figures/fig3_paper_cpu/manifest.json#cases_run", ","),
   "quick.cases": F("figures/quick/manifest.json#cases", ","),
   "quick.device": F("figures/quick/manifest.json#device", ""),
-  "response.fall_s_after_push.x6": X(
-    lambda: (
-      "falls %.1f s after it" % v("figures/response/fig4.json#conditions.reset.fall_s_after_push")
-      if v("figures/response/fig4.json#conditions.reset.fell")
-      else "walks on"
-    ),
-    "",
-  ),
-  "response.fall_s_after_push.x7": X(
-    lambda: (
-      "falls %.1f s after it" % v("figures/response/fig4.json#conditions.no_reset.fall_s_after_push")
-      if v("figures/response/fig4.json#conditions.no_reset.fell")
-      else "walks on"
-    ),
-    "",
-  ),
-  "response.fall_s_after_push.x8": X(
-    lambda: (
-      "falls %.1f s after it" % v("figures/response/fig5.json#conditions.reset.fall_s_after_push")
-      if v("figures/response/fig5.json#conditions.reset.fell")
-      else "walks on"
-    ),
-    "",
-  ),
-  "response.fall_s_after_push.x9": X(
-    lambda: (
-      "falls %.1f s after it" % v("figures/response/fig5.json#conditions.no_reset.fall_s_after_push")
-      if v("figures/response/fig5.json#conditions.no_reset.fell")
-      else "walks on"
-    ),
-    "",
-  ),
   "study_quick.reset.steady_points": F("figures/study_quick/study.json#findings.reset.steady_points", ""),
   "study_quick.reset.points": F("figures/study_quick/study.json#findings.reset.points", ""),
   "study_quick.reset.paper_choice.K0": F("figures/study_quick/study.json#findings.reset.paper_choice.K0", ""),
@@ -2960,28 +2908,16 @@ QUOTES = {
   "trial.trial_3": T("trial", "figures/reset_trial_gpu/trial.json"),
   "fig3.quick": T("fig3", "figures/quick"),
   "robots.quick_nominal": T("robots", "figures/quick", "figures/quick_nominal"),
-  "quick.cases_2": F("figures/quick/manifest.json#cases", ","),
-  "quick.total_s_2": F("figures/quick/manifest.json#timings.total_s", ".0f"),
   "quick.steps_per_s": F("figures/quick/manifest.json#timings.env_steps_per_s", ",.0f"),
-  "quick.device_2": F("figures/quick/manifest.json#device", ""),
   "quick.git_revision.x1": X(lambda: v("figures/quick/manifest.json#git_revision")[:7], ""),
-  "fig3_paper_cpu.cases_2": F("figures/fig3_paper_cpu/manifest.json#cases", ","),
-  "fig3_paper_cpu.total_s_2": F("figures/fig3_paper_cpu/manifest.json#timings.total_s", ".0f"),
   "fig3_paper_cpu.git_revision.x1": X(lambda: v("figures/fig3_paper_cpu/manifest.json#git_revision")[:7], ""),
   "bench.best_steps_per_s": F("figures/bench/cpu_2core.json#best_env_steps_per_s", ",.0f"),
   "bench.best_batch": F("figures/bench/cpu_2core.json#best_batch", ""),
-  "bench.ratio_2": F("figures/bench/cpu_2core.json#ratio", ".1f"),
-  "cal_scorer_relay.scorers.bisect_relay.e.fe510f_2": F(
-    "figures/calibration_scorer_relay/bench.json#scorers.bisect-relay.env_steps_ratio", ".1f"
-  ),
   "cal_scorer_relay.git_revision.x1": X(
     lambda: v("figures/calibration_scorer_relay/provenance.json#git_revision")[:7], ""
   ),
   "fig3.cases": F("figures/fig3/manifest.json#cases", ","),
-  "fig3.total_s_2": F("figures/fig3/manifest.json#timings.total_s", ".0f"),
   "fig3.same_outcome.x1_2": X(lambda: 100 * v("figures/fig3/compare_cpu.json#same_outcome"), ".2f"),
-  "fig3.device_2": F("figures/fig3/manifest.json#device", ""),
-  "fig3.git_revision.x1_2": X(lambda: v("figures/fig3/manifest.json#git_revision")[:7], ""),
   "bench_gpu.fig3_cold.command_s_2": F("figures/bench_gpu/suite.json#fig3_cold.command_s", ".1f"),
   "bench_gpu.fig3_warm.command_s_2": F("figures/bench_gpu/suite.json#fig3_warm.command_s", ".1f"),
   "bench_gpu.steps_per_s.x1": X(lambda: v("figures/bench_gpu/suite.json#fig3_warm.env_steps_per_s") / 1e6, ".1f"),
@@ -2991,16 +2927,10 @@ QUOTES = {
   "bench_gpu.best_steps_per_s.x1_2": X(lambda: v("figures/bench_gpu/bench.json#best_env_steps_per_s") / 1e6, ".2f"),
   "bench_gpu.best_batch": F("figures/bench_gpu/bench.json#best_batch", ","),
   "bench_gpu.ratio_2": F("figures/bench_gpu/bench.json#ratio", ".1f"),
-  "bench_gpu.baseline.procs_2": F("figures/bench_gpu/bench.json#baseline.procs", ""),
   "bench_gpu.device": F("figures/bench_gpu/bench.json#device", ""),
-  "million.cases_2": F("figures/million/manifest.json#cases", ","),
   "million.total_s_2": F("figures/million/manifest.json#timings.total_s", ".1f"),
   "million.device": F("figures/million/manifest.json#device", ""),
   "million.git_revision.x1": X(lambda: v("figures/million/manifest.json#git_revision")[:7], ""),
-  "study_k0_alpha.gaits_2": F("figures/study_k0_alpha/study.json#gaits", ""),
-  "study_k0_alpha.push_cases_2": F("figures/study_k0_alpha/study.json#push_cases", ","),
-  "study_k0_alpha.total_s_2": F("figures/study_k0_alpha/study.json#timings.total_s", ".0f"),
-  "study_k0_alpha.device_2": F("figures/study_k0_alpha/study.json#device", ""),
   "fig3.total_s_3": F("figures/fig3/manifest.json#timings.total_s", ".1f"),
   "fig3.settle_s": F("figures/fig3/manifest.json#timings.settle_s", ".1f"),
   "fig3.advance_compile_s": F("figures/fig3/manifest.json#timings.advance_compile_s", ".1f"),
@@ -3020,7 +2950,6 @@ QUOTES = {
   "million.advance_compile_s": F("figures/million/manifest.json#timings.advance_compile_s", ".1f"),
   "million.stream_s": F("figures/million/manifest.json#timings.stream_s", ".1f"),
   "million.slot_utilisation": F("figures/million/manifest.json#timings.slot_utilisation", ".2f"),
-  "fig3_paper_cpu.device_2": F("figures/fig3_paper_cpu/manifest.json#device", ""),
   "fig3_paper_cpu.settle_s": F("figures/fig3_paper_cpu/manifest.json#timings.settle_s", ".1f"),
   "fig3_paper_cpu.advance_compile_s": F("figures/fig3_paper_cpu/manifest.json#timings.advance_compile_s", ".1f"),
   "fig3_paper_cpu.stream_s": F("figures/fig3_paper_cpu/manifest.json#timings.stream_s", ".0f"),
@@ -3373,11 +3302,9 @@ QUOTES = {
     ),
     "",
   ),
-  "eps5.ratio.fwd": F("figures/replicate_eps_1e-5/summary.json#ratios.forward.first_fall", ".2f"),
   "eps5.ratio.fwd.iv": X(
     lambda: "[%.2f, %.2f]" % tuple(v("figures/replicate_eps_1e-5/summary.json#ratios.forward.first_fall_interval")), ""
   ),
-  "eps5.ratio.bwd": F("figures/replicate_eps_1e-5/summary.json#ratios.backward.first_fall", ".2f"),
   "eps5.ratio.bwd.iv": X(
     lambda: "[%.2f, %.2f]" % tuple(v("figures/replicate_eps_1e-5/summary.json#ratios.backward.first_fall_interval")), ""
   ),

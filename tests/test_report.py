@@ -106,6 +106,10 @@ def test_a_bad_marker_is_named_with_its_line(tmp_path, capsys):
     report.run(str(tmp_path / "i"), out=open(os.devnull, "w"))
 
 
+def test_every_quote_of_the_registry_is_quoted():
+  assert report.unused_quotes(ROOT) == []
+
+
 def test_every_marker_is_a_short_name():
   """A marker names its quote (at most 60 characters); the numbers' sources and expressions live in
   docs/quotes.py, where ruff reads them."""

@@ -153,6 +153,18 @@ def index_problems(root: str) -> list:
   ]
 
 
+def unused_quotes(root: str, docs=None, quotes=None) -> list:
+  """The registry's names no document's marker names (a quote left behind by an edit)."""
+  docs = documents(root) if docs is None else docs
+  quotes = quoting.load(root) if quotes is None else quotes
+  used = set()
+  for path in docs:
+    for m in MARK.finditer(open(path, encoding="utf-8").read()):
+      src = m.group("src").strip()
+      used.add(src.split()[1] if src.startswith("table ") else src)
+  return sorted(set(quotes) - used)
+
+
 def run(root: str = None, write: bool = False, out=None) -> int:
   """Checks (or with write, fills) every document under root (default: the current folder); the
   number of documents that differ. A root with no documents is an error, not a pass."""
@@ -178,6 +190,8 @@ def run(root: str = None, write: bool = False, out=None) -> int:
       diff = difflib.unified_diff(text.splitlines(), new.splitlines(), rel, rel + " (from its files)", lineterm="", n=0)
       print("\n".join(list(diff)[:40]), file=out)
   problems = index_problems(root)
+  for name in unused_quotes(root, docs, quotes):
+    print(f"report: {quoting.REGISTRY}: {name} is quoted nowhere", file=out)
   for p in problems:
     print(f"report: {p}", file=out)
   stale += len(problems)

@@ -7,6 +7,7 @@ import time
 
 import mjxwalk.cli.calibrate as calibrate
 import mjxwalk.cli.limit_cycle as limit_cycle
+import mjxwalk.cli.redraw as redraw
 import mjxwalk.cli.runtime as runtime
 from mjxwalk.base import files, host
 from mjxwalk.cli.args import axis_override, protocol_override, value_range
@@ -158,33 +159,6 @@ def cmd_ground_sweep(a):
   return 0
 
 
-REDRAWN = ("gsn-map", "cycle-map", "profile")  # the figures their commands' --figure-only drew
-
-
-def _redraw(a) -> int:
-  """figure gsn-map / cycle-map / profile DIR: the command's own redraw from DIR's JSON (what its
-  --figure-only did; that flag stays, for the command lines recorded with it)."""
-  import argparse
-  import json
-
-  import mjxwalk.cli.cycle_map as cycle_map
-  import mjxwalk.cli.gsn_map as gsn_map
-  import mjxwalk.cli.profile as profile
-
-  ns = argparse.Namespace(**{**vars(a), "out": a.dir, "figure_only": True})
-  if a.kind == "gsn-map":
-    return gsn_map.cmd_gsn_map(ns)
-  if a.kind == "cycle-map":
-    return cycle_map.cmd_cycle_map(ns)
-  try:
-    with open(os.path.join(a.dir, "profile.json"), encoding="utf-8") as f:
-      ns.config = json.load(f)["config"]  # the config the profile ran, which its figure reads
-  except (OSError, ValueError, KeyError) as e:
-    print(f"mjxwalk figure: error: {a.dir}/profile.json: {e}", file=sys.stderr)
-    return 2
-  return profile.cmd_profile(ns)
-
-
 def cmd_figure(a):
   from mjxwalk import plots
   from mjxwalk.results import store
@@ -209,8 +183,8 @@ def cmd_figure(a):
     return 2
   if a.kind == "limit-cycle":
     return limit_cycle.draw(a.dir, tuple(limit_cycle.FIGURES))
-  if a.kind in REDRAWN:
-    return _redraw(a)
+  if a.kind in redraw.REDRAWN:
+    return redraw.redraw(a)
   if a.kind == "calibration":
     return calibrate.draw(a.dir, a.out)
   if a.kind == "study":
